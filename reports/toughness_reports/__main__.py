@@ -1,0 +1,86 @@
+"""python -m toughness_reports RESULTS.h5 -o DIR: figures (PNG + PDF) and index.html."""
+
+from __future__ import annotations
+
+import argparse
+import html
+import os
+import sys
+
+import matplotlib.pyplot as plt
+
+from .data import load
+from .figures import compliance_figure, energy_release_rate_figure
+
+
+def write_report(results_path: str, outdir: str) -> list[str]:
+    res = load(results_path)
+    os.makedirs(outdir, exist_ok=True)
+    written = []
+    figures = [("energy_release_rate", "Energy release rate versus crack length", energy_release_rate_figure),
+               ("compliance", "Load-point compliance versus crack length", compliance_figure)]
+    sections = []
+    for stem, title, make in figures:
+        fig = make(res)
+        for ext in ("png", "pdf"):
+            path = os.path.join(outdir, f"{stem}.{ext}")
+            fig.savefig(path, dpi=150)
+            written.append(path)
+        plt.close(fig)
+        sections.append(f'<h2>{html.escape(title)}</h2>\n<p><a href="{stem}.pdf"><img src="{stem}.png" '
+                        f'alt="{html.escape(title)}" style="max-width:100%"></a></p>')
+
+    p = res.provenance
+    cols = ["index", "id", "status", "material", "specimen", "a_over_w", "G_energy", "G_compliance",
+            "compliance", "wall_time", "message"]
+    cols += [c for c in res.swept_columns if c not in cols]
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in cols)
+    rows = []
+    for r in res.summary:
+        cells = []
+        for c in cols:
+            v = r[c]
+            v = v.decode() if isinstance(v, bytes) else v
+            cells.append(f"<td>{v:.5g}</td>" if isinstance(v, float) else f"<td>{html.escape(str(v))}</td>")
+        rows.append("<tr>" + "".join(cells) + "</tr>")
+    page = f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>toughness report: {html.escape(str(p.get('campaign', '')))}</title>
+<style>body{{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em}}
+table{{border-collapse:collapse;font-size:0.85em}}td,th{{border:1px solid #ccc;padding:2px 6px;text-align:right}}</style>
+</head><body>
+<h1>Campaign {html.escape(str(p.get('campaign', '')))}</h1>
+<p>{html.escape(str(p.get('description', '')))}</p>
+<p>{p.get('n_done', 0)} of {p.get('n_cases', 0)} cases done, {p.get('n_failed', 0)} failed.
+toughness {html.escape(str(p.get('toolkit_version', '')))} ({html.escape(str(p.get('git_sha', '')))}),
+model {html.escape(str(p.get('model_version', '')))}, results written {html.escape(str(p.get('created', '')))},
+manifest hash {html.escape(str(p.get('manifest_hash', '')))}. Source: {html.escape(os.path.abspath(results_path))}</p>
+{''.join(sections)}
+<h2>All cases</h2>
+<p>Units: G in J/m&sup2;, compliance in m/N, wall time in s; lengths in m.</p>
+<table><tr>{head}</tr>
+{''.join(rows)}
+</table></body></html>
+"""
+    index = os.path.join(outdir, "index.html")
+    with open(index, "w", encoding="utf-8") as fh:
+        fh.write(page)
+    written.append(index)
+    return written
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="toughness report", description=__doc__)
+    ap.add_argument("results", help="results file (HDF5) written by toughness run")
+    ap.add_argument("-o", "--output", required=True, help="report directory")
+    args = ap.parse_args(argv)
+    try:
+        written = write_report(args.results, args.output)
+    except (OSError, KeyError) as e:
+        print(f"toughness report: {args.results}: {e}", file=sys.stderr)
+        return 2
+    print(f"report: {len(written)} files in {args.output}; open {os.path.join(args.output, 'index.html')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,42 @@
+"""Reading a toughness results file (layout: docs/results.md)."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+
+import h5py
+import numpy as np
+
+
+def _text(value) -> str:
+    return value.decode() if isinstance(value, bytes) else str(value)
+
+
+@dataclass
+class Results:
+    path: str
+    provenance: dict
+    summary: np.ndarray  # structured array, one row per case
+    units: dict
+    swept_columns: list = field(default_factory=list)
+
+    def column(self, name: str) -> np.ndarray:
+        return self.summary[name]
+
+    def text_column(self, name: str) -> list[str]:
+        return [_text(v) for v in self.summary[name]]
+
+    def done(self) -> np.ndarray:
+        """Boolean mask of the cases that finished."""
+        return np.array([s == "done" for s in self.text_column("status")], dtype=bool)
+
+
+def load(path: str) -> Results:
+    with h5py.File(path, "r") as f:
+        prov = {k: (_text(v) if isinstance(v, (bytes, str)) else v.item() if hasattr(v, "item") else v)
+                for k, v in f.attrs.items()}
+        summary = f["summary"][:]
+        units = json.loads(_text(f["summary"].attrs.get("units", "{}")))
+    swept = json.loads(prov.get("swept_columns", "[]") or "[]")
+    return Results(path=path, provenance=prov, summary=summary, units=units, swept_columns=swept)

@@ -1,0 +1,102 @@
+"""Figures. Each function returns a matplotlib Figure and draws every finished case."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .data import Results  # noqa: E402
+
+CRACK_COLUMNS = ("specimen.a_over_w", "specimen.crack_length")
+
+_LABELS = {
+    "material.overlap": "overlap s",
+    "specimen.height": "height H",
+    "specimen.width": "width W",
+    "material.mortar.youngs_modulus": "mortar E [Pa]",
+    "material.mortar.bed_thickness": "bed joint h",
+    "loading.opening": "opening",
+}
+
+
+def color_parameter(res: Results) -> str | None:
+    """The second swept parameter: the first swept column that is not the crack length."""
+    for c in res.swept_columns:
+        if c not in CRACK_COLUMNS:
+            return c
+    return None
+
+
+_LENGTH_SUFFIXES = ("width", "height", "thickness", "crack_length", "opening", "length")
+
+
+def label_of(column: str) -> str:
+    return _LABELS.get(column, column)
+
+
+def value_text(column: str, value: float) -> str:
+    """A swept value for a legend: lengths in micrometres, the rest in SI."""
+    if column.endswith(_LENGTH_SUFFIXES):
+        return f"{value * 1e6:.4g} µm"
+    return f"{value:.4g}"
+
+
+def _colors(values: np.ndarray):
+    levels = sorted(set(np.round(values, 15)))
+    cmap = plt.get_cmap("viridis", max(len(levels), 2))
+    index = {v: i for i, v in enumerate(levels)}
+    return levels, [cmap(index[v]) for v in np.round(values, 15)], cmap
+
+
+def energy_release_rate_figure(res: Results):
+    """G versus a/W, both routes, every finished case on one plot, colored by the second parameter."""
+    ok = res.done()
+    x = res.column("a_over_w")[ok]
+    g_energy = res.column("G_energy")[ok]
+    g_compliance = res.column("G_compliance")[ok]
+    fig, ax = plt.subplots(figsize=(6.4, 4.4), constrained_layout=True)
+    param = color_parameter(res)
+    if param is not None:
+        values = res.column(param)[ok]
+        levels, colors, cmap = _colors(values)
+    else:
+        levels, colors = [None], ["C0"] * len(x)
+    ax.scatter(x, g_energy, c=colors, marker="o", s=36, label="crack-extension energy", zorder=3)
+    ax.scatter(x, g_compliance, facecolors="none", edgecolors=colors, marker="s", s=70,
+               label="compliance", zorder=2)
+    if param is not None:
+        for level in levels:
+            sel = np.isclose(values, level, rtol=1e-12, atol=0)
+            order = np.argsort(x[sel])
+            ax.plot(x[sel][order], g_energy[sel][order], color=colors[int(np.argmax(sel))], lw=0.8,
+                    alpha=0.6, label=f"{label_of(param)} = {value_text(param, level)}")
+    ax.set_xlabel("crack length a/W")
+    ax.set_ylabel("energy release rate G [J/m$^2$]")
+    n_failed = int((~ok).sum())
+    title = f"{res.provenance.get('campaign', '')}: {int(ok.sum())} cases"
+    if n_failed:
+        title += f" ({n_failed} failed, not shown)"
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8, loc="best")
+    ax.set_ylim(bottom=0)
+    return fig
+
+
+def compliance_figure(res: Results):
+    """Load-point compliance versus a/W, every finished case."""
+    ok = res.done()
+    x = res.column("a_over_w")[ok]
+    c = res.column("compliance")[ok]
+    fig, ax = plt.subplots(figsize=(6.4, 4.4), constrained_layout=True)
+    param = color_parameter(res)
+    colors = _colors(res.column(param)[ok])[1] if param else ["C0"] * len(x)
+    ax.scatter(x, c, c=colors, s=30)
+    ax.set_xlabel("crack length a/W")
+    ax.set_ylabel("compliance C = Δ/P [m/N]")
+    ax.set_title("load-point compliance" + (f", colored by {label_of(param)}" if param else ""))
+    ax.grid(True, alpha=0.3)
+    return fig

@@ -1,0 +1,22 @@
+add_library(toughness_core STATIC core/exec.cpp)
+add_library(toughness::core ALIAS toughness_core)
+target_include_directories(toughness_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(toughness_core PUBLIC cxx_std_20)
+target_link_libraries(toughness_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen)
+toughness_warnings(toughness_core)
+
+add_library(toughness_brick_mortar STATIC
+  brick_mortar/lattice.cpp
+  brick_mortar/assembly.cpp
+  brick_mortar/linear_system.cpp)
+add_library(toughness::brick_mortar ALIAS toughness_brick_mortar)
+target_include_directories(toughness_brick_mortar PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(toughness_brick_mortar PUBLIC toughness::core)
+toughness_warnings(toughness_brick_mortar)
+
+if(TOUGHNESS_ENABLE_CUDA)
+  add_library(toughness_cuda STATIC cuda/brick_mortar_energy.cu)
+  add_library(toughness::cuda ALIAS toughness_cuda)
+  target_link_libraries(toughness_cuda PUBLIC toughness::brick_mortar)
+  set_target_properties(toughness_cuda PROPERTIES CUDA_SEPARABLE_COMPILATION OFF)
+endif()

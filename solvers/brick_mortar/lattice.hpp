@@ -1,0 +1,73 @@
+#pragma once
+// The running-bond brick lattice: bricks (rigid particles) and the mortar interfaces between them, both
+// stored as structures of arrays. Geometry only; no material law and no loading live here.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace toughness::brick_mortar {
+
+/// Geometry of the brick-and-mortar architecture (PHYSICS.md section 1). SI units.
+struct Architecture {
+  double brick_length = 0.0;     ///< L
+  double brick_thickness = 0.0;  ///< t
+  double bed_thickness = 0.0;    ///< h, mortar between rows
+  double head_thickness = 0.0;   ///< t1, mortar between bricks of one row
+  double overlap = 0.5;          ///< s in (0, 1): row j is shifted by s (L + t1) (j mod 2)
+
+  double period() const { return brick_length + head_thickness; }
+  double row_pitch() const { return brick_thickness + bed_thickness; }
+  /// Empty when valid, else a sentence saying what is wrong.
+  std::string check() const;
+};
+
+/// Bricks as rigid particles, reference configuration. Degrees of freedom (u, v, theta) per brick are
+/// numbered 3 i + {0, 1, 2}.
+struct Bricks {
+  std::vector<double> cx, cy;      ///< reference centre
+  std::vector<double> length;      ///< along x (partial bricks are shorter than L)
+  std::vector<double> thickness;   ///< along y
+  std::vector<int> row;            ///< row index, 0 at the bottom
+  std::size_t size() const { return cx.size(); }
+};
+
+enum class JointKind : std::uint8_t { bed = 0, head = 1 };
+
+/// Mortar interfaces. Interface k joins brick a[k] to brick b[k]; its material points on each brick are
+/// linear in the Gauss coordinate xi in [-1, 1] between the arms r?0 (xi = -1) and r?1 (xi = +1),
+/// measured from the brick centre. n is the reference unit normal pointing from a to b.
+struct Interfaces {
+  std::vector<int> a, b;
+  std::vector<JointKind> kind;
+  std::vector<double> length;                      ///< l, interface length in the plane
+  std::vector<double> ra0x, ra0y, ra1x, ra1y;      ///< arms on brick a
+  std::vector<double> rb0x, rb0y, rb1x, rb1y;      ///< arms on brick b
+  std::vector<double> nx, ny;                      ///< reference normal, a -> b
+  std::vector<double> x0, y0, x1, y1;              ///< mid-plane segment of the joint (for crack placement and maps)
+  std::vector<std::uint8_t> intact;                ///< 1 intact, 0 removed (pre-crack)
+  std::size_t size() const { return a.size(); }
+  std::size_t count_intact() const;
+};
+
+struct BrickLattice {
+  Architecture arch;
+  double width = 0.0;   ///< specimen extent in x
+  double height = 0.0;  ///< actual extent in y: rows t + (rows - 1) h
+  int rows = 0;
+  Bricks bricks;
+  Interfaces interfaces;
+};
+
+/// Bricks shorter than this fraction of L, left where the outline cuts a brick, are dropped.
+inline constexpr double kMinPartialBrickFraction = 0.05;
+
+/// A rectangle [0, width] x [0, ~height] filled with the running bond, rows parallel to x. Bricks cut by
+/// the outline become partial bricks. The number of rows is the largest that fits in `height`.
+/// Throws std::invalid_argument when the architecture is invalid or fewer than 2 rows or 2 bricks fit.
+BrickLattice build_running_bond(const Architecture& arch, double width, double height);
+
+/// Removes the bed-joint interfaces on the bed line above row `line_row` whose centre lies at x < tip_x.
+/// Returns the crack length actually cut: the largest x of a removed interface (0 if none).
+double cut_bed_joint_crack(BrickLattice& lattice, int line_row, double tip_x);
+
+}  // namespace toughness::brick_mortar

@@ -1,0 +1,37 @@
+#pragma once
+// Linear-elastic mortar: psi = (1/2) (k_n dn^2 + k_t dt^2) per unit interface area (PHYSICS.md section 1).
+// The exemplar law: copy this file to add a mortar law.
+#include "core/exec.hpp"
+
+namespace toughness::brick_mortar {
+
+struct LinearElasticMortar {
+  double k_n = 0.0;  ///< normal stiffness per unit area, M_m / h  [Pa/m]
+  double k_t = 0.0;  ///< shear stiffness per unit area, G_m / h   [Pa/m]
+
+  /// From the mortar's Young's modulus E, Poisson's ratio nu and joint thickness h. The joint is a thin
+  /// layer confined by the bricks, so its normal stiffness uses the constrained (P-wave) modulus
+  /// M = E (1 - nu) / ((1 + nu)(1 - 2 nu)), and its shear stiffness G = E / (2 (1 + nu)).
+  static LinearElasticMortar from_moduli(double E, double nu, double h) {
+    const double M = E * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu));
+    const double G = E / (2.0 * (1.0 + nu));
+    return {M / h, G / h};
+  }
+
+  TOUGH_HD double energy(double dn, double dt) const { return 0.5 * (k_n * dn * dn + k_t * dt * dt); }
+
+  /// Traction (d psi / d dn, d psi / d dt).
+  TOUGH_HD void traction(double dn, double dt, double& tn, double& tt) const {
+    tn = k_n * dn;
+    tt = k_t * dt;
+  }
+
+  /// Tangent d^2 psi / d(dn, dt)^2 as (nn, nt, tt).
+  TOUGH_HD void tangent(double /*dn*/, double /*dt*/, double& cnn, double& cnt, double& ctt) const {
+    cnn = k_n;
+    cnt = 0.0;
+    ctt = k_t;
+  }
+};
+
+}  // namespace toughness::brick_mortar

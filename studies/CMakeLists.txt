@@ -1,0 +1,13 @@
+add_library(toughness_studies STATIC
+  diagnostics.cpp units.cpp manifest.cpp fracture.cpp h5.cpp result_store.cpp runner.cpp
+  ${PROJECT_BINARY_DIR}/generated/git_sha.cpp)
+add_library(toughness::studies ALIAS toughness_studies)
+add_dependencies(toughness_studies toughness_git_sha)
+target_include_directories(toughness_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+target_link_libraries(toughness_studies PUBLIC toughness::specimens nlohmann_json::nlohmann_json hdf5::hdf5)
+toughness_warnings(toughness_studies)
+
+add_executable(toughness cli/main.cpp)
+target_link_libraries(toughness PRIVATE toughness::studies CLI11::CLI11)
+toughness_warnings(toughness)
+set_target_properties(toughness PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,325 @@
+// The `toughness` program: run, validate, cases, report, inspect, version.
+// Exit codes: 0 success, 1 some cases failed, 2 bad input, 130 interrupted.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/exec.hpp"
+#include "fracture.hpp"
+#include "manifest.hpp"
+#include "result_store.hpp"
+#include "runner.hpp"
+#include "toughness/build_info.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace toughness;
+using namespace toughness::studies;
+
+namespace {
+
+constexpr int kExitFailedCases = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitInterrupted = 130;
+
+void print_input_error(const InputError& e, bool as_json, const std::string& file) {
+  if (as_json) {
+    json errs = json::array();
+    for (const auto& d : e.diagnostics())
+      errs.push_back({{"file", d.file}, {"pointer", d.pointer}, {"expected", d.expected}, {"found", d.found}, {"message", d.message()}});
+    std::cout << json{{"file", file}, {"valid", false}, {"errors", errs}}.dump(2) << "\n";
+    return;
+  }
+  for (const auto& d : e.diagnostics()) std::cerr << "error: " << d.message() << "\n";
+  std::cerr << e.diagnostics().size() << " error" << (e.diagnostics().size() == 1 ? "" : "s") << " in " << file
+            << "; nothing was run\n";
+}
+
+std::string fmt_g(double v, int prec = 4) {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", prec, v);
+  return buf;
+}
+
+std::string value_text(const json& v) {
+  if (v.is_number_float()) return fmt_g(v.get<double>(), 6);
+  if (v.is_string()) return v.get<std::string>();
+  return v.dump();
+}
+
+int cmd_validate(const std::string& file, bool as_json) {
+  try {
+    const Manifest m = load_manifest(file);
+    std::size_t nmat = m.canonical["materials"].size(), nspec = m.canonical["specimens"].size();
+    if (as_json) {
+      std::cout << json{{"file", file}, {"valid", true}, {"campaign", m.name}, {"cases", m.cases.size()},
+                        {"materials", nmat}, {"specimens", nspec}, {"swept", m.swept_parameters},
+                        {"manifest_hash", m.hash}, {"errors", json::array()}}.dump(2)
+                << "\n";
+    } else {
+      std::cout << file << ": valid. Campaign \"" << m.name << "\": " << m.cases.size() << " cases (" << nmat
+                << " material" << (nmat == 1 ? "" : "s") << " x " << nspec << " specimen" << (nspec == 1 ? "" : "s");
+      if (!m.swept_parameters.empty()) {
+        std::cout << "; swept:";
+        for (const auto& p : m.swept_parameters) std::cout << " " << p;
+      }
+      std::cout << ")\n";
+    }
+    return 0;
+  } catch (const InputError& e) {
+    print_input_error(e, as_json, file);
+    return kExitBadInput;
+  }
+}
+
+int cmd_cases(const std::string& file, bool as_json) {
+  try {
+    const Manifest m = load_manifest(file);
+    if (as_json) {
+      json out = json::array();
+      for (const auto& c : m.cases)
+        out.push_back({{"index", c.index}, {"id", c.id}, {"material", c.parameters["material"]["name"]},
+                       {"specimen", c.parameters["specimen"]["name"]}, {"swept", c.swept}, {"parameters", c.parameters}});
+      std::cout << out.dump(2) << "\n";
+      return 0;
+    }
+    std::cout << "index  id                 material / specimen  swept parameters (SI)\n";
+    for (const auto& c : m.cases) {
+      char head[64];
+      std::snprintf(head, sizeof head, "%5zu  %s  ", c.index, c.id.c_str());
+      std::cout << head << c.label() << "\n";
+    }
+    std::cout << m.cases.size() << " cases\n";
+    return 0;
+  } catch (const InputError& e) {
+    print_input_error(e, false, file);
+    return kExitBadInput;
+  }
+}
+
+int cmd_run(const std::string& file, std::string output, const RunOptions& opt) {
+  Manifest m;
+  try {
+    m = load_manifest(file);
+  } catch (const InputError& e) {
+    print_input_error(e, false, file);
+    return kExitBadInput;
+  }
+  if (output.empty()) output = fs::path(file).stem().string() + ".h5";
+  install_interrupt_handler();
+  const bool fields = m.output.store_fields;
+  RunSummary s;
+  try {
+    s = run_campaign(m, output, opt, [&](const CaseSpec& c, const core::Exec& exec) {
+      return run_case(c.parameters, exec, fields);
+    });
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (!opt.quiet) {
+    std::fprintf(stderr, "%s: %zu of %zu cases done, %zu failed (%zu run now, %zu failed now, %zu skipped) in %.1f s -> %s\n",
+                 s.interrupted ? "interrupted" : "finished", s.done_total, m.cases.size(), s.failed_total, s.ran,
+                 s.failed_now, s.skipped, s.elapsed, output.c_str());
+    if (s.failed_total > 0)
+      std::fprintf(stderr, "see the messages with: toughness inspect %s; rerun failed cases with --retry-failed\n",
+                   output.c_str());
+  }
+  if (s.interrupted) return kExitInterrupted;
+  return s.failed_total > 0 ? kExitFailedCases : 0;
+}
+
+int cmd_report(const std::string& results, std::string outdir) {
+  if (!fs::exists(results)) {
+    std::cerr << "error: " << results << ": no such results file\n";
+    return kExitBadInput;
+  }
+  if (outdir.empty()) outdir = fs::path(results).stem().string() + "-report";
+  const char* py_env = std::getenv("TOUGHNESS_PYTHON");
+  const std::string python = py_env && *py_env ? py_env : python_executable;
+  const char* rp_env = std::getenv("TOUGHNESS_REPORTS_PATH");
+  std::string pythonpath = rp_env && *rp_env ? rp_env : reports_source_dir;
+  if (const char* old = std::getenv("PYTHONPATH"); old && *old) pythonpath += std::string(":") + old;
+  const pid_t pid = fork();
+  if (pid < 0) {
+    std::perror("fork");
+    return kExitBadInput;
+  }
+  if (pid == 0) {
+    setenv("PYTHONPATH", pythonpath.c_str(), 1);
+    std::vector<std::string> args{python, "-m", "toughness_reports", results, "-o", outdir};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(python.c_str(), argv.data());
+    std::perror(("toughness report: cannot run " + python).c_str());
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : kExitBadInput;
+}
+
+int cmd_inspect(const std::string& results, const std::string& id, bool as_json) {
+  try {
+    if (!id.empty()) {
+      const json c = read_case(results, id);
+      if (as_json) {
+        std::cout << c.dump(2) << "\n";
+        return 0;
+      }
+      std::cout << "case " << c["id"].get<std::string>() << ": " << c["status"].get<std::string>();
+      if (!c["message"].get<std::string>().empty()) std::cout << " (" << c["message"].get<std::string>() << ")";
+      std::cout << ", " << fmt_g(c["wall_time"].get<double>(), 3) << " s\nparameters:\n" << c["parameters"].dump(2)
+                << "\nresults:\n";
+      for (const auto& [k, v] : c["summary"].items())
+        std::cout << "  " << k << " = " << value_text(v) << " " << c["units"].value(k, "") << "\n";
+      std::cout << "solver: " << c["solver_stats"].dump() << "\n";
+      if (c.contains("datasets"))
+        for (const auto& [g, names] : c["datasets"].items()) std::cout << g << ": " << names.dump() << "\n";
+      return 0;
+    }
+    const json prov = read_provenance(results);
+    const json rows = read_summary(results);
+    if (as_json) {
+      std::cout << json{{"provenance", prov}, {"summary", rows}}.dump(2) << "\n";
+      return 0;
+    }
+    std::cout << results << ": campaign \"" << prov["campaign"].get<std::string>() << "\", "
+              << prov["n_done"].get<long long>() << " done, " << prov["n_failed"].get<long long>() << " failed of "
+              << prov["n_cases"].get<long long>() << " cases\n"
+              << "toughness " << prov["toolkit_version"].get<std::string>() << " (" << prov["git_sha"].get<std::string>()
+              << "), model " << prov["model_version"].get<std::string>() << ", written "
+              << prov["created"].get<std::string>() << "\n\n";
+    std::printf("%5s  %-16s  %-6s  %-24s  %8s  %12s  %12s  %8s\n", "index", "id", "status", "material / specimen",
+                "a/W", "G_energy", "G_compliance", "time/s");
+    for (const auto& r : rows) {
+      auto num = [&](const char* k) { return r.contains(k) && r[k].is_number() ? r[k].get<double>() : std::nan(""); };
+      const std::string who = r.value("material", "") + " / " + r.value("specimen", "");
+      std::printf("%5lld  %-16s  %-6s  %-24.24s  %8s  %12s  %12s  %8s\n", r.value("index", 0LL),
+                  r.value("id", "").c_str(), r.value("status", "").c_str(), who.c_str(), fmt_g(num("a_over_w")).c_str(),
+                  fmt_g(num("G_energy")).c_str(), fmt_g(num("G_compliance")).c_str(), fmt_g(num("wall_time"), 3).c_str());
+    }
+    std::cout << "\n(G in J/m^2; details of one case: toughness inspect " << results << " <id>)\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}
+
+int cmd_version(bool as_json) {
+  const json v{{"toughness", toolkit_version}, {"git_sha", git_sha()}, {"model_version", kModelVersion},
+               {"build_type", build_type}, {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." +
+                                                      std::to_string(EIGEN_MAJOR_VERSION) + "." +
+                                                      std::to_string(EIGEN_MINOR_VERSION)},
+               {"hdf5", hdf5_version}, {"threads", core::available_threads()}, {"python", python_executable}};
+  if (as_json) std::cout << v.dump(2) << "\n";
+  else
+    std::cout << "toughness " << toolkit_version << " (" << git_sha() << ", " << build_type << ")\nmodel " << kModelVersion
+              << "\nEigen " << v["eigen"].get<std::string>() << ", HDF5 " << hdf5_version << ", " << core::available_threads()
+              << " threads\nreports: " << python_executable << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"toughness: fracture toughness of architected materials from particle models.\n"
+               "Expand a campaign manifest into cases, run them, store everything in HDF5, report."};
+  app.require_subcommand(1);
+  app.footer("Typical session:\n"
+             "  toughness validate examples/campaigns/quickstart.json\n"
+             "  toughness run examples/campaigns/quickstart.json -o results/quickstart.h5\n"
+             "  toughness report results/quickstart.h5 -o results/quickstart-report\n"
+             "Exit codes: 0 success, 1 some cases failed, 2 bad input, 130 interrupted.\n"
+             "Manifest format: docs/manifest.md; results layout: docs/results.md.");
+
+  std::string manifest, output, results, case_id_arg, shard;
+  bool as_json = false;
+  RunOptions ro;
+
+  auto* run = app.add_subcommand("run", "Run every case of a campaign manifest (resumes: finished cases are skipped)");
+  run->add_option("manifest", manifest, "Campaign manifest (JSON)")->required()->check(CLI::ExistingFile);
+  run->add_option("-o,--output", output, "Results file (default: <manifest name>.h5 in the current directory)");
+  run->add_option("-j,--jobs", ro.jobs, "Cases run at once (default: one per core)")->check(CLI::NonNegativeNumber);
+  run->add_flag("--force", ro.force, "Rerun cases already in the results file");
+  run->add_flag("--retry-failed", ro.retry_failed, "Rerun cases recorded as failed");
+  run->add_option("--shard", shard, "Run only shard i of N (i/N, 0-based): cases with index % N == i");
+  run->add_flag("-q,--quiet", ro.quiet, "No progress output");
+  run->footer("Example:\n  toughness run examples/campaigns/quickstart.json -o results/quickstart.h5 -j 2\n"
+              "Progress (cases done / total, failures, elapsed, ETA) goes to stderr. Ctrl-C stops after the cases\n"
+              "in flight; every finished case is kept and the next run resumes from there.");
+
+  auto* val = app.add_subcommand("validate", "Parse and check a manifest, count its cases; runs nothing");
+  val->add_option("manifest", manifest, "Campaign manifest (JSON)")->required();
+  val->add_flag("--json", as_json, "Machine-readable output");
+  val->footer("Example:\n  toughness validate examples/campaigns/quickstart.json --json\n"
+              "Every error names the file, the JSON path, what was expected and what was found.");
+
+  auto* cases = app.add_subcommand("cases", "List the expanded cases of a manifest with their ids");
+  cases->add_option("manifest", manifest, "Campaign manifest (JSON)")->required();
+  cases->add_flag("--json", as_json, "Machine-readable output (with each case's resolved SI parameters)");
+  cases->footer("Example:\n  toughness cases examples/campaigns/quickstart.json");
+
+  auto* rep = app.add_subcommand("report", "Write figures (PNG, PDF) and an index.html from a results file");
+  rep->add_option("results", results, "Results file (HDF5)")->required();
+  rep->add_option("-o,--output", output, "Report directory (default: <results name>-report)");
+  rep->footer("Example:\n  toughness report results/quickstart.h5 -o results/quickstart-report\n"
+              "Then open results/quickstart-report/index.html in a browser.");
+
+  auto* ins = app.add_subcommand("inspect", "Show provenance and the summary table, or one case in detail");
+  ins->add_option("results", results, "Results file (HDF5)")->required();
+  ins->add_option("case_id", case_id_arg, "A case id from the summary");
+  ins->add_flag("--json", as_json, "Machine-readable output");
+  ins->footer("Examples:\n  toughness inspect results/quickstart.h5\n  toughness inspect results/quickstart.h5 3f2a9c... --json");
+
+  auto* ver = app.add_subcommand("version", "Print version, git sha, model version and libraries");
+  ver->add_flag("--json", as_json, "Machine-readable output");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitBadInput;
+  }
+
+  if (*run) {
+    if (!shard.empty()) {
+      const auto slash = shard.find('/');
+      try {
+        if (slash == std::string::npos) throw std::invalid_argument("no slash");
+        ro.shard_index = std::stoi(shard.substr(0, slash));
+        ro.shard_count = std::stoi(shard.substr(slash + 1));
+      } catch (const std::exception&) {
+        ro.shard_count = 0;
+      }
+      if (ro.shard_count < 1 || ro.shard_index < 0 || ro.shard_index >= ro.shard_count) {
+        std::cerr << "error: --shard: expected i/N with 0 <= i < N, found \"" << shard << "\"\n";
+        return kExitBadInput;
+      }
+    }
+    return cmd_run(manifest, output, ro);
+  }
+  if (*val) return cmd_validate(manifest, as_json);
+  if (*cases) return cmd_cases(manifest, as_json);
+  if (*rep) return cmd_report(results, output);
+  if (*ins) return cmd_inspect(results, case_id_arg, as_json);
+  if (*ver) return cmd_version(as_json);
+  return kExitBadInput;
+}

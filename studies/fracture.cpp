@@ -1,0 +1,188 @@
+#include "fracture.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "brick_mortar/assembly.hpp"
+#include "brick_mortar/laws/linear_elastic.hpp"
+#include "brick_mortar/linear_system.hpp"
+#include "specimens/sent.hpp"
+
+namespace toughness::studies {
+
+using nlohmann::json;
+namespace bm = toughness::brick_mortar;
+
+namespace {
+
+struct BrickCase {
+  bm::Architecture arch;
+  double E = 0.0, nu = 0.0;
+  specimens::SentParameters sent;
+  bool crack_from_ratio = false;
+  double opening = 0.0;
+  int gauss_points = 2;
+};
+
+BrickCase read_case(const json& p) {
+  BrickCase c;
+  const json& m = p.at("material");
+  c.arch.brick_length = m.at("brick").at("length").get<double>();
+  c.arch.brick_thickness = m.at("brick").at("thickness").get<double>();
+  c.arch.bed_thickness = m.at("mortar").at("bed_thickness").get<double>();
+  c.arch.head_thickness = m.at("mortar").at("head_thickness").get<double>();
+  c.arch.overlap = m.at("overlap").get<double>();
+  c.E = m.at("mortar").at("youngs_modulus").get<double>();
+  c.nu = m.at("mortar").at("poisson_ratio").get<double>();
+  const json& s = p.at("specimen");
+  c.sent.width = s.at("width").get<double>();
+  c.sent.height = s.at("height").get<double>();
+  c.sent.thickness = s.at("thickness").get<double>();
+  c.crack_from_ratio = s.contains("a_over_w");
+  c.sent.crack_length = c.crack_from_ratio ? s.at("a_over_w").get<double>() * c.sent.width : s.at("crack_length").get<double>();
+  c.opening = p.at("loading").at("opening").get<double>();
+  c.gauss_points = p.at("solver").at("gauss_points").get<int>();
+  return c;
+}
+
+struct Solve {
+  specimens::BrickSpecimen specimen;
+  bm::LinearSolution solution;
+  std::vector<double> interface_energy;  ///< per lattice interface (0 where cut)
+  double reaction = 0.0;
+  double seconds = 0.0;
+};
+
+Solve solve(const BrickCase& c, double crack_length, const core::Exec& exec, bool keep_fields) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Solve s;
+  auto params = c.sent;
+  params.crack_length = crack_length;
+  s.specimen = specimens::build_sent(c.arch, params);
+  const bm::MortarLaws<bm::LinearElasticMortar> laws{
+      bm::LinearElasticMortar::from_moduli(c.E, c.nu, c.arch.bed_thickness),
+      bm::LinearElasticMortar::from_moduli(c.E, c.nu, c.arch.head_thickness)};
+  const bm::RigidBrickSystem<bm::LinearElasticMortar> system(s.specimen.lattice, laws, c.gauss_points,
+                                                              params.thickness, exec);
+  const std::vector<double> reference(system.num_dofs(), 0.0);
+  const auto K = system.hessian(reference.data());
+  const auto bc = specimens::sent_grip_constraints(s.specimen, c.opening);
+  s.solution = bm::solve_linear(K, bc);
+  s.reaction = specimens::sent_reaction(s.specimen, s.solution.reactions);
+  if (keep_fields) {
+    const auto e = system.linearized_interface_energies(s.solution.q.data());
+    s.interface_energy.assign(s.specimen.lattice.interfaces.size(), 0.0);
+    for (std::size_t k = 0; k < e.size(); ++k) s.interface_energy[static_cast<std::size_t>(system.lattice_interface(k))] = e[k];
+  }
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+std::string pointer_of(const std::string& field, bool from_ratio) {
+  if (field == "crack_length") return from_ratio ? "/specimen/a_over_w" : "/specimen/crack_length";
+  if (field == "architecture") return "/material";
+  return "/specimen/" + field;
+}
+
+}  // namespace
+
+std::vector<CaseProblem> check_case(const json& parameters) {
+  std::vector<CaseProblem> out;
+  const BrickCase c = read_case(parameters);
+  for (const auto& p : specimens::check_sent(c.arch, c.sent))
+    out.push_back({pointer_of(p.field, c.crack_from_ratio), "a specimen that fits the architecture", p.message});
+  // the crack-extension route cuts one more brick period
+  auto extended = c.sent;
+  extended.crack_length += c.arch.period();
+  if (out.empty())
+    for (const auto& p : specimens::check_sent(c.arch, extended))
+      if (p.field == "crack_length")
+        out.push_back({pointer_of(p.field, c.crack_from_ratio),
+                       "room to extend the crack by one brick period for the energy route", p.message});
+  return out;
+}
+
+CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_fields) {
+  const BrickCase c = read_case(parameters);
+  const Solve s1 = solve(c, c.sent.crack_length, exec, store_fields);
+  const Solve s2 = solve(c, s1.specimen.crack_length + c.arch.period(), exec, false);
+
+  const double B = c.sent.thickness, delta = c.opening;
+  const double a1 = s1.specimen.crack_length, a2 = s2.specimen.crack_length, da = a2 - a1;
+  if (!(da > 0.0)) throw std::runtime_error("crack extension cut no further interface");
+  const double P1 = s1.reaction, P2 = s2.reaction;
+  const double C1 = delta / P1, C2 = delta / P2;
+  const double U1 = s1.solution.energy, U2 = s2.solution.energy;
+  // Both routes estimate G at the midpoint a1 + da/2 and load-point displacement delta.
+  const double G_energy = -(U2 - U1) / (B * da);
+  const double P_mid = delta / (0.5 * (C1 + C2));
+  const double G_compliance = P_mid * P_mid / (2.0 * B) * (C2 - C1) / da;
+
+  CaseResult r;
+  r.set("crack_length", a1, "m");
+  r.set("a_over_w", a1 / c.sent.width, "1");
+  r.set("crack_length_G", a1 + 0.5 * da, "m");
+  r.set("crack_advance", da, "m");
+  r.set("width", c.sent.width, "m");
+  r.set("height", s1.specimen.lattice.height, "m");
+  r.set("thickness", B, "m");
+  r.set("overlap", c.arch.overlap, "1");
+  r.set("opening", delta, "m");
+  r.set("reaction", P1, "N");
+  r.set("compliance", C1, "m/N");
+  r.set("strain_energy", U1, "J");
+  r.set("G_energy", G_energy, "J/m^2");
+  r.set("G_compliance", G_compliance, "J/m^2");
+  r.set("n_bricks", static_cast<double>(s1.specimen.lattice.bricks.size()), "1");
+  r.set("n_interfaces", static_cast<double>(s1.specimen.lattice.interfaces.count_intact()), "1");
+  // Clapeyron: for a linear solve 2U = P delta; its residual checks reactions against energy.
+  r.solver_stats = {{"type", "linear"},
+                    {"free_dofs", s1.solution.free_dofs},
+                    {"solve_seconds", {s1.seconds, s2.seconds}},
+                    {"clapeyron_residual", std::abs(2.0 * U1 - P1 * delta) / (2.0 * U1)}};
+
+  r.curves = {{"load_factor", "1", {0.0, 1.0}},
+              {"load_point_displacement", "m", {0.0, delta}},
+              {"reaction", "N", {0.0, P1}},
+              {"strain_energy", "J", {0.0, U1}},
+              {"crack_length", "m", {a1, a1}}};
+  r.err = {{"crack_length", "m", {a1 + 0.5 * da}}, {"G_energy", "J/m^2", {G_energy}}, {"G_compliance", "J/m^2", {G_compliance}}};
+  r.solves = {{"crack_length", "m", {a1, a2}},
+              {"reaction", "N", {P1, P2}},
+              {"compliance", "m/N", {C1, C2}},
+              {"strain_energy", "J", {U1, U2}}};
+  if (store_fields) {
+    const auto& b = s1.specimen.lattice.bricks;
+    const auto& f = s1.specimen.lattice.interfaces;
+    const std::size_t n = b.size();
+    Column u{"brick_u", "m", {}}, v{"brick_v", "m", {}}, th{"brick_theta", "rad", {}};
+    for (std::size_t i = 0; i < n; ++i) {
+      u.values.push_back(s1.solution.q[3 * i]);
+      v.values.push_back(s1.solution.q[3 * i + 1]);
+      th.values.push_back(s1.solution.q[3 * i + 2]);
+    }
+    std::vector<double> kind(f.size()), intact(f.size());
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      kind[k] = f.kind[k] == bm::JointKind::bed ? 0.0 : 1.0;
+      intact[k] = f.intact[k];
+    }
+    r.fields = {{"brick_x", "m", b.cx},
+                {"brick_y", "m", b.cy},
+                {"brick_length", "m", b.length},
+                {"brick_thickness", "m", b.thickness},
+                u,
+                v,
+                th,
+                {"interface_x0", "m", f.x0},
+                {"interface_y0", "m", f.y0},
+                {"interface_x1", "m", f.x1},
+                {"interface_y1", "m", f.y1},
+                {"interface_kind", "", kind},
+                {"interface_intact", "", intact},
+                {"interface_energy", "J", s1.interface_energy}};
+  }
+  return r;
+}
+
+}  // namespace toughness::studies

@@ -1,0 +1,27 @@
+#pragma once
+// Fracture analysis of one case: build the specimen, solve, and compute the energy release rate by the
+// crack-extension energy route and the compliance route (PHYSICS.md section 4).
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "case_result.hpp"
+#include "core/exec.hpp"
+
+namespace toughness::studies {
+
+/// A case whose parameters are individually valid but do not fit together (a crack longer than the
+/// specimen, ...). `case_pointer` names the parameter in the case's resolved parameters.
+struct CaseProblem {
+  std::string case_pointer;
+  std::string expected;
+  std::string found;
+};
+
+/// Cheap consistency checks of resolved case parameters, run at validation for every case.
+std::vector<CaseProblem> check_case(const nlohmann::json& parameters);
+
+/// Runs one case; throws on failure (the runner records the message).
+CaseResult run_case(const nlohmann::json& parameters, const core::Exec& exec, bool store_fields);
+
+}  // namespace toughness::studies

@@ -1,0 +1,666 @@
+#include "manifest.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include "fracture.hpp"
+#include "units.hpp"
+
+namespace toughness::studies {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// ---------------------------------------------------------------------------------------------- schema
+
+enum class Kind { number, integer, boolean, string, object, array };
+
+struct Schema;
+
+struct Field {
+  std::string key;
+  Kind kind = Kind::number;
+  Dimension dim = Dimension::dimensionless;
+  bool required = false;
+  json default_value = nullptr;  ///< SI value used when absent; null: no default
+  std::string default_from;      ///< sibling key whose value is the default
+  double lo = -kInf, hi = kInf;
+  bool lo_open = false, hi_open = false;
+  std::vector<std::string> choices;
+  bool sweepable = true;
+  const Schema* schema = nullptr;  ///< object, or the items of an array
+};
+
+struct Schema {
+  std::string what;
+  std::vector<Field> fields;
+  std::vector<std::vector<std::string>> exactly_one_of;
+  std::vector<std::string> keys() const {
+    std::vector<std::string> k;
+    for (const auto& f : fields) k.push_back(f.key);
+    return k;
+  }
+};
+
+Field quantity(std::string key, Dimension d, bool required, double lo, bool lo_open, json def = nullptr) {
+  Field f;
+  f.key = std::move(key);
+  f.kind = Kind::number;
+  f.dim = d;
+  f.required = required;
+  f.lo = lo;
+  f.lo_open = lo_open;
+  f.default_value = std::move(def);
+  return f;
+}
+Field positive(std::string key, Dimension d, bool required = true, json def = nullptr) {
+  return quantity(std::move(key), d, required, 0.0, true, std::move(def));
+}
+Field fraction(std::string key, double lo, double hi, bool lo_open, bool hi_open, bool required, json def = nullptr) {
+  Field f = quantity(std::move(key), Dimension::dimensionless, required, lo, lo_open, std::move(def));
+  f.hi = hi;
+  f.hi_open = hi_open;
+  return f;
+}
+Field text(std::string key, bool required, std::vector<std::string> choices = {}, json def = nullptr) {
+  Field f;
+  f.key = std::move(key);
+  f.kind = Kind::string;
+  f.required = required;
+  f.choices = std::move(choices);
+  f.default_value = std::move(def);
+  f.sweepable = !f.choices.empty();
+  return f;
+}
+Field object(std::string key, const Schema* s, bool required) {
+  Field f;
+  f.key = std::move(key);
+  f.kind = Kind::object;
+  f.schema = s;
+  f.required = required;
+  f.sweepable = false;
+  return f;
+}
+
+const Schema& brick_schema() {
+  static const Schema s{"brick", {positive("length", Dimension::length), positive("thickness", Dimension::length)}, {}};
+  return s;
+}
+const Schema& mortar_schema() {
+  static const Schema s = [] {
+    Schema m{"mortar", {}, {}};
+    m.fields.push_back(positive("youngs_modulus", Dimension::pressure));
+    m.fields.push_back(fraction("poisson_ratio", 0.0, 0.5, false, true, true));
+    m.fields.push_back(positive("bed_thickness", Dimension::length));
+    Field head = positive("head_thickness", Dimension::length, false);
+    head.default_from = "bed_thickness";
+    m.fields.push_back(head);
+    return m;
+  }();
+  return s;
+}
+const Schema& material_schema() {
+  static const Schema s{"material",
+                        {text("name", true), object("brick", &brick_schema(), true),
+                         object("mortar", &mortar_schema(), true), fraction("overlap", 0.0, 1.0, true, true, false, 0.5)},
+                        {}};
+  return s;
+}
+const std::vector<std::string>& specimen_types() {
+  static const std::vector<std::string> t{"sent"};
+  return t;
+}
+const Schema& sent_schema() {
+  static const Schema s = [] {
+    Schema m{"SENT specimen", {}, {{"crack_length", "a_over_w"}}};
+    Field type = text("type", true, specimen_types());
+    type.sweepable = false;
+    m.fields.push_back(text("name", true));
+    m.fields.push_back(type);
+    m.fields.push_back(positive("width", Dimension::length));
+    m.fields.push_back(positive("height", Dimension::length));
+    m.fields.push_back(positive("thickness", Dimension::length, false, 1.0));
+    m.fields.push_back(positive("crack_length", Dimension::length, false));
+    m.fields.push_back(fraction("a_over_w", 0.0, 1.0, true, true, false));
+    return m;
+  }();
+  return s;
+}
+const Schema& loading_schema() {
+  static const Schema s{"loading", {positive("opening", Dimension::length)}, {}};
+  return s;
+}
+const Schema& solver_schema() {
+  static const Schema s = [] {
+    Schema m{"solver", {}, {}};
+    m.fields.push_back(text("type", false, {"linear"}, "linear"));
+    Field gp = fraction("gauss_points", 1, 5, false, false, false, 2);
+    gp.kind = Kind::integer;
+    m.fields.push_back(gp);
+    return m;
+  }();
+  return s;
+}
+const Schema& output_schema() {
+  static const Schema s = [] {
+    Schema m{"output", {}, {}};
+    Field f;
+    f.key = "store_fields";
+    f.kind = Kind::boolean;
+    f.default_value = true;
+    f.sweepable = false;
+    m.fields.push_back(f);
+    return m;
+  }();
+  return s;
+}
+const Schema& campaign_schema() {
+  static const Schema s{"campaign", {text("name", true), text("description", false)}, {}};
+  return s;
+}
+const std::vector<std::string>& top_keys() {
+  static const std::vector<std::string> k{"campaign", "materials", "specimens", "loading", "solver", "output"};
+  return k;
+}
+
+// ----------------------------------------------------------------------------------------- validation
+
+std::string escape_key(const std::string& k) {
+  std::string o;
+  for (char c : k) {
+    if (c == '~') o += "~0";
+    else if (c == '/') o += "~1";
+    else o += c;
+  }
+  return o;
+}
+
+std::string show(const json& v) {
+  std::string s;
+  if (v.is_string()) s = "string \"" + v.get<std::string>() + "\"";
+  else if (v.is_object()) s = "object " + v.dump();
+  else if (v.is_array()) s = "array " + v.dump();
+  else if (v.is_boolean()) s = "boolean " + v.dump();
+  else if (v.is_null()) s = "null";
+  else s = v.dump();
+  if (s.size() > 80) s = s.substr(0, 77) + "...";
+  return s;
+}
+
+std::string number_text(double v) {
+  std::ostringstream os;
+  os.precision(12);
+  os << v;
+  return os.str();
+}
+
+struct SweepDim {
+  std::string case_pointer;
+  std::string source;  ///< manifest pointer of the sweep object
+  std::vector<json> values;
+  std::vector<std::string> item_sources;
+  std::string zip;
+};
+
+struct Link {  ///< default_from: target takes the value of source after sweeps are substituted
+  std::string target, source;
+};
+
+struct Template {
+  json value = json::object();
+  std::vector<SweepDim> sweeps;
+  std::vector<Link> links;
+  std::map<std::string, std::string> sources;
+};
+
+class Validator {
+ public:
+  Validator(std::string file) : file_(std::move(file)) {}
+  std::vector<Diagnostic> diags;
+
+  void error(const std::string& ptr, std::string expected, std::string found) {
+    for (const auto& d : diags)
+      if (d.pointer == ptr && d.expected == expected && d.found == found) return;
+    diags.push_back({file_, ptr, std::move(expected), std::move(found)});
+  }
+
+  std::string bounds_phrase(const Field& f) const {
+    const std::string unit = f.dim == Dimension::dimensionless ? "" : " " + si_unit(f.dim);
+    std::string kind = f.kind == Kind::integer ? "an integer" : dimension_phrase(f.dim);
+    if (f.lo == 0.0 && f.lo_open && f.hi == kInf) return std::string(f.kind == Kind::integer ? "a positive integer" : "a positive ") +
+                                                          (f.kind == Kind::integer ? "" : dimension_phrase(f.dim).substr(2));
+    if (f.lo > -kInf || f.hi < kInf) {
+      kind += " in " + std::string(f.lo_open ? "(" : "[") + (f.lo > -kInf ? number_text(f.lo) : "-inf") + ", " +
+              (f.hi < kInf ? number_text(f.hi) : "inf") + (f.hi_open ? ")" : "]") + unit;
+    }
+    return kind;
+  }
+
+  /// One value (not a sweep) against its field; returns the SI json value or null on error.
+  json scalar(const json& v, const Field& f, const std::string& ptr) {
+    switch (f.kind) {
+      case Kind::boolean:
+        if (!v.is_boolean()) return error(ptr, "true or false", show(v)), json(nullptr);
+        return v;
+      case Kind::string:
+        if (!v.is_string()) return error(ptr, "a string", show(v)), json(nullptr);
+        if (!f.choices.empty() &&
+            std::find(f.choices.begin(), f.choices.end(), v.get<std::string>()) == f.choices.end()) {
+          std::string list;
+          for (const auto& c : f.choices) list += (list.empty() ? "" : ", ") + ("\"" + c + "\"");
+          std::string found = show(v);
+          if (const auto n = nearest(v.get<std::string>(), f.choices); !n.empty()) found += " (did you mean \"" + n + "\"?)";
+          return error(ptr, "one of " + list, found), json(nullptr);
+        }
+        return v;
+      default: break;
+    }
+    double x = 0.0;
+    if (v.is_number()) {
+      x = v.get<double>();
+    } else if (v.is_object() && f.dim != Dimension::dimensionless && (v.contains("value") || v.contains("unit"))) {
+      bool ok = true;
+      for (const auto& [k, _] : v.items())
+        if (k != "value" && k != "unit") {
+          error(ptr + "/" + escape_key(k), "only the keys \"value\" and \"unit\" in a quantity", "key \"" + k + "\"");
+          ok = false;
+        }
+      if (!v.contains("value") || !v["value"].is_number()) {
+        error(ptr + "/value", "a number", v.contains("value") ? show(v["value"]) : "nothing");
+        ok = false;
+      }
+      if (!v.contains("unit") || !v["unit"].is_string()) {
+        error(ptr + "/unit", "a unit of " + dimension_phrase(f.dim).substr(2), v.contains("unit") ? show(v["unit"]) : "nothing");
+        ok = false;
+      }
+      if (!ok) return nullptr;
+      const auto unit = v["unit"].get<std::string>();
+      const auto factor = unit_factor(f.dim, unit);
+      if (!factor) {
+        std::string list;
+        for (const auto& u : known_units(f.dim)) list += (list.empty() ? "" : ", ") + u;
+        return error(ptr + "/unit", "a unit of " + dimension_phrase(f.dim).substr(2) + " (" + list + ")", show(v["unit"])),
+               json(nullptr);
+      }
+      x = v["value"].get<double>() * *factor;
+    } else {
+      const std::string what = f.dim == Dimension::dimensionless
+                                   ? (f.kind == Kind::integer ? "an integer" : "a number")
+                                   : dimension_phrase(f.dim) + " (a number in " + si_unit(f.dim) +
+                                         " or {\"value\": x, \"unit\": \"...\"})";
+      return error(ptr, what, show(v)), json(nullptr);
+    }
+    if (!std::isfinite(x)) return error(ptr, "a finite number", show(v)), json(nullptr);
+    if (f.kind == Kind::integer && std::floor(x) != x) return error(ptr, "an integer", show(v)), json(nullptr);
+    const bool below = f.lo_open ? !(x > f.lo) : !(x >= f.lo);
+    const bool above = f.hi_open ? !(x < f.hi) : !(x <= f.hi);
+    if (below || above) return error(ptr, bounds_phrase(f), show(v)), json(nullptr);
+    if (f.kind == Kind::integer) return json(static_cast<std::int64_t>(x));
+    return json(x);
+  }
+
+  bool is_sweep(const json& v) const { return v.is_object() && (v.contains("sweep") || v.contains("range")); }
+
+  void sweep(const json& v, const Field& f, const std::string& ptr, const std::string& case_ptr, Template& t) {
+    if (!f.sweepable) return error(ptr, "a single value (\"" + f.key + "\" cannot be swept)", show(v));
+    SweepDim dim;
+    dim.case_pointer = case_ptr;
+    dim.source = ptr;
+    bool ok = true;
+    for (const auto& [k, _] : v.items()) {
+      if (k != "sweep" && k != "range" && k != "zip") {
+        std::string found = "key \"" + k + "\"";
+        if (const auto n = nearest(k, {"sweep", "range", "zip"}); !n.empty()) found += " (did you mean \"" + n + "\"?)";
+        error(ptr + "/" + escape_key(k), "only \"sweep\" or \"range\", and \"zip\"", found);
+        ok = false;
+      }
+    }
+    if (v.contains("sweep") && v.contains("range")) {
+      error(ptr, "either \"sweep\" or \"range\", not both", show(v));
+      return;
+    }
+    if (v.contains("zip")) {
+      if (!v["zip"].is_string() || v["zip"].get<std::string>().empty())
+        error(ptr + "/zip", "a non-empty group name", show(v["zip"])), ok = false;
+      else dim.zip = v["zip"].get<std::string>();
+    }
+    if (v.contains("sweep")) {
+      const json& items = v["sweep"];
+      if (!items.is_array()) return error(ptr + "/sweep", "an array of values", show(items));
+      if (items.empty()) return error(ptr + "/sweep", "at least one value", "an empty array");
+      for (std::size_t i = 0; i < items.size(); ++i) {
+        const std::string ip = ptr + "/sweep/" + std::to_string(i);
+        if (is_sweep(items[i])) {
+          error(ip, "a value (sweeps do not nest)", show(items[i]));
+          ok = false;
+          continue;
+        }
+        json x = scalar(items[i], f, ip);
+        if (x.is_null()) ok = false;
+        dim.values.push_back(x);
+        dim.item_sources.push_back(ip);
+      }
+    } else {
+      const std::string rp = ptr + "/range";
+      const json& r = v["range"];
+      if (!r.is_object()) return error(rp, "an object {\"start\", \"stop\", \"num\"}", show(r));
+      if (f.kind != Kind::number) return error(rp, "a \"sweep\" list (a range needs a real-valued parameter)", show(r));
+      for (const auto& [k, _] : r.items())
+        if (k != "start" && k != "stop" && k != "num" && k != "unit" && k != "spacing") {
+          std::string found = "key \"" + k + "\"";
+          if (const auto n = nearest(k, {"start", "stop", "num", "unit", "spacing"}); !n.empty())
+            found += " (did you mean \"" + n + "\"?)";
+          error(rp + "/" + escape_key(k), "only \"start\", \"stop\", \"num\", \"unit\", \"spacing\"", found);
+          ok = false;
+        }
+      double factor = 1.0;
+      if (r.contains("unit")) {
+        const auto u = r["unit"].is_string() ? unit_factor(f.dim, r["unit"].get<std::string>()) : std::nullopt;
+        if (!u) return error(rp + "/unit", "a unit of " + dimension_phrase(f.dim).substr(2), show(r["unit"]));
+        factor = *u;
+      }
+      auto num_field = [&](const char* k) -> std::optional<double> {
+        if (!r.contains(k)) return error(rp + "/" + k, "a number", "nothing"), std::nullopt;
+        if (!r[k].is_number() || !std::isfinite(r[k].get<double>()))
+          return error(rp + "/" + k, "a finite number", show(r[k])), std::nullopt;
+        return r[k].get<double>();
+      };
+      const auto start = num_field("start"), stop = num_field("stop"), num = num_field("num");
+      if (!start || !stop || !num) return;
+      if (*num < 1 || std::floor(*num) != *num) return error(rp + "/num", "a positive integer", show(r["num"]));
+      bool log = false;
+      if (r.contains("spacing")) {
+        if (r["spacing"] == "log") log = true;
+        else if (r["spacing"] != "linear") return error(rp + "/spacing", "\"linear\" or \"log\"", show(r["spacing"]));
+      }
+      if (log && (*start <= 0.0 || *stop <= 0.0))
+        return error(rp, "positive start and stop for log spacing", show(r));
+      const auto n = static_cast<std::size_t>(*num);
+      for (std::size_t i = 0; i < n; ++i) {
+        const double u = n == 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(n - 1);
+        const double x = log ? std::exp(std::log(*start) + u * (std::log(*stop) - std::log(*start)))
+                             : *start + u * (*stop - *start);
+        json val = scalar(json(x * factor), f, rp + " (value " + std::to_string(i) + ")");
+        if (val.is_null()) ok = false;
+        dim.values.push_back(val);
+        dim.item_sources.push_back(rp + "/" + std::to_string(i));
+      }
+    }
+    if (ok) t.sweeps.push_back(std::move(dim));
+  }
+
+  void object(const json& in, const Schema& s, const std::string& ptr, const std::string& case_ptr, json& out,
+              Template& t) {
+    if (!in.is_object()) return error(ptr.empty() ? "" : ptr, "an object (" + s.what + ")", show(in));
+    const auto keys = s.keys();
+    for (const auto& [k, _] : in.items()) {
+      if (std::find(keys.begin(), keys.end(), k) != keys.end()) continue;
+      std::string found = "unknown key \"" + k + "\"";
+      if (const auto n = nearest(k, keys); !n.empty()) found += " (did you mean \"" + n + "\"?)";
+      std::string list;
+      for (const auto& x : keys) list += (list.empty() ? "" : ", ") + x;
+      error(ptr + "/" + escape_key(k), "a key of " + s.what + " (" + list + ")", found);
+    }
+    for (const auto& group : s.exactly_one_of) {
+      int present = 0;
+      for (const auto& k : group) present += in.contains(k) ? 1 : 0;
+      if (present != 1) {
+        std::string list;
+        for (const auto& k : group) list += (list.empty() ? "" : " or ") + ("\"" + k + "\"");
+        error(ptr, "exactly one of " + list, present == 0 ? "neither" : "both");
+      }
+    }
+    for (const auto& f : s.fields) {
+      const std::string fp = ptr + "/" + escape_key(f.key);
+      const std::string cp = case_ptr + "/" + escape_key(f.key);
+      if (!in.contains(f.key)) {
+        if (f.required) error(fp, "a value for \"" + f.key + "\" (" + describe(f) + ")", "nothing");
+        else if (!f.default_value.is_null()) out[f.key] = f.default_value, t.sources[cp] = fp + " (default)";
+        else if (!f.default_from.empty()) t.links.push_back({cp, case_ptr + "/" + escape_key(f.default_from)});
+        continue;
+      }
+      const json& v = in[f.key];
+      if (f.kind == Kind::object) {
+        out[f.key] = json::object();
+        object(v, *f.schema, fp, cp, out[f.key], t);
+      } else if (is_sweep(v)) {
+        out[f.key] = nullptr;  // filled at expansion
+        sweep(v, f, fp, cp, t);
+      } else {
+        out[f.key] = scalar(v, f, fp);
+        t.sources[cp] = fp;
+      }
+    }
+  }
+
+  std::string describe(const Field& f) const {
+    switch (f.kind) {
+      case Kind::object: return "an object";
+      case Kind::boolean: return "true or false";
+      case Kind::string: return f.choices.empty() ? "a string" : "one of the choices";
+      default: return bounds_phrase(f);
+    }
+  }
+
+ private:
+  std::string file_;
+};
+
+std::string line_col(const std::string& text, std::size_t byte) {
+  std::size_t line = 1, col = 1;
+  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') ++line, col = 1;
+    else ++col;
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(col);
+}
+
+}  // namespace
+
+std::string hash_hex(const std::string& text) {
+  std::uint64_t h = 14695981039346656037ull;  // FNV-1a offset basis
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;  // FNV prime
+  }
+  static const char* digits = "0123456789abcdef";
+  std::string out(16, '0');
+  for (int i = 15; i >= 0; --i, h >>= 4) out[static_cast<std::size_t>(i)] = digits[h & 15u];
+  return out;
+}
+
+std::string case_id(const json& parameters) { return hash_hex(std::string(kModelVersion) + "\n" + parameters.dump()); }
+
+std::string CaseSpec::label() const {
+  std::string s = parameters["material"].value("name", "?") + " / " + parameters["specimen"].value("name", "?");
+  for (const auto& [k, v] : swept.items()) {
+    auto key = k.substr(k.rfind('/') + 1);
+    s += "  " + key + "=" + (v.is_number_float() ? number_text(v.get<double>()) : v.dump());
+  }
+  return s;
+}
+
+Manifest load_manifest(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError({{path, "", "a readable JSON file", "no such file or no permission"}});
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_manifest(ss.str(), path);
+}
+
+Manifest parse_manifest(const std::string& text, const std::string& file) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    if (auto p = what.find("parse error"); p != std::string::npos) what = what.substr(p);
+    throw InputError({{file, "", "valid JSON", what + " (" + line_col(text, e.byte == 0 ? 0 : e.byte - 1) + ")"}});
+  }
+  Validator val(file);
+  if (!doc.is_object()) throw InputError({{file, "", "a JSON object with keys campaign, materials, specimens, loading", show(doc)}});
+
+  Manifest m;
+  m.file = file;
+  m.canonical = doc;
+  m.hash = hash_hex(doc.dump());
+
+  for (const auto& [k, _] : doc.items()) {
+    if (std::find(top_keys().begin(), top_keys().end(), k) != top_keys().end()) continue;
+    std::string found = "unknown key \"" + k + "\"";
+    if (const auto n = nearest(k, top_keys()); !n.empty()) found += " (did you mean \"" + n + "\"?)";
+    val.error("/" + escape_key(k), "a top-level key (campaign, materials, specimens, loading, solver, output)", found);
+  }
+
+  // campaign and output: plain objects, no sweeps
+  Template scratch;
+  json campaign = json::object(), output = json::object();
+  if (!doc.contains("campaign")) val.error("/campaign", "an object {\"name\": ...}", "nothing");
+  else val.object(doc["campaign"], campaign_schema(), "/campaign", "/campaign", campaign, scratch);
+  val.object(doc.value("output", json::object()), output_schema(), "/output", "/output", output, scratch);
+  m.name = campaign.value("name", json("")).is_string() ? campaign.value("name", "") : "";
+  m.description = campaign.contains("description") && campaign["description"].is_string() ? campaign["description"].get<std::string>() : "";
+  m.output.store_fields = output.value("store_fields", true);
+
+  auto entries = [&](const char* key, const Schema* (*pick)(const json&, const std::string&, Validator&)) {
+    std::vector<Template> out;
+    const std::string ptr = std::string("/") + key;
+    if (!doc.contains(key)) {
+      val.error(ptr, std::string("an array of ") + key, "nothing");
+      return out;
+    }
+    const json& arr = doc[key];
+    if (!arr.is_array()) {
+      val.error(ptr, std::string("an array of ") + key, show(arr));
+      return out;
+    }
+    if (arr.empty()) val.error(ptr, std::string("at least one entry in ") + key, "an empty array");
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < arr.size(); ++i) {
+      const std::string ip = ptr + "/" + std::to_string(i);
+      const Schema* s = pick(arr[i], ip, val);
+      Template t;
+      if (s) val.object(arr[i], *s, ip, "", t.value, t);
+      if (arr[i].is_object() && arr[i].contains("name") && arr[i]["name"].is_string()) {
+        const auto n = arr[i]["name"].get<std::string>();
+        if (!names.insert(n).second) val.error(ip + "/name", "a name unique within " + std::string(key), "\"" + n + "\" again");
+      }
+      out.push_back(std::move(t));
+    }
+    return out;
+  };
+  auto materials = entries("materials", [](const json&, const std::string&, Validator&) { return &material_schema(); });
+  auto specimens = entries("specimens", [](const json& e, const std::string& ptr, Validator& v) -> const Schema* {
+    if (!e.is_object()) return &sent_schema();  // object() reports the type error
+    if (!e.contains("type")) {
+      v.error(ptr + "/type", "a specimen type (sent)", "nothing");
+      return nullptr;
+    }
+    if (e["type"] == "sent") return &sent_schema();
+    std::string found = show(e["type"]);
+    if (e["type"].is_string())
+      if (const auto n = nearest(e["type"].get<std::string>(), specimen_types()); !n.empty())
+        found += " (did you mean \"" + n + "\"?)";
+    v.error(ptr + "/type", "a specimen type (sent)", found);
+    return nullptr;
+  });
+
+  Template loading, solver;
+  if (!doc.contains("loading")) val.error("/loading", "an object {\"opening\": ...}", "nothing");
+  else val.object(doc["loading"], loading_schema(), "/loading", "/loading", loading.value, loading);
+  val.object(doc.value("solver", json::object()), solver_schema(), "/solver", "/solver", solver.value, solver);
+
+  if (!val.diags.empty()) throw InputError(val.diags);
+  loading.value = json{{"loading", loading.value}};  // their pointers already start with /loading, /solver
+  solver.value = json{{"solver", solver.value}};
+
+  // ---- expansion: materials x specimens x (sweep dimensions, zip groups advancing together)
+  auto prefix = [](Template t, const std::string& root) {
+    Template o;
+    o.value = json::object();
+    o.value[root.substr(1)] = t.value;
+    for (auto& s : t.sweeps) s.case_pointer = root + s.case_pointer, o.sweeps.push_back(s);
+    for (auto& l : t.links) o.links.push_back({root + l.target, root + l.source});
+    for (auto& [k, v] : t.sources) o.sources[root + k] = v;
+    return o;
+  };
+  std::set<std::string> swept_seen;
+  std::map<std::string, std::size_t> first_index;
+  for (const auto& mat : materials) {
+    for (const auto& spe : specimens) {
+      Template combo;
+      combo.value = json::object();
+      std::vector<SweepDim> sweeps;
+      for (Template part : {prefix(mat, "/material"), prefix(spe, "/specimen"), loading, solver}) {
+        for (auto& [k, v] : part.value.items()) combo.value[k] = v;
+        for (auto& s : part.sweeps) sweeps.push_back(s);
+        for (auto& l : part.links) combo.links.push_back(l);
+        for (auto& [k, v] : part.sources) combo.sources[k] = v;
+      }
+      // group into dimensions
+      std::vector<std::vector<const SweepDim*>> dims;
+      std::map<std::string, std::size_t> zip_dim;
+      for (const auto& s : sweeps) {
+        if (!s.zip.empty() && zip_dim.count(s.zip)) {
+          auto& d = dims[zip_dim[s.zip]];
+          if (d.front()->values.size() != s.values.size())
+            val.error(s.source, "as many values as the other sweeps of zip group \"" + s.zip + "\" (" +
+                                    std::to_string(d.front()->values.size()) + ", as " + d.front()->source + ")",
+                      std::to_string(s.values.size()) + " values");
+          d.push_back(&s);
+        } else {
+          if (!s.zip.empty()) zip_dim[s.zip] = dims.size();
+          dims.push_back({&s});
+        }
+        if (s.values.size() > 1 && swept_seen.insert(s.case_pointer).second) m.swept_parameters.push_back(s.case_pointer);
+      }
+      if (!val.diags.empty()) continue;
+      std::vector<std::size_t> idx(dims.size(), 0);
+      for (bool more = true; more;) {
+        CaseSpec c;
+        c.parameters = combo.value;
+        c.sources = combo.sources;
+        c.swept = json::object();
+        for (std::size_t d = 0; d < dims.size(); ++d) {
+          for (const SweepDim* s : dims[d]) {
+            c.parameters[json::json_pointer(s->case_pointer)] = s->values[idx[d]];
+            c.sources[s->case_pointer] = s->item_sources[idx[d]];
+            if (s->values.size() > 1) c.swept[s->case_pointer] = s->values[idx[d]];
+          }
+        }
+        for (const auto& l : combo.links) {
+          c.parameters[json::json_pointer(l.target)] = c.parameters[json::json_pointer(l.source)];
+          c.sources[l.target] = c.sources.count(l.source) ? c.sources[l.source] + " (default)" : l.source;
+        }
+        c.index = m.cases.size();
+        c.id = case_id(c.parameters);
+        for (const auto& p : check_case(c.parameters)) {
+          const auto it = c.sources.find(p.case_pointer);
+          const std::string src = it != c.sources.end() ? it->second : p.case_pointer;
+          val.error(src, p.expected, p.found + " (case " + std::to_string(c.index) + ": " + c.label() + ")");
+        }
+        if (auto [it, fresh] = first_index.emplace(c.id, c.index); !fresh)
+          val.error("/specimens", "distinct cases", "case " + std::to_string(c.index) + " (" + c.label() +
+                                                        ") repeats case " + std::to_string(it->second));
+        m.cases.push_back(std::move(c));
+        more = false;  // odometer: the last dimension varies fastest
+        for (std::size_t d = dims.size(); d-- > 0;) {
+          if (++idx[d] < dims[d].front()->values.size()) {
+            more = true;
+            break;
+          }
+          idx[d] = 0;
+        }
+      }
+    }
+  }
+  if (!val.diags.empty()) throw InputError(val.diags);
+  return m;
+}
+
+}  // namespace toughness::studies

@@ -1,0 +1,52 @@
+#pragma once
+// Campaign manifests: parse, validate (every error at once, before any work), expand sweeps into cases.
+// The format is documented in docs/manifest.md.
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "diagnostics.hpp"
+
+namespace toughness::studies {
+
+using json = nlohmann::json;
+
+/// Version of the physics a case id is bound to: bump it when a change alters any result.
+inline constexpr const char* kModelVersion = "rigid-brick-linear/1";
+
+struct CaseSpec {
+  std::size_t index = 0;   ///< position in the expansion order
+  std::string id;          ///< case_id(parameters)
+  json parameters;         ///< resolved, SI: {"material": .., "specimen": .., "loading": .., "solver": ..}
+  json swept;              ///< {case pointer: value} of the swept parameters of this case
+  std::map<std::string, std::string> sources;  ///< case pointer -> manifest pointer it came from
+  std::string label() const;                   ///< "material / specimen  key=value ..."
+};
+
+struct OutputOptions {
+  bool store_fields = true;
+};
+
+struct Manifest {
+  std::string file;
+  std::string name;
+  std::string description;
+  json canonical;              ///< the manifest as given, keys sorted
+  std::string hash;            ///< hash of canonical.dump()
+  OutputOptions output;
+  std::vector<std::string> swept_parameters;  ///< case pointers that vary across cases, in first-seen order
+  std::vector<CaseSpec> cases;
+};
+
+/// Reads and validates `path`; throws InputError listing every problem.
+Manifest load_manifest(const std::string& path);
+/// Same from text; `file` names the source in messages.
+Manifest parse_manifest(const std::string& text, const std::string& file);
+
+/// 64-bit FNV-1a of `text` as 16 hex digits.
+std::string hash_hex(const std::string& text);
+/// Case id: hash of the model version and the canonical resolved parameters.
+std::string case_id(const json& parameters);
+
+}  // namespace toughness::studies

@@ -1,0 +1,386 @@
+#include "result_store.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <limits>
+#include <set>
+#include <stdexcept>
+
+#include "h5.hpp"
+#include "toughness/build_info.hpp"
+
+namespace toughness::studies {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+void fsync_path(const std::string& p) {
+  const int fd = ::open(p.c_str(), O_RDONLY);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
+void write_columns(hid_t parent, const std::string& group, const std::vector<Column>& cols) {
+  h5::Handle g = h5::create_group(parent, group);
+  for (const auto& c : cols) h5::write_doubles(g, c.name, c.values, c.unit);
+}
+
+std::string now_iso8601() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+std::string column_of_pointer(const std::string& ptr) {
+  std::string s = ptr.substr(1);
+  for (char& c : s)
+    if (c == '/') c = '.';
+  return s;
+}
+
+/// One column of the summary table.
+struct SummaryColumn {
+  std::string name;
+  enum Type { text, real, integer } type;
+  std::string unit;
+  std::size_t width = 1;  ///< bytes, for text (with the terminating NUL)
+  std::size_t offset = 0;
+};
+
+const std::vector<std::string>& preferred_order() {
+  static const std::vector<std::string> order{
+      "crack_length", "a_over_w", "width", "height", "thickness", "overlap", "opening", "reaction", "compliance",
+      "strain_energy", "crack_length_G", "crack_advance", "G_energy", "G_compliance", "n_bricks", "n_interfaces"};
+  return order;
+}
+
+struct Row {
+  json part;  ///< attributes of the part's /case group
+  std::size_t index;
+  std::string file;  ///< the part
+};
+
+}  // namespace
+
+ResultStore::ResultStore(std::string path) : path_(std::move(path)) {
+  const fs::path parent = fs::path(path_).parent_path();
+  if (!parent.empty()) fs::create_directories(parent);
+  fs::create_directories(parts_dir());
+  for (const auto& e : fs::directory_iterator(parts_dir()))
+    if (e.path().extension() == ".tmp") fs::remove(e.path());
+  for (const auto& e : fs::directory_iterator(parent.empty() ? fs::path(".") : parent)) {
+    const auto name = e.path().filename().string();
+    const auto base = fs::path(path_).filename().string() + ".assembling.";
+    if (name.rfind(base, 0) == 0) fs::remove(e.path());
+  }
+}
+
+std::map<std::string, std::string> ResultStore::recorded() const {
+  std::lock_guard lock(mutex_);
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::directory_iterator(parts_dir())) {
+    if (e.path().extension() != ".h5") continue;
+    h5::Handle f = h5::try_open_file_read(e.path().string());
+    if (!f.valid() || !h5::exists(f, "case")) continue;
+    h5::Handle g = h5::open_group(f, "case");
+    const auto id = h5::read_attr_string(g, "id");
+    const auto status = h5::read_attr_string(g, "status");
+    if (id && status && h5::read_attr_double(g, "complete").value_or(0.0) == 1.0) out[*id] = *status;
+  }
+  return out;
+}
+
+void ResultStore::forget(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  fs::remove(fs::path(parts_dir()) / (id + ".h5"));
+}
+
+void ResultStore::write(const CaseResult& r) {
+  std::lock_guard lock(mutex_);
+  const std::string final_path = (fs::path(parts_dir()) / (r.id + ".h5")).string();
+  const std::string tmp = final_path + ".tmp";
+  {
+    h5::Handle f = h5::create_file(tmp);
+    h5::Handle g = h5::create_group(f, "case");
+    h5::write_attr(g, "id", r.id);
+    h5::write_attr(g, "index", static_cast<long long>(r.index));
+    h5::write_attr(g, "status", r.status);
+    h5::write_attr(g, "message", r.message);
+    h5::write_attr(g, "parameters", r.parameters.dump());
+    h5::write_attr(g, "summary", r.summary.dump());
+    h5::write_attr(g, "units", r.units.dump());
+    h5::write_attr(g, "solver_stats", r.solver_stats.dump());
+    h5::write_attr(g, "wall_time", r.wall_time);
+    h5::write_attr(g, "model_version", std::string(kModelVersion));
+    h5::write_attr(g, "toolkit_version", std::string(toolkit_version));
+    if (r.status == "done") {
+      write_columns(g, "curves", r.curves);
+      write_columns(g, "err", r.err);
+      write_columns(g, "solves", r.solves);
+      if (!r.fields.empty()) write_columns(g, "fields", r.fields);
+    }
+    h5::write_attr(g, "complete", 1.0);  // last: a part without it is incomplete
+  }
+  fsync_path(tmp);
+  fs::rename(tmp, final_path);
+}
+
+AssemblyCounts ResultStore::assemble(const Manifest& m) {
+  std::lock_guard lock(mutex_);
+  AssemblyCounts counts;
+  // gather rows in manifest order
+  std::vector<Row> rows;
+  for (const auto& c : m.cases) {
+    const std::string p = (fs::path(parts_dir()) / (c.id + ".h5")).string();
+    h5::Handle f = h5::try_open_file_read(p);
+    if (!f.valid() || !h5::exists(f, "case")) {
+      ++counts.missing;
+      continue;
+    }
+    h5::Handle g = h5::open_group(f, "case");
+    if (h5::read_attr_double(g, "complete").value_or(0.0) != 1.0) {
+      ++counts.missing;
+      continue;
+    }
+    json a;
+    for (const char* k : {"id", "status", "message"}) a[k] = h5::read_attr_string(g, k).value_or("");
+    for (const char* k : {"parameters", "summary", "units"}) a[k] = json::parse(h5::read_attr_string(g, k).value_or("{}"));
+    a["wall_time"] = h5::read_attr_double(g, "wall_time").value_or(std::nan(""));
+    (a["status"] == "done" ? counts.done : counts.failed)++;
+    rows.push_back({a, c.index, p});
+  }
+
+  // columns: fixed labels, then results (preferred order first), then swept parameters, then timing
+  std::vector<SummaryColumn> cols{{"index", SummaryColumn::integer, "", 8},
+                                  {"id", SummaryColumn::text, "", 17},
+                                  {"status", SummaryColumn::text, "", 7},
+                                  {"material", SummaryColumn::text, "", 1},
+                                  {"specimen", SummaryColumn::text, "", 1},
+                                  {"specimen_type", SummaryColumn::text, "", 1}};
+  std::set<std::string> result_keys;
+  json units = json::object();
+  for (const auto& r : rows)
+    for (const auto& [k, v] : r.part["summary"].items()) {
+      result_keys.insert(k);
+      if (r.part["units"].contains(k)) units[k] = r.part["units"][k];
+    }
+  for (const auto& k : preferred_order())
+    if (result_keys.erase(k)) cols.push_back({k, SummaryColumn::real, units.value(k, ""), 8});
+  for (const auto& k : result_keys) cols.push_back({k, SummaryColumn::real, units.value(k, ""), 8});
+  json swept_columns = json::array();
+  for (const auto& p : m.swept_parameters) {
+    cols.push_back({column_of_pointer(p), SummaryColumn::real, "", 8});
+    swept_columns.push_back(column_of_pointer(p));
+  }
+  cols.push_back({"wall_time", SummaryColumn::real, "s", 8});
+  cols.push_back({"message", SummaryColumn::text, "", 1});
+
+  auto text_of = [&](const Row& r, const std::string& name) -> std::string {
+    const json& p = r.part["parameters"];
+    if (name == "id") return r.part["id"];
+    if (name == "status") return r.part["status"];
+    if (name == "message") return r.part["message"];
+    if (name == "material") return p.contains("material") ? p["material"].value("name", "") : "";
+    if (name == "specimen") return p.contains("specimen") ? p["specimen"].value("name", "") : "";
+    if (name == "specimen_type") return p.contains("specimen") ? p["specimen"].value("type", "") : "";
+    return "";
+  };
+  auto real_of = [&](const Row& r, const SummaryColumn& c) -> double {
+    if (c.name == "wall_time") return r.part["wall_time"].get<double>();
+    if (r.part["summary"].contains(c.name)) return r.part["summary"][c.name].get<double>();
+    for (const auto& p : m.swept_parameters)
+      if (column_of_pointer(p) == c.name) {
+        const json::json_pointer jp(p);
+        const json& params = r.part["parameters"];
+        if (params.contains(jp) && params[jp].is_number()) return params[jp].get<double>();
+      }
+    return std::numeric_limits<double>::quiet_NaN();
+  };
+  std::size_t offset = 0;
+  for (auto& c : cols) {
+    if (c.type == SummaryColumn::text)
+      for (const auto& r : rows) c.width = std::max(c.width, text_of(r, c.name).size() + 1);
+    c.offset = offset;
+    offset += c.width;
+  }
+  const std::size_t row_bytes = offset;
+  std::vector<char> buffer(row_bytes * rows.size(), '\0');
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    char* base = buffer.data() + i * row_bytes;
+    for (const auto& c : cols) {
+      if (c.type == SummaryColumn::integer) {
+        const long long v = static_cast<long long>(rows[i].index);
+        std::memcpy(base + c.offset, &v, 8);
+      } else if (c.type == SummaryColumn::real) {
+        const double v = real_of(rows[i], c);
+        std::memcpy(base + c.offset, &v, 8);
+      } else {
+        const std::string s = text_of(rows[i], c.name);
+        std::memcpy(base + c.offset, s.data(), std::min(s.size(), c.width - 1));
+      }
+    }
+  }
+
+  const std::string tmp = path_ + ".assembling." + std::to_string(::getpid());
+  {
+    h5::Handle f = h5::create_file(tmp);
+    h5::write_attr(f, "toolkit_version", std::string(toolkit_version));
+    h5::write_attr(f, "model_version", std::string(kModelVersion));
+    h5::write_attr(f, "git_sha", std::string(git_sha()));
+    h5::write_attr(f, "created", now_iso8601());
+    h5::write_attr(f, "campaign", m.name);
+    h5::write_attr(f, "description", m.description);
+    h5::write_attr(f, "manifest", m.canonical.dump());
+    h5::write_attr(f, "manifest_hash", m.hash);
+    h5::write_attr(f, "manifest_file", m.file);
+    h5::write_attr(f, "swept_columns", swept_columns.dump());
+    h5::write_attr(f, "n_cases", static_cast<long long>(m.cases.size()));
+    h5::write_attr(f, "n_done", static_cast<long long>(counts.done));
+    h5::write_attr(f, "n_failed", static_cast<long long>(counts.failed));
+
+    // /summary
+    h5::Handle mtype(h5::check(H5Tcreate(H5T_COMPOUND, row_bytes), "compound type"));
+    std::vector<h5::Handle> string_types;
+    for (const auto& c : cols) {
+      hid_t t = H5T_NATIVE_DOUBLE;
+      if (c.type == SummaryColumn::integer) t = H5T_NATIVE_LLONG;
+      if (c.type == SummaryColumn::text) {
+        string_types.emplace_back(H5Tcopy(H5T_C_S1));
+        H5Tset_size(string_types.back(), c.width);
+        H5Tset_strpad(string_types.back(), H5T_STR_NULLTERM);
+        H5Tset_cset(string_types.back(), H5T_CSET_UTF8);
+        t = string_types.back();
+      }
+      h5::check_status(H5Tinsert(mtype, c.name.c_str(), c.offset, t), "summary column " + c.name);
+    }
+    const hsize_t dims[1] = {rows.size()};
+    h5::Handle space(h5::check(H5Screate_simple(1, dims, nullptr), "summary space"));
+    h5::Handle dset(h5::check(H5Dcreate2(f, "summary", mtype, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "summary"));
+    if (!rows.empty()) h5::check_status(H5Dwrite(dset, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()), "summary rows");
+    json col_units = json::object();
+    for (const auto& c : cols) col_units[c.name] = c.unit;
+    h5::write_attr(dset, "units", col_units.dump());
+
+    // /cases/<id>: copied whole from the parts
+    h5::Handle cases = h5::create_group(f, "cases");
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const std::string id = rows[i].part["id"];
+      h5::Handle part = h5::open_file_read(rows[i].file);
+      h5::check_status(H5Ocopy(part, "case", cases, id.c_str(), H5P_DEFAULT, H5P_DEFAULT), "copying case " + id);
+      h5::Handle g = h5::open_group(cases, id);
+      H5Adelete(g, "index");
+      h5::write_attr(g, "index", static_cast<long long>(rows[i].index));
+    }
+  }
+  fsync_path(tmp);
+  fs::rename(tmp, path_);
+  return counts;
+}
+
+// ------------------------------------------------------------------------------------------- reading
+
+json read_provenance(const std::string& path) {
+  h5::Handle f = h5::open_file_read(path);
+  json out;
+  for (const char* k : {"toolkit_version", "model_version", "git_sha", "created", "campaign", "description",
+                        "manifest_hash", "manifest_file", "swept_columns"})
+    out[k] = h5::read_attr_string(f, k).value_or("");
+  for (const char* k : {"n_cases", "n_done", "n_failed"}) {
+    h5::QuietErrors q;
+    long long v = 0;
+    h5::Handle a(H5Aopen(f, k, H5P_DEFAULT));
+    if (a.valid()) H5Aread(a, H5T_NATIVE_LLONG, &v);
+    out[k] = v;
+  }
+  return out;
+}
+
+json read_summary(const std::string& path) {
+  h5::Handle f = h5::open_file_read(path);
+  h5::Handle dset(h5::check(H5Dopen2(f, "summary", H5P_DEFAULT), path + ": /summary"));
+  h5::Handle ftype(H5Dget_type(dset));
+  h5::Handle space(H5Dget_space(dset));
+  const auto n = static_cast<std::size_t>(H5Sget_simple_extent_npoints(space));
+  json rows = json::array();
+  for (std::size_t i = 0; i < n; ++i) rows.push_back(json::object());
+  const int members = H5Tget_nmembers(ftype);
+  for (int m = 0; m < members; ++m) {
+    char* cname = H5Tget_member_name(ftype, static_cast<unsigned>(m));
+    const std::string name(cname);
+    H5free_memory(cname);
+    h5::Handle mt(H5Tget_member_type(ftype, static_cast<unsigned>(m)));
+    const H5T_class_t cls = H5Tget_class(mt);
+    if (cls == H5T_STRING) {
+      const std::size_t w = H5Tget_size(mt);
+      h5::Handle st(H5Tcopy(H5T_C_S1));
+      H5Tset_size(st, w);
+      H5Tset_cset(st, H5Tget_cset(mt));
+      H5Tset_strpad(st, H5Tget_strpad(mt));
+      h5::Handle ct(H5Tcreate(H5T_COMPOUND, w));
+      H5Tinsert(ct, name.c_str(), 0, st);
+      std::vector<char> buf(w * n);
+      if (n) h5::check_status(H5Dread(dset, ct, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "summary column " + name);
+      for (std::size_t i = 0; i < n; ++i) {
+        const char* s = buf.data() + i * w;
+        rows[i][name] = std::string(s, strnlen(s, w));
+      }
+    } else {
+      const bool integer = cls == H5T_INTEGER;
+      h5::Handle ct(H5Tcreate(H5T_COMPOUND, 8));
+      H5Tinsert(ct, name.c_str(), 0, integer ? H5T_NATIVE_LLONG : H5T_NATIVE_DOUBLE);
+      std::vector<char> buf(8 * n);
+      if (n) h5::check_status(H5Dread(dset, ct, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "summary column " + name);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (integer) {
+          long long v;
+          std::memcpy(&v, buf.data() + 8 * i, 8);
+          rows[i][name] = v;
+        } else {
+          double v;
+          std::memcpy(&v, buf.data() + 8 * i, 8);
+          rows[i][name] = std::isfinite(v) ? json(v) : json(nullptr);
+        }
+      }
+    }
+  }
+  return rows;
+}
+
+json read_case(const std::string& path, const std::string& id) {
+  h5::Handle f = h5::open_file_read(path);
+  if (!h5::exists(f, "cases") || !h5::exists(h5::open_group(f, "cases"), id))
+    throw std::runtime_error(path + ": no case with id " + id);
+  h5::Handle g = h5::open_group(h5::open_group(f, "cases"), id);
+  json out;
+  for (const char* k : {"id", "status", "message", "model_version"}) out[k] = h5::read_attr_string(g, k).value_or("");
+  for (const char* k : {"parameters", "summary", "units", "solver_stats"})
+    out[k] = json::parse(h5::read_attr_string(g, k).value_or("{}"));
+  out["wall_time"] = h5::read_attr_double(g, "wall_time").value_or(0.0);
+  for (const char* grp : {"curves", "err", "solves", "fields"}) {
+    if (!h5::exists(g, grp)) continue;
+    h5::Handle sub = h5::open_group(g, grp);
+    H5G_info_t info;
+    H5Gget_info(sub, &info);
+    json names = json::array();
+    for (hsize_t i = 0; i < info.nlinks; ++i) {
+      char buf[256];
+      H5Lget_name_by_idx(sub, ".", H5_INDEX_NAME, H5_ITER_INC, i, buf, sizeof buf, H5P_DEFAULT);
+      names.push_back(std::string(buf));
+    }
+    out["datasets"][grp] = names;
+  }
+  return out;
+}
+
+}  // namespace toughness::studies

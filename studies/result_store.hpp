@@ -1,0 +1,52 @@
+#pragma once
+// The results file of ARCHITECTURE.md section 5, written crash-safely.
+//
+// Every finished case is first written to its own small HDF5 file, <results>.parts/<id>.h5, under a
+// temporary name that is renamed into place once complete: a case is on disk completely or not at all.
+// The results file itself is assembled from those parts into a temporary file and renamed over the old
+// one, so a reader (or a crash) only ever sees a complete, valid results file. Resume reads the parts.
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "case_result.hpp"
+#include "manifest.hpp"
+
+namespace toughness::studies {
+
+struct AssemblyCounts {
+  std::size_t done = 0, failed = 0, missing = 0;
+};
+
+class ResultStore {
+ public:
+  /// Prepares <path>.parts/ and removes temporary files a crash may have left.
+  explicit ResultStore(std::string path);
+
+  const std::string& path() const { return path_; }
+  std::string parts_dir() const { return path_ + ".parts"; }
+
+  /// Status ("done" or "failed") of every case with a complete part on disk, by id.
+  std::map<std::string, std::string> recorded() const;
+  /// Writes one case's part. Thread-safe.
+  void write(const CaseResult& result);
+  /// Removes a case's part (for --force and retries).
+  void forget(const std::string& id);
+  /// Rebuilds the results file from the parts of `manifest`'s cases, in manifest order. Thread-safe.
+  AssemblyCounts assemble(const Manifest& manifest);
+
+ private:
+  std::string path_;
+  mutable std::mutex mutex_;
+};
+
+/// /summary of a results file as one JSON object per row (column name -> value).
+nlohmann::json read_summary(const std::string& results_path);
+/// Root attributes of a results file (provenance).
+nlohmann::json read_provenance(const std::string& results_path);
+/// One case: attributes (parameters, status, summary, solver stats) and the names of its datasets.
+nlohmann::json read_case(const std::string& results_path, const std::string& id);
+
+}  // namespace toughness::studies

@@ -1,0 +1,160 @@
+#include "runner.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "result_store.hpp"
+
+namespace toughness::studies {
+
+namespace {
+
+std::atomic<int> g_interrupts{0};
+
+extern "C" void on_signal(int sig) {
+  if (g_interrupts.fetch_add(1) >= 1) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+  }
+}
+
+std::string clock_text(double s) {
+  if (!(s >= 0.0) || s > 1e7) return "--:--";
+  const long t = static_cast<long>(s + 0.5);
+  char buf[32];
+  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  else std::snprintf(buf, sizeof buf, "%02ld:%02ld", t / 60, t % 60);
+  return buf;
+}
+
+/// Test hooks (documented in docs/testing.md): make chosen cases throw, or slow every case down.
+std::set<std::size_t> injected_failures() {
+  std::set<std::size_t> out;
+  if (const char* e = std::getenv("TOUGHNESS_TEST_FAIL_CASES")) {
+    std::stringstream ss(e);
+    std::string item;
+    while (std::getline(ss, item, ','))
+      if (!item.empty()) out.insert(static_cast<std::size_t>(std::stoul(item)));
+  }
+  return out;
+}
+int injected_delay_ms() {
+  const char* e = std::getenv("TOUGHNESS_TEST_CASE_DELAY_MS");
+  return e ? std::atoi(e) : 0;
+}
+
+}  // namespace
+
+void install_interrupt_handler() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+bool interrupt_requested() { return g_interrupts.load() > 0; }
+
+RunSummary run_campaign(const Manifest& m, const std::string& results_path, const RunOptions& opt,
+                        const CaseFunction& run_one) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  ResultStore store(results_path);
+  const auto recorded = store.recorded();
+
+  RunSummary sum;
+  std::vector<const CaseSpec*> todo;
+  for (const auto& c : m.cases) {
+    if (static_cast<int>(c.index % static_cast<std::size_t>(opt.shard_count)) != opt.shard_index) continue;
+    ++sum.total;
+    const auto it = recorded.find(c.id);
+    const bool have = it != recorded.end();
+    const bool rerun = !have || opt.force || (opt.retry_failed && it->second == "failed");
+    if (rerun) todo.push_back(&c);
+    else ++sum.skipped;
+  }
+
+  const int avail = core::available_threads();
+  int jobs = opt.jobs > 0 ? opt.jobs : avail;
+  jobs = std::max(1, std::min<int>(jobs, static_cast<int>(todo.size())));
+  const core::Exec case_exec{core::Backend::host, std::max(1, avail / jobs)};
+  const bool tty = ::isatty(STDERR_FILENO) == 1;
+  if (!opt.quiet) {
+    std::fprintf(stderr, "toughness run: %s: %zu cases, %zu already recorded, %zu to run on %d worker%s -> %s\n",
+                 m.name.c_str(), sum.total, sum.skipped, todo.size(), jobs, jobs == 1 ? "" : "s", results_path.c_str());
+  }
+
+  const auto fail_set = injected_failures();
+  const int delay = injected_delay_ms();
+  std::atomic<std::size_t> next{0};
+  std::mutex progress_mutex;
+  std::size_t finished = 0, failed = 0;
+  double last_print = -1.0, last_checkpoint = 0.0;
+
+  auto worker = [&] {
+    while (!interrupt_requested()) {
+      const std::size_t k = next.fetch_add(1);
+      if (k >= todo.size()) break;
+      const CaseSpec& c = *todo[k];
+      const auto c0 = std::chrono::steady_clock::now();
+      CaseResult r;
+      try {
+        if (delay > 0) std::this_thread::sleep_for(std::chrono::milliseconds(delay));
+        if (fail_set.count(c.index)) throw std::runtime_error("injected failure (TOUGHNESS_TEST_FAIL_CASES)");
+        r = run_one(c, case_exec);
+      } catch (const std::exception& e) {
+        r = CaseResult{};
+        r.status = "failed";
+        r.message = e.what();
+      }
+      r.id = c.id;
+      r.index = c.index;
+      r.parameters = c.parameters;
+      r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+      store.write(r);
+
+      std::lock_guard lock(progress_mutex);
+      ++finished;
+      if (r.status != "done") {
+        ++failed;
+        if (!opt.quiet) std::fprintf(stderr, "%scase %zu (%s) failed: %s\n", tty ? "\r\033[K" : "", c.index, c.id.c_str(), r.message.c_str());
+      }
+      const double now = elapsed();
+      if (!opt.quiet && (now - last_print >= 0.5 || finished == todo.size())) {
+        last_print = now;
+        const double eta = finished ? now / static_cast<double>(finished) * static_cast<double>(todo.size() - finished) : -1.0;
+        std::fprintf(stderr, "%s[%*zu/%zu] %3.0f%%  failed %zu  elapsed %s  ETA %s  %s%s", tty ? "\r\033[K" : "",
+                     static_cast<int>(std::to_string(todo.size()).size()), finished, todo.size(),
+                     100.0 * static_cast<double>(finished) / static_cast<double>(todo.size()), failed,
+                     clock_text(now).c_str(), clock_text(eta).c_str(), c.label().c_str(), tty ? "" : "\n");
+        std::fflush(stderr);
+      }
+      if (now - last_checkpoint >= opt.checkpoint_seconds && finished < todo.size()) {
+        last_checkpoint = now;
+        store.assemble(m);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
+  if (!todo.empty()) worker();
+  for (auto& t : pool) t.join();
+  if (!opt.quiet && tty && !todo.empty()) std::fprintf(stderr, "\n");
+
+  const AssemblyCounts counts = store.assemble(m);
+  sum.ran = finished;
+  sum.failed_now = failed;
+  sum.failed_total = counts.failed;
+  sum.done_total = counts.done;
+  sum.interrupted = interrupt_requested();
+  sum.elapsed = elapsed();
+  return sum;
+}
+
+}  // namespace toughness::studies

@@ -1,0 +1,43 @@
+#pragma once
+// Runs the cases of a manifest on a thread pool, hands finished results to the one result store, prints
+// progress, and stops cleanly on Ctrl-C with every finished case saved.
+#include <functional>
+#include <string>
+
+#include "case_result.hpp"
+#include "core/exec.hpp"
+#include "manifest.hpp"
+
+namespace toughness::studies {
+
+struct RunOptions {
+  int jobs = 0;               ///< concurrent cases; 0: one per available thread
+  bool force = false;         ///< rerun cases already recorded
+  bool retry_failed = false;  ///< rerun cases recorded as failed
+  int shard_index = 0, shard_count = 1;  ///< run only cases with index % count == index
+  bool quiet = false;
+  double checkpoint_seconds = 30.0;  ///< reassemble the results file at most this often while running
+};
+
+struct RunSummary {
+  std::size_t total = 0;      ///< cases in this shard
+  std::size_t skipped = 0;    ///< already recorded, not rerun
+  std::size_t ran = 0;
+  std::size_t failed_now = 0;  ///< failures in this run
+  std::size_t failed_total = 0;  ///< cases of the manifest recorded as failed after this run
+  std::size_t done_total = 0;
+  double elapsed = 0.0;
+  bool interrupted = false;
+};
+
+using CaseFunction = std::function<CaseResult(const CaseSpec&, const core::Exec&)>;
+
+RunSummary run_campaign(const Manifest& manifest, const std::string& results_path, const RunOptions& options,
+                        const CaseFunction& run_one);
+
+/// Installs the SIGINT/SIGTERM handler: the first signal asks the runner to stop after the cases in
+/// flight, a second one exits at once.
+void install_interrupt_handler();
+bool interrupt_requested();
+
+}  // namespace toughness::studies

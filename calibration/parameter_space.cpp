@@ -32,6 +32,10 @@ std::vector<double> ParameterSpace::from_unit(const std::vector<double>& u) cons
   for (std::size_t i = 0; i < u.size(); ++i) {
     const auto& p = parameters_[i];
     const double c = std::clamp(u[i], 0.0, 1.0);
+    if (c == 0.0 || c == 1.0) {  // the bounds themselves, exactly
+      x[i] = c == 0.0 ? p.lower : p.upper;
+      continue;
+    }
     x[i] = p.log_scale ? std::exp(std::log(p.lower) + c * (std::log(p.upper) - std::log(p.lower)))
                        : p.lower + c * (p.upper - p.lower);
   }

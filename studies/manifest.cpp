@@ -1,6 +1,8 @@
 #include "manifest.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstdint>
 #include <fstream>
 #include <limits>
@@ -199,6 +201,12 @@ std::string number_text(double v) {
   return os.str();
 }
 
+std::string number_text15(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.15g", v);
+  return buf;
+}
+
 struct SweepDim {
   std::string case_pointer;
   std::string source;  ///< manifest pointer of the sweep object
@@ -287,7 +295,9 @@ class Validator {
         return error(ptr + "/unit", "a unit of " + dimension_phrase(f.dim).substr(2) + " (" + list + ")", show(v["unit"])),
                json(nullptr);
       }
-      x = v["value"].get<double>() * *factor;
+      // Rounded to 15 significant digits so that one quantity written in different units (60 um, 0.06 mm)
+      // resolves to the same double, and so to the same case id.
+      x = std::strtod(number_text15(v["value"].get<double>() * *factor).c_str(), nullptr);
     } else {
       const std::string what = f.dim == Dimension::dimensionless
                                    ? (f.kind == Kind::integer ? "an integer" : "a number")
@@ -501,6 +511,8 @@ Manifest parse_manifest(const std::string& text, const std::string& file) {
     std::string what = e.what();
     if (auto p = what.find("parse error"); p != std::string::npos) what = what.substr(p);
     throw InputError({{file, "", "valid JSON", what + " (" + line_col(text, e.byte == 0 ? 0 : e.byte - 1) + ")"}});
+  } catch (const json::exception& e) {  // e.g. a number literal that overflows a double
+    throw InputError({{file, "", "valid JSON with finite numbers", e.what()}});
   }
   Validator val(file);
   if (!doc.is_object()) throw InputError({{file, "", "a JSON object with keys campaign, materials, specimens, loading", show(doc)}});

@@ -1,0 +1,3 @@
+add_executable(bench_brick_linear bench_brick_linear.cpp)
+target_link_libraries(bench_brick_linear PRIVATE toughness::studies benchmark::benchmark)
+toughness_warnings(bench_brick_linear)

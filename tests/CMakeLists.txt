@@ -1,0 +1,27 @@
+include(GoogleTest)
+
+add_executable(unit_tests
+  unit/test_manifest.cpp
+  unit/test_result_store.cpp
+  unit/test_interface_kernel.cpp
+  unit/test_exec.cpp
+  unit/test_parameter_space.cpp)
+target_link_libraries(unit_tests PRIVATE toughness::studies toughness::calibration GTest::gtest_main)
+target_compile_definitions(unit_tests PRIVATE TOUGHNESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+toughness_warnings(unit_tests)
+gtest_discover_tests(unit_tests TEST_PREFIX "unit." PROPERTIES LABELS unit)
+
+add_executable(verification_tests verification/test_lattice_fracture.cpp)
+target_link_libraries(verification_tests PRIVATE toughness::studies GTest::gtest_main)
+toughness_warnings(verification_tests)
+gtest_discover_tests(verification_tests TEST_PREFIX "verification." PROPERTIES LABELS verification)
+
+# CLI end to end and the report package, through pytest with the interpreter that has h5py/matplotlib.
+add_test(NAME integration.cli
+         COMMAND ${TOUGHNESS_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+set_tests_properties(integration.cli PROPERTIES LABELS integration
+  ENVIRONMENT "TOUGHNESS_BIN=$<TARGET_FILE:toughness>;TOUGHNESS_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/reports")
+add_test(NAME python.reports
+         COMMAND ${TOUGHNESS_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(python.reports PROPERTIES LABELS python
+  ENVIRONMENT "TOUGHNESS_BIN=$<TARGET_FILE:toughness>;TOUGHNESS_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/reports")

@@ -1,0 +1,122 @@
+"""The toughness program end to end: exit codes, validation output, resume after SIGKILL, failures."""
+
+import json
+import os
+import signal
+import subprocess
+import time
+
+import h5py
+import numpy as np
+
+from conftest import BIN, SRC, run, small_manifest
+
+
+def summary_without_timing(path):
+    with h5py.File(path, "r") as f:
+        s = f["summary"][:]
+    names = [n for n in s.dtype.names if n != "wall_time"]
+    return names, s[names]
+
+
+def test_every_subcommand_has_help_with_an_example():
+    for sub in ("run", "validate", "cases", "report", "inspect", "version"):
+        p = run(sub, "--help", check=0)
+        assert "Usage" in p.stdout or "usage" in p.stdout.lower()
+        if sub != "version":
+            assert "Example" in p.stdout, sub
+
+
+def test_version_json():
+    v = json.loads(run("version", "--json", check=0).stdout)
+    assert v["model_version"] and v["toughness"]
+
+
+def test_validate_reports_every_error_with_its_path(tmp_path):
+    m = small_manifest()
+    m["specimens"][0]["height"] = {"sweep": [8e-6, -1.0]}
+    m["specimens"][0]["widht"] = 1
+    m["loading"]["opening"] = {"sweep": []}
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(m))
+    p = run("validate", str(path), "--json", check=2)
+    out = json.loads(p.stdout)
+    assert out["valid"] is False
+    pointers = {e["pointer"] for e in out["errors"]}
+    assert "/specimens/0/height/sweep/1" in pointers
+    assert "/specimens/0/widht" in pointers
+    assert "/loading/opening/sweep" in pointers
+    assert any("did you mean" in e["found"] for e in out["errors"])
+    # the text form names the file and the path, and run refuses to start
+    p = run("run", str(path), "-o", str(tmp_path / "r.h5"), check=2)
+    assert f"{path}: /specimens/0/height/sweep/1: expected" in p.stderr
+    assert not (tmp_path / "r.h5").exists()
+
+
+def test_validate_and_cases_on_the_quickstart():
+    q = os.path.join(SRC, "examples", "campaigns", "quickstart.json")
+    out = json.loads(run("validate", q, "--json", check=0).stdout)
+    assert out["valid"] and out["cases"] == 20
+    cases = json.loads(run("cases", q, "--json", check=0).stdout)
+    assert len(cases) == 20 and len({c["id"] for c in cases}) == 20
+
+
+def test_kill_mid_run_then_resume_gives_the_uninterrupted_summary(tmp_path, manifest):
+    reference = tmp_path / "reference.h5"
+    run("run", str(manifest), "-o", str(reference), "-j", "1", "-q", check=0)
+
+    killed = tmp_path / "killed.h5"
+    env = dict(os.environ, TOUGHNESS_TEST_CASE_DELAY_MS="150")
+    proc = subprocess.Popen([BIN, "run", str(manifest), "-o", str(killed), "-j", "1", "-q"], env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    parts = tmp_path / "killed.h5.parts"
+    deadline = time.time() + 60
+    while time.time() < deadline:
+        if parts.exists() and len([p for p in parts.iterdir() if p.suffix == ".h5"]) >= 4:
+            break
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    n_before = len([p for p in parts.iterdir() if p.suffix == ".h5"])
+    assert 4 <= n_before < 12, n_before
+
+    p = run("run", str(manifest), "-o", str(killed), "-j", "2", check=0)
+    assert f"{n_before} already recorded" in p.stderr
+    names_a, a = summary_without_timing(reference)
+    names_b, b = summary_without_timing(killed)
+    assert names_a == names_b
+    assert len(a) == 12
+    assert np.array_equal(a, b)
+
+    # a third run does nothing; --force reruns everything
+    p = run("run", str(manifest), "-o", str(killed), check=0)
+    assert "12 already recorded, 0 to run" in p.stderr
+    p = run("run", str(manifest), "-o", str(killed), "--force", check=0)
+    assert "12 to run" in p.stderr
+
+
+def test_a_failing_case_is_recorded_and_the_campaign_goes_on(tmp_path, manifest):
+    out = tmp_path / "r.h5"
+    p = run("run", str(manifest), "-o", str(out), env={"TOUGHNESS_TEST_FAIL_CASES": "3"}, check=1)
+    assert "case 3" in p.stderr and "failed" in p.stderr
+    with h5py.File(out, "r") as f:
+        s = f["summary"][:]
+        status = [x.decode() for x in s["status"]]
+        assert status.count("done") == 11 and status[3] == "failed"
+        assert "injected failure" in s["message"][3].decode()
+        assert f.attrs["n_failed"] == 1
+    # failed cases are kept on a plain rerun and retried on request
+    run("run", str(manifest), "-o", str(out), check=1)
+    run("run", str(manifest), "-o", str(out), "--retry-failed", check=0)
+
+
+def test_inspect_shows_summary_and_one_case(tmp_path, manifest):
+    out = tmp_path / "r.h5"
+    run("run", str(manifest), "-o", str(out), "-q", check=0)
+    data = json.loads(run("inspect", str(out), "--json", check=0).stdout)
+    assert data["provenance"]["n_done"] == 12
+    first = data["summary"][0]["id"]
+    case = json.loads(run("inspect", str(out), first, "--json", check=0).stdout)
+    assert case["status"] == "done"
+    assert "interface_energy" in case["datasets"]["fields"]
+    assert run("inspect", str(out), "0000000000000000").returncode == 2

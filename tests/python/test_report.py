@@ -1,0 +1,61 @@
+"""The report reads the results file and plots exactly the stored values."""
+
+import json
+import os
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+import pytest
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "integration"))
+from conftest import BIN, small_manifest  # noqa: E402
+
+from toughness_reports import energy_release_rate_figure, load  # noqa: E402
+from toughness_reports.__main__ import write_report  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def results(tmp_path_factory):
+    d = tmp_path_factory.mktemp("report")
+    m = d / "m.json"
+    m.write_text(json.dumps(small_manifest(n_crack=4)))
+    out = d / "r.h5"
+    p = subprocess.run([BIN, "run", str(m), "-o", str(out), "-q"], env=dict(os.environ, TOUGHNESS_TEST_FAIL_CASES="1"))
+    assert p.returncode == 1  # one case failed on purpose
+    return out
+
+
+def test_plotted_points_are_the_stored_values(results):
+    res = load(str(results))
+    fig = energy_release_rate_figure(res)
+    ax = fig.axes[0]
+    with h5py.File(results, "r") as f:
+        s = f["summary"][:]
+    ok = np.array([x.decode() == "done" for x in s["status"]])
+    assert (~ok).sum() == 1  # the injected failure is not plotted
+    energy, compliance = ax.collections[0].get_offsets(), ax.collections[1].get_offsets()
+    np.testing.assert_array_equal(energy[:, 0], s["a_over_w"][ok])
+    np.testing.assert_array_equal(energy[:, 1], s["G_energy"][ok])
+    np.testing.assert_array_equal(compliance[:, 1], s["G_compliance"][ok])
+    # colored by the second swept parameter: two heights, two colors
+    colors = {tuple(c) for c in ax.collections[0].get_facecolors()}
+    assert len(colors) == 2
+    assert "specimen.height" in res.swept_columns
+
+
+def test_report_writes_png_pdf_and_index(results, tmp_path):
+    written = write_report(str(results), str(tmp_path / "rep"))
+    names = {os.path.basename(p) for p in written}
+    assert {"energy_release_rate.png", "energy_release_rate.pdf", "index.html"} <= names
+    html = (tmp_path / "rep" / "index.html").read_text()
+    assert 'src="energy_release_rate.png"' in html
+    assert "failed" in html
+    assert (tmp_path / "rep" / "energy_release_rate.png").stat().st_size > 10000
+
+
+def test_cli_report_command(results, tmp_path):
+    p = subprocess.run([BIN, "report", str(results), "-o", str(tmp_path / "cli")], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert (tmp_path / "cli" / "index.html").exists()

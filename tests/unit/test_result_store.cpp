@@ -1,0 +1,87 @@
+// HDF5 round trip of the result store: parts, assembly, summary, resume bookkeeping.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "manifest.hpp"
+#include "result_store.hpp"
+
+using namespace toughness::studies;
+namespace fs = std::filesystem;
+
+namespace {
+Manifest small_manifest() {
+  return parse_manifest(R"({
+    "campaign": {"name": "store"},
+    "materials": [{"name": "m", "brick": {"length": 5e-6, "thickness": 5e-7},
+                   "mortar": {"youngs_modulus": 4e9, "poisson_ratio": 0.35, "bed_thickness": 2.5e-8}}],
+    "specimens": [{"name": "s", "type": "sent", "width": 6e-5, "height": 1e-5, "a_over_w": {"sweep": [0.2, 0.3, 0.4]}}],
+    "loading": {"opening": 1e-8}
+  })", "store.json");
+}
+
+CaseResult result_for(const CaseSpec& c, double g) {
+  CaseResult r;
+  r.id = c.id;
+  r.index = c.index;
+  r.parameters = c.parameters;
+  r.wall_time = 0.25;
+  r.set("G_energy", g, "J/m^2");
+  r.set("a_over_w", c.parameters["specimen"]["a_over_w"].get<double>(), "1");
+  r.curves = {{"reaction", "N", {0.0, 1.0, 2.0}}};
+  r.fields = {{"brick_x", "m", {1e-6, 2e-6}}};
+  return r;
+}
+}  // namespace
+
+TEST(ResultStore, RoundTripAndResume) {
+  const fs::path dir = fs::temp_directory_path() / ("toughness-store-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const std::string path = (dir / "r.h5").string();
+  const Manifest m = small_manifest();
+  {
+    ResultStore store(path);
+    store.write(result_for(m.cases[0], 1.5));
+    CaseResult failed;
+    failed.id = m.cases[2].id;
+    failed.index = 2;
+    failed.parameters = m.cases[2].parameters;
+    failed.status = "failed";
+    failed.message = "boom";
+    store.write(failed);
+    const auto counts = store.assemble(m);
+    EXPECT_EQ(counts.done, 1u);
+    EXPECT_EQ(counts.failed, 1u);
+    EXPECT_EQ(counts.missing, 1u);
+  }
+  // a crash leftover is cleaned up and does not count as recorded
+  { std::ofstream(dir / "r.h5.parts" / "deadbeef.h5.tmp") << "partial"; }
+  ResultStore again(path);
+  EXPECT_FALSE(fs::exists(dir / "r.h5.parts" / "deadbeef.h5.tmp"));
+  const auto rec = again.recorded();
+  ASSERT_EQ(rec.size(), 2u);
+  EXPECT_EQ(rec.at(m.cases[0].id), "done");
+  EXPECT_EQ(rec.at(m.cases[2].id), "failed");
+
+  const json rows = read_summary(path);
+  ASSERT_EQ(rows.size(), 2u);  // manifest order, missing case absent
+  EXPECT_EQ(rows[0]["id"], m.cases[0].id);
+  EXPECT_EQ(rows[0]["status"], "done");
+  EXPECT_DOUBLE_EQ(rows[0]["G_energy"].get<double>(), 1.5);
+  EXPECT_DOUBLE_EQ(rows[0]["specimen.a_over_w"].get<double>(), 0.2);
+  EXPECT_EQ(rows[1]["index"], 2);
+  EXPECT_EQ(rows[1]["message"], "boom");
+  EXPECT_TRUE(rows[1]["G_energy"].is_null());  // NaN for a failed case
+
+  const json c = read_case(path, m.cases[0].id);
+  EXPECT_EQ(c["parameters"], m.cases[0].parameters);
+  EXPECT_EQ(c["datasets"]["curves"], json::array({"reaction"}));
+  const json prov = read_provenance(path);
+  EXPECT_EQ(prov["campaign"], "store");
+  EXPECT_EQ(prov["manifest_hash"], m.hash);
+  EXPECT_EQ(prov["n_cases"], 3);
+  fs::remove_all(dir);
+}

@@ -1,0 +1,87 @@
+// Energy release rate of the elastic rigid-brick SENT lattice: the two routes against each other and
+// against the closed-form steady state of a clamped strip; compliance monotone in crack length;
+// thread-count independence.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fracture.hpp"
+
+using namespace toughness;
+using nlohmann::json;
+
+namespace {
+
+constexpr double L = 5e-6, t = 0.5e-6, h = 25e-9, t1 = 25e-9, E = 4e9, nu = 0.35;
+
+json case_params(double width, double height, double a_over_w, double overlap = 0.5) {
+  return json{{"material",
+               {{"name", "m"},
+                {"brick", {{"length", L}, {"thickness", t}}},
+                {"mortar", {{"youngs_modulus", E}, {"poisson_ratio", nu}, {"bed_thickness", h}, {"head_thickness", t1}}},
+                {"overlap", overlap}}},
+              {"specimen", {{"name", "s"}, {"type", "sent"}, {"width", width}, {"height", height}, {"thickness", 1.0},
+                            {"a_over_w", a_over_w}}},
+              {"loading", {{"opening", 20e-9}}},
+              {"solver", {{"type", "linear"}, {"gauss_points", 2}}}};
+}
+
+}  // namespace
+
+TEST(LatticeFracture, RoutesAgreeThroughClapeyron) {
+  const auto r = studies::run_case(case_params(40 * (L + t1), 30 * (t + h), 0.4), core::Exec{}, false);
+  const double Ge = r.summary["G_energy"], Gc = r.summary["G_compliance"];
+  const auto& C = r.solves[2].values;  // compliance at a and a + da
+  ASSERT_EQ(r.solves[2].name, "compliance");
+  // With U = P delta / 2 (Clapeyron) the two finite-difference routes differ exactly by
+  // C_mid^2 / (C1 C2); any inconsistency between reactions and energy breaks this identity.
+  const double Cm = 0.5 * (C[0] + C[1]);
+  EXPECT_NEAR(Ge / Gc, Cm * Cm / (C[0] * C[1]), 1e-9);
+  EXPECT_NEAR(Ge / Gc, 1.0, 1e-3);
+  EXPECT_LT(r.solver_stats["clapeyron_residual"].get<double>(), 1e-9);
+  EXPECT_NEAR(r.summary["crack_advance"].get<double>(), L + t1, 1e-12);
+}
+
+TEST(LatticeFracture, ComplianceGrowsWithCrackLength) {
+  double previous = 0.0;
+  for (double x : {0.2, 0.3, 0.4, 0.5, 0.6}) {
+    const auto r = studies::run_case(case_params(30 * (L + t1), 20 * (t + h), x), core::Exec{}, false);
+    const double C = r.summary["compliance"];
+    EXPECT_GT(C, previous) << "a/W = " << x;
+    previous = C;
+  }
+}
+
+TEST(LatticeFracture, LongStripReachesSteadyStateEnergyRelease) {
+  // Far ahead of the crack a clamped strip is uniformly stretched: each of the rows - 1 bed lines opens by
+  // delta / (rows - 1), over the fraction (L - t1)/(L + t1) of its length where bricks overlap; far
+  // behind, both halves are unloaded. Crack growth moves that energy density out of the strip:
+  //   G_ss = k_n delta^2 (L - t1) / (2 (rows - 1)(L + t1)),  k_n = M_m / h.
+  const int rows = 16;
+  const auto r = studies::run_case(case_params(80 * (L + t1), rows * t + (rows - 1) * h, 0.5), core::Exec{}, false);
+  const double M = E * (1 - nu) / ((1 + nu) * (1 - 2 * nu));
+  const double delta = 20e-9;
+  const double G_ss = (M / h) * delta * delta * (L - t1) / (2.0 * (rows - 1) * (L + t1));
+  // End effects decay over a few strip heights; crack tip and far edge are ~40 periods (> 20 H) away.
+  EXPECT_NEAR(r.summary["G_energy"].get<double>() / G_ss, 1.0, 2e-3);
+  EXPECT_NEAR(r.summary["G_compliance"].get<double>() / G_ss, 1.0, 2e-3);
+}
+
+TEST(LatticeFracture, SameResultForAnyThreadCount) {
+  const json p = case_params(30 * (L + t1), 20 * (t + h), 0.35);
+  const auto one = studies::run_case(p, core::Exec{core::Backend::host, 1}, true);
+  const auto two = studies::run_case(p, core::Exec{core::Backend::host, 2}, true);
+  EXPECT_EQ(one.summary["G_energy"].get<double>(), two.summary["G_energy"].get<double>());
+  EXPECT_EQ(one.summary["compliance"].get<double>(), two.summary["compliance"].get<double>());
+  ASSERT_EQ(one.fields.size(), two.fields.size());
+  for (std::size_t f = 0; f < one.fields.size(); ++f) EXPECT_EQ(one.fields[f].values, two.fields[f].values) << one.fields[f].name;
+}
+
+TEST(LatticeFracture, InterfaceEnergiesSumToStrainEnergy) {
+  const auto r = studies::run_case(case_params(30 * (L + t1), 20 * (t + h), 0.35), core::Exec{}, true);
+  double sum = 0.0;
+  for (const auto& f : r.fields)
+    if (f.name == "interface_energy")
+      for (double e : f.values) sum += e;
+  EXPECT_NEAR(sum, r.summary["strain_energy"].get<double>(), 1e-10 * sum);
+}

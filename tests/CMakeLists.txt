@@ -25,3 +25,9 @@ add_test(NAME python.reports
          COMMAND ${TOUGHNESS_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set_tests_properties(python.reports PROPERTIES LABELS python
   ENVIRONMENT "TOUGHNESS_BIN=$<TARGET_FILE:toughness>;TOUGHNESS_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/reports")
+
+if(TOUGHNESS_ENABLE_CUDA)
+  add_executable(cuda_tests unit/test_cuda_kernels.cpp)
+  target_link_libraries(cuda_tests PRIVATE toughness::cuda GTest::gtest_main)
+  gtest_discover_tests(cuda_tests TEST_PREFIX "cuda." PROPERTIES LABELS cuda)
+endif()

@@ -120,3 +120,22 @@ def test_inspect_shows_summary_and_one_case(tmp_path, manifest):
     assert case["status"] == "done"
     assert "interface_energy" in case["datasets"]["fields"]
     assert run("inspect", str(out), "0000000000000000").returncode == 2
+
+
+def test_ctrl_c_stops_cleanly_with_finished_cases_saved(tmp_path, manifest):
+    out = tmp_path / "r.h5"
+    env = dict(os.environ, TOUGHNESS_TEST_CASE_DELAY_MS="150")
+    proc = subprocess.Popen([BIN, "run", str(manifest), "-o", str(out), "-j", "1"], env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    parts = tmp_path / "r.h5.parts"
+    deadline = time.time() + 60
+    while time.time() < deadline and not (parts.exists() and any(p.suffix == ".h5" for p in parts.iterdir())):
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGINT)
+    err = proc.communicate(timeout=60)[1]
+    assert proc.returncode == 130, err
+    assert "interrupted" in err
+    with h5py.File(out, "r") as f:  # a complete, readable file with the finished cases
+        n = len(f["summary"])
+        assert 1 <= n < 12 and f.attrs["n_done"] == n
+    run("run", str(manifest), "-o", str(out), check=0)

@@ -3,7 +3,6 @@ project(toughness VERSION 0.1.0 LANGUAGES C CXX
         DESCRIPTION "Computational fracture mechanics of architected materials")
 
 option(TOUGHNESS_ENABLE_CUDA "Compile the CUDA instantiations in solvers/cuda" OFF)
-option(TOUGHNESS_ENABLE_MPI "Build MPI case farming" OFF)
 option(TOUGHNESS_BUILD_TESTS "Build the test suite" ON)
 option(TOUGHNESS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 

@@ -194,16 +194,10 @@ std::string show(const json& v) {
   return s;
 }
 
-std::string number_text(double v) {
-  std::ostringstream os;
-  os.precision(12);
-  os << v;
-  return os.str();
-}
-
-std::string number_text15(double v) {
+/// v with `digits` significant digits (%g style): 12 for messages and labels, 15 to canonicalise units.
+std::string number_text(double v, int digits = 12) {
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.15g", v);
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
 }
 
@@ -297,7 +291,7 @@ class Validator {
       }
       // Rounded to 15 significant digits so that one quantity written in different units (60 um, 0.06 mm)
       // resolves to the same double, and so to the same case id.
-      x = std::strtod(number_text15(v["value"].get<double>() * *factor).c_str(), nullptr);
+      x = std::strtod(number_text(v["value"].get<double>() * *factor, 15).c_str(), nullptr);
     } else {
       const std::string what = f.dim == Dimension::dimensionless
                                    ? (f.kind == Kind::integer ? "an integer" : "a number")

@@ -1,14 +1,26 @@
-add_library(toughness_core STATIC core/exec.cpp)
+add_library(toughness_core STATIC core/exec.cpp core/sparse_cholesky.cpp)
 add_library(toughness::core ALIAS toughness_core)
 target_include_directories(toughness_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(toughness_core PUBLIC cxx_std_20)
 target_link_libraries(toughness_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen)
+# CHOLMOD (SuiteSparse) for the supernodal sparse Cholesky; optional, Eigen's simplicial one is the fallback.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
+find_library(CHOLMOD_LIBRARY cholmod)
+if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY)
+  message(STATUS "CHOLMOD: ${CHOLMOD_LIBRARY}")
+  target_include_directories(toughness_core PRIVATE ${CHOLMOD_INCLUDE_DIR})
+  target_link_libraries(toughness_core PRIVATE ${CHOLMOD_LIBRARY})
+  target_compile_definitions(toughness_core PRIVATE TOUGHNESS_HAVE_CHOLMOD)
+else()
+  message(STATUS "CHOLMOD not found: sparse Cholesky uses Eigen's SimplicialLLT only")
+endif()
 toughness_warnings(toughness_core)
 
 add_library(toughness_brick_mortar STATIC
   brick_mortar/lattice.cpp
   brick_mortar/assembly.cpp
-  brick_mortar/linear_system.cpp)
+  brick_mortar/linear_system.cpp
+  brick_mortar/homogenize.cpp)
 add_library(toughness::brick_mortar ALIAS toughness_brick_mortar)
 target_include_directories(toughness_brick_mortar PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(toughness_brick_mortar PUBLIC toughness::core)

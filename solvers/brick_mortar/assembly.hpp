@@ -1,67 +1,141 @@
 #pragma once
-// Loops over the interfaces of a rigid-brick lattice: total energy, gradient (gathered per brick, so the
-// result does not depend on thread timing) and the sparse Hessian. The per-interface physics is in
-// interface_kernel.hpp; the law is a template parameter chosen once per case.
+// Loops over the interfaces of a brick lattice: total energy, gradient (gathered per particle, so the
+// result does not depend on thread timing), the sparse Hessian on a pattern fixed at construction, and
+// the history of every Gauss point. The per-interface physics is in interface_kernel.hpp; the mortar law
+// is a template parameter chosen once per case. Links between the segments of elastic bricks use the
+// brick's own linear-elastic section law.
 #include <Eigen/SparseCore>
+#include <array>
 #include <cstddef>
 #include <vector>
 
 #include "brick_mortar/interface_kernel.hpp"
+#include "brick_mortar/laws/law_state.hpp"
+#include "brick_mortar/laws/linear_elastic.hpp"
 #include "brick_mortar/lattice.hpp"
 #include "core/exec.hpp"
 #include "core/gauss.hpp"
 
 namespace toughness::brick_mortar {
 
-/// Mortar laws by joint kind (bed joints and head joints generally differ in thickness).
+/// Mortar laws by slot (lattice.hpp: kBedLaw, kHeadLaw, then defects). Unused slots stay default.
 template <class Law>
 struct MortarLaws {
   Law bed;
   Law head;
-  TOUGH_HD const Law& of(JointKind k) const { return k == JointKind::bed ? bed : head; }
+  std::array<Law, kMaxLaws - 2> extra{};
+  TOUGH_HD const Law& of(int slot) const { return slot == kBedLaw ? bed : slot == kHeadLaw ? head : extra[slot - 2]; }
+  /// Sets slot 2 .. kMaxLaws - 1.
+  void set(int slot, const Law& law) { extra[static_cast<std::size_t>(slot - 2)] = law; }
+};
+
+/// Elastic section of a brick for links between its segments (PHYSICS.md section 1, elastic bricks):
+/// axial modulus E' (E for plane stress, E / (1 - nu^2) for plane strain) and the shear modulus times the
+/// Timoshenko shear factor, kappa G = (5/6) E / (2 (1 + nu)). A link between segment centres a distance
+/// l apart is a zero-thickness section with k_n = E' / l, k_t = kappa G / l over the brick thickness t, so
+/// its axial, bending and shear stiffnesses are E' t / l, E' t^3 / (12 l), kappa G t / l: a rigid-body-spring
+/// discretisation of a Timoshenko beam.
+struct BrickElasticity {
+  double axial_modulus = 0.0;
+  double shear_modulus = 0.0;
+  static BrickElasticity from_moduli(double E, double nu, bool plane_strain) {
+    return {plane_strain ? E / (1.0 - nu * nu) : E, (5.0 / 6.0) * E / (2.0 * (1.0 + nu))};
+  }
+};
+
+/// Energy split of the current state: stored elastic energy and energy dissipated so far.
+struct EnergySplit {
+  double stored = 0.0;
+  double dissipated = 0.0;
 };
 
 template <class Law>
-class RigidBrickSystem {
+class BrickSystem {
  public:
-  /// Only intact interfaces of `lattice` take part. `thickness` is the out-of-plane thickness B.
-  RigidBrickSystem(const BrickLattice& lattice, MortarLaws<Law> laws, int gauss_points, double thickness,
-                   core::Exec exec = {});
+  /// Only intact interfaces of `lattice` take part. `thickness` is the out-of-plane thickness B. A
+  /// lattice with links (n_s > 1) needs `brick` (else std::invalid_argument).
+  BrickSystem(const BrickLattice& lattice, MortarLaws<Law> laws, int gauss_points, double thickness,
+              core::Exec exec = {}, BrickElasticity brick = {});
 
   std::size_t num_bricks() const { return num_bricks_; }
   std::size_t num_dofs() const { return 3 * num_bricks_; }
+  std::size_t size() const { return num_dofs(); }  ///< the minimisers' Problem interface (core/minimize.hpp)
   std::size_t num_interfaces() const { return a_.size(); }
+  int gauss_points() const { return rule_.n; }
   /// Index in the lattice's interface arrays of active interface k.
   int lattice_interface(std::size_t k) const { return lattice_index_[k]; }
+  JointKind kind(std::size_t k) const { return kind_[k]; }
+  int brick_a(std::size_t k) const { return a_[k]; }
+  int brick_b(std::size_t k) const { return b_[k]; }
   const core::Exec& exec() const { return exec_; }
+  void set_exec(core::Exec exec) { exec_ = exec; }
+  const MortarLaws<Law>& laws() const { return laws_; }
 
   InterfaceGeometry geometry(std::size_t k) const {
     return {{d0x_[k], d0y_[k]}, {ra0x_[k], ra0y_[k]}, {ra1x_[k], ra1y_[k]}, {rb0x_[k], rb0y_[k]},
             {rb1x_[k], rb1y_[k]}, {nx_[k], ny_[k]}, scale_[k]};
   }
 
+  /// Energy of active interface k at q (incremental potential under the frozen history).
+  double interface_energy_at(std::size_t k, const double* q) const;
+  /// Energy of the interfaces incident to particle i, with particle i's DOFs replaced by qi[3]: the local
+  /// energy a Monte Carlo move changes.
+  double local_energy(std::size_t i, const double* q, const double* qi) const;
+
   double energy(const double* q) const;
   /// Writes dE/dq into grad (size num_dofs()) and returns E.
   double gradient(const double* q, double* grad) const;
-  /// Sparse Hessian d^2E/dq^2 (full symmetric storage).
+  /// Sparse Hessian d^2E/dq^2 (full symmetric storage, same pattern on every call).
   Eigen::SparseMatrix<double> hessian(const double* q) const;
+  /// Fills the values of K (which must come from hessian()) in place: no allocation, no sorting.
+  void hessian_values(const double* q, Eigen::SparseMatrix<double>& K) const;
   /// Energy of each active interface.
   std::vector<double> interface_energies(const double* q) const;
   /// Energy of each active interface in the linearised problem, q_e^T H_e(0) q_e / 2: the split of a
   /// linear solve's energy q^T K q / 2 over the interfaces.
   std::vector<double> linearized_interface_energies(const double* q) const;
 
+  // ---- history ----
+  const std::vector<LawState>& state() const { return state_; }
+  void set_state(std::vector<LawState> s) { state_ = std::move(s); }
+  /// Advances every Gauss point's history to the converged configuration q. Returns the active
+  /// interfaces that failed completely (every Gauss point damage 1) in this update and not before.
+  std::vector<int> commit(const double* q);
+  /// Mean damage over the Gauss points of each active interface (0 for links).
+  std::vector<double> damage() const;
+  /// 1 where every Gauss point of the interface has failed.
+  bool failed(std::size_t k) const;
+  /// Energy dissipated per active interface so far.
+  std::vector<double> interface_dissipation() const;
+  EnergySplit energy_split(const double* q) const;
+
  private:
+  bool is_link(std::size_t k) const { return kind_[k] == JointKind::link; }
+  const LawState* state_of(std::size_t k) const { return state_.data() + static_cast<std::size_t>(rule_.n) * k; }
+  void build_pattern();
+
   std::size_t num_bricks_ = 0;
   MortarLaws<Law> laws_;
-  core::GaussRule rule_;
+  LinearElasticMortar link_law_{};
+  core::GaussRule rule_, link_rule_;
   core::Exec exec_;
   std::vector<int> a_, b_, lattice_index_;
   std::vector<JointKind> kind_;
+  std::vector<std::uint8_t> law_;
   std::vector<double> d0x_, d0y_, ra0x_, ra0y_, ra1x_, ra1y_, rb0x_, rb0y_, rb1x_, rb1y_, nx_, ny_, scale_;
-  // brick -> incident interfaces (CSR); side 0: the brick is `a`, side 1: it is `b`
+  std::vector<LawState> state_;
+  // particle -> incident interfaces (CSR); side 0: the particle is `a`, side 1: it is `b`
   std::vector<int> incident_offset_, incident_interface_;
   std::vector<std::uint8_t> incident_side_;
+  // Hessian pattern: CSR of the particle adjacency (3x3 blocks); for each interface the position of its
+  // four blocks (aa, ab, ba, bb) within the block rows of a and b.
+  Eigen::SparseMatrix<double> pattern_;
+  std::vector<int> block_pos_;  // 4 per interface
+  std::vector<int> row_block_offset_;  // per particle: offset of its block row within each of its 3 rows
 };
+
+/// The name the linear solve used before elastic bricks existed.
+template <class Law>
+using RigidBrickSystem = BrickSystem<Law>;
 
 }  // namespace toughness::brick_mortar

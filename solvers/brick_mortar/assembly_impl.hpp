@@ -1,5 +1,7 @@
 #pragma once
 // Template definitions of assembly.hpp; included by the .cpp files that instantiate a law.
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "brick_mortar/assembly.hpp"
@@ -7,11 +9,16 @@
 namespace toughness::brick_mortar {
 
 template <class Law>
-RigidBrickSystem<Law>::RigidBrickSystem(const BrickLattice& lattice, MortarLaws<Law> laws, int gauss_points,
-                                        double thickness, core::Exec exec)
-    : num_bricks_(lattice.bricks.size()), laws_(laws), rule_(core::gauss_legendre(gauss_points)), exec_(exec) {
+BrickSystem<Law>::BrickSystem(const BrickLattice& lattice, MortarLaws<Law> laws, int gauss_points, double thickness,
+                              core::Exec exec, BrickElasticity brick)
+    : num_bricks_(lattice.bricks.size()),
+      laws_(laws),
+      rule_(core::gauss_legendre(gauss_points)),
+      link_rule_(core::gauss_legendre(2)),
+      exec_(exec) {
   if (rule_.n == 0) throw std::invalid_argument("unsupported Gauss order (1 to 5 points are supported)");
   if (!(thickness > 0.0)) throw std::invalid_argument("out-of-plane thickness must be positive");
+  link_law_ = {brick.axial_modulus, brick.shear_modulus};
   const Interfaces& F = lattice.interfaces;
   const Bricks& B = lattice.bricks;
   for (std::size_t k = 0; k < F.size(); ++k) {
@@ -21,6 +28,7 @@ RigidBrickSystem<Law>::RigidBrickSystem(const BrickLattice& lattice, MortarLaws<
     b_.push_back(b);
     lattice_index_.push_back(static_cast<int>(k));
     kind_.push_back(F.kind[k]);
+    law_.push_back(F.law.empty() ? (F.kind[k] == JointKind::head ? kHeadLaw : kBedLaw) : F.law[k]);
     d0x_.push_back(B.cx[b] - B.cx[a]);
     d0y_.push_back(B.cy[b] - B.cy[a]);
     ra0x_.push_back(F.ra0x[k]);
@@ -33,8 +41,16 @@ RigidBrickSystem<Law>::RigidBrickSystem(const BrickLattice& lattice, MortarLaws<
     rb1y_.push_back(F.rb1y[k]);
     nx_.push_back(F.nx[k]);
     ny_.push_back(F.ny[k]);
-    scale_.push_back(thickness * 0.5 * F.length[k]);  // Gauss weights sum to 2 on [-1, 1]
+    double s = thickness * 0.5 * F.length[k];  // Gauss weights sum to 2 on [-1, 1]
+    if (F.kind[k] == JointKind::link) {
+      if (!(brick.axial_modulus > 0.0 && brick.shear_modulus > 0.0))
+        throw std::invalid_argument("elastic bricks (more than one segment) need the brick's Young's modulus");
+      const double spacing = std::hypot(B.cx[b] - B.cx[a], B.cy[b] - B.cy[a]);
+      s /= spacing;  // the link law's stiffness per unit area is modulus / spacing
+    }
+    scale_.push_back(s);
   }
+  state_.assign(static_cast<std::size_t>(rule_.n) * a_.size(), LawState{});
   // incidence lists, in interface order for a deterministic summation order
   std::vector<int> count(num_bricks_ + 1, 0);
   for (std::size_t k = 0; k < a_.size(); ++k) {
@@ -48,33 +64,111 @@ RigidBrickSystem<Law>::RigidBrickSystem(const BrickLattice& lattice, MortarLaws<
   std::vector<int> fill(count.begin(), count.end() - 1);
   for (std::size_t k = 0; k < a_.size(); ++k) {
     for (int side = 0; side < 2; ++side) {
-      const auto brick = static_cast<std::size_t>(side == 0 ? a_[k] : b_[k]);
-      const auto slot = static_cast<std::size_t>(fill[brick]++);
+      const auto brick_index = static_cast<std::size_t>(side == 0 ? a_[k] : b_[k]);
+      const auto slot = static_cast<std::size_t>(fill[brick_index]++);
       incident_interface_[slot] = static_cast<int>(k);
       incident_side_[slot] = static_cast<std::uint8_t>(side);
     }
   }
+  build_pattern();
 }
 
 template <class Law>
-double RigidBrickSystem<Law>::energy(const double* q) const {
-  return core::reduce_sum(exec_, a_.size(), [&](std::size_t k) {
-    return interface_energy(laws_.of(kind_[k]), geometry(k), rule_, q + 3 * a_[k], q + 3 * b_[k]);
-  });
+void BrickSystem<Law>::build_pattern() {
+  // neighbour lists (sorted, including the particle itself)
+  std::vector<std::vector<int>> nb(num_bricks_);
+  for (std::size_t i = 0; i < num_bricks_; ++i) {
+    nb[i].push_back(static_cast<int>(i));
+    for (int s = incident_offset_[i]; s < incident_offset_[i + 1]; ++s) {
+      const auto k = static_cast<std::size_t>(incident_interface_[static_cast<std::size_t>(s)]);
+      nb[i].push_back(incident_side_[static_cast<std::size_t>(s)] == 0 ? b_[k] : a_[k]);
+    }
+    std::sort(nb[i].begin(), nb[i].end());
+    nb[i].erase(std::unique(nb[i].begin(), nb[i].end()), nb[i].end());
+  }
+  const auto n = static_cast<Eigen::Index>(num_dofs());
+  pattern_.resize(n, n);
+  std::size_t nnz = 0;
+  for (const auto& v : nb) nnz += 9 * v.size();
+  pattern_.resizeNonZeros(static_cast<Eigen::Index>(nnz));
+  int* outer = pattern_.outerIndexPtr();
+  int* inner = pattern_.innerIndexPtr();
+  double* val = pattern_.valuePtr();
+  row_block_offset_.assign(num_bricks_ + 1, 0);
+  int pos = 0;
+  for (std::size_t i = 0; i < num_bricks_; ++i) {
+    row_block_offset_[i] = pos;
+    for (int c = 0; c < 3; ++c) {
+      outer[3 * i + static_cast<std::size_t>(c)] = pos;
+      for (const int j : nb[i])
+        for (int r = 0; r < 3; ++r) {
+          inner[pos] = 3 * j + r;
+          val[pos] = 0.0;
+          ++pos;
+        }
+    }
+  }
+  outer[3 * num_bricks_] = pos;
+  row_block_offset_[num_bricks_] = pos;
+  auto where = [&](int i, int j) {
+    const auto& v = nb[static_cast<std::size_t>(i)];
+    return static_cast<int>(std::lower_bound(v.begin(), v.end(), j) - v.begin());
+  };
+  block_pos_.assign(4 * a_.size(), 0);
+  for (std::size_t k = 0; k < a_.size(); ++k) {
+    block_pos_[4 * k + 0] = where(a_[k], a_[k]);
+    block_pos_[4 * k + 1] = where(a_[k], b_[k]);
+    block_pos_[4 * k + 2] = where(b_[k], a_[k]);
+    block_pos_[4 * k + 3] = where(b_[k], b_[k]);
+  }
 }
 
 template <class Law>
-double RigidBrickSystem<Law>::gradient(const double* q, double* grad) const {
-  std::vector<double> per_interface(6 * a_.size());
-  std::vector<double> e(a_.size());
+double BrickSystem<Law>::interface_energy_at(std::size_t k, const double* q) const {
+  const double* qa = q + 3 * a_[k];
+  const double* qb = q + 3 * b_[k];
+  if (is_link(k)) return brick_mortar::interface_energy(link_law_, geometry(k), link_rule_, qa, qb);
+  return brick_mortar::interface_energy(laws_.of(law_[k]), geometry(k), rule_, qa, qb, state_of(k));
+}
+
+template <class Law>
+double BrickSystem<Law>::local_energy(std::size_t i, const double* q, const double* qi) const {
+  double e = 0.0;
+  for (int s = incident_offset_[i]; s < incident_offset_[i + 1]; ++s) {
+    const auto k = static_cast<std::size_t>(incident_interface_[static_cast<std::size_t>(s)]);
+    const bool side_a = incident_side_[static_cast<std::size_t>(s)] == 0;
+    const double* qa = side_a ? qi : q + 3 * a_[k];
+    const double* qb = side_a ? q + 3 * b_[k] : qi;
+    if (is_link(k))
+      e += brick_mortar::interface_energy(link_law_, geometry(k), link_rule_, qa, qb);
+    else
+      e += brick_mortar::interface_energy(laws_.of(law_[k]), geometry(k), rule_, qa, qb, state_of(k));
+  }
+  return e;
+}
+
+template <class Law>
+double BrickSystem<Law>::energy(const double* q) const {
+  return core::reduce_sum(exec_, a_.size(), [&](std::size_t k) { return interface_energy_at(k, q); });
+}
+
+template <class Law>
+double BrickSystem<Law>::gradient(const double* q, double* grad) const {
+  thread_local std::vector<double> per_interface, e;
+  per_interface.resize(6 * a_.size());
+  e.resize(a_.size());
+  double* pi = per_interface.data();
+  double* pe = e.data();
   core::forall(exec_, a_.size(), [&](std::size_t k) {
-    e[k] = interface_gradient(laws_.of(kind_[k]), geometry(k), rule_, q + 3 * a_[k], q + 3 * b_[k],
-                              per_interface.data() + 6 * k);
+    const double* qa = q + 3 * a_[k];
+    const double* qb = q + 3 * b_[k];
+    pe[k] = is_link(k) ? interface_gradient(link_law_, geometry(k), link_rule_, qa, qb, pi + 6 * k)
+                       : interface_gradient(laws_.of(law_[k]), geometry(k), rule_, qa, qb, pi + 6 * k, state_of(k));
   });
   core::forall(exec_, num_bricks_, [&](std::size_t i) {
     double g[3] = {0.0, 0.0, 0.0};
     for (int s = incident_offset_[i]; s < incident_offset_[i + 1]; ++s) {
-      const double* f = per_interface.data() + 6 * incident_interface_[static_cast<std::size_t>(s)] +
+      const double* f = pi + 6 * incident_interface_[static_cast<std::size_t>(s)] +
                         3 * incident_side_[static_cast<std::size_t>(s)];
       g[0] += f[0];
       g[1] += f[1];
@@ -84,42 +178,71 @@ double RigidBrickSystem<Law>::gradient(const double* q, double* grad) const {
     grad[3 * i + 1] = g[1];
     grad[3 * i + 2] = g[2];
   });
-  return core::reduce_sum(exec_, e.size(), [&](std::size_t k) { return e[k]; });
+  return core::reduce_sum(exec_, a_.size(), [&](std::size_t k) { return pe[k]; });
 }
 
 template <class Law>
-Eigen::SparseMatrix<double> RigidBrickSystem<Law>::hessian(const double* q) const {
-  using Triplet = Eigen::Triplet<double, int>;
-  std::vector<Triplet> trip(36 * a_.size());
-  core::forall(exec_, a_.size(), [&](std::size_t k) {
-    double H[36];
-    interface_hessian(laws_.of(kind_[k]), geometry(k), rule_, q + 3 * a_[k], q + 3 * b_[k], H);
-    const int dof[6] = {3 * a_[k], 3 * a_[k] + 1, 3 * a_[k] + 2, 3 * b_[k], 3 * b_[k] + 1, 3 * b_[k] + 2};
-    for (int i = 0; i < 6; ++i)
-      for (int j = 0; j < 6; ++j) trip[36 * k + static_cast<std::size_t>(6 * i + j)] = Triplet(dof[i], dof[j], H[6 * i + j]);
-  });
-  const auto n = static_cast<Eigen::Index>(num_dofs());
-  Eigen::SparseMatrix<double> K(n, n);
-  K.setFromTriplets(trip.begin(), trip.end());
+Eigen::SparseMatrix<double> BrickSystem<Law>::hessian(const double* q) const {
+  Eigen::SparseMatrix<double> K = pattern_;
+  hessian_values(q, K);
   return K;
 }
 
 template <class Law>
-std::vector<double> RigidBrickSystem<Law>::interface_energies(const double* q) const {
-  std::vector<double> e(a_.size());
+void BrickSystem<Law>::hessian_values(const double* q, Eigen::SparseMatrix<double>& K) const {
+  thread_local std::vector<double> h;
+  h.resize(36 * a_.size());
+  double* ph = h.data();
   core::forall(exec_, a_.size(), [&](std::size_t k) {
-    e[k] = interface_energy(laws_.of(kind_[k]), geometry(k), rule_, q + 3 * a_[k], q + 3 * b_[k]);
+    const double* qa = q + 3 * a_[k];
+    const double* qb = q + 3 * b_[k];
+    if (is_link(k))
+      interface_hessian(link_law_, geometry(k), link_rule_, qa, qb, ph + 36 * k);
+    else
+      interface_hessian(laws_.of(law_[k]), geometry(k), rule_, qa, qb, ph + 36 * k, state_of(k));
   });
+  double* val = K.valuePtr();
+  // Each particle owns its three columns; it gathers its incident interfaces' blocks in incidence order.
+  core::forall(exec_, num_bricks_, [&](std::size_t i) {
+    const int begin = row_block_offset_[i], end = row_block_offset_[i + 1];
+    for (int p = begin; p < end; ++p) val[p] = 0.0;
+    const int col_len = (end - begin) / 3;  // entries per column of this particle
+    for (int s = incident_offset_[i]; s < incident_offset_[i + 1]; ++s) {
+      const auto k = static_cast<std::size_t>(incident_interface_[static_cast<std::size_t>(s)]);
+      const int side = incident_side_[static_cast<std::size_t>(s)];
+      const double* H = ph + 36 * k;
+      // column dofs of this particle within the element: 3 side .. 3 side + 2
+      const int pos_a = block_pos_[4 * k + (side == 0 ? 0 : 2)];  // block of brick a in this column
+      const int pos_b = block_pos_[4 * k + (side == 0 ? 1 : 3)];  // block of brick b
+      for (int c = 0; c < 3; ++c) {
+        double* column = val + begin + c * col_len;
+        const int jc = 3 * side + c;
+        for (int r = 0; r < 3; ++r) {
+          column[3 * pos_a + r] += H[6 * r + jc];
+          column[3 * pos_b + r] += H[6 * (3 + r) + jc];
+        }
+      }
+    }
+  });
+}
+
+template <class Law>
+std::vector<double> BrickSystem<Law>::interface_energies(const double* q) const {
+  std::vector<double> e(a_.size());
+  core::forall(exec_, a_.size(), [&](std::size_t k) { e[k] = interface_energy_at(k, q); });
   return e;
 }
 
 template <class Law>
-std::vector<double> RigidBrickSystem<Law>::linearized_interface_energies(const double* q) const {
+std::vector<double> BrickSystem<Law>::linearized_interface_energies(const double* q) const {
   std::vector<double> e(a_.size());
   core::forall(exec_, a_.size(), [&](std::size_t k) {
     const double zero[3] = {0.0, 0.0, 0.0};
     double H[36], qe[6];
-    interface_hessian(laws_.of(kind_[k]), geometry(k), rule_, zero, zero, H);
+    if (is_link(k))
+      interface_hessian(link_law_, geometry(k), link_rule_, zero, zero, H);
+    else
+      interface_hessian(laws_.of(law_[k]), geometry(k), rule_, zero, zero, H, state_of(k));
     for (int i = 0; i < 3; ++i) {
       qe[i] = q[3 * a_[k] + i];
       qe[3 + i] = q[3 * b_[k] + i];
@@ -130,6 +253,71 @@ std::vector<double> RigidBrickSystem<Law>::linearized_interface_energies(const d
     e[k] = 0.5 * s;
   });
   return e;
+}
+
+template <class Law>
+std::vector<int> BrickSystem<Law>::commit(const double* q) {
+  std::vector<std::uint8_t> newly(a_.size(), 0);
+  const int n = rule_.n;
+  core::forall(exec_, a_.size(), [&](std::size_t k) {
+    if (is_link(k)) return;
+    const Law& law = laws_.of(law_[k]);
+    double dn[core::kMaxGaussPoints], dt[core::kMaxGaussPoints];
+    interface_gaps(geometry(k), rule_, q + 3 * a_[k], q + 3 * b_[k], dn, dt);
+    LawState* st = state_.data() + static_cast<std::size_t>(n) * k;
+    bool before = true, after = true;
+    for (int p = 0; p < n; ++p) {
+      before = before && law.damage(st[p]) >= 1.0;
+      st[p] = law.updated(dn[p], dt[p], st[p]);
+      after = after && law.damage(st[p]) >= 1.0;
+    }
+    newly[k] = static_cast<std::uint8_t>(after && !before);
+  });
+  std::vector<int> events;
+  for (std::size_t k = 0; k < a_.size(); ++k)
+    if (newly[k]) events.push_back(static_cast<int>(k));
+  return events;
+}
+
+template <class Law>
+std::vector<double> BrickSystem<Law>::damage() const {
+  std::vector<double> d(a_.size(), 0.0);
+  for (std::size_t k = 0; k < a_.size(); ++k) {
+    if (is_link(k)) continue;
+    double s = 0.0;
+    for (int p = 0; p < rule_.n; ++p) s += laws_.of(law_[k]).damage(state_of(k)[p]);
+    d[k] = s / rule_.n;
+  }
+  return d;
+}
+
+template <class Law>
+bool BrickSystem<Law>::failed(std::size_t k) const {
+  if (is_link(k)) return false;
+  for (int p = 0; p < rule_.n; ++p)
+    if (laws_.of(law_[k]).damage(state_of(k)[p]) < 1.0) return false;
+  return true;
+}
+
+template <class Law>
+std::vector<double> BrickSystem<Law>::interface_dissipation() const {
+  std::vector<double> d(a_.size(), 0.0);
+  for (std::size_t k = 0; k < a_.size(); ++k) {
+    if (is_link(k)) continue;
+    double s = 0.0;
+    for (int p = 0; p < rule_.n; ++p) s += rule_.w[p] * laws_.of(law_[k]).dissipated(state_of(k)[p]);
+    d[k] = scale_[k] * s;
+  }
+  return d;
+}
+
+template <class Law>
+EnergySplit BrickSystem<Law>::energy_split(const double* q) const {
+  EnergySplit s;
+  const auto diss = interface_dissipation();
+  s.dissipated = core::reduce_sum(exec_, diss.size(), [&](std::size_t k) { return diss[k]; });
+  s.stored = energy(q) - s.dissipated;
+  return s;
 }
 
 }  // namespace toughness::brick_mortar

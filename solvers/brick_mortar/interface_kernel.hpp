@@ -14,6 +14,7 @@
 //   g_i  = R J D phi_i + R D_i
 //   g_ij = -R D phi_i phi_j + R J (phi_i D_j + phi_j D_i) + R D_ij,
 //   D_ij nonzero only for th_a th_a: +R(th_a) r_a, and th_b th_b: -R(th_b) r_b.
+#include "brick_mortar/laws/law_state.hpp"
 #include "core/exec.hpp"
 #include "core/gauss.hpp"
 #include "core/vec2.hpp"
@@ -76,14 +77,17 @@ TOUGH_HD inline Vec2 dD(const GapJet& k, int i) {
   }
 }
 
+/// History of Gauss point p; `st` may be null for a law without history.
+TOUGH_HD inline LawState state_at(const LawState* st, int p) { return st ? st[p] : LawState{}; }
+
 template <class Law>
 TOUGH_HD double interface_energy(const Law& law, const InterfaceGeometry& ig, const core::GaussRule& rule,
-                                 const double* qa, const double* qb) {
+                                 const double* qa, const double* qb, const LawState* st = nullptr) {
   const Vec2 t{ig.n.y, -ig.n.x};
   double e = 0.0;
   for (int p = 0; p < rule.n; ++p) {
     const GapJet jet = gap_jet(ig, rule.xi[p], qa, qb);
-    e += rule.w[p] * law.energy(dot(ig.n, jet.g), dot(t, jet.g));
+    e += rule.w[p] * law.energy(dot(ig.n, jet.g), dot(t, jet.g), state_at(st, p));
   }
   return ig.scale * e;
 }
@@ -91,7 +95,8 @@ TOUGH_HD double interface_energy(const Law& law, const InterfaceGeometry& ig, co
 /// Energy and its gradient with respect to (q_a, q_b), written to grad[6].
 template <class Law>
 TOUGH_HD double interface_gradient(const Law& law, const InterfaceGeometry& ig, const core::GaussRule& rule,
-                                   const double* qa, const double* qb, double* grad) {
+                                   const double* qa, const double* qb, double* grad,
+                                   const LawState* st = nullptr) {
   const Vec2 t{ig.n.y, -ig.n.x};
   double e = 0.0;
   for (int i = 0; i < 6; ++i) grad[i] = 0.0;
@@ -99,10 +104,11 @@ TOUGH_HD double interface_gradient(const Law& law, const InterfaceGeometry& ig, 
     const GapJet jet = gap_jet(ig, rule.xi[p], qa, qb);
     const double dn = dot(ig.n, jet.g), dt = dot(t, jet.g);
     double tn = 0.0, tt = 0.0;
-    law.traction(dn, dt, tn, tt);
+    const LawState sp = state_at(st, p);
+    law.traction(dn, dt, sp, tn, tt);
     const Vec2 T = tn * ig.n + tt * t;
     const double w = rule.w[p] * ig.scale;
-    e += w * law.energy(dn, dt);
+    e += w * law.energy(dn, dt, sp);
     for (int i = 0; i < 6; ++i) grad[i] += w * dot(T, jet.dg[i]);
   }
   return e;
@@ -112,15 +118,17 @@ TOUGH_HD double interface_gradient(const Law& law, const InterfaceGeometry& ig, 
 /// times the curvature of the rotation kinematics (zero in the reference state).
 template <class Law>
 TOUGH_HD void interface_hessian(const Law& law, const InterfaceGeometry& ig, const core::GaussRule& rule,
-                                const double* qa, const double* qb, double* H) {
+                                const double* qa, const double* qb, double* H,
+                                const LawState* st = nullptr) {
   const Vec2 t{ig.n.y, -ig.n.x};
   for (int i = 0; i < 36; ++i) H[i] = 0.0;
   for (int p = 0; p < rule.n; ++p) {
     const GapJet k = gap_jet(ig, rule.xi[p], qa, qb);
     const double dn = dot(ig.n, k.g), dt = dot(t, k.g);
     double tn, tt, cnn, cnt, ctt;
-    law.traction(dn, dt, tn, tt);
-    law.tangent(dn, dt, cnn, cnt, ctt);
+    const LawState sp = state_at(st, p);
+    law.traction(dn, dt, sp, tn, tt);
+    law.tangent(dn, dt, sp, cnn, cnt, ctt);
     const double w = rule.w[p] * ig.scale;
     double gn[6], gt[6];
     for (int i = 0; i < 6; ++i) {
@@ -145,6 +153,17 @@ TOUGH_HD void interface_hessian(const Law& law, const InterfaceGeometry& ig, con
         H[6 * i + j] += w * dot(T, gij);
       }
     }
+  }
+}
+
+/// Opening and sliding (dn, dt) at every Gauss point, written to dn[rule.n], dt[rule.n].
+TOUGH_HD inline void interface_gaps(const InterfaceGeometry& ig, const core::GaussRule& rule, const double* qa,
+                                    const double* qb, double* dn, double* dt) {
+  const Vec2 t{ig.n.y, -ig.n.x};
+  for (int p = 0; p < rule.n; ++p) {
+    const GapJet jet = gap_jet(ig, rule.xi[p], qa, qb);
+    dn[p] = dot(ig.n, jet.g);
+    dt[p] = dot(t, jet.g);
   }
 }
 

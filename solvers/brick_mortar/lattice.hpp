@@ -14,6 +14,7 @@ struct Architecture {
   double bed_thickness = 0.0;    ///< h, mortar between rows
   double head_thickness = 0.0;   ///< t1, mortar between bricks of one row
   double overlap = 0.5;          ///< s in (0, 1): row j is shifted by s (L + t1) (j mod 2)
+  int segments = 1;              ///< n_s rigid segments per brick; 1 is the rigid brick, > 1 elastic bricks
 
   double period() const { return brick_length + head_thickness; }
   double row_pitch() const { return brick_thickness + bed_thickness; }
@@ -21,17 +22,23 @@ struct Architecture {
   std::string check() const;
 };
 
-/// Bricks as rigid particles, reference configuration. Degrees of freedom (u, v, theta) per brick are
-/// numbered 3 i + {0, 1, 2}.
+/// The particles of the lattice, reference configuration: rigid bricks, or the n_s rigid segments of
+/// each elastic brick. Degrees of freedom (u, v, theta) per particle are numbered 3 i + {0, 1, 2}.
+/// (The arrays keep the name "bricks": with n_s = 1 a particle is a brick.)
 struct Bricks {
   std::vector<double> cx, cy;      ///< reference centre
-  std::vector<double> length;      ///< along x (partial bricks are shorter than L)
+  std::vector<double> length;      ///< along x (partial bricks are shorter than L; a segment is 1/n_s of its brick)
   std::vector<double> thickness;   ///< along y
   std::vector<int> row;            ///< row index, 0 at the bottom
+  std::vector<int> parent;         ///< index of the brick this particle belongs to (itself when n_s = 1)
   std::size_t size() const { return cx.size(); }
 };
 
-enum class JointKind : std::uint8_t { bed = 0, head = 1 };
+/// Bed and head joints are mortar; a link is the elastic section joining two segments of one brick.
+enum class JointKind : std::uint8_t { bed = 0, head = 1, link = 2 };
+
+/// Law slots of an interface: 0 bed mortar, 1 head mortar, higher slots for user-placed weak interfaces.
+inline constexpr int kBedLaw = 0, kHeadLaw = 1, kMaxLaws = 8;
 
 /// Mortar interfaces. Interface k joins brick a[k] to brick b[k]; its material points on each brick are
 /// linear in the Gauss coordinate xi in [-1, 1] between the arms r?0 (xi = -1) and r?1 (xi = +1),
@@ -45,6 +52,7 @@ struct Interfaces {
   std::vector<double> nx, ny;                      ///< reference normal, a -> b
   std::vector<double> x0, y0, x1, y1;              ///< mid-plane segment of the joint (for crack placement and maps)
   std::vector<std::uint8_t> intact;                ///< 1 intact, 0 removed (pre-crack)
+  std::vector<std::uint8_t> law;                   ///< law slot (kBedLaw, kHeadLaw, or a defect's slot)
   std::size_t size() const { return a.size(); }
   std::size_t count_intact() const;
 };
@@ -54,6 +62,7 @@ struct BrickLattice {
   double width = 0.0;   ///< specimen extent in x
   double height = 0.0;  ///< actual extent in y: rows t + (rows - 1) h
   int rows = 0;
+  int num_bricks = 0;   ///< whole or partial bricks (particles / n_s)
   Bricks bricks;
   Interfaces interfaces;
 };
@@ -69,5 +78,13 @@ BrickLattice build_running_bond(const Architecture& arch, double width, double h
 /// Removes the bed-joint interfaces on the bed line above row `line_row` whose centre lies at x < tip_x.
 /// Returns the crack length actually cut: the largest x of a removed interface (0 if none).
 double cut_bed_joint_crack(BrickLattice& lattice, int line_row, double tip_x);
+
+/// Defects: removes the given bricks (all their segments and interfaces) and renumbers the rest.
+/// Throws std::invalid_argument on an index out of range.
+void remove_bricks(BrickLattice& lattice, const std::vector<int>& bricks);
+
+/// Defects: puts the intact mortar interfaces whose mid-point lies in the axis-aligned box into law slot
+/// `slot` (2 .. kMaxLaws - 1), e.g. a weaker mortar. Returns how many interfaces changed.
+int assign_law_in_box(BrickLattice& lattice, double x0, double y0, double x1, double y1, int slot);
 
 }  // namespace toughness::brick_mortar

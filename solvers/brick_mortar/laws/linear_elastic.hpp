@@ -1,6 +1,14 @@
 #pragma once
 // Linear-elastic mortar: psi = (1/2) (k_n dn^2 + k_t dt^2) per unit interface area (PHYSICS.md section 1).
-// The exemplar law: copy this file to add a mortar law.
+// The exemplar law: copy this file to add a mortar law. A law is a small copyable struct whose TOUGH_HD
+// members take the opening dn, the sliding dt and the Gauss point's frozen history (law_state.hpp):
+//   energy      incremental potential per unit area (stored energy plus dissipation so far)
+//   traction    (d psi / d dn, d psi / d dt)
+//   tangent     second derivatives (nn, nt, tt)
+//   updated     the history after a converged step ending at (dn, dt)
+//   damage      0 intact .. 1 completely failed (a failure event when it reaches 1)
+//   dissipated  energy per unit area dissipated up to this history
+#include "brick_mortar/laws/law_state.hpp"
 #include "core/exec.hpp"
 
 namespace toughness::brick_mortar {
@@ -8,6 +16,8 @@ namespace toughness::brick_mortar {
 struct LinearElasticMortar {
   double k_n = 0.0;  ///< normal stiffness per unit area, M_m / h  [Pa/m]
   double k_t = 0.0;  ///< shear stiffness per unit area, G_m / h   [Pa/m]
+
+  static constexpr bool has_history = false;
 
   /// From the mortar's Young's modulus E, Poisson's ratio nu and joint thickness h. The joint is a thin
   /// layer confined by the bricks, so its normal stiffness uses the constrained (P-wave) modulus
@@ -18,20 +28,24 @@ struct LinearElasticMortar {
     return {M / h, G / h};
   }
 
-  TOUGH_HD double energy(double dn, double dt) const { return 0.5 * (k_n * dn * dn + k_t * dt * dt); }
+  TOUGH_HD double energy(double dn, double dt, const LawState& = {}) const {
+    return 0.5 * (k_n * dn * dn + k_t * dt * dt);
+  }
 
-  /// Traction (d psi / d dn, d psi / d dt).
-  TOUGH_HD void traction(double dn, double dt, double& tn, double& tt) const {
+  TOUGH_HD void traction(double dn, double dt, const LawState&, double& tn, double& tt) const {
     tn = k_n * dn;
     tt = k_t * dt;
   }
 
-  /// Tangent d^2 psi / d(dn, dt)^2 as (nn, nt, tt).
-  TOUGH_HD void tangent(double /*dn*/, double /*dt*/, double& cnn, double& cnt, double& ctt) const {
+  TOUGH_HD void tangent(double, double, const LawState&, double& cnn, double& cnt, double& ctt) const {
     cnn = k_n;
     cnt = 0.0;
     ctt = k_t;
   }
+
+  TOUGH_HD LawState updated(double, double, const LawState& s) const { return s; }
+  TOUGH_HD double damage(const LawState&) const { return 0.0; }
+  TOUGH_HD double dissipated(const LawState&) const { return 0.0; }
 };
 
 }  // namespace toughness::brick_mortar

@@ -1,0 +1,163 @@
+#include "brick_mortar/homogenize.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+namespace toughness::brick_mortar {
+
+namespace {
+
+struct CellInterface {
+  int a, b;
+  bool link;
+  const LinearElasticMortar* law;
+  InterfaceGeometry geo;
+};
+
+}  // namespace
+
+Homogenized homogenize(const Architecture& arch, const LinearElasticMortar& bed, const LinearElasticMortar& head,
+                       BrickElasticity brick, int gauss_points) {
+  if (const auto msg = arch.check(); !msg.empty()) throw std::invalid_argument(msg);
+  const core::GaussRule rule = core::gauss_legendre(gauss_points), link_rule = core::gauss_legendre(2);
+  if (rule.n == 0) throw std::invalid_argument("unsupported Gauss order (1 to 5 points are supported)");
+  const int ns = arch.segments;
+  if (ns > 1 && !(brick.axial_modulus > 0.0 && brick.shear_modulus > 0.0))
+    throw std::invalid_argument("elastic bricks (more than one segment) need the brick's Young's modulus");
+  const double L = arch.brick_length, t = arch.brick_thickness;
+  const double P = arch.period(), pitch = arch.row_pitch(), ls = L / ns, ht = 0.5 * t;
+  // particles: row r, segment m
+  const int N = 2 * ns;
+  std::vector<double> X(static_cast<std::size_t>(N)), Y(static_cast<std::size_t>(N));
+  for (int r = 0; r < 2; ++r)
+    for (int m = 0; m < ns; ++m) {
+      X[static_cast<std::size_t>(r * ns + m)] = r * arch.overlap * P + (m + 0.5) * ls;
+      Y[static_cast<std::size_t>(r * ns + m)] = r * pitch + ht;
+    }
+  const LinearElasticMortar link_law{brick.axial_modulus, brick.shear_modulus};
+  std::vector<CellInterface> F;
+  auto id = [&](int r, int m) { return r * ns + m; };
+  for (int r = 0; r < 2; ++r) {
+    for (int m = 0; m + 1 < ns; ++m) {  // links: d0 = (ls, 0), section at the common face
+      InterfaceGeometry g{{ls, 0.0}, {0.5 * ls, -ht}, {0.5 * ls, ht}, {-0.5 * ls, -ht}, {-0.5 * ls, ht}, {1.0, 0.0},
+                          0.5 * t / ls};
+      F.push_back({id(r, m), id(r, m + 1), true, &link_law, g});
+    }
+    // head joint: last segment to the first segment of the next brick (image shifted by P)
+    const int a = id(r, ns - 1), b = id(r, 0);
+    const double dx = X[static_cast<std::size_t>(b)] + P - X[static_cast<std::size_t>(a)];
+    InterfaceGeometry g{{dx, 0.0}, {0.5 * ls, -ht}, {0.5 * ls, ht}, {-0.5 * ls, -ht}, {-0.5 * ls, ht}, {1.0, 0.0},
+                        0.5 * t};
+    F.push_back({a, b, false, &head, g});
+  }
+  // bed joints: row 0 segments against row 1 segments above (dy = pitch) and row 1 against row 0's
+  // image one cell up (dy = pitch as well), over x shifts of whole periods
+  for (int r = 0; r < 2; ++r) {
+    for (int m = 0; m < ns; ++m) {
+      for (int m2 = 0; m2 < ns; ++m2) {
+        const int a = id(r, m), b = id(1 - r, m2);
+        const double xa = X[static_cast<std::size_t>(a)], xb0 = X[static_cast<std::size_t>(b)];
+        for (int k = -3; k <= 3; ++k) {
+          const double xb = xb0 + k * P;
+          const double x0 = std::max(xa - 0.5 * ls, xb - 0.5 * ls), x1 = std::min(xa + 0.5 * ls, xb + 0.5 * ls);
+          if (x1 - x0 <= 1e-9 * L) continue;
+          InterfaceGeometry g{{xb - xa, pitch}, {x0 - xa, ht}, {x1 - xa, ht}, {x0 - xb, -ht}, {x1 - xb, -ht},
+                              {0.0, 1.0}, 0.5 * (x1 - x0)};
+          F.push_back({a, b, false, &bed, g});
+        }
+      }
+    }
+  }
+  // assemble [w (3N); e (3)]
+  const int nw = 3 * N, nt = nw + 3;
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(nt, nt);
+  const double zero[3] = {0.0, 0.0, 0.0};
+  for (const auto& f : F) {
+    double H[36];
+    interface_hessian(*f.law, f.geo, f.link ? link_rule : rule, zero, zero, H);
+    // element dofs -> global: rows 0..2 -> w_a, rows 3..5 -> w_b + A e
+    Eigen::Matrix<double, 6, Eigen::Dynamic> T = Eigen::MatrixXd::Zero(6, nt);
+    for (int i = 0; i < 3; ++i) {
+      T(i, 3 * f.a + i) = 1.0;
+      T(3 + i, 3 * f.b + i) = 1.0;
+    }
+    const double dx = f.geo.d0.x, dy = f.geo.d0.y;
+    T(3, nw + 0) = dx;        // u_b += e11 dx + (gamma/2) dy
+    T(3, nw + 2) = 0.5 * dy;
+    T(4, nw + 1) = dy;        // v_b += (gamma/2) dx + e22 dy
+    T(4, nw + 2) = 0.5 * dx;
+    const Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>> He(H);
+    K += T.transpose() * He * T;
+  }
+  // pin the translation of particle 0 (the only zero-energy modes of the periodic cell)
+  std::vector<int> keep;
+  for (int i = 0; i < nw; ++i)
+    if (i != 0 && i != 1) keep.push_back(i);
+  const int nk = static_cast<int>(keep.size());
+  Eigen::MatrixXd Kww(nk, nk), Kwe(nk, 3);
+  for (int i = 0; i < nk; ++i) {
+    for (int j = 0; j < nk; ++j) Kww(i, j) = K(keep[static_cast<std::size_t>(i)], keep[static_cast<std::size_t>(j)]);
+    for (int j = 0; j < 3; ++j) Kwe(i, j) = K(keep[static_cast<std::size_t>(i)], nw + j);
+  }
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(Kww);
+  if (ldlt.info() != Eigen::Success) throw std::runtime_error("periodic cell stiffness is singular");
+  const Eigen::Matrix3d C = (K.block(nw, nw, 3, 3) - Kwe.transpose() * ldlt.solve(Kwe)) / (P * 2.0 * pitch);
+  Homogenized out;
+  out.stiffness = 0.5 * (C + C.transpose());
+  out.compliance = out.stiffness.inverse();
+  const auto& S = out.compliance;
+  out.a11 = S(0, 0);
+  out.a22 = S(1, 1);
+  out.a12 = S(0, 1);
+  out.a66 = S(2, 2);
+  out.a16 = S(0, 2);
+  out.a26 = S(1, 2);
+  out.E1 = 1.0 / out.a11;
+  out.E2 = 1.0 / out.a22;
+  out.G12 = 1.0 / out.a66;
+  out.nu12 = -out.a12 / out.a11;
+  out.particles = N;
+  out.interfaces = static_cast<int>(F.size());
+  return out;
+}
+
+Homogenized rotate(const Homogenized& h, double angle) {
+  // strain transformation (engineering shear) for axes rotated by angle: e' = Te e
+  const double c = std::cos(angle), s = std::sin(angle);
+  Eigen::Matrix3d Te;
+  Te << c * c, s * s, c * s, s * s, c * c, -c * s, -2 * c * s, 2 * c * s, c * c - s * s;
+  // energy invariance: C' = Te^-T C Te^-1
+  const Eigen::Matrix3d Ti = Te.inverse();
+  Homogenized r = h;
+  r.stiffness = Ti.transpose() * h.stiffness * Ti;
+  r.compliance = r.stiffness.inverse();
+  const auto& S = r.compliance;
+  r.a11 = S(0, 0);
+  r.a22 = S(1, 1);
+  r.a12 = S(0, 1);
+  r.a66 = S(2, 2);
+  r.a16 = S(0, 2);
+  r.a26 = S(1, 2);
+  r.E1 = 1.0 / r.a11;
+  r.E2 = 1.0 / r.a22;
+  r.G12 = 1.0 / r.a66;
+  r.nu12 = -r.a12 / r.a11;
+  return r;
+}
+
+double shear_lag_modulus(const Architecture& a, double E_n, double G_m, double E_b) {
+  const double L = a.brick_length, t = a.brick_thickness, h = a.bed_thickness, t1 = a.head_thickness, s = a.overlap;
+  const double phi = t / (t + h), k1 = E_n * L / (E_b * t1), k2 = L * std::sqrt(G_m / (E_b * t * h));
+  const double D = std::cosh(k2) - std::cosh((2.0 * s - 1.0) * k2);
+  return phi * E_b * (2.0 * k1 * std::sinh(k2) + k2 * D) / (2.0 * (1.0 + k1) * std::sinh(k2) + k2 * D);
+}
+
+double shear_lag_rigid_modulus(const Architecture& a, double E_n, double G_m) {
+  const double L = a.brick_length, t = a.brick_thickness, h = a.bed_thickness, t1 = a.head_thickness, s = a.overlap;
+  return t / (t + h) * (E_n * L / t1 + G_m * L * L * s * (1.0 - s) / (t * h));
+}
+
+}  // namespace toughness::brick_mortar

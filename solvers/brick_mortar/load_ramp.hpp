@@ -1,0 +1,210 @@
+#pragma once
+// Displacement-controlled load ramp with adaptive steps (PHYSICS.md section 1, "Loading and solution").
+// The prescribed DOFs move as lambda * unit_values; at every converged step the history is committed and
+// the ramp records load factor, reaction, load-point displacement, stored and dissipated energy, and
+// every interface that failed completely (with the load factor). Step control:
+//  - a step whose minimiser does not converge is retried with half the increment;
+//  - the step in which the first interface fails is bisected until its increment is below
+//    event_resolution * lambda, so the initiation load is located to that relative accuracy;
+//  - a step whose reaction falls by more than jump_tolerance of the peak is bisected; if it still falls
+//    at the smallest increment the equilibrium path has no continuation under displacement control (a
+//    snap-back or snap-through): the ramp records an instability event with the reactions before and
+//    after the jump and goes on, instead of hiding the jump.
+// After a commit that changes the potential (a discrete failure), the step is re-equilibrated at the same
+// load factor until no new interface fails.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "brick_mortar/assembly.hpp"
+#include "brick_mortar/monte_carlo.hpp"
+#include "core/minimize.hpp"
+
+namespace toughness::brick_mortar {
+
+enum class Minimizer { newton, fire, monte_carlo };
+
+inline const char* minimizer_name(Minimizer m) {
+  return m == Minimizer::newton ? "newton" : m == Minimizer::fire ? "fire" : "monte_carlo";
+}
+
+struct LoadPattern {
+  std::vector<int> dofs;                 ///< prescribed DOFs
+  std::vector<double> unit_values;       ///< their values at lambda = 1
+  std::vector<double> reaction_weights;  ///< load P = sum w_i (dE/dq)_i over the prescribed DOFs
+  double unit_displacement = 1.0;        ///< load-point displacement at lambda = 1
+};
+
+enum class StopAt { lambda_max, first_failure, load_drop };
+
+struct RampOptions {
+  double lambda_max = 1.0;
+  double d_lambda = 0.02, d_lambda_min = 1e-5, d_lambda_max = 0.1;
+  StopAt stop = StopAt::lambda_max;
+  double drop_fraction = 0.5;      ///< load_drop: stop once P < drop_fraction * peak after the peak
+  double event_resolution = 1e-3;  ///< relative accuracy of the first failure's load factor
+  double jump_tolerance = 0.2;     ///< relative reaction drop in one step that triggers bisection
+  int max_steps = 100000;
+  Minimizer minimizer = Minimizer::newton;
+  core::MinimizeOptions minimize{};
+  core::FireOptions fire{};
+  MonteCarloOptions monte_carlo{};
+};
+
+struct RampStep {
+  double lambda = 0.0, displacement = 0.0, reaction = 0.0, stored = 0.0, dissipated = 0.0;
+  int iterations = 0;      ///< minimiser iterations of this step
+  int failed_total = 0;    ///< interfaces failed completely so far
+};
+
+struct FailureEvent {
+  int interface = -1;  ///< lattice interface index
+  int step = -1;       ///< index into RampResult::steps
+  double lambda = 0.0;
+};
+
+struct InstabilityEvent {
+  int step = -1;
+  double lambda = 0.0, reaction_before = 0.0, reaction_after = 0.0;
+};
+
+struct RampResult {
+  std::vector<RampStep> steps;
+  std::vector<FailureEvent> failures;
+  std::vector<InstabilityEvent> instabilities;
+  int first_failure_step = -1;
+  int peak_step = 0;
+  bool completed = false;   ///< reached the stop condition
+  std::string message;
+  long long iterations = 0, factorizations = 0, energy_evaluations = 0;
+  double seconds = 0.0, seconds_factorizing = 0.0;
+  std::vector<double> q;    ///< final configuration
+};
+
+template <class Law>
+core::MinimizeStats minimize(const BrickSystem<Law>& sys, const core::FixedDofs& fx, std::vector<double>& q,
+                             const RampOptions& o) {
+  switch (o.minimizer) {
+    case Minimizer::fire: return core::fire(sys, fx, q, o.minimize, o.fire);
+    case Minimizer::monte_carlo: return monte_carlo(sys, fx, q, o.minimize, o.monte_carlo);
+    default: return core::newton(sys, fx, q, o.minimize);
+  }
+}
+
+/// Runs the ramp on sys (whose history it advances). `start` is the initial configuration (zeros if empty).
+template <class Law>
+RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const RampOptions& o,
+                         std::vector<double> start = {}) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RampResult R;
+  const std::size_t n = sys.num_dofs();
+  const core::FixedDofs fx = core::FixedDofs::from_list(n, load.dofs);
+  std::vector<double> q = start.empty() ? std::vector<double>(n, 0.0) : std::move(start);
+  std::vector<double> q_prev = q, g(n);
+  double lambda = 0.0, lambda_prev = 0.0, dl = o.d_lambda, peak = 0.0;
+  auto reaction_at = [&](const std::vector<double>& x) {
+    sys.gradient(x.data(), g.data());
+    double P = 0.0;
+    for (std::size_t i = 0; i < load.dofs.size(); ++i) P += load.reaction_weights[i] * g[static_cast<std::size_t>(load.dofs[i])];
+    return P;
+  };
+  auto account = [&](const core::MinimizeStats& s) {
+    R.iterations += s.iterations;
+    R.factorizations += s.factorizations;
+    R.energy_evaluations += s.energy_evaluations;
+    R.seconds_factorizing += s.seconds_factorizing;
+  };
+  {
+    const auto split = sys.energy_split(q.data());
+    R.steps.push_back({0.0, 0.0, reaction_at(q), split.stored, split.dissipated, 0, 0});
+  }
+  int failed_total = 0;
+  while (lambda < o.lambda_max * (1.0 - 1e-12) && static_cast<int>(R.steps.size()) <= o.max_steps) {
+    const double lt = std::min(lambda + dl, o.lambda_max);
+    const auto saved_state = sys.state();
+    std::vector<double> x = q;
+    // predictor: secant extrapolation of the last increment
+    if (lambda > lambda_prev)
+      for (std::size_t i = 0; i < n; ++i) x[i] = q[i] + (lt - lambda) / (lambda - lambda_prev) * (q[i] - q_prev[i]);
+    for (std::size_t i = 0; i < load.dofs.size(); ++i) x[static_cast<std::size_t>(load.dofs[i])] = lt * load.unit_values[i];
+    auto stats = minimize(sys, fx, x, o);
+    account(stats);
+    int step_iterations = stats.iterations;
+    bool ok = stats.converged;
+    std::vector<int> events;
+    // commit, re-equilibrating while discrete failures change the potential
+    for (int cascade = 0; ok && cascade < 1000; ++cascade) {
+      const auto e = sys.commit(x.data());
+      if (e.empty()) break;
+      events.insert(events.end(), e.begin(), e.end());
+      stats = minimize(sys, fx, x, o);
+      account(stats);
+      step_iterations += stats.iterations;
+      ok = stats.converged;
+    }
+    auto retry = [&](const char* why) {
+      sys.set_state(saved_state);
+      if (dl <= o.d_lambda_min * (1.0 + 1e-9)) {
+        R.message = std::string(why) + " at the smallest load increment (lambda = " + std::to_string(lt) + ")";
+        return false;
+      }
+      dl = std::max(0.5 * dl, o.d_lambda_min);
+      return true;
+    };
+    if (!ok) {
+      if (retry(("minimiser did not converge: " + stats.message).c_str())) continue;
+      break;
+    }
+    if (!events.empty() && R.first_failure_step < 0 && dl > o.event_resolution * lt && dl > o.d_lambda_min * (1.0 + 1e-9)) {
+      sys.set_state(saved_state);
+      dl = std::max(0.5 * dl, o.d_lambda_min);
+      continue;
+    }
+    const double P = reaction_at(x);
+    const double P_before = R.steps.back().reaction;
+    const bool jump = peak > 0.0 && (P_before - P) > o.jump_tolerance * peak;
+    if (jump && dl > o.d_lambda_min * (1.0 + 1e-9)) {
+      sys.set_state(saved_state);
+      dl = std::max(0.5 * dl, o.d_lambda_min);
+      continue;
+    }
+    // accept
+    const int step = static_cast<int>(R.steps.size());
+    if (jump) R.instabilities.push_back({step, lt, P_before, P});
+    failed_total += static_cast<int>(events.size());
+    for (int k : events) R.failures.push_back({sys.lattice_interface(static_cast<std::size_t>(k)), step, lt});
+    if (!events.empty() && R.first_failure_step < 0) R.first_failure_step = step;
+    const auto split = sys.energy_split(x.data());
+    R.steps.push_back({lt, lt * load.unit_displacement, P, split.stored, split.dissipated, step_iterations, failed_total});
+    if (std::fabs(P) > peak) {
+      peak = std::fabs(P);
+      R.peak_step = step;
+    }
+    q_prev.swap(q);
+    q.swap(x);
+    lambda_prev = lambda;
+    lambda = lt;
+    if (step_iterations <= 8 && events.empty()) dl = std::min(1.5 * dl, o.d_lambda_max);
+    if (o.stop == StopAt::first_failure && R.first_failure_step >= 0) {
+      R.completed = true;
+      break;
+    }
+    if (o.stop == StopAt::load_drop && R.peak_step < step && std::fabs(P) < o.drop_fraction * peak) {
+      R.completed = true;
+      break;
+    }
+  }
+  if (lambda >= o.lambda_max * (1.0 - 1e-12)) R.completed = o.stop == StopAt::lambda_max || R.completed;
+  if (!R.completed && R.message.empty()) {
+    R.message = o.stop == StopAt::first_failure ? "no interface failed up to the largest load factor"
+                                                : "stop condition not reached";
+  }
+  R.q = std::move(q);
+  R.seconds = core::detail::seconds_since(t0);
+  return R;
+}
+
+}  // namespace toughness::brick_mortar

@@ -1,0 +1,286 @@
+#pragma once
+// Gradient-based minimisers of a smooth energy with prescribed (fixed) degrees of freedom: Newton with a
+// backtracking line search and a shifted-Hessian safeguard, and FIRE 2.0. Both talk to a Problem:
+//   std::size_t size() const;
+//   double energy(const double* x) const;
+//   double gradient(const double* x, double* g) const;          // returns the energy
+//   Eigen::SparseMatrix<double> hessian(const double* x) const; // fixed pattern
+//   void hessian_values(const double* x, Eigen::SparseMatrix<double>& K) const;
+// Convergence (the same test for every minimiser, so they can be compared at equal accuracy): the largest
+// out-of-balance force on a free DOF is at most `force_tolerance` times the largest force on a fixed DOF
+// (the reaction), or the energy reached `target_energy` when one is given.
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/sparse_cholesky.hpp"
+
+namespace toughness::core {
+
+struct MinimizeOptions {
+  double force_tolerance = 1e-8;  ///< relative out-of-balance force, see file comment
+  int max_iterations = 100;
+  double target_energy = -std::numeric_limits<double>::infinity();  ///< stop once E <= this (benchmarks)
+  double max_seconds = std::numeric_limits<double>::infinity();
+  CholeskyBackend cholesky = CholeskyBackend::automatic;  ///< Newton only
+};
+
+struct MinimizeStats {
+  bool converged = false;
+  int iterations = 0;
+  int factorizations = 0;
+  int shifted = 0;           ///< Newton iterations whose tangent was not positive definite
+  long long energy_evaluations = 0;  ///< full-energy (or full-gradient) evaluations
+  double energy = 0.0;
+  double residual = 0.0;     ///< max |g| over free DOFs
+  double reaction = 0.0;     ///< max |g| over fixed DOFs
+  double seconds = 0.0;
+  double seconds_factorizing = 0.0;
+  std::string message;
+};
+
+/// Which DOFs are fixed (value prescribed in x before the call).
+struct FixedDofs {
+  std::vector<std::uint8_t> fixed;  ///< size n, 1 where fixed
+  static FixedDofs from_list(std::size_t n, const std::vector<int>& dofs) {
+    FixedDofs f;
+    f.fixed.assign(n, 0);
+    for (int d : dofs) f.fixed[static_cast<std::size_t>(d)] = 1;
+    return f;
+  }
+};
+
+namespace detail {
+
+inline void residuals(const std::vector<double>& g, const FixedDofs& fx, double& free_max, double& fixed_max) {
+  free_max = 0.0;
+  fixed_max = 0.0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const double a = std::fabs(g[i]);
+    if (fx.fixed[i])
+      fixed_max = std::max(fixed_max, a);
+    else
+      free_max = std::max(free_max, a);
+  }
+}
+
+inline bool converged(double free_max, double fixed_max, double tol) {
+  return free_max <= tol * std::max(fixed_max, std::numeric_limits<double>::min());
+}
+
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace detail
+
+/// Newton's method on the free DOFs. Each iteration factorises the tangent with the fixed rows and
+/// columns replaced by the identity; when it is not positive definite (softening), the free block is
+/// shifted by mu I, mu growing by 10x from 1e-8 of the mean diagonal, which turns the step toward steepest
+/// descent until the factorisation succeeds. A backtracking (Armijo) line search on the energy follows.
+template <class Problem>
+MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>& x, const MinimizeOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  MinimizeStats st;
+  const std::size_t n = P.size();
+  std::vector<double> g(n), trial(n), gt(n);
+  Eigen::SparseMatrix<double> K = P.hessian(x.data());
+  // value slots in fixed rows or columns, and diagonal slots
+  std::vector<int> fixed_slots, diag_slots(n, -1);
+  for (int c = 0; c < K.outerSize(); ++c)
+    for (int p = K.outerIndexPtr()[c]; p < K.outerIndexPtr()[c + 1]; ++p) {
+      const int r = K.innerIndexPtr()[p];
+      if (fx.fixed[static_cast<std::size_t>(r)] || fx.fixed[static_cast<std::size_t>(c)]) fixed_slots.push_back(p);
+      if (r == c) diag_slots[static_cast<std::size_t>(c)] = p;
+    }
+  SparseCholesky chol(opt.cholesky);
+  double E = P.gradient(x.data(), g.data());
+  ++st.energy_evaluations;
+  for (;;) {
+    double rf, rc;
+    detail::residuals(g, fx, rf, rc);
+    st.energy = E;
+    st.residual = rf;
+    st.reaction = rc;
+    if (detail::converged(rf, rc, opt.force_tolerance) || E <= opt.target_energy) {
+      st.converged = true;
+      break;
+    }
+    if (st.iterations >= opt.max_iterations) {
+      st.message = "Newton reached the iteration limit";
+      break;
+    }
+    if (detail::seconds_since(t0) > opt.max_seconds) {
+      st.message = "Newton reached the time limit";
+      break;
+    }
+    ++st.iterations;
+    if (st.iterations > 1) P.hessian_values(x.data(), K);
+    double* val = K.valuePtr();
+    for (int p : fixed_slots) val[p] = 0.0;
+    double mean_diag = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (fx.fixed[i]) val[diag_slots[i]] = 1.0;
+      else mean_diag += std::fabs(val[diag_slots[i]]);
+    }
+    mean_diag = std::max(mean_diag / static_cast<double>(n), std::numeric_limits<double>::min());
+    const auto tf = std::chrono::steady_clock::now();
+    bool ok = chol.factorize(K);
+    ++st.factorizations;
+    double mu = 0.0;
+    if (!ok) ++st.shifted;
+    for (int attempt = 0; !ok && attempt < 16; ++attempt) {
+      const double next = (mu == 0.0 ? 1e-8 : 10.0) * (mu == 0.0 ? mean_diag : mu);
+      for (std::size_t i = 0; i < n; ++i)
+        if (!fx.fixed[i]) val[diag_slots[i]] += next - mu;
+      mu = next;
+      ok = chol.factorize(K);
+      ++st.factorizations;
+    }
+    st.seconds_factorizing += detail::seconds_since(tf);
+    if (!ok) {
+      st.message = "tangent could not be made positive definite";
+      break;
+    }
+    Eigen::VectorXd rhs(static_cast<Eigen::Index>(n));
+    for (std::size_t i = 0; i < n; ++i) rhs[static_cast<Eigen::Index>(i)] = fx.fixed[i] ? 0.0 : -g[i];
+    const Eigen::VectorXd p = chol.solve(rhs);
+    double slope = 0.0;
+    for (std::size_t i = 0; i < n; ++i) slope += g[i] * p[static_cast<Eigen::Index>(i)];
+    if (!(slope < 0.0)) {
+      st.message = "Newton direction is not a descent direction";
+      break;
+    }
+    double alpha = 1.0, Et = 0.0;
+    bool accepted = false;
+    for (int bt = 0; bt < 40; ++bt) {
+      for (std::size_t i = 0; i < n; ++i) trial[i] = x[i] + alpha * p[static_cast<Eigen::Index>(i)];
+      Et = P.gradient(trial.data(), gt.data());
+      ++st.energy_evaluations;
+      if (std::isfinite(Et) && Et <= E + 1e-4 * alpha * slope) {
+        accepted = true;
+        break;
+      }
+      alpha *= 0.5;
+    }
+    if (!accepted) {
+      // At round-off level the energy cannot decrease any more; accept the full step if it reduced the
+      // residual (the energy test is then meaningless), else stop.
+      double rft, rct;
+      for (std::size_t i = 0; i < n; ++i) trial[i] = x[i] + p[static_cast<Eigen::Index>(i)];
+      Et = P.gradient(trial.data(), gt.data());
+      ++st.energy_evaluations;
+      detail::residuals(gt, fx, rft, rct);
+      if (!(rft < rf) || std::fabs(Et - E) > 1e-12 * std::fabs(E) + 1e-300) {
+        st.message = "line search failed";
+        break;
+      }
+    }
+    x.swap(trial);
+    g.swap(gt);
+    E = Et;
+  }
+  st.seconds = detail::seconds_since(t0);
+  return st;
+}
+
+struct FireOptions {
+  double dt_start = 0.1, dt_max = 1.0, dt_min = 1e-4;  ///< in units where the mass is the tangent diagonal
+  int n_delay = 5;
+  double f_inc = 1.1, f_dec = 0.5, alpha_start = 0.1, f_alpha = 0.99;
+  int check_every = 10;  ///< convergence is tested every this many steps
+};
+
+/// FIRE 2.0 (Guenole et al. 2020, semi-implicit Euler, "half step back" on uphill motion) with a
+/// diagonal mass equal to the tangent's diagonal at the start, so that every DOF (translations and
+/// rotations, stiff and soft joints) moves on the same time scale. `iterations` counts MD steps.
+template <class Problem>
+MinimizeStats fire(const Problem& P, const FixedDofs& fx, std::vector<double>& x, const MinimizeOptions& opt,
+                   const FireOptions& fo = {}) {
+  const auto t0 = std::chrono::steady_clock::now();
+  MinimizeStats st;
+  const std::size_t n = P.size();
+  std::vector<double> g(n), v(n, 0.0), inv_sqrt_m(n, 0.0);
+  {
+    const Eigen::SparseMatrix<double> K = P.hessian(x.data());
+    const Eigen::VectorXd d = K.diagonal();
+    double mean = 0.0;
+    for (std::size_t i = 0; i < n; ++i) mean += std::fabs(d[static_cast<Eigen::Index>(i)]);
+    mean /= static_cast<double>(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double m = std::max(std::fabs(d[static_cast<Eigen::Index>(i)]), 1e-6 * mean);
+      inv_sqrt_m[i] = fx.fixed[i] ? 0.0 : 1.0 / std::sqrt(m);
+    }
+  }
+  double dt = fo.dt_start, alpha = fo.alpha_start;
+  int n_pos = 0;
+  double E = P.gradient(x.data(), g.data());
+  ++st.energy_evaluations;
+  for (;;) {
+    if (st.iterations % fo.check_every == 0) {
+      double rf, rc;
+      detail::residuals(g, fx, rf, rc);
+      st.energy = E;
+      st.residual = rf;
+      st.reaction = rc;
+      if (detail::converged(rf, rc, opt.force_tolerance) || E <= opt.target_energy) {
+        st.converged = true;
+        break;
+      }
+      if (st.iterations >= opt.max_iterations) {
+        st.message = "FIRE reached the step limit";
+        break;
+      }
+      if (detail::seconds_since(t0) > opt.max_seconds) {
+        st.message = "FIRE reached the time limit";
+        break;
+      }
+    }
+    ++st.iterations;
+    // scaled force f = -g / sqrt(m); power P = f . v
+    double power = 0.0, fnorm2 = 0.0, vnorm2 = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double f = -g[i] * inv_sqrt_m[i];
+      power += f * v[i];
+      fnorm2 += f * f;
+      vnorm2 += v[i] * v[i];
+    }
+    if (power > 0.0) {
+      if (++n_pos > fo.n_delay) {
+        dt = std::min(dt * fo.f_inc, fo.dt_max);
+        alpha *= fo.f_alpha;
+      }
+    } else {
+      n_pos = 0;
+      dt = std::max(dt * fo.f_dec, fo.dt_min);
+      alpha = fo.alpha_start;
+      for (std::size_t i = 0; i < n; ++i) {
+        x[i] -= 0.5 * dt * v[i] * inv_sqrt_m[i];
+        v[i] = 0.0;
+      }
+      vnorm2 = 0.0;
+    }
+    // semi-implicit Euler: v += dt f, mix, x += dt v
+    vnorm2 = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      v[i] += dt * (-g[i] * inv_sqrt_m[i]);
+      vnorm2 += v[i] * v[i];
+    }
+    if (fnorm2 > 0.0) {
+      const double mix = alpha * std::sqrt(vnorm2 / fnorm2);
+      for (std::size_t i = 0; i < n; ++i) v[i] = (1.0 - alpha) * v[i] + mix * (-g[i] * inv_sqrt_m[i]);
+    }
+    for (std::size_t i = 0; i < n; ++i) x[i] += dt * v[i] * inv_sqrt_m[i];
+    E = P.gradient(x.data(), g.data());
+    ++st.energy_evaluations;
+  }
+  st.seconds = detail::seconds_since(t0);
+  return st;
+}
+
+}  // namespace toughness::core

@@ -1,0 +1,70 @@
+#include "core/sparse_cholesky.hpp"
+
+#include <Eigen/SparseCholesky>
+#include <stdexcept>
+
+#if defined(TOUGHNESS_HAVE_CHOLMOD)
+#include <Eigen/CholmodSupport>
+#endif
+
+namespace toughness::core {
+
+bool cholmod_available() {
+#if defined(TOUGHNESS_HAVE_CHOLMOD)
+  return true;
+#else
+  return false;
+#endif
+}
+
+struct SparseCholesky::Impl {
+  bool use_cholmod = false;
+  Eigen::Index analysed_size = -1;
+  Eigen::Index analysed_nnz = -1;
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> eigen;
+#if defined(TOUGHNESS_HAVE_CHOLMOD)
+  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> cholmod;
+#endif
+};
+
+SparseCholesky::SparseCholesky(CholeskyBackend backend) : impl_(std::make_unique<Impl>()) {
+  if (backend == CholeskyBackend::cholmod && !cholmod_available())
+    throw std::invalid_argument("this build has no CHOLMOD (install libsuitesparse-dev and reconfigure)");
+  impl_->use_cholmod = backend == CholeskyBackend::cholmod || (backend == CholeskyBackend::automatic && cholmod_available());
+#if defined(TOUGHNESS_HAVE_CHOLMOD)
+  impl_->cholmod.cholmod().print = 0;  // an indefinite tangent is an expected outcome, reported by info()
+#endif
+}
+SparseCholesky::~SparseCholesky() = default;
+SparseCholesky::SparseCholesky(SparseCholesky&&) noexcept = default;
+SparseCholesky& SparseCholesky::operator=(SparseCholesky&&) noexcept = default;
+
+bool SparseCholesky::factorize(const Eigen::SparseMatrix<double>& K) {
+  Impl& m = *impl_;
+  const bool fresh = K.rows() != m.analysed_size || K.nonZeros() != m.analysed_nnz;
+#if defined(TOUGHNESS_HAVE_CHOLMOD)
+  if (m.use_cholmod) {
+    if (fresh) m.cholmod.analyzePattern(K);
+    m.cholmod.factorize(K);
+    m.analysed_size = K.rows();
+    m.analysed_nnz = K.nonZeros();
+    return m.cholmod.info() == Eigen::Success;
+  }
+#endif
+  if (fresh) m.eigen.analyzePattern(K);
+  m.eigen.factorize(K);
+  m.analysed_size = K.rows();
+  m.analysed_nnz = K.nonZeros();
+  return m.eigen.info() == Eigen::Success;
+}
+
+Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& b) const {
+#if defined(TOUGHNESS_HAVE_CHOLMOD)
+  if (impl_->use_cholmod) return impl_->cholmod.solve(b);
+#endif
+  return impl_->eigen.solve(b);
+}
+
+std::string SparseCholesky::name() const { return impl_->use_cholmod ? "cholmod-supernodal" : "eigen-simplicial"; }
+
+}  // namespace toughness::core

@@ -1,0 +1,37 @@
+#pragma once
+// Sparse Cholesky factorisation of a symmetric positive definite matrix with a fixed pattern: the
+// symbolic analysis (fill-reducing ordering) runs once, each factorize() after that is numeric only.
+// Backends: Eigen's SimplicialLLT (AMD ordering; always there) and CHOLMOD's supernodal LLT (METIS/AMD,
+// BLAS level 3; used when the build found CHOLMOD). `automatic` picks CHOLMOD when available.
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <memory>
+#include <string>
+
+namespace toughness::core {
+
+enum class CholeskyBackend { automatic, eigen, cholmod };
+
+/// True when this build links CHOLMOD.
+bool cholmod_available();
+
+class SparseCholesky {
+ public:
+  explicit SparseCholesky(CholeskyBackend backend = CholeskyBackend::automatic);
+  ~SparseCholesky();
+  SparseCholesky(SparseCholesky&&) noexcept;
+  SparseCholesky& operator=(SparseCholesky&&) noexcept;
+
+  /// Factorises K (full or lower storage; the lower triangle is read). Returns false when K is not
+  /// positive definite. The pattern is analysed on the first call and whenever its size changes.
+  bool factorize(const Eigen::SparseMatrix<double>& K);
+  /// Solves K x = b with the last successful factorisation.
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
+  std::string name() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace toughness::core

@@ -5,13 +5,14 @@ add_executable(unit_tests
   unit/test_result_store.cpp
   unit/test_interface_kernel.cpp
   unit/test_exec.cpp
-  unit/test_parameter_space.cpp)
+  unit/test_parameter_space.cpp
+  unit/test_cohesive_laws.cpp)
 target_link_libraries(unit_tests PRIVATE toughness::studies toughness::calibration GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE TOUGHNESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 toughness_warnings(unit_tests)
 gtest_discover_tests(unit_tests TEST_PREFIX "unit." PROPERTIES LABELS unit)
 
-add_executable(verification_tests verification/test_lattice_fracture.cpp verification/test_homogenize.cpp)
+add_executable(verification_tests verification/test_lattice_fracture.cpp verification/test_homogenize.cpp verification/test_brick_solvers.cpp)
 target_link_libraries(verification_tests PRIVATE toughness::studies GTest::gtest_main)
 toughness_warnings(verification_tests)
 gtest_discover_tests(verification_tests TEST_PREFIX "verification." PROPERTIES LABELS verification)

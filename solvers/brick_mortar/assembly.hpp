@@ -87,8 +87,9 @@ class BrickSystem {
   double gradient(const double* q, double* grad) const;
   /// Sparse Hessian d^2E/dq^2 (full symmetric storage, same pattern on every call).
   Eigen::SparseMatrix<double> hessian(const double* q) const;
-  /// Fills the values of K (which must come from hessian()) in place: no allocation, no sorting.
-  void hessian_values(const double* q, Eigen::SparseMatrix<double>& K) const;
+  /// Fills the values of K (which must come from hessian()) in place: no allocation, no sorting. With
+  /// `secant`, softening Gauss points contribute their secant stiffness instead of the tangent.
+  void hessian_values(const double* q, Eigen::SparseMatrix<double>& K, bool secant = false) const;
   /// Energy of each active interface.
   std::vector<double> interface_energies(const double* q) const;
   /// Energy of each active interface in the linearised problem, q_e^T H_e(0) q_e / 2: the split of a

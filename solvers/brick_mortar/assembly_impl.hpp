@@ -189,7 +189,7 @@ Eigen::SparseMatrix<double> BrickSystem<Law>::hessian(const double* q) const {
 }
 
 template <class Law>
-void BrickSystem<Law>::hessian_values(const double* q, Eigen::SparseMatrix<double>& K) const {
+void BrickSystem<Law>::hessian_values(const double* q, Eigen::SparseMatrix<double>& K, bool secant) const {
   thread_local std::vector<double> h;
   h.resize(36 * a_.size());
   double* ph = h.data();
@@ -199,7 +199,7 @@ void BrickSystem<Law>::hessian_values(const double* q, Eigen::SparseMatrix<doubl
     if (is_link(k))
       interface_hessian(link_law_, geometry(k), link_rule_, qa, qb, ph + 36 * k);
     else
-      interface_hessian(laws_.of(law_[k]), geometry(k), rule_, qa, qb, ph + 36 * k, state_of(k));
+      interface_hessian(laws_.of(law_[k]), geometry(k), rule_, qa, qb, ph + 36 * k, state_of(k), secant);
   });
   double* val = K.valuePtr();
   // Each particle owns its three columns; it gathers its incident interfaces' blocks in incidence order.

@@ -5,7 +5,7 @@
 // Kinematics with exact rigid rotation. For a material point pair at Gauss coordinate xi, brick a's point
 // sits at arm r_a(xi) from its centre and brick b's at r_b(xi). With DOFs q = (u_a, v_a, th_a, u_b, v_b, th_b)
 //   D(q) = (c_b - c_a) + (u_b - u_a) + R(th_b) r_b - R(th_a) r_a        (deformed vector across the joint)
-//   g(q) = R(phi) D - D0,   phi = -(th_a + th_b) / 2,   D0 = D(0)
+//   g(q) = R(phi) D - D0,   phi = -(th_a + th_b) / 2,   D0 = D(0)  (evaluated as (R - I) D0 + R (D - D0))
 // g is the joint's gap measured in the frame co-rotated with the mean rotation, so any rigid motion of the
 // pair gives g = 0 exactly (D = R(th) D0 when th_a = th_b = th). Opening dn = n.g, sliding dt = t.g with
 // the reference normal n and tangent t = (n_y, -n_x).
@@ -52,9 +52,15 @@ TOUGH_HD inline GapJet gap_jet(const InterfaceGeometry& ig, double xi, const dou
   GapJet k;
   k.Rra = Rot2::of(qa[2]) * ra;
   k.Rrb = Rot2::of(qb[2]) * rb;
-  k.D = ig.d0 + Vec2{qb[0] - qa[0], qb[1] - qa[1]} + k.Rrb - k.Rra;
-  k.R = Rot2::of(-0.5 * (qa[2] + qb[2]));
-  k.g = k.R * k.D - (ig.d0 + rb - ra);
+  // D = D0 + inner with the reference gap D0 = d0 + rb - ra; g = R D - D0 = (R - I) D0 + R inner. Each
+  // term is small and computed without cancelling against the (much longer) centre distance d0, so the
+  // gap, and with it the out-of-balance force, has full relative precision.
+  const double phi = -0.5 * (qa[2] + qb[2]);
+  const Vec2 D0 = ig.d0 + rb - ra;
+  const Vec2 inner = Vec2{qb[0] - qa[0], qb[1] - qa[1]} + core::Rot2MinusI::of(qb[2]) * rb - core::Rot2MinusI::of(qa[2]) * ra;
+  k.D = D0 + inner;
+  k.R = Rot2::of(phi);
+  k.g = core::Rot2MinusI::of(phi) * D0 + k.R * inner;
   const Vec2 half_RJD = 0.5 * (k.R * core::perp(k.D));
   k.dg[0] = k.R * Vec2{-1.0, 0.0};
   k.dg[1] = k.R * Vec2{0.0, -1.0};
@@ -115,11 +121,12 @@ TOUGH_HD double interface_gradient(const Law& law, const InterfaceGeometry& ig, 
 }
 
 /// Hessian with respect to (q_a, q_b), row-major into H[36]: the law's tangent term plus the traction
-/// times the curvature of the rotation kinematics (zero in the reference state).
+/// times the curvature of the rotation kinematics (zero in the reference state). With `secant` the law's
+/// secant_tangent replaces its tangent (a positive semi-definite approximation for softening points).
 template <class Law>
 TOUGH_HD void interface_hessian(const Law& law, const InterfaceGeometry& ig, const core::GaussRule& rule,
                                 const double* qa, const double* qb, double* H,
-                                const LawState* st = nullptr) {
+                                const LawState* st = nullptr, bool secant = false) {
   const Vec2 t{ig.n.y, -ig.n.x};
   for (int i = 0; i < 36; ++i) H[i] = 0.0;
   for (int p = 0; p < rule.n; ++p) {
@@ -128,7 +135,10 @@ TOUGH_HD void interface_hessian(const Law& law, const InterfaceGeometry& ig, con
     double tn, tt, cnn, cnt, ctt;
     const LawState sp = state_at(st, p);
     law.traction(dn, dt, sp, tn, tt);
-    law.tangent(dn, dt, sp, cnn, cnt, ctt);
+    if (secant)
+      law.secant_tangent(dn, dt, sp, cnn, cnt, ctt);
+    else
+      law.tangent(dn, dt, sp, cnn, cnt, ctt);
     const double w = rule.w[p] * ig.scale;
     double gn[6], gt[6];
     for (int i = 0; i < 6; ++i) {

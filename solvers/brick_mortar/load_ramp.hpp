@@ -49,7 +49,8 @@ struct RampOptions {
   double jump_tolerance = 0.2;     ///< relative reaction drop in one step that triggers bisection
   int max_steps = 100000;
   Minimizer minimizer = Minimizer::newton;
-  core::MinimizeOptions minimize{};
+  core::MinimizeOptions minimize{1e-6, 40};
+  int fire_fallback_steps = 20000;  ///< FIRE steps per rescue of a stalled Newton solve
   core::FireOptions fire{};
   MonteCarloOptions monte_carlo{};
 };
@@ -84,14 +85,36 @@ struct RampResult {
   std::vector<double> q;    ///< final configuration
 };
 
+/// One equilibrium solve with the chosen minimiser. Newton stalls at saddle points of a softening
+/// problem (an unstable equilibrium: zero force, indefinite tangent, the energy still going down along a
+/// negative-curvature direction). Then FIRE takes over from Newton's last iterate (its inertia rolls off
+/// the saddle toward the minimum the system jumps to) and Newton polishes the result.
 template <class Law>
 core::MinimizeStats minimize(const BrickSystem<Law>& sys, const core::FixedDofs& fx, std::vector<double>& q,
-                             const RampOptions& o) {
+                             const RampOptions& o, core::NewtonWorkspace* ws = nullptr) {
   switch (o.minimizer) {
     case Minimizer::fire: return core::fire(sys, fx, q, o.minimize, o.fire);
     case Minimizer::monte_carlo: return monte_carlo(sys, fx, q, o.minimize, o.monte_carlo);
-    default: return core::newton(sys, fx, q, o.minimize);
+    default: break;
   }
+  auto s = core::newton(sys, fx, q, o.minimize, ws);
+  for (int round = 0; !s.converged && round < 4; ++round) {
+    core::MinimizeOptions fo = o.minimize;
+    fo.force_tolerance = std::max(1e-4, o.minimize.force_tolerance);
+    fo.max_iterations = o.fire_fallback_steps;
+    const auto f = core::fire(sys, fx, q, fo, o.fire);
+    const auto n = core::newton(sys, fx, q, o.minimize, ws);
+    s.iterations += f.iterations + n.iterations;
+    s.factorizations += n.factorizations;
+    s.energy_evaluations += f.energy_evaluations + n.energy_evaluations;
+    s.seconds_factorizing += n.seconds_factorizing;
+    s.shifted += n.shifted;
+    s.converged = n.converged;
+    s.energy = n.energy;
+    s.residual = n.residual;
+    s.message = n.message;
+  }
+  return s;
 }
 
 /// Runs the ramp on sys (whose history it advances). `start` is the initial configuration (zeros if empty).
@@ -102,9 +125,10 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
   RampResult R;
   const std::size_t n = sys.num_dofs();
   const core::FixedDofs fx = core::FixedDofs::from_list(n, load.dofs);
+  core::NewtonWorkspace workspace(o.minimize.cholesky);
   std::vector<double> q = start.empty() ? std::vector<double>(n, 0.0) : std::move(start);
   std::vector<double> q_prev = q, g(n);
-  double lambda = 0.0, lambda_prev = 0.0, dl = o.d_lambda, peak = 0.0;
+  double lambda = 0.0, lambda_prev = 0.0, dl = o.d_lambda, peak = 0.0, peak_force = 0.0;
   auto reaction_at = [&](const std::vector<double>& x) {
     sys.gradient(x.data(), g.data());
     double P = 0.0;
@@ -130,7 +154,9 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     if (lambda > lambda_prev)
       for (std::size_t i = 0; i < n; ++i) x[i] = q[i] + (lt - lambda) / (lambda - lambda_prev) * (q[i] - q_prev[i]);
     for (std::size_t i = 0; i < load.dofs.size(); ++i) x[static_cast<std::size_t>(load.dofs[i])] = lt * load.unit_values[i];
-    auto stats = minimize(sys, fx, x, o);
+    RampOptions ostep = o;
+    ostep.minimize.force_scale = std::max(o.minimize.force_scale, peak_force);
+    auto stats = minimize(sys, fx, x, ostep, &workspace);
     account(stats);
     int step_iterations = stats.iterations;
     bool ok = stats.converged;
@@ -140,7 +166,7 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
       const auto e = sys.commit(x.data());
       if (e.empty()) break;
       events.insert(events.end(), e.begin(), e.end());
-      stats = minimize(sys, fx, x, o);
+      stats = minimize(sys, fx, x, ostep, &workspace);
       account(stats);
       step_iterations += stats.iterations;
       ok = stats.converged;
@@ -179,6 +205,7 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     if (!events.empty() && R.first_failure_step < 0) R.first_failure_step = step;
     const auto split = sys.energy_split(x.data());
     R.steps.push_back({lt, lt * load.unit_displacement, P, split.stored, split.dissipated, step_iterations, failed_total});
+    for (double v : g) peak_force = std::max(peak_force, std::fabs(v));  // g: gradient at x (reaction_at)
     if (std::fabs(P) > peak) {
       peak = std::fabs(P);
       R.peak_step = step;

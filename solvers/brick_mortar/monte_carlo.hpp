@@ -113,7 +113,7 @@ core::MinimizeStats monte_carlo(const BrickSystem<Law>& sys, const core::FixedDo
       st.energy = E;
       st.residual = rf;
       st.reaction = rc;
-      if (core::detail::converged(rf, rc, opt.force_tolerance) || E <= opt.target_energy) {
+      if (core::detail::converged(rf, rc, opt.force_tolerance, opt.force_scale) || E <= opt.target_energy) {
         st.converged = true;
         break;
       }

@@ -5,7 +5,8 @@
 //   double energy(const double* x) const;
 //   double gradient(const double* x, double* g) const;          // returns the energy
 //   Eigen::SparseMatrix<double> hessian(const double* x) const; // fixed pattern
-//   void hessian_values(const double* x, Eigen::SparseMatrix<double>& K) const;
+//   void hessian_values(const double* x, Eigen::SparseMatrix<double>& K, bool secant) const;
+//                                           // secant: a positive semi-definite stand-in where it softens
 // Convergence (the same test for every minimiser, so they can be compared at equal accuracy): the largest
 // out-of-balance force on a free DOF is at most `force_tolerance` times the largest force on a fixed DOF
 // (the reaction), or the energy reached `target_energy` when one is given.
@@ -13,6 +14,8 @@
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -28,6 +31,9 @@ struct MinimizeOptions {
   double target_energy = -std::numeric_limits<double>::infinity();  ///< stop once E <= this (benchmarks)
   double max_seconds = std::numeric_limits<double>::infinity();
   CholeskyBackend cholesky = CholeskyBackend::automatic;  ///< Newton only
+  /// Floor of the force scale in the convergence test (a load ramp passes its peak reaction, so that the
+  /// test stays meaningful when the reaction falls to zero after complete separation).
+  double force_scale = 0.0;
 };
 
 struct MinimizeStats {
@@ -69,8 +75,8 @@ inline void residuals(const std::vector<double>& g, const FixedDofs& fx, double&
   }
 }
 
-inline bool converged(double free_max, double fixed_max, double tol) {
-  return free_max <= tol * std::max(fixed_max, std::numeric_limits<double>::min());
+inline bool converged(double free_max, double fixed_max, double tol, double floor = 0.0) {
+  return free_max <= tol * std::max({fixed_max, floor, std::numeric_limits<double>::min()});
 }
 
 inline double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -79,35 +85,57 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace detail
 
+/// Factorisation and matrix storage that Newton keeps between calls on one problem (a load ramp calls
+/// it at every step): the fill-reducing analysis runs once.
+struct NewtonWorkspace {
+  SparseCholesky chol;
+  Eigen::SparseMatrix<double> K;
+  std::vector<int> fixed_slots, diag_slots;
+  std::vector<std::uint8_t> fixed;  ///< the mask the slots were made for
+  double last_mu = 0.0;
+  explicit NewtonWorkspace(CholeskyBackend b = CholeskyBackend::automatic) : chol(b) {}
+};
+
 /// Newton's method on the free DOFs. Each iteration factorises the tangent with the fixed rows and
-/// columns replaced by the identity; when it is not positive definite (softening), the free block is
-/// shifted by mu I, mu growing by 10x from 1e-8 of the mean diagonal, which turns the step toward steepest
-/// descent until the factorisation succeeds. A backtracking (Armijo) line search on the energy follows.
+/// columns replaced by the identity. When the tangent is not positive definite (softening), the free
+/// block is shifted by mu I (Levenberg-Marquardt; mu starts at a tenth of the last successful shift and
+/// grows 10x per failed factorisation), and a direction of negative curvature is taken from three
+/// inverse iterations with the shifted factor: an unstable equilibrium (a saddle, where the force is zero
+/// but the energy still falls) is left along that direction by an expanding line search instead of being
+/// crept away from. Otherwise a backtracking (Armijo) line search follows the Newton step.
 template <class Problem>
-MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>& x, const MinimizeOptions& opt) {
+MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>& x, const MinimizeOptions& opt,
+                     NewtonWorkspace* workspace = nullptr) {
   const auto t0 = std::chrono::steady_clock::now();
   MinimizeStats st;
   const std::size_t n = P.size();
   std::vector<double> g(n), trial(n), gt(n);
-  Eigen::SparseMatrix<double> K = P.hessian(x.data());
-  // value slots in fixed rows or columns, and diagonal slots
-  std::vector<int> fixed_slots, diag_slots(n, -1);
-  for (int c = 0; c < K.outerSize(); ++c)
-    for (int p = K.outerIndexPtr()[c]; p < K.outerIndexPtr()[c + 1]; ++p) {
-      const int r = K.innerIndexPtr()[p];
-      if (fx.fixed[static_cast<std::size_t>(r)] || fx.fixed[static_cast<std::size_t>(c)]) fixed_slots.push_back(p);
-      if (r == c) diag_slots[static_cast<std::size_t>(c)] = p;
-    }
-  SparseCholesky chol(opt.cholesky);
+  NewtonWorkspace local(opt.cholesky);
+  NewtonWorkspace& ws = workspace ? *workspace : local;
+  if (ws.K.rows() != static_cast<Eigen::Index>(n) || ws.fixed != fx.fixed) {
+    ws.K = P.hessian(x.data());
+    ws.fixed = fx.fixed;
+    ws.fixed_slots.clear();
+    ws.diag_slots.assign(n, -1);
+    for (int c = 0; c < ws.K.outerSize(); ++c)
+      for (int p = ws.K.outerIndexPtr()[c]; p < ws.K.outerIndexPtr()[c + 1]; ++p) {
+        const int r = ws.K.innerIndexPtr()[p];
+        if (fx.fixed[static_cast<std::size_t>(r)] || fx.fixed[static_cast<std::size_t>(c)]) ws.fixed_slots.push_back(p);
+        if (r == c) ws.diag_slots[static_cast<std::size_t>(c)] = p;
+      }
+  }
+  Eigen::SparseMatrix<double>& K = ws.K;
+  SparseCholesky& chol = ws.chol;
   double E = P.gradient(x.data(), g.data());
   ++st.energy_evaluations;
+  const auto N = static_cast<Eigen::Index>(n);
   for (;;) {
     double rf, rc;
     detail::residuals(g, fx, rf, rc);
     st.energy = E;
     st.residual = rf;
     st.reaction = rc;
-    if (detail::converged(rf, rc, opt.force_tolerance) || E <= opt.target_energy) {
+    if (detail::converged(rf, rc, opt.force_tolerance, opt.force_scale) || E <= opt.target_energy) {
       st.converged = true;
       break;
     }
@@ -120,34 +148,92 @@ MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>&
       break;
     }
     ++st.iterations;
-    if (st.iterations > 1) P.hessian_values(x.data(), K);
-    double* val = K.valuePtr();
-    for (int p : fixed_slots) val[p] = 0.0;
-    double mean_diag = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (fx.fixed[i]) val[diag_slots[i]] = 1.0;
-      else mean_diag += std::fabs(val[diag_slots[i]]);
-    }
-    mean_diag = std::max(mean_diag / static_cast<double>(n), std::numeric_limits<double>::min());
     const auto tf = std::chrono::steady_clock::now();
+    double* val = K.valuePtr();
+    P.hessian_values(x.data(), K, false);
+    for (int p : ws.fixed_slots) val[p] = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (fx.fixed[i]) val[ws.diag_slots[i]] = 1.0;
     bool ok = chol.factorize(K);
     ++st.factorizations;
     double mu = 0.0;
-    if (!ok) ++st.shifted;
-    for (int attempt = 0; !ok && attempt < 16; ++attempt) {
-      const double next = (mu == 0.0 ? 1e-8 : 10.0) * (mu == 0.0 ? mean_diag : mu);
+    if (!ok) {
+      ++st.shifted;
+      double mean_diag = 0.0;
       for (std::size_t i = 0; i < n; ++i)
-        if (!fx.fixed[i]) val[diag_slots[i]] += next - mu;
-      mu = next;
-      ok = chol.factorize(K);
-      ++st.factorizations;
+        if (!fx.fixed[i]) mean_diag += std::fabs(val[ws.diag_slots[i]]);
+      mean_diag = std::max(mean_diag / static_cast<double>(n), std::numeric_limits<double>::min());
+      double next = std::max(ws.last_mu * 0.1, 1e-8 * mean_diag);
+      for (int attempt = 0; !ok && attempt < 24; ++attempt) {
+        for (std::size_t i = 0; i < n; ++i)
+          if (!fx.fixed[i]) val[ws.diag_slots[i]] += next - mu;
+        mu = next;
+        ok = chol.factorize(K);
+        ++st.factorizations;
+        next = 10.0 * mu;
+      }
+      if (ok) ws.last_mu = mu;
+    } else {
+      ws.last_mu *= 0.1;
     }
     st.seconds_factorizing += detail::seconds_since(tf);
     if (!ok) {
       st.message = "tangent could not be made positive definite";
       break;
     }
-    Eigen::VectorXd rhs(static_cast<Eigen::Index>(n));
+    if (mu > 0.0) {
+      // negative curvature: z from inverse iteration with the shifted factor, curvature z^T (K - mu I) z
+      Eigen::VectorXd z(N);
+      for (Eigen::Index i = 0; i < N; ++i)
+        z[i] = fx.fixed[static_cast<std::size_t>(i)] ? 0.0 : std::sin(12.9898 * static_cast<double>(i + 1));
+      for (int it = 0; it < 3; ++it) {
+        z = chol.solve(z);
+        for (Eigen::Index i = 0; i < N; ++i)
+          if (fx.fixed[static_cast<std::size_t>(i)]) z[i] = 0.0;
+        const double m = z.lpNorm<Eigen::Infinity>();
+        if (!(m > 0.0)) break;
+        z /= m;
+      }
+      const Eigen::VectorXd Kz = K * z;
+      const double curvature = z.dot(Kz) - mu * z.squaredNorm();
+      if (std::getenv("TOUGHNESS_DEBUG_NEWTON"))
+        std::fprintf(stderr, "newton it %d curvature %.3e zKz %.3e mu|z|^2 %.3e\n", st.iterations, curvature, z.dot(Kz), mu * z.squaredNorm());
+      if (curvature < 0.0) {
+        double gz = 0.0;
+        for (std::size_t i = 0; i < n; ++i) gz += g[i] * z[static_cast<Eigen::Index>(i)];
+        const double sign = gz > 0.0 ? -1.0 : 1.0;
+        // first trial where the quadratic model's decrease equals the slope term's, then expand/backtrack
+        double alpha = std::max(2.0 * std::fabs(gz) / -curvature, 1e-6 * std::sqrt(2.0 * std::fabs(E) / -curvature));
+        double best_alpha = 0.0, best_E = E;
+        auto try_alpha = [&](double a) {
+          for (std::size_t i = 0; i < n; ++i) trial[i] = x[i] + sign * a * z[static_cast<Eigen::Index>(i)];
+          const double Et = P.energy(trial.data());
+          ++st.energy_evaluations;
+          return Et;
+        };
+        for (int it = 0; it < 60; ++it) {
+          const double Et = try_alpha(alpha);
+          if (std::isfinite(Et) && Et < best_E) {
+            best_E = Et;
+            best_alpha = alpha;
+            alpha *= 2.0;
+          } else if (best_alpha > 0.0) {
+            break;
+          } else {
+            alpha *= 0.25;
+          }
+        }
+        if (best_alpha > 0.0 && best_E < E - 1e-14 * std::fabs(E)) {
+          for (std::size_t i = 0; i < n; ++i) x[i] += sign * best_alpha * z[static_cast<Eigen::Index>(i)];
+          E = P.gradient(x.data(), g.data());
+          ++st.energy_evaluations;
+          if (std::getenv("TOUGHNESS_DEBUG_NEWTON"))
+            std::fprintf(stderr, "newton it %d negative curvature step, E %.15e\n", st.iterations, E);
+          continue;
+        }
+      }
+    }
+    Eigen::VectorXd rhs(N);
     for (std::size_t i = 0; i < n; ++i) rhs[static_cast<Eigen::Index>(i)] = fx.fixed[i] ? 0.0 : -g[i];
     const Eigen::VectorXd p = chol.solve(rhs);
     double slope = 0.0;
@@ -158,15 +244,28 @@ MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>&
     }
     double alpha = 1.0, Et = 0.0;
     bool accepted = false;
+    // When the whole step's predicted energy change is below the energy's round-off, the Armijo test
+    // only sees noise: the line search then asks for a smaller largest out-of-balance force instead.
+    const bool resolvable = -slope > 1e-12 * std::fabs(E);
     for (int bt = 0; bt < 40; ++bt) {
       for (std::size_t i = 0; i < n; ++i) trial[i] = x[i] + alpha * p[static_cast<Eigen::Index>(i)];
       Et = P.gradient(trial.data(), gt.data());
       ++st.energy_evaluations;
-      if (std::isfinite(Et) && Et <= E + 1e-4 * alpha * slope) {
-        accepted = true;
-        break;
+      if (resolvable) {
+        if (std::isfinite(Et) && Et <= E + 1e-4 * alpha * slope) {
+          accepted = true;
+          break;
+        }
+      } else {
+        double rft, rct;
+        detail::residuals(gt, fx, rft, rct);
+        if (std::isfinite(Et) && rft < rf) {
+          accepted = true;
+          break;
+        }
       }
       alpha *= 0.5;
+      if (!resolvable && bt >= 4) break;
     }
     if (!accepted) {
       // At round-off level the energy cannot decrease any more; accept the full step if it reduced the
@@ -181,6 +280,8 @@ MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>&
         break;
       }
     }
+    if (std::getenv("TOUGHNESS_DEBUG_NEWTON"))
+      std::fprintf(stderr, "newton it %d E %.15e res %.3e reac %.3e alpha %.3g mu %.3g shifted %d\n", st.iterations, Et, rf, rc, alpha, mu, st.shifted);
     x.swap(trial);
     g.swap(gt);
     E = Et;
@@ -228,7 +329,7 @@ MinimizeStats fire(const Problem& P, const FixedDofs& fx, std::vector<double>& x
       st.energy = E;
       st.residual = rf;
       st.reaction = rc;
-      if (detail::converged(rf, rc, opt.force_tolerance) || E <= opt.target_energy) {
+      if (detail::converged(rf, rc, opt.force_tolerance, opt.force_scale) || E <= opt.target_energy) {
         st.converged = true;
         break;
       }

@@ -26,4 +26,16 @@ struct Rot2 {
   TOUGH_HD Vec2 operator*(Vec2 v) const { return {c * v.x - s * v.y, s * v.x + c * v.y}; }
 };
 
+/// R(theta) - I, with cos(theta) - 1 = -2 sin^2(theta/2) so that small rotations keep full relative
+/// precision (no cancellation against the identity).
+struct Rot2MinusI {
+  double cm1 = 0.0;
+  double s = 0.0;
+  TOUGH_HD static Rot2MinusI of(double theta) {
+    const double h = std::sin(0.5 * theta);
+    return {-2.0 * h * h, std::sin(theta)};
+  }
+  TOUGH_HD Vec2 operator*(Vec2 v) const { return {cm1 * v.x - s * v.y, s * v.x + cm1 * v.y}; }
+};
+
 }  // namespace toughness::core

@@ -61,6 +61,10 @@ struct EppShearMortar {
     ctt = std::fabs(dt - s.a) <= tau_y / k_t ? k_t : 0.0;
   }
 
+  TOUGH_HD void secant_tangent(double dn, double dt, const LawState& s, double& cnn, double& cnt, double& ctt) const {
+    tangent(dn, dt, s, cnn, cnt, ctt);  // already positive semi-definite
+  }
+
   TOUGH_HD LawState updated(double dn, double dt, const LawState& s) const {
     if (s.c > 0.0) return s;
     LawState n = s;

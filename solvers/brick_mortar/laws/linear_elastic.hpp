@@ -5,6 +5,8 @@
 //   energy      incremental potential per unit area (stored energy plus dissipation so far)
 //   traction    (d psi / d dn, d psi / d dt)
 //   tangent     second derivatives (nn, nt, tt)
+//   secant_tangent  a positive semi-definite stand-in for the tangent (equal to it where the law does
+//               not soften), used by Newton when the true tangent is indefinite
 //   updated     the history after a converged step ending at (dn, dt)
 //   damage      0 intact .. 1 completely failed (a failure event when it reaches 1)
 //   dissipated  energy per unit area dissipated up to this history
@@ -41,6 +43,11 @@ struct LinearElasticMortar {
     cnn = k_n;
     cnt = 0.0;
     ctt = k_t;
+  }
+
+  /// A positive semi-definite stand-in for the tangent where the law softens (Newton's fallback).
+  TOUGH_HD void secant_tangent(double dn, double dt, const LawState& s, double& cnn, double& cnt, double& ctt) const {
+    tangent(dn, dt, s, cnn, cnt, ctt);
   }
 
   TOUGH_HD LawState updated(double, double, const LawState& s) const { return s; }

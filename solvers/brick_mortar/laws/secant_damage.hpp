@@ -63,6 +63,15 @@ struct SecantDamageLaw {
     ctt = S * beta2 + dS * beta2 * dt * dd_dt;
   }
 
+  /// The secant S(max(d, kappa)) in place of the softening tangent: positive semi-definite.
+  TOUGH_HD void secant_tangent(double dn, double dt, const LawState& s, double& cnn, double& cnt, double& ctt) const {
+    const double d = effective(dn, dt);
+    const double S = d > s.a ? secant(d) : secant(s.a);
+    cnn = dn > 0.0 ? S : env.k;
+    cnt = 0.0;
+    ctt = S * beta2;
+  }
+
   TOUGH_HD LawState updated(double dn, double dt, const LawState& s) const {
     LawState n = s;
     const double d = effective(dn, dt);

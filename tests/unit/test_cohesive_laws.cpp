@@ -1,0 +1,169 @@
+// Mortar laws with history: traction and tangent are the derivatives of the incremental potential (finite
+// differences on every branch), the potential is continuous across the loading/unloading switch, and the
+// lattice's gradient and Hessian stay consistent with partially and fully damaged Gauss points.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "brick_mortar/assembly.hpp"
+#include "brick_mortar/laws/bilinear_cohesive.hpp"
+#include "brick_mortar/laws/epp_shear.hpp"
+#include "brick_mortar/laws/exponential_cohesive.hpp"
+#include "brick_mortar/lattice.hpp"
+
+using namespace toughness;
+using namespace toughness::brick_mortar;
+
+namespace {
+
+const LinearElasticMortar kElastic = LinearElasticMortar::from_moduli(4e9, 0.3, 50e-9);
+constexpr double kStrength = 50e6, kGamma = 5.0;  // d0 = 0.46 nm, df = 200 nm
+
+template <class Law>
+void expect_consistent(const Law& law, double dn, double dt, const LawState& s, double scale) {
+  const double h = 1e-6 * scale;
+  double tn, tt, cnn, cnt, ctt;
+  law.traction(dn, dt, s, tn, tt);
+  law.tangent(dn, dt, s, cnn, cnt, ctt);
+  const double fn = (law.energy(dn + h, dt, s) - law.energy(dn - h, dt, s)) / (2 * h);
+  const double ft = (law.energy(dn, dt + h, s) - law.energy(dn, dt - h, s)) / (2 * h);
+  const double tscale = std::fabs(tn) + std::fabs(tt) + law.energy(scale, 0, LawState{}) / scale;
+  EXPECT_NEAR(fn, tn, 1e-6 * tscale) << "dn " << dn << " dt " << dt << " kappa " << s.a;
+  EXPECT_NEAR(ft, tt, 1e-6 * tscale) << "dn " << dn << " dt " << dt << " kappa " << s.a;
+  double tnp, ttp, tnm, ttm;
+  law.traction(dn + h, dt, s, tnp, ttp);
+  law.traction(dn - h, dt, s, tnm, ttm);
+  const double kscale = std::fabs(cnn) + std::fabs(ctt) + 1e-3 * kElastic.k_n;
+  EXPECT_NEAR((tnp - tnm) / (2 * h), cnn, 1e-5 * kscale);
+  EXPECT_NEAR((ttp - ttm) / (2 * h), cnt, 1e-5 * kscale);
+  law.traction(dn, dt + h, s, tnp, ttp);
+  law.traction(dn, dt - h, s, tnm, ttm);
+  EXPECT_NEAR((tnp - tnm) / (2 * h), cnt, 1e-5 * kscale);
+  EXPECT_NEAR((ttp - ttm) / (2 * h), ctt, 1e-5 * kscale);
+}
+
+}  // namespace
+
+TEST(CohesiveLaws, BilinearDerivativesOnEveryBranch) {
+  const auto law = make_bilinear(kElastic, kStrength, kGamma);
+  const double d0 = law.env.d0, df = law.env.df;
+  ASSERT_GT(df, 10 * d0);
+  // (dn, dt, kappa): elastic, compression, loading-softening, unloading, mixed mode, fully failed
+  const double cases[][3] = {{0.3 * d0, 0.2 * d0, 0.0},       {-0.5 * d0, 0.3 * d0, 0.0},  {0.3 * df, 0.0, 0.1 * df},
+                             {0.2 * df, 0.1 * df, 0.5 * df},  {0.1 * df, 0.3 * df, 0.05 * df}, {1.2 * df, 0.2 * df, 1.1 * df},
+                             {-0.1 * df, 0.2 * df, 0.4 * df}, {0.6 * df, -0.2 * df, 0.2 * df}};
+  for (const auto& c : cases) expect_consistent(law, c[0], c[1], LawState{c[2], 0, 0}, d0);
+}
+
+TEST(CohesiveLaws, ExponentialDerivativesAndWork) {
+  const auto law = make_exponential(kElastic, kStrength, kGamma);
+  const double d = law.env.delta;
+  const double cases[][3] = {{0.3 * d, 0.1 * d, 0.0}, {2.0 * d, 0.5 * d, 0.5 * d}, {0.5 * d, 0.2 * d, 3.0 * d},
+                             {-0.2 * d, 0.1 * d, 0.0}};
+  for (const auto& c : cases) expect_consistent(law, c[0], c[1], LawState{c[2], 0, 0}, d);
+  EXPECT_NEAR(law.env.work(1e3 * d), kGamma, 1e-9 * kGamma);
+  double tn, tt;
+  law.traction(d, 0.0, LawState{}, tn, tt);
+  EXPECT_NEAR(tn, kStrength, 1e-9 * kStrength);  // peak traction at d = delta
+}
+
+TEST(CohesiveLaws, EppShearDerivativesAndYield) {
+  const auto law = make_epp_shear(kElastic, 20e6, 0.5, 50e-9);
+  const double ey = law.tau_y / law.k_t;
+  const double cases[][3] = {{0.1 * ey, 0.5 * ey, 0.0}, {0.1 * ey, 3.0 * ey, 0.0}, {-0.2 * ey, -4.0 * ey, -1.0 * ey},
+                             {0.0, 2.5 * ey, 2.0 * ey}};
+  for (const auto& c : cases) expect_consistent(law, c[0], c[1], LawState{c[2], 0, 0}, ey);
+  double tn, tt;
+  law.traction(0.0, 10 * ey, LawState{}, tn, tt);
+  EXPECT_DOUBLE_EQ(tt, law.tau_y);
+  // plastic flow: after a step to 5 e_y the slip is 4 e_y and the plastic work tau_y * 4 e_y
+  const LawState s = law.updated(0.0, 5 * ey, LawState{});
+  EXPECT_NEAR(s.a, 4 * ey, 1e-12 * ey);
+  EXPECT_NEAR(s.b, law.tau_y * 4 * ey, 1e-9 * law.tau_y * ey);
+  // failure at the failure strain: everything stored is released
+  const LawState f = law.updated(0.0, 1.01 * law.slip_f, s);
+  EXPECT_EQ(law.damage(f), 1.0);
+  law.traction(0.1 * ey, 0.0, f, tn, tt);
+  EXPECT_EQ(tn, 0.0);
+  law.traction(-0.1 * ey, 0.0, f, tn, tt);
+  EXPECT_LT(tn, 0.0);  // contact remains
+}
+
+// The incremental potential is continuous at d = kappa and the secant branch starts where loading stops:
+// pulling to d, committing, and evaluating at the same d gives the same energy and traction.
+TEST(CohesiveLaws, CommitLeavesTheEnergyAndTractionUnchanged) {
+  const auto law = make_bilinear(kElastic, kStrength, kGamma);
+  for (double f : {0.5, 2.0, 30.0, 200.0, 450.0}) {
+    const double dn = f * law.env.d0 * 0.8, dt = f * law.env.d0 * 0.4;
+    const LawState s0{};
+    const LawState s1 = law.updated(dn, dt, s0);
+    EXPECT_NEAR(law.energy(dn, dt, s0), law.energy(dn, dt, s1), 1e-12 * law.energy(dn, dt, s0));
+    double a, b, c, d;
+    law.traction(dn, dt, s0, a, b);
+    law.traction(dn, dt, s1, c, d);
+    EXPECT_NEAR(a, c, 1e-9 * (std::fabs(a) + 1.0));
+    EXPECT_NEAR(b, d, 1e-9 * (std::fabs(b) + 1.0));
+    // dissipated + stored = potential, stored = S d^2 / 2 >= 0
+    EXPECT_GE(law.energy(dn, dt, s1) - law.dissipated(s1), -1e-12);
+  }
+  EXPECT_EQ(law.damage(LawState{0.5 * law.env.d0, 0, 0}), 0.0);
+  EXPECT_EQ(law.damage(LawState{law.env.df, 0, 0}), 1.0);
+  EXPECT_NEAR(law.dissipated(LawState{2 * law.env.df, 0, 0}), kGamma, 1e-12 * kGamma);
+}
+
+TEST(CohesiveLaws, ParameterChecks) {
+  EXPECT_FALSE(check_bilinear(kElastic, 0.0, 1.0).empty());
+  EXPECT_FALSE(check_bilinear(kElastic, 1e6, -1.0).empty());
+  EXPECT_FALSE(check_bilinear(kElastic, 1e9, 1e-6).empty());  // elastic energy at the strength exceeds Gamma
+  EXPECT_TRUE(check_bilinear(kElastic, kStrength, kGamma).empty());
+  EXPECT_FALSE(check_epp_shear(0.0, 0.1).empty());
+  EXPECT_FALSE(check_exponential(1e6, 0.0).empty());
+}
+
+// Lattice-level patch tests with damage: the assembled gradient is the FD of the energy and the Hessian
+// the FD of the gradient, with a history in which some Gauss points are softened, some unloading and some
+// fully failed.
+TEST(CohesiveLaws, LatticeGradientAndHessianWithDamage) {
+  const Architecture arch{5e-6, 0.5e-6, 50e-9, 40e-9, 0.4};
+  const BrickLattice lat = build_running_bond(arch, 4.1 * arch.period(), 3 * arch.row_pitch());
+  const auto law = make_bilinear(kElastic, kStrength, kGamma);
+  const MortarLaws<BilinearCohesiveMortar> laws{law, make_bilinear(LinearElasticMortar::from_moduli(4e9, 0.3, 40e-9), kStrength, kGamma)};
+  BrickSystem<BilinearCohesiveMortar> sys(lat, laws, 2, 1.0);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::vector<LawState> st(sys.state().size());
+  for (auto& s : st) s.a = U(rng) < 0.2 ? 1.5 * law.env.df : U(rng) * 0.6 * law.env.df;
+  sys.set_state(st);
+  const double du = 0.3 * law.env.df;
+  std::vector<double> q(sys.num_dofs());
+  for (std::size_t i = 0; i < sys.num_bricks(); ++i) {
+    q[3 * i] = du * (U(rng) - 0.5);
+    q[3 * i + 1] = du * (U(rng) - 0.5);
+    q[3 * i + 2] = du / arch.brick_length * (U(rng) - 0.5);
+  }
+  std::vector<double> g(q.size()), gp(q.size()), gm(q.size());
+  sys.gradient(q.data(), g.data());
+  const auto K = sys.hessian(q.data());
+  const Eigen::MatrixXd Kd = Eigen::MatrixXd(K);
+  double gmax = 0, kmax = 0;
+  for (double v : g) gmax = std::max(gmax, std::fabs(v));
+  for (Eigen::Index i = 0; i < Kd.size(); ++i) kmax = std::max(kmax, std::fabs(Kd.data()[i]));
+  for (std::size_t j = 0; j < q.size(); ++j) {
+    const double h = (j % 3 == 2 ? 1e-7 * du / arch.brick_length : 1e-7 * du);
+    auto qp = q, qm = q;
+    qp[j] += h;
+    qm[j] -= h;
+    const double fd = (sys.energy(qp.data()) - sys.energy(qm.data())) / (2 * h);
+    const double sc = j % 3 == 2 ? arch.brick_length : 1.0;
+    EXPECT_NEAR(fd, g[j], 1e-5 * gmax * sc) << "dof " << j;
+    sys.gradient(qp.data(), gp.data());
+    sys.gradient(qm.data(), gm.data());
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      const double sci = (i % 3 == 2 ? arch.brick_length : 1.0) * sc;
+      EXPECT_NEAR((gp[i] - gm[i]) / (2 * h), Kd(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)), 1e-4 * kmax * sci)
+          << "entry " << i << "," << j;
+    }
+  }
+}

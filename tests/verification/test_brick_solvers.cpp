@@ -1,0 +1,313 @@
+// Minimisers and the load ramp of the brick-and-mortar model: a single interface pulled apart dissipates
+// exactly Gamma per unit area (and the external work balances stored + dissipated energy); Newton, FIRE
+// and Monte Carlo reach the same equilibrium energy; the ramp locates the first failure at the crack tip;
+// results do not depend on the thread count.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "brick_mortar/assembly.hpp"
+#include "brick_mortar/laws/bilinear_cohesive.hpp"
+#include "brick_mortar/laws/exponential_cohesive.hpp"
+#include "brick_mortar/laws/linear_elastic.hpp"
+#include "brick_mortar/linear_system.hpp"
+#include "brick_mortar/load_ramp.hpp"
+#include "brick_mortar/monte_carlo.hpp"
+#include "core/minimize.hpp"
+#include "specimens/sent.hpp"
+
+using namespace toughness;
+using namespace toughness::brick_mortar;
+
+namespace {
+
+const LinearElasticMortar kBed = LinearElasticMortar::from_moduli(4e9, 0.35, 25e-9);
+const LinearElasticMortar kHead = LinearElasticMortar::from_moduli(4e9, 0.35, 25e-9);
+constexpr double kStrength = 40e6, kGamma = 2.0;
+
+/// Two bricks of length L, one above the other, joined by one bed interface of length l.
+BrickLattice two_bricks(double L, double t, double h, double l) {
+  BrickLattice lat;
+  lat.arch = {L, t, h, h, 0.5};
+  lat.rows = 2;
+  lat.num_bricks = 2;
+  lat.bricks.cx = {0.5 * L, 0.5 * L};
+  lat.bricks.cy = {0.5 * t, 1.5 * t + h};
+  lat.bricks.length = {L, L};
+  lat.bricks.thickness = {t, t};
+  lat.bricks.row = {0, 1};
+  lat.bricks.parent = {0, 1};
+  auto& F = lat.interfaces;
+  const double x0 = 0.5 * (L - l), x1 = 0.5 * (L + l);
+  F.a = {0};
+  F.b = {1};
+  F.kind = {JointKind::bed};
+  F.length = {l};
+  F.ra0x = {x0 - 0.5 * L};
+  F.ra0y = {0.5 * t};
+  F.ra1x = {x1 - 0.5 * L};
+  F.ra1y = {0.5 * t};
+  F.rb0x = {x0 - 0.5 * L};
+  F.rb0y = {-0.5 * t};
+  F.rb1x = {x1 - 0.5 * L};
+  F.rb1y = {-0.5 * t};
+  F.nx = {0.0};
+  F.ny = {1.0};
+  F.x0 = {x0};
+  F.y0 = {t + 0.5 * h};
+  F.x1 = {x1};
+  F.y1 = {t + 0.5 * h};
+  F.intact = {1};
+  F.law = {kBedLaw};
+  return lat;
+}
+
+template <class Law>
+void pull_apart(const Law& law, double du, double dv, double final_separation, double expected_gamma,
+                bool exact_dissipation = true) {
+  const double L = 5e-6, l = 3e-6, B = 2e-6;
+  const BrickLattice lat = two_bricks(L, 0.5e-6, 25e-9, l);
+  BrickSystem<Law> sys(lat, MortarLaws<Law>{law, law}, 2, B);
+  const double norm = std::hypot(du, dv);
+  LoadPattern load;
+  load.dofs = {0, 1, 2, 3, 4, 5};
+  load.unit_values = {0, 0, 0, final_separation * du / norm, final_separation * dv / norm, 0};
+  load.reaction_weights = {0, 0, 0, du / norm, dv / norm, 0};
+  load.unit_displacement = final_separation;
+  RampOptions o;
+  o.d_lambda = 1e-4;
+  o.d_lambda_max = 5e-4;
+  o.event_resolution = 1e-4;
+  const RampResult r = run_load_ramp(sys, load, o);
+  ASSERT_TRUE(r.completed) << r.message;
+  ASSERT_EQ(r.failures.size(), 1u);
+  const double area = l * B;
+  const double end_total = (r.steps.back().dissipated + r.steps.back().stored) / area;
+  EXPECT_NEAR(end_total, expected_gamma, 1e-9 * expected_gamma);
+  if (exact_dissipation) EXPECT_NEAR(r.steps.back().stored / area, 0.0, 1e-9 * expected_gamma);
+  else EXPECT_NEAR(r.steps.back().stored / area, 0.5 * law.env.sigma(final_separation) * final_separation, 1e-9 * expected_gamma);
+  // external work (trapezoid on the recorded P(delta)) equals stored + dissipated at every step; the
+  // trapezoid rule is exact on the linear pieces and errs by at most P_max * d_delta at each of the two kinks
+  double work = 0.0, pmax = 0.0, max_gap = 0.0;
+  for (std::size_t i = 1; i < r.steps.size(); ++i) {
+    const auto &s0 = r.steps[i - 1], &s1 = r.steps[i];
+    work += 0.5 * (s0.reaction + s1.reaction) * (s1.displacement - s0.displacement);
+    pmax = std::max(pmax, std::fabs(s1.reaction));
+    max_gap = std::max(max_gap, std::fabs(work - (s1.stored + s1.dissipated)));
+  }
+  EXPECT_LT(max_gap, 2.0 * pmax * o.d_lambda_max * final_separation);
+  EXPECT_NEAR(work / area, expected_gamma, 1e-3 * expected_gamma);
+}
+
+}  // namespace
+
+TEST(WorkOfFracture, BilinearModeIDissipatesGamma) {
+  const auto law = make_bilinear(kBed, kStrength, kGamma);
+  pull_apart(law, 0.0, 1.0, 1.2 * law.env.df, kGamma);
+}
+
+TEST(WorkOfFracture, BilinearMixedModeDissipatesGamma) {
+  // proportional mixed-mode opening: the effective separation reaches d_f with the same work
+  const auto law = make_bilinear(kBed, kStrength, kGamma);
+  const double beta = std::sqrt(law.beta2);
+  pull_apart(law, 1.0, 1.0, 1.2 * law.env.df * std::sqrt(2.0) / std::min(1.0, beta), kGamma);
+}
+
+TEST(WorkOfFracture, ExponentialDissipatesGammaToItsFailureSeparation) {
+  // at the failure separation 10 delta, W = Gamma (1 - 11 e^-10): 99.95 % of Gamma; the ramp stops at
+  // 11 delta where the work done is W(11 delta) (a 1.1e-4 Gamma remainder is still stored)
+  const auto law = make_exponential(kBed, kStrength, kGamma);
+  const double d_end = 1.1 * law.env.failure_separation();
+  pull_apart(law, 0.0, 1.0, d_end, law.env.work(d_end), /*exact_dissipation=*/false);
+  EXPECT_NEAR(law.env.work(law.env.failure_separation()) / kGamma, 1.0 - 11.0 * std::exp(-10.0), 1e-12);
+}
+
+namespace {
+
+struct SmallSpecimen {
+  specimens::BrickSpecimen s;
+  LoadPattern load;
+};
+
+SmallSpecimen small_sent(double width, double height, double a_over_w, double opening) {
+  const Architecture arch{5e-6, 0.5e-6, 25e-9, 25e-9, 0.5};
+  SmallSpecimen out;
+  out.s = specimens::build_sent(arch, {width, height, 1e-6, a_over_w * width});
+  const auto bc = specimens::sent_grip_constraints(out.s, opening);
+  out.load.dofs = bc.dofs;
+  out.load.unit_values = bc.values;
+  out.load.reaction_weights.assign(bc.dofs.size(), 0.0);
+  // reaction: sum of the top grip's vertical forces (the v DOFs with positive prescribed value)
+  for (std::size_t i = 0; i < bc.dofs.size(); ++i)
+    if (bc.dofs[i] % 3 == 1 && bc.values[i] > 0) out.load.reaction_weights[i] = 1.0;
+  out.load.unit_displacement = opening;
+  return out;
+}
+
+core::FixedDofs fixed_of(const SmallSpecimen& sp, std::size_t n, std::vector<double>& q, double lambda) {
+  for (std::size_t i = 0; i < sp.load.dofs.size(); ++i) q[static_cast<std::size_t>(sp.load.dofs[i])] = lambda * sp.load.unit_values[i];
+  return core::FixedDofs::from_list(n, sp.load.dofs);
+}
+
+}  // namespace
+
+TEST(Minimisers, NewtonFireAndMonteCarloReachTheSameEnergy) {
+  // a SENT whose bed joints are partly damaged (frozen history, secant branch) and otherwise elastic
+  // (the opening keeps every joint below the damage onset): a convex problem with one minimum
+  const auto sp = small_sent(30e-6, 4e-6, 0.4, 0.5e-9);
+  const auto law = make_bilinear(kBed, kStrength, kGamma);
+  BrickSystem<BilinearCohesiveMortar> sys(sp.s.lattice, {law, make_bilinear(kHead, kStrength, kGamma)}, 2, 1e-6);
+  auto st = sys.state();
+  for (std::size_t k = 0; k < sys.num_interfaces(); ++k)
+    if (sys.kind(k) == JointKind::bed && k % 3 == 0)
+      for (int p = 0; p < 2; ++p) st[2 * k + static_cast<std::size_t>(p)].a = 0.3 * law.env.df;
+  sys.set_state(st);
+  const std::size_t n = sys.num_dofs();
+  std::vector<double> qn(n, 0.0);
+  const auto fx = fixed_of(sp, n, qn, 1.0);
+  std::vector<double> qf = qn, qm = qn;
+  core::MinimizeOptions tight;
+  tight.force_tolerance = 1e-12;
+  const auto sn = core::newton(sys, fx, qn, tight);
+  ASSERT_TRUE(sn.converged) << sn.message;
+  EXPECT_LE(sn.iterations, 15);
+  core::MinimizeOptions fo;
+  fo.force_tolerance = 1e-9;
+  fo.max_iterations = 200000;
+  const auto sf = core::fire(sys, fx, qf, fo);
+  ASSERT_TRUE(sf.converged) << sf.message;
+  core::MinimizeOptions mo;
+  mo.target_energy = sn.energy * (1.0 + 1e-4);
+  mo.max_iterations = 200000;
+  const auto sm = monte_carlo(sys, fx, qm, mo);
+  std::printf("E: Newton %.12g (%d it), FIRE %.12g (%d steps), MC %.12g (%d sweeps)\n", sn.energy, sn.iterations,
+              sf.energy, sf.iterations, sm.energy, sm.iterations);
+  EXPECT_NEAR(sf.energy / sn.energy, 1.0, 1e-9);
+  ASSERT_TRUE(sm.converged) << sm.message;
+  EXPECT_NEAR(sm.energy / sn.energy, 1.0, 1e-4);
+  EXPECT_GE(sm.energy, sn.energy * (1.0 - 1e-12));  // nothing goes below the minimum
+  EXPECT_GE(sf.energy, sn.energy * (1.0 - 1e-12));
+}
+
+// With a linear mortar the only nonlinearity is the exact rotation (geometric, of the order of the
+// rotations, ~1e-5 here). Every ramp step must equal an independent Newton solve from zero at its load
+// factor, and the initial slope must equal the linear (small-rotation) solve.
+TEST(LoadRamp, LinearMortarStepsMatchDirectSolves) {
+  const auto sp = small_sent(40e-6, 6e-6, 0.4, 20e-9);
+  BrickSystem<LinearElasticMortar> sys(sp.s.lattice, {kBed, kHead}, 2, 1e-6);
+  RampOptions o;
+  o.d_lambda = 0.1;
+  o.minimize.force_tolerance = 1e-10;
+  const auto r = run_load_ramp(sys, sp.load, o);
+  ASSERT_TRUE(r.completed) << r.message;
+  EXPECT_TRUE(r.failures.empty());
+  const std::size_t n = sys.num_dofs();
+  std::vector<double> g(n);
+  for (std::size_t i = 1; i < r.steps.size(); i += 3) {
+    std::vector<double> q(n, 0.0);
+    const auto fx = fixed_of(sp, n, q, r.steps[i].lambda);
+    core::MinimizeOptions mo;
+    mo.force_tolerance = 1e-10;
+    const auto ns = core::newton(sys, fx, q, mo);
+    ASSERT_TRUE(ns.converged) << ns.message << " residual " << ns.residual << " reaction " << ns.reaction;
+    sys.gradient(q.data(), g.data());
+    double P = 0.0;
+    for (std::size_t m = 0; m < sp.load.dofs.size(); ++m) P += sp.load.reaction_weights[m] * g[static_cast<std::size_t>(sp.load.dofs[m])];
+    EXPECT_NEAR(r.steps[i].reaction / P, 1.0, 1e-8);
+  }
+  // linear solve
+  const std::vector<double> zero(n, 0.0);
+  const auto lin = solve_linear(sys.hessian(zero.data()), Constraints{sp.load.dofs, sp.load.unit_values});
+  const double P_lin = specimens::sent_reaction(sp.s, lin.reactions);
+  EXPECT_NEAR(r.steps[1].reaction / (r.steps[1].lambda * P_lin), 1.0, 1e-4);
+}
+
+namespace {
+// A SENT whose grip-adjacent bed joints are a strong mortar (a no-fail zone in law slot 2), so that the
+// stress concentration at the clamped corners does not compete with the crack tip.
+constexpr double kTipStrength = 100e6, kTipGamma = 0.2;  // d0 = 0.39 nm, df = 4 nm
+
+BrickSystem<BilinearCohesiveMortar> tip_system(SmallSpecimen& sp) {
+  const double pitch = sp.s.lattice.arch.row_pitch();
+  assign_law_in_box(sp.s.lattice, -1, 0, 1, pitch, 2);
+  assign_law_in_box(sp.s.lattice, -1, sp.s.lattice.height - pitch, 1, sp.s.lattice.height, 2);
+  MortarLaws<BilinearCohesiveMortar> laws{make_bilinear(kBed, kTipStrength, kTipGamma), make_bilinear(kHead, kTipStrength, kTipGamma)};
+  laws.set(2, make_bilinear(kBed, 10 * kTipStrength, 100 * kTipGamma));
+  return BrickSystem<BilinearCohesiveMortar>(sp.s.lattice, laws, 2, 1e-6);
+}
+}  // namespace
+
+TEST(LoadRamp, FirstFailureIsAtTheCrackTipAndEnergyBalances) {
+  auto sp = small_sent(40e-6, 6e-6, 0.4, 40e-9);
+  auto sys = tip_system(sp);
+  RampOptions o;
+  o.stop = StopAt::first_failure;
+  o.d_lambda = 0.01;
+  o.d_lambda_max = 0.02;
+  const auto r = run_load_ramp(sys, sp.load, o);
+  ASSERT_TRUE(r.completed) << r.message;
+  ASSERT_FALSE(r.failures.empty());
+  const auto& F = sp.s.lattice.interfaces;
+  const auto first = static_cast<std::size_t>(r.failures.front().interface);
+  EXPECT_EQ(F.kind[first], JointKind::bed);
+  EXPECT_EQ(sp.s.lattice.bricks.row[static_cast<std::size_t>(F.a[first])], sp.s.crack_line_row) << "fails on the crack line";
+  EXPECT_LT(std::fabs(F.x0[first] - sp.s.crack_length), 1.6 * 5e-6) << "within a brick of the tip";
+  EXPECT_GT(r.peak_step, 0);
+  EXPECT_LE(r.peak_step, r.first_failure_step);
+  // Energy balance up to the peak (the stable part; after it, unstable jumps release energy that a
+  // quasi-static model does not store): external work (trapezoid) = stored + dissipated.
+  double work = 0.0;
+  for (int i = 1; i <= r.peak_step; ++i) {
+    const auto &a = r.steps[static_cast<std::size_t>(i - 1)], &b = r.steps[static_cast<std::size_t>(i)];
+    work += 0.5 * (a.reaction + b.reaction) * (b.displacement - a.displacement);
+  }
+  const auto& at_peak = r.steps[static_cast<std::size_t>(r.peak_step)];
+  EXPECT_GT(at_peak.dissipated, 0.0);
+  EXPECT_NEAR(work / (at_peak.stored + at_peak.dissipated), 1.0, 0.01);
+}
+
+// Before the peak the softening is stable: a FIRE ramp over the same load factors gives the reactions and
+// energies of the Newton ramp. Both meet the force tolerance at every step, but joints on the softening
+// branch make the energy very flat along some directions, so the two states differ by up to ~5e-5 in
+// load at some steps (and agree to 1e-6 at others): the tolerance below is 2e-4.
+TEST(LoadRamp, NewtonAndFireAgreeOnTheStablePartOfTheRamp) {
+  auto sp = small_sent(40e-6, 6e-6, 0.4, 40e-9);
+  auto sn = tip_system(sp);
+  auto sf = tip_system(sp);
+  RampOptions o;
+  o.d_lambda = o.d_lambda_max = 0.015;
+  o.lambda_max = 0.075;  // damage has started (dissipation > 0), the peak is at ~0.095
+  o.minimize.force_tolerance = 1e-8;
+  const auto rn = run_load_ramp(sn, sp.load, o);
+  RampOptions of = o;
+  of.minimizer = Minimizer::fire;
+  of.minimize.max_iterations = 400000;
+  const auto rf = run_load_ramp(sf, sp.load, of);
+  ASSERT_TRUE(rn.completed) << rn.message;
+  ASSERT_TRUE(rf.completed) << rf.message;
+  ASSERT_EQ(rn.steps.size(), rf.steps.size());
+  EXPECT_GT(rn.steps.back().dissipated, 0.0);
+  for (std::size_t i = 1; i < rn.steps.size(); ++i) {
+    EXPECT_NEAR(rf.steps[i].reaction / rn.steps[i].reaction, 1.0, 2e-4);
+    EXPECT_NEAR(rf.steps[i].stored / rn.steps[i].stored, 1.0, 2e-4);
+  }
+}
+
+TEST(Minimisers, NewtonIsIndependentOfTheThreadCount) {
+  const auto sp = small_sent(400e-6, 20e-6, 0.3, 0.5e-9);
+  const auto law = make_bilinear(kBed, kStrength, kGamma);
+  std::vector<std::vector<double>> q;
+  for (int threads : {1, 2}) {
+    BrickSystem<BilinearCohesiveMortar> sys(sp.s.lattice, {law, make_bilinear(kHead, kStrength, kGamma)}, 2, 1e-6,
+                                            core::Exec{core::Backend::host, threads});
+    ASSERT_GT(sys.num_interfaces(), 2 * core::kReduceChunk);
+    std::vector<double> x(sys.num_dofs(), 0.0);
+    const auto fx = fixed_of(sp, sys.num_dofs(), x, 1.0);
+    const auto s = core::newton(sys, fx, x, {});
+    ASSERT_TRUE(s.converged) << s.message << " after " << s.iterations;
+    q.push_back(x);
+  }
+  EXPECT_EQ(q[0], q[1]);
+}

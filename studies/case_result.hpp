@@ -27,6 +27,7 @@ struct CaseResult {
   std::vector<Column> err;     ///< energy release rate versus crack length, one column per route
   std::vector<Column> solves;  ///< the individual equilibrium solves behind err
   std::vector<Column> fields;  ///< per brick / per interface arrays
+  std::vector<Column> events;  ///< failure and instability events of a load ramp, one row each
 
   void set(const std::string& name, double value, const std::string& unit) {
     summary[name] = value;

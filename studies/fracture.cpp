@@ -7,6 +7,11 @@
 #include "brick_mortar/assembly.hpp"
 #include "brick_mortar/laws/linear_elastic.hpp"
 #include "brick_mortar/linear_system.hpp"
+#include "brick_case.hpp"
+#include "brick_mortar/laws/bilinear_cohesive.hpp"
+#include "brick_mortar/laws/epp_shear.hpp"
+#include "brick_mortar/laws/exponential_cohesive.hpp"
+#include "brick_mortar/load_ramp.hpp"
 #include "specimens/sent.hpp"
 
 namespace toughness::studies {
@@ -15,36 +20,6 @@ using nlohmann::json;
 namespace bm = toughness::brick_mortar;
 
 namespace {
-
-struct BrickCase {
-  bm::Architecture arch;
-  double E = 0.0, nu = 0.0;
-  specimens::SentParameters sent;
-  bool crack_from_ratio = false;
-  double opening = 0.0;
-  int gauss_points = 2;
-};
-
-BrickCase read_case(const json& p) {
-  BrickCase c;
-  const json& m = p.at("material");
-  c.arch.brick_length = m.at("brick").at("length").get<double>();
-  c.arch.brick_thickness = m.at("brick").at("thickness").get<double>();
-  c.arch.bed_thickness = m.at("mortar").at("bed_thickness").get<double>();
-  c.arch.head_thickness = m.at("mortar").at("head_thickness").get<double>();
-  c.arch.overlap = m.at("overlap").get<double>();
-  c.E = m.at("mortar").at("youngs_modulus").get<double>();
-  c.nu = m.at("mortar").at("poisson_ratio").get<double>();
-  const json& s = p.at("specimen");
-  c.sent.width = s.at("width").get<double>();
-  c.sent.height = s.at("height").get<double>();
-  c.sent.thickness = s.at("thickness").get<double>();
-  c.crack_from_ratio = s.contains("a_over_w");
-  c.sent.crack_length = c.crack_from_ratio ? s.at("a_over_w").get<double>() * c.sent.width : s.at("crack_length").get<double>();
-  c.opening = p.at("loading").at("opening").get<double>();
-  c.gauss_points = p.at("solver").at("gauss_points").get<int>();
-  return c;
-}
 
 struct Solve {
   specimens::BrickSpecimen specimen;
@@ -60,11 +35,9 @@ Solve solve(const BrickCase& c, double crack_length, const core::Exec& exec, boo
   auto params = c.sent;
   params.crack_length = crack_length;
   s.specimen = specimens::build_sent(c.arch, params);
-  const bm::MortarLaws<bm::LinearElasticMortar> laws{
-      bm::LinearElasticMortar::from_moduli(c.E, c.nu, c.arch.bed_thickness),
-      bm::LinearElasticMortar::from_moduli(c.E, c.nu, c.arch.head_thickness)};
-  const bm::RigidBrickSystem<bm::LinearElasticMortar> system(s.specimen.lattice, laws, c.gauss_points,
-                                                              params.thickness, exec);
+  const bm::MortarLaws<bm::LinearElasticMortar> laws{c.bed_elastic(), c.head_elastic()};
+  const bm::BrickSystem<bm::LinearElasticMortar> system(s.specimen.lattice, laws, c.solver.gauss_points,
+                                                         params.thickness, exec, c.brick_elasticity());
   const std::vector<double> reference(system.num_dofs(), 0.0);
   const auto K = system.hessian(reference.data());
   const auto bc = specimens::sent_grip_constraints(s.specimen, c.opening);
@@ -89,9 +62,13 @@ std::string pointer_of(const std::string& field, bool from_ratio) {
 
 std::vector<CaseProblem> check_case(const json& parameters) {
   std::vector<CaseProblem> out;
-  const BrickCase c = read_case(parameters);
+  const BrickCase c = read_brick_case(parameters);
+  if (const auto msg = c.arch.check(); !msg.empty()) out.push_back({"/material", "a valid architecture", msg});
+  for (const auto& p : check_material_and_solver(c)) out.push_back({p.pointer, p.expected, p.found});
+  if (!out.empty()) return out;
   for (const auto& p : specimens::check_sent(c.arch, c.sent))
     out.push_back({pointer_of(p.field, c.crack_from_ratio), "a specimen that fits the architecture", p.message});
+  if (c.solver.type != "linear") return out;
   // the crack-extension route cuts one more brick period
   auto extended = c.sent;
   extended.crack_length += c.arch.period();
@@ -104,7 +81,8 @@ std::vector<CaseProblem> check_case(const json& parameters) {
 }
 
 CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_fields) {
-  const BrickCase c = read_case(parameters);
+  const BrickCase c = read_brick_case(parameters);
+  if (c.solver.type != "linear") return run_ramp_case(c, exec, store_fields);
   const Solve s1 = solve(c, c.sent.crack_length, exec, store_fields);
   const Solve s2 = solve(c, s1.specimen.crack_length + c.arch.period(), exec, false);
 
@@ -164,7 +142,7 @@ CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_f
     }
     std::vector<double> kind(f.size()), intact(f.size());
     for (std::size_t k = 0; k < f.size(); ++k) {
-      kind[k] = f.kind[k] == bm::JointKind::bed ? 0.0 : 1.0;
+      kind[k] = static_cast<double>(static_cast<int>(f.kind[k]));
       intact[k] = f.intact[k];
     }
     r.fields = {{"brick_x", "m", b.cx},

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "brick_case.hpp"
 #include "case_result.hpp"
 #include "core/exec.hpp"
 
@@ -21,7 +22,12 @@ struct CaseProblem {
 /// Cheap consistency checks of resolved case parameters, run at validation for every case.
 std::vector<CaseProblem> check_case(const nlohmann::json& parameters);
 
-/// Runs one case; throws on failure (the runner records the message).
+/// Runs one case; throws on failure (the runner records the message). Solver "linear": two linear
+/// solves and the energy release rate routes; "newton", "fire", "monte_carlo": a displacement-controlled
+/// load ramp with the case's mortar law (ramp_case.cpp).
 CaseResult run_case(const nlohmann::json& parameters, const core::Exec& exec, bool store_fields);
+
+/// The load-ramp route of run_case.
+CaseResult run_ramp_case(const BrickCase& c, const core::Exec& exec, bool store_fields);
 
 }  // namespace toughness::studies

@@ -90,7 +90,31 @@ Field object(std::string key, const Schema* s, bool required) {
 }
 
 const Schema& brick_schema() {
-  static const Schema s{"brick", {positive("length", Dimension::length), positive("thickness", Dimension::length)}, {}};
+  static const Schema s = [] {
+    Schema m{"brick", {}, {}};
+    m.fields.push_back(positive("length", Dimension::length));
+    m.fields.push_back(positive("thickness", Dimension::length));
+    m.fields.push_back(positive("youngs_modulus", Dimension::pressure, false));
+    m.fields.push_back(fraction("poisson_ratio", 0.0, 0.5, false, true, false, 0.25));
+    Field seg = fraction("segments", 1, 64, false, false, false, 1);
+    seg.kind = Kind::integer;
+    m.fields.push_back(seg);
+    return m;
+  }();
+  return s;
+}
+const Schema& law_schema() {
+  static const Schema s = [] {
+    Schema m{"mortar law", {}, {}};
+    Field type = text("type", false, {"linear", "bilinear", "exponential", "epp_shear"}, "linear");
+    m.fields.push_back(type);
+    m.fields.push_back(positive("strength", Dimension::pressure, false));
+    m.fields.push_back(positive("work_of_fracture", Dimension::energy_per_area, false));
+    m.fields.push_back(positive("shear_yield_stress", Dimension::pressure, false));
+    m.fields.push_back(positive("failure_strain", Dimension::dimensionless, false));
+    m.fields.push_back(positive("tensile_strength", Dimension::pressure, false));
+    return m;
+  }();
   return s;
 }
 const Schema& mortar_schema() {
@@ -102,6 +126,8 @@ const Schema& mortar_schema() {
     Field head = positive("head_thickness", Dimension::length, false);
     head.default_from = "bed_thickness";
     m.fields.push_back(head);
+    Field law = object("law", &law_schema(), false);
+    m.fields.push_back(law);
     return m;
   }();
   return s;
@@ -109,7 +135,8 @@ const Schema& mortar_schema() {
 const Schema& material_schema() {
   static const Schema s{"material",
                         {text("name", true), object("brick", &brick_schema(), true),
-                         object("mortar", &mortar_schema(), true), fraction("overlap", 0.0, 1.0, true, true, false, 0.5)},
+                         object("mortar", &mortar_schema(), true), fraction("overlap", 0.0, 1.0, true, true, false, 0.5),
+                         text("plane", false, {"strain", "stress"}, "strain")},
                         {}};
   return s;
 }
@@ -140,10 +167,17 @@ const Schema& loading_schema() {
 const Schema& solver_schema() {
   static const Schema s = [] {
     Schema m{"solver", {}, {}};
-    m.fields.push_back(text("type", false, {"linear"}, "linear"));
+    m.fields.push_back(text("type", false, {"linear", "newton", "fire", "monte_carlo"}, "linear"));
     Field gp = fraction("gauss_points", 1, 5, false, false, false, 2);
     gp.kind = Kind::integer;
     m.fields.push_back(gp);
+    m.fields.push_back(text("stop", false, {"first_failure", "full_opening", "load_drop"}, "first_failure"));
+    m.fields.push_back(fraction("force_tolerance", 0.0, 1.0, true, true, false, 1e-6));
+    m.fields.push_back(fraction("initial_increment", 0.0, 1.0, true, false, false, 0.02));
+    m.fields.push_back(fraction("max_increment", 0.0, 1.0, true, false, false, 0.1));
+    Field it = fraction("max_iterations", 1, 1e9, false, false, false, 40);
+    it.kind = Kind::integer;
+    m.fields.push_back(it);
     return m;
   }();
   return s;
@@ -495,6 +529,46 @@ Manifest load_manifest(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return parse_manifest(ss.str(), path);
+}
+
+
+std::vector<json> load_materials(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError({{path, "", "a readable JSON file", "no such file or no permission"}});
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    if (auto p = what.find("parse error"); p != std::string::npos) what = what.substr(p);
+    throw InputError({{path, "", "valid JSON", what + " (" + line_col(text, e.byte == 0 ? 0 : e.byte - 1) + ")"}});
+  } catch (const json::exception& e) {
+    throw InputError({{path, "", "valid JSON with finite numbers", e.what()}});
+  }
+  Validator val(path);
+  std::vector<std::pair<std::string, json>> inputs;  // (pointer, material object)
+  if (doc.is_object() && doc.contains("materials")) {
+    if (!doc["materials"].is_array() || doc["materials"].empty())
+      throw InputError({{path, "/materials", "a non-empty array of materials", show(doc["materials"])}});
+    for (std::size_t i = 0; i < doc["materials"].size(); ++i) inputs.push_back({"/materials/" + std::to_string(i), doc["materials"][i]});
+  } else {
+    inputs.push_back({"", doc});
+  }
+  std::vector<json> out;
+  for (const auto& [ptr, m] : inputs) {
+    Template t;
+    json resolved = json::object();
+    val.object(m, material_schema(), ptr, "", resolved, t);
+    for (const auto& sw : t.sweeps)
+      val.error(sw.source, "a single value (homogenize takes materials without sweeps)", "a sweep");
+    for (const auto& l : t.links) resolved[json::json_pointer(l.target)] = resolved[json::json_pointer(l.source)];
+    out.push_back(resolved);
+  }
+  if (!val.diags.empty()) throw InputError(val.diags);
+  return out;
 }
 
 Manifest parse_manifest(const std::string& text, const std::string& file) {

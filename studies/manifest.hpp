@@ -13,7 +13,7 @@ namespace toughness::studies {
 using json = nlohmann::json;
 
 /// Version of the physics a case id is bound to: bump it when a change alters any result.
-inline constexpr const char* kModelVersion = "rigid-brick-linear/1";
+inline constexpr const char* kModelVersion = "brick-mortar/2";
 
 struct CaseSpec {
   std::size_t index = 0;   ///< position in the expansion order
@@ -43,6 +43,11 @@ struct Manifest {
 Manifest load_manifest(const std::string& path);
 /// Same from text; `file` names the source in messages.
 Manifest parse_manifest(const std::string& text, const std::string& file);
+
+/// Reads the materials of `path` for `homogenize`: either one material object (the schema of a
+/// manifest's materials entry) or any JSON with a "materials" array (a manifest). Validated like a
+/// manifest, sweeps refused; returns the resolved materials (SI). Throws InputError.
+std::vector<json> load_materials(const std::string& path);
 
 /// 64-bit FNV-1a of `text` as 16 hex digits.
 std::string hash_hex(const std::string& text);

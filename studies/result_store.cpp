@@ -129,6 +129,7 @@ void ResultStore::write(const CaseResult& r) {
       write_columns(g, "err", r.err);
       write_columns(g, "solves", r.solves);
       if (!r.fields.empty()) write_columns(g, "fields", r.fields);
+      if (!r.events.empty()) write_columns(g, "events", r.events);
     }
     h5::write_attr(g, "complete", 1.0);  // last: a part without it is incomplete
   }
@@ -367,7 +368,7 @@ json read_case(const std::string& path, const std::string& id) {
   for (const char* k : {"parameters", "summary", "units", "solver_stats"})
     out[k] = json::parse(h5::read_attr_string(g, k).value_or("{}"));
   out["wall_time"] = h5::read_attr_double(g, "wall_time").value_or(0.0);
-  for (const char* grp : {"curves", "err", "solves", "fields"}) {
+  for (const char* grp : {"curves", "err", "solves", "fields", "events"}) {
     if (!h5::exists(g, grp)) continue;
     h5::Handle sub = h5::open_group(g, grp);
     H5G_info_t info;

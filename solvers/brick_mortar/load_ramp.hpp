@@ -91,14 +91,14 @@ struct RampResult {
 /// the saddle toward the minimum the system jumps to) and Newton polishes the result.
 template <class Law>
 core::MinimizeStats minimize(const BrickSystem<Law>& sys, const core::FixedDofs& fx, std::vector<double>& q,
-                             const RampOptions& o, core::NewtonWorkspace* ws = nullptr) {
+                             const RampOptions& o, core::NewtonWorkspace* ws = nullptr, bool rescue = true) {
   switch (o.minimizer) {
     case Minimizer::fire: return core::fire(sys, fx, q, o.minimize, o.fire);
     case Minimizer::monte_carlo: return monte_carlo(sys, fx, q, o.minimize, o.monte_carlo);
     default: break;
   }
   auto s = core::newton(sys, fx, q, o.minimize, ws);
-  for (int round = 0; !s.converged && round < 4; ++round) {
+  for (int round = 0; rescue && !s.converged && round < 4; ++round) {
     core::MinimizeOptions fo = o.minimize;
     fo.force_tolerance = std::max(1e-4, o.minimize.force_tolerance);
     fo.max_iterations = o.fire_fallback_steps;
@@ -156,7 +156,12 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     for (std::size_t i = 0; i < load.dofs.size(); ++i) x[static_cast<std::size_t>(load.dofs[i])] = lt * load.unit_values[i];
     RampOptions ostep = o;
     ostep.minimize.force_scale = std::max(o.minimize.force_scale, peak_force);
-    auto stats = minimize(sys, fx, x, ostep, &workspace);
+    // the smallest increment: absolute, or half the event resolution relative to the load factor
+    const double dmin = std::max(o.d_lambda_min, 0.5 * o.event_resolution * lambda);
+    const bool at_min = dl <= dmin * (1.0 + 1e-9);
+    // Newton alone while the increment can still shrink; at the smallest increment (no equilibrium
+    // nearby: an unstable jump) FIRE rescues it (minimize's rescue)
+    auto stats = minimize(sys, fx, x, ostep, &workspace, at_min);
     account(stats);
     int step_iterations = stats.iterations;
     bool ok = stats.converged;
@@ -166,40 +171,52 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
       const auto e = sys.commit(x.data());
       if (e.empty()) break;
       events.insert(events.end(), e.begin(), e.end());
-      stats = minimize(sys, fx, x, ostep, &workspace);
+      stats = minimize(sys, fx, x, ostep, &workspace, true);
       account(stats);
       step_iterations += stats.iterations;
       ok = stats.converged;
     }
+    bool unconverged_initiation = false;
+    if (!ok && at_min && o.stop == StopAt::first_failure && R.first_failure_step < 0) {
+      // The jump could not be followed to its end, but initiation only needs to know that an interface
+      // fails within this smallest increment: commit the furthest state reached and look.
+      const auto e = sys.commit(x.data());
+      if (!e.empty()) {
+        events.insert(events.end(), e.begin(), e.end());
+        ok = true;
+        unconverged_initiation = true;
+      }
+    }
     auto retry = [&](const char* why) {
       sys.set_state(saved_state);
-      if (dl <= o.d_lambda_min * (1.0 + 1e-9)) {
+      if (at_min) {
         R.message = std::string(why) + " at the smallest load increment (lambda = " + std::to_string(lt) + ")";
         return false;
       }
-      dl = std::max(0.5 * dl, o.d_lambda_min);
+      dl = std::max(0.5 * dl, dmin);
       return true;
     };
     if (!ok) {
       if (retry(("minimiser did not converge: " + stats.message).c_str())) continue;
       break;
     }
-    if (!events.empty() && R.first_failure_step < 0 && dl > o.event_resolution * lt && dl > o.d_lambda_min * (1.0 + 1e-9)) {
+    if (!events.empty() && R.first_failure_step < 0 && dl > o.event_resolution * lt && !at_min) {
       sys.set_state(saved_state);
-      dl = std::max(0.5 * dl, o.d_lambda_min);
+      dl = std::max(0.5 * dl, dmin);
       continue;
     }
     const double P = reaction_at(x);
     const double P_before = R.steps.back().reaction;
     const bool jump = peak > 0.0 && (P_before - P) > o.jump_tolerance * peak;
-    if (jump && dl > o.d_lambda_min * (1.0 + 1e-9)) {
+    if (jump && !at_min && !unconverged_initiation) {
       sys.set_state(saved_state);
-      dl = std::max(0.5 * dl, o.d_lambda_min);
+      dl = std::max(0.5 * dl, dmin);
       continue;
     }
     // accept
     const int step = static_cast<int>(R.steps.size());
-    if (jump) R.instabilities.push_back({step, lt, P_before, P});
+    if (jump || unconverged_initiation) R.instabilities.push_back({step, lt, P_before, P});
+    if (unconverged_initiation) R.message = "initiation in an unstable jump (the post-jump state was not converged)";
     failed_total += static_cast<int>(events.size());
     for (int k : events) R.failures.push_back({sys.lattice_interface(static_cast<std::size_t>(k)), step, lt});
     if (!events.empty() && R.first_failure_step < 0) R.first_failure_step = step;

@@ -17,8 +17,11 @@ bool cholmod_available() {
 #endif
 }
 
+constexpr Eigen::Index kCholmodFromSize = 30000;
+
 struct SparseCholesky::Impl {
   bool use_cholmod = false;
+  bool automatic = false;  ///< decide at the first factorisation from the matrix size
   Eigen::Index analysed_size = -1;
   Eigen::Index analysed_nnz = -1;
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> eigen;
@@ -30,7 +33,8 @@ struct SparseCholesky::Impl {
 SparseCholesky::SparseCholesky(CholeskyBackend backend) : impl_(std::make_unique<Impl>()) {
   if (backend == CholeskyBackend::cholmod && !cholmod_available())
     throw std::invalid_argument("this build has no CHOLMOD (install libsuitesparse-dev and reconfigure)");
-  impl_->use_cholmod = backend == CholeskyBackend::cholmod || (backend == CholeskyBackend::automatic && cholmod_available());
+  impl_->use_cholmod = backend == CholeskyBackend::cholmod;
+  impl_->automatic = backend == CholeskyBackend::automatic && cholmod_available();
 #if defined(TOUGHNESS_HAVE_CHOLMOD)
   impl_->cholmod.cholmod().print = 0;  // an indefinite tangent is an expected outcome, reported by info()
 #endif
@@ -42,6 +46,8 @@ SparseCholesky& SparseCholesky::operator=(SparseCholesky&&) noexcept = default;
 bool SparseCholesky::factorize(const Eigen::SparseMatrix<double>& K) {
   Impl& m = *impl_;
   const bool fresh = K.rows() != m.analysed_size || K.nonZeros() != m.analysed_nnz;
+  // measured (BENCHMARKS.md): the supernodal factorisation wins from a few ten thousand unknowns on
+  if (fresh && m.automatic) m.use_cholmod = K.rows() >= kCholmodFromSize;
 #if defined(TOUGHNESS_HAVE_CHOLMOD)
   if (m.use_cholmod) {
     if (fresh) m.cholmod.analyzePattern(K);

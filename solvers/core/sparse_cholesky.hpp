@@ -2,7 +2,8 @@
 // Sparse Cholesky factorisation of a symmetric positive definite matrix with a fixed pattern: the
 // symbolic analysis (fill-reducing ordering) runs once, each factorize() after that is numeric only.
 // Backends: Eigen's SimplicialLLT (AMD ordering; always there) and CHOLMOD's supernodal LLT (METIS/AMD,
-// BLAS level 3; used when the build found CHOLMOD). `automatic` picks CHOLMOD when available.
+// BLAS level 3; used when the build found CHOLMOD). `automatic` picks CHOLMOD when available and the
+// matrix has at least 30,000 rows (below that the simplicial factorisation is faster, BENCHMARKS.md).
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <memory>

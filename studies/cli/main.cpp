@@ -1,4 +1,4 @@
-// The `toughness` program: run, validate, cases, report, inspect, version.
+// The `toughness` program: run, validate, cases, solve, homogenize, report, inspect, version.
 // Exit codes: 0 success, 1 some cases failed, 2 bad input, 130 interrupted.
 #include <sys/wait.h>
 #include <unistd.h>
@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "brick_mortar/homogenize.hpp"
 #include "core/exec.hpp"
 #include "fracture.hpp"
 #include "manifest.hpp"
@@ -235,6 +236,123 @@ int cmd_version(bool as_json) {
 
 }  // namespace
 
+
+int cmd_homogenize(const std::string& file, double angle_deg, bool as_json) {
+  std::vector<json> materials;
+  try {
+    materials = load_materials(file);
+  } catch (const InputError& e) {
+    print_input_error(e, as_json, file);
+    return kExitBadInput;
+  }
+  json out = json::array();
+  for (const auto& m : materials) {
+    BrickCase c;
+    read_material(m, c);
+    const auto msg = c.arch.check();
+    if (!msg.empty() || (c.arch.segments > 1 && !(c.brick_E > 0.0))) {
+      std::cerr << "error: " << file << ": material \"" << m.value("name", "") << "\": "
+                << (msg.empty() ? "elastic bricks (segments > 1) need brick.youngs_modulus" : msg) << "\n";
+      return kExitBadInput;
+    }
+    namespace bm = toughness::brick_mortar;
+    bm::Homogenized h = bm::homogenize(c.arch, c.bed_elastic(), c.head_elastic(), c.brick_elasticity(), 2);
+    if (angle_deg != 0.0) h = bm::rotate(h, angle_deg * std::acos(-1.0) / 180.0);
+    const double M = c.E * (1 - c.nu) / ((1 + c.nu) * (1 - 2 * c.nu)), G = c.E / (2 * (1 + c.nu));
+    json closed = {{"E22_bed_joints_in_series", M * c.arch.row_pitch() / c.arch.bed_thickness},
+                   {"E11_shear_lag_rigid_bricks", bm::shear_lag_rigid_modulus(c.arch, M, G)}};
+    if (c.brick_E > 0.0)
+      closed["E11_shear_lag"] = bm::shear_lag_modulus(c.arch, M, G, c.brick_elasticity().axial_modulus);
+    out.push_back({{"material", m.value("name", "")},
+                   {"segments", c.arch.segments},
+                   {"plane", c.plane_strain ? "strain" : "stress"},
+                   {"angle_deg", angle_deg},
+                   {"a11", h.a11}, {"a22", h.a22}, {"a12", h.a12}, {"a66", h.a66}, {"a16", h.a16}, {"a26", h.a26},
+                   {"E1", h.E1}, {"E2", h.E2}, {"G12", h.G12}, {"nu12", h.nu12},
+                   {"closed_forms_at_0_deg", closed},
+                   {"units", {{"a", "1/Pa"}, {"E", "Pa"}}}});
+  }
+  if (as_json) {
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  for (const auto& r : out) {
+    std::printf("material \"%s\" (%s bricks%s, plane %s, axes at %g deg to the brick rows)\n",
+                r["material"].get<std::string>().c_str(), r["segments"].get<int>() > 1 ? "elastic" : "rigid",
+                r["segments"].get<int>() > 1 ? (", n_s = " + std::to_string(r["segments"].get<int>())).c_str() : "",
+                r["plane"].get<std::string>().c_str(), angle_deg);
+    std::printf("  compliances [1/Pa]: a11 %.6g  a22 %.6g  a12 %.6g  a66 %.6g  a16 %.3g  a26 %.3g\n", r["a11"].get<double>(),
+                r["a22"].get<double>(), r["a12"].get<double>(), r["a66"].get<double>(), r["a16"].get<double>(),
+                r["a26"].get<double>());
+    std::printf("  moduli: E1 %.6g Pa  E2 %.6g Pa  G12 %.6g Pa  nu12 %.4f\n", r["E1"].get<double>(), r["E2"].get<double>(),
+                r["G12"].get<double>(), r["nu12"].get<double>());
+    std::printf("  closed forms (0 deg, PHYSICS.md 1):");
+    for (const auto& [k, v] : r["closed_forms_at_0_deg"].items()) std::printf("  %s %.6g", k.c_str(), v.get<double>());
+    std::printf("\n");
+  }
+  return 0;
+}
+
+int cmd_solve(const std::string& file, const std::string& which, std::string output, int threads, bool as_json) {
+  Manifest m;
+  try {
+    m = load_manifest(file);
+  } catch (const InputError& e) {
+    print_input_error(e, as_json, file);
+    return kExitBadInput;
+  }
+  std::size_t pick = 0;
+  if (m.cases.size() > 1 || !which.empty()) {
+    bool found = false;
+    for (std::size_t i = 0; i < m.cases.size(); ++i)
+      if (m.cases[i].id == which || std::to_string(i) == which) pick = i, found = true;
+    if (!found) {
+      std::cerr << "error: " << file << " expands to " << m.cases.size()
+                << " cases; choose one with --case <index or id> (list them with: toughness cases " << file << ")\n";
+      return kExitBadInput;
+    }
+  }
+  const CaseSpec chosen = m.cases[pick];
+  m.cases = {chosen};
+  m.cases[0].index = 0;
+  if (output.empty()) output = fs::path(file).stem().string() + ".h5";
+  RunOptions ro;
+  ro.jobs = 1;
+  ro.force = true;
+  ro.quiet = as_json;
+  CaseResult result;
+  const bool fields = m.output.store_fields;
+  install_interrupt_handler();
+  RunSummary s;
+  try {
+    s = run_campaign(m, output, ro, [&](const CaseSpec& c, const core::Exec&) {
+      const core::Exec exec{core::Backend::host, threads > 0 ? threads : core::available_threads()};
+      result = run_case(c.parameters, exec, fields);
+      return result;
+    });
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (s.interrupted) return kExitInterrupted;
+  if (s.failed_total > 0) {
+    std::cerr << "case failed; see: toughness inspect " << output << "\n";
+    return kExitFailedCases;
+  }
+  if (as_json) {
+    std::cout << json{{"file", file}, {"case", chosen.id}, {"label", chosen.label()}, {"results", output},
+                      {"summary", result.summary}, {"units", result.units}, {"solver", result.solver_stats}}.dump(2)
+              << "\n";
+    return 0;
+  }
+  std::printf("case %s: %s -> %s\n", chosen.id.c_str(), chosen.label().c_str(), output.c_str());
+  for (const auto& [k, v] : result.summary.items())
+    std::printf("  %-24s %14s %s\n", k.c_str(), fmt_g(v.is_number() ? v.get<double>() : NAN, 6).c_str(),
+                result.units.value(k, "").c_str());
+  std::printf("  solver: %s\n", result.solver_stats.dump().c_str());
+  return 0;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"toughness: fracture toughness of architected materials from particle models.\n"
                "Expand a campaign manifest into cases, run them, store everything in HDF5, report."};
@@ -272,6 +390,29 @@ int main(int argc, char** argv) {
   cases->add_option("manifest", manifest, "Campaign manifest (JSON)")->required();
   cases->add_flag("--json", as_json, "Machine-readable output (with each case's resolved SI parameters)");
   cases->footer("Example:\n  toughness cases examples/campaigns/quickstart.json");
+
+  std::string which;
+  int threads = 0;
+  double angle = 0.0;
+  auto* sol = app.add_subcommand("solve", "Run one case (a manifest that expands to one case, or --case) and print its summary");
+  sol->add_option("case_file", manifest, "Manifest (JSON) describing the case")->required()->check(CLI::ExistingFile);
+  sol->add_option("--case", which, "Index or id of the case when the manifest expands to several");
+  sol->add_option("-o,--output", output, "Results file (default: <file name>.h5)");
+  sol->add_option("-t,--threads", threads, "Threads inside the solver (default: all)")->check(CLI::NonNegativeNumber);
+  sol->add_flag("--json", as_json, "Machine-readable summary on stdout");
+  sol->footer("Example:\n  toughness solve examples/cases/sent-cohesive.json\n"
+              "Solver \"linear\" computes G by crack extension and compliance; \"newton\", \"fire\" and\n"
+              "\"monte_carlo\" ramp the grip opening and record P, U, dissipation and every interface failure.");
+
+  auto* hom = app.add_subcommand("homogenize", "Effective in-plane compliances and moduli of an architecture (periodic cell)");
+  hom->add_option("material", manifest, "A material (JSON object as in a manifest's materials) or a manifest")
+      ->required()
+      ->check(CLI::ExistingFile);
+  hom->add_option("--angle", angle, "Report in axes turned by this angle [deg] from the brick rows");
+  hom->add_flag("--json", as_json, "Machine-readable output");
+  hom->footer("Example:\n  toughness homogenize examples/materials/nacre.json --json\n"
+              "Prints a11, a22, a12, a66 (and a16, a26), E1, E2, G12, nu12, with the closed forms of\n"
+              "PHYSICS.md section 1 for comparison.");
 
   auto* rep = app.add_subcommand("report", "Write figures (PNG, PDF) and an index.html from a results file");
   rep->add_option("results", results, "Results file (HDF5)")->required();
@@ -317,6 +458,8 @@ int main(int argc, char** argv) {
     return cmd_run(manifest, output, ro);
   }
   if (*val) return cmd_validate(manifest, as_json);
+  if (*sol) return cmd_solve(manifest, which, output, threads, as_json);
+  if (*hom) return cmd_homogenize(manifest, angle, as_json);
   if (*cases) return cmd_cases(manifest, as_json);
   if (*rep) return cmd_report(results, output);
   if (*ins) return cmd_inspect(results, case_id_arg, as_json);

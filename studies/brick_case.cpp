@@ -1,0 +1,88 @@
+#include "brick_case.hpp"
+
+#include <sstream>
+
+#include "brick_mortar/laws/bilinear_cohesive.hpp"
+#include "brick_mortar/laws/epp_shear.hpp"
+#include "brick_mortar/laws/exponential_cohesive.hpp"
+
+namespace toughness::studies {
+
+using nlohmann::json;
+
+void read_material(const json& m, BrickCase& c) {
+  const json& brick = m.at("brick");
+  c.arch.brick_length = brick.at("length").get<double>();
+  c.arch.brick_thickness = brick.at("thickness").get<double>();
+  c.arch.segments = brick.value("segments", 1);
+  c.brick_E = brick.value("youngs_modulus", 0.0);
+  c.brick_nu = brick.value("poisson_ratio", 0.25);
+  const json& mortar = m.at("mortar");
+  c.arch.bed_thickness = mortar.at("bed_thickness").get<double>();
+  c.arch.head_thickness = mortar.value("head_thickness", c.arch.bed_thickness);
+  c.arch.overlap = m.value("overlap", 0.5);
+  c.plane_strain = m.value("plane", std::string("strain")) == "strain";
+  c.E = mortar.at("youngs_modulus").get<double>();
+  c.nu = mortar.at("poisson_ratio").get<double>();
+  if (mortar.contains("law")) {
+    const json& l = mortar["law"];
+    c.law.type = l.value("type", std::string("linear"));
+    c.law.strength = l.value("strength", 0.0);
+    c.law.work_of_fracture = l.value("work_of_fracture", 0.0);
+    c.law.shear_yield_stress = l.value("shear_yield_stress", 0.0);
+    c.law.failure_strain = l.value("failure_strain", 0.0);
+    c.law.tensile_strength = l.value("tensile_strength", 0.0);
+  }
+}
+
+BrickCase read_brick_case(const json& p) {
+  BrickCase c;
+  read_material(p.at("material"), c);
+  const json& s = p.at("specimen");
+  c.sent.width = s.at("width").get<double>();
+  c.sent.height = s.at("height").get<double>();
+  c.sent.thickness = s.value("thickness", 1.0);
+  c.crack_from_ratio = s.contains("a_over_w");
+  c.sent.crack_length = c.crack_from_ratio ? s.at("a_over_w").get<double>() * c.sent.width : s.at("crack_length").get<double>();
+  c.opening = p.at("loading").at("opening").get<double>();
+  const json& v = p.at("solver");
+  c.solver.type = v.value("type", std::string("linear"));
+  c.solver.gauss_points = v.value("gauss_points", 2);
+  c.solver.stop = v.value("stop", std::string("first_failure"));
+  c.solver.force_tolerance = v.value("force_tolerance", 1e-6);
+  c.solver.initial_increment = v.value("initial_increment", 0.02);
+  c.solver.max_increment = v.value("max_increment", 0.1);
+  c.solver.max_iterations = v.value("max_iterations", 40);
+  return c;
+}
+
+std::vector<FieldProblem> check_material_and_solver(const BrickCase& c) {
+  std::vector<FieldProblem> out;
+  const std::string law = "/material/mortar/law";
+  auto need = [&](double v, const char* key, const char* what) {
+    if (!(v > 0.0)) out.push_back({law + "/" + key, std::string("a ") + what + " for the " + c.law.type + " law", "nothing"});
+  };
+  if (c.law.type == "bilinear" || c.law.type == "exponential") {
+    need(c.law.strength, "strength", "strength");
+    need(c.law.work_of_fracture, "work_of_fracture", "work of fracture");
+    if (out.empty() && c.law.type == "bilinear") {
+      for (const auto& [el, name] : {std::pair{c.bed_elastic(), "bed"}, std::pair{c.head_elastic(), "head"}}) {
+        const auto msg = brick_mortar::check_bilinear(el, c.law.strength, c.law.work_of_fracture);
+        if (!msg.empty()) out.push_back({law + "/work_of_fracture", std::string("a bilinear law for the ") + name + " joints", msg});
+      }
+    }
+  } else if (c.law.type == "epp_shear") {
+    need(c.law.shear_yield_stress, "shear_yield_stress", "shear yield stress");
+    need(c.law.failure_strain, "failure_strain", "failure strain");
+  }
+  if (c.law.type != "linear" && c.solver.type == "linear")
+    out.push_back({"/solver/type", "newton, fire or monte_carlo for a " + c.law.type + " mortar (a failing law is nonlinear)",
+                   "\"linear\""});
+  if (c.arch.segments > 1 && !(c.brick_E > 0.0))
+    out.push_back({"/material/brick/youngs_modulus", "the brick's Young's modulus for elastic bricks (segments > 1)", "nothing"});
+  if (c.solver.max_increment < c.solver.initial_increment)
+    out.push_back({"/solver/max_increment", "at least the initial increment", std::to_string(c.solver.max_increment)});
+  return out;
+}
+
+}  // namespace toughness::studies

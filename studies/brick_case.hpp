@@ -1,0 +1,64 @@
+#pragma once
+// A brick-and-mortar case as the studies see it: the resolved case parameters (manifest.cpp schema) read
+// into solver-level objects, the cross-field checks, and the mortar law chosen at run time.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "brick_mortar/assembly.hpp"
+#include "brick_mortar/lattice.hpp"
+#include "brick_mortar/laws/linear_elastic.hpp"
+#include "specimens/sent.hpp"
+
+namespace toughness::studies {
+
+struct LawSpec {
+  std::string type = "linear";  ///< linear, bilinear, exponential, epp_shear
+  double strength = 0.0, work_of_fracture = 0.0, shear_yield_stress = 0.0, failure_strain = 0.0;
+  double tensile_strength = 0.0;  ///< 0: none
+};
+
+struct SolverSpec {
+  std::string type = "linear";  ///< linear, newton, fire, monte_carlo
+  int gauss_points = 2;
+  std::string stop = "first_failure";
+  double force_tolerance = 1e-6, initial_increment = 0.02, max_increment = 0.1;
+  int max_iterations = 40;
+};
+
+struct BrickCase {
+  brick_mortar::Architecture arch;
+  double E = 0.0, nu = 0.0;         ///< mortar
+  double brick_E = 0.0, brick_nu = 0.25;
+  bool plane_strain = true;
+  LawSpec law;
+  specimens::SentParameters sent;
+  bool crack_from_ratio = false;
+  double opening = 0.0;
+  SolverSpec solver;
+
+  brick_mortar::LinearElasticMortar bed_elastic() const {
+    return brick_mortar::LinearElasticMortar::from_moduli(E, nu, arch.bed_thickness);
+  }
+  brick_mortar::LinearElasticMortar head_elastic() const {
+    return brick_mortar::LinearElasticMortar::from_moduli(E, nu, arch.head_thickness);
+  }
+  brick_mortar::BrickElasticity brick_elasticity() const {
+    return brick_E > 0.0 ? brick_mortar::BrickElasticity::from_moduli(brick_E, brick_nu, plane_strain)
+                         : brick_mortar::BrickElasticity{};
+  }
+};
+
+/// Reads resolved case parameters (SI). Absent optional parts take their documented defaults.
+BrickCase read_brick_case(const nlohmann::json& parameters);
+
+/// Reads a material object of a manifest's resolved case (used by `homogenize` too).
+void read_material(const nlohmann::json& material, BrickCase& c);
+
+/// Problems of the material and solver parts: (case pointer, expected, found).
+struct FieldProblem {
+  std::string pointer, expected, found;
+};
+std::vector<FieldProblem> check_material_and_solver(const BrickCase& c);
+
+}  // namespace toughness::studies

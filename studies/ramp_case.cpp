@@ -1,0 +1,189 @@
+// The load-ramp route of a brick-and-mortar case: grips pulled apart under displacement control with the
+// case's mortar law, every converged step recorded, failure events and the initiation point reported.
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "brick_mortar/laws/bilinear_cohesive.hpp"
+#include "brick_mortar/laws/epp_shear.hpp"
+#include "brick_mortar/laws/exponential_cohesive.hpp"
+#include "brick_mortar/load_ramp.hpp"
+#include "fracture.hpp"
+#include "specimens/sent.hpp"
+
+namespace toughness::studies {
+
+namespace bm = toughness::brick_mortar;
+
+namespace {
+
+bm::RampOptions ramp_options(const BrickCase& c) {
+  bm::RampOptions o;
+  o.minimizer = c.solver.type == "fire"          ? bm::Minimizer::fire
+                : c.solver.type == "monte_carlo" ? bm::Minimizer::monte_carlo
+                                                 : bm::Minimizer::newton;
+  o.stop = c.solver.stop == "first_failure" ? bm::StopAt::first_failure
+           : c.solver.stop == "load_drop"   ? bm::StopAt::load_drop
+                                            : bm::StopAt::lambda_max;
+  o.d_lambda = c.solver.initial_increment;
+  o.d_lambda_max = c.solver.max_increment;
+  o.minimize.force_tolerance = c.solver.force_tolerance;
+  o.minimize.max_iterations = c.solver.max_iterations;
+  if (o.minimizer != bm::Minimizer::newton) o.minimize.max_iterations = std::max(c.solver.max_iterations, 1000000);
+  return o;
+}
+
+template <class Law>
+CaseResult ramp_with(const BrickCase& c, const bm::MortarLaws<Law>& laws, const core::Exec& exec, bool store_fields) {
+  const auto specimen = specimens::build_sent(c.arch, c.sent);
+  bm::BrickSystem<Law> sys(specimen.lattice, laws, c.solver.gauss_points, c.sent.thickness, exec, c.brick_elasticity());
+  const auto bc = specimens::sent_grip_constraints(specimen, c.opening);
+  bm::LoadPattern load;
+  load.dofs = bc.dofs;
+  load.unit_values = bc.values;
+  load.unit_displacement = c.opening;
+  load.reaction_weights.assign(bc.dofs.size(), 0.0);
+  std::vector<std::uint8_t> top(specimen.lattice.bricks.size(), 0);
+  for (int b : specimen.top_grip) top[static_cast<std::size_t>(b)] = 1;
+  for (std::size_t i = 0; i < bc.dofs.size(); ++i)
+    if (bc.dofs[i] % 3 == 1 && top[static_cast<std::size_t>(bc.dofs[i] / 3)]) load.reaction_weights[i] = 1.0;
+  const auto opt = ramp_options(c);
+  const bm::RampResult R = bm::run_load_ramp(sys, load, opt);
+  if (R.steps.size() <= 1) throw std::runtime_error("load ramp made no step: " + R.message);
+
+  CaseResult r;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto& peak = R.steps[static_cast<std::size_t>(R.peak_step)];
+  r.set("crack_length", specimen.crack_length, "m");
+  r.set("a_over_w", specimen.crack_length / c.sent.width, "1");
+  r.set("width", c.sent.width, "m");
+  r.set("height", specimen.lattice.height, "m");
+  r.set("thickness", c.sent.thickness, "m");
+  r.set("overlap", c.arch.overlap, "1");
+  r.set("opening", c.opening, "m");
+  r.set("n_bricks", static_cast<double>(specimen.lattice.num_bricks), "1");
+  r.set("n_particles", static_cast<double>(sys.num_bricks()), "1");
+  r.set("n_interfaces", static_cast<double>(sys.num_interfaces()), "1");
+  r.set("peak_load", peak.reaction, "N");
+  r.set("displacement_at_peak", peak.displacement, "m");
+  if (R.first_failure_step >= 0) {
+    // initiation: the last equilibrium before the first complete failure (the step control puts it within
+    // the event resolution of the failure's load factor)
+    const auto& in = R.steps[static_cast<std::size_t>(R.first_failure_step - 1)];
+    const auto& after = R.steps[static_cast<std::size_t>(R.first_failure_step)];
+    r.set("P_after_init", after.reaction, "N");
+    r.set("lambda_first_failure", after.lambda, "1");
+    const auto& F = specimen.lattice.interfaces;
+    const auto k = static_cast<std::size_t>(R.failures.front().interface);
+    r.set("P_init", in.reaction, "N");
+    r.set("displacement_init", in.displacement, "m");
+    r.set("stored_energy_init", in.stored, "J");
+    r.set("dissipated_energy_init", in.dissipated, "J");
+    r.set("first_failure_x", 0.5 * (F.x0[k] + F.x1[k]), "m");
+    r.set("first_failure_y", 0.5 * (F.y0[k] + F.y1[k]), "m");
+  }
+  r.set("failed_interfaces", static_cast<double>(R.failures.size()), "1");
+  r.set("instabilities", static_cast<double>(R.instabilities.size()), "1");
+  r.set("load_steps", static_cast<double>(R.steps.size() - 1), "1");
+  r.solver_stats = {{"type", c.solver.type},
+                    {"completed", R.completed},
+                    {"message", R.message},
+                    {"iterations", R.iterations},
+                    {"factorizations", R.factorizations},
+                    {"energy_evaluations", R.energy_evaluations},
+                    {"seconds", R.seconds},
+                    {"seconds_factorizing", R.seconds_factorizing}};
+  if (!R.completed) r.solver_stats["warning"] = "stop condition not reached: " + R.message;
+
+  Column lf{"load_factor", "1", {}}, disp{"load_point_displacement", "m", {}}, P{"reaction", "N", {}},
+      U{"strain_energy", "J", {}}, D{"dissipated_energy", "J", {}}, nf{"failed_interfaces", "1", {}},
+      it{"iterations", "1", {}}, a{"crack_length", "m", {}};
+  for (const auto& s : R.steps) {
+    lf.values.push_back(s.lambda);
+    disp.values.push_back(s.displacement);
+    P.values.push_back(s.reaction);
+    U.values.push_back(s.stored);
+    D.values.push_back(s.dissipated);
+    nf.values.push_back(s.failed_total);
+    it.values.push_back(s.iterations);
+    a.values.push_back(specimen.crack_length);
+  }
+  r.curves = {lf, disp, P, U, D, nf, it, a};
+  Column ek{"kind", "", {}}, ei{"interface", "", {}}, es{"step", "", {}}, el{"load_factor", "1", {}},
+      eb{"reaction_before", "N", {}}, ea{"reaction_after", "N", {}};
+  for (const auto& f : R.failures) {
+    ek.values.push_back(0.0);
+    ei.values.push_back(f.interface);
+    es.values.push_back(f.step);
+    el.values.push_back(f.lambda);
+    eb.values.push_back(nan);
+    ea.values.push_back(nan);
+  }
+  for (const auto& f : R.instabilities) {
+    ek.values.push_back(1.0);
+    ei.values.push_back(-1.0);
+    es.values.push_back(f.step);
+    el.values.push_back(f.lambda);
+    eb.values.push_back(f.reaction_before);
+    ea.values.push_back(f.reaction_after);
+  }
+  if (!ek.values.empty()) r.events = {ek, ei, es, el, eb, ea};
+
+  if (store_fields) {
+    const auto& b = specimen.lattice.bricks;
+    const auto& f = specimen.lattice.interfaces;
+    Column u{"brick_u", "m", {}}, v{"brick_v", "m", {}}, th{"brick_theta", "rad", {}};
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      u.values.push_back(R.q[3 * i]);
+      v.values.push_back(R.q[3 * i + 1]);
+      th.values.push_back(R.q[3 * i + 2]);
+    }
+    std::vector<double> kind(f.size()), intact(f.size()), damage(f.size(), 0.0), stored(f.size(), 0.0), diss(f.size(), 0.0);
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      kind[k] = static_cast<double>(static_cast<int>(f.kind[k]));
+      intact[k] = f.intact[k];
+    }
+    const auto e = sys.interface_energies(R.q.data());
+    const auto d = sys.damage();
+    const auto w = sys.interface_dissipation();
+    for (std::size_t k = 0; k < sys.num_interfaces(); ++k) {
+      const auto li = static_cast<std::size_t>(sys.lattice_interface(k));
+      damage[li] = d[k];
+      diss[li] = w[k];
+      stored[li] = e[k] - w[k];
+    }
+    r.fields = {{"brick_x", "m", b.cx},          {"brick_y", "m", b.cy},           {"brick_length", "m", b.length},
+                {"brick_thickness", "m", b.thickness}, u, v, th,               {"interface_x0", "m", f.x0},
+                {"interface_y0", "m", f.y0},     {"interface_x1", "m", f.x1},      {"interface_y1", "m", f.y1},
+                {"interface_kind", "", kind},    {"interface_intact", "", intact}, {"interface_damage", "1", damage},
+                {"interface_energy", "J", stored}, {"interface_dissipated", "J", diss}};
+  }
+  return r;
+}
+
+}  // namespace
+
+CaseResult run_ramp_case(const BrickCase& c, const core::Exec& exec, bool store_fields) {
+  const auto bed = c.bed_elastic(), head = c.head_elastic();
+  const auto& L = c.law;
+  if (L.type == "bilinear")
+    return ramp_with(c, bm::MortarLaws<bm::BilinearCohesiveMortar>{bm::make_bilinear(bed, L.strength, L.work_of_fracture),
+                                                                    bm::make_bilinear(head, L.strength, L.work_of_fracture)},
+                     exec, store_fields);
+  if (L.type == "exponential")
+    return ramp_with(c,
+                     bm::MortarLaws<bm::ExponentialCohesiveMortar>{bm::make_exponential(bed, L.strength, L.work_of_fracture),
+                                                                   bm::make_exponential(head, L.strength, L.work_of_fracture)},
+                     exec, store_fields);
+  if (L.type == "epp_shear") {
+    const double st = L.tensile_strength > 0.0 ? L.tensile_strength : std::numeric_limits<double>::infinity();
+    return ramp_with(c,
+                     bm::MortarLaws<bm::EppShearMortar>{
+                         bm::make_epp_shear(bed, L.shear_yield_stress, L.failure_strain, c.arch.bed_thickness, st),
+                         bm::make_epp_shear(head, L.shear_yield_stress, L.failure_strain, c.arch.head_thickness, st)},
+                     exec, store_fields);
+  }
+  return ramp_with(c, bm::MortarLaws<bm::LinearElasticMortar>{bed, head}, exec, store_fields);
+}
+
+}  // namespace toughness::studies

@@ -1,3 +1,7 @@
 add_executable(bench_brick_linear bench_brick_linear.cpp)
 target_link_libraries(bench_brick_linear PRIVATE toughness::studies benchmark::benchmark)
 toughness_warnings(bench_brick_linear)
+
+add_executable(bench_brick_solvers bench_brick_solvers.cpp)
+target_link_libraries(bench_brick_solvers PRIVATE toughness::specimens toughness::brick_mortar)
+toughness_warnings(bench_brick_solvers)

@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libnlopt-cxx-dev libnlopt-dev libhdf5-dev libcli11-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libomp-dev libsuitesparse-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libomp-dev libsuitesparse-dev libopenblas0-pthread
   libopenmpi-dev openmpi-bin
   python3 python3-matplotlib python3-numpy python3-h5py python3-pytest
 )

@@ -72,6 +72,7 @@ CaseResult ramp_with(const BrickCase& c, const bm::MortarLaws<Law>& laws, const 
     const auto& in = R.steps[static_cast<std::size_t>(R.first_failure_step - 1)];
     const auto& after = R.steps[static_cast<std::size_t>(R.first_failure_step)];
     r.set("P_after_init", after.reaction, "N");
+    r.set("initiation_converged", R.initiation_unconverged ? 0.0 : 1.0, "1");
     r.set("lambda_first_failure", after.lambda, "1");
     const auto& F = specimen.lattice.interfaces;
     const auto k = static_cast<std::size_t>(R.failures.front().interface);

@@ -77,6 +77,7 @@ struct RampResult {
   std::vector<FailureEvent> failures;
   std::vector<InstabilityEvent> instabilities;
   int first_failure_step = -1;
+  bool initiation_unconverged = false;  ///< the first failure was found in a jump not followed to equilibrium
   int peak_step = 0;
   bool completed = false;   ///< reached the stop condition
   std::string message;
@@ -216,7 +217,10 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     // accept
     const int step = static_cast<int>(R.steps.size());
     if (jump || unconverged_initiation) R.instabilities.push_back({step, lt, P_before, P});
-    if (unconverged_initiation) R.message = "initiation in an unstable jump (the post-jump state was not converged)";
+    if (unconverged_initiation) {
+      R.message = "initiation in an unstable jump (the post-jump state was not converged)";
+      R.initiation_unconverged = true;
+    }
     failed_total += static_cast<int>(events.size());
     for (int k : events) R.failures.push_back({sys.lattice_interface(static_cast<std::size_t>(k)), step, lt});
     if (!events.empty() && R.first_failure_step < 0) R.first_failure_step = step;

@@ -129,7 +129,11 @@ MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>&
   double E = P.gradient(x.data(), g.data());
   ++st.energy_evaluations;
   const auto N = static_cast<Eigen::Index>(n);
+  double E_history[3] = {E, E, E};
+  double E_three_ago = E;
   for (;;) {
+    E_three_ago = E_history[st.iterations % 3];
+    E_history[st.iterations % 3] = E;
     double rf, rc;
     detail::residuals(g, fx, rf, rc);
     st.energy = E;
@@ -137,6 +141,15 @@ MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>&
     st.reaction = rc;
     if (detail::converged(rf, rc, opt.force_tolerance, opt.force_scale) || E <= opt.target_energy) {
       st.converged = true;
+      break;
+    }
+    // Stagnation at round-off: the energy no longer changes (relative 1e-13 over three iterations) and the
+    // force is within 10x the tolerance. Near a mechanism (a fully damaged region) the attainable residual
+    // is limited by the conditioning; the state is then an equilibrium to the energy's precision.
+    if (st.iterations >= 3 && std::fabs(E_three_ago - E) <= 1e-13 * std::fabs(E) &&
+        detail::converged(rf, rc, 10.0 * opt.force_tolerance, opt.force_scale)) {
+      st.converged = true;
+      st.message = "converged at round-off (energy stagnated)";
       break;
     }
     if (st.iterations >= opt.max_iterations) {
@@ -154,28 +167,26 @@ MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>&
     for (int p : ws.fixed_slots) val[p] = 0.0;
     for (std::size_t i = 0; i < n; ++i)
       if (fx.fixed[i]) val[ws.diag_slots[i]] = 1.0;
+    double mean_diag = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!fx.fixed[i]) mean_diag += std::fabs(val[ws.diag_slots[i]]);
+    mean_diag = std::max(mean_diag / static_cast<double>(n), std::numeric_limits<double>::min());
+    // the exact tangent first; when indefinite, shift from a tenth of the last shift that worked
+    double mu = 0.0;
     bool ok = chol.factorize(K);
     ++st.factorizations;
-    double mu = 0.0;
-    if (!ok) {
-      ++st.shifted;
-      double mean_diag = 0.0;
+    if (!ok) ++st.shifted;
+    double next = std::max(0.1 * ws.last_mu, 1e-8 * mean_diag);
+    for (int attempt = 0; !ok && attempt < 24; ++attempt) {
       for (std::size_t i = 0; i < n; ++i)
-        if (!fx.fixed[i]) mean_diag += std::fabs(val[ws.diag_slots[i]]);
-      mean_diag = std::max(mean_diag / static_cast<double>(n), std::numeric_limits<double>::min());
-      double next = std::max(ws.last_mu * 0.1, 1e-8 * mean_diag);
-      for (int attempt = 0; !ok && attempt < 24; ++attempt) {
-        for (std::size_t i = 0; i < n; ++i)
-          if (!fx.fixed[i]) val[ws.diag_slots[i]] += next - mu;
-        mu = next;
-        ok = chol.factorize(K);
-        ++st.factorizations;
-        next = 10.0 * mu;
-      }
-      if (ok) ws.last_mu = mu;
-    } else {
-      ws.last_mu *= 0.1;
+        if (!fx.fixed[i]) val[ws.diag_slots[i]] += next - mu;
+      mu = next;
+      ok = chol.factorize(K);
+      ++st.factorizations;
+      next = 10.0 * mu;
     }
+    if (ok && mu > 0.0) ws.last_mu = mu;
+    if (ok && mu == 0.0) ws.last_mu *= 0.1;
     st.seconds_factorizing += detail::seconds_since(tf);
     if (!ok) {
       st.message = "tangent could not be made positive definite";

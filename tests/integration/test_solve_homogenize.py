@@ -1,0 +1,91 @@
+"""`toughness solve` (one case, any solver) and `toughness homogenize` (effective moduli) end to end."""
+import json
+import os
+
+import h5py
+import pytest
+
+from conftest import SRC, run, small_manifest
+
+
+def cohesive_case(solver="newton", law="bilinear", **extra):
+    m = small_manifest(n_crack=1, heights=(6e-6,))
+    m["specimens"][0]["width"] = {"value": 30, "unit": "um"}
+    m["specimens"][0]["a_over_w"] = 0.4
+    m["materials"][0]["mortar"]["law"] = {"type": law, "strength": {"value": 100, "unit": "MPa"},
+                                          "work_of_fracture": {"value": 0.2, "unit": "J/m^2"}}
+    m["loading"]["opening"] = {"value": 40, "unit": "nm"}
+    m["solver"] = {"type": solver, **extra}
+    return m
+
+
+def test_solve_cohesive_case_records_the_ramp_and_the_initiation(tmp_path):
+    case = tmp_path / "case.json"
+    case.write_text(json.dumps(cohesive_case()))
+    out = tmp_path / "case.h5"
+    p = run("solve", str(case), "-o", str(out), "--json", check=0)
+    res = json.loads(p.stdout)
+    s = res["summary"]
+    assert s["P_init"] > 0 and s["peak_load"] >= s["P_init"] * (1 - 1e-12)
+    assert s["failed_interfaces"] >= 1
+    with h5py.File(out, "r") as f:
+        g = f["cases"][res["case"]]
+        P = g["curves/reaction"][...]
+        lam = g["curves/load_factor"][...]
+        assert len(P) == s["load_steps"] + 1 and lam[0] == 0 and (lam[1:] > lam[:-1]).all()
+        assert (g["events/kind"][...] == 0).sum() == s["failed_interfaces"]
+        damage = g["fields/interface_damage"][...]
+        assert damage.max() == 1.0
+
+
+def test_solve_refuses_a_failing_law_with_the_linear_solver(tmp_path):
+    case = tmp_path / "case.json"
+    case.write_text(json.dumps(cohesive_case(solver="linear")))
+    p = run("solve", str(case), "--json", check=2)
+    errors = json.loads(p.stdout)["errors"]
+    assert any(e["pointer"].endswith("/solver/type") or "/solver" in e["pointer"] for e in errors), errors
+
+
+def test_solve_needs_a_case_choice_for_a_campaign(tmp_path):
+    m = small_manifest(n_crack=2, heights=(6e-6,))
+    case = tmp_path / "two.json"
+    case.write_text(json.dumps(m))
+    p = run("solve", str(case), check=2)
+    assert "--case" in p.stderr
+    run("solve", str(case), "--case", "1", "-o", str(tmp_path / "one.h5"), check=0)
+
+
+def test_bad_law_parameters_are_reported_before_any_work(tmp_path):
+    m = cohesive_case()
+    m["materials"][0]["mortar"]["law"] = {"type": "bilinear", "strength": {"value": -1, "unit": "MPa"}}
+    case = tmp_path / "bad.json"
+    case.write_text(json.dumps(m))
+    p = run("validate", str(case), "--json", check=2)
+    pointers = [e["pointer"] for e in json.loads(p.stdout)["errors"]]
+    assert "/materials/0/mortar/law/strength" in pointers
+
+
+def test_homogenize_reports_moduli_and_closed_forms():
+    p = run("homogenize", os.path.join(SRC, "examples/materials/nacre.json"), "--json", check=0)
+    r = json.loads(p.stdout)[0]
+    for k in ("a11", "a22", "a12", "a66", "E1", "E2", "G12", "nu12"):
+        assert k in r
+    closed = r["closed_forms_at_0_deg"]
+    # bed joints in series, up to the head-gap correction (L - t1)/(L + t1) = 0.990
+    assert abs(r["E2"] / closed["E22_bed_joints_in_series"] - 0.990) < 2e-3
+    # n_s = 16 elastic bricks: within the first-order discretisation error (6 %) of the shear-lag formula
+    assert abs(r["E1"] / closed["E11_shear_lag"] - 1) < 0.08
+    q = json.loads(run("homogenize", os.path.join(SRC, "examples/materials/nacre.json"), "--json", "--angle", "90",
+                       check=0).stdout)[0]
+    assert abs(q["E1"] / r["E2"] - 1) < 1e-9
+
+
+def test_homogenize_validates_like_a_manifest(tmp_path):
+    bad = json.load(open(os.path.join(SRC, "examples/materials/nacre.json")))
+    bad["overlap"] = 1.5
+    del bad["brick"]["thickness"]
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(bad))
+    p = run("homogenize", str(path), "--json", check=2)
+    pointers = [e["pointer"] for e in json.loads(p.stdout)["errors"]]
+    assert "/overlap" in pointers and "/brick/thickness" in pointers

@@ -108,10 +108,20 @@ void compare(int bricks, double cap) {
   std::vector<double> q0(sys.num_dofs(), 0.0);
   for (std::size_t i = 0; i < load.dofs.size(); ++i) q0[static_cast<std::size_t>(load.dofs[i])] = load.unit_values[i];
   const auto fx = core::FixedDofs::from_list(q0.size(), load.dofs);
+  {
+    std::vector<double> g0(q0.size());
+    const double e0 = sys.gradient(q0.data(), g0.data());
+    double gm = 0;
+    for (double v : g0) gm = std::max(gm, std::fabs(v));
+    std::printf("compare  opening %.3e m, start energy %.3e J (gradient: %.3e J, max |g| %.3e)\n", load.unit_displacement,
+                sys.energy(q0.data()), e0, gm);
+  }
   core::MinimizeOptions tight;
   tight.force_tolerance = 1e-11;
   std::vector<double> qn = q0;
   const auto ref = core::newton(sys, fx, qn, tight);
+  std::printf("compare  reference Newton: %d iterations, converged %d, residual %.3e of reaction %.3e %s\n", ref.iterations,
+              ref.converged, ref.residual, ref.reaction, ref.message.c_str());
   const double target = ref.energy * (1.0 + 1e-6);
   core::MinimizeOptions o;
   o.target_energy = target;

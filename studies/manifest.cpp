@@ -532,22 +532,25 @@ Manifest load_manifest(const std::string& path) {
 }
 
 
+/// JSON from text, or an InputError naming the file, line and column.
+static json parse_json_text(const std::string& text, const std::string& file) {
+  try {
+    return json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    if (auto p = what.find("parse error"); p != std::string::npos) what = what.substr(p);
+    throw InputError({{file, "", "valid JSON", what + " (" + line_col(text, e.byte == 0 ? 0 : e.byte - 1) + ")"}});
+  } catch (const json::exception& e) {  // e.g. a number literal that overflows a double
+    throw InputError({{file, "", "valid JSON with finite numbers", e.what()}});
+  }
+}
+
 std::vector<json> load_materials(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({{path, "", "a readable JSON file", "no such file or no permission"}});
   std::stringstream ss;
   ss << in.rdbuf();
-  const std::string text = ss.str();
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    if (auto p = what.find("parse error"); p != std::string::npos) what = what.substr(p);
-    throw InputError({{path, "", "valid JSON", what + " (" + line_col(text, e.byte == 0 ? 0 : e.byte - 1) + ")"}});
-  } catch (const json::exception& e) {
-    throw InputError({{path, "", "valid JSON with finite numbers", e.what()}});
-  }
+  const json doc = parse_json_text(ss.str(), path);
   Validator val(path);
   std::vector<std::pair<std::string, json>> inputs;  // (pointer, material object)
   if (doc.is_object() && doc.contains("materials")) {
@@ -572,16 +575,7 @@ std::vector<json> load_materials(const std::string& path) {
 }
 
 Manifest parse_manifest(const std::string& text, const std::string& file) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    if (auto p = what.find("parse error"); p != std::string::npos) what = what.substr(p);
-    throw InputError({{file, "", "valid JSON", what + " (" + line_col(text, e.byte == 0 ? 0 : e.byte - 1) + ")"}});
-  } catch (const json::exception& e) {  // e.g. a number literal that overflows a double
-    throw InputError({{file, "", "valid JSON with finite numbers", e.what()}});
-  }
+  json doc = parse_json_text(text, file);
   Validator val(file);
   if (!doc.is_object()) throw InputError({{file, "", "a JSON object with keys campaign, materials, specimens, loading", show(doc)}});
 

@@ -10,6 +10,22 @@ namespace toughness::brick_mortar {
 
 namespace {
 
+/// Compliances and engineering constants from the stiffness C.
+void fill_from_stiffness(Homogenized& h) {
+  h.compliance = h.stiffness.inverse();
+  const auto& S = h.compliance;
+  h.a11 = S(0, 0);
+  h.a22 = S(1, 1);
+  h.a12 = S(0, 1);
+  h.a66 = S(2, 2);
+  h.a16 = S(0, 2);
+  h.a26 = S(1, 2);
+  h.E1 = 1.0 / h.a11;
+  h.E2 = 1.0 / h.a22;
+  h.G12 = 1.0 / h.a66;
+  h.nu12 = -h.a12 / h.a11;
+}
+
 struct CellInterface {
   int a, b;
   bool link;
@@ -107,18 +123,7 @@ Homogenized homogenize(const Architecture& arch, const LinearElasticMortar& bed,
   const Eigen::Matrix3d C = (K.block(nw, nw, 3, 3) - Kwe.transpose() * ldlt.solve(Kwe)) / (P * 2.0 * pitch);
   Homogenized out;
   out.stiffness = 0.5 * (C + C.transpose());
-  out.compliance = out.stiffness.inverse();
-  const auto& S = out.compliance;
-  out.a11 = S(0, 0);
-  out.a22 = S(1, 1);
-  out.a12 = S(0, 1);
-  out.a66 = S(2, 2);
-  out.a16 = S(0, 2);
-  out.a26 = S(1, 2);
-  out.E1 = 1.0 / out.a11;
-  out.E2 = 1.0 / out.a22;
-  out.G12 = 1.0 / out.a66;
-  out.nu12 = -out.a12 / out.a11;
+  fill_from_stiffness(out);
   out.particles = N;
   out.interfaces = static_cast<int>(F.size());
   return out;
@@ -133,18 +138,7 @@ Homogenized rotate(const Homogenized& h, double angle) {
   const Eigen::Matrix3d Ti = Te.inverse();
   Homogenized r = h;
   r.stiffness = Ti.transpose() * h.stiffness * Ti;
-  r.compliance = r.stiffness.inverse();
-  const auto& S = r.compliance;
-  r.a11 = S(0, 0);
-  r.a22 = S(1, 1);
-  r.a12 = S(0, 1);
-  r.a66 = S(2, 2);
-  r.a16 = S(0, 2);
-  r.a26 = S(1, 2);
-  r.E1 = 1.0 / r.a11;
-  r.E2 = 1.0 / r.a22;
-  r.G12 = 1.0 / r.a66;
-  r.nu12 = -r.a12 / r.a11;
+  fill_from_stiffness(r);
   return r;
 }
 

@@ -151,9 +151,17 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     const double lt = std::min(lambda + dl, o.lambda_max);
     const auto saved_state = sys.state();
     std::vector<double> x = q;
-    // predictor: secant extrapolation of the last increment
-    if (lambda > lambda_prev)
-      for (std::size_t i = 0; i < n; ++i) x[i] = q[i] + (lt - lambda) / (lambda - lambda_prev) * (q[i] - q_prev[i]);
+    // Predictor: linearised about the last equilibrium (a linear elastic solve for the first step). Moving
+    // only the grips would put the whole increment into the joints next to them, which a cohesive law
+    // may then break in the very first guess.
+    std::vector<double> dc(n, 0.0);
+    for (std::size_t i = 0; i < load.dofs.size(); ++i)
+      dc[static_cast<std::size_t>(load.dofs[i])] = lt * load.unit_values[i] - q[static_cast<std::size_t>(load.dofs[i])];
+    if (!core::tangent_predictor(sys, fx, q, dc, workspace, x)) {
+      x = q;
+      if (lambda > lambda_prev)
+        for (std::size_t i = 0; i < n; ++i) x[i] = q[i] + (lt - lambda) / (lambda - lambda_prev) * (q[i] - q_prev[i]);
+    }
     for (std::size_t i = 0; i < load.dofs.size(); ++i) x[static_cast<std::size_t>(load.dofs[i])] = lt * load.unit_values[i];
     RampOptions ostep = o;
     ostep.minimize.force_scale = std::max(o.minimize.force_scale, peak_force);

@@ -96,6 +96,52 @@ struct NewtonWorkspace {
   explicit NewtonWorkspace(CholeskyBackend b = CholeskyBackend::automatic) : chol(b) {}
 };
 
+/// Sets up ws for P with the fixed DOFs fx (pattern, fixed and diagonal slots); a no-op when it already is.
+template <class Problem>
+void prepare(NewtonWorkspace& ws, const Problem& P, const FixedDofs& fx, const std::vector<double>& x) {
+  const std::size_t n = P.size();
+  if (ws.K.rows() == static_cast<Eigen::Index>(n) && ws.fixed == fx.fixed) return;
+  ws.K = P.hessian(x.data());
+  ws.fixed = fx.fixed;
+  ws.fixed_slots.clear();
+  ws.diag_slots.assign(n, -1);
+  for (int c = 0; c < ws.K.outerSize(); ++c)
+    for (int p = ws.K.outerIndexPtr()[c]; p < ws.K.outerIndexPtr()[c + 1]; ++p) {
+      const int r = ws.K.innerIndexPtr()[p];
+      if (fx.fixed[static_cast<std::size_t>(r)] || fx.fixed[static_cast<std::size_t>(c)]) ws.fixed_slots.push_back(p);
+      if (r == c) ws.diag_slots[static_cast<std::size_t>(c)] = p;
+    }
+}
+
+/// Linearised (Euler) predictor for a change `dc` of the fixed DOFs from the equilibrium q: the free DOFs
+/// move by -K_ff^-1 K_fc dc with the tangent at q (its secant stand-in where softening makes it
+/// indefinite). Writes q + dc + that move into x. Returns false when no factorisation succeeded.
+template <class Problem>
+bool tangent_predictor(const Problem& P, const FixedDofs& fx, const std::vector<double>& q, const std::vector<double>& dc,
+                       NewtonWorkspace& ws, std::vector<double>& x) {
+  prepare(ws, P, fx, q);
+  const std::size_t n = P.size();
+  const auto N = static_cast<Eigen::Index>(n);
+  Eigen::Map<const Eigen::VectorXd> d(dc.data(), N);
+  for (int mode = 0; mode < 2; ++mode) {
+    P.hessian_values(q.data(), ws.K, mode == 1);
+    Eigen::VectorXd b = -(ws.K * d);
+    double* val = ws.K.valuePtr();
+    for (int p : ws.fixed_slots) val[p] = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (fx.fixed[i]) {
+        val[ws.diag_slots[i]] = 1.0;
+        b[static_cast<Eigen::Index>(i)] = 0.0;
+      }
+    if (!ws.chol.factorize(ws.K)) continue;
+    const Eigen::VectorXd move = ws.chol.solve(b);
+    x.resize(n);
+    for (std::size_t i = 0; i < n; ++i) x[i] = q[i] + dc[i] + move[static_cast<Eigen::Index>(i)];
+    return true;
+  }
+  return false;
+}
+
 /// Newton's method on the free DOFs. Each iteration factorises the tangent with the fixed rows and
 /// columns replaced by the identity. When the tangent is not positive definite (softening), the free
 /// block is shifted by mu I (Levenberg-Marquardt; mu starts at a tenth of the last successful shift and
@@ -112,18 +158,7 @@ MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>&
   std::vector<double> g(n), trial(n), gt(n);
   NewtonWorkspace local(opt.cholesky);
   NewtonWorkspace& ws = workspace ? *workspace : local;
-  if (ws.K.rows() != static_cast<Eigen::Index>(n) || ws.fixed != fx.fixed) {
-    ws.K = P.hessian(x.data());
-    ws.fixed = fx.fixed;
-    ws.fixed_slots.clear();
-    ws.diag_slots.assign(n, -1);
-    for (int c = 0; c < ws.K.outerSize(); ++c)
-      for (int p = ws.K.outerIndexPtr()[c]; p < ws.K.outerIndexPtr()[c + 1]; ++p) {
-        const int r = ws.K.innerIndexPtr()[p];
-        if (fx.fixed[static_cast<std::size_t>(r)] || fx.fixed[static_cast<std::size_t>(c)]) ws.fixed_slots.push_back(p);
-        if (r == c) ws.diag_slots[static_cast<std::size_t>(c)] = p;
-      }
-  }
+  prepare(ws, P, fx, x);
   Eigen::SparseMatrix<double>& K = ws.K;
   SparseCholesky& chol = ws.chol;
   double E = P.gradient(x.data(), g.data());

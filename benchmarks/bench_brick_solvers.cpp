@@ -58,6 +58,8 @@ void elastic(int bricks) {
   const auto s = specimen(bricks);
   for (auto backend : {core::CholeskyBackend::eigen, core::CholeskyBackend::cholmod}) {
     if (backend == core::CholeskyBackend::cholmod && !core::cholmod_available()) continue;
+    if (const char* only = std::getenv("BENCH_CHOLESKY"))  // "eigen" or "cholmod": only that backend
+      if (std::string(only) != (backend == core::CholeskyBackend::eigen ? "eigen" : "cholmod")) continue;
     BrickSystem<LinearElasticMortar> sys(s.lattice, {kElastic, kElastic}, 2, 1e-6, exec_all());
     // an opening that gives mortar strains of ~1e-3: the rotations make the problem (mildly) nonlinear
     const auto load = load_of(s, 1e-3 * s.lattice.height * kArch.bed_thickness / kArch.row_pitch());

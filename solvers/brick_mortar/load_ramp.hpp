@@ -15,6 +15,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <string>
 #include <vector>
@@ -49,7 +51,7 @@ struct RampOptions {
   double jump_tolerance = 0.2;     ///< relative reaction drop in one step that triggers bisection
   int max_steps = 100000;
   Minimizer minimizer = Minimizer::newton;
-  core::MinimizeOptions minimize{1e-6, 40};
+  core::MinimizeOptions minimize{1e-5, 40};
   int fire_fallback_steps = 20000;  ///< FIRE steps per rescue of a stalled Newton solve
   core::FireOptions fire{};
   MonteCarloOptions monte_carlo{};
@@ -168,10 +170,15 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     // the smallest increment: absolute, or half the event resolution relative to the load factor
     const double dmin = std::max(o.d_lambda_min, 0.5 * o.event_resolution * lambda);
     const bool at_min = dl <= dmin * (1.0 + 1e-9);
+    // while the increment can still be cut, a creeping Newton solve is abandoned early
+    ostep.minimize.stall_window = at_min ? 0 : 6;
     // Newton alone while the increment can still shrink; at the smallest increment (no equilibrium
     // nearby: an unstable jump) FIRE rescues it (minimize's rescue)
     auto stats = minimize(sys, fx, x, ostep, &workspace, at_min);
     account(stats);
+    if (std::getenv("TOUGHNESS_DEBUG_RAMP"))
+      std::fprintf(stderr, "ramp lambda %.6f dl %.2e at_min %d converged %d iterations %d residual %.3e %s\n", lt, dl,
+                   at_min, stats.converged, stats.iterations, stats.residual, stats.message.c_str());
     int step_iterations = stats.iterations;
     bool ok = stats.converged;
     std::vector<int> events;

@@ -31,6 +31,8 @@ struct MinimizeOptions {
   double target_energy = -std::numeric_limits<double>::infinity();  ///< stop once E <= this (benchmarks)
   double max_seconds = std::numeric_limits<double>::infinity();
   CholeskyBackend cholesky = CholeskyBackend::automatic;  ///< Newton only
+  /// Newton gives up when the residual has not dropped tenfold over this many iterations (0: never).
+  int stall_window = 0;
   /// Floor of the force scale in the convergence test (a load ramp passes its peak reaction, so that the
   /// test stays meaningful when the reaction falls to zero after complete separation).
   double force_scale = 0.0;
@@ -165,6 +167,7 @@ MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>&
   ++st.energy_evaluations;
   const auto N = static_cast<Eigen::Index>(n);
   double E_history[3] = {E, E, E};
+  std::vector<double> residual_history;
   double E_three_ago = E;
   for (;;) {
     E_three_ago = E_history[st.iterations % 3];
@@ -181,7 +184,7 @@ MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>&
     // Stagnation at round-off: the energy no longer changes (relative 1e-13 over three iterations) and the
     // force is within 10x the tolerance. Near a mechanism (a fully damaged region) the attainable residual
     // is limited by the conditioning; the state is then an equilibrium to the energy's precision.
-    if (st.iterations >= 3 && std::fabs(E_three_ago - E) <= 1e-13 * std::fabs(E) &&
+    if (st.iterations >= 3 && std::fabs(E_three_ago - E) <= 1e-12 * std::fabs(E) &&
         detail::converged(rf, rc, 10.0 * opt.force_tolerance, opt.force_scale)) {
       st.converged = true;
       st.message = "converged at round-off (energy stagnated)";
@@ -189,6 +192,15 @@ MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>&
     }
     if (st.iterations >= opt.max_iterations) {
       st.message = "Newton reached the iteration limit";
+      break;
+    }
+    // Stalled: a tenfold drop of the residual is the least Newton should give over six iterations; when it
+    // creeps instead (an unstable equilibrium, no solution nearby) give up early so that the caller can
+    // cut the load increment.
+    residual_history.push_back(rf);
+    if (opt.stall_window > 0 && static_cast<int>(residual_history.size()) > opt.stall_window &&
+        rf > 0.1 * residual_history[residual_history.size() - 1 - static_cast<std::size_t>(opt.stall_window)]) {
+      st.message = "Newton stalled (no tenfold residual drop in " + std::to_string(opt.stall_window) + " iterations)";
       break;
     }
     if (detail::seconds_since(t0) > opt.max_seconds) {

@@ -106,10 +106,14 @@ void compare(int bricks, double cap) {
   BrickSystem<BilinearCohesiveMortar> sys(s.lattice, {law, law}, 2, 1e-6, exec_all());
   damage_ahead(sys, s, law);
   // the opening where the tip joint reaches about half its strength in the linear solution, scaled
-  const auto load = load_of(s, 0.35 * law.env.d0 * s.lattice.rows);
-  std::vector<double> q0(sys.num_dofs(), 0.0);
-  for (std::size_t i = 0; i < load.dofs.size(); ++i) q0[static_cast<std::size_t>(load.dofs[i])] = load.unit_values[i];
-  const auto fx = core::FixedDofs::from_list(q0.size(), load.dofs);
+  const auto load = load_of(s, 0.1 * law.env.d0 * s.lattice.rows);  // below the peak: a stable equilibrium
+  // common start: the linearised (elastic) solution for the grip opening, as the load ramp predicts it
+  const std::vector<double> zero(sys.num_dofs(), 0.0);
+  std::vector<double> dc(sys.num_dofs(), 0.0), q0;
+  for (std::size_t i = 0; i < load.dofs.size(); ++i) dc[static_cast<std::size_t>(load.dofs[i])] = load.unit_values[i];
+  const auto fx = core::FixedDofs::from_list(zero.size(), load.dofs);
+  core::NewtonWorkspace ws;
+  core::tangent_predictor(sys, fx, zero, dc, ws, q0);
   {
     std::vector<double> g0(q0.size());
     const double e0 = sys.gradient(q0.data(), g0.data());

@@ -51,7 +51,7 @@ std::vector<double> interface_energies(const RigidBrickSystem<LinearElasticMorta
     geometry[k] = system.geometry(k);
     a[k] = lattice.interfaces.a[li];
     b[k] = lattice.interfaces.b[li];
-    law[k] = laws.of(lattice.interfaces.kind[li]);
+    law[k] = laws.of(lattice.interfaces.law[li]);
   }
   auto* dg = upload(geometry);
   auto* da = upload(a);

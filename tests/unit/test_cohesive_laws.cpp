@@ -167,3 +167,63 @@ TEST(CohesiveLaws, LatticeGradientAndHessianWithDamage) {
     }
   }
 }
+
+// Defects: removing bricks drops them with all their interfaces and renumbers the rest consistently;
+// weak interfaces go to their own law slot.
+TEST(Defects, RemoveBricksAndWeakenInterfaces) {
+  const Architecture arch{5e-6, 0.5e-6, 50e-9, 40e-9, 0.5};
+  BrickLattice lat = build_running_bond(arch, 6.1 * arch.period(), 4 * arch.row_pitch());
+  const int bricks = lat.num_bricks;
+  const std::size_t interfaces = lat.interfaces.size();
+  // count the interfaces touching brick 7
+  std::size_t touching = 0;
+  for (std::size_t k = 0; k < interfaces; ++k) touching += (lat.interfaces.a[k] == 7 || lat.interfaces.b[k] == 7) ? 1 : 0;
+  ASSERT_GT(touching, 0u);
+  const double cx8 = lat.bricks.cx[8], cy8 = lat.bricks.cy[8];
+  remove_bricks(lat, {7});
+  EXPECT_EQ(lat.num_bricks, bricks - 1);
+  EXPECT_EQ(lat.bricks.size(), static_cast<std::size_t>(bricks - 1));
+  EXPECT_EQ(lat.interfaces.size(), interfaces - touching);
+  EXPECT_EQ(lat.bricks.cx[7], cx8);  // old brick 8 is now brick 7
+  EXPECT_EQ(lat.bricks.cy[7], cy8);
+  for (std::size_t k = 0; k < lat.interfaces.size(); ++k) {
+    ASSERT_LT(lat.interfaces.a[k], lat.num_bricks);
+    ASSERT_LT(lat.interfaces.b[k], lat.num_bricks);
+    // arms still end where the two bricks face each other: reference gap equals the joint thickness
+    const double ax = lat.bricks.cx[static_cast<std::size_t>(lat.interfaces.a[k])] + lat.interfaces.ra0x[k];
+    const double bx = lat.bricks.cx[static_cast<std::size_t>(lat.interfaces.b[k])] + lat.interfaces.rb0x[k];
+    const double ay = lat.bricks.cy[static_cast<std::size_t>(lat.interfaces.a[k])] + lat.interfaces.ra0y[k];
+    const double by = lat.bricks.cy[static_cast<std::size_t>(lat.interfaces.b[k])] + lat.interfaces.rb0y[k];
+    const double gap = std::hypot(bx - ax, by - ay);
+    EXPECT_NEAR(gap, lat.interfaces.kind[k] == JointKind::bed ? arch.bed_thickness : arch.head_thickness, 1e-15);
+  }
+  EXPECT_THROW(remove_bricks(lat, {lat.num_bricks}), std::invalid_argument);
+  const int changed = assign_law_in_box(lat, 0, 0, 1, 1.2 * arch.row_pitch(), 3);
+  EXPECT_GT(changed, 0);
+  for (std::size_t k = 0; k < lat.interfaces.size(); ++k) {
+    const double ym = 0.5 * (lat.interfaces.y0[k] + lat.interfaces.y1[k]);
+    EXPECT_EQ(lat.interfaces.law[k] == 3, ym <= 1.2 * arch.row_pitch());
+  }
+  EXPECT_THROW(assign_law_in_box(lat, 0, 0, 1, 1, 1), std::invalid_argument);
+}
+
+// Elastic bricks: n_s segments per brick joined by links; every segment keeps its parent brick.
+TEST(Defects, ElasticBrickSegmentsAndLinks) {
+  Architecture arch{5e-6, 0.5e-6, 50e-9, 40e-9, 0.5};
+  arch.segments = 4;
+  const BrickLattice lat = build_running_bond(arch, 6.1 * arch.period(), 4 * arch.row_pitch());
+  std::size_t links = 0;
+  for (std::size_t k = 0; k < lat.interfaces.size(); ++k)
+    if (lat.interfaces.kind[k] == JointKind::link) {
+      ++links;
+      EXPECT_EQ(lat.bricks.parent[static_cast<std::size_t>(lat.interfaces.a[k])],
+                lat.bricks.parent[static_cast<std::size_t>(lat.interfaces.b[k])]);
+    }
+  EXPECT_EQ(lat.bricks.size(), static_cast<std::size_t>(4 * lat.num_bricks));
+  EXPECT_EQ(links, static_cast<std::size_t>(3 * lat.num_bricks));
+  // a system with links needs the brick moduli
+  const MortarLaws<LinearElasticMortar> laws{kElastic, kElastic};
+  EXPECT_THROW(BrickSystem<LinearElasticMortar>(lat, laws, 2, 1.0), std::invalid_argument);
+  arch.segments = 0;
+  EXPECT_FALSE(arch.check().empty());
+}

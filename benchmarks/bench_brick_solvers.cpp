@@ -159,13 +159,15 @@ void ramp(int bricks) {
   RampOptions o;
   o.stop = StopAt::first_failure;
   o.lambda_max = 1.0;
+  if (const char* dp = std::getenv("BENCH_PROGRESS_STEP")) o.max_progress_increment = std::atof(dp);
   const auto load = load_of(s, 3.0 * law.env.df * std::sqrt(static_cast<double>(s.lattice.rows)));
   const auto r = run_load_ramp(sys, load, o);
   std::printf("ramp     %8zu bricks  build %6.2f s  ramp %7.2f s  steps %3zu  iterations %5lld  factorisations %5lld "
-              "(%.2f s)  first failure at lambda %.4f (P %.4g N)  completed %d %s\n",
+              "(%.2f s)  first failure at lambda %.4f (P %.4g N; peak %.4g N at lambda %.4f)  completed %d %s\n",
               sys.num_bricks(), t_build, r.seconds, r.steps.size() - 1, r.iterations, r.factorizations,
               r.seconds_factorizing, r.failures.empty() ? -1.0 : r.failures.front().lambda,
               r.first_failure_step > 0 ? r.steps[static_cast<std::size_t>(r.first_failure_step - 1)].reaction : 0.0,
+              r.steps[static_cast<std::size_t>(r.peak_step)].reaction, r.steps[static_cast<std::size_t>(r.peak_step)].lambda,
               r.completed, r.message.c_str());
   std::fflush(stdout);
 }

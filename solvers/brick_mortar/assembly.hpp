@@ -104,6 +104,9 @@ class BrickSystem {
   std::vector<int> commit(const double* q);
   /// Mean damage over the Gauss points of each active interface (0 for links).
   std::vector<double> damage() const;
+  /// Largest failure_progress over the interfaces not failed yet, each taken as the smallest over its
+  /// Gauss points (an interface fails when all of them have): reaches 1 when the next interface fails.
+  double max_failure_progress(const double* q) const;
   /// 1 where every Gauss point of the interface has failed.
   bool failed(std::size_t k) const;
   /// Energy dissipated per active interface so far.

@@ -49,6 +49,8 @@ struct RampOptions {
   double drop_fraction = 0.5;      ///< load_drop: stop once P < drop_fraction * peak after the peak
   double event_resolution = 1e-3;  ///< relative accuracy of the first failure's load factor
   double jump_tolerance = 0.2;     ///< relative reaction drop in one step that triggers bisection
+  double max_progress_increment = 0.1;  ///< largest rise of the failure progress (0..1) in one step
+  double progress_free = 0.05;     ///< below this progress (elastic, far from failure) steps are not limited
   int max_steps = 100000;
   Minimizer minimizer = Minimizer::newton;
   core::MinimizeOptions minimize{1e-5, 40};
@@ -132,6 +134,7 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
   std::vector<double> q = start.empty() ? std::vector<double>(n, 0.0) : std::move(start);
   std::vector<double> q_prev = q, g(n);
   double lambda = 0.0, lambda_prev = 0.0, dl = o.d_lambda, peak = 0.0, peak_force = 0.0;
+  double p_lo = 0.0;  // failure progress at the last equilibrium
   auto reaction_at = [&](const std::vector<double>& x) {
     sys.gradient(x.data(), g.data());
     double P = 0.0;
@@ -192,6 +195,16 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
       step_iterations += stats.iterations;
       ok = stats.converged;
     }
+    // Resolve the growth of damage: a step may advance the failure progress of any interface by at
+    // most max_progress_increment (history makes the result depend on the step otherwise).
+    if (ok && !at_min && R.first_failure_step < 0) {
+      const double p_new = sys.max_failure_progress(x.data());
+      if (p_new > o.progress_free && p_new - p_lo > o.max_progress_increment) {
+        sys.set_state(saved_state);
+        dl = std::max(dl * std::max(0.2, 0.8 * o.max_progress_increment / (p_new - p_lo)), dmin);
+        continue;
+      }
+    }
     bool unconverged_initiation = false;
     if (!ok && at_min && o.stop == StopAt::first_failure && R.first_failure_step < 0) {
       // The jump could not be followed to its end, but initiation only needs to know that an interface
@@ -217,8 +230,14 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
       break;
     }
     if (!events.empty() && R.first_failure_step < 0 && dl > o.event_resolution * lt && !at_min) {
+      // Locate the first failure: interpolate the failure progress (1 at failure) between the last
+      // equilibrium and this trial (regula falsi, kept within 10..90 % of the increment; a jump in the
+      // progress falls back to halving).
       sys.set_state(saved_state);
-      dl = std::max(0.5 * dl, dmin);
+      const double p_hi = sys.max_failure_progress(x.data());
+      double f = 0.5;
+      if (p_lo < 1.0 && p_hi > 1.0) f = std::clamp((1.0 - p_lo) / (p_hi - p_lo), 0.1, 0.9);
+      dl = std::max(f * dl * (1.0 + 0.5 * o.event_resolution), dmin);
       continue;
     }
     const double P = reaction_at(x);
@@ -250,6 +269,7 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     q.swap(x);
     lambda_prev = lambda;
     lambda = lt;
+    p_lo = sys.max_failure_progress(q.data());
     if (step_iterations <= 8 && events.empty()) dl = std::min(1.5 * dl, o.d_lambda_max);
     if (o.stop == StopAt::first_failure && R.first_failure_step >= 0) {
       R.completed = true;

@@ -218,12 +218,16 @@ MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>&
     for (std::size_t i = 0; i < n; ++i)
       if (!fx.fixed[i]) mean_diag += std::fabs(val[ws.diag_slots[i]]);
     mean_diag = std::max(mean_diag / static_cast<double>(n), std::numeric_limits<double>::min());
-    // the exact tangent first; when indefinite, shift from a tenth of the last shift that worked
-    double mu = 0.0;
+    // The exact tangent first, unless the last one needed a shift: then start at a third of that shift
+    // (one factorisation instead of a failed one and a shifted one while the tangent stays indefinite).
+    double mu = ws.last_mu > 1e-8 * mean_diag ? ws.last_mu / 3.0 : 0.0;
+    if (mu > 0.0)
+      for (std::size_t i = 0; i < n; ++i)
+        if (!fx.fixed[i]) val[ws.diag_slots[i]] += mu;
     bool ok = chol.factorize(K);
     ++st.factorizations;
-    if (!ok) ++st.shifted;
-    double next = std::max(0.1 * ws.last_mu, 1e-8 * mean_diag);
+    if (!ok || mu > 0.0) ++st.shifted;
+    double next = mu > 0.0 ? 10.0 * mu : std::max(0.1 * ws.last_mu, 1e-8 * mean_diag);
     for (int attempt = 0; !ok && attempt < 24; ++attempt) {
       for (std::size_t i = 0; i < n; ++i)
         if (!fx.fixed[i]) val[ws.diag_slots[i]] += next - mu;
@@ -232,8 +236,7 @@ MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>&
       ++st.factorizations;
       next = 10.0 * mu;
     }
-    if (ok && mu > 0.0) ws.last_mu = mu;
-    if (ok && mu == 0.0) ws.last_mu *= 0.1;
+    if (ok) ws.last_mu = mu;
     st.seconds_factorizing += detail::seconds_since(tf);
     if (!ok) {
       st.message = "tangent could not be made positive definite";

@@ -82,6 +82,12 @@ struct EppShearMortar {
   }
 
   TOUGH_HD double damage(const LawState& s) const { return s.c > 0.0 ? 1.0 : 0.0; }
+  /// How close (dn, dt) is to failing this Gauss point: 1 at failure.
+  TOUGH_HD double failure_progress(double dn, double dt, const LawState& s) const {
+    if (s.c > 0.0) return 1.0;
+    const double a = std::fabs(dt) / slip_f, b = sigma_t < 1e300 ? k_n * dn / sigma_t : 0.0;
+    return a > b ? a : b;
+  }
   TOUGH_HD double dissipated(const LawState& s) const { return s.b; }
 };
 

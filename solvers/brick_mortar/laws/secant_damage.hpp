@@ -79,6 +79,12 @@ struct SecantDamageLaw {
     return n;
   }
 
+  /// max(d, kappa) over the failure separation: 1 when the point fails completely.
+  TOUGH_HD double failure_progress(double dn, double dt, const LawState& s) const {
+    const double d = effective(dn, dt);
+    return (d > s.a ? d : s.a) / env.failure_separation();
+  }
+
   TOUGH_HD double damage(const LawState& s) const {
     if (s.a >= env.failure_separation()) return 1.0;
     const double D = 1.0 - secant(s.a) / env.k;

@@ -109,11 +109,7 @@ core::MinimizeStats monte_carlo(const BrickSystem<Law>& sys, const core::FixedDo
       const double E = sys.gradient(x.data(), g.data());
       ++st.energy_evaluations;
       double rf, rc;
-      core::detail::residuals(g, fx, rf, rc);
-      st.energy = E;
-      st.residual = rf;
-      st.reaction = rc;
-      if (core::detail::converged(rf, rc, opt.force_tolerance, opt.force_scale) || E <= opt.target_energy) {
+      if (core::detail::record_and_test(st, g, fx, E, opt, rf, rc)) {
         st.converged = true;
         break;
       }

@@ -81,6 +81,17 @@ inline bool converged(double free_max, double fixed_max, double tol, double floo
   return free_max <= tol * std::max({fixed_max, floor, std::numeric_limits<double>::min()});
 }
 
+/// Records energy and residuals in st; true when the options' convergence test is met.
+template <class Stats, class Options>
+bool record_and_test(Stats& st, const std::vector<double>& g, const FixedDofs& fx, double E, const Options& opt,
+                     double& rf, double& rc) {
+  residuals(g, fx, rf, rc);
+  st.energy = E;
+  st.residual = rf;
+  st.reaction = rc;
+  return converged(rf, rc, opt.force_tolerance, opt.force_scale) || E <= opt.target_energy;
+}
+
 inline double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -173,11 +184,7 @@ MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>&
     E_three_ago = E_history[st.iterations % 3];
     E_history[st.iterations % 3] = E;
     double rf, rc;
-    detail::residuals(g, fx, rf, rc);
-    st.energy = E;
-    st.residual = rf;
-    st.reaction = rc;
-    if (detail::converged(rf, rc, opt.force_tolerance, opt.force_scale) || E <= opt.target_energy) {
+    if (detail::record_and_test(st, g, fx, E, opt, rf, rc)) {
       st.converged = true;
       break;
     }
@@ -386,11 +393,7 @@ MinimizeStats fire(const Problem& P, const FixedDofs& fx, std::vector<double>& x
   for (;;) {
     if (st.iterations % fo.check_every == 0) {
       double rf, rc;
-      detail::residuals(g, fx, rf, rc);
-      st.energy = E;
-      st.residual = rf;
-      st.reaction = rc;
-      if (detail::converged(rf, rc, opt.force_tolerance, opt.force_scale) || E <= opt.target_energy) {
+      if (detail::record_and_test(st, g, fx, E, opt, rf, rc)) {
         st.converged = true;
         break;
       }

@@ -155,6 +155,181 @@ double cut_bed_joint_crack(BrickLattice& lattice, int line_row, double tip_x) {
   return cut;
 }
 
+namespace {
+
+struct P2 {
+  double x, y;
+};
+
+/// Sutherland-Hodgman clip of a polygon by the rectangle [0, W] x [0, H].
+std::vector<P2> clip_to_box(std::vector<P2> poly, double W, double H) {
+  auto clip = [&](auto inside, auto cross) {
+    std::vector<P2> out;
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      const P2 a = poly[i], b = poly[(i + 1) % poly.size()];
+      const bool ia = inside(a), ib = inside(b);
+      if (ia) out.push_back(a);
+      if (ia != ib) out.push_back(cross(a, b));
+    }
+    poly = std::move(out);
+  };
+  auto at_x = [](P2 a, P2 b, double x) { return P2{x, a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x)}; };
+  auto at_y = [](P2 a, P2 b, double y) { return P2{a.x + (b.x - a.x) * (y - a.y) / (b.y - a.y), y}; };
+  clip([](P2 p) { return p.x >= 0.0; }, [&](P2 a, P2 b) { return at_x(a, b, 0.0); });
+  if (!poly.empty()) clip([&](P2 p) { return p.x <= W; }, [&](P2 a, P2 b) { return at_x(a, b, W); });
+  if (!poly.empty()) clip([](P2 p) { return p.y >= 0.0; }, [&](P2 a, P2 b) { return at_y(a, b, 0.0); });
+  if (!poly.empty()) clip([&](P2 p) { return p.y <= H; }, [&](P2 a, P2 b) { return at_y(a, b, H); });
+  return poly;
+}
+
+/// Liang-Barsky: the parameter range [u0, u1] of p + u (q - p), u in [0, 1], inside the box; false if none.
+bool clip_segment(P2 p, P2 q, double W, double H, double& u0, double& u1) {
+  u0 = 0.0;
+  u1 = 1.0;
+  const double dx = q.x - p.x, dy = q.y - p.y;
+  const double pp[4] = {-dx, dx, -dy, dy}, qq[4] = {p.x, W - p.x, p.y, H - p.y};
+  for (int i = 0; i < 4; ++i) {
+    if (pp[i] == 0.0) {
+      if (qq[i] < 0.0) return false;
+      continue;
+    }
+    const double r = qq[i] / pp[i];
+    if (pp[i] < 0.0) u0 = std::max(u0, r);
+    else u1 = std::min(u1, r);
+  }
+  return u1 > u0;
+}
+
+}  // namespace
+
+BrickLattice build_oriented_running_bond(const Architecture& arch, double width, double height, double angle) {
+  if (const auto msg = arch.check(); !msg.empty()) throw std::invalid_argument(msg);
+  if (!(width > 0.0) || !(height > 0.0)) throw std::invalid_argument("specimen width and height must be positive");
+  if (!std::isfinite(angle)) throw std::invalid_argument("lattice orientation must be finite");
+  const double c = std::cos(angle), s = std::sin(angle), xo = 0.5 * width, yo = 0.5 * height;
+  auto to_specimen = [&](double xi, double eta) { return P2{xo + c * xi - s * eta, yo + s * xi + c * eta}; };
+  // the outline in lattice coordinates: its bounding box
+  double xi_min = 1e300, xi_max = -1e300, eta_min = 1e300, eta_max = -1e300;
+  for (const P2 p : {P2{0, 0}, P2{width, 0}, P2{width, height}, P2{0, height}}) {
+    const double xi = c * (p.x - xo) + s * (p.y - yo), eta = -s * (p.x - xo) + c * (p.y - yo);
+    xi_min = std::min(xi_min, xi);
+    xi_max = std::max(xi_max, xi);
+    eta_min = std::min(eta_min, eta);
+    eta_max = std::max(eta_max, eta);
+  }
+  const double L = arch.brick_length, t = arch.brick_thickness, h = arch.bed_thickness, P = arch.period();
+  const double pitch = arch.row_pitch();
+  const int n_s = arch.segments;
+  const double seg = L / n_s, min_area = kMinPartialBrickFraction * seg * t;
+  const int j0 = static_cast<int>(std::floor(eta_min / pitch)) - 1, j1 = static_cast<int>(std::ceil(eta_max / pitch)) + 1;
+  BrickLattice lat;
+  lat.arch = arch;
+  lat.width = width;
+  lat.height = height;
+  Bricks& B = lat.bricks;
+  struct Seg {
+    int particle;  // -1 when dropped
+    double xi0;    // lattice-frame left end
+    int parent_key;
+  };
+  std::vector<std::vector<Seg>> rows;
+  int first_row = -1, parents = 0;
+  for (int j = j0; j <= j1; ++j) {
+    std::vector<Seg> row;
+    const double shift = arch.overlap * P * (((j % 2) + 2) % 2);
+    const double eta0 = j * pitch;
+    const int k0 = static_cast<int>(std::floor((xi_min - shift) / P)) - 1;
+    const int k1 = static_cast<int>(std::ceil((xi_max - shift) / P)) + 1;
+    for (int k = k0; k <= k1; ++k) {
+      const double left = shift + k * P;
+      bool any = false;
+      for (int m = 0; m < n_s; ++m) {
+        const double a = left + m * seg, b = a + seg;
+        auto poly = clip_to_box({to_specimen(a, eta0), to_specimen(b, eta0), to_specimen(b, eta0 + t), to_specimen(a, eta0 + t)},
+                                width, height);
+        double area = 0.0, cx = 0.0, cy = 0.0;
+        for (std::size_t i = 0; i < poly.size(); ++i) {
+          const P2 p = poly[i], q = poly[(i + 1) % poly.size()];
+          const double cr = p.x * q.y - q.x * p.y;
+          area += cr;
+          cx += (p.x + q.x) * cr;
+          cy += (p.y + q.y) * cr;
+        }
+        area *= 0.5;
+        int id = -1;
+        if (area >= min_area) {
+          if (first_row < 0) first_row = j;
+          id = static_cast<int>(B.size());
+          B.cx.push_back(cx / (6.0 * area));
+          B.cy.push_back(cy / (6.0 * area));
+          B.length.push_back(seg);
+          B.thickness.push_back(t);
+          B.row.push_back(j);
+          B.parent.push_back(parents);
+          any = true;
+        }
+        row.push_back({id, a, parents});
+      }
+      if (any) ++parents;
+    }
+    rows.push_back(std::move(row));
+  }
+  if (B.size() < 2) throw std::invalid_argument("the lattice orientation leaves fewer than two bricks in the specimen");
+  for (int& r : B.row) r -= first_row;
+  lat.num_bricks = parents;
+  lat.rows = 0;
+  for (int r : B.row) lat.rows = std::max(lat.rows, r + 1);
+  const double nx = -s, ny = c;  // lattice normal (0, 1) in the specimen frame
+  Interfaces& F = lat.interfaces;
+  // a joint whose mid-plane runs from (xi_a, eta_a) to (xi_b, eta_b) in lattice coordinates, with the
+  // material points of particle A offset by -off and those of B by +off along the joint normal
+  auto add = [&](int a, int b, JointKind kind, double xi_a, double eta_a, double xi_b, double eta_b, double off_x,
+                 double off_y, double nrm_x, double nrm_y) {
+    if (a < 0 || b < 0) return;
+    const P2 p = to_specimen(xi_a, eta_a), q = to_specimen(xi_b, eta_b);
+    double u0, u1;
+    if (!clip_segment(p, q, width, height, u0, u1)) return;
+    const P2 m0{p.x + u0 * (q.x - p.x), p.y + u0 * (q.y - p.y)}, m1{p.x + u1 * (q.x - p.x), p.y + u1 * (q.y - p.y)};
+    const double len = std::hypot(m1.x - m0.x, m1.y - m0.y);
+    if (len <= 1e-9 * L) return;
+    const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
+    push_interface(F, a, b, kind, len, m0.x - off_x - B.cx[ua], m0.y - off_y - B.cy[ua], m1.x - off_x - B.cx[ua],
+                   m1.y - off_y - B.cy[ua], m0.x + off_x - B.cx[ub], m0.y + off_y - B.cy[ub], m1.x + off_x - B.cx[ub],
+                   m1.y + off_y - B.cy[ub], nrm_x, nrm_y, m0.x, m0.y, m1.x, m1.y);
+  };
+  const double tx = c, ty = s;  // lattice axis xi in the specimen frame (the head-joint normal)
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const double eta0 = (j0 + static_cast<int>(r)) * pitch;
+    const auto& row = rows[r];
+    for (std::size_t i = 0; i + 1 < row.size(); ++i) {
+      const Seg &A = row[i], &Bs = row[i + 1];
+      if (A.parent_key == Bs.parent_key) {  // link across the common section
+        const double xi = A.xi0 + seg;
+        add(A.particle, Bs.particle, JointKind::link, xi, eta0, xi, eta0 + t, 0.0, 0.0, tx, ty);
+      } else {  // head joint, thickness t1
+        const double xi = A.xi0 + seg + 0.5 * arch.head_thickness, off = 0.5 * arch.head_thickness;
+        add(A.particle, Bs.particle, JointKind::head, xi, eta0, xi, eta0 + t, off * tx, off * ty, tx, ty);
+      }
+    }
+  }
+  for (std::size_t r = 0; r + 1 < rows.size(); ++r) {
+    const double eta_mid = (j0 + static_cast<int>(r)) * pitch + t + 0.5 * h, off = 0.5 * h;
+    const auto& lower = rows[r];
+    const auto& upper = rows[r + 1];
+    std::size_t m0 = 0;
+    for (const Seg& A : lower) {
+      const double al = A.xi0, ar = A.xi0 + seg;
+      while (m0 < upper.size() && upper[m0].xi0 + seg <= al) ++m0;
+      for (std::size_t m = m0; m < upper.size() && upper[m].xi0 < ar; ++m) {
+        const double x0 = std::max(al, upper[m].xi0), x1 = std::min(ar, upper[m].xi0 + seg);
+        if (x1 - x0 <= 1e-9 * L) continue;
+        add(A.particle, upper[m].particle, JointKind::bed, x0, eta_mid, x1, eta_mid, off * nx, off * ny, nx, ny);
+      }
+    }
+  }
+  return lat;
+}
+
 void remove_bricks(BrickLattice& lat, const std::vector<int>& bricks) {
   std::vector<std::uint8_t> gone(static_cast<std::size_t>(lat.num_bricks), 0);
   for (const int b : bricks) {

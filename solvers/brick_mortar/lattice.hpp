@@ -75,6 +75,15 @@ inline constexpr double kMinPartialBrickFraction = 0.05;
 /// Throws std::invalid_argument when the architecture is invalid or fewer than 2 rows or 2 bricks fit.
 BrickLattice build_running_bond(const Architecture& arch, double width, double height);
 
+/// The rectangle [0, width] x [0, height] filled with the running bond whose rows make the angle
+/// `angle` [rad] with the x axis (the lattice is rotated about the rectangle's centre). Every brick
+/// segment is clipped by the outline: a particle sits at the centroid of its clipped polygon, segments
+/// with less than kMinPartialBrickFraction of their area inside are dropped, and each joint keeps the
+/// part of its mid-plane inside the outline. `row` is the lattice row counted from the lowest one that
+/// holds a particle. With angle 0 rows are not rounded to whole rows (build_running_bond does that).
+/// Throws std::invalid_argument when the architecture is invalid or fewer than 2 particles remain.
+BrickLattice build_oriented_running_bond(const Architecture& arch, double width, double height, double angle);
+
 /// Removes the bed-joint interfaces on the bed line above row `line_row` whose centre lies at x < tip_x.
 /// Returns the crack length actually cut: the largest x of a removed interface (0 if none).
 double cut_bed_joint_crack(BrickLattice& lattice, int line_row, double tip_x);

@@ -10,15 +10,22 @@ import sys
 import matplotlib.pyplot as plt
 
 from .data import load
-from .figures import compliance_figure, energy_release_rate_figure
+from .figures import (compliance_figure, energy_release_rate_figure, initiation_load_figure,
+                      load_displacement_figure)
 
 
 def write_report(results_path: str, outdir: str) -> list[str]:
     res = load(results_path)
     os.makedirs(outdir, exist_ok=True)
     written = []
-    figures = [("energy_release_rate", "Energy release rate versus crack length", energy_release_rate_figure),
-               ("compliance", "Load-point compliance versus crack length", compliance_figure)]
+    figures = []
+    if res.has("G_energy"):
+        figures.append(("energy_release_rate", "Energy release rate versus crack length", energy_release_rate_figure))
+    if res.has("compliance"):
+        figures.append(("compliance", "Load-point compliance versus crack length", compliance_figure))
+    if res.has("peak_load"):
+        figures.append(("load_displacement", "Load versus load-point displacement", load_displacement_figure))
+        figures.append(("initiation_load", "Initiation and peak load versus crack length", initiation_load_figure))
     sections = []
     for stem, title, make in figures:
         fig = make(res)
@@ -32,8 +39,9 @@ def write_report(results_path: str, outdir: str) -> list[str]:
 
     p = res.provenance
     cols = ["index", "id", "status", "material", "specimen", "a_over_w", "G_energy", "G_compliance",
-            "compliance", "wall_time", "message"]
+            "compliance", "peak_load", "P_init", "displacement_init", "failed_interfaces", "wall_time", "message"]
     cols += [c for c in res.swept_columns if c not in cols]
+    cols = [c for c in cols if res.has(c)]
     head = "".join(f"<th>{html.escape(c)}</th>" for c in cols)
     rows = []
     for r in res.summary:
@@ -56,7 +64,8 @@ model {html.escape(str(p.get('model_version', '')))}, results written {html.esca
 manifest hash {html.escape(str(p.get('manifest_hash', '')))}. Source: {html.escape(os.path.abspath(results_path))}</p>
 {''.join(sections)}
 <h2>All cases</h2>
-<p>Units: G in J/m&sup2;, compliance in m/N, wall time in s; lengths in m.</p>
+<p>Units: G in J/m&sup2;, compliance in m/N, loads in N (per the specimen thickness B), wall time in s;
+lengths in m.</p>
 <table><tr>{head}</tr>
 {''.join(rows)}
 </table></body></html>

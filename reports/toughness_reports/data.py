@@ -24,6 +24,17 @@ class Results:
     def column(self, name: str) -> np.ndarray:
         return self.summary[name]
 
+    def has(self, name: str) -> bool:
+        return name in (self.summary.dtype.names or ())
+
+    def curves(self, case_id: str) -> dict:
+        """The load path of one case: {column name: array} from /cases/<id>/curves."""
+        with h5py.File(self.path, "r") as f:
+            path = f"cases/{case_id}/curves"
+            if path not in f:
+                return {}
+            return {k: f[path][k][...] for k in f[path]}
+
     def text_column(self, name: str) -> list[str]:
         return [_text(v) for v in self.summary[name]]
 

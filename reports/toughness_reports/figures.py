@@ -100,3 +100,61 @@ def compliance_figure(res: Results):
     ax.set_title("load-point compliance" + (f", colored by {label_of(param)}" if param else ""))
     ax.grid(True, alpha=0.3)
     return fig
+
+
+def _case_colors(res: Results, ok: np.ndarray):
+    param = color_parameter(res)
+    if param is None:
+        return None, None, [f"C{i % 10}" for i in range(int(ok.sum()))]
+    values = res.column(param)[ok]
+    levels, colors, _ = _colors(values)
+    return param, levels, colors
+
+
+def load_displacement_figure(res: Results):
+    """Load versus load-point displacement of every finished ramp case, with its initiation point."""
+    ok = res.done()
+    ids = [i for i, k in zip(res.text_column("id"), ok) if k]
+    param, levels, colors = _case_colors(res, ok)
+    fig, ax = plt.subplots(figsize=(6.4, 4.4), constrained_layout=True)
+    p_init = res.column("P_init")[ok] if res.has("P_init") else np.full(len(ids), np.nan)
+    d_init = res.column("displacement_init")[ok] if res.has("displacement_init") else np.full(len(ids), np.nan)
+    a = res.column("a_over_w")[ok]
+    for i, cid in enumerate(ids):
+        c = res.curves(cid)
+        if "reaction" not in c:
+            continue
+        ax.plot(c["load_point_displacement"] * 1e9, c["reaction"], color=colors[i], lw=1.0,
+                label=f"a/W = {a[i]:.3g}" if param is None else None)
+        if np.isfinite(p_init[i]):
+            ax.plot(d_init[i] * 1e9, p_init[i], "o", color=colors[i], ms=5, mec="k", mew=0.6)
+    if param is not None:
+        for level in levels:
+            ax.plot([], [], color=colors[int(np.argmax(np.isclose(res.column(param)[ok], level)))],
+                    label=f"{label_of(param)} = {value_text(param, level)}")
+    ax.plot([], [], "o", color="w", mec="k", label="initiation (first interface failure)")
+    ax.set_xlabel("load-point displacement [nm]")
+    ax.set_ylabel("load P [N]")
+    ax.set_title(f"{res.provenance.get('campaign', '')}: load-displacement, {len(ids)} cases")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8, loc="best")
+    return fig
+
+
+def initiation_load_figure(res: Results):
+    """Initiation and peak load versus a/W, every finished ramp case on one plot."""
+    ok = res.done()
+    x = res.column("a_over_w")[ok]
+    param, levels, colors = _case_colors(res, ok)
+    fig, ax = plt.subplots(figsize=(6.4, 4.4), constrained_layout=True)
+    if res.has("P_init"):
+        ax.scatter(x, res.column("P_init")[ok], c=colors, marker="o", s=36, label="initiation load P_init", zorder=3)
+    ax.scatter(x, res.column("peak_load")[ok], facecolors="none", edgecolors=colors, marker="^", s=60,
+               label="peak load", zorder=2)
+    ax.set_xlabel("crack length a/W")
+    ax.set_ylabel("load [N]")
+    ax.set_title("initiation and peak load" + (f", colored by {label_of(param)}" if param else ""))
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8, loc="best")
+    ax.set_ylim(bottom=0)
+    return fig

@@ -59,3 +59,31 @@ def test_cli_report_command(results, tmp_path):
     p = subprocess.run([BIN, "report", str(results), "-o", str(tmp_path / "cli")], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     assert (tmp_path / "cli" / "index.html").exists()
+
+
+def test_ramp_campaign_report_plots_curves_and_initiation(tmp_path):
+    """Load-ramp results (no G columns): load-displacement curves with the initiation point, P vs a/W."""
+    from toughness_reports.figures import load_displacement_figure
+
+    m = small_manifest(n_crack=2, heights=(6e-6,))
+    m["specimens"][0]["width"] = {"value": 30, "unit": "um"}
+    m["materials"][0]["mortar"]["law"] = {"type": "bilinear", "strength": {"value": 100, "unit": "MPa"},
+                                          "work_of_fracture": {"value": 0.2, "unit": "J/m^2"}}
+    m["loading"]["opening"] = {"value": 40, "unit": "nm"}
+    m["solver"] = {"type": "newton"}
+    path = tmp_path / "ramp.json"
+    path.write_text(json.dumps(m))
+    out = tmp_path / "ramp.h5"
+    subprocess.run([BIN, "run", str(path), "-o", str(out), "-q"], check=True)
+    written = write_report(str(out), str(tmp_path / "report"))
+    names = {os.path.basename(w) for w in written}
+    assert {"load_displacement.png", "initiation_load.png", "index.html"} <= names
+    assert "energy_release_rate.png" not in names
+    res = load(str(out))
+    fig = load_displacement_figure(res)
+    ax = fig.axes[0]
+    with h5py.File(out, "r") as f:
+        ids = [x.decode() for x in f["summary"]["id"]]
+        curve = f[f"cases/{ids[0]}/curves/reaction"][...]
+    # the first line drawn is the first case's reaction history
+    np.testing.assert_array_equal(ax.lines[0].get_ydata(), curve)

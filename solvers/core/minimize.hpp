@@ -49,6 +49,7 @@ struct MinimizeStats {
   double reaction = 0.0;     ///< max |g| over fixed DOFs
   double seconds = 0.0;
   double seconds_factorizing = 0.0;
+  bool last_tangent_indefinite = false;  ///< Newton: the last factorised tangent needed a shift
   std::string message;
 };
 
@@ -244,6 +245,7 @@ MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>&
       next = 10.0 * mu;
     }
     if (ok) ws.last_mu = mu;
+    st.last_tangent_indefinite = mu > 0.0;
     st.seconds_factorizing += detail::seconds_since(tf);
     if (!ok) {
       st.message = "tangent could not be made positive definite";

@@ -101,6 +101,9 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 /// Factorisation and matrix storage that Newton keeps between calls on one problem (a load ramp calls
 /// it at every step): the fill-reducing analysis runs once.
+/// Inverse iterations with the shifted factor to find a direction of negative curvature.
+inline int kInverseIterations = 3;
+
 struct NewtonWorkspace {
   SparseCholesky chol;
   Eigen::SparseMatrix<double> K;
@@ -256,7 +259,7 @@ MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>&
       Eigen::VectorXd z(N);
       for (Eigen::Index i = 0; i < N; ++i)
         z[i] = fx.fixed[static_cast<std::size_t>(i)] ? 0.0 : std::sin(12.9898 * static_cast<double>(i + 1));
-      for (int it = 0; it < 3; ++it) {
+      for (int it = 0; it < kInverseIterations; ++it) {
         z = chol.solve(z);
         for (Eigen::Index i = 0; i < N; ++i)
           if (fx.fixed[static_cast<std::size_t>(i)]) z[i] = 0.0;

@@ -40,17 +40,7 @@ specimens::BrickSpecimen specimen(int bricks) {
   return specimens::build_sent(kArch, {2.5 * H, H, 1e-6, 0.3 * 2.5 * H});
 }
 
-LoadPattern load_of(const specimens::BrickSpecimen& s, double opening) {
-  const auto bc = specimens::sent_grip_constraints(s, opening);
-  LoadPattern l;
-  l.dofs = bc.dofs;
-  l.unit_values = bc.values;
-  l.unit_displacement = opening;
-  l.reaction_weights.assign(bc.dofs.size(), 0.0);
-  for (std::size_t i = 0; i < bc.dofs.size(); ++i)
-    if (bc.dofs[i] % 3 == 1 && bc.values[i] > 0) l.reaction_weights[i] = 1.0;
-  return l;
-}
+LoadPattern load_of(const specimens::BrickSpecimen& s, double opening) { return specimens::sent_load_pattern(s, opening); }
 
 core::Exec exec_all() { return {core::Backend::host, core::available_threads()}; }
 

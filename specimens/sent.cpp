@@ -1,6 +1,7 @@
 #include "sent.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 #include <stdexcept>
 
@@ -83,6 +84,20 @@ double sent_reaction(const BrickSpecimen& s, const std::vector<double>& reaction
   double P = 0.0;
   for (std::size_t k = 0; k < s.top_grip.size(); ++k) P += reactions[first + 3 * k + 1];
   return P;
+}
+
+brick_mortar::LoadPattern sent_load_pattern(const BrickSpecimen& s, double delta) {
+  const auto bc = sent_grip_constraints(s, delta);
+  brick_mortar::LoadPattern load;
+  load.dofs = bc.dofs;
+  load.unit_values = bc.values;
+  load.unit_displacement = delta;
+  load.reaction_weights.assign(bc.dofs.size(), 0.0);
+  std::vector<std::uint8_t> top(s.lattice.bricks.size(), 0);
+  for (int b : s.top_grip) top[static_cast<std::size_t>(b)] = 1;
+  for (std::size_t i = 0; i < bc.dofs.size(); ++i)
+    if (bc.dofs[i] % 3 == 1 && top[static_cast<std::size_t>(bc.dofs[i] / 3)]) load.reaction_weights[i] = 1.0;
+  return load;
 }
 
 }  // namespace toughness::specimens

@@ -80,6 +80,29 @@ std::vector<CaseProblem> check_case(const json& parameters) {
   return out;
 }
 
+std::vector<Column> lattice_fields(const bm::BrickLattice& lattice, const std::vector<double>& q,
+                                   std::vector<Column> extra) {
+  const auto& b = lattice.bricks;
+  const auto& f = lattice.interfaces;
+  Column u{"brick_u", "m", {}}, v{"brick_v", "m", {}}, th{"brick_theta", "rad", {}};
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    u.values.push_back(q[3 * i]);
+    v.values.push_back(q[3 * i + 1]);
+    th.values.push_back(q[3 * i + 2]);
+  }
+  std::vector<double> kind(f.size()), intact(f.size());
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    kind[k] = static_cast<double>(static_cast<int>(f.kind[k]));
+    intact[k] = f.intact[k];
+  }
+  std::vector<Column> out{{"brick_x", "m", b.cx},          {"brick_y", "m", b.cy},          {"brick_length", "m", b.length},
+                          {"brick_thickness", "m", b.thickness}, u, v, th,                {"interface_x0", "m", f.x0},
+                          {"interface_y0", "m", f.y0},     {"interface_x1", "m", f.x1},     {"interface_y1", "m", f.y1},
+                          {"interface_kind", "", kind},    {"interface_intact", "", intact}};
+  for (auto& c : extra) out.push_back(std::move(c));
+  return out;
+}
+
 CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_fields) {
   const BrickCase c = read_brick_case(parameters);
   if (c.solver.type != "linear") return run_ramp_case(c, exec, store_fields);
@@ -130,36 +153,8 @@ CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_f
               {"reaction", "N", {P1, P2}},
               {"compliance", "m/N", {C1, C2}},
               {"strain_energy", "J", {U1, U2}}};
-  if (store_fields) {
-    const auto& b = s1.specimen.lattice.bricks;
-    const auto& f = s1.specimen.lattice.interfaces;
-    const std::size_t n = b.size();
-    Column u{"brick_u", "m", {}}, v{"brick_v", "m", {}}, th{"brick_theta", "rad", {}};
-    for (std::size_t i = 0; i < n; ++i) {
-      u.values.push_back(s1.solution.q[3 * i]);
-      v.values.push_back(s1.solution.q[3 * i + 1]);
-      th.values.push_back(s1.solution.q[3 * i + 2]);
-    }
-    std::vector<double> kind(f.size()), intact(f.size());
-    for (std::size_t k = 0; k < f.size(); ++k) {
-      kind[k] = static_cast<double>(static_cast<int>(f.kind[k]));
-      intact[k] = f.intact[k];
-    }
-    r.fields = {{"brick_x", "m", b.cx},
-                {"brick_y", "m", b.cy},
-                {"brick_length", "m", b.length},
-                {"brick_thickness", "m", b.thickness},
-                u,
-                v,
-                th,
-                {"interface_x0", "m", f.x0},
-                {"interface_y0", "m", f.y0},
-                {"interface_x1", "m", f.x1},
-                {"interface_y1", "m", f.y1},
-                {"interface_kind", "", kind},
-                {"interface_intact", "", intact},
-                {"interface_energy", "J", s1.interface_energy}};
-  }
+  if (store_fields)
+    r.fields = lattice_fields(s1.specimen.lattice, s1.solution.q, {{"interface_energy", "J", s1.interface_energy}});
   return r;
 }
 

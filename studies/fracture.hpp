@@ -27,6 +27,11 @@ std::vector<CaseProblem> check_case(const nlohmann::json& parameters);
 /// load ramp with the case's mortar law (ramp_case.cpp).
 CaseResult run_case(const nlohmann::json& parameters, const core::Exec& exec, bool store_fields);
 
+/// The fields both routes store: particle geometry and displacements (u, v, theta from q), interface
+/// mid-planes, kind and intact flag, then `extra` (per-interface arrays indexed like the lattice).
+std::vector<Column> lattice_fields(const brick_mortar::BrickLattice& lattice, const std::vector<double>& q,
+                                   std::vector<Column> extra);
+
 /// The load-ramp route of run_case.
 CaseResult run_ramp_case(const BrickCase& c, const core::Exec& exec, bool store_fields);
 

@@ -37,16 +37,7 @@ template <class Law>
 CaseResult ramp_with(const BrickCase& c, const bm::MortarLaws<Law>& laws, const core::Exec& exec, bool store_fields) {
   const auto specimen = specimens::build_sent(c.arch, c.sent);
   bm::BrickSystem<Law> sys(specimen.lattice, laws, c.solver.gauss_points, c.sent.thickness, exec, c.brick_elasticity());
-  const auto bc = specimens::sent_grip_constraints(specimen, c.opening);
-  bm::LoadPattern load;
-  load.dofs = bc.dofs;
-  load.unit_values = bc.values;
-  load.unit_displacement = c.opening;
-  load.reaction_weights.assign(bc.dofs.size(), 0.0);
-  std::vector<std::uint8_t> top(specimen.lattice.bricks.size(), 0);
-  for (int b : specimen.top_grip) top[static_cast<std::size_t>(b)] = 1;
-  for (std::size_t i = 0; i < bc.dofs.size(); ++i)
-    if (bc.dofs[i] % 3 == 1 && top[static_cast<std::size_t>(bc.dofs[i] / 3)]) load.reaction_weights[i] = 1.0;
+  const bm::LoadPattern load = specimens::sent_load_pattern(specimen, c.opening);
   const auto opt = ramp_options(c);
   const bm::RampResult R = bm::run_load_ramp(sys, load, opt);
   if (R.steps.size() <= 1) throw std::runtime_error("load ramp made no step: " + R.message);
@@ -131,19 +122,8 @@ CaseResult ramp_with(const BrickCase& c, const bm::MortarLaws<Law>& laws, const 
   if (!ek.values.empty()) r.events = {ek, ei, es, el, eb, ea};
 
   if (store_fields) {
-    const auto& b = specimen.lattice.bricks;
-    const auto& f = specimen.lattice.interfaces;
-    Column u{"brick_u", "m", {}}, v{"brick_v", "m", {}}, th{"brick_theta", "rad", {}};
-    for (std::size_t i = 0; i < b.size(); ++i) {
-      u.values.push_back(R.q[3 * i]);
-      v.values.push_back(R.q[3 * i + 1]);
-      th.values.push_back(R.q[3 * i + 2]);
-    }
-    std::vector<double> kind(f.size()), intact(f.size()), damage(f.size(), 0.0), stored(f.size(), 0.0), diss(f.size(), 0.0);
-    for (std::size_t k = 0; k < f.size(); ++k) {
-      kind[k] = static_cast<double>(static_cast<int>(f.kind[k]));
-      intact[k] = f.intact[k];
-    }
+    const std::size_t n_lattice = specimen.lattice.interfaces.size();
+    std::vector<double> damage(n_lattice, 0.0), stored(n_lattice, 0.0), diss(n_lattice, 0.0);
     const auto e = sys.interface_energies(R.q.data());
     const auto d = sys.damage();
     const auto w = sys.interface_dissipation();
@@ -153,11 +133,9 @@ CaseResult ramp_with(const BrickCase& c, const bm::MortarLaws<Law>& laws, const 
       diss[li] = w[k];
       stored[li] = e[k] - w[k];
     }
-    r.fields = {{"brick_x", "m", b.cx},          {"brick_y", "m", b.cy},           {"brick_length", "m", b.length},
-                {"brick_thickness", "m", b.thickness}, u, v, th,               {"interface_x0", "m", f.x0},
-                {"interface_y0", "m", f.y0},     {"interface_x1", "m", f.x1},      {"interface_y1", "m", f.y1},
-                {"interface_kind", "", kind},    {"interface_intact", "", intact}, {"interface_damage", "1", damage},
-                {"interface_energy", "J", stored}, {"interface_dissipated", "J", diss}};
+    r.fields = lattice_fields(specimen.lattice, R.q,
+                              {{"interface_damage", "1", damage}, {"interface_energy", "J", stored},
+                               {"interface_dissipated", "J", diss}});
   }
   return r;
 }

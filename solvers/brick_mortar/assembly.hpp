@@ -115,8 +115,18 @@ class BrickSystem {
 
  private:
   bool is_link(std::size_t k) const { return kind_[k] == JointKind::link; }
+  /// Calls f(law, rule, history) with interface k's law: the brick's section law (2 Gauss points, no
+  /// history) for a link, else the mortar law of its slot. The one place that tells the two apart.
+  template <class F>
+  decltype(auto) with_law(std::size_t k, F&& f) const {
+    if (is_link(k)) return f(link_law_, link_rule_, static_cast<const LawState*>(nullptr));
+    return f(laws_.of(law_[k]), rule_, state_of(k));
+  }
   const LawState* state_of(std::size_t k) const { return state_.data() + static_cast<std::size_t>(rule_.n) * k; }
   void build_pattern();
+  /// f(k, law, history) for every mortar interface (0 for links).
+  template <class F>
+  std::vector<double> per_mortar_interface(F&& f) const;
 
   std::size_t num_bricks_ = 0;
   MortarLaws<Law> laws_;

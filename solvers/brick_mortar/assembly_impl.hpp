@@ -28,7 +28,7 @@ BrickSystem<Law>::BrickSystem(const BrickLattice& lattice, MortarLaws<Law> laws,
     b_.push_back(b);
     lattice_index_.push_back(static_cast<int>(k));
     kind_.push_back(F.kind[k]);
-    law_.push_back(F.law.empty() ? (F.kind[k] == JointKind::head ? kHeadLaw : kBedLaw) : F.law[k]);
+    law_.push_back(F.law[k]);
     d0x_.push_back(B.cx[b] - B.cx[a]);
     d0y_.push_back(B.cy[b] - B.cy[a]);
     ra0x_.push_back(F.ra0x[k]);
@@ -125,10 +125,9 @@ void BrickSystem<Law>::build_pattern() {
 
 template <class Law>
 double BrickSystem<Law>::interface_energy_at(std::size_t k, const double* q) const {
-  const double* qa = q + 3 * a_[k];
-  const double* qb = q + 3 * b_[k];
-  if (is_link(k)) return brick_mortar::interface_energy(link_law_, geometry(k), link_rule_, qa, qb);
-  return brick_mortar::interface_energy(laws_.of(law_[k]), geometry(k), rule_, qa, qb, state_of(k));
+  return with_law(k, [&](const auto& law, const core::GaussRule& rule, const LawState* st) {
+    return brick_mortar::interface_energy(law, geometry(k), rule, q + 3 * a_[k], q + 3 * b_[k], st);
+  });
 }
 
 template <class Law>
@@ -139,10 +138,9 @@ double BrickSystem<Law>::local_energy(std::size_t i, const double* q, const doub
     const bool side_a = incident_side_[static_cast<std::size_t>(s)] == 0;
     const double* qa = side_a ? qi : q + 3 * a_[k];
     const double* qb = side_a ? q + 3 * b_[k] : qi;
-    if (is_link(k))
-      e += brick_mortar::interface_energy(link_law_, geometry(k), link_rule_, qa, qb);
-    else
-      e += brick_mortar::interface_energy(laws_.of(law_[k]), geometry(k), rule_, qa, qb, state_of(k));
+    e += with_law(k, [&](const auto& law, const core::GaussRule& rule, const LawState* st) {
+      return brick_mortar::interface_energy(law, geometry(k), rule, qa, qb, st);
+    });
   }
   return e;
 }
@@ -160,10 +158,9 @@ double BrickSystem<Law>::gradient(const double* q, double* grad) const {
   double* pi = per_interface.data();
   double* pe = e.data();
   core::forall(exec_, a_.size(), [&](std::size_t k) {
-    const double* qa = q + 3 * a_[k];
-    const double* qb = q + 3 * b_[k];
-    pe[k] = is_link(k) ? interface_gradient(link_law_, geometry(k), link_rule_, qa, qb, pi + 6 * k)
-                       : interface_gradient(laws_.of(law_[k]), geometry(k), rule_, qa, qb, pi + 6 * k, state_of(k));
+    pe[k] = with_law(k, [&](const auto& law, const core::GaussRule& rule, const LawState* st) {
+      return interface_gradient(law, geometry(k), rule, q + 3 * a_[k], q + 3 * b_[k], pi + 6 * k, st);
+    });
   });
   core::forall(exec_, num_bricks_, [&](std::size_t i) {
     double g[3] = {0.0, 0.0, 0.0};
@@ -194,12 +191,9 @@ void BrickSystem<Law>::hessian_values(const double* q, Eigen::SparseMatrix<doubl
   h.resize(36 * a_.size());
   double* ph = h.data();
   core::forall(exec_, a_.size(), [&](std::size_t k) {
-    const double* qa = q + 3 * a_[k];
-    const double* qb = q + 3 * b_[k];
-    if (is_link(k))
-      interface_hessian(link_law_, geometry(k), link_rule_, qa, qb, ph + 36 * k);
-    else
-      interface_hessian(laws_.of(law_[k]), geometry(k), rule_, qa, qb, ph + 36 * k, state_of(k), secant);
+    with_law(k, [&](const auto& law, const core::GaussRule& rule, const LawState* st) {
+      interface_hessian(law, geometry(k), rule, q + 3 * a_[k], q + 3 * b_[k], ph + 36 * k, st, secant);
+    });
   });
   double* val = K.valuePtr();
   // Each particle owns its three columns; it gathers its incident interfaces' blocks in incidence order.
@@ -239,10 +233,9 @@ std::vector<double> BrickSystem<Law>::linearized_interface_energies(const double
   core::forall(exec_, a_.size(), [&](std::size_t k) {
     const double zero[3] = {0.0, 0.0, 0.0};
     double H[36], qe[6];
-    if (is_link(k))
-      interface_hessian(link_law_, geometry(k), link_rule_, zero, zero, H);
-    else
-      interface_hessian(laws_.of(law_[k]), geometry(k), rule_, zero, zero, H, state_of(k));
+    with_law(k, [&](const auto& law, const core::GaussRule& rule, const LawState* st) {
+      interface_hessian(law, geometry(k), rule, zero, zero, H, st);
+    });
     for (int i = 0; i < 3; ++i) {
       qe[i] = q[3 * a_[k] + i];
       qe[3 + i] = q[3 * b_[k] + i];
@@ -280,15 +273,21 @@ std::vector<int> BrickSystem<Law>::commit(const double* q) {
 }
 
 template <class Law>
-std::vector<double> BrickSystem<Law>::damage() const {
+template <class F>
+std::vector<double> BrickSystem<Law>::per_mortar_interface(F&& f) const {
   std::vector<double> d(a_.size(), 0.0);
-  for (std::size_t k = 0; k < a_.size(); ++k) {
-    if (is_link(k)) continue;
-    double s = 0.0;
-    for (int p = 0; p < rule_.n; ++p) s += laws_.of(law_[k]).damage(state_of(k)[p]);
-    d[k] = s / rule_.n;
-  }
+  for (std::size_t k = 0; k < a_.size(); ++k)
+    if (!is_link(k)) d[k] = f(k, laws_.of(law_[k]), state_of(k));
   return d;
+}
+
+template <class Law>
+std::vector<double> BrickSystem<Law>::damage() const {
+  return per_mortar_interface([&](std::size_t, const Law& law, const LawState* st) {
+    double s = 0.0;
+    for (int p = 0; p < rule_.n; ++p) s += law.damage(st[p]);
+    return s / rule_.n;
+  });
 }
 
 template <class Law>
@@ -324,14 +323,11 @@ bool BrickSystem<Law>::failed(std::size_t k) const {
 
 template <class Law>
 std::vector<double> BrickSystem<Law>::interface_dissipation() const {
-  std::vector<double> d(a_.size(), 0.0);
-  for (std::size_t k = 0; k < a_.size(); ++k) {
-    if (is_link(k)) continue;
+  return per_mortar_interface([&](std::size_t k, const Law& law, const LawState* st) {
     double s = 0.0;
-    for (int p = 0; p < rule_.n; ++p) s += rule_.w[p] * laws_.of(law_[k]).dissipated(state_of(k)[p]);
-    d[k] = scale_[k] * s;
-  }
-  return d;
+    for (int p = 0; p < rule_.n; ++p) s += rule_.w[p] * law.dissipated(st[p]);
+    return scale_[k] * s;
+  });
 }
 
 template <class Law>

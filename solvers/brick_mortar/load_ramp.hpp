@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "brick_mortar/assembly.hpp"
+#include "brick_mortar/load_pattern.hpp"
 #include "brick_mortar/monte_carlo.hpp"
 #include "core/minimize.hpp"
 
@@ -32,13 +33,6 @@ enum class Minimizer { newton, fire, monte_carlo };
 inline const char* minimizer_name(Minimizer m) {
   return m == Minimizer::newton ? "newton" : m == Minimizer::fire ? "fire" : "monte_carlo";
 }
-
-struct LoadPattern {
-  std::vector<int> dofs;                 ///< prescribed DOFs
-  std::vector<double> unit_values;       ///< their values at lambda = 1
-  std::vector<double> reaction_weights;  ///< load P = sum w_i (dE/dq)_i over the prescribed DOFs
-  double unit_displacement = 1.0;        ///< load-point displacement at lambda = 1
-};
 
 enum class StopAt { lambda_max, first_failure, load_drop };
 

@@ -130,6 +130,14 @@ void prepare(NewtonWorkspace& ws, const Problem& P, const FixedDofs& fx, const s
     }
 }
 
+/// Replaces the fixed rows and columns of ws.K by those of the identity (the free block is untouched).
+inline void constrain(NewtonWorkspace& ws, const FixedDofs& fx) {
+  double* val = ws.K.valuePtr();
+  for (int p : ws.fixed_slots) val[p] = 0.0;
+  for (std::size_t i = 0; i < fx.fixed.size(); ++i)
+    if (fx.fixed[i]) val[ws.diag_slots[i]] = 1.0;
+}
+
 /// Linearised (Euler) predictor for a change `dc` of the fixed DOFs from the equilibrium q: the free DOFs
 /// move by -K_ff^-1 K_fc dc with the tangent at q (its secant stand-in where softening makes it
 /// indefinite). Writes q + dc + that move into x. Returns false when no factorisation succeeded.
@@ -143,13 +151,9 @@ bool tangent_predictor(const Problem& P, const FixedDofs& fx, const std::vector<
   for (int mode = 0; mode < 2; ++mode) {
     P.hessian_values(q.data(), ws.K, mode == 1);
     Eigen::VectorXd b = -(ws.K * d);
-    double* val = ws.K.valuePtr();
-    for (int p : ws.fixed_slots) val[p] = 0.0;
+    constrain(ws, fx);
     for (std::size_t i = 0; i < n; ++i)
-      if (fx.fixed[i]) {
-        val[ws.diag_slots[i]] = 1.0;
-        b[static_cast<Eigen::Index>(i)] = 0.0;
-      }
+      if (fx.fixed[i]) b[static_cast<Eigen::Index>(i)] = 0.0;
     if (!ws.chol.factorize(ws.K)) continue;
     const Eigen::VectorXd move = ws.chol.solve(b);
     x.resize(n);
@@ -222,9 +226,7 @@ MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>&
     const auto tf = std::chrono::steady_clock::now();
     double* val = K.valuePtr();
     P.hessian_values(x.data(), K, false);
-    for (int p : ws.fixed_slots) val[p] = 0.0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (fx.fixed[i]) val[ws.diag_slots[i]] = 1.0;
+    constrain(ws, fx);
     double mean_diag = 0.0;
     for (std::size_t i = 0; i < n; ++i)
       if (!fx.fixed[i]) mean_diag += std::fabs(val[ws.diag_slots[i]]);

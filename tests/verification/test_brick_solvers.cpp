@@ -135,14 +135,7 @@ SmallSpecimen small_sent(double width, double height, double a_over_w, double op
   const Architecture arch{5e-6, 0.5e-6, 25e-9, 25e-9, 0.5};
   SmallSpecimen out;
   out.s = specimens::build_sent(arch, {width, height, 1e-6, a_over_w * width});
-  const auto bc = specimens::sent_grip_constraints(out.s, opening);
-  out.load.dofs = bc.dofs;
-  out.load.unit_values = bc.values;
-  out.load.reaction_weights.assign(bc.dofs.size(), 0.0);
-  // reaction: sum of the top grip's vertical forces (the v DOFs with positive prescribed value)
-  for (std::size_t i = 0; i < bc.dofs.size(); ++i)
-    if (bc.dofs[i] % 3 == 1 && bc.values[i] > 0) out.load.reaction_weights[i] = 1.0;
-  out.load.unit_displacement = opening;
+  out.load = specimens::sent_load_pattern(out.s, opening);
   return out;
 }
 

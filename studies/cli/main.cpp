@@ -258,7 +258,8 @@ int cmd_homogenize(const std::string& file, double angle_deg, bool as_json) {
     namespace bm = toughness::brick_mortar;
     bm::Homogenized h = bm::homogenize(c.arch, c.bed_elastic(), c.head_elastic(), c.brick_elasticity(), 2);
     if (angle_deg != 0.0) h = bm::rotate(h, angle_deg * std::acos(-1.0) / 180.0);
-    const double M = c.E * (1 - c.nu) / ((1 + c.nu) * (1 - 2 * c.nu)), G = c.E / (2 * (1 + c.nu));
+    // the mortar's constrained and shear moduli, as the bed-joint law holds them (k = modulus / h)
+    const double M = c.bed_elastic().k_n * c.arch.bed_thickness, G = c.bed_elastic().k_t * c.arch.bed_thickness;
     json closed = {{"E22_bed_joints_in_series", M * c.arch.row_pitch() / c.arch.bed_thickness},
                    {"E11_shear_lag_rigid_bricks", bm::shear_lag_rigid_modulus(c.arch, M, G)}};
     if (c.brick_E > 0.0)

@@ -33,3 +33,12 @@ if(TOUGHNESS_ENABLE_CUDA)
   target_link_libraries(toughness_cuda PUBLIC toughness::brick_mortar CUDA::cudart)
   target_compile_options(toughness_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr>)
 endif()
+
+add_library(toughness_peridynamics STATIC
+  peridynamics/model.cpp
+  peridynamics/forces.cpp
+  peridynamics/simulation.cpp)
+add_library(toughness::peridynamics ALIAS toughness_peridynamics)
+target_include_directories(toughness_peridynamics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(toughness_peridynamics PUBLIC toughness::core)
+toughness_warnings(toughness_peridynamics)

@@ -17,6 +17,16 @@ target_link_libraries(verification_tests PRIVATE toughness::studies GTest::gtest
 toughness_warnings(verification_tests)
 gtest_discover_tests(verification_tests TEST_PREFIX "verification." PROPERTIES LABELS verification)
 
+add_executable(pd_unit_tests unit/test_pd_kernels.cpp)
+target_link_libraries(pd_unit_tests PRIVATE toughness::peridynamics GTest::gtest_main)
+toughness_warnings(pd_unit_tests)
+gtest_discover_tests(pd_unit_tests TEST_PREFIX "unit." PROPERTIES LABELS unit)
+
+add_executable(pd_verification_tests verification/test_peridynamics.cpp)
+target_link_libraries(pd_verification_tests PRIVATE toughness::peridynamics GTest::gtest_main)
+toughness_warnings(pd_verification_tests)
+gtest_discover_tests(pd_verification_tests TEST_PREFIX "verification." PROPERTIES LABELS verification)
+
 # CLI end to end and the report package, through pytest with the interpreter that has h5py/matplotlib.
 add_test(NAME integration.cli
          COMMAND ${TOUGHNESS_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/integration)

@@ -1,0 +1,66 @@
+#pragma once
+// Host loops over the point kernels: internal force density, strain energy and the stiffness bound of a
+// model under one law. The law and the dimension are chosen once per call, outside the loops.
+#include <cstddef>
+#include <variant>
+#include <vector>
+
+#include "core/exec.hpp"
+#include "peridynamics/kernels.hpp"
+
+namespace toughness::peridynamics {
+
+using PdLaw = std::variant<PmbLaw, LpsLaw>;
+
+/// A vector field in structure-of-arrays form (z stays zero in 2D).
+struct Field3 {
+  std::vector<double> x, y, z;
+  Field3() = default;
+  explicit Field3(std::size_t n) : x(n, 0.0), y(n, 0.0), z(n, 0.0) {}
+  std::size_t size() const { return x.size(); }
+  void fill(double v) {
+    std::fill(x.begin(), x.end(), v);
+    std::fill(y.begin(), y.end(), v);
+    std::fill(z.begin(), z.end(), v);
+  }
+  std::vector<double>& operator[](int c) { return c == 0 ? x : (c == 1 ? y : z); }
+  const std::vector<double>& operator[](int c) const { return c == 0 ? x : (c == 1 ? y : z); }
+};
+
+inline DisplacementView view_of(const Field3& u) { return {u.x.data(), u.y.data(), u.z.data()}; }
+
+class ForceModel {
+ public:
+  ForceModel(PdModel& model, PdLaw law);
+
+  /// f = internal force density at displacement u [N/m^3]; breaks over-stretched bonds when `fracture`.
+  /// Returns the number of bonds broken by this call.
+  std::size_t forces(const core::Exec& exec, const Field3& u, Field3& f, bool fracture);
+  /// Total strain energy sum_i W_i V_i [J] (does not break bonds).
+  double strain_energy(const core::Exec& exec, const Field3& u);
+  /// Energy density W_i per point [J/m^3].
+  std::vector<double> energy_density(const core::Exec& exec, const Field3& u);
+  /// Per-point Gershgorin bound of the stiffness per unit volume (intact reference state) [N/m^5].
+  const std::vector<double>& stiffness_bound() const { return bound_; }
+  /// Largest stable velocity-Verlet step for density rho: min_i 2 / sqrt(bound_i / rho).
+  double stable_time_step(double rho) const;
+
+  const PdLaw& law() const { return law_; }
+  PdModel& model() { return model_; }
+  const PdModel& model() const { return model_; }
+  const std::vector<double>& dilatation() const { return theta_; }  ///< LPS only; after forces()
+
+ private:
+  template <int D>
+  std::size_t forces_d(const core::Exec& exec, const Field3& u, Field3& f, bool fracture);
+  template <int D>
+  void energy_d(const core::Exec& exec, const Field3& u, std::vector<double>& W);
+
+  PdModel& model_;
+  PdLaw law_;
+  std::vector<double> m_, theta_, q_;  // LPS per-point data
+  std::vector<double> bound_;
+  std::vector<int> newly_;  // per-point count of bonds broken in the last call
+};
+
+}  // namespace toughness::peridynamics

@@ -1,0 +1,228 @@
+#pragma once
+// Point kernels of the peridynamic laws: one TOUGH_HD body per point, a gather over the point's own row
+// of the CSR family, called by the host loops (forall) and by the CUDA instantiations alike.
+//
+// Views hold raw pointers only, so they copy to a device unchanged. Breaking is part of the kernel: a
+// bond whose stretch exceeds s0 is marked broken in the point's own slot. The stretch of bond (i, j)
+// is computed bitwise identically from both ends (xi and eta only change sign), so both slots of a
+// bond break in the same pass, without any communication between the two points.
+#include <cmath>
+#include <cstdint>
+
+#include "core/exec.hpp"
+#include "peridynamics/laws/lps.hpp"
+#include "peridynamics/laws/pmb.hpp"
+#include "peridynamics/model.hpp"
+
+namespace toughness::peridynamics {
+
+struct FamilyView {
+  const std::int64_t* row;
+  const std::int32_t* neighbor;
+  const std::uint16_t* bond;
+  std::uint8_t* broken;
+  const StencilBond* stencil;
+  const double* volume;
+  const double* scale;
+  const std::uint8_t* no_fail;
+};
+
+inline FamilyView view_of(PdModel& m) {
+  return {m.row.data(), m.neighbor.data(), m.bond.data(), m.broken.data(), m.stencil.data(),
+          m.volume.data(), m.scale.data(), m.no_fail.data()};
+}
+
+struct DisplacementView {
+  const double* ux;
+  const double* uy;
+  const double* uz;  ///< unused in 2D
+};
+
+/// Current bond vector xi + eta of slot k of point i, and its length. D = 2 ignores z.
+template <int D>
+TOUGH_HD inline double bond_vector(const StencilBond& sb, const DisplacementView& u, int i, int j, double& ex,
+                                   double& ey, double& ez) {
+  ex = sb.xi[0] + (u.ux[j] - u.ux[i]);
+  ey = sb.xi[1] + (u.uy[j] - u.uy[i]);
+  ez = D == 3 ? sb.xi[2] + (u.uz[j] - u.uz[i]) : 0.0;
+  return std::sqrt(ex * ex + ey * ey + ez * ez);
+}
+
+// ------------------------------------------------------------------------------------------------ PMB
+
+/// Force density on point i (fx, fy, fz) from its intact bonds; breaks over-stretched bonds when
+/// `fracture`. Returns the number of slots of i broken by this call.
+template <int D>
+TOUGH_HD inline int pmb_point_force(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u, int i,
+                                    bool fracture, double& fx, double& fy, double& fz) {
+  double ax = 0.0, ay = 0.0, az = 0.0;
+  int newly = 0;
+  const bool fail_i = fracture && !fam.no_fail[i];
+  const double scale_i = fam.scale[i];
+  for (std::int64_t k = fam.row[i]; k < fam.row[i + 1]; ++k) {
+    if (fam.broken[k]) continue;
+    const int j = fam.neighbor[k];
+    const StencilBond& sb = fam.stencil[fam.bond[k]];
+    double ex, ey, ez;
+    const double r = bond_vector<D>(sb, u, i, j, ex, ey, ez);
+    const double s = (r - sb.length) * sb.inv_length;
+    if (fail_i && law.breaks(s) && !fam.no_fail[j]) {
+      fam.broken[k] = 1;
+      ++newly;
+      continue;
+    }
+    // c s V_j beta along the deformed bond, with the surface-correction factor (lambda_i + lambda_j)/2.
+    const double w = law.force(s) * sb.beta * fam.volume[j] * 0.5 * (scale_i + fam.scale[j]) / r;
+    ax += w * ex;
+    ay += w * ey;
+    az += w * ez;
+  }
+  fx = ax;
+  fy = ay;
+  fz = az;
+  return newly;
+}
+
+/// Energy density W_i = (1/2) sum_j w(s, L) beta V_j (intact bonds only).
+template <int D>
+TOUGH_HD inline double pmb_point_energy(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u, int i) {
+  double W = 0.0;
+  for (std::int64_t k = fam.row[i]; k < fam.row[i + 1]; ++k) {
+    if (fam.broken[k]) continue;
+    const int j = fam.neighbor[k];
+    const StencilBond& sb = fam.stencil[fam.bond[k]];
+    double ex, ey, ez;
+    const double r = bond_vector<D>(sb, u, i, j, ex, ey, ez);
+    const double s = (r - sb.length) * sb.inv_length;
+    W += law.micropotential(s, sb.length) * sb.beta * fam.volume[j] * 0.5 * (fam.scale[i] + fam.scale[j]);
+  }
+  return 0.5 * W;
+}
+
+/// Gershgorin bound of point i's row of the stiffness per unit volume: 2 sum_j c beta V_j / L. The
+/// Silling-Askari stable step is 2 / sqrt(bound / rho).
+TOUGH_HD inline double pmb_point_stiffness_bound(const PmbLaw& law, const FamilyView& fam, int i) {
+  double k = 0.0;
+  for (std::int64_t q = fam.row[i]; q < fam.row[i + 1]; ++q) {
+    const int j = fam.neighbor[q];
+    const StencilBond& sb = fam.stencil[fam.bond[q]];
+    k += law.axial_stiffness(sb.length) * sb.beta * fam.volume[j] * 0.5 * (fam.scale[i] + fam.scale[j]);
+  }
+  return 2.0 * k;
+}
+
+// ------------------------------------------------------------------------------------------------ LPS
+
+/// Per point: weighted volume m (reference, all bonds), dilatation theta and the coefficient
+/// q = (d kappa theta - B S / m) / m of the force state, S = sum_intact omega L e^d v = theta (m - m~) / d.
+struct LpsPointView {
+  const double* m;
+  double* theta;
+  double* q;
+};
+
+TOUGH_HD inline double lps_weighted_volume(const LpsLaw& law, const FamilyView& fam, int i, bool intact_only) {
+  double m = 0.0;
+  for (std::int64_t k = fam.row[i]; k < fam.row[i + 1]; ++k) {
+    if (intact_only && fam.broken[k]) continue;
+    const StencilBond& sb = fam.stencil[fam.bond[k]];
+    m += law.omega(sb.length) * sb.length * sb.length * sb.beta * fam.volume[fam.neighbor[k]];
+  }
+  return m;
+}
+
+/// Pass 1: breaks over-stretched bonds of i, then its dilatation and force-state coefficient.
+template <int D>
+TOUGH_HD inline int lps_point_dilatation(const LpsLaw& law, const FamilyView& fam, const DisplacementView& u,
+                                         const LpsPointView& p, int i, bool fracture) {
+  int newly = 0;
+  const bool fail_i = fracture && !fam.no_fail[i];
+  double sum = 0.0, m_intact = 0.0;
+  for (std::int64_t k = fam.row[i]; k < fam.row[i + 1]; ++k) {
+    if (fam.broken[k]) continue;
+    const int j = fam.neighbor[k];
+    const StencilBond& sb = fam.stencil[fam.bond[k]];
+    double ex, ey, ez;
+    const double r = bond_vector<D>(sb, u, i, j, ex, ey, ez);
+    const double e = r - sb.length;
+    if (fail_i && law.breaks(e * sb.inv_length) && !fam.no_fail[j]) {
+      fam.broken[k] = 1;
+      ++newly;
+      continue;
+    }
+    const double wv = law.omega(sb.length) * sb.length * sb.beta * fam.volume[j];
+    sum += wv * e;
+    m_intact += wv * sb.length;
+  }
+  const double m = p.m[i];
+  const double theta = m > 0.0 ? D * sum / m : 0.0;
+  const double S = theta * (m - m_intact) / D;
+  p.theta[i] = theta;
+  p.q[i] = m > 0.0 ? (D * law.kappa * theta - law.B * S / m) / m : 0.0;
+  return newly;
+}
+
+/// Pass 2: f_i = sum_j (t_ij + t_ji) beta V_j M_ij with t_ij = q_i omega L + (B / m_i) omega (e - theta_i L / d).
+template <int D>
+TOUGH_HD inline void lps_point_force(const LpsLaw& law, const FamilyView& fam, const DisplacementView& u,
+                                     const LpsPointView& p, int i, double& fx, double& fy, double& fz) {
+  double ax = 0.0, ay = 0.0, az = 0.0;
+  const double qi = p.q[i], ti = p.theta[i], bi = p.m[i] > 0.0 ? law.B / p.m[i] : 0.0;
+  for (std::int64_t k = fam.row[i]; k < fam.row[i + 1]; ++k) {
+    if (fam.broken[k]) continue;
+    const int j = fam.neighbor[k];
+    const StencilBond& sb = fam.stencil[fam.bond[k]];
+    double ex, ey, ez;
+    const double r = bond_vector<D>(sb, u, i, j, ex, ey, ez);
+    const double e = r - sb.length;
+    const double om = law.omega(sb.length);
+    const double bj = p.m[j] > 0.0 ? law.B / p.m[j] : 0.0;
+    const double t = (qi + p.q[j]) * om * sb.length + om * (bi * (e - ti * sb.length / D) + bj * (e - p.theta[j] * sb.length / D));
+    const double w = t * sb.beta * fam.volume[j] / r;
+    ax += w * ex;
+    ay += w * ey;
+    az += w * ez;
+  }
+  fx = ax;
+  fy = ay;
+  fz = az;
+}
+
+/// W_i = kappa theta_i^2 / 2 + (B / (2 m_i)) sum_intact omega (e^d)^2 beta V_j (needs pass 1's theta).
+template <int D>
+TOUGH_HD inline double lps_point_energy(const LpsLaw& law, const FamilyView& fam, const DisplacementView& u,
+                                        const LpsPointView& p, int i) {
+  const double ti = p.theta[i];
+  double dev = 0.0;
+  for (std::int64_t k = fam.row[i]; k < fam.row[i + 1]; ++k) {
+    if (fam.broken[k]) continue;
+    const int j = fam.neighbor[k];
+    const StencilBond& sb = fam.stencil[fam.bond[k]];
+    double ex, ey, ez;
+    const double r = bond_vector<D>(sb, u, i, j, ex, ey, ez);
+    const double ed = (r - sb.length) - ti * sb.length / D;
+    dev += law.omega(sb.length) * ed * ed * sb.beta * fam.volume[j];
+  }
+  const double m = p.m[i];
+  return 0.5 * law.kappa * ti * ti + (m > 0.0 ? 0.5 * law.B / m * dev : 0.0);
+}
+
+/// Gershgorin bound of the linearised LPS stiffness row of point i (per unit volume):
+///   2 sum_j B omega (1/m_i + 1/m_j) v_j + 2 |A| g_i^2 / d + 2 |A| sum_j omega L v_j g_j / m_j,
+/// A = d kappa - B / d, g_i = (d / m_i) sum_j omega L v_j (the dilatation's sensitivity). g must hold g_j.
+template <int D>
+TOUGH_HD inline double lps_point_stiffness_bound(const LpsLaw& law, const FamilyView& fam, const double* m,
+                                                 const double* g, int i) {
+  const double A = std::fabs(D * law.kappa - law.B / D);
+  double direct = 0.0, cross = 0.0;
+  for (std::int64_t k = fam.row[i]; k < fam.row[i + 1]; ++k) {
+    const int j = fam.neighbor[k];
+    const StencilBond& sb = fam.stencil[fam.bond[k]];
+    const double om = law.omega(sb.length), v = sb.beta * fam.volume[j];
+    direct += law.B * om * (1.0 / m[i] + 1.0 / m[j]) * v;  // d t / d e of the deviatoric part
+    cross += om * sb.length * v * g[j] / m[j];
+  }
+  return 2.0 * direct + 2.0 * A * g[i] * g[i] / D + 2.0 * A * cross;
+}
+
+}  // namespace toughness::peridynamics

@@ -1,0 +1,217 @@
+// Peridynamic grid, families, pre-cracks and kernels: counts by brute force, forces as finite
+// differences of the energy (PMB and LPS, 2D and 3D, with broken bonds), thread independence.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "peridynamics/forces.hpp"
+#include "peridynamics/model.hpp"
+
+using namespace toughness;
+using namespace toughness::peridynamics;
+
+namespace {
+
+GridSpec box_spec(Dimension dim, int nx, int ny, int nz, double dx, double m, PartialVolume pv) {
+  GridSpec s;
+  s.dim = dim;
+  s.dx = dx;
+  s.horizon_factor = m;
+  s.thickness = dim == Dimension::three ? 1.0 : 2.0 * dx;
+  s.lo = {0.0, 0.0, 0.0};
+  s.hi = {nx * dx, ny * dx, dim == Dimension::three ? nz * dx : 1.0};
+  s.partial_volume = pv;
+  return s;
+}
+
+Field3 random_field(std::size_t n, double amp, unsigned seed, bool planar) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> r(-amp, amp);
+  Field3 u(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    u.x[i] = r(gen);
+    u.y[i] = r(gen);
+    u.z[i] = planar ? 0.0 : r(gen);
+  }
+  return u;
+}
+
+}  // namespace
+
+TEST(PdGrid, FamiliesMatchBruteForceAndAreSymmetric) {
+  for (auto pv : {PartialVolume::none, PartialVolume::linear, PartialVolume::lammps}) {
+    const PdModel m = build_grid(box_spec(Dimension::three, 9, 8, 7, 1e-3, 3.0, pv));
+    const double reach = pv == PartialVolume::linear ? 3.5e-3 : 3e-3;
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      std::size_t count = 0;
+      for (std::size_t j = 0; j < m.size(); ++j) {
+        if (j == i) continue;
+        const double r = std::hypot(m.x[j] - m.x[i], m.y[j] - m.y[i], m.z[j] - m.z[i]);
+        if (r <= reach * (1 + 1e-12)) ++count;
+      }
+      ASSERT_EQ(static_cast<std::size_t>(m.row[i + 1] - m.row[i]), count) << partial_volume_name(pv) << " point " << i;
+      for (auto k = m.row[i]; k < m.row[i + 1]; ++k) {
+        const auto back = reverse_slot(m, i, k);
+        EXPECT_EQ(static_cast<std::size_t>(m.neighbor[static_cast<std::size_t>(back)]), i);
+      }
+    }
+  }
+  // LAMMPS's sc lattice with delta = 3 dx: 122 partners in the interior.
+  const PdModel m = build_grid(box_spec(Dimension::three, 9, 9, 9, 1e-3, 3.0, PartialVolume::lammps));
+  const std::size_t centre = 4 + 9 * (4 + 9 * 4);
+  EXPECT_EQ(m.row[centre + 1] - m.row[centre], 122);
+}
+
+TEST(PdGrid, BadSpecsAreClearErrors) {
+  auto s = box_spec(Dimension::three, 4, 4, 4, 1e-3, 3.0, PartialVolume::linear);
+  s.dx = 0.0;
+  EXPECT_THROW(build_grid(s), std::invalid_argument);
+  s = box_spec(Dimension::three, 4, 4, 4, 1e-3, 0.5, PartialVolume::linear);
+  EXPECT_THROW(build_grid(s), std::invalid_argument);
+  s = box_spec(Dimension::three, 4, 4, 4, 1e-3, 3.0, PartialVolume::linear);
+  s.hi[0] = 4.5e-3;  // not a whole number of dx
+  EXPECT_THROW(build_grid(s), std::invalid_argument);
+  s = box_spec(Dimension::three, 4, 4, 4, 1e-3, 3.0, PartialVolume::linear);
+  EXPECT_THROW(build_grid(s, [](double, double, double) { return false; }), std::invalid_argument);
+}
+
+TEST(PdGrid, SegmentCutBreaksExactlyTheCrossingBonds) {
+  PdModel m = build_grid(box_spec(Dimension::plane_stress, 20, 20, 1, 1e-3, 3.0, PartialVolume::linear));
+  // Crack along y = 10 dx from x = 0 to x = 8 dx (between two rows of points).
+  const std::size_t cut = cut_segment(m, {-1e-3, 10e-3}, {8e-3, 10e-3});
+  std::size_t expect = 0;
+  for (std::size_t i = 0; i < m.size(); ++i)
+    for (auto k = m.row[i]; k < m.row[i + 1]; ++k) {
+      const auto j = static_cast<std::size_t>(m.neighbor[static_cast<std::size_t>(k)]);
+      if (j < i) continue;
+      const double yi = m.y[i], yj = m.y[j];
+      if ((yi - 10e-3) * (yj - 10e-3) >= 0.0) continue;
+      const double t = (10e-3 - yi) / (yj - yi);
+      const double xc = m.x[i] + t * (m.x[j] - m.x[i]);
+      const bool crosses = xc <= 8e-3;
+      EXPECT_EQ(m.broken[static_cast<std::size_t>(k)] != 0, crosses);
+      EXPECT_EQ(m.broken[static_cast<std::size_t>(reverse_slot(m, i, k))], m.broken[static_cast<std::size_t>(k)]);
+      expect += crosses;
+    }
+  EXPECT_EQ(cut, expect);
+  EXPECT_EQ(broken_bonds(m), expect);
+  const auto phi = damage(m);
+  // A point right at the crack faces loses a good part of its family; one far away none.
+  const std::size_t near = 3 + 20 * 9, far = 17 + 20 * 2;
+  EXPECT_GT(phi[near], 0.2);
+  EXPECT_EQ(phi[far], 0.0);
+}
+
+TEST(PdGrid, PlaneCutMatchesSegmentCutOnAnExtrudedGrid) {
+  PdModel m3 = build_grid(box_spec(Dimension::three, 12, 12, 4, 1e-3, 3.0, PartialVolume::linear));
+  const std::size_t cut = cut_parallelogram(m3, {-1e-3, 6e-3, -1e-3}, {6e-3, 0, 0}, {0, 0, 6e-3});
+  std::size_t expect = 0;
+  for (std::size_t i = 0; i < m3.size(); ++i)
+    for (auto k = m3.row[i]; k < m3.row[i + 1]; ++k) {
+      const auto j = static_cast<std::size_t>(m3.neighbor[static_cast<std::size_t>(k)]);
+      if (j < i || (m3.y[i] - 6e-3) * (m3.y[j] - 6e-3) >= 0.0) continue;
+      const double t = (6e-3 - m3.y[i]) / (m3.y[j] - m3.y[i]);
+      if (m3.x[i] + t * (m3.x[j] - m3.x[i]) <= 5e-3) ++expect;
+    }
+  EXPECT_EQ(cut, expect);
+}
+
+namespace {
+
+/// Central finite difference of the total energy against the force density: dE/du_ic = -V_i f_ic.
+void expect_forces_are_energy_gradient(PdModel& m, const PdLaw& law, double amp) {
+  ForceModel fm(m, law);
+  const core::Exec ex{};
+  const bool planar = m.spatial_dim() == 2;
+  Field3 u = random_field(m.size(), amp, 7, planar);
+  Field3 f;
+  fm.forces(ex, u, f, false);
+  const double h = amp * 1e-4;
+  double worst = 0.0, fmax = 0.0;
+  for (std::size_t i = 0; i < m.size(); i += 7)
+    for (int c = 0; c < (planar ? 2 : 3); ++c) {
+      Field3 up = u, um = u;
+      up[c][i] += h;
+      um[c][i] -= h;
+      const double g = (fm.strain_energy(ex, up) - fm.strain_energy(ex, um)) / (2 * h);
+      worst = std::max(worst, std::abs(g + m.volume[i] * f[c][i]));
+      fmax = std::max(fmax, std::abs(m.volume[i] * f[c][i]));
+    }
+  EXPECT_LT(worst, 1e-6 * fmax) << "worst " << worst << " of " << fmax;
+}
+
+}  // namespace
+
+TEST(PdKernels, ForcesAreTheEnergyGradientWithBrokenBonds) {
+  for (Dimension dim : {Dimension::three, Dimension::plane_stress, Dimension::plane_strain}) {
+    const bool three = dim == Dimension::three;
+    const int nz = three ? 6 : 1;
+    PdModel m = build_grid(box_spec(dim, 10, 9, nz, 1e-3, 3.0, PartialVolume::linear));
+    if (three)
+      cut_parallelogram(m, {-1e-3, 4.5e-3, -1e-3}, {5e-3, 0, 0}, {0, 0, 9e-3});
+    else
+      cut_segment(m, {-1e-3, 4.5e-3}, {5e-3, 4.5e-3});
+    apply_pmb_surface_correction(m);
+    const double E = 70e9, delta = m.delta;
+    expect_forces_are_energy_gradient(m, PmbLaw::from_moduli(dim, E, delta, m.thickness, 10.0), 1e-6);
+    const double nu = dim == Dimension::plane_stress ? 0.3 : 0.22;
+    for (auto w : {Influence::constant, Influence::inverse_length})
+      expect_forces_are_energy_gradient(m, LpsLaw::from_moduli(dim, E, nu, delta, 10.0, w), 1e-6);
+  }
+}
+
+TEST(PdKernels, RigidMotionGivesNoForceAndNoEnergy) {
+  PdModel m = build_grid(box_spec(Dimension::three, 8, 8, 8, 1e-3, 3.0, PartialVolume::linear));
+  for (const PdLaw law : {PdLaw{PmbLaw::from_moduli(Dimension::three, 70e9, m.delta, 1, 1)},
+                          PdLaw{LpsLaw::from_moduli(Dimension::three, 70e9, 0.3, m.delta, 1, Influence::constant)}}) {
+    ForceModel fm(m, law);
+    Field3 u(m.size()), f;
+    const double th = 1e-4;  // small rotation about z plus a translation: exact rigid motion
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      u.x[i] = 1e-5 + (std::cos(th) - 1) * m.x[i] - std::sin(th) * m.y[i];
+      u.y[i] = -2e-5 + std::sin(th) * m.x[i] + (std::cos(th) - 1) * m.y[i];
+      u.z[i] = 3e-6;
+    }
+    fm.forces({}, u, f, false);
+    const double scale = 70e9 * 1e-4 / 1e-3;  // E * strain / dx: a force density of a 1e-4 strain gradient
+    for (std::size_t i = 0; i < m.size(); ++i) ASSERT_LT(std::hypot(f.x[i], f.y[i], f.z[i]), 1e-7 * scale);
+    EXPECT_LT(fm.strain_energy({}, u), 1e-12 * 70e9 * 1e-8 * 512e-9);
+  }
+}
+
+TEST(PdKernels, ResultsAreIndependentOfThreadCount) {
+  for (const bool lps : {false, true}) {
+    PdModel m1 = build_grid(box_spec(Dimension::three, 16, 14, 12, 1e-3, 3.0, PartialVolume::linear));
+    PdModel m2 = m1;
+    const PdLaw law = lps ? PdLaw{LpsLaw::from_moduli(Dimension::three, 70e9, 0.3, m1.delta, 1e-3, Influence::constant)}
+                          : PdLaw{PmbLaw::from_moduli(Dimension::three, 70e9, m1.delta, 1, 1e-3)};
+    ForceModel a(m1, law), b(m2, law);
+    const Field3 u = random_field(m1.size(), 2e-6, 11, false);
+    Field3 fa, fb;
+    const std::size_t ba = a.forces({core::Backend::host, 1}, u, fa, true);
+    const std::size_t bb = b.forces({core::Backend::host, 2}, u, fb, true);
+    EXPECT_GT(ba, 0u);  // some bonds broke, from both ends alike
+    EXPECT_EQ(ba, bb);
+    EXPECT_EQ(m1.broken, m2.broken);
+    EXPECT_EQ(fa.x, fb.x);
+    EXPECT_EQ(fa.y, fb.y);
+    EXPECT_EQ(fa.z, fb.z);
+    EXPECT_EQ(a.strain_energy({core::Backend::host, 1}, u), b.strain_energy({core::Backend::host, 2}, u));
+    for (std::size_t i = 0; i < m1.size(); ++i)
+      for (auto k = m1.row[i]; k < m1.row[i + 1]; ++k)
+        ASSERT_EQ(m1.broken[static_cast<std::size_t>(k)], m1.broken[static_cast<std::size_t>(reverse_slot(m1, i, k))]);
+  }
+}
+
+TEST(PdLaws, BadParametersAreClearErrors) {
+  EXPECT_THROW(PmbLaw::from_moduli(Dimension::three, -1.0, 1e-3, 1, 1), std::invalid_argument);
+  EXPECT_THROW(PmbLaw::from_moduli(Dimension::plane_stress, 1e9, 1e-3, 0.0, 1), std::invalid_argument);
+  EXPECT_THROW(LpsLaw::from_moduli(Dimension::three, 1e9, 0.5, 1e-3, 1, Influence::constant), std::invalid_argument);
+  // PHYSICS.md table: c = 18 kappa / (pi delta^4) with kappa = 2E/3 (nu = 1/4), s0 = sqrt(5 G0 / (9 kappa delta)).
+  const auto p = PmbLaw::from_moduli(Dimension::three, 22.35e9, 1.5e-3, 1, 3.8);
+  const double kappa = 2.0 * 22.35e9 / 3.0;
+  EXPECT_NEAR(p.c, 18 * kappa / (M_PI * std::pow(1.5e-3, 4)), 1e-9 * p.c);
+  EXPECT_NEAR(p.s0, std::sqrt(5 * 3.8 / (9 * kappa * 1.5e-3)), 1e-15);
+  EXPECT_TRUE(std::isinf(PmbLaw::from_moduli(Dimension::three, 1e9, 1e-3, 1, 0.0).s0));
+}

@@ -5,3 +5,7 @@ toughness_warnings(bench_brick_linear)
 add_executable(bench_brick_solvers bench_brick_solvers.cpp)
 target_link_libraries(bench_brick_solvers PRIVATE toughness::specimens toughness::brick_mortar)
 toughness_warnings(bench_brick_solvers)
+
+add_executable(bench_pd_kernels bench_pd_kernels.cpp)
+target_link_libraries(bench_pd_kernels PRIVATE toughness::peridynamics benchmark::benchmark)
+toughness_warnings(bench_pd_kernels)

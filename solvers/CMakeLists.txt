@@ -42,3 +42,16 @@ add_library(toughness::peridynamics ALIAS toughness_peridynamics)
 target_include_directories(toughness_peridynamics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(toughness_peridynamics PUBLIC toughness::core)
 toughness_warnings(toughness_peridynamics)
+# No floating-point contraction: the structured fast path and the per-point gather must round alike.
+# No errno from sqrt, so that square roots vectorise.
+target_compile_options(toughness_peridynamics PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off -fno-math-errno -fopenmp-simd>)
+# The peridynamic kernels vectorise over points; the build machine's full vector width (AVX2/AVX-512)
+# roughly doubles their speed over the x86-64 baseline (SSE2). Off for binaries that must run elsewhere.
+option(TOUGHNESS_NATIVE_ARCH "Compile the peridynamic kernels for the build machine's CPU (-march=native)" ON)
+if(TOUGHNESS_NATIVE_ARCH)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native TOUGHNESS_HAS_MARCH_NATIVE)
+  if(TOUGHNESS_HAS_MARCH_NATIVE)
+    target_compile_options(toughness_peridynamics PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-march=native>)
+  endif()
+endif()

@@ -533,7 +533,7 @@ Manifest load_manifest(const std::string& path) {
 
 
 /// JSON from text, or an InputError naming the file, line and column.
-static json parse_json_text(const std::string& text, const std::string& file) {
+json parse_json_text(const std::string& text, const std::string& file) {
   try {
     return json::parse(text);
   } catch (const json::parse_error& e) {

@@ -51,6 +51,8 @@ std::vector<json> load_materials(const std::string& path);
 
 /// 64-bit FNV-1a of `text` as 16 hex digits.
 std::string hash_hex(const std::string& text);
+/// JSON from text, or an InputError naming the file, line and column.
+json parse_json_text(const std::string& text, const std::string& file);
 /// Case id: hash of the model version and the canonical resolved parameters.
 std::string case_id(const json& parameters);
 

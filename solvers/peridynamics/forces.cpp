@@ -6,6 +6,177 @@
 
 namespace toughness::peridynamics {
 
+// The structured fast path. On a regular grid, a point whose family is the complete stencil finds its
+// k-th neighbour at index i + delta_k, the same for all such points. A tile of kPdTile consecutive such
+// points is then evaluated stencil entry by stencil entry, with the points as the inner loop: the loads
+// are contiguous and the square roots and divisions vectorise. Each point still sums its bonds in
+// stencil order with the same expressions (pmb_bond_weight, lps_bond_weight) as the per-point gather,
+// and the library is compiled without floating-point contraction, so the two paths give bitwise the
+// same forces (tested). Tiles touching a broken bond, a removed point or a no-fail point take the
+// per-point gather. The per-point kernels remain the reference and the body a GPU runs.
+
+namespace {
+
+constexpr int T = kPdTile;
+
+/// Lanes of the innermost loops: a compile-time trip count, so that they vectorise without runtime checks.
+constexpr int W = 8;
+
+/// Runs lane(t, on) over t in [0, nt) in blocks of W with compile-time trip counts; a last partial block
+/// is the last W points again with `on` false for those already done (nt >= W). Returns the sum. The
+/// lane is copied in, with every pointer it uses by value, so that the vectoriser sees invariant bases.
+template <class Lane>
+int blocked(int nt, const Lane lane) {
+  int count = 0;
+  const int full = nt - nt % W;
+  for (int base = 0; base < nt; base += W) {
+    const int b = base + W <= nt ? base : nt - W;
+    const int first = base + W <= nt ? base : full;
+    int oc = 0;
+#pragma omp simd reduction(+ : oc)
+    for (int l = 0; l < W; ++l) oc += lane(b + l, b + l >= first);
+    count += oc;
+  }
+  return count;
+}
+
+template <int D>
+int pmb_tile(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u, const double* lim2,
+             const std::int64_t* deltas, int K, std::size_t i0, int nt, bool fracture, double* fx, double* fy, double* fz,
+             int* newly) {
+  alignas(64) double ax[T] = {}, ay[T] = {}, az[T] = {};
+  const double* __restrict ux = u.ux + i0;
+  const double* __restrict uy = u.uy + i0;
+  const double* __restrict uz = u.uz + i0;
+  const double* __restrict V = fam.volume + i0;
+  const double* __restrict S = fam.scale + i0;
+  int total = 0;
+  for (int k = 0; k < K; ++k) {
+    const StencilBond sb = fam.stencil[k];
+    const std::int64_t d = deltas[k];
+    const double l2 = fracture ? lim2[k] : INFINITY;
+    int over_count = 0;
+    // Adding 0.0 for a broken or masked lane leaves the sum bitwise as skipping it does.
+    double* __restrict axp = ax;
+    double* __restrict ayp = ay;
+    double* __restrict azp = az;
+    const PmbLaw lw = law;
+    auto lane = [=](int t, bool on) {
+      const double ex = sb.xi[0] + (ux[t + d] - ux[t]);
+      const double ey = sb.xi[1] + (uy[t + d] - uy[t]);
+      const double ez = D == 3 ? sb.xi[2] + (uz[t + d] - uz[t]) : 0.0;
+      const double r2 = ex * ex + ey * ey + ez * ez;
+      const bool over = over_stretched(r2, l2);
+      const double w = (over || !on) ? 0.0 : pmb_bond_weight(lw, std::sqrt(r2), sb, V[t + d], S[t], S[t + d]);
+      axp[t] += w * ex;
+      ayp[t] += w * ey;
+      azp[t] += w * ez;
+      return over && on ? 1 : 0;
+    };
+    over_count = blocked(nt, lane);
+    if (over_count == 0) continue;
+    for (int q = 0; q < nt; ++q) {
+      const double ex = sb.xi[0] + (ux[q + d] - ux[q]);
+      const double ey = sb.xi[1] + (uy[q + d] - uy[q]);
+      const double ez = D == 3 ? sb.xi[2] + (uz[q + d] - uz[q]) : 0.0;
+      if (!over_stretched(ex * ex + ey * ey + ez * ez, l2)) continue;
+      fam.broken[fam.row[i0 + static_cast<std::size_t>(q)] + k] = 1;
+      ++newly[i0 + static_cast<std::size_t>(q)];
+      ++total;
+    }
+  }
+  for (int t = 0; t < nt; ++t) {
+    fx[i0 + static_cast<std::size_t>(t)] = ax[t];
+    fy[i0 + static_cast<std::size_t>(t)] = ay[t];
+    fz[i0 + static_cast<std::size_t>(t)] = az[t];
+  }
+  return total;
+}
+
+template <int D>
+int lps_tile_dilatation(const LpsLaw& law, const FamilyView& fam, const DisplacementView& u, const LpsPointView& p,
+                        const double* lim2, const std::int64_t* deltas, int K, std::size_t i0, int nt, bool fracture,
+                        int* newly) {
+  alignas(64) double sum[T] = {}, mi[T] = {};
+  const double* __restrict ux = u.ux + i0;
+  const double* __restrict uy = u.uy + i0;
+  const double* __restrict uz = u.uz + i0;
+  const double* __restrict V = fam.volume + i0;
+  int total = 0;
+  for (int k = 0; k < K; ++k) {
+    const StencilBond sb = fam.stencil[k];
+    const std::int64_t d = deltas[k];
+    const double l2 = fracture ? lim2[k] : INFINITY;
+    const double om = law.omega(sb.length);
+    double* __restrict sp = sum;
+    double* __restrict mp = mi;
+    const int over_count = blocked(nt, [=](int t, bool on) {
+      const double ex = sb.xi[0] + (ux[t + d] - ux[t]);
+      const double ey = sb.xi[1] + (uy[t + d] - uy[t]);
+      const double ez = D == 3 ? sb.xi[2] + (uz[t + d] - uz[t]) : 0.0;
+      const double r2 = ex * ex + ey * ey + ez * ez;
+      const bool over = over_stretched(r2, l2);
+      const double e = std::sqrt(r2) - sb.length;
+      const double wv = om * sb.length * sb.beta * V[t + d];
+      sp[t] += (over || !on) ? 0.0 : wv * e;
+      mp[t] += (over || !on) ? 0.0 : wv * sb.length;
+      return over && on ? 1 : 0;
+    });
+    if (over_count == 0) continue;
+    for (int t = 0; t < nt; ++t) {
+      const double ex = sb.xi[0] + (ux[t + d] - ux[t]);
+      const double ey = sb.xi[1] + (uy[t + d] - uy[t]);
+      const double ez = D == 3 ? sb.xi[2] + (uz[t + d] - uz[t]) : 0.0;
+      if (!over_stretched(ex * ex + ey * ey + ez * ez, l2)) continue;
+      fam.broken[fam.row[i0 + static_cast<std::size_t>(t)] + k] = 1;
+      ++newly[i0 + static_cast<std::size_t>(t)];
+      ++total;
+    }
+  }
+  for (int t = 0; t < nt; ++t) lps_finish_point<D>(law, p, static_cast<int>(i0) + t, sum[t], mi[t]);
+  return total;
+}
+
+template <int D>
+void lps_tile_force(const LpsLaw& law, const FamilyView& fam, const DisplacementView& u, const LpsPointView& p,
+                    const std::int64_t* deltas, int K, std::size_t i0, int nt, double* fx, double* fy, double* fz) {
+  alignas(64) double ax[T] = {}, ay[T] = {}, az[T] = {};
+  const double* __restrict ux = u.ux + i0;
+  const double* __restrict uy = u.uy + i0;
+  const double* __restrict uz = u.uz + i0;
+  const double* __restrict V = fam.volume + i0;
+  const double* __restrict q = p.q + i0;
+  const double* __restrict th = p.theta + i0;
+  const double* __restrict bm = p.bm + i0;
+  for (int k = 0; k < K; ++k) {
+    const StencilBond sb = fam.stencil[k];
+    const std::int64_t d = deltas[k];
+    double* __restrict axp = ax;
+    double* __restrict ayp = ay;
+    double* __restrict azp = az;
+    const LpsLaw lw = law;
+    blocked(nt, [=](int t, bool on) {
+      const double ex = sb.xi[0] + (ux[t + d] - ux[t]);
+      const double ey = sb.xi[1] + (uy[t + d] - uy[t]);
+      const double ez = D == 3 ? sb.xi[2] + (uz[t + d] - uz[t]) : 0.0;
+      const double r = std::sqrt(ex * ex + ey * ey + ez * ez);
+      const double w =
+          on ? lps_bond_weight<D>(lw, r, sb, V[t + d], q[t], q[t + d], bm[t], bm[t + d], th[t], th[t + d]) : 0.0;
+      axp[t] += w * ex;
+      ayp[t] += w * ey;
+      azp[t] += w * ez;
+      return 0;
+    });
+  }
+  for (int t = 0; t < nt; ++t) {
+    fx[i0 + static_cast<std::size_t>(t)] = ax[t];
+    fy[i0 + static_cast<std::size_t>(t)] = ay[t];
+    fz[i0 + static_cast<std::size_t>(t)] = az[t];
+  }
+}
+
+}  // namespace
+
 ForceModel::ForceModel(PdModel& model, PdLaw law) : model_(model), law_(law) {
   const std::size_t n = model_.size();
   newly_.assign(n, 0);
@@ -13,13 +184,16 @@ ForceModel::ForceModel(PdModel& model, PdLaw law) : model_(model), law_(law) {
   FamilyView fam = view_of(model_);
   if (const auto* lps = std::get_if<LpsLaw>(&law_)) {
     if (lps->d != model_.spatial_dim()) throw std::invalid_argument("LPS law and grid differ in dimension");
+    lim2_ = stretch_limits(model_.stencil, lps->s0);
     m_.assign(n, 0.0);
+    bm_.assign(n, 0.0);
     theta_.assign(n, 0.0);
     q_.assign(n, 0.0);
     std::vector<double> g(n, 0.0);
     const int d = lps->d;
     for (std::size_t i = 0; i < n; ++i) {
       m_[i] = lps_weighted_volume(*lps, fam, static_cast<int>(i), false);
+      bm_[i] = m_[i] > 0.0 ? lps->B / m_[i] : 0.0;
       double s = 0.0;
       for (auto k = model_.row[i]; k < model_.row[i + 1]; ++k) {
         const auto& sb = model_.stencil[model_.bond[static_cast<std::size_t>(k)]];
@@ -35,8 +209,65 @@ ForceModel::ForceModel(PdModel& model, PdLaw law) : model_(model), law_(law) {
     }
   } else {
     const auto& pmb = std::get<PmbLaw>(law_);
+    lim2_ = stretch_limits(model_.stencil, pmb.s0);
     for (std::size_t i = 0; i < n; ++i) bound_[i] = pmb_point_stiffness_bound(pmb, fam, static_cast<int>(i));
   }
+  refresh();
+}
+
+void ForceModel::refresh() {
+  const PdModel& m = model_;
+  const std::size_t n = m.size();
+  const auto K = static_cast<std::int64_t>(m.stencil.size());
+  deltas_.clear();
+  // The index offsets of the complete stencil, from the first point that has it.
+  for (std::size_t i = 0; i < n && deltas_.empty(); ++i)
+    if (m.row[i + 1] - m.row[i] == K)
+      for (std::int64_t k = 0; k < K; ++k)
+        deltas_.push_back(static_cast<std::int64_t>(m.neighbor[static_cast<std::size_t>(m.row[i] + k)]) -
+                          static_cast<std::int64_t>(i));
+  auto regular = [&](std::size_t i) {
+    if (deltas_.empty() || m.row[i + 1] - m.row[i] != K || m.no_fail[i]) return false;
+    for (std::int64_t k = 0; k < K; ++k) {
+      const auto slot = static_cast<std::size_t>(m.row[i] + k);
+      const auto j = static_cast<std::size_t>(m.neighbor[slot]);
+      if (static_cast<std::int64_t>(j) - static_cast<std::int64_t>(i) != deltas_[static_cast<std::size_t>(k)] ||
+          m.bond[slot] != static_cast<std::uint16_t>(k) || m.broken[slot] || m.no_fail[j])
+        return false;
+    }
+    return true;
+  };
+  // Consecutive points of one kind, at most kPdTile per chunk; a regular run shorter than the vector
+  // width W is left to the gather.
+  std::vector<std::uint8_t> reg(n);
+  for (std::size_t i = 0; i < n; ++i) reg[i] = regular(i) ? 1 : 0;
+  for (std::size_t i = 0; i < n;) {
+    std::size_t e = i + 1;
+    while (e < n && reg[e] == reg[i]) ++e;
+    if (reg[i] && e - i < static_cast<std::size_t>(W))
+      for (std::size_t q = i; q < e; ++q) reg[q] = 0;
+    i = e;
+  }
+  chunks_.clear();
+  for (std::size_t i = 0; i < n;) {
+    const bool fast = reg[i] != 0;
+    std::size_t e = i + 1;
+    while (e < n && e - i < static_cast<std::size_t>(T) && (reg[e] != 0) == fast) ++e;
+    if (fast && e < n && reg[e] && e - i == static_cast<std::size_t>(T)) {
+      // keep the rest of the run at least W long
+      std::size_t run_end = e;
+      while (run_end < n && reg[run_end]) ++run_end;
+      if (run_end - e < static_cast<std::size_t>(W)) e -= static_cast<std::size_t>(W);
+    }
+    chunks_.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint16_t>(e - i), static_cast<std::uint8_t>(fast)});
+    i = e;
+  }
+}
+
+std::size_t ForceModel::fast_tiles() const {
+  std::size_t c = 0;
+  for (const auto& ch : chunks_) c += ch.fast ? ch.size : 0;
+  return c;
 }
 
 double ForceModel::stable_time_step(double rho) const {
@@ -48,34 +279,66 @@ double ForceModel::stable_time_step(double rho) const {
 
 template <int D>
 std::size_t ForceModel::forces_d(const core::Exec& exec, const Field3& u, Field3& f, bool fracture) {
-  const std::size_t n = model_.size();
   const FamilyView fam = view_of(model_);
   const DisplacementView uv = view_of(u);
   double* fx = f.x.data();
   double* fy = f.y.data();
   double* fz = f.z.data();
   int* newly = newly_.data();
+  Chunk* chunks = chunks_.data();
+  const bool use_fast = fast_path_;
+  const std::int64_t* deltas = deltas_.data();
+  const int K = static_cast<int>(model_.stencil.size());
+  const double* lim2 = lim2_.data();
   if (const auto* pmb = std::get_if<PmbLaw>(&law_)) {
     const PmbLaw law = *pmb;
-    core::forall(exec, n, [=](std::size_t i) {
-      double a, b, c;
-      newly[i] = pmb_point_force<D>(law, fam, uv, static_cast<int>(i), fracture, a, b, c);
-      fx[i] = a;
-      fy[i] = b;
-      fz[i] = c;
+    core::forall(exec, chunks_.size(), [=](std::size_t c) {
+      Chunk& ch = chunks[c];
+      const std::size_t i0 = ch.begin, i1 = i0 + ch.size;
+      for (std::size_t i = i0; i < i1; ++i) newly[i] = 0;
+      if (use_fast && ch.fast) {
+        if (pmb_tile<D>(law, fam, uv, lim2, deltas, K, i0, ch.size, fracture, fx, fy, fz, newly) > 0) ch.fast = 0;
+        return;
+      }
+      for (std::size_t i = i0; i < i1; ++i) {
+        double a, b, cc;
+        newly[i] = pmb_point_force<D>(law, fam, uv, lim2, static_cast<int>(i), fracture, a, b, cc);
+        fx[i] = a;
+        fy[i] = b;
+        fz[i] = cc;
+        if (newly[i] > 0) ch.fast = 0;
+      }
     });
   } else {
     const LpsLaw law = std::get<LpsLaw>(law_);
-    const LpsPointView pv{m_.data(), theta_.data(), q_.data()};
-    core::forall(exec, n, [=](std::size_t i) {
-      newly[i] = lps_point_dilatation<D>(law, fam, uv, pv, static_cast<int>(i), fracture);
+    const LpsPointView pv{m_.data(), bm_.data(), theta_.data(), q_.data()};
+    core::forall(exec, chunks_.size(), [=](std::size_t c) {
+      Chunk& ch = chunks[c];
+      const std::size_t i0 = ch.begin, i1 = i0 + ch.size;
+      for (std::size_t i = i0; i < i1; ++i) newly[i] = 0;
+      if (use_fast && ch.fast) {
+        if (lps_tile_dilatation<D>(law, fam, uv, pv, lim2, deltas, K, i0, ch.size, fracture, newly) > 0) ch.fast = 0;
+        return;
+      }
+      for (std::size_t i = i0; i < i1; ++i) {
+        newly[i] = lps_point_dilatation<D>(law, fam, uv, pv, lim2, static_cast<int>(i), fracture);
+        if (newly[i] > 0) ch.fast = 0;
+      }
     });
-    core::forall(exec, n, [=](std::size_t i) {
-      double a, b, c;
-      lps_point_force<D>(law, fam, uv, pv, static_cast<int>(i), a, b, c);
-      fx[i] = a;
-      fy[i] = b;
-      fz[i] = c;
+    core::forall(exec, chunks_.size(), [=](std::size_t c) {
+      const Chunk& ch = chunks[c];
+      const std::size_t i0 = ch.begin, i1 = i0 + ch.size;
+      if (use_fast && ch.fast) {
+        lps_tile_force<D>(law, fam, uv, pv, deltas, K, i0, ch.size, fx, fy, fz);
+        return;
+      }
+      for (std::size_t i = i0; i < i1; ++i) {
+        double a, b, cc;
+        lps_point_force<D>(law, fam, uv, pv, static_cast<int>(i), a, b, cc);
+        fx[i] = a;
+        fy[i] = b;
+        fz[i] = cc;
+      }
     });
   }
   std::size_t total = 0;
@@ -100,9 +363,12 @@ void ForceModel::energy_d(const core::Exec& exec, const Field3& u, std::vector<d
     core::forall(exec, n, [=](std::size_t i) { w[i] = pmb_point_energy<D>(law, fam, uv, static_cast<int>(i)); });
   } else {
     const LpsLaw law = std::get<LpsLaw>(law_);
-    const LpsPointView pv{m_.data(), theta_.data(), q_.data()};
+    const LpsPointView pv{m_.data(), bm_.data(), theta_.data(), q_.data()};
+    const double* lim2 = lim2_.data();
     // Dilatation without breaking: the energy of the current bond states.
-    core::forall(exec, n, [=](std::size_t i) { lps_point_dilatation<D>(law, fam, uv, pv, static_cast<int>(i), false); });
+    core::forall(exec, n, [=](std::size_t i) {
+      lps_point_dilatation<D>(law, fam, uv, pv, lim2, static_cast<int>(i), false);
+    });
     core::forall(exec, n, [=](std::size_t i) { w[i] = lps_point_energy<D>(law, fam, uv, pv, static_cast<int>(i)); });
   }
 }

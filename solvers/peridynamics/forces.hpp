@@ -29,9 +29,15 @@ struct Field3 {
 
 inline DisplacementView view_of(const Field3& u) { return {u.x.data(), u.y.data(), u.z.data()}; }
 
+/// Most points per chunk of work; chunks of regular points take the structured fast path (forces.cpp).
+inline constexpr int kPdTile = 32;
+
 class ForceModel {
  public:
+  /// Precomputes per-point data from the model's current bonds; call refresh() after changing them
+  /// (pre-cracks, no-fail zones) from outside.
   ForceModel(PdModel& model, PdLaw law);
+  void refresh();
 
   /// f = internal force density at displacement u [N/m^3]; breaks over-stretched bonds when `fracture`.
   /// Returns the number of bonds broken by this call.
@@ -49,6 +55,10 @@ class ForceModel {
   PdModel& model() { return model_; }
   const PdModel& model() const { return model_; }
   const std::vector<double>& dilatation() const { return theta_; }  ///< LPS only; after forces()
+  /// Tiles currently on the structured fast path (a diagnostic; results do not depend on it).
+  std::size_t fast_tiles() const;
+  /// Off: every point takes the per-point gather (for tests comparing the two paths).
+  void set_fast_path(bool on) { fast_path_ = on; }
 
  private:
   template <int D>
@@ -58,9 +68,20 @@ class ForceModel {
 
   PdModel& model_;
   PdLaw law_;
-  std::vector<double> m_, theta_, q_;  // LPS per-point data
+  std::vector<double> lim2_;                // ((1 + s0) L)^2 per stencil entry
+  std::vector<double> m_, bm_, theta_, q_;  // LPS per-point data
   std::vector<double> bound_;
   std::vector<int> newly_;  // per-point count of bonds broken in the last call
+  // Structured fast path: tiles of kPdTile consecutive points whose families are the complete stencil at
+  // the same index offsets, intact, and free of no-fail points.
+  struct Chunk {
+    std::uint32_t begin = 0;
+    std::uint16_t size = 0;
+    std::uint8_t fast = 0;  ///< 1: a run of regular points on the fast path
+  };
+  std::vector<std::int64_t> deltas_;
+  std::vector<Chunk> chunks_;
+  bool fast_path_ = true;
 };
 
 }  // namespace toughness::peridynamics

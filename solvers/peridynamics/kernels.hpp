@@ -38,23 +38,45 @@ struct DisplacementView {
   const double* uz;  ///< unused in 2D
 };
 
-/// Current bond vector xi + eta of slot k of point i, and its length. D = 2 ignores z.
+/// Current bond vector xi + eta of slot k of point i; returns its squared length. D = 2 ignores z.
 template <int D>
 TOUGH_HD inline double bond_vector(const StencilBond& sb, const DisplacementView& u, int i, int j, double& ex,
                                    double& ey, double& ez) {
   ex = sb.xi[0] + (u.ux[j] - u.ux[i]);
   ey = sb.xi[1] + (u.uy[j] - u.uy[i]);
   ez = D == 3 ? sb.xi[2] + (u.uz[j] - u.uz[i]) : 0.0;
-  return std::sqrt(ex * ex + ey * ey + ez * ez);
+  return ex * ex + ey * ey + ez * ez;
+}
+
+/// Breaking test without a square root: s > s0  <=>  r^2 > ((1 + s0) L)^2 = lim2 (per stencil entry).
+/// Both ends of a bond compute the same r^2 bitwise, so they agree.
+TOUGH_HD inline bool over_stretched(double r2, double lim2) { return r2 > lim2; }
+
+/// ((1 + s0) L)^2 per stencil entry (+infinity when s0 is).
+inline std::vector<double> stretch_limits(const std::vector<StencilBond>& st, double s0) {
+  std::vector<double> out(st.size());
+  for (std::size_t k = 0; k < st.size(); ++k) {
+    const double l = (1.0 + s0) * st[k].length;
+    out[k] = std::isfinite(s0) ? l * l : INFINITY;
+  }
+  return out;
 }
 
 // ------------------------------------------------------------------------------------------------ PMB
 
+/// Force density weight of an intact PMB bond, w, with f_i += w (xi + eta): c s beta V_j lambda_ij / r.
+/// One expression for every loop that evaluates it, so all give bitwise the same sums.
+TOUGH_HD inline double pmb_bond_weight(const PmbLaw& law, double r, const StencilBond& sb, double Vj, double si,
+                                       double sj) {
+  const double s = (r - sb.length) * sb.inv_length;
+  return law.force(s) * sb.beta * Vj * (0.5 * (si + sj)) / r;
+}
+
 /// Force density on point i (fx, fy, fz) from its intact bonds; breaks over-stretched bonds when
 /// `fracture`. Returns the number of slots of i broken by this call.
 template <int D>
-TOUGH_HD inline int pmb_point_force(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u, int i,
-                                    bool fracture, double& fx, double& fy, double& fz) {
+TOUGH_HD inline int pmb_point_force(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u,
+                                    const double* lim2, int i, bool fracture, double& fx, double& fy, double& fz) {
   double ax = 0.0, ay = 0.0, az = 0.0;
   int newly = 0;
   const bool fail_i = fracture && !fam.no_fail[i];
@@ -64,15 +86,14 @@ TOUGH_HD inline int pmb_point_force(const PmbLaw& law, const FamilyView& fam, co
     const int j = fam.neighbor[k];
     const StencilBond& sb = fam.stencil[fam.bond[k]];
     double ex, ey, ez;
-    const double r = bond_vector<D>(sb, u, i, j, ex, ey, ez);
-    const double s = (r - sb.length) * sb.inv_length;
-    if (fail_i && law.breaks(s) && !fam.no_fail[j]) {
+    const double r2 = bond_vector<D>(sb, u, i, j, ex, ey, ez);
+    const double r = std::sqrt(r2);
+    if (fail_i && over_stretched(r2, lim2[fam.bond[k]]) && !fam.no_fail[j]) {
       fam.broken[k] = 1;
       ++newly;
       continue;
     }
-    // c s V_j beta along the deformed bond, with the surface-correction factor (lambda_i + lambda_j)/2.
-    const double w = law.force(s) * sb.beta * fam.volume[j] * 0.5 * (scale_i + fam.scale[j]) / r;
+    const double w = pmb_bond_weight(law, r, sb, fam.volume[j], scale_i, fam.scale[j]);
     ax += w * ex;
     ay += w * ey;
     az += w * ez;
@@ -92,7 +113,8 @@ TOUGH_HD inline double pmb_point_energy(const PmbLaw& law, const FamilyView& fam
     const int j = fam.neighbor[k];
     const StencilBond& sb = fam.stencil[fam.bond[k]];
     double ex, ey, ez;
-    const double r = bond_vector<D>(sb, u, i, j, ex, ey, ez);
+    const double r2 = bond_vector<D>(sb, u, i, j, ex, ey, ez);
+    const double r = std::sqrt(r2);
     const double s = (r - sb.length) * sb.inv_length;
     W += law.micropotential(s, sb.length) * sb.beta * fam.volume[j] * 0.5 * (fam.scale[i] + fam.scale[j]);
   }
@@ -113,10 +135,12 @@ TOUGH_HD inline double pmb_point_stiffness_bound(const PmbLaw& law, const Family
 
 // ------------------------------------------------------------------------------------------------ LPS
 
-/// Per point: weighted volume m (reference, all bonds), dilatation theta and the coefficient
-/// q = (d kappa theta - B S / m) / m of the force state, S = sum_intact omega L e^d v = theta (m - m~) / d.
+/// Per point: weighted volume m (reference, all bonds), B / m (0 for an empty family), dilatation theta
+/// and the coefficient q = (d kappa theta - B S / m) / m of the force state, where
+/// S = sum_intact omega L e^d v = theta (m - m~) / d and m~ is the intact weighted volume.
 struct LpsPointView {
   const double* m;
+  const double* bm;
   double* theta;
   double* q;
 };
@@ -131,10 +155,20 @@ TOUGH_HD inline double lps_weighted_volume(const LpsLaw& law, const FamilyView& 
   return m;
 }
 
+/// theta and q of a point from its sums sum_intact omega L e v and sum_intact omega L^2 v.
+template <int D>
+TOUGH_HD inline void lps_finish_point(const LpsLaw& law, const LpsPointView& p, int i, double sum, double m_intact) {
+  const double m = p.m[i];
+  const double theta = m > 0.0 ? D * sum / m : 0.0;
+  const double S = theta * (m - m_intact) / D;
+  p.theta[i] = theta;
+  p.q[i] = m > 0.0 ? (D * law.kappa * theta - law.B * S / m) / m : 0.0;
+}
+
 /// Pass 1: breaks over-stretched bonds of i, then its dilatation and force-state coefficient.
 template <int D>
 TOUGH_HD inline int lps_point_dilatation(const LpsLaw& law, const FamilyView& fam, const DisplacementView& u,
-                                         const LpsPointView& p, int i, bool fracture) {
+                                         const LpsPointView& p, const double* lim2, int i, bool fracture) {
   int newly = 0;
   const bool fail_i = fracture && !fam.no_fail[i];
   double sum = 0.0, m_intact = 0.0;
@@ -143,42 +177,45 @@ TOUGH_HD inline int lps_point_dilatation(const LpsLaw& law, const FamilyView& fa
     const int j = fam.neighbor[k];
     const StencilBond& sb = fam.stencil[fam.bond[k]];
     double ex, ey, ez;
-    const double r = bond_vector<D>(sb, u, i, j, ex, ey, ez);
-    const double e = r - sb.length;
-    if (fail_i && law.breaks(e * sb.inv_length) && !fam.no_fail[j]) {
+    const double r2 = bond_vector<D>(sb, u, i, j, ex, ey, ez);
+    if (fail_i && over_stretched(r2, lim2[fam.bond[k]]) && !fam.no_fail[j]) {
       fam.broken[k] = 1;
       ++newly;
       continue;
     }
+    const double e = std::sqrt(r2) - sb.length;
     const double wv = law.omega(sb.length) * sb.length * sb.beta * fam.volume[j];
     sum += wv * e;
     m_intact += wv * sb.length;
   }
-  const double m = p.m[i];
-  const double theta = m > 0.0 ? D * sum / m : 0.0;
-  const double S = theta * (m - m_intact) / D;
-  p.theta[i] = theta;
-  p.q[i] = m > 0.0 ? (D * law.kappa * theta - law.B * S / m) / m : 0.0;
+  lps_finish_point<D>(law, p, i, sum, m_intact);
   return newly;
 }
 
-/// Pass 2: f_i = sum_j (t_ij + t_ji) beta V_j M_ij with t_ij = q_i omega L + (B / m_i) omega (e - theta_i L / d).
+/// Weight w of an intact LPS bond, f_i += w (xi + eta): (t_ij + t_ji) beta V_j / r with
+/// t_ij = q_i omega L + (B / m_i) omega (e - theta_i L / d).
+template <int D>
+TOUGH_HD inline double lps_bond_weight(const LpsLaw& law, double r, const StencilBond& sb, double Vj, double qi,
+                                       double qj, double bi, double bj, double ti, double tj) {
+  const double e = r - sb.length;
+  const double om = law.omega(sb.length);
+  const double t = (qi + qj) * om * sb.length + om * (bi * (e - ti * sb.length / D) + bj * (e - tj * sb.length / D));
+  return t * sb.beta * Vj / r;
+}
+
+/// Pass 2: f_i = sum_j (t_ij + t_ji) beta V_j M_ij.
 template <int D>
 TOUGH_HD inline void lps_point_force(const LpsLaw& law, const FamilyView& fam, const DisplacementView& u,
                                      const LpsPointView& p, int i, double& fx, double& fy, double& fz) {
   double ax = 0.0, ay = 0.0, az = 0.0;
-  const double qi = p.q[i], ti = p.theta[i], bi = p.m[i] > 0.0 ? law.B / p.m[i] : 0.0;
+  const double qi = p.q[i], ti = p.theta[i], bi = p.bm[i];
   for (std::int64_t k = fam.row[i]; k < fam.row[i + 1]; ++k) {
     if (fam.broken[k]) continue;
     const int j = fam.neighbor[k];
     const StencilBond& sb = fam.stencil[fam.bond[k]];
     double ex, ey, ez;
-    const double r = bond_vector<D>(sb, u, i, j, ex, ey, ez);
-    const double e = r - sb.length;
-    const double om = law.omega(sb.length);
-    const double bj = p.m[j] > 0.0 ? law.B / p.m[j] : 0.0;
-    const double t = (qi + p.q[j]) * om * sb.length + om * (bi * (e - ti * sb.length / D) + bj * (e - p.theta[j] * sb.length / D));
-    const double w = t * sb.beta * fam.volume[j] / r;
+    const double r = std::sqrt(bond_vector<D>(sb, u, i, j, ex, ey, ez));
+    const double w = lps_bond_weight<D>(law, r, sb, fam.volume[j], qi, p.q[j], bi, p.bm[j], ti, p.theta[j]);
     ax += w * ex;
     ay += w * ey;
     az += w * ez;
@@ -199,7 +236,8 @@ TOUGH_HD inline double lps_point_energy(const LpsLaw& law, const FamilyView& fam
     const int j = fam.neighbor[k];
     const StencilBond& sb = fam.stencil[fam.bond[k]];
     double ex, ey, ez;
-    const double r = bond_vector<D>(sb, u, i, j, ex, ey, ez);
+    const double r2 = bond_vector<D>(sb, u, i, j, ex, ey, ez);
+    const double r = std::sqrt(r2);
     const double ed = (r - sb.length) - ti * sb.length / D;
     dev += law.omega(sb.length) * ed * ed * sb.beta * fam.volume[j];
   }

@@ -144,15 +144,18 @@ History Simulation::run_verlet(const core::Exec& exec, const VerletOptions& opt,
   const std::size_t every = std::max<std::size_t>(1, opt.output_every);
   History h;
   Field3 a(n);
+  // a = (f + b) / rho on free components, 0 on prescribed ones.
   auto accelerations = [&]() {
-    for (int c = 0; c < 3; ++c) {
-      auto& A = a[c];
-      const auto& F = f[c];
-      for (std::size_t i = 0; i < n; ++i) A[i] = F[i];
-    }
+    for (int c = 0; c < 3; ++c) a[c] = f[c];
     add_body_force(a, 1.0);
-    for (int c = 0; c < 3; ++c)
-      for (std::size_t i = 0; i < n; ++i) a[c][i] = constrained_[3 * i + static_cast<std::size_t>(c)] ? 0.0 : a[c][i] / rho_;
+    const double inv_rho = 1.0 / rho_;
+    for (int c = 0; c < 3; ++c) {
+      double* A = a[c].data();
+      const std::uint8_t* fixed = constrained_.data();
+      core::forall(exec, n, [=](std::size_t i) {
+        A[i] = fixed[3 * i + static_cast<std::size_t>(c)] ? 0.0 : A[i] * inv_rho;
+      });
+    }
   };
   apply_prescribed_dynamic(time);
   model_.forces(exec, u, f, opt.fracture);

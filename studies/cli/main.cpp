@@ -18,6 +18,8 @@
 #include "core/exec.hpp"
 #include "fracture.hpp"
 #include "manifest.hpp"
+#include "pd_input.hpp"
+#include "pd_run.hpp"
 #include "result_store.hpp"
 #include "runner.hpp"
 #include "toughness/build_info.hpp"
@@ -220,6 +222,44 @@ int cmd_inspect(const std::string& results, const std::string& id, bool as_json)
   }
 }
 
+int cmd_pd(const std::string& file, const std::string& output, int threads, bool as_json) {
+  try {
+    const PdInput in = load_pd_input(file);
+    PdRunOptions opt;
+    opt.output = output.empty() ? std::filesystem::path(file).stem().string() + ".h5" : output;
+    opt.threads = threads;
+    opt.progress = true;
+    const json s = run_pd(in, opt);
+    if (as_json) {
+      std::cout << s.dump(2) << "\n";
+      return 0;
+    }
+    std::cout << s["name"].get<std::string>() << ": " << s["model"].get<std::string>() << " " << s["dimension"].get<std::string>()
+              << ", " << s["points"] << " points, " << s["bonds"] << " bonds, horizon " << fmt_g(s["horizon"].get<double>()) << " m\n";
+    if (in.integrator == "verlet")
+      std::cout << "  Verlet: " << s["steps"] << " steps of " << fmt_g(s["time_step"].get<double>()) << " s (stable "
+                << fmt_g(s["stable_time_step"].get<double>()) << " s), end time " << fmt_g(s["end_time"].get<double>()) << " s\n";
+    else
+      std::cout << "  ADR: " << s["force_evaluations"] << " force evaluations, "
+                << (s["all_steps_converged"].get<bool>() ? "every load step converged" : "NOT every load step converged") << "\n";
+    std::cout << "  broken bonds " << s["broken_bonds"] << " (" << s["bonds_cut_by_precracks"] << " by pre-cracks), max damage "
+              << fmt_g(s["max_damage"].get<double>()) << ", final kinetic / strain energy "
+              << fmt_g(s["final_kinetic_energy"].get<double>()) << " / " << fmt_g(s["final_strain_energy"].get<double>()) << " J\n";
+    if (s.contains("peak_reaction"))
+      for (const auto& [reg, comps] : s["peak_reaction"].items()) {
+        std::cout << "  peak reaction on " << reg << ":";
+        for (const auto& [ax, v] : comps.items()) std::cout << " " << ax << " " << fmt_g(v.get<double>()) << " N";
+        std::cout << "\n";
+      }
+    std::cout << "  " << fmt_g(s["run_seconds"].get<double>()) << " s on " << s["threads"] << " thread(s), "
+              << fmt_g(s["ns_per_bond_visit"].get<double>(), 3) << " ns per bond visit; results in " << opt.output << "\n";
+    return 0;
+  } catch (const InputError& e) {
+    print_input_error(e, as_json, file);
+    return kExitBadInput;
+  }
+}
+
 int cmd_version(bool as_json) {
   const json v{{"toughness", toolkit_version}, {"git_sha", git_sha()}, {"model_version", kModelVersion},
                {"build_type", build_type}, {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." +
@@ -415,6 +455,19 @@ int main(int argc, char** argv) {
               "Prints a11, a22, a12, a66 (and a16, a26), E1, E2, G12, nu12, with the closed forms of\n"
               "PHYSICS.md section 1 for comparison.");
 
+  auto* pdc = app.add_subcommand("pd", "Run one peridynamic simulation (PMB or LPS, 2D or 3D; Verlet or ADR) from a JSON input");
+  pdc->add_option("input", manifest, "PD input (JSON): grid, material, regions, precracks, conditions, run, observe")
+      ->required()
+      ->check(CLI::ExistingFile);
+  pdc->add_option("-o,--output", output, "Results file (default: <input name>.h5)");
+  pdc->add_option("-t,--threads", threads, "Threads (default: all)")->check(CLI::NonNegativeNumber);
+  pdc->add_flag("--json", as_json, "Machine-readable summary on stdout");
+  pdc->footer("Examples:\n  toughness pd examples/pd/plate-tension.json\n  toughness pd examples/pd/bar-adr.json --json\n"
+              "Material by E (or K), Poisson's ratio (LPS) and fracture energy G0: c and s0 follow from\n"
+              "PHYSICS.md section 2. The time step defaults to 0.8 of the stable one. docs/pd-input.md lists every key.\n"
+              "Writes /history (energies, reactions, damage, crack tip), /fields (u, v, damage, energy density),\n"
+              "the resolved input and /summary.");
+
   auto* rep = app.add_subcommand("report", "Write figures (PNG, PDF) and an index.html from a results file");
   rep->add_option("results", results, "Results file (HDF5)")->required();
   rep->add_option("-o,--output", output, "Report directory (default: <results name>-report)");
@@ -461,6 +514,7 @@ int main(int argc, char** argv) {
   if (*val) return cmd_validate(manifest, as_json);
   if (*sol) return cmd_solve(manifest, which, output, threads, as_json);
   if (*hom) return cmd_homogenize(manifest, angle, as_json);
+  if (*pdc) return cmd_pd(manifest, output, threads, as_json);
   if (*cases) return cmd_cases(manifest, as_json);
   if (*rep) return cmd_report(results, output);
   if (*ins) return cmd_inspect(results, case_id_arg, as_json);

@@ -204,6 +204,44 @@ TEST(PdKernels, ResultsAreIndependentOfThreadCount) {
   }
 }
 
+// The structured fast path (tiles of regular interior points) must give bitwise the per-point gather's
+// forces and break the same bonds, also when bonds break inside the call.
+TEST(PdKernels, StructuredFastPathEqualsPointGatherBitwise) {
+  for (Dimension dim : {Dimension::three, Dimension::plane_strain}) {
+    for (const bool lps : {false, true}) {
+      const bool three = dim == Dimension::three;
+      auto spec = box_spec(dim, 40, 30, three ? 20 : 1, 1e-3, 3.0, PartialVolume::linear);
+      PdModel m1 = build_grid(spec, [](double x, double y, double) { return !(x > 30e-3 && y > 20e-3); });
+      if (!lps) apply_pmb_surface_correction(m1);
+      PdModel m2 = m1;
+      const double G0 = 2e-2;  // weak enough that the random field breaks bonds in the first call
+      const PdLaw law = lps ? PdLaw{LpsLaw::from_moduli(dim, 70e9, 0.3, m1.delta, G0, Influence::inverse_length)}
+                            : PdLaw{PmbLaw::from_moduli(dim, 70e9, m1.delta, m1.thickness, G0)};
+      ForceModel fast(m1, law), slow(m2, law);
+      slow.set_fast_path(false);
+      ASSERT_GT(fast.fast_tiles(), m1.size() / 4) << "most interior points should be on the fast path";
+      Field3 u = random_field(m1.size(), 4e-7, 17, !three);
+      for (std::size_t i = 0; i < m1.size(); ++i) u.x[i] += 2e-4 * m1.x[i];
+      for (int pass = 0; pass < 3; ++pass) {
+        Field3 fa, fb;
+        const std::size_t ba = fast.forces({core::Backend::host, 2}, u, fa, true);
+        const std::size_t bb = slow.forces({core::Backend::host, 1}, u, fb, true);
+        EXPECT_EQ(ba, bb) << "pass " << pass;
+        ASSERT_EQ(m1.broken, m2.broken);
+        for (std::size_t i = 0; i < m1.size(); ++i) {
+          ASSERT_EQ(fa.x[i], fb.x[i]) << (lps ? "LPS" : "PMB") << " " << dimension_name(dim) << " point " << i;
+          ASSERT_EQ(fa.y[i], fb.y[i]);
+          ASSERT_EQ(fa.z[i], fb.z[i]);
+        }
+        if (pass == 0) {
+          EXPECT_GT(ba, 0u);
+        }
+        for (std::size_t i = 0; i < m1.size(); ++i) u.y[i] += 1e-5 * m1.y[i];
+      }
+    }
+  }
+}
+
 TEST(PdLaws, BadParametersAreClearErrors) {
   EXPECT_THROW(PmbLaw::from_moduli(Dimension::three, -1.0, 1e-3, 1, 1), std::invalid_argument);
   EXPECT_THROW(PmbLaw::from_moduli(Dimension::plane_stress, 1e9, 1e-3, 0.0, 1), std::invalid_argument);

@@ -1,0 +1,188 @@
+#!/usr/bin/env python3
+"""The same 3D PMB problem in LAMMPS (pair_style peri/pmb) and in toughness, side by side.
+
+Identical simple-cubic lattice (points at cell centres), micromodulus c, horizon delta, point volumes,
+partial-volume rule (LAMMPS's: neighbours within delta, linear ramp over delta +- dx/2), initial velocity
+field (a linear field with dilatation, shear and rotation), time step and number of steps; no bond breaks.
+Compares the kinetic-energy history and the final displacements, and reports ns per bond visit for one
+and two threads (toughness) or MPI ranks (LAMMPS) in one run. Installs Debian's lammps when missing.
+
+  /usr/bin/python3 benchmarks/pd_vs_lammps.py [--n 30] [--steps 200] [--toughness build/toughness]
+"""
+import argparse
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+try:
+    import h5py
+    import numpy as np
+except ImportError:
+    sys.exit("needs numpy and h5py: run with /usr/bin/python3 (Debian's python3-numpy, python3-h5py)")
+
+E = 72e9
+RHO = 2440.0
+M = 3.0
+# Velocity gradient [1/s]: dilatation, shear and rotation, so every part of the family is exercised.
+GRAD = [[100.0, 50.0, 0.0], [20.0, -50.0, 30.0], [0.0, 10.0, 80.0]]
+
+
+def ensure_lammps():
+    if shutil.which("lmp"):
+        return
+    if os.geteuid() != 0:
+        sys.exit("LAMMPS (lmp) is missing; install it with: apt-get install -y lammps")
+    print("installing Debian's lammps ...", flush=True)
+    subprocess.run(["apt-get", "install", "-y", "-q", "lammps"], check=True, stdout=subprocess.DEVNULL)
+
+
+def lammps_deck(n, dx, c, delta, dt, steps, every, origin):
+    L = n * dx
+    vx = "+".join(f"({GRAD[0][k]})*({a}-({origin[k]}))" for k, a in enumerate("xyz"))
+    vy = "+".join(f"({GRAD[1][k]})*({a}-({origin[k]}))" for k, a in enumerate("xyz"))
+    vz = "+".join(f"({GRAD[2][k]})*({a}-({origin[k]}))" for k, a in enumerate("xyz"))
+    return f"""units si
+boundary s s s
+atom_style peri
+atom_modify map array
+neighbor {0.5 * dx} bin
+lattice sc {dx} origin 0.5 0.5 0.5
+region box block 0 {L} 0 {L} 0 {L} units box
+create_box 1 box
+create_atoms 1 region box
+pair_style peri/pmb
+pair_coeff * * {c!r} {delta!r} 1.0 0.0
+set group all density {RHO}
+set group all volume {dx ** 3!r}
+variable vx atom "{vx}"
+variable vy atom "{vy}"
+variable vz atom "{vz}"
+velocity all set v_vx v_vy v_vz units box
+compute kea all ke/atom
+compute ket all reduce sum c_kea
+fix 1 all nve
+timestep {dt!r}
+thermo_style custom step c_ket
+thermo_modify format float %.15e
+thermo {every}
+run {steps}
+write_dump all custom final.dump id x y z modify sort id format float %.15e
+"""
+
+
+def run_lammps(workdir, deck, ranks):
+    with open(os.path.join(workdir, "in.pmb"), "w") as f:
+        f.write(deck)
+    cmd = ["lmp", "-in", "in.pmb", "-log", "log.lammps", "-screen", "none"]
+    if ranks > 1:
+        cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)] + cmd
+    subprocess.run(cmd, cwd=workdir, check=True)
+    log = open(os.path.join(workdir, "log.lammps")).read()
+    loop = float(re.search(r"Loop time of ([0-9.eE+-]+) on", log).group(1))
+    rows = re.findall(r"^\s*(\d+)\s+([0-9.eE+-]+)\s*$", log, re.M)
+    ke = np.array([float(r[1]) for r in rows])
+    partners = None
+    m = re.search(r"Peridynamic bonds:\s*\n\s*total # of bonds\s*=\s*(\d+)", log)
+    if m:
+        partners = int(m.group(1))
+    pos = np.loadtxt(os.path.join(workdir, "final.dump"), skiprows=9)
+    return loop, ke, pos, partners
+
+
+def run_toughness(exe, workdir, n, dx, dt, steps, every, origin, threads):
+    L = n * dx
+    inp = {
+        "name": "pmb-peer",
+        "grid": {"dimension": "3d", "lo": [0, 0, 0], "hi": [L, L, L], "dx": dx, "horizon_factor": M,
+                 "partial_volume": "lammps"},
+        "material": {"model": "pmb", "youngs_modulus": E, "density": RHO},
+        "initial_velocity": [{"value": [0, 0, 0], "gradient": GRAD, "origin": origin}],
+        "run": {"integrator": "verlet", "steps": steps, "time_step": dt, "output_every": every, "fracture": False},
+        "output": {"fields": True},
+    }
+    path = os.path.join(workdir, f"pmb-{threads}.json")
+    with open(path, "w") as f:
+        json.dump(inp, f)
+    out = os.path.join(workdir, f"pmb-{threads}.h5")
+    res = subprocess.run([exe, "pd", path, "-o", out, "-t", str(threads), "--json"], check=True,
+                         capture_output=True, text=True)
+    summary = json.loads(res.stdout)
+    with h5py.File(out) as h:
+        ke = h["history/kinetic_energy"][:]
+        x = np.stack([h["fields/x"][:], h["fields/y"][:], h["fields/z"][:]], axis=1)
+        u = np.stack([h["fields/ux"][:], h["fields/uy"][:], h["fields/uz"][:]], axis=1)
+    return summary, ke, x, u
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--n", type=int, default=30, help="points per edge of the cube (default 30: 27,000 points)")
+    ap.add_argument("--steps", type=int, default=200)
+    ap.add_argument("--toughness", default=os.path.join(os.path.dirname(__file__), "..", "build", "toughness"))
+    args = ap.parse_args()
+    ensure_lammps()
+    dx = 5e-4
+    delta = M * dx
+    kappa = 2 * E / 3
+    c = 18 * kappa / (np.pi * delta ** 4)
+    # Stable step from the same Gershgorin sum as the toolkit (interior point, LAMMPS partial volumes).
+    s = 0.0
+    r = int(M) + 1
+    for a in range(-r, r + 1):
+        for b in range(-r, r + 1):
+            for k in range(-r, r + 1):
+                L = dx * np.sqrt(a * a + b * b + k * k)
+                if L == 0 or L > delta * (1 + 1e-9):
+                    continue
+                beta = min(1.0, (delta + 0.5 * dx - L) / dx)
+                s += c * beta * dx ** 3 / L
+    dt = 0.8 * np.sqrt(2 * RHO / s)
+    every = max(1, args.steps // 10)
+    origin = [args.n * dx / 2] * 3
+    exe = os.path.abspath(args.toughness)
+    rows = []
+    with tempfile.TemporaryDirectory() as w:
+        results = {}
+        for ranks in (1, 2):
+            d = os.path.join(w, f"lmp{ranks}")
+            os.makedirs(d)
+            results[("lammps", ranks)] = run_lammps(d, lammps_deck(args.n, dx, c, delta, dt, args.steps, every, origin), ranks)
+        for threads in (1, 2):
+            results[("toughness", threads)] = run_toughness(exe, w, args.n, dx, dt, args.steps, every, origin, threads)
+
+    loop1, ke_l, pos_l, partners = results[("lammps", 1)]
+    summ, ke_t, x_t, u_t = results[("toughness", 1)]
+    slots = 2 * summ["bonds"]
+    # LAMMPS's KE is sum m v^2 / 2 with m the density: times the point volume it is the toolkit's.
+    ke_l_joule = ke_l * dx ** 3
+    k = min(len(ke_l_joule), len(ke_t))
+    ke_err = np.max(np.abs(ke_l_joule[:k] - ke_t[:k])) / np.max(np.abs(ke_t[:k]))
+    u_l = pos_l[:, 1:4] - x_t  # LAMMPS atoms are created in the same x-fastest order as the toolkit's grid
+    order_ok = np.allclose(pos_l[:, 1:4] - u_t, x_t, atol=1e-3 * dx)
+    u_err = np.max(np.abs(u_l - u_t)) / np.max(np.abs(u_t))
+    print(f"3D PMB, {args.n}^3 = {args.n ** 3} points, delta = 3 dx, c = {c:.6e}, dt = {dt:.4e} s, {args.steps} steps")
+    print(f"bond slots (each bond from both ends): toughness {slots}, LAMMPS partners {partners}")
+    print(f"kinetic energy history: max relative difference {ke_err:.2e} over {k} samples")
+    print(f"final displacement: max difference / max |u| = {u_err:.2e} (point order matches: {order_ok})")
+    print()
+    print("| code | threads/ranks | loop s | ns per bond visit | speed-up vs LAMMPS 1 rank |")
+    print("|---|---|---|---|---|")
+    base = None
+    for key in [("lammps", 1), ("lammps", 2), ("toughness", 1), ("toughness", 2)]:
+        if key[0] == "lammps":
+            t = results[key][0]
+            visits = (partners or slots) * args.steps
+        else:
+            t = results[key][0]["run_seconds"]
+            visits = slots * (args.steps + 1)
+        ns = 1e9 * t / visits
+        base = base or ns
+        print(f"| {key[0]} | {key[1]} | {t:.3f} | {ns:.2f} | {base / ns:.1f}x |")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,522 @@
+#include "pd_input.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "diagnostics.hpp"
+#include "manifest.hpp"
+#include "units.hpp"
+
+namespace toughness::studies {
+
+namespace pd = toughness::peridynamics;
+
+const PdRegion* PdInput::region(const std::string& n) const {
+  for (const auto& r : regions)
+    if (r.name == n) return &r;
+  return nullptr;
+}
+
+namespace {
+
+std::string show(const json& v) {
+  std::string s = v.dump();
+  return s.size() > 60 ? s.substr(0, 57) + "..." : s;
+}
+
+/// Reads values out of a JSON document, collecting every problem with its JSON pointer.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  void error(const std::string& ptr, const std::string& expected, const std::string& found) {
+    diags_.push_back({file_, ptr, expected, found});
+  }
+  const std::vector<Diagnostic>& diagnostics() const { return diags_; }
+
+  /// Unknown keys are errors, with a suggestion when one is a plausible typo.
+  void only(const json& obj, const std::string& ptr, const std::vector<std::string>& keys) {
+    if (!obj.is_object()) return;
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+      bool ok = false;
+      for (const auto& k : keys) ok = ok || k == it.key();
+      if (ok) continue;
+      const std::string near = nearest(it.key(), keys);
+      error(ptr + "/" + it.key(), near.empty() ? "one of the keys of " + (ptr.empty() ? std::string("the input") : ptr)
+                                               : "\"" + near + "\" (did you mean it?)",
+            "unknown key \"" + it.key() + "\"");
+    }
+  }
+
+  const json* object(const json& obj, const std::string& ptr, const std::string& key, bool required) {
+    if (!obj.contains(key)) {
+      if (required) error(ptr + "/" + key, "an object", "nothing");
+      return nullptr;
+    }
+    const json& v = obj[key];
+    if (!v.is_object()) {
+      error(ptr + "/" + key, "an object", show(v));
+      return nullptr;
+    }
+    return &v;
+  }
+
+  /// A number, or {"value": x, "unit": u} for dimensions with units; checked against (lo, hi).
+  std::optional<double> number(const json& obj, const std::string& ptr, const std::string& key, bool required,
+                               Dimension dim = Dimension::dimensionless, double lo = -INFINITY, bool lo_open = false,
+                               double hi = INFINITY) {
+    const std::string p = ptr + "/" + key;
+    if (!obj.contains(key) || obj[key].is_null()) {
+      if (required) error(p, "a number" + (dim == Dimension::dimensionless ? std::string() : " (" + dimension_phrase(dim) + ")"), "nothing");
+      return std::nullopt;
+    }
+    const json& v = obj[key];
+    double x = 0.0;
+    if (v.is_number()) {
+      x = v.get<double>();
+    } else if (v.is_object() && v.contains("value") && v["value"].is_number() && v.contains("unit") && v["unit"].is_string()) {
+      const auto f = unit_factor(dim, v["unit"].get<std::string>());
+      if (!f) {
+        std::string list;
+        for (const auto& u : known_units(dim)) list += (list.empty() ? "" : ", ") + u;
+        error(p + "/unit", "a unit of " + dimension_phrase(dim) + " (" + list + ")", show(v["unit"]));
+        return std::nullopt;
+      }
+      x = v["value"].get<double>() * *f;
+    } else {
+      error(p, "a number" + (dim == Dimension::dimensionless ? std::string() : " or {\"value\", \"unit\"}"), show(v));
+      return std::nullopt;
+    }
+    if (!std::isfinite(x) || (lo_open ? !(x > lo) : !(x >= lo)) || !(x <= hi)) {
+      std::ostringstream e;
+      e << "a number " << (lo_open ? "> " : ">= ") << lo;
+      if (std::isfinite(hi)) e << " and <= " << hi;
+      error(p, e.str(), show(v));
+      return std::nullopt;
+    }
+    return x;
+  }
+
+  std::optional<long long> integer(const json& obj, const std::string& ptr, const std::string& key, bool required,
+                                   long long lo) {
+    const std::string p = ptr + "/" + key;
+    if (!obj.contains(key)) {
+      if (required) error(p, "an integer", "nothing");
+      return std::nullopt;
+    }
+    const json& v = obj[key];
+    if (!v.is_number_integer() || v.get<long long>() < lo) {
+      error(p, "an integer >= " + std::to_string(lo), show(v));
+      return std::nullopt;
+    }
+    return v.get<long long>();
+  }
+
+  std::string choice(const json& obj, const std::string& ptr, const std::string& key,
+                     const std::vector<std::string>& choices, const std::string& def) {
+    if (!obj.contains(key)) {
+      if (def.empty()) {
+        std::string list;
+        for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+        error(ptr + "/" + key, "one of " + list, "nothing");
+      }
+      return def;
+    }
+    const json& v = obj[key];
+    if (v.is_string())
+      for (const auto& c : choices)
+        if (v.get<std::string>() == c) return c;
+    std::string list;
+    for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+    const std::string near = v.is_string() ? nearest(v.get<std::string>(), choices) : "";
+    error(ptr + "/" + key, "one of " + list + (near.empty() ? "" : " (did you mean \"" + near + "\"?)"), show(v));
+    return def.empty() ? choices.front() : def;
+  }
+
+  bool flag(const json& obj, const std::string& ptr, const std::string& key, bool def) {
+    if (!obj.contains(key)) return def;
+    if (!obj[key].is_boolean()) {
+      error(ptr + "/" + key, "true or false", show(obj[key]));
+      return def;
+    }
+    return obj[key].get<bool>();
+  }
+
+  std::string string(const json& obj, const std::string& ptr, const std::string& key, bool required) {
+    if (!obj.contains(key)) {
+      if (required) error(ptr + "/" + key, "a string", "nothing");
+      return {};
+    }
+    if (!obj[key].is_string()) {
+      error(ptr + "/" + key, "a string", show(obj[key]));
+      return {};
+    }
+    return obj[key].get<std::string>();
+  }
+
+  /// A vector of n numbers (SI); null entries allowed (and reported as inactive) when nullable.
+  bool vec(const json& obj, const std::string& ptr, const std::string& key, int n, bool required,
+           std::array<double, 3>& out, std::array<bool, 3>* active = nullptr) {
+    const std::string p = ptr + "/" + key;
+    if (!obj.contains(key)) {
+      if (required) error(p, "an array of " + std::to_string(n) + " numbers", "nothing");
+      return false;
+    }
+    const json& v = obj[key];
+    if (!v.is_array() || static_cast<int>(v.size()) != n) {
+      error(p, "an array of " + std::to_string(n) + " numbers" + (active ? " (null leaves a component free)" : ""), show(v));
+      return false;
+    }
+    for (int k = 0; k < n; ++k) {
+      const json& e = v[static_cast<std::size_t>(k)];
+      if (active && e.is_null()) {
+        (*active)[k] = false;
+        continue;
+      }
+      if (!e.is_number() || !std::isfinite(e.get<double>())) {
+        error(p + "/" + std::to_string(k), active ? "a number or null" : "a number", show(e));
+        return false;
+      }
+      out[k] = e.get<double>();
+      if (active) (*active)[k] = true;
+    }
+    return true;
+  }
+
+ private:
+  std::string file_;
+  std::vector<Diagnostic> diags_;
+};
+
+std::vector<std::string> string_list(Reader& r, const json& obj, const std::string& ptr, const std::string& key) {
+  std::vector<std::string> out;
+  if (!obj.contains(key)) return out;
+  const json& v = obj[key];
+  if (!v.is_array()) {
+    r.error(ptr + "/" + key, "an array of region names", show(v));
+    return out;
+  }
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    if (!v[k].is_string())
+      r.error(ptr + "/" + key + "/" + std::to_string(k), "a region name", show(v[k]));
+    else
+      out.push_back(v[k].get<std::string>());
+  }
+  return out;
+}
+
+}  // namespace
+
+PdInput parse_pd_input(const json& doc, const std::string& file) {
+  Reader r(file);
+  PdInput in;
+  in.file = file;
+  if (!doc.is_object()) throw InputError({{file, "", "a JSON object with keys grid, material, run", show(doc)}});
+  r.only(doc, "", {"name", "description", "grid", "material", "regions", "no_fail", "precracks", "boundary_conditions",
+                   "body_forces", "initial_velocity", "run", "observe", "output"});
+  in.name = doc.value("name", std::string("pd"));
+  if (doc.contains("name") && !doc["name"].is_string()) r.error("/name", "a string", show(doc["name"]));
+
+  // ------------------------------------------------------------------ grid
+  int d = 3;
+  if (const json* g = r.object(doc, "", "grid", true)) {
+    r.only(*g, "/grid", {"dimension", "lo", "hi", "dx", "horizon_factor", "thickness", "partial_volume",
+                         "surface_correction", "remove"});
+    const std::string dim = r.choice(*g, "/grid", "dimension", {"3d", "plane_stress", "plane_strain"}, "3d");
+    in.grid.dim = dim == "3d" ? pd::Dimension::three
+                              : (dim == "plane_stress" ? pd::Dimension::plane_stress : pd::Dimension::plane_strain);
+    d = pd::spatial_dimension(in.grid.dim);
+    std::array<double, 3> lo{}, hi{};
+    const bool lo_ok = r.vec(*g, "/grid", "lo", d, true, lo);
+    const bool hi_ok = r.vec(*g, "/grid", "hi", d, true, hi);
+    if (lo_ok && hi_ok)
+      for (int k = 0; k < d; ++k)
+        if (!(hi[k] > lo[k])) r.error("/grid/hi/" + std::to_string(k), "a coordinate above lo's", show((*g)["hi"]));
+    in.grid.lo = lo;
+    in.grid.hi = hi;
+    if (d == 2) in.grid.hi[2] = 1.0;
+    in.grid.dx = r.number(*g, "/grid", "dx", true, Dimension::length, 0.0, true).value_or(1.0);
+    in.grid.horizon_factor = r.number(*g, "/grid", "horizon_factor", false, Dimension::dimensionless, 1.0, false).value_or(3.0);
+    if (d == 2)
+      in.grid.thickness = r.number(*g, "/grid", "thickness", true, Dimension::length, 0.0, true).value_or(1.0);
+    else if (g->contains("thickness"))
+      r.error("/grid/thickness", "no thickness in 3D (the grid has its own z extent)", show((*g)["thickness"]));
+    const std::string pv = r.choice(*g, "/grid", "partial_volume", {"linear", "none", "lammps"}, "linear");
+    in.grid.partial_volume = pv == "linear" ? pd::PartialVolume::linear
+                                            : (pv == "none" ? pd::PartialVolume::none : pd::PartialVolume::lammps);
+    in.surface_correction = r.flag(*g, "/grid", "surface_correction", false);
+    in.remove = string_list(r, *g, "/grid", "remove");
+    if (lo_ok && hi_ok && in.grid.dx > 0.0)
+      for (int k = 0; k < d; ++k) {
+        const double cells = (hi[k] - lo[k]) / in.grid.dx;
+        if (cells > 0 && std::abs(cells - std::round(cells)) > 1e-6 * std::max(1.0, cells))
+          r.error("/grid/hi/" + std::to_string(k), "a box side that is a whole number of dx",
+                  std::to_string(hi[k] - lo[k]) + " m = " + std::to_string(cells) + " dx");
+      }
+  }
+
+  // ------------------------------------------------------------------ material
+  if (const json* m = r.object(doc, "", "material", true)) {
+    r.only(*m, "/material", {"model", "youngs_modulus", "bulk_modulus", "poisson_ratio", "density", "fracture_energy",
+                             "critical_stretch", "influence"});
+    in.model = r.choice(*m, "/material", "model", {"pmb", "lps"}, "");
+    const auto E = r.number(*m, "/material", "youngs_modulus", false, Dimension::pressure, 0.0, true);
+    const auto K = r.number(*m, "/material", "bulk_modulus", false, Dimension::pressure, 0.0, true);
+    const auto nu = r.number(*m, "/material", "poisson_ratio", false, Dimension::dimensionless, -1.0, true, 0.5);
+    if (in.model == "pmb") {
+      const double nu_pmb = pd::pmb_poisson_ratio(in.grid.dim);
+      if (nu && std::abs(*nu - nu_pmb) > 1e-12)
+        r.error("/material/poisson_ratio", "no Poisson's ratio, or " + std::string(nu_pmb > 0.3 ? "1/3" : "1/4") +
+                    ": bond-based PMB in " + pd::dimension_name(in.grid.dim) + " has only that one (use \"lps\")",
+                show((*m)["poisson_ratio"]));
+      in.poisson_ratio = nu_pmb;
+      if (E && K) r.error("/material/bulk_modulus", "youngs_modulus or bulk_modulus, not both", show((*m)["bulk_modulus"]));
+      if (K && d == 2) r.error("/material/bulk_modulus", "youngs_modulus in 2D", "bulk_modulus");
+      if (E) in.youngs_modulus = *E;
+      else if (K) in.youngs_modulus = 3.0 * *K * (1.0 - 2.0 * nu_pmb);
+      else if (!(m->contains("youngs_modulus") || m->contains("bulk_modulus")))
+        r.error("/material/youngs_modulus", "youngs_modulus (or bulk_modulus in 3D)", "nothing");
+    } else if (in.model == "lps") {
+      if (!nu) {
+        if (!m->contains("poisson_ratio")) r.error("/material/poisson_ratio", "a Poisson's ratio (LPS takes any)", "nothing");
+      } else {
+        in.poisson_ratio = *nu;
+        if (in.grid.dim != pd::Dimension::plane_stress && !(*nu < 0.5))
+          r.error("/material/poisson_ratio", "a Poisson's ratio below 1/2", show((*m)["poisson_ratio"]));
+      }
+      if (E && K) r.error("/material/bulk_modulus", "youngs_modulus or bulk_modulus, not both", show((*m)["bulk_modulus"]));
+      if (E) in.youngs_modulus = *E;
+      else if (K && nu) in.youngs_modulus = 3.0 * *K * (1.0 - 2.0 * *nu);
+      else if (!(m->contains("youngs_modulus") || m->contains("bulk_modulus")))
+        r.error("/material/youngs_modulus", "youngs_modulus or bulk_modulus", "nothing");
+      const std::string w = r.choice(*m, "/material", "influence", {"constant", "inverse_length"}, "constant");
+      in.influence = w == "constant" ? pd::Influence::constant : pd::Influence::inverse_length;
+    }
+    if (in.model == "pmb" && m->contains("influence"))
+      r.error("/material/influence", "no influence function for PMB (LPS only)", show((*m)["influence"]));
+    in.density = r.number(*m, "/material", "density", true, Dimension::dimensionless, 0.0, true).value_or(1.0);
+    if (m->contains("fracture_energy") && m->contains("critical_stretch"))
+      r.error("/material/critical_stretch", "fracture_energy or critical_stretch, not both", show((*m)["critical_stretch"]));
+    if (const auto G0 = r.number(*m, "/material", "fracture_energy", false, Dimension::energy_per_area, 0.0, true))
+      in.fracture_energy = *G0;
+    if (const auto s0 = r.number(*m, "/material", "critical_stretch", false, Dimension::dimensionless, 0.0, true))
+      in.critical_stretch = *s0;
+  }
+
+  // ------------------------------------------------------------------ regions
+  if (const json* regs = r.object(doc, "", "regions", false))
+    for (auto it = regs->begin(); it != regs->end(); ++it) {
+      const std::string p = "/regions/" + it.key();
+      if (!it->is_object()) {
+        r.error(p, "an object {\"lo\": [...], \"hi\": [...]}", show(*it));
+        continue;
+      }
+      r.only(*it, p, {"lo", "hi"});
+      PdRegion reg;
+      reg.name = it.key();
+      if (reg.name == "all") r.error(p, "another name (\"all\" means every point)", "\"all\"");
+      std::array<double, 3> lo{-INFINITY, -INFINITY, -INFINITY}, hi{INFINITY, INFINITY, INFINITY};
+      std::array<double, 3> a{}, b{};
+      if (r.vec(*it, p, "lo", d, true, a))
+        for (int k = 0; k < d; ++k) lo[k] = a[k];
+      if (r.vec(*it, p, "hi", d, true, b))
+        for (int k = 0; k < d; ++k) hi[k] = b[k];
+      reg.box = {lo, hi};
+      in.regions.push_back(reg);
+    }
+  auto check_region = [&](const std::string& name, const std::string& ptr, bool allow_all) {
+    if (allow_all && (name.empty() || name == "all")) return;
+    if (in.region(name)) return;
+    std::vector<std::string> names;
+    for (const auto& g : in.regions) names.push_back(g.name);
+    const std::string near = nearest(name, names);
+    r.error(ptr, "the name of a region in /regions" + (near.empty() ? "" : " (did you mean \"" + near + "\"?)"),
+            "\"" + name + "\"");
+  };
+  for (std::size_t k = 0; k < in.remove.size(); ++k) check_region(in.remove[k], "/grid/remove/" + std::to_string(k), false);
+  in.no_fail = string_list(r, doc, "", "no_fail");
+  for (std::size_t k = 0; k < in.no_fail.size(); ++k) check_region(in.no_fail[k], "/no_fail/" + std::to_string(k), false);
+
+  // ------------------------------------------------------------------ pre-cracks
+  if (doc.contains("precracks")) {
+    const json& pcs = doc["precracks"];
+    if (!pcs.is_array()) r.error("/precracks", "an array of pre-cracks", show(pcs));
+    else
+      for (std::size_t k = 0; k < pcs.size(); ++k) {
+        const std::string p = "/precracks/" + std::to_string(k);
+        const json& c = pcs[k];
+        if (!c.is_object()) {
+          r.error(p, "an object", show(c));
+          continue;
+        }
+        PdPrecrack pc;
+        if (d == 2) {
+          r.only(c, p, {"from", "to"});
+          r.vec(c, p, "from", 2, true, pc.a);
+          r.vec(c, p, "to", 2, true, pc.b);
+        } else {
+          r.only(c, p, {"origin", "edge1", "edge2"});
+          pc.plane = true;
+          r.vec(c, p, "origin", 3, true, pc.a);
+          r.vec(c, p, "edge1", 3, true, pc.b);
+          r.vec(c, p, "edge2", 3, true, pc.c);
+        }
+        in.precracks.push_back(pc);
+      }
+  }
+
+  // ------------------------------------------------------------------ conditions
+  auto conditions = [&](const std::string& key, bool body) {
+    std::vector<PdCondition> out;
+    if (!doc.contains(key)) return out;
+    const json& arr = doc[key];
+    if (!arr.is_array()) {
+      r.error("/" + key, "an array", show(arr));
+      return out;
+    }
+    for (std::size_t k = 0; k < arr.size(); ++k) {
+      const std::string p = "/" + key + "/" + std::to_string(k);
+      const json& c = arr[k];
+      if (!c.is_object()) {
+        r.error(p, "an object", show(c));
+        continue;
+      }
+      PdCondition bc;
+      if (body) {
+        r.only(c, p, {"region", "value"});
+        bc.region = c.value("region", std::string());
+        check_region(bc.region, p + "/region", true);
+        r.vec(c, p, "value", d, true, bc.value);
+      } else {
+        r.only(c, p, {"region", "type", "value", "ramp_time"});
+        bc.region = r.string(c, p, "region", true);
+        if (!bc.region.empty()) check_region(bc.region, p + "/region", false);
+        const std::string t = r.choice(c, p, "type", {"displacement", "velocity"}, "displacement");
+        bc.kind = t == "velocity" ? pd::PrescribedMotion::Kind::velocity : pd::PrescribedMotion::Kind::displacement;
+        r.vec(c, p, "value", d, true, bc.value, &bc.active);
+        bc.ramp_time = r.number(c, p, "ramp_time", false, Dimension::dimensionless, 0.0, false).value_or(0.0);
+      }
+      out.push_back(bc);
+    }
+    return out;
+  };
+  in.conditions = conditions("boundary_conditions", false);
+  in.body_forces = conditions("body_forces", true);
+
+  if (doc.contains("initial_velocity")) {
+    const json& arr = doc["initial_velocity"];
+    if (!arr.is_array()) r.error("/initial_velocity", "an array", show(arr));
+    else
+      for (std::size_t k = 0; k < arr.size(); ++k) {
+        const std::string p = "/initial_velocity/" + std::to_string(k);
+        const json& c = arr[k];
+        if (!c.is_object()) {
+          r.error(p, "an object", show(c));
+          continue;
+        }
+        r.only(c, p, {"region", "value", "gradient", "origin"});
+        PdInitialVelocity iv;
+        iv.region = c.value("region", std::string());
+        check_region(iv.region, p + "/region", true);
+        if (!r.vec(c, p, "value", d, false, iv.value) && !c.contains("gradient"))
+          r.error(p + "/value", "a velocity (and/or a gradient)", "nothing");
+        if (c.contains("gradient")) {
+          iv.linear = true;
+          const json& gm = c["gradient"];
+          if (!gm.is_array() || static_cast<int>(gm.size()) != d)
+            r.error(p + "/gradient", "a " + std::to_string(d) + "x" + std::to_string(d) + " matrix dv_i/dx_j [1/s]", show(gm));
+          else
+            for (int a = 0; a < d; ++a) {
+              json row = {{"row", gm[static_cast<std::size_t>(a)]}};
+              r.vec(row, p + "/gradient", "row", d, true, iv.gradient[static_cast<std::size_t>(a)]);
+            }
+          r.vec(c, p, "origin", d, false, iv.origin);
+        }
+        in.initial_velocities.push_back(iv);
+      }
+  }
+
+  // ------------------------------------------------------------------ run
+  if (const json* run = r.object(doc, "", "run", true)) {
+    in.integrator = r.choice(*run, "/run", "integrator", {"verlet", "adr"}, "");
+    if (in.integrator == "verlet") {
+      r.only(*run, "/run", {"integrator", "steps", "time_step", "safety_factor", "allow_unstable_time_step",
+                            "output_every", "fracture"});
+      in.verlet.steps = static_cast<std::size_t>(r.integer(*run, "/run", "steps", true, 1).value_or(1));
+      in.time_step = r.number(*run, "/run", "time_step", false, Dimension::dimensionless, 0.0, true);
+      in.safety_factor = r.number(*run, "/run", "safety_factor", false, Dimension::dimensionless, 0.0, true, 1.0).value_or(0.8);
+      in.allow_unstable_time_step = r.flag(*run, "/run", "allow_unstable_time_step", false);
+      in.verlet.output_every = static_cast<std::size_t>(
+          r.integer(*run, "/run", "output_every", false, 1).value_or(std::max<long long>(1, static_cast<long long>(in.verlet.steps / 100))));
+      in.verlet.fracture = r.flag(*run, "/run", "fracture", true);
+    } else if (in.integrator == "adr") {
+      r.only(*run, "/run", {"integrator", "load_steps", "max_iterations", "tolerance", "settle_iterations",
+                            "density_scale", "fracture"});
+      in.adr.load_steps = static_cast<std::size_t>(r.integer(*run, "/run", "load_steps", true, 1).value_or(1));
+      in.adr.max_iterations = static_cast<std::size_t>(r.integer(*run, "/run", "max_iterations", false, 1).value_or(20000));
+      in.adr.tolerance = r.number(*run, "/run", "tolerance", false, Dimension::dimensionless, 0.0, true, 1.0).value_or(1e-6);
+      in.adr.settle_iterations = static_cast<std::size_t>(r.integer(*run, "/run", "settle_iterations", false, 0).value_or(20));
+      in.adr.density_scale = r.number(*run, "/run", "density_scale", false, Dimension::dimensionless, 0.25, false).value_or(0.35);
+      in.adr.fracture = r.flag(*run, "/run", "fracture", true);
+      for (std::size_t k = 0; k < in.conditions.size(); ++k)
+        if (in.conditions[k].kind == pd::PrescribedMotion::Kind::velocity)
+          r.error("/boundary_conditions/" + std::to_string(k) + "/type",
+                  "\"displacement\" (ADR ramps displacements to their values over the load steps)", "\"velocity\"");
+    }
+  }
+
+  // ------------------------------------------------------------------ observe, output
+  if (const json* ob = r.object(doc, "", "observe", false)) {
+    r.only(*ob, "/observe", {"regions", "crack_direction", "crack_damage_threshold"});
+    in.observe = string_list(r, *ob, "/observe", "regions");
+    for (std::size_t k = 0; k < in.observe.size(); ++k) check_region(in.observe[k], "/observe/regions/" + std::to_string(k), false);
+    std::array<double, 3> dir{1, 0, 0};
+    if (r.vec(*ob, "/observe", "crack_direction", d, false, dir)) {
+      const double n = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+      if (!(n > 0)) r.error("/observe/crack_direction", "a non-zero direction", show((*ob)["crack_direction"]));
+      else
+        for (auto& x : dir) x /= n;
+    }
+    in.crack_direction = dir;
+    in.crack_damage_threshold =
+        r.number(*ob, "/observe", "crack_damage_threshold", false, Dimension::dimensionless, 0.0, true, 1.0).value_or(0.35);
+  }
+  if (const json* out = r.object(doc, "", "output", false)) {
+    r.only(*out, "/output", {"fields"});
+    in.write_fields = r.flag(*out, "/output", "fields", true);
+  }
+
+  if (!r.diagnostics().empty()) throw InputError(r.diagnostics());
+
+  // The resolved input: what ran, with defaults filled in.
+  json res = doc;
+  res["grid"]["horizon_factor"] = in.grid.horizon_factor;
+  res["grid"]["partial_volume"] = pd::partial_volume_name(in.grid.partial_volume);
+  res["grid"]["surface_correction"] = in.surface_correction;
+  res["material"]["youngs_modulus"] = in.youngs_modulus;
+  res["material"]["poisson_ratio"] = in.poisson_ratio;
+  if (in.integrator == "verlet") {
+    res["run"]["safety_factor"] = in.safety_factor;
+    res["run"]["output_every"] = in.verlet.output_every;
+    res["run"]["fracture"] = in.verlet.fracture;
+  } else {
+    res["run"]["max_iterations"] = in.adr.max_iterations;
+    res["run"]["tolerance"] = in.adr.tolerance;
+    res["run"]["settle_iterations"] = in.adr.settle_iterations;
+    res["run"]["density_scale"] = in.adr.density_scale;
+    res["run"]["fracture"] = in.adr.fracture;
+  }
+  in.resolved = res;
+  return in;
+}
+
+PdInput load_pd_input(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw InputError({{path, "", "a readable JSON file", "no such file or no permission"}});
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return parse_pd_input(parse_json_text(ss.str(), path), path);
+}
+
+}  // namespace toughness::studies

@@ -1,0 +1,260 @@
+#include "pd_run.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cmath>
+#include <iostream>
+
+#include "diagnostics.hpp"
+#include "h5.hpp"
+#include "toughness/build_info.hpp"
+
+namespace toughness::studies {
+
+namespace pd = toughness::peridynamics;
+
+namespace {
+
+std::vector<std::int32_t> region_points(const PdInput& in, const pd::PdModel& m, const std::string& name) {
+  if (name.empty() || name == "all") {
+    std::vector<std::int32_t> all(m.size());
+    for (std::size_t i = 0; i < m.size(); ++i) all[i] = static_cast<std::int32_t>(i);
+    return all;
+  }
+  return pd::points_in(m, in.region(name)->box);
+}
+
+std::string fmt_seconds(double t) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.4g s", t);
+  return buf;
+}
+
+
+std::string now_iso() {
+  const auto t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+}  // namespace
+
+json run_pd(const PdInput& in, const PdRunOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<Diagnostic> late;  // problems only the built model reveals
+  // ---------------------------------------------------------------- grid
+  std::vector<pd::Box> holes;
+  for (const auto& name : in.remove) holes.push_back(in.region(name)->box);
+  pd::PdModel model;
+  try {
+    model = pd::build_grid(in.grid, [&](double x, double y, double z) {
+      for (const auto& h : holes)
+        if (h.contains(x, y, z)) return false;
+      return true;
+    });
+  } catch (const std::invalid_argument& e) {
+    throw InputError({{in.file, "/grid", "a grid with points", e.what()}});
+  }
+  if (in.surface_correction) {
+    if (in.model != "pmb") throw InputError({{in.file, "/grid/surface_correction", "false for LPS (its weighted volume already is the discrete one)", "true"}});
+    pd::apply_pmb_surface_correction(model);
+  }
+  for (const auto& name : in.no_fail) pd::mark_no_fail(model, in.region(name)->box);
+  std::size_t precut = 0;
+  for (const auto& c : in.precracks)
+    precut += c.plane ? pd::cut_parallelogram(model, c.a, c.b, c.c)
+                      : pd::cut_segment(model, {c.a[0], c.a[1]}, {c.b[0], c.b[1]});
+
+  // ---------------------------------------------------------------- law
+  pd::PdLaw law;
+  double s0 = 0.0;
+  if (in.model == "pmb") {
+    auto p = pd::PmbLaw::from_moduli(in.grid.dim, in.youngs_modulus, model.delta, model.thickness, in.fracture_energy);
+    if (in.critical_stretch) p.s0 = *in.critical_stretch;
+    s0 = p.s0;
+    law = p;
+  } else {
+    auto l = pd::LpsLaw::from_moduli(in.grid.dim, in.youngs_modulus, in.poisson_ratio, model.delta, in.fracture_energy,
+                                     in.influence);
+    if (in.critical_stretch) l.s0 = *in.critical_stretch;
+    s0 = l.s0;
+    law = l;
+  }
+  pd::ForceModel forces(model, law);
+
+  // ---------------------------------------------------------------- conditions
+  std::vector<pd::PrescribedMotion> prescribed;
+  for (std::size_t k = 0; k < in.conditions.size(); ++k) {
+    const auto& c = in.conditions[k];
+    pd::PrescribedMotion p;
+    p.name = c.region;
+    p.points = region_points(in, model, c.region);
+    if (p.points.empty())
+      late.push_back({in.file, "/boundary_conditions/" + std::to_string(k) + "/region", "a region holding grid points",
+                      "region \"" + c.region + "\" holds none"});
+    p.kind = c.kind;
+    p.active = c.active;
+    p.value = c.value;
+    p.ramp_time = c.ramp_time;
+    prescribed.push_back(p);
+  }
+  std::vector<pd::BodyForce> body;
+  for (const auto& b : in.body_forces) body.push_back({b.region.empty() || b.region == "all" ? std::vector<std::int32_t>{}
+                                                                                               : region_points(in, model, b.region),
+                                                       b.value});
+  pd::Observers obs;
+  for (std::size_t k = 0; k < in.observe.size(); ++k) {
+    pd::ObservedRegion r{in.observe[k], region_points(in, model, in.observe[k])};
+    if (r.points.empty())
+      late.push_back({in.file, "/observe/regions/" + std::to_string(k), "a region holding grid points",
+                      "region \"" + r.name + "\" holds none"});
+    obs.regions.push_back(r);
+  }
+  obs.crack_direction = in.crack_direction;
+  obs.crack_damage_threshold = in.crack_damage_threshold;
+
+  const double dt_stable = forces.stable_time_step(in.density);
+  double dt = 0.0;
+  if (in.integrator == "verlet") {
+    dt = in.time_step ? *in.time_step : in.safety_factor * dt_stable;
+    if (in.time_step && *in.time_step > dt_stable && !in.allow_unstable_time_step)
+      late.push_back({in.file, "/run/time_step",
+                      "a step at most the stable one, " + fmt_seconds(dt_stable) +
+                          " (or \"allow_unstable_time_step\": true)",
+                      fmt_seconds(*in.time_step)});
+  }
+  if (!late.empty()) throw InputError(late);
+
+  pd::Simulation sim(forces, in.density, prescribed, body, obs);
+  for (const auto& iv : in.initial_velocities) {
+    const auto pts = region_points(in, model, iv.region);
+    for (auto i32 : pts) {
+      const auto i = static_cast<std::size_t>(i32);
+      const double X[3] = {model.x[i] - iv.origin[0], model.y[i] - iv.origin[1], model.z[i] - iv.origin[2]};
+      for (int a = 0; a < model.spatial_dim(); ++a) {
+        double v = iv.value[a];
+        if (iv.linear)
+          for (int b = 0; b < model.spatial_dim(); ++b) v += iv.gradient[a][b] * X[b];
+        sim.v[a][i] = v;
+      }
+    }
+  }
+
+  const core::Exec exec{core::Backend::host, opt.threads};
+  const std::size_t slots = model.bond_slots();
+  if (opt.progress)
+    std::cerr << in.name << ": " << model.size() << " points, " << slots / 2 << " bonds (" << precut
+              << " cut by pre-cracks), " << (in.integrator == "verlet" ? "Verlet dt = " + fmt_seconds(dt) : std::string("ADR"))
+              << ", " << core::host_threads(exec) << " thread(s)\n";
+  auto last = std::chrono::steady_clock::now();
+  pd::Progress progress = [&](std::size_t done, std::size_t total, const std::string& msg) {
+    if (!opt.progress) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (done != total && std::chrono::duration<double>(now - last).count() < 2.0 && in.integrator == "verlet") return;
+    last = now;
+    std::cerr << "  " << (in.integrator == "verlet" ? "step " : "load step ") << done << "/" << total
+              << (msg.empty() ? "" : ": " + msg) << ", broken bonds " << pd::broken_bonds(model) << "\n";
+  };
+  const auto t_run = std::chrono::steady_clock::now();
+  pd::History h;
+  std::size_t force_evaluations = 0;
+  if (in.integrator == "verlet") {
+    pd::VerletOptions vo = in.verlet;
+    vo.dt = dt;
+    h = sim.run_verlet(exec, vo, progress);
+    force_evaluations = vo.steps + 1;
+  } else {
+    h = sim.run_adr(exec, in.adr, progress);
+    for (double it : h.column("iterations")) force_evaluations += static_cast<std::size_t>(it) + 1;
+  }
+  const double run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
+  const std::vector<double> phi = pd::damage(model);
+
+  json summary = {
+      {"name", in.name},
+      {"model", in.model},
+      {"dimension", pd::dimension_name(in.grid.dim)},
+      {"points", model.size()},
+      {"bonds", slots / 2},
+      {"bonds_cut_by_precracks", precut},
+      {"horizon", model.delta},
+      {"critical_stretch", std::isfinite(s0) ? json(s0) : json(nullptr)},
+      {"stable_time_step", dt_stable},
+      {"integrator", in.integrator},
+      {"force_evaluations", force_evaluations},
+      {"broken_bonds", pd::broken_bonds(model)},
+      {"final_kinetic_energy", h.column("kinetic_energy").back()},
+      {"final_strain_energy", h.column("strain_energy").back()},
+      {"max_damage", h.column("max_damage").back()},
+      {"run_seconds", run_seconds},
+      {"ns_per_bond_visit", slots > 0 && force_evaluations > 0
+                                ? 1e9 * run_seconds / (static_cast<double>(slots) * static_cast<double>(force_evaluations))
+                                : 0.0},
+      {"threads", core::host_threads(exec)},
+      {"output", opt.output}};
+  if (in.integrator == "verlet") {
+    summary["time_step"] = dt;
+    summary["steps"] = in.verlet.steps;
+    summary["end_time"] = h.column("time").back();
+  } else {
+    double conv = 1.0;
+    for (double c : h.column("converged")) conv = std::min(conv, c);
+    summary["all_steps_converged"] = conv == 1.0;
+  }
+  for (const auto& r : obs.regions)
+    for (const char* ax : {"x", "y", "z"}) {
+      const std::string col = r.name + "/reaction_" + ax;
+      if (!h.has(col)) continue;
+      double peak = 0.0;
+      for (double v : h.column(col)) peak = std::abs(v) > std::abs(peak) ? v : peak;
+      summary["peak_reaction"][r.name][ax] = peak;
+    }
+
+  // ---------------------------------------------------------------- HDF5
+  auto f = h5::create_file(opt.output);
+  h5::write_attr(f, "toolkit_version", std::string(toolkit_version));
+  h5::write_attr(f, "git_sha", std::string(git_sha()));
+  h5::write_attr(f, "created", now_iso());
+  h5::write_attr(f, "kind", std::string("peridynamics"));
+  h5::write_attr(f, "input", in.resolved.dump(2));
+  {
+    auto s = h5::create_group(f, "summary");
+    h5::write_attr(s, "json", summary.dump());
+    for (const auto& [k, v] : summary.items()) {
+      if (v.is_number()) h5::write_attr(s, k, v.get<double>());
+      else if (v.is_string()) h5::write_attr(s, k, v.get<std::string>());
+    }
+  }
+  {
+    auto g = h5::create_group(f, "history");
+    for (const auto& name : h.names()) {
+      const auto slash = name.find('/');
+      if (slash == std::string::npos) {
+        h5::write_doubles(g, name, h.column(name), h.unit(name));
+        continue;
+      }
+      const std::string grp = name.substr(0, slash);
+      if (!h5::exists(g, grp)) h5::create_group(g, grp);
+      auto sub = h5::open_group(g, grp);
+      h5::write_doubles(sub, name.substr(slash + 1), h.column(name), h.unit(name));
+    }
+  }
+  if (in.write_fields) {
+    auto g = h5::create_group(f, "fields");
+    h5::write_doubles(g, "x", model.x, "m");
+    h5::write_doubles(g, "y", model.y, "m");
+    if (model.spatial_dim() == 3) h5::write_doubles(g, "z", model.z, "m");
+    const char* ax[3] = {"x", "y", "z"};
+    for (int c = 0; c < model.spatial_dim(); ++c) {
+      h5::write_doubles(g, std::string("u") + ax[c], sim.u[c], "m");
+      h5::write_doubles(g, std::string("v") + ax[c], sim.v[c], "m/s");
+    }
+    h5::write_doubles(g, "damage", phi, "");
+    h5::write_doubles(g, "energy_density", forces.energy_density(exec, sim.u), "J/m^3");
+  }
+  summary["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return summary;
+}
+
+}  // namespace toughness::studies

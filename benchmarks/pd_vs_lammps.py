@@ -26,7 +26,9 @@ except ImportError:
 
 E = 72e9
 RHO = 2440.0
-M = 3.0
+# delta = 3 dx, nudged up so that neighbours at exactly 3 dx are inside in both codes' floating point
+# (LAMMPS's own decks use 0.0015001 for dx = 0.0005 for the same reason).
+M = 3.0001
 # Velocity gradient [1/s]: dilatation, shear and rotation, so every part of the family is exercised.
 GRAD = [[100.0, 50.0, 0.0], [20.0, -50.0, 30.0], [0.0, 10.0, 80.0]]
 
@@ -104,10 +106,10 @@ def run_toughness(exe, workdir, n, dx, dt, steps, every, origin, threads):
         "run": {"integrator": "verlet", "steps": steps, "time_step": dt, "output_every": every, "fracture": False},
         "output": {"fields": True},
     }
-    path = os.path.join(workdir, f"pmb-{threads}.json")
+    path = os.path.join(workdir, f"pmb-{threads}-{every}.json")
     with open(path, "w") as f:
         json.dump(inp, f)
-    out = os.path.join(workdir, f"pmb-{threads}.h5")
+    out = os.path.join(workdir, f"pmb-{threads}-{every}.h5")
     res = subprocess.run([exe, "pd", path, "-o", out, "-t", str(threads), "--json"], check=True,
                          capture_output=True, text=True)
     summary = json.loads(res.stdout)
@@ -146,16 +148,21 @@ def main():
     exe = os.path.abspath(args.toughness)
     rows = []
     with tempfile.TemporaryDirectory() as w:
+        # Accuracy: kinetic energy every steps/10. Timing: output only at the start and the end, so that
+        # neither code spends time on observables (the toolkit's history also holds strain energy and
+        # damage, each a pass over the bonds).
+        d = os.path.join(w, "lmp-history")
+        os.makedirs(d)
+        _, ke_l, pos_l, partners = run_lammps(d, lammps_deck(args.n, dx, c, delta, dt, args.steps, every, origin), 1)
+        summ, ke_t, x_t, u_t = run_toughness(exe, w, args.n, dx, dt, args.steps, every, origin, 1)
         results = {}
         for ranks in (1, 2):
             d = os.path.join(w, f"lmp{ranks}")
             os.makedirs(d)
-            results[("lammps", ranks)] = run_lammps(d, lammps_deck(args.n, dx, c, delta, dt, args.steps, every, origin), ranks)
+            results[("lammps", ranks)] = run_lammps(d, lammps_deck(args.n, dx, c, delta, dt, args.steps, args.steps, origin), ranks)
         for threads in (1, 2):
-            results[("toughness", threads)] = run_toughness(exe, w, args.n, dx, dt, args.steps, every, origin, threads)
+            results[("toughness", threads)] = run_toughness(exe, w, args.n, dx, dt, args.steps, args.steps, origin, threads)
 
-    loop1, ke_l, pos_l, partners = results[("lammps", 1)]
-    summ, ke_t, x_t, u_t = results[("toughness", 1)]
     slots = 2 * summ["bonds"]
     # LAMMPS's KE is sum m v^2 / 2 with m the density: times the point volume it is the toolkit's.
     ke_l_joule = ke_l * dx ** 3

@@ -1,5 +1,6 @@
 #include "peridynamics/forces.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -42,8 +43,8 @@ int blocked(int nt, const Lane lane) {
 
 template <int D>
 int pmb_tile(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u, const double* lim2,
-             const std::int64_t* deltas, int K, std::size_t i0, int nt, bool fracture, double* fx, double* fy, double* fz,
-             int* newly) {
+             const std::int64_t* deltas, const std::uint16_t* pattern, int K, std::size_t i0, int nt, bool fracture,
+             double* fx, double* fy, double* fz, int* newly) {
   alignas(64) double ax[T] = {}, ay[T] = {}, az[T] = {};
   const double* __restrict ux = u.ux + i0;
   const double* __restrict uy = u.uy + i0;
@@ -51,9 +52,10 @@ int pmb_tile(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u
   const double* __restrict V = fam.volume + i0;
   const double* __restrict S = fam.scale + i0;
   int total = 0;
-  for (int k = 0; k < K; ++k) {
+  for (int slot = 0; slot < K; ++slot) {
+    const int k = pattern[slot];  // this slot of every point of the tile is stencil entry k ...
     const StencilBond sb = fam.stencil[k];
-    const std::int64_t d = deltas[k];
+    const std::int64_t d = deltas[slot];  // ... with its neighbour d points further on
     const double l2 = fracture ? lim2[k] : INFINITY;
     int over_count = 0;
     // Adding 0.0 for a broken or masked lane leaves the sum bitwise as skipping it does.
@@ -80,7 +82,7 @@ int pmb_tile(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u
       const double ey = sb.xi[1] + (uy[q + d] - uy[q]);
       const double ez = D == 3 ? sb.xi[2] + (uz[q + d] - uz[q]) : 0.0;
       if (!over_stretched(ex * ex + ey * ey + ez * ez, l2)) continue;
-      fam.broken[fam.row[i0 + static_cast<std::size_t>(q)] + k] = 1;
+      fam.broken[fam.row[i0 + static_cast<std::size_t>(q)] + slot] = 1;
       ++newly[i0 + static_cast<std::size_t>(q)];
       ++total;
     }
@@ -95,17 +97,18 @@ int pmb_tile(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u
 
 template <int D>
 int lps_tile_dilatation(const LpsLaw& law, const FamilyView& fam, const DisplacementView& u, const LpsPointView& p,
-                        const double* lim2, const std::int64_t* deltas, int K, std::size_t i0, int nt, bool fracture,
-                        int* newly) {
+                        const double* lim2, const std::int64_t* deltas, const std::uint16_t* pattern, int K,
+                        std::size_t i0, int nt, bool fracture, int* newly) {
   alignas(64) double sum[T] = {}, mi[T] = {};
   const double* __restrict ux = u.ux + i0;
   const double* __restrict uy = u.uy + i0;
   const double* __restrict uz = u.uz + i0;
   const double* __restrict V = fam.volume + i0;
   int total = 0;
-  for (int k = 0; k < K; ++k) {
+  for (int slot = 0; slot < K; ++slot) {
+    const int k = pattern[slot];  // this slot of every point of the tile is stencil entry k ...
     const StencilBond sb = fam.stencil[k];
-    const std::int64_t d = deltas[k];
+    const std::int64_t d = deltas[slot];  // ... with its neighbour d points further on
     const double l2 = fracture ? lim2[k] : INFINITY;
     const double om = law.omega(sb.length);
     double* __restrict sp = sum;
@@ -128,7 +131,7 @@ int lps_tile_dilatation(const LpsLaw& law, const FamilyView& fam, const Displace
       const double ey = sb.xi[1] + (uy[t + d] - uy[t]);
       const double ez = D == 3 ? sb.xi[2] + (uz[t + d] - uz[t]) : 0.0;
       if (!over_stretched(ex * ex + ey * ey + ez * ez, l2)) continue;
-      fam.broken[fam.row[i0 + static_cast<std::size_t>(t)] + k] = 1;
+      fam.broken[fam.row[i0 + static_cast<std::size_t>(t)] + slot] = 1;
       ++newly[i0 + static_cast<std::size_t>(t)];
       ++total;
     }
@@ -139,7 +142,8 @@ int lps_tile_dilatation(const LpsLaw& law, const FamilyView& fam, const Displace
 
 template <int D>
 void lps_tile_force(const LpsLaw& law, const FamilyView& fam, const DisplacementView& u, const LpsPointView& p,
-                    const std::int64_t* deltas, int K, std::size_t i0, int nt, double* fx, double* fy, double* fz) {
+                    const std::int64_t* deltas, const std::uint16_t* pattern, int K, std::size_t i0, int nt, double* fx,
+                    double* fy, double* fz) {
   alignas(64) double ax[T] = {}, ay[T] = {}, az[T] = {};
   const double* __restrict ux = u.ux + i0;
   const double* __restrict uy = u.uy + i0;
@@ -148,9 +152,10 @@ void lps_tile_force(const LpsLaw& law, const FamilyView& fam, const Displacement
   const double* __restrict q = p.q + i0;
   const double* __restrict th = p.theta + i0;
   const double* __restrict bm = p.bm + i0;
-  for (int k = 0; k < K; ++k) {
+  for (int slot = 0; slot < K; ++slot) {
+    const int k = pattern[slot];  // this slot of every point of the tile is stencil entry k ...
     const StencilBond sb = fam.stencil[k];
-    const std::int64_t d = deltas[k];
+    const std::int64_t d = deltas[slot];  // ... with its neighbour d points further on
     double* __restrict axp = ax;
     double* __restrict ayp = ay;
     double* __restrict azp = az;
@@ -218,48 +223,64 @@ ForceModel::ForceModel(PdModel& model, PdLaw law) : model_(model), law_(law) {
 void ForceModel::refresh() {
   const PdModel& m = model_;
   const std::size_t n = m.size();
-  const auto K = static_cast<std::int64_t>(m.stencil.size());
-  deltas_.clear();
-  // The index offsets of the complete stencil, from the first point that has it.
-  for (std::size_t i = 0; i < n && deltas_.empty(); ++i)
-    if (m.row[i + 1] - m.row[i] == K)
-      for (std::int64_t k = 0; k < K; ++k)
-        deltas_.push_back(static_cast<std::int64_t>(m.neighbor[static_cast<std::size_t>(m.row[i] + k)]) -
-                          static_cast<std::int64_t>(i));
-  auto regular = [&](std::size_t i) {
-    if (deltas_.empty() || m.row[i + 1] - m.row[i] != K || m.no_fail[i]) return false;
-    for (std::int64_t k = 0; k < K; ++k) {
-      const auto slot = static_cast<std::size_t>(m.row[i] + k);
-      const auto j = static_cast<std::size_t>(m.neighbor[slot]);
-      if (static_cast<std::int64_t>(j) - static_cast<std::int64_t>(i) != deltas_[static_cast<std::size_t>(k)] ||
-          m.bond[slot] != static_cast<std::uint16_t>(k) || m.broken[slot] || m.no_fail[j])
-        return false;
+  // A point is regular when its bonds are intact and neither end is a no-fail point. Points whose rows
+  // have the same stencil entries at the same index offsets share a pattern: a tile of such consecutive
+  // points loads its k-th neighbours from one contiguous range.
+  pattern_begin_.assign(1, 0);
+  pattern_k_.clear();
+  pattern_d_.clear();
+  std::vector<std::int64_t> pattern_of(n, -1);
+  std::int64_t last = -1;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (m.no_fail[i] || m.row[i + 1] == m.row[i]) continue;
+    bool ok = true;
+    for (auto s = m.row[i]; s < m.row[i + 1] && ok; ++s) {
+      const auto slot = static_cast<std::size_t>(s);
+      ok = !m.broken[slot] && !m.no_fail[static_cast<std::size_t>(m.neighbor[slot])];
     }
-    return true;
-  };
-  // Consecutive points of one kind, at most kPdTile per chunk; a regular run shorter than the vector
-  // width W is left to the gather.
-  std::vector<std::uint8_t> reg(n);
-  for (std::size_t i = 0; i < n; ++i) reg[i] = regular(i) ? 1 : 0;
-  for (std::size_t i = 0; i < n;) {
-    std::size_t e = i + 1;
-    while (e < n && reg[e] == reg[i]) ++e;
-    if (reg[i] && e - i < static_cast<std::size_t>(W))
-      for (std::size_t q = i; q < e; ++q) reg[q] = 0;
-    i = e;
+    if (!ok) continue;
+    const auto r0 = static_cast<std::size_t>(m.row[i]);
+    const auto len = static_cast<std::size_t>(m.row[i + 1] - m.row[i]);
+    auto same = [&](std::int64_t p) {
+      const auto pb = pattern_begin_[static_cast<std::size_t>(p)], pe = pattern_begin_[static_cast<std::size_t>(p) + 1];
+      if (pe - pb != len) return false;
+      for (std::size_t q = 0; q < len; ++q)
+        if (pattern_k_[pb + q] != m.bond[r0 + q] ||
+            pattern_d_[pb + q] != static_cast<std::int64_t>(m.neighbor[r0 + q]) - static_cast<std::int64_t>(i))
+          return false;
+      return true;
+    };
+    if (last < 0 || !same(last)) {
+      // Patterns recur row after row: look back over the few most recent ones.
+      last = -1;
+      const auto np = static_cast<std::int64_t>(pattern_begin_.size()) - 1;
+      for (std::int64_t p = np - 1; p >= 0 && p >= np - 64 && last < 0; --p)
+        if (same(p)) last = p;
+      if (last < 0) {
+        for (std::size_t q = 0; q < len; ++q) {
+          pattern_k_.push_back(m.bond[r0 + q]);
+          pattern_d_.push_back(static_cast<std::int64_t>(m.neighbor[r0 + q]) - static_cast<std::int64_t>(i));
+        }
+        pattern_begin_.push_back(static_cast<std::uint32_t>(pattern_k_.size()));
+        last = static_cast<std::int64_t>(pattern_begin_.size()) - 2;
+      }
+    }
+    pattern_of[i] = last;
   }
+  // Runs of consecutive points with one pattern, at most kPdTile per chunk; a run shorter than the
+  // vector width W is left to the gather, and no chunk leaves a remainder shorter than W.
   chunks_.clear();
   for (std::size_t i = 0; i < n;) {
-    const bool fast = reg[i] != 0;
     std::size_t e = i + 1;
-    while (e < n && e - i < static_cast<std::size_t>(T) && (reg[e] != 0) == fast) ++e;
-    if (fast && e < n && reg[e] && e - i == static_cast<std::size_t>(T)) {
-      // keep the rest of the run at least W long
-      std::size_t run_end = e;
-      while (run_end < n && reg[run_end]) ++run_end;
-      if (run_end - e < static_cast<std::size_t>(W)) e -= static_cast<std::size_t>(W);
+    while (e < n && pattern_of[e] == pattern_of[i]) ++e;
+    const bool fast = pattern_of[i] >= 0 && e - i >= static_cast<std::size_t>(W);
+    for (std::size_t b = i; b < e;) {
+      std::size_t size = std::min<std::size_t>(fast ? static_cast<std::size_t>(T) : static_cast<std::size_t>(T), e - b);
+      if (fast && e - (b + size) > 0 && e - (b + size) < static_cast<std::size_t>(W)) size -= static_cast<std::size_t>(W);
+      chunks_.push_back({static_cast<std::uint32_t>(b), static_cast<std::uint16_t>(size), static_cast<std::uint8_t>(fast),
+                         fast ? static_cast<std::uint32_t>(pattern_of[i]) : 0u});
+      b += size;
     }
-    chunks_.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint16_t>(e - i), static_cast<std::uint8_t>(fast)});
     i = e;
   }
 }
@@ -287,8 +308,9 @@ std::size_t ForceModel::forces_d(const core::Exec& exec, const Field3& u, Field3
   int* newly = newly_.data();
   Chunk* chunks = chunks_.data();
   const bool use_fast = fast_path_;
-  const std::int64_t* deltas = deltas_.data();
-  const int K = static_cast<int>(model_.stencil.size());
+  const std::int64_t* pd = pattern_d_.data();
+  const std::uint32_t* pbegin = pattern_begin_.data();
+  const std::uint16_t* pk = pattern_k_.data();
   const double* lim2 = lim2_.data();
   if (const auto* pmb = std::get_if<PmbLaw>(&law_)) {
     const PmbLaw law = *pmb;
@@ -297,7 +319,10 @@ std::size_t ForceModel::forces_d(const core::Exec& exec, const Field3& u, Field3
       const std::size_t i0 = ch.begin, i1 = i0 + ch.size;
       for (std::size_t i = i0; i < i1; ++i) newly[i] = 0;
       if (use_fast && ch.fast) {
-        if (pmb_tile<D>(law, fam, uv, lim2, deltas, K, i0, ch.size, fracture, fx, fy, fz, newly) > 0) ch.fast = 0;
+        const auto K = static_cast<int>(pbegin[ch.pattern + 1] - pbegin[ch.pattern]);
+        if (pmb_tile<D>(law, fam, uv, lim2, pd + pbegin[ch.pattern], pk + pbegin[ch.pattern], K, i0, ch.size, fracture, fx, fy, fz,
+                        newly) > 0)
+          ch.fast = 0;
         return;
       }
       for (std::size_t i = i0; i < i1; ++i) {
@@ -317,7 +342,10 @@ std::size_t ForceModel::forces_d(const core::Exec& exec, const Field3& u, Field3
       const std::size_t i0 = ch.begin, i1 = i0 + ch.size;
       for (std::size_t i = i0; i < i1; ++i) newly[i] = 0;
       if (use_fast && ch.fast) {
-        if (lps_tile_dilatation<D>(law, fam, uv, pv, lim2, deltas, K, i0, ch.size, fracture, newly) > 0) ch.fast = 0;
+        const auto K = static_cast<int>(pbegin[ch.pattern + 1] - pbegin[ch.pattern]);
+        if (lps_tile_dilatation<D>(law, fam, uv, pv, lim2, pd + pbegin[ch.pattern], pk + pbegin[ch.pattern], K, i0, ch.size, fracture,
+                                   newly) > 0)
+          ch.fast = 0;
         return;
       }
       for (std::size_t i = i0; i < i1; ++i) {
@@ -329,7 +357,8 @@ std::size_t ForceModel::forces_d(const core::Exec& exec, const Field3& u, Field3
       const Chunk& ch = chunks[c];
       const std::size_t i0 = ch.begin, i1 = i0 + ch.size;
       if (use_fast && ch.fast) {
-        lps_tile_force<D>(law, fam, uv, pv, deltas, K, i0, ch.size, fx, fy, fz);
+        const auto K = static_cast<int>(pbegin[ch.pattern + 1] - pbegin[ch.pattern]);
+        lps_tile_force<D>(law, fam, uv, pv, pd + pbegin[ch.pattern], pk + pbegin[ch.pattern], K, i0, ch.size, fx, fy, fz);
         return;
       }
       for (std::size_t i = i0; i < i1; ++i) {

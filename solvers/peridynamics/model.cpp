@@ -78,6 +78,7 @@ PdModel build_grid(const GridSpec& s, const std::function<bool(double, double, d
   m.delta = s.horizon_factor * s.dx;
   m.thickness = d == 3 ? 1.0 : s.thickness;
   m.partial_volume = s.partial_volume;
+  m.cells = n;
   const double V = d == 3 ? s.dx * s.dx * s.dx : s.dx * s.dx * s.thickness;
 
   // The cell list: one cell per grid site, -1 where a point was removed.

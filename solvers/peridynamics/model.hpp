@@ -60,6 +60,7 @@ struct PdModel {
   double delta = 0.0;
   double thickness = 1.0;
   PartialVolume partial_volume = PartialVolume::linear;
+  std::array<long long, 3> cells{1, 1, 1};  ///< grid sites per axis (points are numbered x fastest)
 
   std::vector<double> x, y, z;  ///< reference positions
   std::vector<double> volume;   ///< V_i [m^3]

@@ -27,10 +27,10 @@ target_link_libraries(toughness_brick_mortar PUBLIC toughness::core)
 toughness_warnings(toughness_brick_mortar)
 
 if(TOUGHNESS_ENABLE_CUDA)
-  add_library(toughness_cuda STATIC cuda/brick_mortar_energy.cu)
+  add_library(toughness_cuda STATIC cuda/brick_mortar_energy.cu cuda/pd_forces.cu)
   add_library(toughness::cuda ALIAS toughness_cuda)
   find_package(CUDAToolkit REQUIRED)
-  target_link_libraries(toughness_cuda PUBLIC toughness::brick_mortar CUDA::cudart)
+  target_link_libraries(toughness_cuda PUBLIC toughness::brick_mortar toughness::peridynamics CUDA::cudart)
   target_compile_options(toughness_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr>)
 endif()
 

@@ -122,8 +122,10 @@ def run_toughness(exe, workdir, n, dx, dt, steps, every, origin, threads):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--n", type=int, default=30, help="points per edge of the cube (default 30: 27,000 points)")
+    ap.add_argument("--n", type=int, default=40, help="points per edge of the cube (default 40: 64,000 points)")
     ap.add_argument("--steps", type=int, default=200)
+    ap.add_argument("--repeat", type=int, default=2, help="timing runs per configuration, the fastest counts "
+                    "(the machines are shared; default 2)")
     ap.add_argument("--toughness", default=os.path.join(os.path.dirname(__file__), "..", "build", "toughness"))
     args = ap.parse_args()
     ensure_lammps()
@@ -155,13 +157,16 @@ def main():
         os.makedirs(d)
         _, ke_l, pos_l, partners = run_lammps(d, lammps_deck(args.n, dx, c, delta, dt, args.steps, every, origin), 1)
         summ, ke_t, x_t, u_t = run_toughness(exe, w, args.n, dx, dt, args.steps, every, origin, 1)
-        results = {}
-        for ranks in (1, 2):
-            d = os.path.join(w, f"lmp{ranks}")
-            os.makedirs(d)
-            results[("lammps", ranks)] = run_lammps(d, lammps_deck(args.n, dx, c, delta, dt, args.steps, args.steps, origin), ranks)
-        for threads in (1, 2):
-            results[("toughness", threads)] = run_toughness(exe, w, args.n, dx, dt, args.steps, args.steps, origin, threads)
+        times = {}
+        for rep in range(args.repeat):  # interleaved, so that a slow spell of the machine hits all alike
+            for ranks in (1, 2):
+                d = os.path.join(w, f"lmp{ranks}-{rep}")
+                os.makedirs(d)
+                t = run_lammps(d, lammps_deck(args.n, dx, c, delta, dt, args.steps, args.steps, origin), ranks)[0]
+                times[("lammps", ranks)] = min(times.get(("lammps", ranks), 1e300), t)
+            for threads in (1, 2):
+                t = run_toughness(exe, w, args.n, dx, dt, args.steps, args.steps, origin, threads)[0]["run_seconds"]
+                times[("toughness", threads)] = min(times.get(("toughness", threads), 1e300), t)
 
     slots = 2 * summ["bonds"]
     # LAMMPS's KE is sum m v^2 / 2 with m the density: times the point volume it is the toolkit's.
@@ -175,17 +180,15 @@ def main():
     print(f"bond slots (each bond from both ends): toughness {slots}, LAMMPS partners {partners}")
     print(f"kinetic energy history: max relative difference {ke_err:.2e} over {k} samples")
     print(f"final displacement: max difference / max |u| = {u_err:.2e} (point order matches: {order_ok})")
+    print(f"timing: fastest of {args.repeat} interleaved runs each, observables only at the start and the end")
     print()
     print("| code | threads/ranks | loop s | ns per bond visit | speed-up vs LAMMPS 1 rank |")
     print("|---|---|---|---|---|")
     base = None
     for key in [("lammps", 1), ("lammps", 2), ("toughness", 1), ("toughness", 2)]:
-        if key[0] == "lammps":
-            t = results[key][0]
-            visits = (partners or slots) * args.steps
-        else:
-            t = results[key][0]["run_seconds"]
-            visits = slots * (args.steps + 1)
+        t = times[key]
+        # LAMMPS visits every partner entry once per step; the toolkit also evaluates the initial forces.
+        visits = (partners or slots) * args.steps if key[0] == "lammps" else slots * (args.steps + 1)
         ns = 1e9 * t / visits
         base = base or ns
         print(f"| {key[0]} | {key[1]} | {t:.3f} | {ns:.2f} | {base / ns:.1f}x |")

@@ -2,6 +2,8 @@
 // (interface_kernel.hpp) that the host loops call, run as one CUDA thread per interface.
 #include <cuda_runtime.h>
 
+#include "cuda/cuda_util.hpp"
+
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -14,30 +16,20 @@ namespace toughness::brick_mortar::cuda {
 
 namespace {
 
+using cuda_util::check;
+using cuda_util::upload;
+
 __global__ void energies_kernel(int n, const InterfaceGeometry* geometry, const int* a, const int* b,
                                 const LinearElasticMortar* law, core::GaussRule rule, const double* q, double* e) {
   const int k = blockIdx.x * blockDim.x + threadIdx.x;
   if (k < n) e[k] = interface_energy(law[k], geometry[k], rule, q + 3 * a[k], q + 3 * b[k]);
 }
 
-void check(cudaError_t err, const char* what) {
-  if (err != cudaSuccess) throw std::runtime_error(std::string("CUDA: ") + what + ": " + cudaGetErrorString(err));
-}
 
-template <class T>
-T* upload(const std::vector<T>& v) {
-  T* d = nullptr;
-  check(cudaMalloc(&d, sizeof(T) * (v.empty() ? 1 : v.size())), "cudaMalloc");
-  if (!v.empty()) check(cudaMemcpy(d, v.data(), sizeof(T) * v.size(), cudaMemcpyHostToDevice), "cudaMemcpy");
-  return d;
-}
 
 }  // namespace
 
-bool device_available() {
-  int count = 0;
-  return cudaGetDeviceCount(&count) == cudaSuccess && count > 0;
-}
+bool device_available() { return cuda_util::device_available(); }
 
 std::vector<double> interface_energies(const RigidBrickSystem<LinearElasticMortar>& system,
                                        const MortarLaws<LinearElasticMortar>& laws, int gauss_points,

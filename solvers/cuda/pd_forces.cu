@@ -2,6 +2,8 @@
 // lps_point_force from kernels.hpp, one CUDA thread per point. The bodies are the host's.
 #include <cuda_runtime.h>
 
+#include "cuda/cuda_util.hpp"
+
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -13,24 +15,12 @@ namespace toughness::peridynamics::cuda {
 
 namespace {
 
-void check(cudaError_t err, const char* what) {
-  if (err != cudaSuccess) throw std::runtime_error(std::string("CUDA: ") + what + ": " + cudaGetErrorString(err));
-}
+using cuda_util::check;
+using cuda_util::upload;
+using cuda_util::download;
 
-template <class T>
-T* upload(const std::vector<T>& v) {
-  T* d = nullptr;
-  check(cudaMalloc(&d, sizeof(T) * (v.empty() ? 1 : v.size())), "cudaMalloc");
-  if (!v.empty()) check(cudaMemcpy(d, v.data(), sizeof(T) * v.size(), cudaMemcpyHostToDevice), "cudaMemcpy");
-  return d;
-}
 
-template <class T>
-std::vector<T> download(const T* d, std::size_t n) {
-  std::vector<T> v(n);
-  if (n) check(cudaMemcpy(v.data(), d, sizeof(T) * n, cudaMemcpyDeviceToHost), "cudaMemcpy");
-  return v;
-}
+
 
 template <int D>
 __global__ void pmb_kernel(int n, PmbLaw law, FamilyView fam, DisplacementView u, const double* lim2, double* fx,
@@ -55,10 +45,7 @@ __global__ void lps_force_kernel(int n, LpsLaw law, FamilyView fam, Displacement
 
 }  // namespace
 
-bool device_available() {
-  int count = 0;
-  return cudaGetDeviceCount(&count) == cudaSuccess && count > 0;
-}
+bool device_available() { return cuda_util::device_available(); }
 
 Field3 forces(const PdModel& m, const PdLaw& law, const Field3& u) {
   const int n = static_cast<int>(m.size());

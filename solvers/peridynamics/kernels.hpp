@@ -2,6 +2,9 @@
 // Point kernels of the peridynamic laws: one TOUGH_HD body per point, a gather over the point's own row
 // of the CSR family, called by the host loops (forall) and by the CUDA instantiations alike.
 //
+// Each kernel writes its loop over the row out in full. A shared visitor (a lambda per kernel) reads
+// better but made GCC 12 take 4 minutes and 15 GB to compile forces.cpp with -march=native.
+//
 // Views hold raw pointers only, so they copy to a device unchanged. Breaking is part of the kernel: a
 // bond whose stretch exceeds s0 is marked broken in the point's own slot. The stretch of bond (i, j)
 // is computed bitwise identically from both ends (xi and eta only change sign), so both slots of a

@@ -17,6 +17,11 @@ target_link_libraries(verification_tests PRIVATE toughness::studies GTest::gtest
 toughness_warnings(verification_tests)
 gtest_discover_tests(verification_tests TEST_PREFIX "verification." PROPERTIES LABELS verification)
 
+add_executable(kfield_tests unit/test_kfield.cpp)
+target_link_libraries(kfield_tests PRIVATE toughness::specimens GTest::gtest_main)
+toughness_warnings(kfield_tests)
+gtest_discover_tests(kfield_tests TEST_PREFIX "unit." PROPERTIES LABELS unit)
+
 add_executable(pd_unit_tests unit/test_pd_kernels.cpp)
 target_link_libraries(pd_unit_tests PRIVATE toughness::peridynamics GTest::gtest_main)
 toughness_warnings(pd_unit_tests)

@@ -312,7 +312,7 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
         r.error(p, "an object {\"lo\": [...], \"hi\": [...]}", show(*it));
         continue;
       }
-      r.only(*it, p, {"lo", "hi"});
+      r.only(*it, p, {"lo", "hi", "outside"});
       PdRegion reg;
       reg.name = it.key();
       if (reg.name == "all") r.error(p, "another name (\"all\" means every point)", "\"all\"");
@@ -323,6 +323,7 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
       if (r.vec(*it, p, "hi", d, true, b))
         for (int k = 0; k < d; ++k) hi[k] = b[k];
       reg.box = {lo, hi};
+      reg.outside = r.flag(*it, p, "outside", false);
       in.regions.push_back(reg);
     }
   auto check_region = [&](const std::string& name, const std::string& ptr, bool allow_all) {
@@ -389,13 +390,26 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
         check_region(bc.region, p + "/region", true);
         r.vec(c, p, "value", d, true, bc.value);
       } else {
-        r.only(c, p, {"region", "type", "value", "ramp_time"});
+        const std::string t = r.choice(c, p, "type", {"displacement", "velocity", "k_field"}, "displacement");
         bc.region = r.string(c, p, "region", true);
         if (!bc.region.empty()) check_region(bc.region, p + "/region", false);
-        const std::string t = r.choice(c, p, "type", {"displacement", "velocity"}, "displacement");
-        bc.kind = t == "velocity" ? pd::PrescribedMotion::Kind::velocity : pd::PrescribedMotion::Kind::displacement;
-        r.vec(c, p, "value", d, true, bc.value, &bc.active);
         bc.ramp_time = r.number(c, p, "ramp_time", false, Dimension::dimensionless, 0.0, false).value_or(0.0);
+        if (t == "k_field") {
+          r.only(c, p, {"region", "type", "KI", "KII", "tip", "crack_angle", "ramp_time"});
+          if (d != 2) r.error(p + "/type", "a 2D grid for a K field (plane stress or plane strain)", "\"k_field\" in 3D");
+          bc.k_field = true;
+          bc.kind = pd::PrescribedMotion::Kind::displacement;
+          bc.active = {true, true, false};
+          bc.KI = r.number(c, p, "KI", false).value_or(0.0);
+          bc.KII = r.number(c, p, "KII", false).value_or(0.0);
+          if (!c.contains("KI") && !c.contains("KII")) r.error(p + "/KI", "KI and/or KII [Pa sqrt(m)]", "neither");
+          r.vec(c, p, "tip", 2, true, bc.tip);
+          bc.crack_angle = r.number(c, p, "crack_angle", false, Dimension::angle).value_or(0.0);
+        } else {
+          r.only(c, p, {"region", "type", "value", "ramp_time"});
+          bc.kind = t == "velocity" ? pd::PrescribedMotion::Kind::velocity : pd::PrescribedMotion::Kind::displacement;
+          r.vec(c, p, "value", d, true, bc.value, &bc.active);
+        }
       }
       out.push_back(bc);
     }

@@ -19,6 +19,8 @@ using json = nlohmann::json;
 struct PdRegion {
   std::string name;
   peridynamics::Box box;
+  bool outside = false;  ///< the points outside the box instead (an outer ring, a boundary layer)
+  bool contains(double x, double y, double z) const { return box.contains(x, y, z) != outside; }
 };
 
 struct PdPrecrack {
@@ -32,6 +34,11 @@ struct PdCondition {
   std::array<bool, 3> active{};
   std::array<double, 3> value{};
   double ramp_time = 0.0;
+  // "k_field": the isotropic crack-tip (Williams) field of the grid's material, K_I and K_II [Pa sqrt(m)],
+  // tip position and the direction of the crack's prolongation (the crack lies behind the tip).
+  bool k_field = false;
+  double KI = 0.0, KII = 0.0, crack_angle = 0.0;
+  std::array<double, 3> tip{};
 };
 
 struct PdInitialVelocity {

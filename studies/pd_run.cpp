@@ -7,6 +7,7 @@
 
 #include "diagnostics.hpp"
 #include "h5.hpp"
+#include "specimens/kfield.hpp"
 #include "toughness/build_info.hpp"
 
 namespace toughness::studies {
@@ -21,7 +22,11 @@ std::vector<std::int32_t> region_points(const PdInput& in, const pd::PdModel& m,
     for (std::size_t i = 0; i < m.size(); ++i) all[i] = static_cast<std::int32_t>(i);
     return all;
   }
-  return pd::points_in(m, in.region(name)->box);
+  const PdRegion& r = *in.region(name);
+  std::vector<std::int32_t> out;
+  for (std::size_t i = 0; i < m.size(); ++i)
+    if (r.contains(m.x[i], m.y[i], m.z[i])) out.push_back(static_cast<std::int32_t>(i));
+  return out;
 }
 
 std::string fmt_seconds(double t) {
@@ -44,13 +49,13 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<Diagnostic> late;  // problems only the built model reveals
   // ---------------------------------------------------------------- grid
-  std::vector<pd::Box> holes;
-  for (const auto& name : in.remove) holes.push_back(in.region(name)->box);
+  std::vector<const PdRegion*> holes;
+  for (const auto& name : in.remove) holes.push_back(in.region(name));
   pd::PdModel model;
   try {
     model = pd::build_grid(in.grid, [&](double x, double y, double z) {
-      for (const auto& h : holes)
-        if (h.contains(x, y, z)) return false;
+      for (const auto* h : holes)
+        if (h->contains(x, y, z)) return false;
       return true;
     });
   } catch (const std::invalid_argument& e) {
@@ -60,7 +65,8 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
     if (in.model != "pmb") throw InputError({{in.file, "/grid/surface_correction", "false for LPS (its weighted volume already is the discrete one)", "true"}});
     pd::apply_pmb_surface_correction(model);
   }
-  for (const auto& name : in.no_fail) pd::mark_no_fail(model, in.region(name)->box);
+  for (const auto& name : in.no_fail)
+    for (auto i : region_points(in, model, name)) model.no_fail[static_cast<std::size_t>(i)] = 1;
   std::size_t precut = 0;
   for (const auto& c : in.precracks)
     precut += c.plane ? pd::cut_parallelogram(model, c.a, c.b, c.c)
@@ -97,6 +103,20 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
     p.active = c.active;
     p.value = c.value;
     p.ramp_time = c.ramp_time;
+    if (c.k_field) {
+      // The material's isotropic crack-tip field in the crack's frame, turned back to the grid's axes.
+      const bool strain = in.grid.dim == pd::Dimension::plane_strain;
+      const double ca = std::cos(c.crack_angle), sa = std::sin(c.crack_angle);
+      for (auto i32 : p.points) {
+        const auto i = static_cast<std::size_t>(i32);
+        const double X = model.x[i] - c.tip[0], Y = model.y[i] - c.tip[1];
+        const double xl = ca * X + sa * Y, yl = -sa * X + ca * Y;
+        double ul = 0.0, vl = 0.0;
+        specimens::williams_displacement(in.youngs_modulus, in.poisson_ratio, strain, c.KI, c.KII, std::hypot(xl, yl),
+                                         std::atan2(yl, xl), ul, vl);
+        p.point_values.push_back({ca * ul - sa * vl, sa * ul + ca * vl, 0.0});
+      }
+    }
     prescribed.push_back(p);
   }
   std::vector<pd::BodyForce> body;

@@ -14,15 +14,15 @@ bool ends_with(const std::string& s, const std::string& t) {
 }
 }  // namespace
 
-double PrescribedMotion::displacement_at(int c, double t) const {
-  if (kind == Kind::displacement) return ramp_time > 0.0 ? value[c] * std::min(t / ramp_time, 1.0) : value[c];
-  if (ramp_time > 0.0 && t < ramp_time) return value[c] * t * t / (2.0 * ramp_time);
-  return value[c] * (t - 0.5 * ramp_time);
+double PrescribedMotion::u_factor(double t) const {
+  if (kind == Kind::displacement) return ramp_time > 0.0 ? std::min(t / ramp_time, 1.0) : 1.0;
+  if (ramp_time > 0.0 && t < ramp_time) return t * t / (2.0 * ramp_time);
+  return t - 0.5 * ramp_time;
 }
 
-double PrescribedMotion::velocity_at(int c, double t) const {
-  if (kind == Kind::displacement) return ramp_time > 0.0 && t < ramp_time ? value[c] / ramp_time : 0.0;
-  return ramp_time > 0.0 ? value[c] * std::min(t / ramp_time, 1.0) : value[c];
+double PrescribedMotion::v_factor(double t) const {
+  if (kind == Kind::displacement) return ramp_time > 0.0 && t < ramp_time ? 1.0 / ramp_time : 0.0;
+  return ramp_time > 0.0 ? std::min(t / ramp_time, 1.0) : 1.0;
 }
 
 void History::add(const std::string& name, double value) {
@@ -62,24 +62,27 @@ Simulation::Simulation(ForceModel& model, double density, std::vector<Prescribed
 }
 
 void Simulation::apply_prescribed_dynamic(double t) {
-  for (const auto& p : prescribed_)
+  for (const auto& p : prescribed_) {
+    const double fu = p.u_factor(t), fv = p.v_factor(t);
     for (int c = 0; c < 3; ++c) {
       if (!p.active[c]) continue;
-      const double uc = p.displacement_at(c, t), vc = p.velocity_at(c, t);
-      for (auto i : p.points) {
-        u[c][static_cast<std::size_t>(i)] = uc;
-        v[c][static_cast<std::size_t>(i)] = vc;
+      for (std::size_t k = 0; k < p.points.size(); ++k) {
+        const auto i = static_cast<std::size_t>(p.points[k]);
+        u[c][i] = p.value_of(k)[c] * fu;
+        v[c][i] = p.value_of(k)[c] * fv;
       }
     }
+  }
 }
 
 void Simulation::apply_prescribed_static(double lf) {
   for (const auto& p : prescribed_)
     for (int c = 0; c < 3; ++c) {
       if (!p.active[c]) continue;
-      for (auto i : p.points) {
-        u[c][static_cast<std::size_t>(i)] = lf * p.value[c];
-        v[c][static_cast<std::size_t>(i)] = 0.0;
+      for (std::size_t k = 0; k < p.points.size(); ++k) {
+        const auto i = static_cast<std::size_t>(p.points[k]);
+        u[c][i] = lf * p.value_of(k)[c];
+        v[c][i] = 0.0;
       }
     }
 }

@@ -24,11 +24,16 @@ struct PrescribedMotion {
   Kind kind = Kind::displacement;
   std::array<bool, 3> active{false, false, false};
   std::array<double, 3> value{};  ///< displacement [m] or velocity [m/s]
+  /// Optional: one value per point (same order as `points`), replacing `value` (e.g. a K field).
+  std::vector<std::array<double, 3>> point_values;
   double ramp_time = 0.0;         ///< dynamics: linear ramp of the displacement / velocity over this time
 
-  /// Dynamics: displacement and velocity of component c at time t.
-  double displacement_at(int c, double t) const;
-  double velocity_at(int c, double t) const;
+  /// Dynamics: displacement and velocity at time t are value * u_factor(t) and value * v_factor(t).
+  double u_factor(double t) const;
+  double v_factor(double t) const;
+  double displacement_at(int c, double t) const { return value[c] * u_factor(t); }
+  double velocity_at(int c, double t) const { return value[c] * v_factor(t); }
+  const std::array<double, 3>& value_of(std::size_t k) const { return point_values.empty() ? value : point_values[k]; }
 };
 
 /// Body force density b [N/m^3] on a set of points (all when `points` is empty).

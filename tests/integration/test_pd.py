@@ -94,6 +94,38 @@ def test_adr_strip_reaches_equilibrium_every_load_step(tmp_path):
     assert R[-1] > 0
 
 
+def test_k_field_ring_relaxes_below_the_imposed_field_energy(tmp_path):
+    d = example("kfield-lps.json")
+    d["grid"]["lo"], d["grid"]["hi"] = [-0.002, -0.002], [0.002, 0.002]
+    d["regions"]["ring"] = {"lo": [-0.0017, -0.0017], "hi": [0.0017, 0.0017], "outside": True}
+    d["run"]["load_steps"] = 2
+    relaxed = json.loads(run("pd", str(write(tmp_path, d, "a.json")), "-o", str(tmp_path / "a.h5"), "--json",
+                             check=0).stdout)
+    assert relaxed["all_steps_converged"]
+    # The same field imposed on every point: the minimum-energy principle puts the relaxed energy below it,
+    # and close to it (the Williams field is the continuum solution).
+    d["regions"]["ring"]["outside"] = False
+    d["regions"]["ring"]["lo"], d["regions"]["ring"]["hi"] = [-1, -1], [1, 1]
+    imposed = json.loads(run("pd", str(write(tmp_path, d, "b.json")), "-o", str(tmp_path / "b.h5"), "--json",
+                             check=0).stdout)
+    assert relaxed["final_strain_energy"] <= imposed["final_strain_energy"]
+    assert relaxed["final_strain_energy"] == pytest.approx(imposed["final_strain_energy"], rel=0.05)
+    # Linear in K^2: doubling K_I quadruples the energy.
+    d["regions"]["ring"] = {"lo": [-0.0017, -0.0017], "hi": [0.0017, 0.0017], "outside": True}
+    d["boundary_conditions"][0]["KI"] = 2e5
+    doubled = json.loads(run("pd", str(write(tmp_path, d, "c.json")), "-o", str(tmp_path / "c.h5"), "--json",
+                             check=0).stdout)
+    assert doubled["final_strain_energy"] == pytest.approx(4 * relaxed["final_strain_energy"], rel=1e-3)
+
+
+def test_k_field_needs_a_2d_grid(tmp_path):
+    d = example("kfield-lps.json")
+    d["grid"] = {"dimension": "3d", "lo": [0, 0, 0], "hi": [0.001, 0.001, 0.001], "dx": 0.0001}
+    p = run("pd", str(write(tmp_path, d)), "-o", str(tmp_path / "x.h5"), "--json")
+    assert p.returncode == 2
+    assert any(e["pointer"] == "/boundary_conditions/0/type" for e in json.loads(p.stdout)["errors"])
+
+
 @pytest.mark.parametrize("mutate, pointer", [
     (lambda d: d["grid"].update(horizon_factor=0.5), "/grid/horizon_factor"),
     (lambda d: d["grid"].update(dx=0), "/grid/dx"),

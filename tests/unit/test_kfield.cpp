@@ -1,11 +1,13 @@
 // The anisotropic crack-tip field of the K-field boundary layer: it reduces to Williams's isotropic field,
 // its J-integral equals the Sih-Paris-Irwin energy release rate (an independent numerical contour
 // integral over the displacement field alone), and the general G equals the orthotropic closed form.
+// Also the handbook K factors of the standard specimens.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "specimens/handbook.hpp"
 #include "specimens/kfield.hpp"
 
 using namespace toughness::specimens;
@@ -113,4 +115,20 @@ TEST(KField, RotationAndBadCompliance) {
   PlaneCompliance bad = a;
   bad.a12 = -2 * std::sqrt(a.a11 * a.a22);
   EXPECT_THROW(crack_tip_roots(bad), std::invalid_argument);
+}
+
+
+// Values quoted in PHYSICS.md section 3 and the limits of the handbook formulas.
+TEST(Handbook, ReferenceValuesAndLimits) {
+  EXPECT_NEAR(senb_f(0.5), 2.6625, 5e-4);
+  EXPECT_NEAR(ct_f(0.5), 9.659, 5e-3);
+  EXPECT_NEAR(sent_F(0.5), 2.827, 2e-3);
+  EXPECT_NEAR(sent_F(1e-6), 1.122, 1e-3);  // the edge-crack limit
+  EXPECT_NEAR(centre_crack_F(1e-6), 1.0, 1e-9);  // Griffith's crack in an infinite plate
+  EXPECT_NEAR(dcb_beam_G(10.0, 0.05, 70e9, 0.01, 0.005), 12 * 100 * 0.0025 / (70e9 * 1e-4 * 1.25e-7), 1e-9);
+  EXPECT_THROW(senb_f(0.0), std::invalid_argument);
+  EXPECT_THROW(senb_f(1.0), std::invalid_argument);
+  EXPECT_THROW(ct_f(0.1), std::invalid_argument);
+  EXPECT_THROW(sent_F(1.2), std::invalid_argument);
+  EXPECT_THROW(centre_crack_F(-0.1), std::invalid_argument);
 }

@@ -23,6 +23,17 @@ constexpr int T = kPdTile;
 /// Lanes of the innermost loops: a compile-time trip count, so that they vectorise without runtime checks.
 constexpr int W = 8;
 
+/// The current bond vector of slot (t, d) of a tile and its squared length (the gather's bond_vector,
+/// over contiguous arrays).
+template <int D>
+inline double tile_bond(const StencilBond& sb, const double* __restrict ux, const double* __restrict uy,
+                        const double* __restrict uz, int t, std::int64_t d, double& ex, double& ey, double& ez) {
+  ex = sb.xi[0] + (ux[t + d] - ux[t]);
+  ey = sb.xi[1] + (uy[t + d] - uy[t]);
+  ez = D == 3 ? sb.xi[2] + (uz[t + d] - uz[t]) : 0.0;
+  return ex * ex + ey * ey + ez * ez;
+}
+
 /// Runs lane(t, on) over t in [0, nt) in blocks of W with compile-time trip counts; a last partial block
 /// is the last W points again with `on` false for those already done (nt >= W). Returns the sum. The
 /// lane is copied in, with every pointer it uses by value, so that the vectoriser sees invariant bases.
@@ -64,10 +75,8 @@ int pmb_tile(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u
     double* __restrict azp = az;
     const PmbLaw lw = law;
     auto lane = [=](int t, bool on) {
-      const double ex = sb.xi[0] + (ux[t + d] - ux[t]);
-      const double ey = sb.xi[1] + (uy[t + d] - uy[t]);
-      const double ez = D == 3 ? sb.xi[2] + (uz[t + d] - uz[t]) : 0.0;
-      const double r2 = ex * ex + ey * ey + ez * ez;
+      double ex, ey, ez;
+      const double r2 = tile_bond<D>(sb, ux, uy, uz, t, d, ex, ey, ez);
       const bool over = over_stretched(r2, l2);
       const double w = (over || !on) ? 0.0 : pmb_bond_weight(lw, std::sqrt(r2), sb, V[t + d], S[t], S[t + d]);
       axp[t] += w * ex;
@@ -78,10 +87,8 @@ int pmb_tile(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u
     over_count = blocked(nt, lane);
     if (over_count == 0) continue;
     for (int q = 0; q < nt; ++q) {
-      const double ex = sb.xi[0] + (ux[q + d] - ux[q]);
-      const double ey = sb.xi[1] + (uy[q + d] - uy[q]);
-      const double ez = D == 3 ? sb.xi[2] + (uz[q + d] - uz[q]) : 0.0;
-      if (!over_stretched(ex * ex + ey * ey + ez * ez, l2)) continue;
+      double ex, ey, ez;
+      if (!over_stretched(tile_bond<D>(sb, ux, uy, uz, q, d, ex, ey, ez), l2)) continue;
       fam.broken[fam.row[i0 + static_cast<std::size_t>(q)] + slot] = 1;
       ++newly[i0 + static_cast<std::size_t>(q)];
       ++total;
@@ -114,10 +121,8 @@ int lps_tile_dilatation(const LpsLaw& law, const FamilyView& fam, const Displace
     double* __restrict sp = sum;
     double* __restrict mp = mi;
     const int over_count = blocked(nt, [=](int t, bool on) {
-      const double ex = sb.xi[0] + (ux[t + d] - ux[t]);
-      const double ey = sb.xi[1] + (uy[t + d] - uy[t]);
-      const double ez = D == 3 ? sb.xi[2] + (uz[t + d] - uz[t]) : 0.0;
-      const double r2 = ex * ex + ey * ey + ez * ez;
+      double ex, ey, ez;
+      const double r2 = tile_bond<D>(sb, ux, uy, uz, t, d, ex, ey, ez);
       const bool over = over_stretched(r2, l2);
       const double e = std::sqrt(r2) - sb.length;
       const double wv = om * sb.length * sb.beta * V[t + d];
@@ -127,10 +132,8 @@ int lps_tile_dilatation(const LpsLaw& law, const FamilyView& fam, const Displace
     });
     if (over_count == 0) continue;
     for (int t = 0; t < nt; ++t) {
-      const double ex = sb.xi[0] + (ux[t + d] - ux[t]);
-      const double ey = sb.xi[1] + (uy[t + d] - uy[t]);
-      const double ez = D == 3 ? sb.xi[2] + (uz[t + d] - uz[t]) : 0.0;
-      if (!over_stretched(ex * ex + ey * ey + ez * ez, l2)) continue;
+      double ex, ey, ez;
+      if (!over_stretched(tile_bond<D>(sb, ux, uy, uz, t, d, ex, ey, ez), l2)) continue;
       fam.broken[fam.row[i0 + static_cast<std::size_t>(t)] + slot] = 1;
       ++newly[i0 + static_cast<std::size_t>(t)];
       ++total;
@@ -161,10 +164,8 @@ void lps_tile_force(const LpsLaw& law, const FamilyView& fam, const Displacement
     double* __restrict azp = az;
     const LpsLaw lw = law;
     blocked(nt, [=](int t, bool on) {
-      const double ex = sb.xi[0] + (ux[t + d] - ux[t]);
-      const double ey = sb.xi[1] + (uy[t + d] - uy[t]);
-      const double ez = D == 3 ? sb.xi[2] + (uz[t + d] - uz[t]) : 0.0;
-      const double r = std::sqrt(ex * ex + ey * ey + ez * ez);
+      double ex, ey, ez;
+      const double r = std::sqrt(tile_bond<D>(sb, ux, uy, uz, t, d, ex, ey, ez));
       const double w =
           on ? lps_bond_weight<D>(lw, r, sb, V[t + d], q[t], q[t + d], bm[t], bm[t + d], th[t], th[t + d]) : 0.0;
       axp[t] += w * ex;

@@ -27,7 +27,8 @@ target_link_libraries(pd_unit_tests PRIVATE toughness::peridynamics GTest::gtest
 toughness_warnings(pd_unit_tests)
 gtest_discover_tests(pd_unit_tests TEST_PREFIX "unit." PROPERTIES LABELS unit)
 
-add_executable(pd_verification_tests verification/test_peridynamics.cpp verification/test_pd_kfield.cpp)
+add_executable(pd_verification_tests verification/test_peridynamics.cpp verification/test_pd_kfield.cpp
+  verification/test_pd_handbook.cpp)
 target_link_libraries(pd_verification_tests PRIVATE toughness::peridynamics toughness::specimens GTest::gtest_main)
 toughness_warnings(pd_verification_tests)
 gtest_discover_tests(pd_verification_tests TEST_PREFIX "verification." PROPERTIES LABELS verification)

@@ -10,6 +10,7 @@ import sys
 import matplotlib.pyplot as plt
 
 from .data import load
+from .pd_report import is_pd_results, write_pd_report
 from .figures import (compliance_figure, energy_release_rate_figure, initiation_load_figure,
                       load_displacement_figure)
 
@@ -79,11 +80,11 @@ lengths in m.</p>
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="toughness report", description=__doc__)
-    ap.add_argument("results", help="results file (HDF5) written by toughness run")
+    ap.add_argument("results", help="results file (HDF5) written by toughness run, solve or pd")
     ap.add_argument("-o", "--output", required=True, help="report directory")
     args = ap.parse_args(argv)
     try:
-        written = write_report(args.results, args.output)
+        written = (write_pd_report if is_pd_results(args.results) else write_report)(args.results, args.output)
     except (OSError, KeyError) as e:
         print(f"toughness report: {args.results}: {e}", file=sys.stderr)
         return 2

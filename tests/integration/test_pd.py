@@ -160,3 +160,16 @@ def test_explicit_unstable_step_runs_only_with_the_override(tmp_path):
 def test_help_teaches(tmp_path):
     p = run("pd", "--help", check=0)
     assert "docs/pd-input.md" in p.stdout and "Example" in p.stdout
+
+
+def test_report_of_a_pd_run_draws_energies_reactions_crack_and_maps(tmp_path):
+    inp = write(tmp_path, small_plate())
+    out = tmp_path / "plate.h5"
+    run("pd", str(inp), "-o", str(out), check=0)
+    rep = tmp_path / "report"
+    run("report", str(out), "-o", str(rep), check=0)
+    for stem in ("energies", "reactions", "crack", "damage", "energy_density"):
+        assert (rep / f"{stem}.png").stat().st_size > 1000, stem
+        assert (rep / f"{stem}.pdf").exists()
+    page = (rep / "index.html").read_text()
+    assert "Peridynamic simulation plate-tension" in page and "broken_bonds" in page

@@ -3,12 +3,14 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -136,6 +138,58 @@ void ResultStore::write(const CaseResult& r) {
   fsync_path(tmp);
   fs::rename(tmp, final_path);
 }
+
+namespace {
+
+/// Mean, standard deviation (n - 1), coefficient of variation, min and max of the finished cases' values,
+/// NaNs left out.
+json spread_of(const std::vector<double>& v) {
+  std::vector<double> x;
+  for (double d : v)
+    if (std::isfinite(d)) x.push_back(d);
+  json out = {{"n", x.size()}};
+  if (x.empty()) return out;
+  double mean = 0.0;
+  for (double d : x) mean += d;
+  mean /= static_cast<double>(x.size());
+  double var = 0.0;
+  for (double d : x) var += (d - mean) * (d - mean);
+  const double sd = x.size() > 1 ? std::sqrt(var / static_cast<double>(x.size() - 1)) : 0.0;
+  out["mean"] = mean;
+  out["std"] = sd;
+  out["cv"] = mean != 0.0 ? sd / std::abs(mean) : std::nan("");
+  out["min"] = *std::min_element(x.begin(), x.end());
+  out["max"] = *std::max_element(x.begin(), x.end());
+  return out;
+}
+
+/// "Is toughness a property?": the spread of each toughness-like result over all finished cases and per
+/// group (specimen, material, specimen type), stored as the /summary dataset's "spread" attribute.
+template <class Row, class TextOf, class RealOf, class Col>
+json spread_statistics(const std::vector<Row>& rows, TextOf&& text_of, RealOf&& real_of, const std::vector<Col>& cols) {
+  json out = json::object();
+  for (const char* name : {"G_init", "K_init", "G_energy", "G_compliance", "P_init", "peak_load"}) {
+    const Col* col = nullptr;
+    for (const auto& c : cols)
+      if (c.name == name) col = &c;
+    if (!col) continue;
+    std::vector<double> all;
+    std::map<std::string, std::map<std::string, std::vector<double>>> groups;
+    for (const auto& r : rows) {
+      if (r.part["status"] != "done") continue;
+      const double v = real_of(r, *col);
+      all.push_back(v);
+      for (const char* g : {"specimen", "material", "specimen_type"}) groups[g][text_of(r, g)].push_back(v);
+    }
+    json entry = {{"all", spread_of(all)}};
+    for (const auto& [g, members] : groups)
+      for (const auto& [label, values] : members) entry["by_" + g][label] = spread_of(values);
+    out[name] = entry;
+  }
+  return out;
+}
+
+}  // namespace
 
 AssemblyCounts ResultStore::assemble(const Manifest& m) {
   std::lock_guard lock(mutex_);
@@ -272,6 +326,7 @@ AssemblyCounts ResultStore::assemble(const Manifest& m) {
     json col_units = json::object();
     for (const auto& c : cols) col_units[c.name] = c.unit;
     h5::write_attr(dset, "units", col_units.dump());
+    h5::write_attr(dset, "spread", spread_statistics(rows, text_of, real_of, cols).dump());
 
     // /cases/<id>: copied whole from the parts
     h5::Handle cases = h5::create_group(f, "cases");

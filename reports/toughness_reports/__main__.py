@@ -15,6 +15,38 @@ from .figures import (compliance_figure, energy_release_rate_figure, initiation_
                       load_displacement_figure)
 
 
+def _spread_section(results_path: str) -> str:
+    """The spread of each toughness-like result over the finished cases and per group (the /summary
+    dataset's "spread" attribute): is toughness a property of the material, or of the specimen?"""
+    import json
+
+    import h5py
+
+    with h5py.File(results_path, "r") as f:
+        raw = f["summary"].attrs.get("spread")
+    if raw is None:
+        return ""
+    spread = json.loads(raw.decode() if isinstance(raw, bytes) else raw)
+    if not spread:
+        return ""
+    rows = []
+    for name, entry in spread.items():
+        groups = [("all cases", entry["all"])]
+        for key in ("by_specimen", "by_specimen_type", "by_material"):
+            if len(entry.get(key, {})) > 1:
+                groups += [(f"{key[3:].replace('_', ' ')} {label}", st) for label, st in entry[key].items()]
+        for label, st in groups:
+            if st.get("n", 0) == 0:
+                continue
+            rows.append(f"<tr><td>{html.escape(name)}</td><td>{html.escape(label)}</td><td>{st['n']}</td>"
+                        f"<td>{st['mean']:.5g}</td><td>{st['std']:.3g}</td><td>{100 * st['cv']:.1f} %</td>"
+                        f"<td>{st['min']:.5g}</td><td>{st['max']:.5g}</td></tr>")
+    return ("<h2>Spread across cases</h2>\n<p>If toughness is a property, its spread across specimens and "
+            "loadings is small; a large coefficient of variation says the number belongs to the specimen.</p>\n"
+            "<table><tr><th>result</th><th>group</th><th>n</th><th>mean</th><th>std</th><th>CV</th>"
+            "<th>min</th><th>max</th></tr>" + "".join(rows) + "</table>")
+
+
 def write_report(results_path: str, outdir: str) -> list[str]:
     res = load(results_path)
     os.makedirs(outdir, exist_ok=True)
@@ -38,6 +70,7 @@ def write_report(results_path: str, outdir: str) -> list[str]:
         sections.append(f'<h2>{html.escape(title)}</h2>\n<p><a href="{stem}.pdf"><img src="{stem}.png" '
                         f'alt="{html.escape(title)}" style="max-width:100%"></a></p>')
 
+    spread_html = _spread_section(results_path)
     p = res.provenance
     cols = ["index", "id", "status", "material", "specimen", "a_over_w", "G_energy", "G_compliance",
             "compliance", "peak_load", "P_init", "displacement_init", "failed_interfaces", "wall_time", "message"]
@@ -64,6 +97,7 @@ toughness {html.escape(str(p.get('toolkit_version', '')))} ({html.escape(str(p.g
 model {html.escape(str(p.get('model_version', '')))}, results written {html.escape(str(p.get('created', '')))},
 manifest hash {html.escape(str(p.get('manifest_hash', '')))}. Source: {html.escape(os.path.abspath(results_path))}</p>
 {''.join(sections)}
+{spread_html}
 <h2>All cases</h2>
 <p>Units: G in J/m&sup2;, compliance in m/N, loads in N (per the specimen thickness B), wall time in s;
 lengths in m.</p>

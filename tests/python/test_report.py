@@ -53,6 +53,21 @@ def test_report_writes_png_pdf_and_index(results, tmp_path):
     assert 'src="energy_release_rate.png"' in html
     assert "failed" in html
     assert (tmp_path / "rep" / "energy_release_rate.png").stat().st_size > 10000
+    assert "Spread across cases" in html
+
+
+def test_spread_statistics_are_those_of_the_stored_values(results):
+    with h5py.File(results, "r") as f:
+        s = f["summary"][:]
+        spread = json.loads(f["summary"].attrs["spread"])
+    ok = np.array([x.decode() == "done" for x in s["status"]])
+    g = s["G_energy"][ok]
+    st = spread["G_energy"]["all"]
+    assert st["n"] == ok.sum()
+    assert st["mean"] == pytest.approx(g.mean(), rel=1e-12)
+    assert st["std"] == pytest.approx(g.std(ddof=1), rel=1e-12)
+    assert st["cv"] == pytest.approx(g.std(ddof=1) / g.mean(), rel=1e-12)
+    assert set(spread["G_energy"]["by_specimen"]) == {x.decode() for x in s["specimen"]}
 
 
 def test_cli_report_command(results, tmp_path):

@@ -39,11 +39,24 @@ BrickCase read_brick_case(const json& p) {
   BrickCase c;
   read_material(p.at("material"), c);
   const json& s = p.at("specimen");
-  c.sent.width = s.at("width").get<double>();
-  c.sent.height = s.at("height").get<double>();
-  c.sent.thickness = s.value("thickness", 1.0);
-  c.crack_from_ratio = s.contains("a_over_w");
-  c.sent.crack_length = c.crack_from_ratio ? s.at("a_over_w").get<double>() * c.sent.width : s.at("crack_length").get<double>();
+  c.specimen_type = s.value("type", std::string("sent"));
+  if (c.specimen_type == "dcb") {
+    c.dcb.length = s.at("length").get<double>();
+    c.dcb.arm_height = s.at("arm_height").get<double>();
+    c.dcb.thickness = s.value("thickness", 1.0);
+    c.dcb.load_span = s.value("load_span", 0.0);
+    c.crack_from_ratio = s.contains("a_over_h");
+    c.dcb.crack_length =
+        c.crack_from_ratio ? s.at("a_over_h").get<double>() * c.dcb.arm_height : s.at("crack_length").get<double>();
+    c.sent.thickness = c.dcb.thickness;
+  } else {
+    c.sent.width = s.at("width").get<double>();
+    c.sent.height = s.at("height").get<double>();
+    c.sent.thickness = s.value("thickness", 1.0);
+    c.crack_from_ratio = s.contains("a_over_w");
+    c.sent.crack_length =
+        c.crack_from_ratio ? s.at("a_over_w").get<double>() * c.sent.width : s.at("crack_length").get<double>();
+  }
   c.opening = p.at("loading").at("opening").get<double>();
   const json& v = p.at("solver");
   c.solver.type = v.value("type", std::string("linear"));

@@ -8,6 +8,7 @@
 #include "brick_mortar/assembly.hpp"
 #include "brick_mortar/lattice.hpp"
 #include "brick_mortar/laws/linear_elastic.hpp"
+#include "specimens/dcb.hpp"
 #include "specimens/sent.hpp"
 
 namespace toughness::studies {
@@ -32,8 +33,10 @@ struct BrickCase {
   double brick_E = 0.0, brick_nu = 0.25;
   bool plane_strain = true;
   LawSpec law;
+  std::string specimen_type = "sent";  ///< "sent" or "dcb"
   specimens::SentParameters sent;
-  bool crack_from_ratio = false;
+  specimens::DcbParameters dcb;
+  bool crack_from_ratio = false;  ///< the crack was given as a_over_w (SENT) or a_over_h (DCB)
   double opening = 0.0;
   SolverSpec solver;
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "brick_mortar/assembly.hpp"
+#include "brick_mortar/homogenize.hpp"
 #include "brick_mortar/laws/linear_elastic.hpp"
 #include "brick_mortar/linear_system.hpp"
 #include "brick_case.hpp"
@@ -66,6 +67,23 @@ std::vector<CaseProblem> check_case(const json& parameters) {
   if (const auto msg = c.arch.check(); !msg.empty()) out.push_back({"/material", "a valid architecture", msg});
   for (const auto& p : check_material_and_solver(c)) out.push_back({p.pointer, p.expected, p.found});
   if (!out.empty()) return out;
+  if (c.specimen_type == "dcb") {
+    auto ptr = [&](const std::string& f) {
+      if (f == "crack_length") return std::string(c.crack_from_ratio ? "/specimen/a_over_h" : "/specimen/crack_length");
+      return f == "architecture" ? std::string("/material") : "/specimen/" + f;
+    };
+    for (const auto& p : specimens::check_dcb(c.arch, c.dcb))
+      out.push_back({ptr(p.field), "a specimen that fits the architecture", p.message});
+    if (c.solver.type != "linear")
+      out.push_back({"/solver/type", "\"linear\" for a DCB (load ramps are SENT-only so far)", "\"" + c.solver.type + "\""});
+    if (!out.empty()) return out;
+    auto extended = c.dcb;
+    extended.crack_length += c.arch.period();
+    for (const auto& p : specimens::check_dcb(c.arch, extended))
+      if (p.field == "crack_length")
+        out.push_back({ptr(p.field), "room to extend the crack by one brick period for the energy route", p.message});
+    return out;
+  }
   for (const auto& p : specimens::check_sent(c.arch, c.sent))
     out.push_back({pointer_of(p.field, c.crack_from_ratio), "a specimen that fits the architecture", p.message});
   if (c.solver.type != "linear") return out;
@@ -103,8 +121,94 @@ std::vector<Column> lattice_fields(const bm::BrickLattice& lattice, const std::v
   return out;
 }
 
+namespace {
+
+struct DcbSolveResult {
+  specimens::DcbSpecimen specimen;
+  bm::LinearSolution solution;
+  std::vector<double> interface_energy;
+  double reaction = 0.0;
+};
+
+DcbSolveResult solve_dcb(const BrickCase& c, double crack_length, const core::Exec& exec, bool keep_fields) {
+  DcbSolveResult s;
+  auto params = c.dcb;
+  params.crack_length = crack_length;
+  s.specimen = specimens::build_dcb(c.arch, params);
+  const bm::MortarLaws<bm::LinearElasticMortar> laws{c.bed_elastic(), c.head_elastic()};
+  const bm::BrickSystem<bm::LinearElasticMortar> system(s.specimen.base.lattice, laws, c.solver.gauss_points,
+                                                         params.thickness, exec, c.brick_elasticity());
+  const std::vector<double> reference(system.num_dofs(), 0.0);
+  s.solution = bm::solve_linear(system.hessian(reference.data()), specimens::dcb_constraints(s.specimen, c.opening));
+  s.reaction = specimens::dcb_reaction(s.specimen, s.solution.reactions);
+  if (keep_fields) {
+    const auto e = system.linearized_interface_energies(s.solution.q.data());
+    s.interface_energy.assign(s.specimen.base.lattice.interfaces.size(), 0.0);
+    for (std::size_t k = 0; k < e.size(); ++k) s.interface_energy[static_cast<std::size_t>(system.lattice_interface(k))] = e[k];
+  }
+  return s;
+}
+
+/// DCB along a bed joint, linear mortar: G by crack extension and by compliance (two solves, a and a plus
+/// one brick period), and by beam theory with the architecture's homogenised modulus along the rows,
+/// G_beam = 12 P^2 a^2 / (E1 B^2 h^3) (no root-rotation correction).
+CaseResult run_dcb_case(const BrickCase& c, const core::Exec& exec, bool store_fields) {
+  const DcbSolveResult s1 = solve_dcb(c, c.dcb.crack_length, exec, store_fields);
+  const DcbSolveResult s2 = solve_dcb(c, s1.specimen.base.crack_length + c.arch.period(), exec, false);
+  const double B = c.dcb.thickness, delta = c.opening, h = s1.specimen.arm_height;
+  const double a1 = s1.specimen.base.crack_length, a2 = s2.specimen.base.crack_length, da = a2 - a1;
+  if (!(da > 0.0)) throw std::runtime_error("crack extension cut no further interface");
+  const double P1 = s1.reaction, P2 = s2.reaction, C1 = delta / P1, C2 = delta / P2;
+  const double U1 = s1.solution.energy, U2 = s2.solution.energy;
+  const double G_energy = -(U2 - U1) / (B * da);
+  const double P_mid = delta / (0.5 * (C1 + C2));
+  const double G_compliance = P_mid * P_mid / (2.0 * B) * (C2 - C1) / da;
+  const double E1 = bm::homogenize(c.arch, c.bed_elastic(), c.head_elastic(), c.brick_elasticity(), 2).E1;
+  const double a_mid = a1 + 0.5 * da;
+  const double G_beam = 12.0 * P_mid * P_mid * a_mid * a_mid / (E1 * B * B * h * h * h);
+  CaseResult r;
+  r.set("crack_length", a1, "m");
+  r.set("a_over_h", a1 / h, "1");
+  r.set("crack_length_G", a_mid, "m");
+  r.set("crack_advance", da, "m");
+  r.set("length", c.dcb.length, "m");
+  r.set("arm_height", h, "m");
+  r.set("thickness", B, "m");
+  r.set("overlap", c.arch.overlap, "1");
+  r.set("opening", delta, "m");
+  r.set("reaction", P1, "N");
+  r.set("compliance", C1, "m/N");
+  r.set("strain_energy", U1, "J");
+  r.set("G_energy", G_energy, "J/m^2");
+  r.set("G_compliance", G_compliance, "J/m^2");
+  r.set("G_beam", G_beam, "J/m^2");
+  r.set("E1_effective", E1, "Pa");
+  r.set("n_bricks", static_cast<double>(s1.specimen.base.lattice.bricks.size()), "1");
+  r.set("n_interfaces", static_cast<double>(s1.specimen.base.lattice.interfaces.count_intact()), "1");
+  r.solver_stats = {{"type", "linear"},
+                    {"free_dofs", s1.solution.free_dofs},
+                    {"clapeyron_residual", std::abs(2.0 * U1 - P1 * delta) / (2.0 * U1)}};
+  r.curves = {{"load_factor", "1", {0.0, 1.0}},
+              {"load_point_displacement", "m", {0.0, delta}},
+              {"reaction", "N", {0.0, P1}},
+              {"strain_energy", "J", {0.0, U1}},
+              {"crack_length", "m", {a1, a1}}};
+  r.err = {{"crack_length", "m", {a_mid}},
+           {"G_energy", "J/m^2", {G_energy}},
+           {"G_compliance", "J/m^2", {G_compliance}},
+           {"G_beam", "J/m^2", {G_beam}}};
+  r.solves = {{"crack_length", "m", {a1, a2}}, {"reaction", "N", {P1, P2}}, {"compliance", "m/N", {C1, C2}},
+              {"strain_energy", "J", {U1, U2}}};
+  if (store_fields)
+    r.fields = lattice_fields(s1.specimen.base.lattice, s1.solution.q, {{"interface_energy", "J", s1.interface_energy}});
+  return r;
+}
+
+}  // namespace
+
 CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_fields) {
   const BrickCase c = read_brick_case(parameters);
+  if (c.specimen_type == "dcb") return run_dcb_case(c, exec, store_fields);
   if (c.solver.type != "linear") return run_ramp_case(c, exec, store_fields);
   const Solve s1 = solve(c, c.sent.crack_length, exec, store_fields);
   const Solve s2 = solve(c, s1.specimen.crack_length + c.arch.period(), exec, false);

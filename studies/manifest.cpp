@@ -141,7 +141,7 @@ const Schema& material_schema() {
   return s;
 }
 const std::vector<std::string>& specimen_types() {
-  static const std::vector<std::string> t{"sent"};
+  static const std::vector<std::string> t{"sent", "dcb"};
   return t;
 }
 const Schema& sent_schema() {
@@ -156,6 +156,23 @@ const Schema& sent_schema() {
     m.fields.push_back(positive("thickness", Dimension::length, false, 1.0));
     m.fields.push_back(positive("crack_length", Dimension::length, false));
     m.fields.push_back(fraction("a_over_w", 0.0, 1.0, true, true, false));
+    return m;
+  }();
+  return s;
+}
+const Schema& dcb_schema() {
+  static const Schema s = [] {
+    Schema m{"DCB specimen", {}, {{"crack_length", "a_over_h"}}};
+    Field type = text("type", true, specimen_types());
+    type.sweepable = false;
+    m.fields.push_back(text("name", true));
+    m.fields.push_back(type);
+    m.fields.push_back(positive("length", Dimension::length));
+    m.fields.push_back(positive("arm_height", Dimension::length));
+    m.fields.push_back(positive("thickness", Dimension::length, false, 1.0));
+    m.fields.push_back(positive("crack_length", Dimension::length, false));
+    m.fields.push_back(positive("a_over_h", Dimension::dimensionless, false));
+    m.fields.push_back(positive("load_span", Dimension::length, false));
     return m;
   }();
   return s;
@@ -632,15 +649,16 @@ Manifest parse_manifest(const std::string& text, const std::string& file) {
   auto specimens = entries("specimens", [](const json& e, const std::string& ptr, Validator& v) -> const Schema* {
     if (!e.is_object()) return &sent_schema();  // object() reports the type error
     if (!e.contains("type")) {
-      v.error(ptr + "/type", "a specimen type (sent)", "nothing");
+      v.error(ptr + "/type", "a specimen type (sent, dcb)", "nothing");
       return nullptr;
     }
     if (e["type"] == "sent") return &sent_schema();
+    if (e["type"] == "dcb") return &dcb_schema();
     std::string found = show(e["type"]);
     if (e["type"].is_string())
       if (const auto n = nearest(e["type"].get<std::string>(), specimen_types()); !n.empty())
         found += " (did you mean \"" + n + "\"?)";
-    v.error(ptr + "/type", "a specimen type (sent)", found);
+    v.error(ptr + "/type", "a specimen type (sent, dcb)", found);
     return nullptr;
   });
 

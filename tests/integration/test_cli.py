@@ -139,3 +139,45 @@ def test_ctrl_c_stops_cleanly_with_finished_cases_saved(tmp_path, manifest):
         n = len(f["summary"])
         assert 1 <= n < 12 and f.attrs["n_done"] == n
     run("run", str(manifest), "-o", str(out), check=0)
+
+
+def dcb_manifest():
+    m = small_manifest(n_crack=1)
+    m["specimens"] = [{"name": "DCB", "type": "dcb", "length": {"value": 150, "unit": "um"},
+                       "arm_height": {"value": 6, "unit": "um"}, "a_over_h": {"sweep": [4, 8]}}]
+    return m
+
+
+def test_dcb_campaign_gives_three_g_routes(tmp_path):
+    path = tmp_path / "dcb.json"
+    path.write_text(json.dumps(dcb_manifest()))
+    out = tmp_path / "dcb.h5"
+    run("run", str(path), "-o", str(out), "-q", check=0)
+    import h5py
+    with h5py.File(out) as f:
+        s = f["summary"][:]
+        spread = json.loads(f["summary"].attrs["spread"])
+    assert len(s) == 2 and all(x.decode() == "done" for x in s["status"])
+    for r in s:
+        assert r["G_energy"] > 0 and abs(r["G_compliance"] / r["G_energy"] - 1) < 0.1
+        assert r["G_beam"] > 0 and r["E1_effective"] > 0
+    # a longer crack at fixed opening releases less (G ~ delta^2 / a^4 for beams)
+    order = np.argsort(s["a_over_h"])
+    assert s["G_energy"][order][1] < s["G_energy"][order][0]
+    assert spread["G_energy"]["all"]["n"] == 2
+
+
+def test_dcb_errors_name_their_fields(tmp_path):
+    m = dcb_manifest()
+    m["specimens"][0]["a_over_h"] = 30  # 180 um crack in a 150 um beam
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(m))
+    p = run("validate", str(path), "--json")
+    assert p.returncode == 2
+    assert any(e["pointer"].endswith("/a_over_h") for e in json.loads(p.stdout)["errors"]), p.stdout
+    m = dcb_manifest()
+    m["solver"] = {"type": "newton"}
+    path.write_text(json.dumps(m))
+    p = run("validate", str(path), "--json")
+    assert p.returncode == 2
+    assert any("solver" in e["pointer"] for e in json.loads(p.stdout)["errors"]), p.stdout

@@ -8,10 +8,11 @@ import os
 import sys
 
 import matplotlib.pyplot as plt
+import numpy as np
 
 from .data import load
 from .pd_report import is_pd_results, write_pd_report
-from .figures import (compliance_figure, energy_release_rate_figure, initiation_load_figure,
+from .figures import (compliance_figure, energy_release_rate_figure, g_routes_figure, initiation_load_figure,
                       load_displacement_figure)
 
 
@@ -52,13 +53,17 @@ def write_report(results_path: str, outdir: str) -> list[str]:
     os.makedirs(outdir, exist_ok=True)
     written = []
     figures = []
-    if res.has("G_energy"):
+    has_aw = res.has("a_over_w") and bool(np.isfinite(res.column("a_over_w")).any())
+    if res.has("G_energy") and has_aw:
         figures.append(("energy_release_rate", "Energy release rate versus crack length", energy_release_rate_figure))
-    if res.has("compliance"):
+    if res.has("G_energy") and res.has("crack_length_G"):
+        figures.append(("g_routes", "Energy release rate by every route versus crack length", g_routes_figure))
+    if res.has("compliance") and has_aw:
         figures.append(("compliance", "Load-point compliance versus crack length", compliance_figure))
     if res.has("peak_load"):
         figures.append(("load_displacement", "Load versus load-point displacement", load_displacement_figure))
-        figures.append(("initiation_load", "Initiation and peak load versus crack length", initiation_load_figure))
+        if has_aw:
+            figures.append(("initiation_load", "Initiation and peak load versus crack length", initiation_load_figure))
     sections = []
     for stem, title, make in figures:
         fig = make(res)

@@ -158,3 +158,36 @@ def initiation_load_figure(res: Results):
     ax.legend(fontsize=8, loc="best")
     ax.set_ylim(bottom=0)
     return fig
+
+
+_ROUTES = (("G_energy", "o", "crack-extension energy"), ("G_compliance", "s", "compliance"),
+           ("G_beam", "^", "beam theory (E1 of the architecture)"), ("G_anisotropic", "x", "anisotropic solid"))
+
+
+def g_routes_figure(res: Results):
+    """G versus crack length by every route the results hold, every finished case, one color per specimen."""
+    ok = res.done()
+    a = res.column("crack_length_G")[ok] * 1e6
+    specimens = np.array(res.text_column("specimen"))[ok]
+    names = sorted(set(specimens))
+    cmap = plt.get_cmap("tab10")
+    fig, ax = plt.subplots(figsize=(6.4, 4.4), constrained_layout=True)
+    for col, marker, label in _ROUTES:
+        if not res.has(col):
+            continue
+        g = res.column(col)[ok]
+        for k, name in enumerate(names):
+            sel = (specimens == name) & np.isfinite(g)
+            if not sel.any():
+                continue
+            filled = marker in ("o", "^", "x")
+            ax.scatter(a[sel], g[sel], marker=marker, s=40 if filled else 70,
+                       c=[cmap(k % 10)] if filled else "none", edgecolors=[cmap(k % 10)],
+                       label=f"{name}: {label}")
+    ax.set_xlabel("crack length a [µm]")
+    ax.set_ylabel("energy release rate G [J/m$^2$]")
+    ax.set_yscale("log")
+    ax.set_title(f"{res.provenance.get('campaign', '')}: G by route, {int(ok.sum())} cases")
+    ax.grid(True, alpha=0.3, which="both")
+    ax.legend(fontsize=7, loc="best")
+    return fig

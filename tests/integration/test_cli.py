@@ -165,6 +165,11 @@ def test_dcb_campaign_gives_three_g_routes(tmp_path):
     order = np.argsort(s["a_over_h"])
     assert s["G_energy"][order][1] < s["G_energy"][order][0]
     assert spread["G_energy"]["all"]["n"] == 2
+    # The report draws G by every route against crack length (DCB rows have no a/W)
+    rep = tmp_path / "rep"
+    run("report", str(out), "-o", str(rep), check=0)
+    assert (rep / "g_routes.png").stat().st_size > 5000
+    assert "Spread across cases" in (rep / "index.html").read_text()
 
 
 def test_dcb_errors_name_their_fields(tmp_path):

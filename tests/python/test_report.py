@@ -48,7 +48,7 @@ def test_plotted_points_are_the_stored_values(results):
 def test_report_writes_png_pdf_and_index(results, tmp_path):
     written = write_report(str(results), str(tmp_path / "rep"))
     names = {os.path.basename(p) for p in written}
-    assert {"energy_release_rate.png", "energy_release_rate.pdf", "index.html"} <= names
+    assert {"energy_release_rate.png", "energy_release_rate.pdf", "g_routes.png", "index.html"} <= names
     html = (tmp_path / "rep" / "index.html").read_text()
     assert 'src="energy_release_rate.png"' in html
     assert "failed" in html

@@ -76,6 +76,17 @@ brick_mortar::Constraints dcb_constraints(const DcbSpecimen& s, double delta) {
   return c;
 }
 
+brick_mortar::LoadPattern dcb_load_pattern(const DcbSpecimen& s, double delta) {
+  const auto bc = dcb_constraints(s, delta);
+  brick_mortar::LoadPattern load;
+  load.dofs = bc.dofs;
+  load.unit_values = bc.values;
+  load.unit_displacement = delta;
+  load.reaction_weights.assign(bc.dofs.size(), 0.0);
+  for (std::size_t k = 0; k < s.base.top_grip.size(); ++k) load.reaction_weights[s.base.bottom_grip.size() + k] = 1.0;
+  return load;
+}
+
 double dcb_reaction(const DcbSpecimen& s, const std::vector<double>& reactions) {
   double P = 0.0;
   for (std::size_t k = 0; k < s.base.top_grip.size(); ++k) P += reactions[s.base.bottom_grip.size() + k];

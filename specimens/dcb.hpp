@@ -27,6 +27,9 @@ struct DcbSpecimen {
 std::vector<SpecimenProblem> check_dcb(const brick_mortar::Architecture& arch, const DcbParameters& p);
 DcbSpecimen build_dcb(const brick_mortar::Architecture& arch, const DcbParameters& p);
 brick_mortar::Constraints dcb_constraints(const DcbSpecimen& s, double delta);
+/// The load points as a load ramp sees them: dcb_constraints at lambda = 1, P read as the upper load
+/// bricks' vertical force, load-point displacement Delta.
+brick_mortar::LoadPattern dcb_load_pattern(const DcbSpecimen& s, double delta);
 /// P: the sum of the upper load bricks' vertical reactions (a solution of dcb_constraints).
 double dcb_reaction(const DcbSpecimen& s, const std::vector<double>& reactions);
 

@@ -74,9 +74,7 @@ std::vector<CaseProblem> check_case(const json& parameters) {
     };
     for (const auto& p : specimens::check_dcb(c.arch, c.dcb))
       out.push_back({ptr(p.field), "a specimen that fits the architecture", p.message});
-    if (c.solver.type != "linear")
-      out.push_back({"/solver/type", "\"linear\" for a DCB (load ramps are SENT-only so far)", "\"" + c.solver.type + "\""});
-    if (!out.empty()) return out;
+    if (!out.empty() || c.solver.type != "linear") return out;
     auto extended = c.dcb;
     extended.crack_length += c.arch.period();
     for (const auto& p : specimens::check_dcb(c.arch, extended))
@@ -208,7 +206,7 @@ CaseResult run_dcb_case(const BrickCase& c, const core::Exec& exec, bool store_f
 
 CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_fields) {
   const BrickCase c = read_brick_case(parameters);
-  if (c.specimen_type == "dcb") return run_dcb_case(c, exec, store_fields);
+  if (c.specimen_type == "dcb" && c.solver.type == "linear") return run_dcb_case(c, exec, store_fields);
   if (c.solver.type != "linear") return run_ramp_case(c, exec, store_fields);
   const Solve s1 = solve(c, c.sent.crack_length, exec, store_fields);
   const Solve s2 = solve(c, s1.specimen.crack_length + c.arch.period(), exec, false);

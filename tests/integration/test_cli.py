@@ -180,9 +180,21 @@ def test_dcb_errors_name_their_fields(tmp_path):
     p = run("validate", str(path), "--json")
     assert p.returncode == 2
     assert any(e["pointer"].endswith("/a_over_h") for e in json.loads(p.stdout)["errors"]), p.stdout
+
+
+def test_dcb_cohesive_ramp_initiates_at_the_crack_tip(tmp_path):
     m = dcb_manifest()
+    m["specimens"][0]["a_over_h"] = 6
+    m["materials"][0]["mortar"]["law"] = {"type": "bilinear", "strength": {"value": 100, "unit": "MPa"},
+                                          "work_of_fracture": {"value": 0.2, "unit": "J/m^2"}}
+    m["loading"]["opening"] = {"value": 2, "unit": "um"}
     m["solver"] = {"type": "newton"}
+    path = tmp_path / "dcbr.json"
     path.write_text(json.dumps(m))
-    p = run("validate", str(path), "--json")
-    assert p.returncode == 2
-    assert any("solver" in e["pointer"] for e in json.loads(p.stdout)["errors"]), p.stdout
+    out = tmp_path / "dcbr.h5"
+    p = run("solve", str(path), "-o", str(out), "--json", check=0)
+    s = json.loads(p.stdout)["summary"]
+    assert s["P_init"] > 0 and s["peak_load"] >= s["P_init"] * (1 - 1e-12)
+    # the first interface to fail is the bed joint just ahead of the pre-crack, on the crack line
+    assert s["first_failure_x"] >= s["crack_length"] - 1e-9
+    assert abs(s["first_failure_y"] - s["arm_height"]) < 1e-6

@@ -13,6 +13,7 @@
 #include "brick_mortar/laws/epp_shear.hpp"
 #include "brick_mortar/laws/exponential_cohesive.hpp"
 #include "brick_mortar/load_ramp.hpp"
+#include "specimens/kfield.hpp"
 #include "specimens/sent.hpp"
 
 namespace toughness::studies {
@@ -203,6 +204,33 @@ CaseResult run_dcb_case(const BrickCase& c, const core::Exec& exec, bool store_f
 }
 
 }  // namespace
+
+ElasticComplianceSlope elastic_compliance_slope(const BrickCase& c, const core::Exec& exec) {
+  ElasticComplianceSlope e;
+  if (c.specimen_type == "dcb") {
+    const auto s1 = solve_dcb(c, c.dcb.crack_length, exec, false);
+    const auto s2 = solve_dcb(c, s1.specimen.base.crack_length + c.arch.period(), exec, false);
+    e = {s1.specimen.base.crack_length, s2.specimen.base.crack_length, c.opening / s1.reaction, c.opening / s2.reaction};
+  } else {
+    const Solve s1 = solve(c, c.sent.crack_length, exec, false);
+    const Solve s2 = solve(c, s1.specimen.crack_length + c.arch.period(), exec, false);
+    e = {s1.specimen.crack_length, s2.specimen.crack_length, c.opening / s1.reaction, c.opening / s2.reaction};
+  }
+  if (!(e.a2 > e.a1)) throw std::runtime_error("crack extension cut no further interface");
+  return e;
+}
+
+double anisotropic_g_per_k2(const BrickCase& c) {
+  const bm::Homogenized h = bm::homogenize(c.arch, c.bed_elastic(), c.head_elastic(), c.brick_elasticity(), 2);
+  specimens::PlaneCompliance S;
+  S.a11 = h.a11;
+  S.a22 = h.a22;
+  S.a12 = h.a12;
+  S.a66 = h.a66;
+  S.a16 = h.a16;
+  S.a26 = h.a26;
+  return specimens::energy_release_rate_anisotropic(S, 1.0, 0.0);
+}
 
 CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_fields) {
   const BrickCase c = read_brick_case(parameters);

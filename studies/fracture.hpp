@@ -32,6 +32,17 @@ CaseResult run_case(const nlohmann::json& parameters, const core::Exec& exec, bo
 std::vector<Column> lattice_fields(const brick_mortar::BrickLattice& lattice, const std::vector<double>& q,
                                    std::vector<Column> extra);
 
+/// The elastic (linear mortar) compliance of the case's specimen at its crack length a1 and at a1 plus
+/// one brick period: G(a, P) = P^2 / (2 B) (C2 - C1) / (a2 - a1) for the initiation toughness of a ramp.
+struct ElasticComplianceSlope {
+  double a1 = 0.0, a2 = 0.0, C1 = 0.0, C2 = 0.0;
+};
+ElasticComplianceSlope elastic_compliance_slope(const BrickCase& c, const core::Exec& exec);
+
+/// Energy release rate per unit K_I^2 of the architecture as a homogeneous anisotropic solid with the crack
+/// along the brick rows (Sih-Paris-Irwin): K_init = sqrt(G_init / this).
+double anisotropic_g_per_k2(const BrickCase& c);
+
 /// The load-ramp route of run_case.
 CaseResult run_ramp_case(const BrickCase& c, const core::Exec& exec, bool store_fields);
 

@@ -76,6 +76,7 @@ CaseResult ramp_with(const BrickCase& c, const bm::MortarLaws<Law>& laws, const 
   r.set("n_interfaces", static_cast<double>(sys.num_interfaces()), "1");
   r.set("peak_load", peak.reaction, "N");
   r.set("displacement_at_peak", peak.displacement, "m");
+  std::string g_init_route;
   if (R.first_failure_step >= 0) {
     // initiation: the last equilibrium before the first complete failure (the step control puts it within
     // the event resolution of the failure's load factor)
@@ -92,6 +93,17 @@ CaseResult ramp_with(const BrickCase& c, const bm::MortarLaws<Law>& laws, const 
     r.set("dissipated_energy_init", in.dissipated, "J");
     r.set("first_failure_x", 0.5 * (F.x0[k] + F.x1[k]), "m");
     r.set("first_failure_y", 0.5 * (F.y0[k] + F.y1[k]), "m");
+    // Initiation toughness G_init = G(a, P_init) by the elastic compliance route (two linear solves, a
+    // and a plus one brick period), K_init from G_init through the architecture's anisotropic solid.
+    try {
+      const ElasticComplianceSlope e = elastic_compliance_slope(c, exec);
+      const double G_init = in.reaction * in.reaction / (2.0 * B) * (e.C2 - e.C1) / (e.a2 - e.a1);
+      r.set("G_init", G_init, "J/m^2");
+      r.set("K_init", std::sqrt(G_init / anisotropic_g_per_k2(c)), "Pa m^0.5");
+      g_init_route = "compliance: P_init^2/(2B) dC/da of the elastic specimen (a, a + one brick period)";
+    } catch (const std::exception& ex) {
+      g_init_route = std::string("none: ") + ex.what();
+    }
   }
   r.set("failed_interfaces", static_cast<double>(R.failures.size()), "1");
   r.set("instabilities", static_cast<double>(R.instabilities.size()), "1");
@@ -105,6 +117,7 @@ CaseResult ramp_with(const BrickCase& c, const bm::MortarLaws<Law>& laws, const 
                     {"seconds", R.seconds},
                     {"seconds_factorizing", R.seconds_factorizing}};
   if (!R.completed) r.solver_stats["warning"] = "stop condition not reached: " + R.message;
+  if (!g_init_route.empty()) r.solver_stats["G_init_route"] = g_init_route;
 
   Column lf{"load_factor", "1", {}}, disp{"load_point_displacement", "m", {}}, P{"reaction", "N", {}},
       U{"strain_energy", "J", {}}, D{"dissipated_energy", "J", {}}, nf{"failed_interfaces", "1", {}},

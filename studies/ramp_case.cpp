@@ -99,6 +99,9 @@ CaseResult ramp_with(const BrickCase& c, const bm::MortarLaws<Law>& laws, const 
       const ElasticComplianceSlope e = elastic_compliance_slope(c, exec);
       const double G_init = in.reaction * in.reaction / (2.0 * B) * (e.C2 - e.C1) / (e.a2 - e.a1);
       r.set("G_init", G_init, "J/m^2");
+      // The alternative initiation criterion: G at the peak load. When the process zone spreads over the
+      // ligament before any interface fails completely, the load drops first and G_init < G_peak.
+      r.set("G_peak", peak.reaction * peak.reaction / (2.0 * B) * (e.C2 - e.C1) / (e.a2 - e.a1), "J/m^2");
       r.set("K_init", std::sqrt(G_init / anisotropic_g_per_k2(c)), "Pa m^0.5");
       g_init_route = "compliance: P_init^2/(2B) dC/da of the elastic specimen (a, a + one brick period)";
     } catch (const std::exception& ex) {

@@ -168,7 +168,7 @@ json spread_of(const std::vector<double>& v) {
 template <class Row, class TextOf, class RealOf, class Col>
 json spread_statistics(const std::vector<Row>& rows, TextOf&& text_of, RealOf&& real_of, const std::vector<Col>& cols) {
   json out = json::object();
-  for (const char* name : {"G_init", "K_init", "G_energy", "G_compliance", "P_init", "peak_load"}) {
+  for (const char* name : {"G_init", "K_init", "G_peak", "G_energy", "G_compliance", "P_init", "peak_load"}) {
     const Col* col = nullptr;
     for (const auto& c : cols)
       if (c.name == name) col = &c;

@@ -202,4 +202,4 @@ def test_dcb_cohesive_ramp_initiates_at_the_crack_tip(tmp_path):
     # bed joint G_init approaches the mortar's work of fracture (0.2 J/m^2); the first complete failure
     # comes once the cohesive zone ahead of the tip has formed, here at 1.17 Gamma (measured).
     assert 0.8 * 0.2 < s["G_init"] < 1.5 * 0.2
-    assert s["K_init"] > 0
+    assert s["K_init"] > 0 and s["G_peak"] >= s["G_init"] * (1 - 1e-12)

@@ -1,19 +1,11 @@
 #include "specimens/dcb.hpp"
 
+#include "specimens/format.hpp"
+
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 namespace toughness::specimens {
-
-namespace {
-std::string fmt(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
-}  // namespace
 
 std::vector<SpecimenProblem> check_dcb(const brick_mortar::Architecture& arch, const DcbParameters& p) {
   std::vector<SpecimenProblem> out;

@@ -1,20 +1,13 @@
 #include "sent.hpp"
 
+#include "specimens/format.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <sstream>
 #include <stdexcept>
 
 namespace toughness::specimens {
-
-namespace {
-std::string fmt(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
-}  // namespace
 
 std::vector<SpecimenProblem> check_sent(const brick_mortar::Architecture& arch, const SentParameters& p) {
   std::vector<SpecimenProblem> out;

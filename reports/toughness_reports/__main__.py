@@ -13,7 +13,7 @@ import numpy as np
 from .data import load
 from .pd_report import is_pd_results, write_pd_report
 from .figures import (compliance_figure, energy_release_rate_figure, g_routes_figure, initiation_load_figure,
-                      load_displacement_figure)
+                      load_displacement_figure, save_section)
 
 
 def _spread_section(results_path: str) -> str:
@@ -66,14 +66,7 @@ def write_report(results_path: str, outdir: str) -> list[str]:
             figures.append(("initiation_load", "Initiation and peak load versus crack length", initiation_load_figure))
     sections = []
     for stem, title, make in figures:
-        fig = make(res)
-        for ext in ("png", "pdf"):
-            path = os.path.join(outdir, f"{stem}.{ext}")
-            fig.savefig(path, dpi=150)
-            written.append(path)
-        plt.close(fig)
-        sections.append(f'<h2>{html.escape(title)}</h2>\n<p><a href="{stem}.pdf"><img src="{stem}.png" '
-                        f'alt="{html.escape(title)}" style="max-width:100%"></a></p>')
+        sections.append(save_section(make(res), outdir, stem, title, written))
 
     spread_html = _spread_section(results_path)
     p = res.provenance

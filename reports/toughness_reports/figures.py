@@ -22,6 +22,20 @@ _LABELS = {
 }
 
 
+def save_section(fig, outdir: str, stem: str, title: str, written: list) -> str:
+    """Writes fig as stem.png and stem.pdf into outdir, closes it, and returns its HTML section."""
+    import html
+    import os
+
+    for ext in ("png", "pdf"):
+        path = os.path.join(outdir, f"{stem}.{ext}")
+        fig.savefig(path, dpi=150)
+        written.append(path)
+    plt.close(fig)
+    return (f'<h2>{html.escape(title)}</h2>\n<p><a href="{stem}.pdf"><img src="{stem}.png" '
+            f'alt="{html.escape(title)}" style="max-width:100%"></a></p>')
+
+
 def color_parameter(res: Results) -> str | None:
     """The second swept parameter: the first swept column that is not the crack length."""
     for c in res.swept_columns:

@@ -14,6 +14,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from .figures import save_section  # noqa: E402
+
 
 def is_pd_results(path: str) -> bool:
     with h5py.File(path, "r") as f:
@@ -118,14 +120,7 @@ def write_pd_report(results_path: str, outdir: str) -> list[str]:
             figs.append(("energy_density", "Strain energy density at the end",
                          lambda: field_map_figure(fl, "energy_density", "energy density [J/m^3]", "viridis")))
         for stem, title, make in figs:
-            fig = make()
-            for ext in ("png", "pdf"):
-                path = os.path.join(outdir, f"{stem}.{ext}")
-                fig.savefig(path, dpi=150)
-                written.append(path)
-            plt.close(fig)
-            sections.append(f'<h2>{html.escape(title)}</h2>\n<p><a href="{stem}.pdf"><img src="{stem}.png" '
-                            f'alt="{html.escape(title)}" style="max-width:100%"></a></p>')
+            sections.append(save_section(make(), outdir, stem, title, written))
         rows = "".join(f"<tr><th>{html.escape(str(k))}</th><td>{html.escape(json.dumps(v))}</td></tr>"
                        for k, v in summary.items())
         inp = _attr(f, "input", "{}")

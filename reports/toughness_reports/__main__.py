@@ -7,7 +7,6 @@ import html
 import os
 import sys
 
-import matplotlib.pyplot as plt
 import numpy as np
 
 from .data import load

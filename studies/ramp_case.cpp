@@ -111,6 +111,7 @@ CaseResult ramp_with(const BrickCase& c, const bm::MortarLaws<Law>& laws, const 
   r.set("failed_interfaces", static_cast<double>(R.failures.size()), "1");
   r.set("instabilities", static_cast<double>(R.instabilities.size()), "1");
   r.set("load_steps", static_cast<double>(R.steps.size() - 1), "1");
+  r.set("ramp_completed", R.completed ? 1.0 : 0.0, "1");  // 0: the stop condition was not reached (see solver_stats)
   r.solver_stats = {{"type", c.solver.type},
                     {"completed", R.completed},
                     {"message", R.message},

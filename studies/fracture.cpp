@@ -24,7 +24,7 @@ namespace bm = toughness::brick_mortar;
 namespace {
 
 struct Solve {
-  specimens::BrickSpecimen specimen;
+  CaseSpecimen specimen;
   bm::LinearSolution solution;
   std::vector<double> interface_energy;  ///< per lattice interface (0 where cut)
   double reaction = 0.0;
@@ -34,30 +34,41 @@ struct Solve {
 Solve solve(const BrickCase& c, double crack_length, const core::Exec& exec, bool keep_fields) {
   const auto t0 = std::chrono::steady_clock::now();
   Solve s;
-  auto params = c.sent;
-  params.crack_length = crack_length;
-  s.specimen = specimens::build_sent(c.arch, params);
+  s.specimen = build_case_specimen(c, crack_length);
+  const auto& lattice = s.specimen.base.lattice;
   const bm::MortarLaws<bm::LinearElasticMortar> laws{c.bed_elastic(), c.head_elastic()};
-  const bm::BrickSystem<bm::LinearElasticMortar> system(s.specimen.lattice, laws, c.solver.gauss_points,
-                                                         params.thickness, exec, c.brick_elasticity());
+  const bm::BrickSystem<bm::LinearElasticMortar> system(lattice, laws, c.solver.gauss_points, s.specimen.thickness,
+                                                         exec, c.brick_elasticity());
   const std::vector<double> reference(system.num_dofs(), 0.0);
-  const auto K = system.hessian(reference.data());
-  const auto bc = specimens::sent_grip_constraints(s.specimen, c.opening);
-  s.solution = bm::solve_linear(K, bc);
-  s.reaction = specimens::sent_reaction(s.specimen, s.solution.reactions);
+  s.solution = bm::solve_linear(system.hessian(reference.data()), s.specimen.constraints());
+  s.reaction = s.specimen.reaction(s.solution.reactions);
   if (keep_fields) {
     const auto e = system.linearized_interface_energies(s.solution.q.data());
-    s.interface_energy.assign(s.specimen.lattice.interfaces.size(), 0.0);
+    s.interface_energy.assign(lattice.interfaces.size(), 0.0);
     for (std::size_t k = 0; k < e.size(); ++k) s.interface_energy[static_cast<std::size_t>(system.lattice_interface(k))] = e[k];
   }
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }
 
-std::string pointer_of(const std::string& field, bool from_ratio) {
-  if (field == "crack_length") return from_ratio ? "/specimen/a_over_w" : "/specimen/crack_length";
+std::string pointer_of(const BrickCase& c, const std::string& field) {
+  if (field == "crack_length")
+    return !c.crack_from_ratio ? "/specimen/crack_length"
+                               : (c.specimen_type == "dcb" ? "/specimen/a_over_h" : "/specimen/a_over_w");
   if (field == "architecture") return "/material";
   return "/specimen/" + field;
+}
+
+/// The specimen checks of the case's type with its crack at `crack_length`; builds nothing.
+std::vector<specimens::SpecimenProblem> check_specimen(const BrickCase& c, double crack_length) {
+  if (c.specimen_type == "dcb") {
+    auto p = c.dcb;
+    p.crack_length = crack_length;
+    return specimens::check_dcb(c.arch, p);
+  }
+  auto p = c.sent;
+  p.crack_length = crack_length;
+  return specimens::check_sent(c.arch, p);
 }
 
 }  // namespace
@@ -68,32 +79,15 @@ std::vector<CaseProblem> check_case(const json& parameters) {
   if (const auto msg = c.arch.check(); !msg.empty()) out.push_back({"/material", "a valid architecture", msg});
   for (const auto& p : check_material_and_solver(c)) out.push_back({p.pointer, p.expected, p.found});
   if (!out.empty()) return out;
-  if (c.specimen_type == "dcb") {
-    auto ptr = [&](const std::string& f) {
-      if (f == "crack_length") return std::string(c.crack_from_ratio ? "/specimen/a_over_h" : "/specimen/crack_length");
-      return f == "architecture" ? std::string("/material") : "/specimen/" + f;
-    };
-    for (const auto& p : specimens::check_dcb(c.arch, c.dcb))
-      out.push_back({ptr(p.field), "a specimen that fits the architecture", p.message});
-    if (!out.empty() || c.solver.type != "linear") return out;
-    auto extended = c.dcb;
-    extended.crack_length += c.arch.period();
-    for (const auto& p : specimens::check_dcb(c.arch, extended))
-      if (p.field == "crack_length")
-        out.push_back({ptr(p.field), "room to extend the crack by one brick period for the energy route", p.message});
-    return out;
-  }
-  for (const auto& p : specimens::check_sent(c.arch, c.sent))
-    out.push_back({pointer_of(p.field, c.crack_from_ratio), "a specimen that fits the architecture", p.message});
-  if (c.solver.type != "linear") return out;
+  const double a = requested_crack_length(c);
+  for (const auto& p : check_specimen(c, a))
+    out.push_back({pointer_of(c, p.field), "a specimen that fits the architecture", p.message});
+  if (!out.empty() || c.solver.type != "linear") return out;
   // the crack-extension route cuts one more brick period
-  auto extended = c.sent;
-  extended.crack_length += c.arch.period();
-  if (out.empty())
-    for (const auto& p : specimens::check_sent(c.arch, extended))
-      if (p.field == "crack_length")
-        out.push_back({pointer_of(p.field, c.crack_from_ratio),
-                       "room to extend the crack by one brick period for the energy route", p.message});
+  for (const auto& p : check_specimen(c, a + c.arch.period()))
+    if (p.field == "crack_length")
+      out.push_back({pointer_of(c, p.field), "room to extend the crack by one brick period for the energy route",
+                     p.message});
   return out;
 }
 
@@ -120,102 +114,44 @@ std::vector<Column> lattice_fields(const bm::BrickLattice& lattice, const std::v
   return out;
 }
 
-namespace {
+double CaseSpecimen::reaction(const std::vector<double>& reactions) const {
+  double P = 0.0;
+  for (std::size_t i = 0; i < load.reaction_weights.size(); ++i)
+    if (load.reaction_weights[i] != 0.0) P += load.reaction_weights[i] * reactions[i];
+  return P;
+}
 
-struct DcbSolveResult {
-  specimens::DcbSpecimen specimen;
-  bm::LinearSolution solution;
-  std::vector<double> interface_energy;
-  double reaction = 0.0;
-};
+double requested_crack_length(const BrickCase& c) {
+  return c.specimen_type == "dcb" ? c.dcb.crack_length : c.sent.crack_length;
+}
 
-DcbSolveResult solve_dcb(const BrickCase& c, double crack_length, const core::Exec& exec, bool keep_fields) {
-  DcbSolveResult s;
-  auto params = c.dcb;
-  params.crack_length = crack_length;
-  s.specimen = specimens::build_dcb(c.arch, params);
-  const bm::MortarLaws<bm::LinearElasticMortar> laws{c.bed_elastic(), c.head_elastic()};
-  const bm::BrickSystem<bm::LinearElasticMortar> system(s.specimen.base.lattice, laws, c.solver.gauss_points,
-                                                         params.thickness, exec, c.brick_elasticity());
-  const std::vector<double> reference(system.num_dofs(), 0.0);
-  s.solution = bm::solve_linear(system.hessian(reference.data()), specimens::dcb_constraints(s.specimen, c.opening));
-  s.reaction = specimens::dcb_reaction(s.specimen, s.solution.reactions);
-  if (keep_fields) {
-    const auto e = system.linearized_interface_energies(s.solution.q.data());
-    s.interface_energy.assign(s.specimen.base.lattice.interfaces.size(), 0.0);
-    for (std::size_t k = 0; k < e.size(); ++k) s.interface_energy[static_cast<std::size_t>(system.lattice_interface(k))] = e[k];
+CaseSpecimen build_case_specimen(const BrickCase& c, double crack_length) {
+  CaseSpecimen s;
+  if (c.specimen_type == "dcb") {
+    auto p = c.dcb;
+    p.crack_length = crack_length;
+    const auto d = specimens::build_dcb(c.arch, p);
+    s.base = d.base;
+    s.load = specimens::dcb_load_pattern(d, c.opening);
+    s.thickness = p.thickness;
+    s.arm_height = d.arm_height;
+    s.geometry = {{"a_over_h", d.base.crack_length / d.arm_height}, {"length", p.length}, {"arm_height", d.arm_height}};
+  } else {
+    auto p = c.sent;
+    p.crack_length = crack_length;
+    s.base = specimens::build_sent(c.arch, p);
+    s.load = specimens::sent_load_pattern(s.base, c.opening);
+    s.thickness = p.thickness;
+    s.geometry = {{"a_over_w", s.base.crack_length / p.width}, {"width", p.width}, {"height", s.base.lattice.height}};
   }
   return s;
 }
 
-/// DCB along a bed joint, linear mortar: G by crack extension and by compliance (two solves, a and a plus
-/// one brick period), and by beam theory with the architecture's homogenised modulus along the rows,
-/// G_beam = 12 P^2 a^2 / (E1 B^2 h^3) (no root-rotation correction).
-CaseResult run_dcb_case(const BrickCase& c, const core::Exec& exec, bool store_fields) {
-  const DcbSolveResult s1 = solve_dcb(c, c.dcb.crack_length, exec, store_fields);
-  const DcbSolveResult s2 = solve_dcb(c, s1.specimen.base.crack_length + c.arch.period(), exec, false);
-  const double B = c.dcb.thickness, delta = c.opening, h = s1.specimen.arm_height;
-  const double a1 = s1.specimen.base.crack_length, a2 = s2.specimen.base.crack_length, da = a2 - a1;
-  if (!(da > 0.0)) throw std::runtime_error("crack extension cut no further interface");
-  const double P1 = s1.reaction, P2 = s2.reaction, C1 = delta / P1, C2 = delta / P2;
-  const double U1 = s1.solution.energy, U2 = s2.solution.energy;
-  const double G_energy = -(U2 - U1) / (B * da);
-  const double P_mid = delta / (0.5 * (C1 + C2));
-  const double G_compliance = P_mid * P_mid / (2.0 * B) * (C2 - C1) / da;
-  const double E1 = bm::homogenize(c.arch, c.bed_elastic(), c.head_elastic(), c.brick_elasticity(), 2).E1;
-  const double a_mid = a1 + 0.5 * da;
-  const double G_beam = 12.0 * P_mid * P_mid * a_mid * a_mid / (E1 * B * B * h * h * h);
-  CaseResult r;
-  r.set("crack_length", a1, "m");
-  r.set("a_over_h", a1 / h, "1");
-  r.set("crack_length_G", a_mid, "m");
-  r.set("crack_advance", da, "m");
-  r.set("length", c.dcb.length, "m");
-  r.set("arm_height", h, "m");
-  r.set("thickness", B, "m");
-  r.set("overlap", c.arch.overlap, "1");
-  r.set("opening", delta, "m");
-  r.set("reaction", P1, "N");
-  r.set("compliance", C1, "m/N");
-  r.set("strain_energy", U1, "J");
-  r.set("G_energy", G_energy, "J/m^2");
-  r.set("G_compliance", G_compliance, "J/m^2");
-  r.set("G_beam", G_beam, "J/m^2");
-  r.set("E1_effective", E1, "Pa");
-  r.set("n_bricks", static_cast<double>(s1.specimen.base.lattice.bricks.size()), "1");
-  r.set("n_interfaces", static_cast<double>(s1.specimen.base.lattice.interfaces.count_intact()), "1");
-  r.solver_stats = {{"type", "linear"},
-                    {"free_dofs", s1.solution.free_dofs},
-                    {"clapeyron_residual", std::abs(2.0 * U1 - P1 * delta) / (2.0 * U1)}};
-  r.curves = {{"load_factor", "1", {0.0, 1.0}},
-              {"load_point_displacement", "m", {0.0, delta}},
-              {"reaction", "N", {0.0, P1}},
-              {"strain_energy", "J", {0.0, U1}},
-              {"crack_length", "m", {a1, a1}}};
-  r.err = {{"crack_length", "m", {a_mid}},
-           {"G_energy", "J/m^2", {G_energy}},
-           {"G_compliance", "J/m^2", {G_compliance}},
-           {"G_beam", "J/m^2", {G_beam}}};
-  r.solves = {{"crack_length", "m", {a1, a2}}, {"reaction", "N", {P1, P2}}, {"compliance", "m/N", {C1, C2}},
-              {"strain_energy", "J", {U1, U2}}};
-  if (store_fields)
-    r.fields = lattice_fields(s1.specimen.base.lattice, s1.solution.q, {{"interface_energy", "J", s1.interface_energy}});
-  return r;
-}
-
-}  // namespace
-
 ElasticComplianceSlope elastic_compliance_slope(const BrickCase& c, const core::Exec& exec) {
-  ElasticComplianceSlope e;
-  if (c.specimen_type == "dcb") {
-    const auto s1 = solve_dcb(c, c.dcb.crack_length, exec, false);
-    const auto s2 = solve_dcb(c, s1.specimen.base.crack_length + c.arch.period(), exec, false);
-    e = {s1.specimen.base.crack_length, s2.specimen.base.crack_length, c.opening / s1.reaction, c.opening / s2.reaction};
-  } else {
-    const Solve s1 = solve(c, c.sent.crack_length, exec, false);
-    const Solve s2 = solve(c, s1.specimen.crack_length + c.arch.period(), exec, false);
-    e = {s1.specimen.crack_length, s2.specimen.crack_length, c.opening / s1.reaction, c.opening / s2.reaction};
-  }
+  const Solve s1 = solve(c, requested_crack_length(c), exec, false);
+  const Solve s2 = solve(c, s1.specimen.base.crack_length + c.arch.period(), exec, false);
+  const ElasticComplianceSlope e{s1.specimen.base.crack_length, s2.specimen.base.crack_length,
+                                 c.opening / s1.reaction, c.opening / s2.reaction};
   if (!(e.a2 > e.a1)) throw std::runtime_error("crack extension cut no further interface");
   return e;
 }
@@ -234,13 +170,12 @@ double anisotropic_g_per_k2(const BrickCase& c) {
 
 CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_fields) {
   const BrickCase c = read_brick_case(parameters);
-  if (c.specimen_type == "dcb" && c.solver.type == "linear") return run_dcb_case(c, exec, store_fields);
   if (c.solver.type != "linear") return run_ramp_case(c, exec, store_fields);
-  const Solve s1 = solve(c, c.sent.crack_length, exec, store_fields);
-  const Solve s2 = solve(c, s1.specimen.crack_length + c.arch.period(), exec, false);
+  const Solve s1 = solve(c, requested_crack_length(c), exec, store_fields);
+  const Solve s2 = solve(c, s1.specimen.base.crack_length + c.arch.period(), exec, false);
 
-  const double B = c.sent.thickness, delta = c.opening;
-  const double a1 = s1.specimen.crack_length, a2 = s2.specimen.crack_length, da = a2 - a1;
+  const double B = s1.specimen.thickness, delta = c.opening;
+  const double a1 = s1.specimen.base.crack_length, a2 = s2.specimen.base.crack_length, da = a2 - a1;
   if (!(da > 0.0)) throw std::runtime_error("crack extension cut no further interface");
   const double P1 = s1.reaction, P2 = s2.reaction;
   const double C1 = delta / P1, C2 = delta / P2;
@@ -249,14 +184,14 @@ CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_f
   const double G_energy = -(U2 - U1) / (B * da);
   const double P_mid = delta / (0.5 * (C1 + C2));
   const double G_compliance = P_mid * P_mid / (2.0 * B) * (C2 - C1) / da;
+  const double a_mid = a1 + 0.5 * da;
+  const auto& lattice = s1.specimen.base.lattice;
 
   CaseResult r;
   r.set("crack_length", a1, "m");
-  r.set("a_over_w", a1 / c.sent.width, "1");
-  r.set("crack_length_G", a1 + 0.5 * da, "m");
+  for (const auto& [name, value] : s1.specimen.geometry) r.set(name, value, name.rfind("a_over_", 0) == 0 ? "1" : "m");
+  r.set("crack_length_G", a_mid, "m");
   r.set("crack_advance", da, "m");
-  r.set("width", c.sent.width, "m");
-  r.set("height", s1.specimen.lattice.height, "m");
   r.set("thickness", B, "m");
   r.set("overlap", c.arch.overlap, "1");
   r.set("opening", delta, "m");
@@ -265,8 +200,19 @@ CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_f
   r.set("strain_energy", U1, "J");
   r.set("G_energy", G_energy, "J/m^2");
   r.set("G_compliance", G_compliance, "J/m^2");
-  r.set("n_bricks", static_cast<double>(s1.specimen.lattice.bricks.size()), "1");
-  r.set("n_interfaces", static_cast<double>(s1.specimen.lattice.interfaces.count_intact()), "1");
+  r.set("n_bricks", static_cast<double>(lattice.bricks.size()), "1");
+  r.set("n_interfaces", static_cast<double>(lattice.interfaces.count_intact()), "1");
+  r.err = {{"crack_length", "m", {a_mid}}, {"G_energy", "J/m^2", {G_energy}}, {"G_compliance", "J/m^2", {G_compliance}}};
+  if (c.specimen_type == "dcb") {
+    // Third route for the DCB: beam theory with the architecture's homogenised modulus along the rows,
+    // G_beam = 12 P^2 a^2 / (E1 B^2 h^3) (no root-rotation correction).
+    const double E1 = bm::homogenize(c.arch, c.bed_elastic(), c.head_elastic(), c.brick_elasticity(), 2).E1;
+    const double h = s1.specimen.arm_height;
+    const double G_beam = 12.0 * P_mid * P_mid * a_mid * a_mid / (E1 * B * B * h * h * h);
+    r.set("G_beam", G_beam, "J/m^2");
+    r.set("E1_effective", E1, "Pa");
+    r.err.push_back({"G_beam", "J/m^2", {G_beam}});
+  }
   // Clapeyron: for a linear solve 2U = P delta; its residual checks reactions against energy.
   r.solver_stats = {{"type", "linear"},
                     {"free_dofs", s1.solution.free_dofs},
@@ -278,13 +224,12 @@ CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_f
               {"reaction", "N", {0.0, P1}},
               {"strain_energy", "J", {0.0, U1}},
               {"crack_length", "m", {a1, a1}}};
-  r.err = {{"crack_length", "m", {a1 + 0.5 * da}}, {"G_energy", "J/m^2", {G_energy}}, {"G_compliance", "J/m^2", {G_compliance}}};
   r.solves = {{"crack_length", "m", {a1, a2}},
               {"reaction", "N", {P1, P2}},
               {"compliance", "m/N", {C1, C2}},
               {"strain_energy", "J", {U1, U2}}};
   if (store_fields)
-    r.fields = lattice_fields(s1.specimen.lattice, s1.solution.q, {{"interface_energy", "J", s1.interface_energy}});
+    r.fields = lattice_fields(lattice, s1.solution.q, {{"interface_energy", "J", s1.interface_energy}});
   return r;
 }
 

@@ -7,6 +7,7 @@
 
 #include "brick_case.hpp"
 #include "case_result.hpp"
+#include "brick_mortar/load_pattern.hpp"
 #include "core/exec.hpp"
 
 namespace toughness::studies {
@@ -42,6 +43,26 @@ ElasticComplianceSlope elastic_compliance_slope(const BrickCase& c, const core::
 /// Energy release rate per unit K_I^2 of the architecture as a homogeneous anisotropic solid with the crack
 /// along the brick rows (Sih-Paris-Irwin): K_init = sqrt(G_init / this).
 double anisotropic_g_per_k2(const BrickCase& c);
+
+/// The case's specimen, whatever its type: lattice and crack, the load points as a load pattern (its
+/// values at lambda = 1 are the constraints at the case's opening, its reaction weights read P), and the
+/// geometry columns of the summary. Adding a specimen type means adding it here.
+struct CaseSpecimen {
+  specimens::BrickSpecimen base;
+  brick_mortar::LoadPattern load;
+  double thickness = 1.0;
+  double arm_height = 0.0;  ///< DCB only
+  std::vector<std::pair<std::string, double>> geometry;  ///< summary columns (SI), e.g. a_over_w, width, height
+
+  brick_mortar::Constraints constraints() const { return {load.dofs, load.unit_values}; }
+  /// P from the reactions of a solution of constraints(), in the same order.
+  double reaction(const std::vector<double>& reactions) const;
+};
+
+/// The crack length the case asks for.
+double requested_crack_length(const BrickCase& c);
+/// Builds the case's specimen with its crack cut to `crack_length` (throws on unusable parameters).
+CaseSpecimen build_case_specimen(const BrickCase& c, double crack_length);
 
 /// The load-ramp route of run_case.
 CaseResult run_ramp_case(const BrickCase& c, const core::Exec& exec, bool store_fields);

@@ -36,20 +36,10 @@ bm::RampOptions ramp_options(const BrickCase& c) {
 
 template <class Law>
 CaseResult ramp_with(const BrickCase& c, const bm::MortarLaws<Law>& laws, const core::Exec& exec, bool store_fields) {
-  const bool dcb = c.specimen_type == "dcb";
-  specimens::BrickSpecimen specimen;
-  bm::LoadPattern load;
-  double arm_height = 0.0;
-  if (dcb) {
-    const auto d = specimens::build_dcb(c.arch, c.dcb);
-    specimen = d.base;
-    arm_height = d.arm_height;
-    load = specimens::dcb_load_pattern(d, c.opening);
-  } else {
-    specimen = specimens::build_sent(c.arch, c.sent);
-    load = specimens::sent_load_pattern(specimen, c.opening);
-  }
-  const double B = dcb ? c.dcb.thickness : c.sent.thickness;
+  const CaseSpecimen cs = build_case_specimen(c, requested_crack_length(c));
+  const specimens::BrickSpecimen& specimen = cs.base;
+  const bm::LoadPattern& load = cs.load;
+  const double B = cs.thickness;
   bm::BrickSystem<Law> sys(specimen.lattice, laws, c.solver.gauss_points, B, exec, c.brick_elasticity());
   const auto opt = ramp_options(c);
   const bm::RampResult R = bm::run_load_ramp(sys, load, opt);
@@ -59,15 +49,7 @@ CaseResult ramp_with(const BrickCase& c, const bm::MortarLaws<Law>& laws, const 
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const auto& peak = R.steps[static_cast<std::size_t>(R.peak_step)];
   r.set("crack_length", specimen.crack_length, "m");
-  if (dcb) {
-    r.set("a_over_h", specimen.crack_length / arm_height, "1");
-    r.set("length", c.dcb.length, "m");
-    r.set("arm_height", arm_height, "m");
-  } else {
-    r.set("a_over_w", specimen.crack_length / c.sent.width, "1");
-    r.set("width", c.sent.width, "m");
-    r.set("height", specimen.lattice.height, "m");
-  }
+  for (const auto& [name, value] : cs.geometry) r.set(name, value, name.rfind("a_over_", 0) == 0 ? "1" : "m");
   r.set("thickness", B, "m");
   r.set("overlap", c.arch.overlap, "1");
   r.set("opening", c.opening, "m");

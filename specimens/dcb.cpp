@@ -25,11 +25,7 @@ std::vector<SpecimenProblem> check_dcb(const brick_mortar::Architecture& arch, c
 }
 
 DcbSpecimen build_dcb(const brick_mortar::Architecture& arch, const DcbParameters& p) {
-  if (const auto problems = check_dcb(arch, p); !problems.empty()) {
-    std::string all;
-    for (const auto& x : problems) all += (all.empty() ? "" : "; ") + x.message;
-    throw std::invalid_argument("DCB specimen: " + all);
-  }
+  throw_if_problems("DCB specimen", check_dcb(arch, p));
   const int arm_rows = static_cast<int>(std::floor((p.arm_height + 0.5 * arch.bed_thickness) / arch.row_pitch() * (1 + 1e-12)));
   DcbSpecimen s;
   s.base.thickness = p.thickness;

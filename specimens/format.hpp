@@ -1,7 +1,9 @@
 #pragma once
 // Numbers in specimen error messages: six significant digits.
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace toughness::specimens {
 
@@ -10,6 +12,15 @@ inline std::string fmt(double v) {
   os.precision(6);
   os << v;
   return os.str();
+}
+
+/// Throws std::invalid_argument "<what>: problem; problem; ..." when there are problems.
+template <class Problems>
+void throw_if_problems(const std::string& what, const Problems& problems) {
+  if (problems.empty()) return;
+  std::string all;
+  for (const auto& x : problems) all += (all.empty() ? "" : "; ") + x.message;
+  throw std::invalid_argument(what + ": " + all);
 }
 
 }  // namespace toughness::specimens

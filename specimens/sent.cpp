@@ -36,11 +36,7 @@ std::vector<SpecimenProblem> check_sent(const brick_mortar::Architecture& arch, 
 
 BrickSpecimen build_sent(const brick_mortar::Architecture& arch, const SentParameters& p) {
   // parameters
-  if (const auto problems = check_sent(arch, p); !problems.empty()) {
-    std::string all;
-    for (const auto& x : problems) all += (all.empty() ? "" : "; ") + x.message;
-    throw std::invalid_argument("SENT specimen: " + all);
-  }
+  throw_if_problems("SENT specimen", check_sent(arch, p));
   // outline and lattice
   BrickSpecimen s;
   s.thickness = p.thickness;

@@ -225,8 +225,14 @@ double family_volume(const PdModel& m, std::size_t i, bool intact_only) {
 std::vector<double> damage(const PdModel& m) {
   std::vector<double> phi(m.size(), 0.0);
   for (std::size_t i = 0; i < m.size(); ++i) {
-    const double all = family_volume(m, i, false);
-    phi[i] = all > 0.0 ? 1.0 - family_volume(m, i, true) / all : 0.0;
+    double all = 0.0, intact = 0.0;  // one pass over the row for both volumes
+    for (auto k = m.row[i]; k < m.row[i + 1]; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      const double v = m.stencil[m.bond[kk]].beta * m.volume[static_cast<std::size_t>(m.neighbor[kk])];
+      all += v;
+      if (!m.broken[kk]) intact += v;
+    }
+    phi[i] = all > 0.0 ? 1.0 - intact / all : 0.0;
   }
   return phi;
 }

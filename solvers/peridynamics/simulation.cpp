@@ -147,16 +147,19 @@ History Simulation::run_verlet(const core::Exec& exec, const VerletOptions& opt,
   const std::size_t every = std::max<std::size_t>(1, opt.output_every);
   History h;
   Field3 a(n);
-  // a = (f + b) / rho on free components, 0 on prescribed ones.
+  // a = (f + b) / rho on free components, 0 on prescribed ones. The body force density is constant in
+  // time: assembled once.
+  Field3 body(n);
+  add_body_force(body, 1.0);
   auto accelerations = [&]() {
-    for (int c = 0; c < 3; ++c) a[c] = f[c];
-    add_body_force(a, 1.0);
     const double inv_rho = 1.0 / rho_;
     for (int c = 0; c < 3; ++c) {
       double* A = a[c].data();
+      const double* F = f[c].data();
+      const double* b = body[c].data();
       const std::uint8_t* fixed = constrained_.data();
       core::forall(exec, n, [=](std::size_t i) {
-        A[i] = fixed[3 * i + static_cast<std::size_t>(c)] ? 0.0 : A[i] * inv_rho;
+        A[i] = fixed[3 * i + static_cast<std::size_t>(c)] ? 0.0 : (F[i] + b[i]) * inv_rho;
       });
     }
   };

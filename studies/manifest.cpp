@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "fracture.hpp"
+#include "json_values.hpp"
 #include "units.hpp"
 
 namespace toughness::studies {
@@ -223,27 +224,8 @@ const std::vector<std::string>& top_keys() {
 
 // ----------------------------------------------------------------------------------------- validation
 
-std::string escape_key(const std::string& k) {
-  std::string o;
-  for (char c : k) {
-    if (c == '~') o += "~0";
-    else if (c == '/') o += "~1";
-    else o += c;
-  }
-  return o;
-}
-
-std::string show(const json& v) {
-  std::string s;
-  if (v.is_string()) s = "string \"" + v.get<std::string>() + "\"";
-  else if (v.is_object()) s = "object " + v.dump();
-  else if (v.is_array()) s = "array " + v.dump();
-  else if (v.is_boolean()) s = "boolean " + v.dump();
-  else if (v.is_null()) s = "null";
-  else s = v.dump();
-  if (s.size() > 80) s = s.substr(0, 77) + "...";
-  return s;
-}
+std::string escape_key(const std::string& k) { return escape_pointer_key(k); }
+std::string show(const json& v) { return show_json(v); }
 
 /// v with `digits` significant digits (%g style): 12 for messages and labels, 15 to canonicalise units.
 std::string number_text(double v, int digits = 12) {
@@ -313,43 +295,11 @@ class Validator {
         return v;
       default: break;
     }
-    double x = 0.0;
-    if (v.is_number()) {
-      x = v.get<double>();
-    } else if (v.is_object() && f.dim != Dimension::dimensionless && (v.contains("value") || v.contains("unit"))) {
-      bool ok = true;
-      for (const auto& [k, _] : v.items())
-        if (k != "value" && k != "unit") {
-          error(ptr + "/" + escape_key(k), "only the keys \"value\" and \"unit\" in a quantity", "key \"" + k + "\"");
-          ok = false;
-        }
-      if (!v.contains("value") || !v["value"].is_number()) {
-        error(ptr + "/value", "a number", v.contains("value") ? show(v["value"]) : "nothing");
-        ok = false;
-      }
-      if (!v.contains("unit") || !v["unit"].is_string()) {
-        error(ptr + "/unit", "a unit of " + dimension_phrase(f.dim).substr(2), v.contains("unit") ? show(v["unit"]) : "nothing");
-        ok = false;
-      }
-      if (!ok) return nullptr;
-      const auto unit = v["unit"].get<std::string>();
-      const auto factor = unit_factor(f.dim, unit);
-      if (!factor) {
-        std::string list;
-        for (const auto& u : known_units(f.dim)) list += (list.empty() ? "" : ", ") + u;
-        return error(ptr + "/unit", "a unit of " + dimension_phrase(f.dim).substr(2) + " (" + list + ")", show(v["unit"])),
-               json(nullptr);
-      }
-      // Rounded to 15 significant digits so that one quantity written in different units (60 um, 0.06 mm)
-      // resolves to the same double, and so to the same case id.
-      x = std::strtod(number_text(v["value"].get<double>() * *factor, 15).c_str(), nullptr);
-    } else {
-      const std::string what = f.dim == Dimension::dimensionless
-                                   ? (f.kind == Kind::integer ? "an integer" : "a number")
-                                   : dimension_phrase(f.dim) + " (a number in " + si_unit(f.dim) +
-                                         " or {\"value\": x, \"unit\": \"...\"})";
-      return error(ptr, what, show(v)), json(nullptr);
-    }
+    const auto q = quantity_to_si(v, f.dim, ptr,
+                                  [this](const std::string& p, const std::string& e, const std::string& fd) { error(p, e, fd); },
+                                  f.kind == Kind::integer);
+    if (!q) return nullptr;
+    const double x = *q;
     if (!std::isfinite(x)) return error(ptr, "a finite number", show(v)), json(nullptr);
     if (f.kind == Kind::integer && std::floor(x) != x) return error(ptr, "an integer", show(v)), json(nullptr);
     const bool below = f.lo_open ? !(x > f.lo) : !(x >= f.lo);

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "diagnostics.hpp"
+#include "json_values.hpp"
 #include "manifest.hpp"
 #include "units.hpp"
 
@@ -20,10 +21,7 @@ const PdRegion* PdInput::region(const std::string& n) const {
 
 namespace {
 
-std::string show(const json& v) {
-  std::string s = v.dump();
-  return s.size() > 60 ? s.substr(0, 57) + "..." : s;
-}
+std::string show(const json& v) { return show_json(v); }
 
 /// Reads values out of a JSON document, collecting every problem with its JSON pointer.
 class Reader {
@@ -72,22 +70,11 @@ class Reader {
       return std::nullopt;
     }
     const json& v = obj[key];
-    double x = 0.0;
-    if (v.is_number()) {
-      x = v.get<double>();
-    } else if (v.is_object() && v.contains("value") && v["value"].is_number() && v.contains("unit") && v["unit"].is_string()) {
-      const auto f = unit_factor(dim, v["unit"].get<std::string>());
-      if (!f) {
-        std::string list;
-        for (const auto& u : known_units(dim)) list += (list.empty() ? "" : ", ") + u;
-        error(p + "/unit", "a unit of " + dimension_phrase(dim) + " (" + list + ")", show(v["unit"]));
-        return std::nullopt;
-      }
-      x = v["value"].get<double>() * *f;
-    } else {
-      error(p, "a number" + (dim == Dimension::dimensionless ? std::string() : " or {\"value\", \"unit\"}"), show(v));
-      return std::nullopt;
-    }
+    const auto q = quantity_to_si(v, dim, p, [this](const std::string& pp, const std::string& e, const std::string& f) {
+      error(pp, e, f);
+    });
+    if (!q) return std::nullopt;
+    const double x = *q;
     if (!std::isfinite(x) || (lo_open ? !(x > lo) : !(x >= lo)) || !(x <= hi)) {
       std::ostringstream e;
       e << "a number " << (lo_open ? "> " : ">= ") << lo;

@@ -1,0 +1,30 @@
+#pragma once
+// Reading values out of input JSON, shared by the manifest validator and the `toughness pd` reader: how a
+// value is shown in a message, JSON-pointer key escaping, and physical quantities in SI.
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "units.hpp"
+
+namespace toughness::studies {
+
+/// A value as an error message shows it ("string \"abc\"", "object {...}", a number), at most 80 chars.
+std::string show_json(const nlohmann::json& v);
+
+/// A key escaped for a JSON pointer (~ -> ~0, / -> ~1).
+std::string escape_pointer_key(const std::string& k);
+
+/// Receives one problem: (JSON pointer, what was expected, what was found).
+using ErrorSink = std::function<void(const std::string&, const std::string&, const std::string&)>;
+
+/// A quantity at `ptr` in SI: a bare number (SI already) or, for dimensions with units, {"value": x,
+/// "unit": "..."}, rounded to 15 significant digits so that one quantity written in different units
+/// (60 um, 0.06 mm) gives one double. Reports every problem to `error` and returns nullopt. Range checks
+/// are the caller's.
+std::optional<double> quantity_to_si(const nlohmann::json& v, Dimension dim, const std::string& ptr,
+                                     const ErrorSink& error, bool integer = false);
+
+}  // namespace toughness::studies

@@ -223,7 +223,8 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
     in.grid.lo = lo;
     in.grid.hi = hi;
     if (d == 2) in.grid.hi[2] = 1.0;
-    in.grid.dx = r.number(*g, "/grid", "dx", true, Dimension::length, 0.0, true).value_or(1.0);
+    const auto dx = r.number(*g, "/grid", "dx", true, Dimension::length, 0.0, true);
+    in.grid.dx = dx.value_or(1.0);
     in.grid.horizon_factor = r.number(*g, "/grid", "horizon_factor", false, Dimension::dimensionless, 1.0, false).value_or(3.0);
     if (d == 2)
       in.grid.thickness = r.number(*g, "/grid", "thickness", true, Dimension::length, 0.0, true).value_or(1.0);
@@ -234,12 +235,12 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
                                             : (pv == "none" ? pd::PartialVolume::none : pd::PartialVolume::lammps);
     in.surface_correction = r.flag(*g, "/grid", "surface_correction", false);
     in.remove = string_list(r, *g, "/grid", "remove");
-    if (lo_ok && hi_ok && in.grid.dx > 0.0)
+    if (lo_ok && hi_ok && dx)  // a bad dx is reported once, not again as every side's misfit
       for (int k = 0; k < d; ++k) {
         const double cells = (hi[k] - lo[k]) / in.grid.dx;
         if (cells > 0 && std::abs(cells - std::round(cells)) > 1e-6 * std::max(1.0, cells))
           r.error("/grid/hi/" + std::to_string(k), "a box side that is a whole number of dx",
-                  std::to_string(hi[k] - lo[k]) + " m = " + std::to_string(cells) + " dx");
+                  json(hi[k] - lo[k]).dump() + " m = " + json(cells).dump() + " dx");
       }
   }
 

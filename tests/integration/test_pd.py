@@ -173,3 +173,12 @@ def test_report_of_a_pd_run_draws_energies_reactions_crack_and_maps(tmp_path):
         assert (rep / f"{stem}.pdf").exists()
     page = (rep / "index.html").read_text()
     assert "Peridynamic simulation plate-tension" in page and "broken_bonds" in page
+
+
+def test_a_bad_dx_is_one_error_not_a_cascade(tmp_path):
+    d = small_plate()
+    d["grid"]["dx"] = {"value": 0.25, "unit": "mmm"}
+    p = run("pd", str(write(tmp_path, d)), "-o", str(tmp_path / "x.h5"), "--json")
+    assert p.returncode == 2
+    errs = json.loads(p.stdout)["errors"]
+    assert [e["pointer"] for e in errs] == ["/grid/dx/unit"], errs

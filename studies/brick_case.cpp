@@ -1,6 +1,7 @@
 #include "brick_case.hpp"
 
 #include <sstream>
+#include <stdexcept>
 
 #include "brick_mortar/laws/bilinear_cohesive.hpp"
 #include "brick_mortar/laws/epp_shear.hpp"
@@ -50,12 +51,20 @@ BrickCase read_brick_case(const json& p) {
         c.crack_from_ratio ? s.at("a_over_h").get<double>() * c.dcb.arm_height : s.at("crack_length").get<double>();
     c.sent.thickness = c.dcb.thickness;
   } else {
-    c.sent.width = s.at("width").get<double>();
-    c.sent.height = s.at("height").get<double>();
-    c.sent.thickness = s.value("thickness", 1.0);
+    auto& st = c.standard;
+    if (!specimens::parse_standard_type(c.specimen_type, st.type))
+      throw std::invalid_argument("unknown specimen type " + c.specimen_type);
+    st.width = s.at("width").get<double>();
+    st.height = st.type == specimens::StandardType::senb ? s.value("length", 0.0) : s.value("height", 0.0);
+    st.span = s.value("span", 0.0);
+    st.thickness = s.value("thickness", 1.0);
+    st.orientation = s.value("orientation", 0.0);
+    st.phase_angle = s.value("phase_angle", 0.0);
+    c.stress_intensity = s.value("stress_intensity", 1e6);
     c.crack_from_ratio = s.contains("a_over_w");
-    c.sent.crack_length =
-        c.crack_from_ratio ? s.at("a_over_w").get<double>() * c.sent.width : s.at("crack_length").get<double>();
+    st.crack_length = c.crack_from_ratio ? s.at("a_over_w").get<double>() * st.width : s.value("crack_length", 0.0);
+    if (st.type == specimens::StandardType::kfield && !(st.crack_length > 0.0)) st.crack_length = 0.5 * st.width;
+    c.sent = {st.width, st.height, st.thickness, st.crack_length};
   }
   c.opening = p.at("loading").at("opening").get<double>();
   const json& v = p.at("solver");
@@ -88,6 +97,9 @@ std::vector<FieldProblem> check_material_and_solver(const BrickCase& c) {
     need(c.law.shear_yield_stress, "shear_yield_stress", "shear yield stress");
     need(c.law.failure_strain, "failure_strain", "failure strain");
   }
+  if (c.law.brittle() && c.solver.type != "linear")
+    out.push_back({"/solver/type", "\"linear\" for a linear mortar with a strength (elastic-brittle onset); use a bilinear or exponential law for a load ramp",
+                   "\"" + c.solver.type + "\""});
   if (c.law.type != "linear" && c.solver.type == "linear")
     out.push_back({"/solver/type", "newton, fire or monte_carlo for a " + c.law.type + " mortar (a failing law is nonlinear)",
                    "\"linear\""});

@@ -10,6 +10,7 @@
 #include "brick_mortar/laws/linear_elastic.hpp"
 #include "specimens/dcb.hpp"
 #include "specimens/sent.hpp"
+#include "specimens/standard.hpp"
 
 namespace toughness::studies {
 
@@ -17,6 +18,9 @@ struct LawSpec {
   std::string type = "linear";  ///< linear, bilinear, exponential, epp_shear
   double strength = 0.0, work_of_fracture = 0.0, shear_yield_stress = 0.0, failure_strain = 0.0;
   double tensile_strength = 0.0;  ///< 0: none
+  /// The linear law's strength [Pa], 0: none. With it the linear route finds the elastic-brittle onset:
+  /// the load at which the effective separation of a mortar Gauss point near the tip reaches sigma_c / k_n.
+  bool brittle() const { return type == "linear" && strength > 0.0; }
 };
 
 struct SolverSpec {
@@ -33,11 +37,19 @@ struct BrickCase {
   double brick_E = 0.0, brick_nu = 0.25;
   bool plane_strain = true;
   LawSpec law;
-  std::string specimen_type = "sent";  ///< "sent" or "dcb"
-  specimens::SentParameters sent;
+  std::string specimen_type = "sent";  ///< sent, senb, ct, centre_crack, kfield or dcb
+  specimens::SentParameters sent;     ///< SENT along a bed joint (orientation 0): the classic row-aligned builder
+  specimens::StandardParameters standard;  ///< every type but dcb (specimens/standard.hpp)
   specimens::DcbParameters dcb;
-  bool crack_from_ratio = false;  ///< the crack was given as a_over_w (SENT) or a_over_h (DCB)
+  bool crack_from_ratio = false;  ///< the crack was given as a_over_w or a_over_h (DCB)
   double opening = 0.0;
+  double stress_intensity = 0.0;  ///< K-field: the imposed K [Pa sqrt(m)]
+
+  /// SENT at orientation 0 keeps whole brick rows with the crack on the middle bed joint (sent.hpp);
+  /// the other standard specimens and oriented SENTs use the oriented lattice (standard.hpp).
+  bool uses_standard_builder() const {
+    return specimen_type != "dcb" && !(specimen_type == "sent" && standard.orientation == 0.0);
+  }
   SolverSpec solver;
 
   brick_mortar::LinearElasticMortar bed_elastic() const {

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "brick_mortar/assembly.hpp"
@@ -27,9 +28,55 @@ struct Solve {
   CaseSpecimen specimen;
   bm::LinearSolution solution;
   std::vector<double> interface_energy;  ///< per lattice interface (0 where cut)
+  std::vector<double> onset_ratio;       ///< per lattice interface: largest d_eff / d_0 over its Gauss points
+  double onset = 0.0;                    ///< largest onset ratio of the mortar near the tip(s)
+  int onset_interface = -1;              ///< lattice index of that interface
+  double onset_radius = 0.0;             ///< the candidates' distance from a tip
   double reaction = 0.0;
   double seconds = 0.0;
 };
+
+/// Elastic-brittle onset (PHYSICS.md section 4, initiation): with the strength sigma_c a mortar Gauss point
+/// starts to fail when its effective separation sqrt(<dn>^2 + (k_t / k_n) dt^2) reaches d_0 = sigma_c / k_n
+/// (the onset of the bilinear law). In a linear solve every separation scales with the load, so the
+/// onset load factor is 1 / (largest d_eff / d_0). Candidates are the mortar interfaces within half the
+/// distance from a crack tip to the nearest loaded particle: rollers, pins and grips concentrate stress
+/// that a real test spreads over a contact, and initiation is asked for ahead of the pre-crack.
+void brittle_onset(const BrickCase& c, const bm::BrickSystem<bm::LinearElasticMortar>& sys, Solve& s) {
+  const auto& lattice = s.specimen.base.lattice;
+  const auto& B = lattice.bricks;
+  const auto& F = lattice.interfaces;
+  double near = 1e300;
+  for (int dof : s.specimen.load.dofs) {
+    const auto i = static_cast<std::size_t>(dof / 3);
+    for (const auto& t : s.specimen.tips) near = std::min(near, std::hypot(B.cx[i] - t[0], B.cy[i] - t[1]));
+  }
+  s.onset_radius = 0.5 * near;
+  s.onset_ratio.assign(F.size(), 0.0);
+  const core::GaussRule rule = core::gauss_legendre(sys.gauss_points());
+  const double* q = s.solution.q.data();
+  for (std::size_t k = 0; k < sys.num_interfaces(); ++k) {
+    if (sys.kind(k) == bm::JointKind::link) continue;
+    const auto li = static_cast<std::size_t>(sys.lattice_interface(k));
+    const auto& law = sys.laws().of(F.law[li]);
+    const double d0 = c.law.strength / law.k_n, beta2 = law.k_t / law.k_n;
+    double dn[core::kMaxGaussPoints], dt[core::kMaxGaussPoints];
+    bm::interface_gaps(sys.geometry(k), rule, q + 3 * sys.brick_a(k), q + 3 * sys.brick_b(k), dn, dt);
+    double r = 0.0;
+    for (int g = 0; g < rule.n; ++g) {
+      const double p = dn[g] > 0.0 ? dn[g] : 0.0;
+      r = std::max(r, std::sqrt(p * p + beta2 * dt[g] * dt[g]) / d0);
+    }
+    s.onset_ratio[li] = r;
+    const double xm = 0.5 * (F.x0[li] + F.x1[li]), ym = 0.5 * (F.y0[li] + F.y1[li]);
+    bool candidate = false;
+    for (const auto& t : s.specimen.tips) candidate = candidate || std::hypot(xm - t[0], ym - t[1]) <= s.onset_radius;
+    if (candidate && r > s.onset) {
+      s.onset = r;
+      s.onset_interface = static_cast<int>(li);
+    }
+  }
+}
 
 Solve solve(const BrickCase& c, double crack_length, const core::Exec& exec, bool keep_fields) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -47,6 +94,7 @@ Solve solve(const BrickCase& c, double crack_length, const core::Exec& exec, boo
     s.interface_energy.assign(lattice.interfaces.size(), 0.0);
     for (std::size_t k = 0; k < e.size(); ++k) s.interface_energy[static_cast<std::size_t>(system.lattice_interface(k))] = e[k];
   }
+  if (c.law.brittle()) brittle_onset(c, system, s);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }
@@ -56,6 +104,8 @@ std::string pointer_of(const BrickCase& c, const std::string& field) {
     return !c.crack_from_ratio ? "/specimen/crack_length"
                                : (c.specimen_type == "dcb" ? "/specimen/a_over_h" : "/specimen/a_over_w");
   if (field == "architecture") return "/material";
+  if (field == "height" && c.specimen_type == "senb") return "/specimen/length";
+  if (field == "height" && c.specimen_type == "kfield") return "/specimen/width";
   return "/specimen/" + field;
 }
 
@@ -65,6 +115,11 @@ std::vector<specimens::SpecimenProblem> check_specimen(const BrickCase& c, doubl
     auto p = c.dcb;
     p.crack_length = crack_length;
     return specimens::check_dcb(c.arch, p);
+  }
+  if (c.uses_standard_builder()) {
+    auto p = c.standard;
+    p.crack_length = crack_length;
+    return specimens::check_standard(c.arch, p);
   }
   auto p = c.sent;
   p.crack_length = crack_length;
@@ -122,8 +177,29 @@ double CaseSpecimen::reaction(const std::vector<double>& reactions) const {
 }
 
 double requested_crack_length(const BrickCase& c) {
-  return c.specimen_type == "dcb" ? c.dcb.crack_length : c.sent.crack_length;
+  return c.specimen_type == "dcb" ? c.dcb.crack_length : c.standard.crack_length;
 }
+
+namespace {
+
+/// The ends of the cut: the removed interfaces' mid-plane end points with the largest x (and, for a crack
+/// that does not start at an edge, the smallest).
+std::vector<std::array<double, 2>> crack_tips(const bm::BrickLattice& lattice, bool two) {
+  const auto& F = lattice.interfaces;
+  std::array<double, 2> hi{-1e300, 0.0}, lo{1e300, 0.0};
+  for (std::size_t k = 0; k < F.size(); ++k) {
+    if (F.intact[k] || F.kind[k] == bm::JointKind::link) continue;
+    for (const auto& [x, y] : {std::pair{F.x0[k], F.y0[k]}, std::pair{F.x1[k], F.y1[k]}}) {
+      if (x > hi[0]) hi = {x, y};
+      if (x < lo[0]) lo = {x, y};
+    }
+  }
+  if (hi[0] < -1e299) return {};
+  if (two) return {lo, hi};
+  return {hi};
+}
+
+}  // namespace
 
 CaseSpecimen build_case_specimen(const BrickCase& c, double crack_length) {
   CaseSpecimen s;
@@ -136,6 +212,24 @@ CaseSpecimen build_case_specimen(const BrickCase& c, double crack_length) {
     s.thickness = p.thickness;
     s.arm_height = d.arm_height;
     s.geometry = {{"a_over_h", d.base.crack_length / d.arm_height}, {"length", p.length}, {"arm_height", d.arm_height}};
+  } else if (c.uses_standard_builder()) {
+    auto p = c.standard;
+    p.crack_length = crack_length;
+    const auto st = specimens::build_standard(c.arch, p);
+    s.base = st.base;
+    specimens::StandardLoad load;
+    load.opening = c.opening;
+    if (p.type == specimens::StandardType::kfield) {
+      load.stress_intensity = c.stress_intensity;
+      load.compliance = specimen_compliance(c);
+      s.applied_k = c.stress_intensity;
+    }
+    // the K field stays centred on the requested tip when the crack is extended for the energy route
+    s.load = specimens::standard_load_pattern(st, c.standard, load);
+    s.thickness = p.thickness;
+    s.handbook_k_per_load = specimens::handbook_k_per_load(st, p, s.base.crack_length);
+    s.geometry = {{"a_over_w", s.base.crack_length / p.width}, {"width", p.width}, {"height", st.outline_height}};
+    if (p.type == specimens::StandardType::senb) s.geometry.push_back({"span", st.span});
   } else {
     auto p = c.sent;
     p.crack_length = crack_length;
@@ -144,19 +238,21 @@ CaseSpecimen build_case_specimen(const BrickCase& c, double crack_length) {
     s.thickness = p.thickness;
     s.geometry = {{"a_over_w", s.base.crack_length / p.width}, {"width", p.width}, {"height", s.base.lattice.height}};
   }
+  s.tips = crack_tips(s.base.lattice, c.specimen_type == "centre_crack");
   return s;
 }
 
 ElasticComplianceSlope elastic_compliance_slope(const BrickCase& c, const core::Exec& exec) {
   const Solve s1 = solve(c, requested_crack_length(c), exec, false);
   const Solve s2 = solve(c, s1.specimen.base.crack_length + c.arch.period(), exec, false);
-  const ElasticComplianceSlope e{s1.specimen.base.crack_length, s2.specimen.base.crack_length,
-                                 c.opening / s1.reaction, c.opening / s2.reaction};
+  const double delta = s1.specimen.load.unit_displacement;
+  const ElasticComplianceSlope e{s1.specimen.base.crack_length, s2.specimen.base.crack_length, delta / s1.reaction,
+                                 delta / s2.reaction};
   if (!(e.a2 > e.a1)) throw std::runtime_error("crack extension cut no further interface");
   return e;
 }
 
-double anisotropic_g_per_k2(const BrickCase& c) {
+specimens::PlaneCompliance specimen_compliance(const BrickCase& c) {
   const bm::Homogenized h = bm::homogenize(c.arch, c.bed_elastic(), c.head_elastic(), c.brick_elasticity(), 2);
   specimens::PlaneCompliance S;
   S.a11 = h.a11;
@@ -165,7 +261,14 @@ double anisotropic_g_per_k2(const BrickCase& c) {
   S.a66 = h.a66;
   S.a16 = h.a16;
   S.a26 = h.a26;
-  return specimens::energy_release_rate_anisotropic(S, 1.0, 0.0);
+  // the lattice axes are the specimen axes turned by +orientation: the specimen axes are the lattice
+  // axes turned by -orientation
+  const double angle = c.specimen_type == "dcb" ? 0.0 : c.standard.orientation;
+  return angle == 0.0 ? S : S.rotated(-angle);
+}
+
+double anisotropic_g_per_k2(const BrickCase& c) {
+  return specimens::energy_release_rate_anisotropic(specimen_compliance(c), 1.0, 0.0);
 }
 
 CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_fields) {
@@ -174,7 +277,8 @@ CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_f
   const Solve s1 = solve(c, requested_crack_length(c), exec, store_fields);
   const Solve s2 = solve(c, s1.specimen.base.crack_length + c.arch.period(), exec, false);
 
-  const double B = s1.specimen.thickness, delta = c.opening;
+  // the load-point displacement at lambda = 1 (the opening; for the K-field the largest ring displacement)
+  const double B = s1.specimen.thickness, delta = s1.specimen.load.unit_displacement;
   const double a1 = s1.specimen.base.crack_length, a2 = s2.specimen.base.crack_length, da = a2 - a1;
   if (!(da > 0.0)) throw std::runtime_error("crack extension cut no further interface");
   const double P1 = s1.reaction, P2 = s2.reaction;
@@ -213,11 +317,57 @@ CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_f
     r.set("E1_effective", E1, "Pa");
     r.err.push_back({"G_beam", "J/m^2", {G_beam}});
   }
+  // The macroscopic anisotropic solid: the handbook K of the specimen at (a_mid, P_mid), or the imposed K
+  // of the K-field, and Sih-Paris-Irwin with the homogenised compliance in the specimen axes.
+  const specimens::PlaneCompliance S = specimen_compliance(c);
+  const bool kfield = c.specimen_type == "kfield";
+  double KI = std::numeric_limits<double>::quiet_NaN(), KII = 0.0;
+  if (kfield) {
+    KI = s1.specimen.applied_k * std::cos(c.standard.phase_angle);
+    KII = s1.specimen.applied_k * std::sin(c.standard.phase_angle);
+  } else if (c.uses_standard_builder() || c.specimen_type == "sent") {
+    auto p = c.standard;
+    p.crack_length = a_mid;
+    specimens::StandardSpecimen shape;
+    shape.type = p.type;
+    shape.span = p.type == specimens::StandardType::senb ? (p.span > 0.0 ? p.span : 4.0 * p.width) : 0.0;
+    KI = P_mid * specimens::handbook_k_per_load(shape, p, a_mid);
+  }
+  if (std::isfinite(KI)) {
+    const double G_aniso = specimens::energy_release_rate_anisotropic(S, KI, KII);
+    r.set("K_applied", KI, "Pa m^0.5");
+    r.set("G_anisotropic", G_aniso, "J/m^2");
+    r.err.push_back({"G_anisotropic", "J/m^2", {G_aniso}});
+  }
+  r.set("orientation", c.specimen_type == "dcb" ? 0.0 : c.standard.orientation * 180.0 / M_PI, "deg");
+  if (c.law.brittle()) {
+    if (!(s1.onset > 0.0)) throw std::runtime_error("no mortar interface near the crack tip is loaded (elastic-brittle onset)");
+    // every separation, P and sqrt(G) scale with the load factor
+    const double lambda = 1.0 / s1.onset;
+    const double G_init = lambda * lambda * G_energy;
+    const auto li = static_cast<std::size_t>(s1.onset_interface);
+    const auto& F = lattice.interfaces;
+    r.set("lambda_init", lambda, "1");
+    r.set("P_init", lambda * P1, "N");
+    r.set("displacement_init", lambda * delta, "m");
+    r.set("G_init", G_init, "J/m^2");
+    r.set("K_init", kfield ? lambda * s1.specimen.applied_k : std::sqrt(G_init / specimens::energy_release_rate_anisotropic(S, 1.0, 0.0)),
+          "Pa m^0.5");
+    r.set("first_failure_x", 0.5 * (F.x0[li] + F.x1[li]), "m");
+    r.set("first_failure_y", 0.5 * (F.y0[li] + F.y1[li]), "m");
+    r.set("onset_radius", s1.onset_radius, "m");
+    double elsewhere = 0.0;  // the most loaded mortar anywhere, relative to the tip's
+    for (double v : s1.onset_ratio) elsewhere = std::max(elsewhere, v);
+    r.set("onset_ratio_elsewhere", elsewhere / s1.onset, "1");
+  }
   // Clapeyron: for a linear solve 2U = P delta; its residual checks reactions against energy.
   r.solver_stats = {{"type", "linear"},
                     {"free_dofs", s1.solution.free_dofs},
                     {"solve_seconds", {s1.seconds, s2.seconds}},
                     {"clapeyron_residual", std::abs(2.0 * U1 - P1 * delta) / (2.0 * U1)}};
+  if (c.law.brittle())
+    r.solver_stats["G_init_route"] = "elastic-brittle onset: G_energy scaled by the squared load factor at which the most loaded mortar "
+                                     "Gauss point near the tip reaches the strength";
 
   r.curves = {{"load_factor", "1", {0.0, 1.0}},
               {"load_point_displacement", "m", {0.0, delta}},
@@ -228,8 +378,18 @@ CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_f
               {"reaction", "N", {P1, P2}},
               {"compliance", "m/N", {C1, C2}},
               {"strain_energy", "J", {U1, U2}}};
-  if (store_fields)
-    r.fields = lattice_fields(lattice, s1.solution.q, {{"interface_energy", "J", s1.interface_energy}});
+  if (store_fields) {
+    std::vector<Column> extra{{"interface_energy", "J", s1.interface_energy}};
+    if (c.law.brittle()) {
+      // the energy per interface at initiation (the seed's energy distribution) and the onset ratio
+      const double l2 = 1.0 / (s1.onset * s1.onset);
+      std::vector<double> e = s1.interface_energy;
+      for (double& v : e) v *= l2;
+      extra.push_back({"interface_energy_init", "J", e});
+      extra.push_back({"interface_onset_ratio", "1", s1.onset_ratio});
+    }
+    r.fields = lattice_fields(lattice, s1.solution.q, extra);
+  }
   return r;
 }
 

@@ -2,6 +2,8 @@
 // Fracture analysis of one case: build the specimen, solve, and compute the energy release rate by the
 // crack-extension energy route and the compliance route (PHYSICS.md section 4).
 #include <nlohmann/json.hpp>
+#include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -9,6 +11,7 @@
 #include "case_result.hpp"
 #include "brick_mortar/load_pattern.hpp"
 #include "core/exec.hpp"
+#include "specimens/kfield.hpp"
 
 namespace toughness::studies {
 
@@ -40,8 +43,11 @@ struct ElasticComplianceSlope {
 };
 ElasticComplianceSlope elastic_compliance_slope(const BrickCase& c, const core::Exec& exec);
 
-/// Energy release rate per unit K_I^2 of the architecture as a homogeneous anisotropic solid with the crack
-/// along the brick rows (Sih-Paris-Irwin): K_init = sqrt(G_init / this).
+/// The architecture as a homogeneous anisotropic solid: its homogenised in-plane compliance in the
+/// specimen axes (crack along x; the rows at the case's orientation).
+specimens::PlaneCompliance specimen_compliance(const BrickCase& c);
+
+/// Energy release rate per unit K_I^2 of that solid (Sih-Paris-Irwin): K_init = sqrt(G_init / this).
 double anisotropic_g_per_k2(const BrickCase& c);
 
 /// The case's specimen, whatever its type: lattice and crack, the load points as a load pattern (its
@@ -52,6 +58,9 @@ struct CaseSpecimen {
   brick_mortar::LoadPattern load;
   double thickness = 1.0;
   double arm_height = 0.0;  ///< DCB only
+  std::vector<std::array<double, 2>> tips;  ///< crack tip(s) as cut (two for the centre crack)
+  double handbook_k_per_load = std::numeric_limits<double>::quiet_NaN();  ///< K_I / P at the cut crack, or NaN
+  double applied_k = 0.0;   ///< K-field: the imposed K at lambda = 1
   std::vector<std::pair<std::string, double>> geometry;  ///< summary columns (SI), e.g. a_over_w, width, height
 
   brick_mortar::Constraints constraints() const { return {load.dofs, load.unit_values}; }

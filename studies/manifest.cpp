@@ -142,24 +142,47 @@ const Schema& material_schema() {
   return s;
 }
 const std::vector<std::string>& specimen_types() {
-  static const std::vector<std::string> t{"sent", "dcb"};
+  static const std::vector<std::string> t{"sent", "senb", "ct", "centre_crack", "kfield", "dcb"};
   return t;
 }
+/// SENT, SE(B), C(T), centre crack and K-field (specimens/standard.hpp): width, the crack as a length or
+/// a fraction of the width, the brick orientation, and each type's own dimensions.
+Schema standard_schema(const std::string& type) {
+  const bool kfield = type == "kfield";
+  Schema m{type + " specimen", {}, {}};
+  if (!kfield) m.exactly_one_of.push_back({"crack_length", "a_over_w"});
+  Field t = text("type", true, specimen_types());
+  t.sweepable = false;
+  m.fields.push_back(text("name", true));
+  m.fields.push_back(t);
+  m.fields.push_back(positive("width", Dimension::length));
+  if (type == "sent" || type == "centre_crack") m.fields.push_back(positive("height", Dimension::length));
+  if (type == "senb") {
+    m.fields.push_back(positive("span", Dimension::length, false));
+    m.fields.push_back(positive("length", Dimension::length, false));
+  }
+  m.fields.push_back(positive("thickness", Dimension::length, false, 1.0));
+  m.fields.push_back(positive("crack_length", Dimension::length, false));
+  m.fields.push_back(fraction("a_over_w", 0.0, 1.0, true, true, false));
+  m.fields.push_back(quantity("orientation", Dimension::angle, false, -kInf, false, 0.0));
+  if (kfield) {
+    m.fields.push_back(quantity("phase_angle", Dimension::angle, false, -kInf, false, 0.0));
+    m.fields.push_back(positive("stress_intensity", Dimension::stress_intensity, false, 1e6));
+  }
+  return m;
+}
 const Schema& sent_schema() {
-  static const Schema s = [] {
-    Schema m{"SENT specimen", {}, {{"crack_length", "a_over_w"}}};
-    Field type = text("type", true, specimen_types());
-    type.sweepable = false;
-    m.fields.push_back(text("name", true));
-    m.fields.push_back(type);
-    m.fields.push_back(positive("width", Dimension::length));
-    m.fields.push_back(positive("height", Dimension::length));
-    m.fields.push_back(positive("thickness", Dimension::length, false, 1.0));
-    m.fields.push_back(positive("crack_length", Dimension::length, false));
-    m.fields.push_back(fraction("a_over_w", 0.0, 1.0, true, true, false));
+  static const Schema s = standard_schema("sent");
+  return s;
+}
+const Schema* schema_of_type(const std::string& type) {
+  static const std::map<std::string, Schema> all = [] {
+    std::map<std::string, Schema> m;
+    for (const char* t : {"sent", "senb", "ct", "centre_crack", "kfield"}) m.emplace(t, standard_schema(t));
     return m;
   }();
-  return s;
+  const auto it = all.find(type);
+  return it == all.end() ? nullptr : &it->second;
 }
 const Schema& dcb_schema() {
   static const Schema s = [] {
@@ -599,16 +622,17 @@ Manifest parse_manifest(const std::string& text, const std::string& file) {
   auto specimens = entries("specimens", [](const json& e, const std::string& ptr, Validator& v) -> const Schema* {
     if (!e.is_object()) return &sent_schema();  // object() reports the type error
     if (!e.contains("type")) {
-      v.error(ptr + "/type", "a specimen type (sent, dcb)", "nothing");
+      v.error(ptr + "/type", "a specimen type (sent, senb, ct, centre_crack, kfield, dcb)", "nothing");
       return nullptr;
     }
-    if (e["type"] == "sent") return &sent_schema();
     if (e["type"] == "dcb") return &dcb_schema();
+    if (e["type"].is_string())
+      if (const Schema* sc = schema_of_type(e["type"].get<std::string>())) return sc;
     std::string found = show(e["type"]);
     if (e["type"].is_string())
       if (const auto n = nearest(e["type"].get<std::string>(), specimen_types()); !n.empty())
         found += " (did you mean \"" + n + "\"?)";
-    v.error(ptr + "/type", "a specimen type (sent, dcb)", found);
+    v.error(ptr + "/type", "a specimen type (sent, senb, ct, centre_crack, kfield, dcb)", found);
     return nullptr;
   });
 

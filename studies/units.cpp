@@ -16,12 +16,14 @@ const Table& table(Dimension d) {
   static const Table energy{{"J/m^2", 1.0}, {"J/m2", 1.0}, {"N/m", 1.0}, {"kJ/m^2", 1e3}, {"mJ/m^2", 1e-3}};
   static const Table force{{"N", 1.0}, {"mN", 1e-3}, {"uN", 1e-6}, {"kN", 1e3}};
   static const Table angle{{"rad", 1.0}, {"deg", std::numbers::pi / 180.0}};
+  static const Table intensity{{"Pa*m^0.5", 1.0}, {"kPa*m^0.5", 1e3}, {"MPa*m^0.5", 1e6}, {"MPa*sqrt(m)", 1e6}};
   switch (d) {
     case Dimension::length: return length;
     case Dimension::pressure: return pressure;
     case Dimension::energy_per_area: return energy;
     case Dimension::force: return force;
     case Dimension::angle: return angle;
+    case Dimension::stress_intensity: return intensity;
     default: return none;
   }
 }
@@ -34,6 +36,7 @@ std::string dimension_phrase(Dimension d) {
     case Dimension::energy_per_area: return "an energy per area";
     case Dimension::force: return "a force";
     case Dimension::angle: return "an angle";
+    case Dimension::stress_intensity: return "a stress intensity";
     default: return "a number";
   }
 }
@@ -45,6 +48,7 @@ std::string si_unit(Dimension d) {
     case Dimension::energy_per_area: return "J/m^2";
     case Dimension::force: return "N";
     case Dimension::angle: return "rad";
+    case Dimension::stress_intensity: return "Pa*m^0.5";
     default: return "1";
   }
 }

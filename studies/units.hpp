@@ -6,7 +6,7 @@
 
 namespace toughness::studies {
 
-enum class Dimension { dimensionless, length, pressure, energy_per_area, force, angle };
+enum class Dimension { dimensionless, length, pressure, energy_per_area, force, angle, stress_intensity };
 
 /// Name of the dimension for messages ("a length").
 std::string dimension_phrase(Dimension d);

@@ -155,6 +155,25 @@ double cut_bed_joint_crack(BrickLattice& lattice, int line_row, double tip_x) {
   return cut;
 }
 
+CutExtent cut_line_crack(BrickLattice& lattice, double line_y, double x_from, double x_to) {
+  Interfaces& F = lattice.interfaces;
+  const Bricks& B = lattice.bricks;
+  CutExtent e{1e300, -1e300, 0};
+  for (std::size_t k = 0; k < F.size(); ++k) {
+    if (!F.intact[k]) continue;
+    const bool above_a = B.cy[static_cast<std::size_t>(F.a[k])] >= line_y;
+    const bool above_b = B.cy[static_cast<std::size_t>(F.b[k])] >= line_y;
+    const double xm = 0.5 * (F.x0[k] + F.x1[k]);
+    if (above_a == above_b || xm < x_from || xm > x_to) continue;
+    F.intact[k] = 0;
+    e.x_min = std::min({e.x_min, F.x0[k], F.x1[k]});
+    e.x_max = std::max({e.x_max, F.x0[k], F.x1[k]});
+    ++e.interfaces;
+  }
+  if (e.interfaces == 0) e.x_min = e.x_max = 0.0;
+  return e;
+}
+
 namespace {
 
 struct P2 {
@@ -365,6 +384,30 @@ void remove_bricks(BrickLattice& lat, const std::vector<int>& bricks) {
   lat.bricks = std::move(kept);
   lat.interfaces = std::move(G);
   lat.num_bricks = parents;
+}
+
+int keep_largest_connected_part(BrickLattice& lat) {
+  const std::size_t n = lat.bricks.size();
+  std::vector<int> root(n);
+  for (std::size_t i = 0; i < n; ++i) root[i] = static_cast<int>(i);
+  auto find = [&](int i) {
+    while (root[static_cast<std::size_t>(i)] != i) i = root[static_cast<std::size_t>(i)] = root[static_cast<std::size_t>(root[static_cast<std::size_t>(i)])];
+    return i;
+  };
+  const Interfaces& F = lat.interfaces;
+  for (std::size_t k = 0; k < F.size(); ++k)
+    if (F.intact[k]) root[static_cast<std::size_t>(find(F.a[k]))] = find(F.b[k]);
+  std::vector<int> count(n, 0);
+  for (std::size_t i = 0; i < n; ++i) ++count[static_cast<std::size_t>(find(static_cast<int>(i)))];
+  const auto largest = static_cast<int>(std::max_element(count.begin(), count.end()) - count.begin());
+  std::vector<std::uint8_t> keep(static_cast<std::size_t>(lat.num_bricks), 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (find(static_cast<int>(i)) == largest) keep[static_cast<std::size_t>(lat.bricks.parent[i])] = 1;
+  std::vector<int> gone;
+  for (int b = 0; b < lat.num_bricks; ++b)
+    if (!keep[static_cast<std::size_t>(b)]) gone.push_back(b);
+  if (!gone.empty()) remove_bricks(lat, gone);
+  return static_cast<int>(gone.size());
 }
 
 int assign_law_in_box(BrickLattice& lat, double x0, double y0, double x1, double y1, int slot) {

@@ -88,9 +88,26 @@ BrickLattice build_oriented_running_bond(const Architecture& arch, double width,
 /// Returns the crack length actually cut: the largest x of a removed interface (0 if none).
 double cut_bed_joint_crack(BrickLattice& lattice, int line_row, double tip_x);
 
+/// A straight pre-crack along the line y = line_y for x in [x_from, x_to] that follows the mortar: removes
+/// every intact interface (mortar or link) whose two particle centres lie on opposite sides of the line
+/// and whose mid-plane midpoint has x in [x_from, x_to]. The particles above the crack are then joined to
+/// those below only beyond its ends, whatever the lattice orientation (along a bed joint, across the
+/// rows, or a staircase of bed and head joints in between). Returns the x-extent of what was cut: the
+/// smallest and largest x of the removed mid-planes ({0, 0} when nothing was cut).
+struct CutExtent {
+  double x_min = 0.0, x_max = 0.0;
+  int interfaces = 0;
+};
+CutExtent cut_line_crack(BrickLattice& lattice, double line_y, double x_from, double x_to);
+
 /// Defects: removes the given bricks (all their segments and interfaces) and renumbers the rest.
 /// Throws std::invalid_argument on an index out of range.
 void remove_bricks(BrickLattice& lattice, const std::vector<int>& bricks);
+
+/// Keeps the largest connected part of the lattice (particles joined by intact interfaces) and removes
+/// the bricks of every other part: slivers at the corners of an oriented outline, or bits a pre-crack cut
+/// loose, that no boundary condition would hold. Returns the number of bricks removed.
+int keep_largest_connected_part(BrickLattice& lattice);
 
 /// Defects: puts the intact mortar interfaces whose mid-point lies in the axis-aligned box into law slot
 /// `slot` (2 .. kMaxLaws - 1), e.g. a weaker mortar. Returns how many interfaces changed.

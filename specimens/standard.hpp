@@ -1,0 +1,97 @@
+#pragma once
+// The standard fracture specimens as brick lattices of any orientation: SENT (clamped grips), SE(B)
+// three-point bend, C(T) compact tension, the centre-cracked panel and the K-field boundary layer
+// (PHYSICS.md section 3). Each generator reads parameters -> outline -> lattice -> pre-crack -> boundary
+// sets -> load pattern, like the SENT exemplar (sent.hpp).
+//
+// One frame for all: the crack lies along +x on the line y = crack_y, opening in y. The brick rows make
+// the angle `orientation` with the crack plane (0: the crack runs along a bed joint; 90 degrees: it
+// crosses the rows), so the lattice is build_oriented_running_bond(..., orientation). The pre-crack is
+// cut_line_crack: it follows the mortar around the bricks whatever the orientation.
+//
+// Outlines (W = width, a = crack_length as the parameter means it):
+//   sent          [0, W] x [0, H], crack from x = 0 to a at mid-height; bands of particles along the bottom
+//                 and top edges are clamped (u = theta = 0) and pulled apart, v = -+Delta/2.
+//   senb          [0, W] x [0, L] with the beam along y: the crack runs from the tension face x = 0 to a
+//                 at mid-length; rollers (u = 0) on the particles nearest (0, L/2 -+ S/2), the one at the
+//                 lower roller also v = 0; the particle nearest (W, L/2) is pushed, u = -Delta (rotations
+//                 free: point loads). L defaults to S + W/2, S to 4 W.
+//   ct            ASTM proportions: [0, 1.25 W] x [0, 1.2 W], load line x = W/4, crack from x = 0 to
+//                 W/4 + a at y = 0.6 W; the pins are the particles nearest (W/4, 0.6 W -+ 0.275 W), pulled
+//                 v = -+Delta/2 and held on the load line (u = 0), rotation free.
+//   centre_crack  [0, W] x [0, H], crack of total length a centred on the panel; clamped grips as sent.
+//   kfield        [0, W] x [0, W], crack from x = 0 to the centre; the particles along the outline get the
+//                 anisotropic crack-tip displacements of K_I = K cos(psi), K_II = K sin(psi) about the tip
+//                 (kfield.hpp), rotations free.
+// Load pattern: the prescribed values at the given opening (the K-field: at the given K) and the reaction
+// read as the work conjugate of the load-point displacement, P = sum_i R_i u_i / Delta, so that
+// P Delta = 2 U exactly for a linear solve, whatever the loading.
+#include <string>
+#include <vector>
+
+#include "brick_mortar/lattice.hpp"
+#include "brick_mortar/load_pattern.hpp"
+#include "specimens/kfield.hpp"
+#include "specimens/sent.hpp"
+
+namespace toughness::specimens {
+
+enum class StandardType { sent, senb, ct, centre_crack, kfield };
+
+const char* standard_type_name(StandardType t);
+/// False when `name` is not one of sent, senb, ct, centre_crack, kfield.
+bool parse_standard_type(const std::string& name, StandardType& t);
+
+struct StandardParameters {
+  StandardType type = StandardType::sent;
+  double width = 0.0;         ///< W (C(T): load line to back edge; K-field: side of the square)
+  double height = 0.0;        ///< SENT, centre crack: panel height; SE(B): beam length (0: S + W/2)
+  double span = 0.0;          ///< SE(B) support span S (0: 4 W)
+  double thickness = 1.0;     ///< B
+  double crack_length = 0.0;  ///< a: from the mouth (SENT, SE(B), K-field), from the load line (C(T)), total (centre crack)
+  double orientation = 0.0;   ///< angle between the crack plane and the brick rows [rad]
+  double phase_angle = 0.0;   ///< K-field mode mix psi [rad]
+};
+
+struct NamedSet {
+  std::string name;
+  std::vector<int> particles;
+};
+
+struct StandardSpecimen {
+  StandardType type = StandardType::sent;
+  BrickSpecimen base;             ///< lattice, thickness, crack_length as cut (measured like the parameter)
+  double outline_width = 0.0, outline_height = 0.0;
+  double crack_y = 0.0;           ///< the crack line
+  double tip_x = 0.0;             ///< the (right) crack tip as cut
+  double span = 0.0, length = 0.0;  ///< SE(B)
+  std::vector<NamedSet> sets;     ///< boundary sets by name (grips, rollers, pins, ring)
+  /// The particles of set `name`; throws std::out_of_range when there is none.
+  const std::vector<int>& set(const std::string& name) const;
+};
+
+/// Problems with the parameters (field: width, height, span, thickness, crack_length, orientation or
+/// architecture); empty when the specimen can be built. Cheap: builds nothing.
+std::vector<SpecimenProblem> check_standard(const brick_mortar::Architecture& arch, const StandardParameters& p);
+
+/// Throws std::invalid_argument with the problems of check_standard, or when a boundary set is empty.
+StandardSpecimen build_standard(const brick_mortar::Architecture& arch, const StandardParameters& p);
+
+/// What loads the specimen: the opening Delta, or for the K-field the stress intensity K and the
+/// solid's compliance in the specimen axes (the field's shape).
+struct StandardLoad {
+  double opening = 0.0;
+  double stress_intensity = 0.0;
+  PlaneCompliance compliance{};
+};
+
+brick_mortar::LoadPattern standard_load_pattern(const StandardSpecimen& s, const StandardParameters& p,
+                                                const StandardLoad& load);
+
+/// The handbook mode-I stress intensity per unit load, K / P [1/m^1.5], of the specimen with crack length
+/// a (as the parameter measures it): SE(B) with S = 4 W, C(T) with a/W >= 0.2 and the centre crack under
+/// a remote stress P / (W B). NaN where the handbook has no solution for this loading (SENT with clamped
+/// grips, SE(B) with another span, the K-field, a/W out of range).
+double handbook_k_per_load(const StandardSpecimen& s, const StandardParameters& p, double a);
+
+}  // namespace toughness::specimens

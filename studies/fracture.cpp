@@ -1,5 +1,6 @@
 #include "fracture.hpp"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -138,8 +139,9 @@ std::vector<CaseProblem> check_case(const json& parameters) {
   for (const auto& p : check_specimen(c, a))
     out.push_back({pointer_of(c, p.field), "a specimen that fits the architecture", p.message});
   if (!out.empty() || c.solver.type != "linear") return out;
-  // the crack-extension route cuts one more brick period
-  for (const auto& p : check_specimen(c, a + c.arch.period()))
+  // the crack-extension route cuts one more brick period beyond the crack as cut, which the lattice may
+  // put up to half a brick beyond the requested tip
+  for (const auto& p : check_specimen(c, a + c.arch.period() + 0.5 * c.arch.brick_length))
     if (p.field == "crack_length")
       out.push_back({pointer_of(c, p.field), "room to extend the crack by one brick period for the energy route",
                      p.message});
@@ -167,6 +169,48 @@ std::vector<Column> lattice_fields(const bm::BrickLattice& lattice, const std::v
                           {"interface_kind", "", kind},    {"interface_intact", "", intact}};
   for (auto& c : extra) out.push_back(std::move(c));
   return out;
+}
+
+void window_fields(CaseResult& r, double radius) {
+  if (r.fields.empty() || !r.summary.contains("crack_tip_x")) return;
+  std::vector<std::array<double, 2>> tips{{r.summary["crack_tip_x"].get<double>(), r.summary["crack_tip_y"].get<double>()}};
+  if (r.summary.contains("crack_tip_left_x"))
+    tips.push_back({r.summary["crack_tip_left_x"].get<double>(), r.summary["crack_tip_left_y"].get<double>()});
+  auto column = [&](const char* name) -> const std::vector<double>* {
+    for (const auto& c : r.fields)
+      if (c.name == name) return &c.values;
+    return nullptr;
+  };
+  const auto *bx = column("brick_x"), *by = column("brick_y"), *x0 = column("interface_x0"), *y0 = column("interface_y0"),
+             *x1 = column("interface_x1"), *y1 = column("interface_y1");
+  if (!bx || !by || !x0 || !y0 || !x1 || !y1) return;
+  auto near = [&](double x, double y) {
+    for (const auto& t : tips)
+      if (std::hypot(x - t[0], y - t[1]) <= radius) return true;
+    return false;
+  };
+  std::vector<std::size_t> keep_b, keep_i;
+  for (std::size_t i = 0; i < bx->size(); ++i)
+    if (near((*bx)[i], (*by)[i])) keep_b.push_back(i);
+  for (std::size_t k = 0; k < x0->size(); ++k)
+    if (near(0.5 * ((*x0)[k] + (*x1)[k]), 0.5 * ((*y0)[k] + (*y1)[k]))) keep_i.push_back(k);
+  const std::size_t nb = bx->size(), ni = x0->size();
+  Column bi{"brick_index", "", {}}, ii{"interface_index", "", {}};
+  for (auto i : keep_b) bi.values.push_back(static_cast<double>(i));
+  for (auto k : keep_i) ii.values.push_back(static_cast<double>(k));
+  for (auto& c : r.fields) {
+    const std::vector<std::size_t>* keep = c.values.size() == nb && c.name.rfind("brick_", 0) == 0 ? &keep_b
+                                           : c.values.size() == ni && c.name.rfind("interface_", 0) == 0 ? &keep_i
+                                                                                                         : nullptr;
+    if (!keep) continue;
+    std::vector<double> v;
+    v.reserve(keep->size());
+    for (auto i : *keep) v.push_back(c.values[i]);
+    c.values = std::move(v);
+  }
+  r.fields.push_back(std::move(bi));
+  r.fields.push_back(std::move(ii));
+  r.set("field_window", radius, "m");
 }
 
 double CaseSpecimen::reaction(const std::vector<double>& reactions) const {
@@ -242,6 +286,16 @@ CaseSpecimen build_case_specimen(const BrickCase& c, double crack_length) {
   return s;
 }
 
+void set_tips(CaseResult& r, const CaseSpecimen& s) {
+  if (s.tips.empty()) return;
+  r.set("crack_tip_x", s.tips.back()[0], "m");
+  r.set("crack_tip_y", s.tips.back()[1], "m");
+  if (s.tips.size() > 1) {
+    r.set("crack_tip_left_x", s.tips.front()[0], "m");
+    r.set("crack_tip_left_y", s.tips.front()[1], "m");
+  }
+}
+
 ElasticComplianceSlope elastic_compliance_slope(const BrickCase& c, const core::Exec& exec) {
   const Solve s1 = solve(c, requested_crack_length(c), exec, false);
   const Solve s2 = solve(c, s1.specimen.base.crack_length + c.arch.period(), exec, false);
@@ -295,6 +349,7 @@ CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_f
   r.set("crack_length", a1, "m");
   for (const auto& [name, value] : s1.specimen.geometry) r.set(name, value, name.rfind("a_over_", 0) == 0 ? "1" : "m");
   r.set("crack_length_G", a_mid, "m");
+  set_tips(r, s1.specimen);
   r.set("crack_advance", da, "m");
   r.set("thickness", B, "m");
   r.set("overlap", c.arch.overlap, "1");

@@ -31,6 +31,11 @@ std::vector<CaseProblem> check_case(const nlohmann::json& parameters);
 /// load ramp with the case's mortar law (ramp_case.cpp).
 CaseResult run_case(const nlohmann::json& parameters, const core::Exec& exec, bool store_fields);
 
+/// Keeps of r's fields only the particles and interfaces within `radius` of a crack tip (the summary's
+/// crack_tip_x/y and, for a centre crack, crack_tip_left_x/y), adding brick_index and interface_index
+/// columns with their indices in the whole lattice. Fields of a case without a tip are left whole.
+void window_fields(CaseResult& r, double radius);
+
 /// The fields both routes store: particle geometry and displacements (u, v, theta from q), interface
 /// mid-planes, kind and intact flag, then `extra` (per-interface arrays indexed like the lattice).
 std::vector<Column> lattice_fields(const brick_mortar::BrickLattice& lattice, const std::vector<double>& q,
@@ -67,6 +72,10 @@ struct CaseSpecimen {
   /// P from the reactions of a solution of constraints(), in the same order.
   double reaction(const std::vector<double>& reactions) const;
 };
+
+/// Records the specimen's crack tip(s) in the summary: crack_tip_x/y (the right tip) and, for two tips,
+/// crack_tip_left_x/y.
+void set_tips(CaseResult& r, const CaseSpecimen& s);
 
 /// The crack length the case asks for.
 double requested_crack_length(const BrickCase& c);

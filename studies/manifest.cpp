@@ -232,6 +232,9 @@ const Schema& output_schema() {
     f.default_value = true;
     f.sweepable = false;
     m.fields.push_back(f);
+    Field w = positive("field_window", Dimension::length, false);
+    w.sweepable = false;
+    m.fields.push_back(w);
     return m;
   }();
   return s;
@@ -590,6 +593,7 @@ Manifest parse_manifest(const std::string& text, const std::string& file) {
   m.name = campaign.value("name", json("")).is_string() ? campaign.value("name", "") : "";
   m.description = campaign.contains("description") && campaign["description"].is_string() ? campaign["description"].get<std::string>() : "";
   m.output.store_fields = output.value("store_fields", true);
+  m.output.field_window = output.value("field_window", 0.0);
 
   auto entries = [&](const char* key, const Schema* (*pick)(const json&, const std::string&, Validator&)) {
     std::vector<Template> out;

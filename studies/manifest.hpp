@@ -26,6 +26,7 @@ struct CaseSpec {
 
 struct OutputOptions {
   bool store_fields = true;
+  double field_window = 0.0;  ///< > 0: fields keep only what lies within this distance of a crack tip
 };
 
 struct Manifest {

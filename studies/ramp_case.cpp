@@ -49,6 +49,7 @@ CaseResult ramp_with(const BrickCase& c, const bm::MortarLaws<Law>& laws, const 
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const auto& peak = R.steps[static_cast<std::size_t>(R.peak_step)];
   r.set("crack_length", specimen.crack_length, "m");
+  set_tips(r, cs);
   for (const auto& [name, value] : cs.geometry) r.set(name, value, name.rfind("a_over_", 0) == 0 ? "1" : "m");
   r.set("thickness", B, "m");
   r.set("overlap", c.arch.overlap, "1");

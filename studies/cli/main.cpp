@@ -122,10 +122,13 @@ int cmd_run(const std::string& file, std::string output, const RunOptions& opt) 
   if (output.empty()) output = fs::path(file).stem().string() + ".h5";
   install_interrupt_handler();
   const bool fields = m.output.store_fields;
+  const double window = m.output.field_window;
   RunSummary s;
   try {
     s = run_campaign(m, output, opt, [&](const CaseSpec& c, const core::Exec& exec) {
-      return run_case(c.parameters, exec, fields);
+      auto r = run_case(c.parameters, exec, fields);
+      if (window > 0.0) window_fields(r, window);
+      return r;
     });
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
@@ -369,6 +372,7 @@ int cmd_solve(const std::string& file, const std::string& which, std::string out
     s = run_campaign(m, output, ro, [&](const CaseSpec& c, const core::Exec&) {
       const core::Exec exec{core::Backend::host, threads > 0 ? threads : core::available_threads()};
       result = run_case(c.parameters, exec, fields);
+      if (m.output.field_window > 0.0) window_fields(result, m.output.field_window);
       return result;
     });
   } catch (const std::exception& e) {

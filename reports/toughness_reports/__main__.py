@@ -11,8 +11,8 @@ import numpy as np
 
 from .data import load
 from .pd_report import is_pd_results, write_pd_report
-from .figures import (compliance_figure, energy_release_rate_figure, g_routes_figure, initiation_load_figure,
-                      load_displacement_figure, save_section)
+from .figures import (compliance_figure, energy_map_figure, energy_release_rate_figure, g_routes_figure,
+                      initiation_load_figure, load_displacement_figure, save_section, toughness_geometry_figure)
 
 
 def _spread_section(results_path: str) -> str:
@@ -59,13 +59,19 @@ def write_report(results_path: str, outdir: str) -> list[str]:
         figures.append(("g_routes", "Energy release rate by every route versus crack length", g_routes_figure))
     if res.has("compliance") and has_aw:
         figures.append(("compliance", "Load-point compliance versus crack length", compliance_figure))
-    if res.has("peak_load"):
+    if res.has("G_init") and bool(np.isfinite(res.column("G_init")).any()):
+        figures.append(("toughness_geometry", "Initiation toughness versus crack length and specimen size",
+                        toughness_geometry_figure))
+        figures.append(("energy_maps", "Energy per interface at initiation", energy_map_figure))
+    if res.has("peak_load") or res.has("P_init"):
         figures.append(("load_displacement", "Load versus load-point displacement", load_displacement_figure))
-        if has_aw:
+        if has_aw and res.has("peak_load"):
             figures.append(("initiation_load", "Initiation and peak load versus crack length", initiation_load_figure))
     sections = []
     for stem, title, make in figures:
-        sections.append(save_section(make(res), outdir, stem, title, written))
+        fig = make(res)
+        if fig is not None:
+            sections.append(save_section(fig, outdir, stem, title, written))
 
     spread_html = _spread_section(results_path)
     p = res.provenance

@@ -133,13 +133,16 @@ def load_displacement_figure(res: Results):
     fig, ax = plt.subplots(figsize=(6.4, 4.4), constrained_layout=True)
     p_init = res.column("P_init")[ok] if res.has("P_init") else np.full(len(ids), np.nan)
     d_init = res.column("displacement_init")[ok] if res.has("displacement_init") else np.full(len(ids), np.nan)
-    a = res.column("a_over_w")[ok]
+    a = res.column("a_over_w")[ok] if res.has("a_over_w") else np.full(len(ids), np.nan)
     for i, cid in enumerate(ids):
         c = res.curves(cid)
         if "reaction" not in c:
             continue
-        ax.plot(c["load_point_displacement"] * 1e9, c["reaction"], color=colors[i], lw=1.0,
-                label=f"a/W = {a[i]:.3g}" if param is None else None)
+        d, P = c["load_point_displacement"], c["reaction"]
+        if len(d) == 2 and np.isfinite(p_init[i]):
+            # a linear solve: the elastic line up to the elastic-brittle onset
+            d, P = np.array([0.0, d_init[i]]), np.array([0.0, p_init[i]])
+        ax.plot(d * 1e9, P, color=colors[i], lw=1.0, label=f"a/W = {a[i]:.3g}" if param is None else None)
         if np.isfinite(p_init[i]):
             ax.plot(d_init[i] * 1e9, p_init[i], "o", color=colors[i], ms=5, mec="k", mew=0.6)
     if param is not None:
@@ -147,6 +150,10 @@ def load_displacement_figure(res: Results):
             ax.plot([], [], color=colors[int(np.argmax(np.isclose(res.column(param)[ok], level)))],
                     label=f"{label_of(param)} = {value_text(param, level)}")
     ax.plot([], [], "o", color="w", mec="k", label="initiation (first interface failure)")
+    finite = p_init[np.isfinite(p_init) & (p_init > 0)]
+    if finite.size > 1 and finite.max() > 100 * finite.min():
+        ax.set_xscale("log")
+        ax.set_yscale("log")
     ax.set_xlabel("load-point displacement [nm]")
     ax.set_ylabel("load P [N]")
     ax.set_title(f"{res.provenance.get('campaign', '')}: load-displacement, {len(ids)} cases")
@@ -194,7 +201,7 @@ def g_routes_figure(res: Results):
             sel = (specimens == name) & np.isfinite(g)
             if not sel.any():
                 continue
-            filled = marker in ("o", "^", "x")
+            filled = marker in ("o", "^", "x")  # "x" takes its color as the face color
             ax.scatter(a[sel], g[sel], marker=marker, s=40 if filled else 70,
                        c=[cmap(k % 10)] if filled else "none", edgecolors=[cmap(k % 10)],
                        label=f"{name}: {label}")
@@ -204,4 +211,115 @@ def g_routes_figure(res: Results):
     ax.set_title(f"{res.provenance.get('campaign', '')}: G by route, {int(ok.sum())} cases")
     ax.grid(True, alpha=0.3, which="both")
     ax.legend(fontsize=7, loc="best")
+    return fig
+
+
+_TYPE_MARKERS = {"sent": "o", "senb": "s", "ct": "^", "centre_crack": "D", "kfield": "*", "dcb": "v"}
+
+
+def _orientation_colors(orientation: np.ndarray):
+    levels = sorted(set(np.round(orientation, 6)))
+    cmap = plt.get_cmap("plasma", max(len(levels) + 1, 3))
+    return levels, {v: cmap(i) for i, v in enumerate(levels)}
+
+
+def toughness_geometry_figure(res: Results):
+    """Initiation toughness G_init versus a/W and versus specimen size, every finished case on both plots:
+    one marker per specimen type, one color per brick orientation. A property would give one band."""
+    ok = res.done() & np.isfinite(res.column("G_init"))
+    g = res.column("G_init")[ok]
+    types = np.array(res.text_column("specimen_type"))[ok] if res.has("specimen_type") else np.array(["?"] * int(ok.sum()))
+    orient = res.column("orientation")[ok] if res.has("orientation") else np.zeros(int(ok.sum()))
+    aw = res.column("a_over_w")[ok] if res.has("a_over_w") else np.full(int(ok.sum()), np.nan)
+    size = res.column("width")[ok] * 1e6 if res.has("width") else np.full(int(ok.sum()), np.nan)
+    levels, colors = _orientation_colors(orient)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), constrained_layout=True, sharey=True)
+    rng = np.random.default_rng(0)  # a small horizontal jitter separates coinciding markers (sizes)
+    for ax, x, xlabel, log in ((axes[0], aw, "crack length a/W", False),
+                               (axes[1], size, "specimen size W [µm]", True)):
+        jitter = (1 + 0.03 * rng.standard_normal(x.size)) if log else (x * 0 + 0.006 * rng.standard_normal(x.size))
+        xx = x * jitter if log else x + jitter
+        for t in sorted(set(types)):
+            for o in levels:
+                sel = (types == t) & np.isclose(np.round(orient, 6), o) & np.isfinite(x)
+                if sel.any():
+                    ax.scatter(xx[sel], g[sel], marker=_TYPE_MARKERS.get(t, "o"), s=34, color=colors[o],
+                               edgecolors="k", linewidths=0.3, alpha=0.85)
+        ax.set_xlabel(xlabel)
+        if log:
+            ax.set_xscale("log")
+        ax.grid(True, alpha=0.3)
+    axes[0].set_ylabel("initiation toughness G$_{init}$ [J/m$^2$]")
+    for t in sorted(set(types)):
+        axes[1].scatter([], [], marker=_TYPE_MARKERS.get(t, "o"), color="0.6", edgecolors="k", label=t)
+    for o in levels:
+        axes[1].scatter([], [], marker="o", color=colors[o], label=f"orientation {o:g}°")
+    axes[1].legend(fontsize=8, loc="best", ncol=2)
+    cv = np.std(g) / np.mean(g) if g.size else np.nan
+    fig.suptitle(f"{res.provenance.get('campaign', '')}: G_init of {g.size} cases (CV {100 * cv:.0f} %)")
+    return fig
+
+
+def _segments(fields: dict, value: str):
+    x0, y0, x1, y1 = (fields[k] for k in ("interface_x0", "interface_y0", "interface_x1", "interface_y1"))
+    seg = np.stack([np.stack([x0, y0], axis=1), np.stack([x1, y1], axis=1)], axis=1) * 1e6
+    return seg, fields[value]
+
+
+def energy_map_figure(res: Results, field: str | None = None, per_row: int = 5):
+    """The energy per interface at initiation near the crack tip (the seed's energy distribution), for one
+    case per (specimen type, orientation) at the middle crack length and the smallest size."""
+    import h5py
+    from matplotlib.collections import LineCollection
+    from matplotlib.colors import LogNorm
+
+    ok = res.done()
+    ids = np.array(res.text_column("id"))
+    types = np.array(res.text_column("specimen_type")) if res.has("specimen_type") else np.array(["?"] * len(ids))
+    orient = np.round(res.column("orientation"), 6) if res.has("orientation") else np.zeros(len(ids))
+    aw = res.column("a_over_w") if res.has("a_over_w") else np.zeros(len(ids))
+    size = res.column("width") if res.has("width") else np.zeros(len(ids))
+    picks = []
+    for o in sorted(set(orient[ok])):
+        for t in sorted(set(types[ok])):
+            sel = np.where(ok & (types == t) & (orient == o))[0]
+            if sel.size == 0:
+                continue
+            sel = sel[size[sel] == size[sel].min()]
+            mid = np.nanmedian(aw[sel]) if np.isfinite(aw[sel]).any() else 0.0
+            picks.append(sel[np.argmin(np.abs(np.nan_to_num(aw[sel]) - mid))])
+    picks = picks[: 4 * per_row]
+    with h5py.File(res.path, "r") as f:
+        maps = []
+        for i in picks:
+            grp = f.get(f"cases/{ids[i]}/fields")
+            if grp is None:
+                continue
+            # the linear route's energy at the elastic-brittle onset, or a ramp's stored energy when it stopped
+            field = field or next((k for k in ("interface_energy_init", "interface_energy") if k in grp), None)
+            if field is None or field not in grp:
+                continue
+            maps.append((i, {k: grp[k][...] for k in ("interface_x0", "interface_y0", "interface_x1", "interface_y1", field)}))
+    if not maps:
+        return None
+    rows = (len(maps) + per_row - 1) // per_row
+    fig, axes = plt.subplots(rows, per_row, figsize=(3.2 * per_row, 3.0 * rows), constrained_layout=True, squeeze=False)
+    vals = np.concatenate([m[field][m[field] > 0] for _, m in maps])
+    norm = LogNorm(vmin=max(vals.max() * 1e-4, vals.min()), vmax=vals.max()) if vals.size else None
+    for ax in axes.flat:
+        ax.set_axis_off()
+    for ax, (i, m) in zip(axes.flat, maps):
+        seg, v = _segments(m, field)
+        keep = v > 0
+        lc = LineCollection(seg[keep], array=v[keep], cmap="inferno", norm=norm, linewidths=1.2)
+        ax.add_collection(lc)
+        ax.autoscale()
+        ax.set_aspect("equal")
+        ax.set_axis_on()
+        ax.tick_params(labelsize=6)
+        if res.has("crack_tip_x"):
+            ax.plot(res.column("crack_tip_x")[i] * 1e6, res.column("crack_tip_y")[i] * 1e6, "c+", ms=8)
+        ax.set_title(f"{types[i]} {orient[i]:g}°, a/W {aw[i]:.2f}", fontsize=8)
+    fig.colorbar(lc, ax=axes, shrink=0.8, label="energy per interface at initiation [J]")
+    fig.suptitle("energy per mortar interface at initiation near the crack tip (+), x and y in µm")
     return fig

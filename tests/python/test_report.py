@@ -102,3 +102,42 @@ def test_ramp_campaign_report_plots_curves_and_initiation(tmp_path):
         curve = f[f"cases/{ids[0]}/curves/reaction"][...]
     # the first line drawn is the first case's reaction history
     np.testing.assert_array_equal(ax.lines[0].get_ydata(), curve)
+
+
+def test_standard_specimen_campaign_plots_toughness_against_geometry(tmp_path):
+    """A small "toughness is a property?" campaign: every finished case on the G_init figures (one marker
+    per specimen type, one color per orientation), and the energy-per-interface maps at initiation."""
+    um = lambda v: {"value": v, "unit": "um"}  # noqa: E731
+    deg = lambda v: {"value": v, "unit": "deg"}  # noqa: E731
+    m = small_manifest(n_crack=1)
+    m["materials"][0]["mortar"]["law"] = {"type": "linear", "strength": {"value": 50, "unit": "MPa"}}
+    orient = {"sweep": [deg(0), deg(90)]}
+    m["specimens"] = [
+        {"name": "SENB", "type": "senb", "width": um(40), "a_over_w": {"sweep": [0.3, 0.5]}, "orientation": orient},
+        {"name": "CT", "type": "ct", "width": um(40), "a_over_w": 0.45, "orientation": orient},
+        {"name": "K", "type": "kfield", "width": um(50), "orientation": orient},
+    ]
+    m["output"] = {"field_window": um(15)}
+    path = tmp_path / "m.json"
+    path.write_text(json.dumps(m))
+    out = tmp_path / "r.h5"
+    subprocess.run([BIN, "run", str(path), "-o", str(out), "-q"], check=True)
+    res = load(str(out))
+    assert res.done().all() and len(res.summary) == 8
+    from toughness_reports.figures import energy_map_figure, toughness_geometry_figure
+
+    fig = toughness_geometry_figure(res)
+    plotted = np.concatenate([c.get_offsets()[:, 1] for c in fig.axes[0].collections])
+    np.testing.assert_array_equal(np.sort(plotted), np.sort(res.column("G_init")))
+    # the fields were cut to the window around the tip: every stored interface lies within it
+    with h5py.File(out, "r") as f:
+        s = f["summary"][:]
+        g = f[f"cases/{s['id'][0].decode()}/fields"]
+        xm = 0.5 * (g["interface_x0"][...] + g["interface_x1"][...])
+        ym = 0.5 * (g["interface_y0"][...] + g["interface_y1"][...])
+        assert np.hypot(xm - s["crack_tip_x"][0], ym - s["crack_tip_y"][0]).max() <= 15e-6 * (1 + 1e-12)
+        assert len(xm) < s["n_interfaces"][0]
+    maps = energy_map_figure(res)
+    assert maps is not None and len([a for a in maps.axes if a.get_title()]) == 6  # 3 types x 2 orientations
+    names = {os.path.basename(p) for p in write_report(str(out), str(tmp_path / "rep"))}
+    assert {"toughness_geometry.png", "energy_maps.png", "load_displacement.png"} <= names

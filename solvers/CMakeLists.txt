@@ -37,7 +37,8 @@ endif()
 add_library(toughness_peridynamics STATIC
   peridynamics/model.cpp
   peridynamics/forces.cpp
-  peridynamics/simulation.cpp)
+  peridynamics/simulation.cpp
+  peridynamics/linear_stiffness.cpp)
 add_library(toughness::peridynamics ALIAS toughness_peridynamics)
 target_include_directories(toughness_peridynamics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(toughness_peridynamics PUBLIC toughness::core)

@@ -1,5 +1,5 @@
-add_library(toughness_specimens STATIC sent.cpp kfield.cpp handbook.cpp dcb.cpp standard.cpp)
+add_library(toughness_specimens STATIC sent.cpp kfield.cpp handbook.cpp dcb.cpp standard.cpp pd_standard.cpp)
 add_library(toughness::specimens ALIAS toughness_specimens)
 target_include_directories(toughness_specimens PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(toughness_specimens PUBLIC toughness::brick_mortar)
+target_link_libraries(toughness_specimens PUBLIC toughness::brick_mortar toughness::peridynamics)
 toughness_warnings(toughness_specimens)

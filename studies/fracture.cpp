@@ -11,6 +11,7 @@
 #include "brick_mortar/laws/linear_elastic.hpp"
 #include "brick_mortar/linear_system.hpp"
 #include "brick_case.hpp"
+#include "pd_case.hpp"
 #include "brick_mortar/laws/bilinear_cohesive.hpp"
 #include "brick_mortar/laws/epp_shear.hpp"
 #include "brick_mortar/laws/exponential_cohesive.hpp"
@@ -130,6 +131,7 @@ std::vector<specimens::SpecimenProblem> check_specimen(const BrickCase& c, doubl
 }  // namespace
 
 std::vector<CaseProblem> check_case(const json& parameters) {
+  if (is_pd_case(parameters)) return check_pd_case(parameters);
   std::vector<CaseProblem> out;
   const BrickCase c = read_brick_case(parameters);
   if (const auto msg = c.arch.check(); !msg.empty()) out.push_back({"/material", "a valid architecture", msg});
@@ -181,14 +183,31 @@ void window_fields(CaseResult& r, double radius) {
       if (c.name == name) return &c.values;
     return nullptr;
   };
-  const auto *bx = column("brick_x"), *by = column("brick_y"), *x0 = column("interface_x0"), *y0 = column("interface_y0"),
-             *x1 = column("interface_x1"), *y1 = column("interface_y1");
-  if (!bx || !by || !x0 || !y0 || !x1 || !y1) return;
   auto near = [&](double x, double y) {
     for (const auto& t : tips)
       if (std::hypot(x - t[0], y - t[1]) <= radius) return true;
     return false;
   };
+  if (const auto *px = column("point_x"), *py = column("point_y"); px && py) {  // a peridynamic grid
+    std::vector<std::size_t> keep;
+    for (std::size_t i = 0; i < px->size(); ++i)
+      if (near((*px)[i], (*py)[i])) keep.push_back(i);
+    const std::size_t n = px->size();
+    Column pi{"point_index", "", {}};
+    for (auto i : keep) pi.values.push_back(static_cast<double>(i));
+    for (auto& c : r.fields) {
+      if (c.values.size() != n || c.name.rfind("point_", 0) != 0) continue;
+      std::vector<double> v;
+      for (auto i : keep) v.push_back(c.values[i]);
+      c.values = std::move(v);
+    }
+    r.fields.push_back(std::move(pi));
+    r.set("field_window", radius, "m");
+    return;
+  }
+  const auto *bx = column("brick_x"), *by = column("brick_y"), *x0 = column("interface_x0"), *y0 = column("interface_y0"),
+             *x1 = column("interface_x1"), *y1 = column("interface_y1");
+  if (!bx || !by || !x0 || !y0 || !x1 || !y1) return;
   std::vector<std::size_t> keep_b, keep_i;
   for (std::size_t i = 0; i < bx->size(); ++i)
     if (near((*bx)[i], (*by)[i])) keep_b.push_back(i);
@@ -326,6 +345,7 @@ double anisotropic_g_per_k2(const BrickCase& c) {
 }
 
 CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_fields) {
+  if (is_pd_case(parameters)) return run_pd_case(parameters, exec, store_fields);
   const BrickCase c = read_brick_case(parameters);
   if (c.solver.type != "linear") return run_ramp_case(c, exec, store_fields);
   const Solve s1 = solve(c, requested_crack_length(c), exec, store_fields);

@@ -133,9 +133,32 @@ const Schema& mortar_schema() {
   }();
   return s;
 }
+const Schema& pd_parameters_schema() {
+  static const Schema s = [] {
+    Schema m{"peridynamic material", {}, {}};
+    m.fields.push_back(text("law", false, {"pmb"}, "pmb"));
+    m.fields.push_back(positive("youngs_modulus", Dimension::pressure));
+    m.fields.push_back(positive("critical_energy_release_rate", Dimension::energy_per_area, false));
+    m.fields.push_back(positive("grid_spacing", Dimension::length));
+    m.fields.push_back(fraction("horizon_factor", 1.0, 20.0, false, false, false, 3.0));
+    m.fields.push_back(text("plane", false, {"strain", "stress"}, "strain"));
+    m.fields.push_back(text("partial_volume", false, {"linear", "none", "lammps"}, "linear"));
+    return m;
+  }();
+  return s;
+}
+/// A homogeneous solid discretised by peridynamics (pd_case.hpp) instead of bricks and mortar.
+const Schema& pd_material_schema() {
+  static const Schema s{"peridynamic material",
+                        {text("name", true), text("model", true, {"peridynamics"}),
+                         object("peridynamics", &pd_parameters_schema(), true)},
+                        {}};
+  return s;
+}
 const Schema& material_schema() {
   static const Schema s{"material",
-                        {text("name", true), object("brick", &brick_schema(), true),
+                        {text("name", true), text("model", false, {"brick_mortar", "peridynamics"}),
+                         object("brick", &brick_schema(), true),
                          object("mortar", &mortar_schema(), true), fraction("overlap", 0.0, 1.0, true, true, false, 0.5),
                          text("plane", false, {"strain", "stress"}, "strain")},
                         {}};
@@ -622,7 +645,9 @@ Manifest parse_manifest(const std::string& text, const std::string& file) {
     }
     return out;
   };
-  auto materials = entries("materials", [](const json&, const std::string&, Validator&) { return &material_schema(); });
+  auto materials = entries("materials", [](const json& e, const std::string&, Validator&) {
+    return e.is_object() && e.value("model", json()) == json("peridynamics") ? &pd_material_schema() : &material_schema();
+  });
   auto specimens = entries("specimens", [](const json& e, const std::string& ptr, Validator& v) -> const Schema* {
     if (!e.is_object()) return &sent_schema();  // object() reports the type error
     if (!e.contains("type")) {

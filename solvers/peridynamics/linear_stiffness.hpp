@@ -1,0 +1,23 @@
+#pragma once
+// The small-displacement stiffness of a bond-based PMB model: K u = -f(u) + O(u^2). Each intact bond
+// i-j with reference direction e = xi / |xi| stores U_b = (1/2) k (e . (u_j - u_i))^2 with
+// k = c beta lambda_ij V_i V_j / |xi| (beta the partial-volume factor, lambda_ij the surface correction),
+// which is the PMB micropotential (pmb.hpp) linearised in the displacement. Quasi-static elastic problems
+// (the energy release rate routes of a peridynamic specimen, PHYSICS.md section 4) are then one sparse
+// Cholesky solve instead of a dynamic relaxation.
+#include <Eigen/SparseCore>
+#include <vector>
+
+#include "peridynamics/laws/pmb.hpp"
+#include "peridynamics/model.hpp"
+
+namespace toughness::peridynamics {
+
+/// Sparse symmetric stiffness in the DOF order point-major, spatial_dim() components per point.
+Eigen::SparseMatrix<double> pmb_stiffness(const PdModel& m, const PmbLaw& law);
+
+/// The linearised stretch e . (u_j - u_i) / |xi| of every bond slot (0 for broken bonds); `u` holds
+/// spatial_dim() components per point.
+std::vector<double> linear_bond_stretch(const PdModel& m, const std::vector<double>& u);
+
+}  // namespace toughness::peridynamics

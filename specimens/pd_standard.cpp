@@ -1,0 +1,241 @@
+#include "specimens/pd_standard.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "specimens/format.hpp"
+
+namespace toughness::specimens {
+
+namespace pd = toughness::peridynamics;
+
+namespace {
+
+struct PdOutline {
+  double width = 0.0, height = 0.0, crack_y = 0.0, from = 0.0, to = 0.0, span = 0.0, length = 0.0;
+};
+
+double cells(double len, double dx) { return std::max(1.0, std::round(len / dx)); }
+
+PdOutline pd_outline(const StandardParameters& p, double dx) {
+  PdOutline o;
+  const double W = p.width, a = p.crack_length;
+  double w = W, h = p.height, from = 0.0, to = a;
+  switch (p.type) {
+    case StandardType::sent: break;
+    case StandardType::senb:
+      o.span = p.span > 0.0 ? p.span : 4.0 * W;
+      h = o.length = p.height > 0.0 ? p.height : o.span + 0.5 * W;
+      break;
+    case StandardType::ct:
+      w = 1.25 * W;
+      h = 1.2 * W;
+      to = 0.25 * W + a;
+      break;
+    case StandardType::centre_crack:
+      from = 0.5 * (W - a);
+      to = 0.5 * (W + a);
+      break;
+    case StandardType::kfield:
+      h = W;
+      to = a > 0.0 ? a : 0.5 * W;
+      break;
+  }
+  o.width = cells(w, dx) * dx;
+  o.height = cells(h, dx) * dx;
+  o.crack_y = std::round(0.5 * o.height / dx) * dx;
+  o.from = from;
+  o.to = to;
+  return o;
+}
+
+}  // namespace
+
+const std::vector<int>& PdStandardSpecimen::set(const std::string& name) const {
+  for (const auto& s : sets)
+    if (s.name == name) return s.points;
+  throw std::out_of_range("specimen has no point set '" + name + "'");
+}
+
+std::vector<std::array<double, 2>> PdStandardSpecimen::tips() const {
+  if (type == StandardType::centre_crack) return {{crack_from, crack_y}, {crack_to, crack_y}};
+  return {{crack_to, crack_y}};
+}
+
+std::vector<SpecimenProblem> check_pd_standard(const StandardParameters& p, const PdGridOptions& g) {
+  std::vector<SpecimenProblem> out;
+  const char* name = standard_type_name(p.type);
+  if (!(g.dx > 0.0)) out.push_back({"grid_spacing", "grid spacing must be positive, got " + fmt(g.dx)});
+  if (!(g.horizon_factor >= 1.0)) out.push_back({"horizon_factor", "horizon factor must be at least 1, got " + fmt(g.horizon_factor)});
+  if (!(p.width > 0.0)) out.push_back({"width", "width must be positive, got " + fmt(p.width)});
+  if (!(p.thickness > 0.0)) out.push_back({"thickness", "thickness must be positive, got " + fmt(p.thickness)});
+  const bool needs_height = p.type == StandardType::sent || p.type == StandardType::centre_crack;
+  if (needs_height && !(p.height > 0.0)) out.push_back({"height", "height must be positive, got " + fmt(p.height)});
+  if (!out.empty()) return out;
+  const PdOutline o = pd_outline(p, g.dx);
+  const double delta = g.horizon_factor * g.dx;
+  if (o.width < 8.0 * g.dx * (1 - 1e-9) || o.width < 4.0 * delta)
+    out.push_back({"width", std::string(name) + " width " + fmt(o.width) + " m is less than 8 grid cells or 4 horizons (dx = " +
+                                fmt(g.dx) + " m, delta = " + fmt(delta) + " m)"});
+  if (o.height < 8.0 * g.dx * (1 - 1e-9) || o.height < 4.0 * delta)
+    out.push_back({needs_height ? "height" : (p.type == StandardType::senb ? "height" : "width"),
+                   std::string(name) + " outline height " + fmt(o.height) + " m is less than 8 grid cells or 4 horizons"});
+  const double a = p.crack_length;
+  if (p.type != StandardType::kfield && !(a > 0.0))
+    out.push_back({"crack_length", "crack length must be positive, got " + fmt(a)});
+  else {
+    const double ligament = p.type == StandardType::centre_crack ? 0.5 * (o.width - a) : o.width - o.to;
+    if (ligament < 2.0 * delta)
+      out.push_back({"crack_length", "crack length " + fmt(a) + " m leaves " + fmt(std::max(ligament, 0.0)) +
+                                         " m of ligament, less than two horizons (" + fmt(2.0 * delta) + " m)"});
+    if (a > 0.0 && a < delta && p.type != StandardType::kfield)
+      out.push_back({"crack_length", "crack length " + fmt(a) + " m is shorter than the horizon " + fmt(delta) + " m"});
+  }
+  if (p.type == StandardType::senb && o.span > o.length - 2.0 * delta)
+    out.push_back({"span", "support span " + fmt(o.span) + " m does not fit in the beam of length " + fmt(o.length) +
+                               " m (the rollers need one horizon of beam outside them)"});
+  return out;
+}
+
+PdStandardSpecimen build_pd_standard(const StandardParameters& p, const PdGridOptions& g) {
+  const std::string what = std::string(standard_type_name(p.type)) + " peridynamic specimen";
+  throw_if_problems(what, check_pd_standard(p, g));
+  const PdOutline o = pd_outline(p, g.dx);
+  PdStandardSpecimen s;
+  s.type = p.type;
+  s.outline_width = o.width;
+  s.outline_height = o.height;
+  s.crack_y = o.crack_y;
+  s.crack_from = o.from;
+  s.crack_to = o.to;
+  s.span = o.span;
+  s.length = o.length;
+  s.crack_length = p.type == StandardType::ct ? o.to - 0.25 * p.width : o.to - o.from;
+  pd::GridSpec spec;
+  spec.dim = g.dim;
+  spec.dx = g.dx;
+  spec.horizon_factor = g.horizon_factor;
+  spec.thickness = p.thickness;
+  spec.partial_volume = g.partial_volume;
+  spec.lo = {0.0, 0.0, 0.0};
+  spec.hi = {o.width, o.height, g.dx};
+  s.model = pd::build_grid(spec);
+  // the cut starts outside the outline for an edge crack, so that the mouth bonds break too
+  const double from = p.type == StandardType::centre_crack ? o.from : -g.dx;
+  pd::cut_segment(s.model, {from, o.crack_y}, {o.to, o.crack_y});
+  const auto& m = s.model;
+  const double delta = m.delta;
+  auto collect = [&](const char* name, auto inside) {
+    PointSet set{name, {}};
+    for (std::size_t i = 0; i < m.size(); ++i)
+      if (inside(m.x[i], m.y[i])) set.points.push_back(static_cast<int>(i));
+    if (set.points.empty()) throw std::invalid_argument(what + ": point set '" + set.name + "' is empty");
+    s.sets.push_back(std::move(set));
+  };
+  // Supports, load points and pins are short lines of points through the ideal point, perpendicular to
+  // the prescribed displacement: the line may turn about the point (a hinge), so it carries a force and no
+  // moment. Rollers and the SE(B) load point: a row of points reaching one horizon into the face; pins: a
+  // column of points one horizon above and below the pin centre.
+  auto centre_of_cell = [&](double v) { return (std::floor(v / g.dx) + 0.5) * g.dx; };
+  auto row_line = [&](const char* name, double y, double x_lo, double x_hi) {
+    const double yr = centre_of_cell(y);
+    collect(name, [&](double x, double yy) { return std::fabs(yy - yr) < 0.5 * g.dx && x >= x_lo && x <= x_hi; });
+  };
+  auto column_line = [&](const char* name, double x, double y) {
+    const double xc = centre_of_cell(x);
+    collect(name, [&](double xx, double yy) { return std::fabs(xx - xc) < 0.5 * g.dx && std::fabs(yy - y) <= delta; });
+  };
+  switch (p.type) {
+    case StandardType::sent:
+    case StandardType::centre_crack:
+      collect("bottom_grip", [&](double, double y) { return y < delta; });
+      collect("top_grip", [&](double, double y) { return y > o.height - delta; });
+      break;
+    case StandardType::senb:
+      row_line("lower_roller", 0.5 * (o.length - o.span), 0.0, delta);
+      row_line("upper_roller", 0.5 * (o.length + o.span), 0.0, delta);
+      row_line("load_point", 0.5 * o.length, o.width - delta, o.width);
+      break;
+    case StandardType::ct:
+      column_line("lower_pin", 0.25 * p.width, o.crack_y - 0.275 * p.width);
+      column_line("upper_pin", 0.25 * p.width, o.crack_y + 0.275 * p.width);
+      break;
+    case StandardType::kfield:
+      collect("ring", [&](double x, double y) { return std::min({x, y, o.width - x, o.height - y}) < delta; });
+      break;
+  }
+  return s;
+}
+
+brick_mortar::LoadPattern pd_standard_load_pattern(const PdStandardSpecimen& s, const StandardParameters& p,
+                                                   const StandardLoad& load) {
+  brick_mortar::LoadPattern L;
+  auto prescribe = [&](int point, int component, double value) {
+    L.dofs.push_back(2 * point + component);
+    L.unit_values.push_back(value);
+  };
+  const double d = load.opening;
+  const auto& m = s.model;
+  switch (s.type) {
+    case StandardType::sent:
+    case StandardType::centre_crack:
+      for (const auto& [name, sign] : {std::pair{"bottom_grip", -0.5}, std::pair{"top_grip", 0.5}})
+        for (int i : s.set(name)) {
+          prescribe(i, 0, 0.0);
+          prescribe(i, 1, sign * d);
+        }
+      L.unit_displacement = d;
+      break;
+    case StandardType::senb: {
+      // v = 0 at the lower roller's point on the face, against the rigid slide along y
+      const auto& lower = s.set("lower_roller");
+      int pin = lower.front();
+      for (int i : lower)
+        if (m.x[static_cast<std::size_t>(i)] < m.x[static_cast<std::size_t>(pin)]) pin = i;
+      for (int i : lower) {
+        prescribe(i, 0, 0.0);
+        if (i == pin) prescribe(i, 1, 0.0);
+      }
+      for (int i : s.set("upper_roller")) prescribe(i, 0, 0.0);
+      for (int i : s.set("load_point")) prescribe(i, 0, -d);
+      L.unit_displacement = d;
+      break;
+    }
+    case StandardType::ct:
+      // each pin's middle point also has u = 0 (the load line), which removes the rigid rotation
+      for (const auto& [name, sign] : {std::pair{"lower_pin", -0.5}, std::pair{"upper_pin", 0.5}}) {
+        const auto& pts = s.set(name);
+        const double yc = s.crack_y + (sign < 0 ? -0.275 : 0.275) * p.width;
+        int mid = pts.front();
+        for (int i : pts)
+          if (std::fabs(m.y[static_cast<std::size_t>(i)] - yc) < std::fabs(m.y[static_cast<std::size_t>(mid)] - yc)) mid = i;
+        for (int i : pts) {
+          if (i == mid) prescribe(i, 0, 0.0);
+          prescribe(i, 1, sign * d);
+        }
+      }
+      L.unit_displacement = d;
+      break;
+    case StandardType::kfield: {
+      const double tip_x = p.crack_length > 0.0 ? p.crack_length : 0.5 * p.width;
+      const double KI = load.stress_intensity * std::cos(p.phase_angle), KII = load.stress_intensity * std::sin(p.phase_angle);
+      double largest = 0.0;
+      for (int i : s.set("ring")) {
+        const double dx = m.x[static_cast<std::size_t>(i)] - tip_x, dy = m.y[static_cast<std::size_t>(i)] - s.crack_y;
+        double u = 0.0, v = 0.0;
+        crack_tip_displacement(load.compliance, KI, KII, std::hypot(dx, dy), std::atan2(dy, dx), u, v);
+        prescribe(i, 0, u);
+        prescribe(i, 1, v);
+        largest = std::max({largest, std::fabs(u), std::fabs(v)});
+      }
+      if (!(largest > 0.0)) throw std::invalid_argument("kfield peridynamic specimen: the imposed K moves no point");
+      L.unit_displacement = largest;
+      break;
+    }
+  }
+  L.reaction_weights.resize(L.dofs.size());
+  for (std::size_t i = 0; i < L.dofs.size(); ++i) L.reaction_weights[i] = L.unit_values[i] / L.unit_displacement;
+  return L;
+}
+
+}  // namespace toughness::specimens

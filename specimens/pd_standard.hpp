@@ -1,0 +1,60 @@
+#pragma once
+// The standard specimens of standard.hpp as peridynamic grids: the same outlines, crack line and loads
+// (the crack along +x at y = crack_y; SE(B) with its beam along y), a square grid of spacing dx with the
+// points at cell centres, the pre-crack as broken bonds across a segment, and boundary sets of points:
+//   sent, centre_crack  grips: the points within one horizon of the bottom and top edges, clamped
+//                       (u = 0) and pulled apart, v = -+Delta/2;
+//   senb                rollers: the row of points through (0, L/2 -+ S/2) reaching one horizon into the
+//                       face, u = 0 (and v = 0 at the lower roller's face point); load: the row through
+//                       (W, L/2), u = -Delta; each row may turn about its point (a hinge, no moment);
+//   ct                  pins: the column of points within one horizon above and below (W/4, 0.6 W -+
+//                       0.275 W), v = -+Delta/2, the middle point also u = 0 (the load line);
+//   kfield              ring: the points within one horizon of the outline get the isotropic (or any
+//                       anisotropic) crack-tip displacements of K about the requested tip.
+// Outline sides are rounded to whole cells; the crack line is put on the nearest cell boundary so that no
+// point sits on it. The load pattern numbers DOFs 2 i + {0, 1} and reads P as the work conjugate of Delta.
+#include <vector>
+
+#include "brick_mortar/load_pattern.hpp"
+#include "peridynamics/model.hpp"
+#include "specimens/standard.hpp"
+
+namespace toughness::specimens {
+
+struct PdGridOptions {
+  peridynamics::Dimension dim = peridynamics::Dimension::plane_strain;
+  double dx = 0.0;
+  double horizon_factor = 3.0;
+  peridynamics::PartialVolume partial_volume = peridynamics::PartialVolume::linear;
+};
+
+struct PointSet {
+  std::string name;
+  std::vector<int> points;
+};
+
+struct PdStandardSpecimen {
+  StandardType type = StandardType::sent;
+  peridynamics::PdModel model;
+  double outline_width = 0.0, outline_height = 0.0, crack_y = 0.0;
+  double crack_from = 0.0, crack_to = 0.0;  ///< the cut segment's ends in x
+  double crack_length = 0.0;                ///< as the parameter measures it
+  double span = 0.0, length = 0.0;          ///< SE(B)
+  std::vector<PointSet> sets;
+  const std::vector<int>& set(const std::string& name) const;
+  /// The crack tip(s): (crack_to, crack_y), and (crack_from, crack_y) for the centre crack.
+  std::vector<std::array<double, 2>> tips() const;
+};
+
+/// Problems of the parameters on this grid (fewer than 8 cells across a side, a ligament shorter than two
+/// horizons, the standard checks of the outline); empty when the specimen can be built.
+std::vector<SpecimenProblem> check_pd_standard(const StandardParameters& p, const PdGridOptions& g);
+
+/// Throws std::invalid_argument with the problems of check_pd_standard.
+PdStandardSpecimen build_pd_standard(const StandardParameters& p, const PdGridOptions& g);
+
+/// The prescribed DOFs at opening Delta (the K-field: at K with compliance S, centred on p's crack tip).
+brick_mortar::LoadPattern pd_standard_load_pattern(const PdStandardSpecimen& s, const StandardParameters& p,
+                                                   const StandardLoad& load);
+
+}  // namespace toughness::specimens

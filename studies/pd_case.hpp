@@ -1,0 +1,25 @@
+#pragma once
+// A campaign case on a peridynamic specimen (a material with "model": "peridynamics"): the standard
+// specimens of specimens/pd_standard.hpp on a PMB grid, solved as linear elastic problems (the
+// small-displacement PMB stiffness, one sparse Cholesky solve per crack length) with the energy release
+// rate by the crack-extension energy, the compliance and the isotropic solid with the handbook K, and the
+// brittle onset where the first bond near the tip reaches the critical stretch s0 of G0.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "case_result.hpp"
+#include "core/exec.hpp"
+#include "fracture.hpp"
+
+namespace toughness::studies {
+
+/// True when the resolved parameters' material is peridynamic.
+bool is_pd_case(const nlohmann::json& parameters);
+
+/// Consistency checks of a peridynamic case (specimen fits the grid, solver linear, no DCB).
+std::vector<CaseProblem> check_pd_case(const nlohmann::json& parameters);
+
+CaseResult run_pd_case(const nlohmann::json& parameters, const core::Exec& exec, bool store_fields);
+
+}  // namespace toughness::studies

@@ -295,31 +295,42 @@ def energy_map_figure(res: Results, field: str | None = None, per_row: int = 5):
             grp = f.get(f"cases/{ids[i]}/fields")
             if grp is None:
                 continue
-            # the linear route's energy at the elastic-brittle onset, or a ramp's stored energy when it stopped
-            field = field or next((k for k in ("interface_energy_init", "interface_energy") if k in grp), None)
-            if field is None or field not in grp:
+            # the linear route's energy at the elastic-brittle onset, a ramp's stored energy when it stopped,
+            # or a peridynamic grid's energy per point at the onset
+            name = field or next((k for k in ("interface_energy_init", "interface_energy", "point_energy_init")
+                                  if k in grp), None)
+            if name is None or name not in grp:
                 continue
-            maps.append((i, {k: grp[k][...] for k in ("interface_x0", "interface_y0", "interface_x1", "interface_y1", field)}))
+            keys = ("point_x", "point_y") if name.startswith("point_") else ("interface_x0", "interface_y0",
+                                                                              "interface_x1", "interface_y1")
+            data = {k: grp[k][...] for k in keys}
+            data["value"] = grp[name][...]
+            maps.append((i, data))
     if not maps:
         return None
     rows = (len(maps) + per_row - 1) // per_row
     fig, axes = plt.subplots(rows, per_row, figsize=(3.2 * per_row, 3.0 * rows), constrained_layout=True, squeeze=False)
-    vals = np.concatenate([m[field][m[field] > 0] for _, m in maps])
+    vals = np.concatenate([m["value"][m["value"] > 0] for _, m in maps])
     norm = LogNorm(vmin=max(vals.max() * 1e-4, vals.min()), vmax=vals.max()) if vals.size else None
     for ax in axes.flat:
         ax.set_axis_off()
     for ax, (i, m) in zip(axes.flat, maps):
-        seg, v = _segments(m, field)
+        v = m["value"]
         keep = v > 0
-        lc = LineCollection(seg[keep], array=v[keep], cmap="inferno", norm=norm, linewidths=1.2)
-        ax.add_collection(lc)
-        ax.autoscale()
+        if "point_x" in m:
+            lc = ax.scatter(m["point_x"][keep] * 1e6, m["point_y"][keep] * 1e6, c=v[keep], cmap="inferno", norm=norm,
+                            s=4, marker="s", linewidths=0)
+        else:
+            seg, _ = _segments(m, "value")
+            lc = LineCollection(seg[keep], array=v[keep], cmap="inferno", norm=norm, linewidths=1.2)
+            ax.add_collection(lc)
+            ax.autoscale()
         ax.set_aspect("equal")
         ax.set_axis_on()
         ax.tick_params(labelsize=6)
         if res.has("crack_tip_x"):
             ax.plot(res.column("crack_tip_x")[i] * 1e6, res.column("crack_tip_y")[i] * 1e6, "c+", ms=8)
         ax.set_title(f"{types[i]} {orient[i]:g}°, a/W {aw[i]:.2f}", fontsize=8)
-    fig.colorbar(lc, ax=axes, shrink=0.8, label="energy per interface at initiation [J]")
-    fig.suptitle("energy per mortar interface at initiation near the crack tip (+), x and y in µm")
+    fig.colorbar(lc, ax=axes, shrink=0.8, label="energy per interface (or grid point) at initiation [J]")
+    fig.suptitle("energy per mortar interface (or peridynamic point) at initiation near the crack tip (+), x, y in µm")
     return fig

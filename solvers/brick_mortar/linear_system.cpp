@@ -1,5 +1,7 @@
 #include "brick_mortar/linear_system.hpp"
 
+#include "core/sparse_cholesky.hpp"
+
 #include <Eigen/SparseCholesky>
 #include <stdexcept>
 #include <string>
@@ -38,8 +40,9 @@ LinearSolution solve_linear(const Eigen::SparseMatrix<double>& K, const Constrai
   Eigen::SparseMatrix<double> Kff(nf, nf);
   Kff.setFromTriplets(trip.begin(), trip.end());
 
-  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> llt(Kff);
-  if (llt.info() != Eigen::Success)
+  // Eigen's simplicial LLT below 30,000 free DOFs, CHOLMOD's supernodal one above (core/sparse_cholesky)
+  core::SparseCholesky llt(core::CholeskyBackend::automatic);
+  if (!llt.factorize(Kff))
     throw std::runtime_error("stiffness matrix is not positive definite: part of the lattice is not held by the "
                              "boundary conditions (a mechanism)");
   const Eigen::VectorXd qf = llt.solve(rhs);

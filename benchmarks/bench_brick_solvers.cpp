@@ -152,6 +152,11 @@ void ramp(int bricks) {
   if (const char* dp = std::getenv("BENCH_PROGRESS_STEP")) o.max_progress_increment = std::atof(dp);
   if (const char* tol = std::getenv("BENCH_FORCE_TOL")) o.minimize.force_tolerance = std::atof(tol);
   if (std::getenv("BENCH_REQUIRE_STABLE")) o.require_stable = true;
+  if (std::getenv("BENCH_FULL_NEWTON")) o.low_rank = false;  // factorise the exact tangent at every iteration
+  if (std::getenv("BENCH_FIRE")) {
+    o.minimizer = Minimizer::fire;
+    o.minimize.max_iterations = 2000000;
+  }
   if (const char* it = std::getenv("BENCH_INVERSE_ITERATIONS")) core::kInverseIterations = std::atoi(it);
   const auto load = load_of(s, 3.0 * law.env.df * std::sqrt(static_cast<double>(s.lattice.rows)));
   const auto r = run_load_ramp(sys, load, o);

@@ -71,6 +71,7 @@ BrickCase read_brick_case(const json& p) {
   c.solver.type = v.value("type", std::string("linear"));
   c.solver.gauss_points = v.value("gauss_points", 2);
   c.solver.stop = v.value("stop", std::string("first_failure"));
+  c.solver.tangent = v.value("tangent", std::string("low_rank"));
   c.solver.force_tolerance = v.value("force_tolerance", 1e-6);
   c.solver.initial_increment = v.value("initial_increment", 0.02);
   c.solver.max_increment = v.value("max_increment", 0.1);

@@ -27,6 +27,7 @@ struct SolverSpec {
   std::string type = "linear";  ///< linear, newton, fire, monte_carlo
   int gauss_points = 2;
   std::string stop = "first_failure";
+  std::string tangent = "low_rank";  ///< newton: low_rank (one reference factorisation) or full
   double force_tolerance = 1e-6, initial_increment = 0.02, max_increment = 0.1;
   int max_iterations = 40;
 };

@@ -90,6 +90,17 @@ class BrickSystem {
   /// Fills the values of K (which must come from hessian()) in place: no allocation, no sorting. With
   /// `secant`, softening Gauss points contribute their secant stiffness instead of the tangent.
   void hessian_values(const double* q, Eigen::SparseMatrix<double>& K, bool secant = false) const;
+  // ---- elements (one per active interface or link), for tangents that work element by element ----
+  static constexpr int element_size = 6;  ///< DOFs per element: (u, v, theta) of brick a, then of brick b
+  std::size_t num_elements() const { return a_.size(); }
+  void element_dofs(std::size_t k, int* dofs) const {
+    for (int i = 0; i < 3; ++i) {
+      dofs[i] = 3 * a_[k] + i;
+      dofs[3 + i] = 3 * b_[k] + i;
+    }
+  }
+  /// The 6 x 6 Hessian of every element at q, row-major, 36 values per element, into h.
+  void element_hessians(const double* q, double* h, bool secant = false) const;
   /// Energy of each active interface.
   std::vector<double> interface_energies(const double* q) const;
   /// Energy of each active interface in the linearised problem, q_e^T H_e(0) q_e / 2: the split of a

@@ -186,15 +186,20 @@ Eigen::SparseMatrix<double> BrickSystem<Law>::hessian(const double* q) const {
 }
 
 template <class Law>
+void BrickSystem<Law>::element_hessians(const double* q, double* h, bool secant) const {
+  core::forall(exec_, a_.size(), [&](std::size_t k) {
+    with_law(k, [&](const auto& law, const core::GaussRule& rule, const LawState* st) {
+      interface_hessian(law, geometry(k), rule, q + 3 * a_[k], q + 3 * b_[k], h + 36 * k, st, secant);
+    });
+  });
+}
+
+template <class Law>
 void BrickSystem<Law>::hessian_values(const double* q, Eigen::SparseMatrix<double>& K, bool secant) const {
   thread_local std::vector<double> h;
   h.resize(36 * a_.size());
   double* ph = h.data();
-  core::forall(exec_, a_.size(), [&](std::size_t k) {
-    with_law(k, [&](const auto& law, const core::GaussRule& rule, const LawState* st) {
-      interface_hessian(law, geometry(k), rule, q + 3 * a_[k], q + 3 * b_[k], ph + 36 * k, st, secant);
-    });
-  });
+  element_hessians(q, ph, secant);
   double* val = K.valuePtr();
   // Each particle owns its three columns; it gathers its incident interfaces' blocks in incidence order.
   core::forall(exec_, num_bricks_, [&](std::size_t i) {

@@ -24,6 +24,7 @@
 #include "brick_mortar/assembly.hpp"
 #include "brick_mortar/load_pattern.hpp"
 #include "brick_mortar/monte_carlo.hpp"
+#include "core/low_rank_tangent.hpp"
 #include "core/minimize.hpp"
 
 namespace toughness::brick_mortar {
@@ -54,6 +55,12 @@ struct RampOptions {
   /// accepts past a limit point, but it cannot yet tell a negative eigenvalue from a near-singular
   /// tangent, and the FIRE rescue it then needs at every step is far too slow (issue-3 note).
   bool require_stable = false;
+  /// Newton with one reference factorisation and a low-rank correction for the softening joints
+  /// (core/low_rank_tangent.hpp): an iteration costs a solve instead of a factorisation, and the small
+  /// eigenproblem gives the tangent's inertia exactly, so every accepted equilibrium is stable (a saddle
+  /// past a snap-back is left along its negative curvature, and the jump is reported).
+  bool low_rank = true;
+  core::LowRankOptions low_rank_options{};
   core::FireOptions fire{};
   MonteCarloOptions monte_carlo{};
 };
@@ -95,13 +102,20 @@ struct RampResult {
 /// the saddle toward the minimum the system jumps to) and Newton polishes the result.
 template <class Law>
 core::MinimizeStats minimize(const BrickSystem<Law>& sys, const core::FixedDofs& fx, std::vector<double>& q,
-                             const RampOptions& o, core::NewtonWorkspace* ws = nullptr, bool rescue = true) {
+                             const RampOptions& o, core::NewtonWorkspace* ws = nullptr, bool rescue = true,
+                             core::LowRankTangent* low_rank = nullptr) {
   switch (o.minimizer) {
     case Minimizer::fire: return core::fire(sys, fx, q, o.minimize, o.fire);
     case Minimizer::monte_carlo: return monte_carlo(sys, fx, q, o.minimize, o.monte_carlo);
     default: break;
   }
-  auto s = core::newton(sys, fx, q, o.minimize, ws);
+  auto newton = [&] {
+    if (!low_rank) return core::newton(sys, fx, q, o.minimize, ws);
+    core::MinimizeOptions mo = o.minimize;
+    mo.require_stable = true;
+    return core::newton_with(sys, fx, q, mo, *low_rank);
+  };
+  auto s = newton();
   // A zero force is not enough: at a saddle (indefinite tangent) the equilibrium is unstable and under
   // displacement control the system leaves it. Treat it as not converged (the ramp cuts the increment,
   // and at the smallest one the rescue below perturbs the state and lets FIRE roll off the saddle).
@@ -124,7 +138,7 @@ core::MinimizeStats minimize(const BrickSystem<Law>& sys, const core::FixedDofs&
         if (!fx.fixed[i] && i % 3 != 2) q[i] += 1e-4 * scale * std::sin(7.31 * static_cast<double>(i + 1) + round);
     }
     const auto f = core::fire(sys, fx, q, fo, o.fire);
-    const auto n = core::newton(sys, fx, q, o.minimize, ws);
+    const auto n = newton();
     s.iterations += f.iterations + n.iterations;
     s.factorizations += n.factorizations;
     s.energy_evaluations += f.energy_evaluations + n.energy_evaluations;
@@ -138,6 +152,31 @@ core::MinimizeStats minimize(const BrickSystem<Law>& sys, const core::FixedDofs&
   return s;
 }
 
+/// The predictor of run_load_ramp with the low-rank tangent: x = q + dc - K_ff^-1 K_fc dc with the tangent
+/// at q, or the reference tangent where that is indefinite.
+template <class Law>
+bool low_rank_predictor(const BrickSystem<Law>& sys, const core::FixedDofs& fx, const std::vector<double>& q,
+                        const std::vector<double>& dc, core::NewtonWorkspace& ws, core::LowRankTangent& lr,
+                        std::vector<double>& x, RampResult& R) {
+  const std::size_t n = sys.num_dofs();
+  const auto N = static_cast<Eigen::Index>(n);
+  sys.hessian_values(q.data(), ws.K, false);
+  Eigen::VectorXd b = -(ws.K * Eigen::Map<const Eigen::VectorXd>(dc.data(), N));
+  core::constrain(ws, fx);
+  for (std::size_t i = 0; i < n; ++i)
+    if (fx.fixed[i]) b[static_cast<Eigen::Index>(i)] = 0.0;
+  core::MinimizeStats st;
+  const auto rep = lr.prepare(sys, fx, q.data(), st);
+  R.factorizations += st.factorizations;
+  if (!rep.ok) return false;
+  // where the tangent is indefinite (softening past a limit point) its linearised move is no guide: the
+  // reference (elastic) tangent gives a cautious, stiffer one, as the secant does for the full tangent
+  const Eigen::VectorXd move = rep.indefinite ? lr.solve_reference(b) : lr.solve(b);
+  x.resize(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = q[i] + dc[i] + move[static_cast<Eigen::Index>(i)];
+  return true;
+}
+
 /// Runs the ramp on sys (whose history it advances). `start` is the initial configuration (zeros if empty).
 template <class Law>
 RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const RampOptions& o,
@@ -148,6 +187,9 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
   const core::FixedDofs fx = core::FixedDofs::from_list(n, load.dofs);
   core::NewtonWorkspace workspace(o.minimize.cholesky);
   std::vector<double> q = start.empty() ? std::vector<double>(n, 0.0) : std::move(start);
+  core::prepare(workspace, sys, fx, q);
+  core::LowRankTangent low_rank(workspace, o.low_rank_options);
+  core::LowRankTangent* lr = o.low_rank && o.minimizer == Minimizer::newton ? &low_rank : nullptr;
   std::vector<double> q_prev = q, g(n);
   double lambda = 0.0, lambda_prev = 0.0, dl = o.d_lambda, peak = 0.0, peak_force = 0.0;
   double p_lo = 0.0;  // failure progress at the last equilibrium
@@ -178,7 +220,9 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     std::vector<double> dc(n, 0.0);
     for (std::size_t i = 0; i < load.dofs.size(); ++i)
       dc[static_cast<std::size_t>(load.dofs[i])] = lt * load.unit_values[i] - q[static_cast<std::size_t>(load.dofs[i])];
-    if (!core::tangent_predictor(sys, fx, q, dc, workspace, x)) {
+    const bool predicted = lr ? low_rank_predictor(sys, fx, q, dc, workspace, *lr, x, R)
+                              : core::tangent_predictor(sys, fx, q, dc, workspace, x);
+    if (!predicted) {
       x = q;
       if (lambda > lambda_prev)
         for (std::size_t i = 0; i < n; ++i) x[i] = q[i] + (lt - lambda) / (lambda - lambda_prev) * (q[i] - q_prev[i]);
@@ -194,7 +238,7 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     ostep.require_stable = o.require_stable && R.first_failure_step < 0;
     // Newton alone while the increment can still shrink; at the smallest increment (no equilibrium
     // nearby: an unstable jump) FIRE rescues it (minimize's rescue)
-    auto stats = minimize(sys, fx, x, ostep, &workspace, at_min);
+    auto stats = minimize(sys, fx, x, ostep, &workspace, at_min, lr);
     account(stats);
     if (std::getenv("TOUGHNESS_DEBUG_RAMP"))
       std::fprintf(stderr, "ramp lambda %.6f dl %.2e at_min %d converged %d iterations %d residual %.3e %s\n", lt, dl,
@@ -207,7 +251,7 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
       const auto e = sys.commit(x.data());
       if (e.empty()) break;
       events.insert(events.end(), e.begin(), e.end());
-      stats = minimize(sys, fx, x, ostep, &workspace, true);
+      stats = minimize(sys, fx, x, ostep, &workspace, true, lr);
       account(stats);
       step_iterations += stats.iterations;
       ok = stats.converged;
@@ -259,6 +303,7 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     }
     const double P = reaction_at(x);
     const double P_before = R.steps.back().reaction;
+    if (std::getenv("TOUGHNESS_DEBUG_RAMP")) std::fprintf(stderr, "ramp   candidate lambda %.6f P %.6e events %zu\n", lt, P, events.size());
     const bool jump = peak > 0.0 && (P_before - P) > o.jump_tolerance * peak;
     if (jump && !at_min && !unconverged_initiation) {
       sys.set_state(saved_state);

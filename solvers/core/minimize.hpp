@@ -36,6 +36,9 @@ struct MinimizeOptions {
   /// Floor of the force scale in the convergence test (a load ramp passes its peak reaction, so that the
   /// test stays meaningful when the reaction falls to zero after complete separation).
   double force_scale = 0.0;
+  /// Newton: a state that meets the force test is accepted only where the tangent is positive definite
+  /// (used by tangents that know their inertia cheaply, LowRankTangent).
+  bool require_stable = false;
 };
 
 struct MinimizeStats {
@@ -50,6 +53,8 @@ struct MinimizeStats {
   double seconds = 0.0;
   double seconds_factorizing = 0.0;
   bool last_tangent_indefinite = false;  ///< Newton: the last factorised tangent needed a shift
+  /// Smallest eigenvalue of the last tangent relative to the reference tangent (LowRankTangent; NaN else)
+  double min_eigenvalue_ratio = std::numeric_limits<double>::quiet_NaN();
   std::string message;
 };
 
@@ -110,7 +115,8 @@ struct NewtonWorkspace {
   std::vector<int> fixed_slots, diag_slots;
   std::vector<std::uint8_t> fixed;  ///< the mask the slots were made for
   double last_mu = 0.0;
-  explicit NewtonWorkspace(CholeskyBackend b = CholeskyBackend::automatic) : chol(b) {}
+  CholeskyBackend backend = CholeskyBackend::automatic;
+  explicit NewtonWorkspace(CholeskyBackend b = CholeskyBackend::automatic) : chol(b), backend(b) {}
 };
 
 /// Sets up ws for P with the fixed DOFs fx (pattern, fixed and diagonal slots); a no-op when it already is.
@@ -163,47 +169,197 @@ bool tangent_predictor(const Problem& P, const FixedDofs& fx, const std::vector<
   return false;
 }
 
-/// Newton's method on the free DOFs. Each iteration factorises the tangent with the fixed rows and
-/// columns replaced by the identity. When the tangent is not positive definite (softening), the free
-/// block is shifted by mu I (Levenberg-Marquardt; mu starts at a tenth of the last successful shift and
-/// grows 10x per failed factorisation), and a direction of negative curvature is taken from three
-/// inverse iterations with the shifted factor: an unstable equilibrium (a saddle, where the force is zero
-/// but the energy still falls) is left along that direction by an expanding line search instead of being
-/// crept away from. Otherwise a backtracking (Armijo) line search follows the Newton step.
-template <class Problem>
-MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>& x, const MinimizeOptions& opt,
-                     NewtonWorkspace* workspace = nullptr) {
+/// What a tangent strategy reports after preparing the linear solve at a point (see FullTangent and
+/// LowRankTangent in core/low_rank_tangent.hpp).
+struct TangentReport {
+  bool ok = false;             ///< solve() is available
+  bool indefinite = false;     ///< the free block is not positive definite (or needed a shift)
+  bool inertia_known = false;  ///< `indefinite` is exact: a negative eigenvalue, not a failed pivot
+  double min_eigenvalue_ratio = std::numeric_limits<double>::quiet_NaN();  ///< where known
+  Eigen::VectorXd z;           ///< a direction of negative curvature (empty when none was found)
+  double curvature = 0.0;      ///< z^T K z (< 0 when z is given)
+  std::string message;
+};
+
+/// The classic Newton tangent: assemble and factorise the exact tangent at every iteration. When it is
+/// not positive definite (softening), the free block is shifted by mu I (Levenberg-Marquardt; mu starts
+/// at a third of the last successful shift and grows 10x per failed factorisation) and a direction of
+/// negative curvature is sought by three inverse iterations with the shifted factor. A failed pivot
+/// cannot tell a negative eigenvalue from a near-singular tangent: inertia_known stays false.
+class FullTangent {
+ public:
+  explicit FullTangent(NewtonWorkspace& ws) : ws_(ws) {}
+  template <class Problem>
+  TangentReport prepare(const Problem& P, const FixedDofs& fx, const double* x, MinimizeStats& st) {
+    TangentReport rep;
+    const std::size_t n = P.size();
+    const auto N = static_cast<Eigen::Index>(n);
+    Eigen::SparseMatrix<double>& K = ws_.K;
+    double* val = K.valuePtr();
+    P.hessian_values(x, K, false);
+    constrain(ws_, fx);
+    double mean_diag = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!fx.fixed[i]) mean_diag += std::fabs(val[ws_.diag_slots[i]]);
+    mean_diag = std::max(mean_diag / static_cast<double>(n), std::numeric_limits<double>::min());
+    // the exact tangent first, unless the last one needed a shift: then start at a third of that shift
+    double mu = ws_.last_mu > 1e-8 * mean_diag ? ws_.last_mu / 3.0 : 0.0;
+    if (mu > 0.0)
+      for (std::size_t i = 0; i < n; ++i)
+        if (!fx.fixed[i]) val[ws_.diag_slots[i]] += mu;
+    bool ok = ws_.chol.factorize(K);
+    ++st.factorizations;
+    if (!ok || mu > 0.0) ++st.shifted;
+    double next = mu > 0.0 ? 10.0 * mu : std::max(0.1 * ws_.last_mu, 1e-8 * mean_diag);
+    for (int attempt = 0; !ok && attempt < 24; ++attempt) {
+      for (std::size_t i = 0; i < n; ++i)
+        if (!fx.fixed[i]) val[ws_.diag_slots[i]] += next - mu;
+      mu = next;
+      ok = ws_.chol.factorize(K);
+      ++st.factorizations;
+      next = 10.0 * mu;
+    }
+    if (ok) ws_.last_mu = mu;
+    rep.ok = ok;
+    rep.indefinite = mu > 0.0;
+    if (!ok) {
+      rep.message = "tangent could not be made positive definite";
+      return rep;
+    }
+    if (mu > 0.0) {
+      Eigen::VectorXd z(N);
+      for (Eigen::Index i = 0; i < N; ++i)
+        z[i] = fx.fixed[static_cast<std::size_t>(i)] ? 0.0 : std::sin(12.9898 * static_cast<double>(i + 1));
+      for (int it = 0; it < kInverseIterations; ++it) {
+        z = ws_.chol.solve(z);
+        for (Eigen::Index i = 0; i < N; ++i)
+          if (fx.fixed[static_cast<std::size_t>(i)]) z[i] = 0.0;
+        const double m = z.lpNorm<Eigen::Infinity>();
+        if (!(m > 0.0)) break;
+        z /= m;
+      }
+      const double curvature = z.dot(K * z) - mu * z.squaredNorm();
+      if (curvature < 0.0) {
+        rep.z = std::move(z);
+        rep.curvature = curvature;
+      }
+    }
+    return rep;
+  }
+  Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const { return ws_.chol.solve(rhs); }
+  /// A stability check costs a factorisation here: only done when asked for.
+  static constexpr bool cheap_inertia = false;
+  static constexpr bool can_reset = false;  ///< nothing to refresh: every iteration factorises
+  void reset() {}
+
+ private:
+  NewtonWorkspace& ws_;
+};
+
+/// Newton's method on the free DOFs with a tangent strategy T (FullTangent: factorise the exact tangent
+/// at every iteration; LowRankTangent: one reference factorisation and a low-rank correction). When the
+/// tangent is indefinite and a direction of negative curvature is known, an unstable equilibrium (a
+/// saddle, where the force is zero but the energy still falls) is left along that direction by an
+/// expanding line search instead of being crept away from. Otherwise a backtracking (Armijo) line search
+/// follows the Newton step. With opt.require_stable and a tangent that knows its inertia cheaply, a
+/// state that meets the force test at a saddle is not accepted: it is left along the negative curvature.
+template <class Problem, class Tangent>
+MinimizeStats newton_with(const Problem& P, const FixedDofs& fx, std::vector<double>& x, const MinimizeOptions& opt,
+                          Tangent& tangent) {
   const auto t0 = std::chrono::steady_clock::now();
   MinimizeStats st;
   const std::size_t n = P.size();
   std::vector<double> g(n), trial(n), gt(n);
-  NewtonWorkspace local(opt.cholesky);
-  NewtonWorkspace& ws = workspace ? *workspace : local;
-  prepare(ws, P, fx, x);
-  Eigen::SparseMatrix<double>& K = ws.K;
-  SparseCholesky& chol = ws.chol;
   double E = P.gradient(x.data(), g.data());
   ++st.energy_evaluations;
   const auto N = static_cast<Eigen::Index>(n);
   double E_history[3] = {E, E, E};
   std::vector<double> residual_history;
   double E_three_ago = E;
+  const bool debug = std::getenv("TOUGHNESS_DEBUG_NEWTON") != nullptr;
+  bool refreshed = false;  ///< the tangent's reference was renewed once in this solve
+  // Takes the best step along z or -z (the quadratic model's first trial, then expand or backtrack),
+  // downhill side first; true when it lowered the energy. Both sides are tried because an interface
+  // sitting at its damage threshold is a kink of the incremental potential: the tangent shows the
+  // loading (softening) side, and the downhill side of a small residual may be the unloading one.
+  auto negative_curvature_step = [&](const Eigen::VectorXd& z, double curvature) {
+    double gz = 0.0;
+    for (std::size_t i = 0; i < n; ++i) gz += g[i] * z[static_cast<Eigen::Index>(i)];
+    const double downhill = gz > 0.0 ? -1.0 : 1.0;
+    double best_alpha = 0.0, best_E = E, best_sign = downhill;
+    for (double sign : {downhill, -downhill}) {
+      double alpha = std::max(2.0 * std::fabs(gz) / -curvature, 1e-6 * std::sqrt(2.0 * std::fabs(E) / -curvature));
+      double side_alpha = 0.0, side_E = E;
+      for (int it = 0; it < 60; ++it) {
+        for (std::size_t i = 0; i < n; ++i) trial[i] = x[i] + sign * alpha * z[static_cast<Eigen::Index>(i)];
+        const double Et = P.energy(trial.data());
+        ++st.energy_evaluations;
+        if (std::isfinite(Et) && Et < side_E) {
+          side_E = Et;
+          side_alpha = alpha;
+          alpha *= 2.0;
+        } else if (side_alpha > 0.0) {
+          break;
+        } else {
+          alpha *= 0.25;
+        }
+      }
+      if (side_alpha > 0.0 && side_E < best_E) {
+        best_E = side_E;
+        best_alpha = side_alpha;
+        best_sign = sign;
+      }
+      // the downhill side is enough when it gave at least what the quadratic model promises at its step
+      if (best_alpha > 0.0 && E - best_E >= 0.25 * -curvature * best_alpha * best_alpha) break;
+    }
+    if (!(best_alpha > 0.0 && best_E < E - 1e-14 * std::fabs(E))) return false;
+    for (std::size_t i = 0; i < n; ++i) x[i] += best_sign * best_alpha * z[static_cast<Eigen::Index>(i)];
+    E = P.gradient(x.data(), g.data());
+    ++st.energy_evaluations;
+    if (debug) std::fprintf(stderr, "newton it %d negative curvature step, E %.15e\n", st.iterations, E);
+    return true;
+  };
   for (;;) {
     E_three_ago = E_history[st.iterations % 3];
     E_history[st.iterations % 3] = E;
     double rf, rc;
+    bool done = false;
     if (detail::record_and_test(st, g, fx, E, opt, rf, rc)) {
       st.converged = true;
-      break;
-    }
-    // Stagnation at round-off: the energy no longer changes (relative 1e-13 over three iterations) and the
-    // force is within 10x the tolerance. Near a mechanism (a fully damaged region) the attainable residual
-    // is limited by the conditioning; the state is then an equilibrium to the energy's precision.
-    if (st.iterations >= 3 && std::fabs(E_three_ago - E) <= 1e-12 * std::fabs(E) &&
-        detail::converged(rf, rc, 10.0 * opt.force_tolerance, opt.force_scale)) {
+      done = true;
+    } else if (st.iterations >= 3 && std::fabs(E_three_ago - E) <= 1e-12 * std::fabs(E) &&
+               detail::converged(rf, rc, 10.0 * opt.force_tolerance, opt.force_scale)) {
+      // Stagnation at round-off: the energy no longer changes (relative 1e-13 over three iterations) and
+      // the force is within 10x the tolerance. Near a mechanism (a fully damaged region) the attainable
+      // residual is limited by the conditioning; the state is then an equilibrium to the energy's precision.
       st.converged = true;
       st.message = "converged at round-off (energy stagnated)";
-      break;
+      done = true;
+    }
+    if (done) {
+      if (!(opt.require_stable && Tangent::cheap_inertia) || st.iterations >= opt.max_iterations) break;
+      // a zero force is not enough: at a saddle the equilibrium is unstable (under displacement control
+      // the system jumps away from it); leave it along the negative curvature and go on
+      const TangentReport rep = tangent.prepare(P, fx, x.data(), st);
+      st.min_eigenvalue_ratio = rep.min_eigenvalue_ratio;
+      st.last_tangent_indefinite = rep.indefinite;
+      if (!rep.ok || !rep.indefinite || rep.z.size() == 0) break;
+      ++st.iterations;
+      if (!negative_curvature_step(rep.z, rep.curvature)) {
+        // the model's negative curvature may come from the changes it neglects: check once with a
+        // fresh reference (the exact tangent here) before accepting the state
+        if (Tangent::can_reset && !refreshed) {
+          tangent.reset();
+          refreshed = true;
+          continue;
+        }
+        st.message = "saddle point: no descent along the negative curvature";
+        break;
+      }
+      st.converged = false;
+      st.message.clear();
+      residual_history.clear();
+      continue;
     }
     if (st.iterations >= opt.max_iterations) {
       st.message = "Newton reached the iteration limit";
@@ -215,6 +371,13 @@ MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>&
     residual_history.push_back(rf);
     if (opt.stall_window > 0 && static_cast<int>(residual_history.size()) > opt.stall_window &&
         rf > 0.1 * residual_history[residual_history.size() - 1 - static_cast<std::size_t>(opt.stall_window)]) {
+      if (Tangent::can_reset && !refreshed) {
+        // a modified Newton method creeps where its model is poor: once with the exact tangent
+        tangent.reset();
+        refreshed = true;
+        residual_history.clear();
+        continue;
+      }
       st.message = "Newton stalled (no tenfold residual drop in " + std::to_string(opt.stall_window) + " iterations)";
       break;
     }
@@ -224,93 +387,20 @@ MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>&
     }
     ++st.iterations;
     const auto tf = std::chrono::steady_clock::now();
-    double* val = K.valuePtr();
-    P.hessian_values(x.data(), K, false);
-    constrain(ws, fx);
-    double mean_diag = 0.0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (!fx.fixed[i]) mean_diag += std::fabs(val[ws.diag_slots[i]]);
-    mean_diag = std::max(mean_diag / static_cast<double>(n), std::numeric_limits<double>::min());
-    // The exact tangent first, unless the last one needed a shift: then start at a third of that shift
-    // (one factorisation instead of a failed one and a shifted one while the tangent stays indefinite).
-    double mu = ws.last_mu > 1e-8 * mean_diag ? ws.last_mu / 3.0 : 0.0;
-    if (mu > 0.0)
-      for (std::size_t i = 0; i < n; ++i)
-        if (!fx.fixed[i]) val[ws.diag_slots[i]] += mu;
-    bool ok = chol.factorize(K);
-    ++st.factorizations;
-    if (!ok || mu > 0.0) ++st.shifted;
-    double next = mu > 0.0 ? 10.0 * mu : std::max(0.1 * ws.last_mu, 1e-8 * mean_diag);
-    for (int attempt = 0; !ok && attempt < 24; ++attempt) {
-      for (std::size_t i = 0; i < n; ++i)
-        if (!fx.fixed[i]) val[ws.diag_slots[i]] += next - mu;
-      mu = next;
-      ok = chol.factorize(K);
-      ++st.factorizations;
-      next = 10.0 * mu;
-    }
-    if (ok) ws.last_mu = mu;
-    st.last_tangent_indefinite = mu > 0.0;
+    const TangentReport rep = tangent.prepare(P, fx, x.data(), st);
     st.seconds_factorizing += detail::seconds_since(tf);
-    if (!ok) {
-      st.message = "tangent could not be made positive definite";
+    st.last_tangent_indefinite = rep.indefinite;
+    st.min_eigenvalue_ratio = rep.min_eigenvalue_ratio;
+    if (!rep.ok) {
+      st.message = rep.message.empty() ? "tangent could not be made positive definite" : rep.message;
       break;
     }
-    if (mu > 0.0) {
-      // negative curvature: z from inverse iteration with the shifted factor, curvature z^T (K - mu I) z
-      Eigen::VectorXd z(N);
-      for (Eigen::Index i = 0; i < N; ++i)
-        z[i] = fx.fixed[static_cast<std::size_t>(i)] ? 0.0 : std::sin(12.9898 * static_cast<double>(i + 1));
-      for (int it = 0; it < kInverseIterations; ++it) {
-        z = chol.solve(z);
-        for (Eigen::Index i = 0; i < N; ++i)
-          if (fx.fixed[static_cast<std::size_t>(i)]) z[i] = 0.0;
-        const double m = z.lpNorm<Eigen::Infinity>();
-        if (!(m > 0.0)) break;
-        z /= m;
-      }
-      const Eigen::VectorXd Kz = K * z;
-      const double curvature = z.dot(Kz) - mu * z.squaredNorm();
-      if (std::getenv("TOUGHNESS_DEBUG_NEWTON"))
-        std::fprintf(stderr, "newton it %d curvature %.3e zKz %.3e mu|z|^2 %.3e\n", st.iterations, curvature, z.dot(Kz), mu * z.squaredNorm());
-      if (curvature < 0.0) {
-        double gz = 0.0;
-        for (std::size_t i = 0; i < n; ++i) gz += g[i] * z[static_cast<Eigen::Index>(i)];
-        const double sign = gz > 0.0 ? -1.0 : 1.0;
-        // first trial where the quadratic model's decrease equals the slope term's, then expand/backtrack
-        double alpha = std::max(2.0 * std::fabs(gz) / -curvature, 1e-6 * std::sqrt(2.0 * std::fabs(E) / -curvature));
-        double best_alpha = 0.0, best_E = E;
-        auto try_alpha = [&](double a) {
-          for (std::size_t i = 0; i < n; ++i) trial[i] = x[i] + sign * a * z[static_cast<Eigen::Index>(i)];
-          const double Et = P.energy(trial.data());
-          ++st.energy_evaluations;
-          return Et;
-        };
-        for (int it = 0; it < 60; ++it) {
-          const double Et = try_alpha(alpha);
-          if (std::isfinite(Et) && Et < best_E) {
-            best_E = Et;
-            best_alpha = alpha;
-            alpha *= 2.0;
-          } else if (best_alpha > 0.0) {
-            break;
-          } else {
-            alpha *= 0.25;
-          }
-        }
-        if (best_alpha > 0.0 && best_E < E - 1e-14 * std::fabs(E)) {
-          for (std::size_t i = 0; i < n; ++i) x[i] += sign * best_alpha * z[static_cast<Eigen::Index>(i)];
-          E = P.gradient(x.data(), g.data());
-          ++st.energy_evaluations;
-          if (std::getenv("TOUGHNESS_DEBUG_NEWTON"))
-            std::fprintf(stderr, "newton it %d negative curvature step, E %.15e\n", st.iterations, E);
-          continue;
-        }
-      }
-    }
+    if (debug && rep.z.size() > 0)
+      std::fprintf(stderr, "newton it %d curvature %.3e ratio %.3e\n", st.iterations, rep.curvature, rep.min_eigenvalue_ratio);
+    if (rep.z.size() > 0 && negative_curvature_step(rep.z, rep.curvature)) continue;
     Eigen::VectorXd rhs(N);
     for (std::size_t i = 0; i < n; ++i) rhs[static_cast<Eigen::Index>(i)] = fx.fixed[i] ? 0.0 : -g[i];
-    const Eigen::VectorXd p = chol.solve(rhs);
+    const Eigen::VectorXd p = tangent.solve(rhs);
     double slope = 0.0;
     for (std::size_t i = 0; i < n; ++i) slope += g[i] * p[static_cast<Eigen::Index>(i)];
     if (!(slope < 0.0)) {
@@ -355,14 +445,26 @@ MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>&
         break;
       }
     }
-    if (std::getenv("TOUGHNESS_DEBUG_NEWTON"))
-      std::fprintf(stderr, "newton it %d E %.15e res %.3e reac %.3e alpha %.3g mu %.3g shifted %d\n", st.iterations, Et, rf, rc, alpha, mu, st.shifted);
+    if (debug)
+      std::fprintf(stderr, "newton it %d E %.15e res %.3e reac %.3e alpha %.3g indefinite %d\n", st.iterations, Et, rf, rc,
+                   alpha, rep.indefinite);
     x.swap(trial);
     g.swap(gt);
     E = Et;
   }
   st.seconds = detail::seconds_since(t0);
   return st;
+}
+
+/// Newton with the full tangent factorised at every iteration (FullTangent).
+template <class Problem>
+MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>& x, const MinimizeOptions& opt,
+                     NewtonWorkspace* workspace = nullptr) {
+  NewtonWorkspace local(opt.cholesky);
+  NewtonWorkspace& ws = workspace ? *workspace : local;
+  prepare(ws, P, fx, x);
+  FullTangent tangent(ws);
+  return newton_with(P, fx, x, opt, tangent);
 }
 
 struct FireOptions {

@@ -71,6 +71,13 @@ Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& b) const {
   return impl_->eigen.solve(b);
 }
 
+Eigen::MatrixXd SparseCholesky::solve_many(const Eigen::MatrixXd& B) const {
+#if defined(TOUGHNESS_HAVE_CHOLMOD)
+  if (impl_->use_cholmod) return impl_->cholmod.solve(B);
+#endif
+  return impl_->eigen.solve(B);
+}
+
 std::string SparseCholesky::name() const { return impl_->use_cholmod ? "cholmod-supernodal" : "eigen-simplicial"; }
 
 }  // namespace toughness::core

@@ -28,6 +28,8 @@ class SparseCholesky {
   bool factorize(const Eigen::SparseMatrix<double>& K);
   /// Solves K x = b with the last successful factorisation.
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
+  /// Solves K X = B for several right-hand sides at once (blocked triangular solves).
+  Eigen::MatrixXd solve_many(const Eigen::MatrixXd& B) const;
   std::string name() const;
 
  private:

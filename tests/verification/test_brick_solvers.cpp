@@ -15,6 +15,7 @@
 #include "brick_mortar/linear_system.hpp"
 #include "brick_mortar/load_ramp.hpp"
 #include "brick_mortar/monte_carlo.hpp"
+#include "core/low_rank_tangent.hpp"
 #include "core/minimize.hpp"
 #include "specimens/sent.hpp"
 
@@ -182,6 +183,58 @@ TEST(Minimisers, NewtonFireAndMonteCarloReachTheSameEnergy) {
   EXPECT_NEAR(sm.energy / sn.energy, 1.0, 1e-4);
   EXPECT_GE(sm.energy, sn.energy * (1.0 - 1e-12));  // nothing goes below the minimum
   EXPECT_GE(sf.energy, sn.energy * (1.0 - 1e-12));
+}
+
+// The low-rank Newton (one reference factorisation, the softening joints' change as a low-rank
+// correction; core/low_rank_tangent.hpp) against Newton with the tangent factorised at every iteration,
+// on a SENT whose joints ahead of the tip soften (loading branch, no history yet; at 0.9 nm the tip joints
+// have passed their onset and the model's smallest eigenvalue ratio is about 0.1, at 1.1 nm there is no
+// stable equilibrium left near the elastic solution). Both minimise the same
+// energy from the same start, so they must reach the same equilibrium to the tolerance; the low-rank one
+// must report it stable (the smallest eigenvalue ratio of its model is positive) and factorise once.
+TEST(Minimisers, LowRankNewtonReachesTheFullNewtonEquilibriumInTheSofteningRange) {
+  const auto sp = small_sent(30e-6, 4e-6, 0.4, 0.9e-9);
+  const auto law = make_bilinear(kBed, kStrength, kGamma);
+  BrickSystem<BilinearCohesiveMortar> sys(sp.s.lattice, {law, make_bilinear(kHead, kStrength, kGamma)}, 2, 1e-6);
+  const std::size_t n = sys.num_dofs();
+  std::vector<double> dc(n, 0.0), q0(n, 0.0);
+  const auto fx = fixed_of(sp, n, dc, 1.0);
+  {
+    // start: the linear elastic solve (the ramp's first predictor)
+    core::NewtonWorkspace ws0;
+    ASSERT_TRUE(core::tangent_predictor(sys, fx, std::vector<double>(n, 0.0), dc, ws0, q0));
+  }
+  core::MinimizeOptions tight;
+  tight.force_tolerance = 1e-11;
+  tight.max_iterations = 200;
+  std::vector<double> qf = q0, ql = q0;
+  const auto sf = core::newton(sys, fx, qf, tight);
+  ASSERT_TRUE(sf.converged) << sf.message;
+  const double progress = sys.max_failure_progress(qf.data());
+  ASSERT_GT(progress, 0.0) << "the joints ahead of the tip must soften for this test";
+  std::printf("failure progress %.3g\n", progress);
+  ASSERT_LT(progress, 1.0);
+  core::NewtonWorkspace ws;
+  core::prepare(ws, sys, fx, ql);
+  core::LowRankTangent lr(ws);
+  core::MinimizeOptions lo = tight;
+  lo.require_stable = true;
+  lo.max_iterations = 200;
+  const auto sl = core::newton_with(sys, fx, ql, lo, lr);
+  ASSERT_TRUE(sl.converged) << sl.message;
+  std::printf("full Newton %d it, %d factorisations; low-rank %d it, %d factorisations, rank %d, min ratio %.3g\n",
+              sf.iterations, sf.factorizations, sl.iterations, sl.factorizations, lr.rank(), sl.min_eigenvalue_ratio);
+  EXPECT_NEAR(sl.energy / sf.energy, 1.0, 1e-10);
+  double dq = 0.0, qmax = 0.0;
+  for (std::size_t i = 0; i < n; i += 3) {
+    dq = std::max(dq, std::fabs(ql[i] - qf[i]));
+    qmax = std::max(qmax, std::fabs(qf[i]));
+  }
+  EXPECT_LT(dq, 1e-6 * qmax);
+  EXPECT_GT(lr.rank(), 0);
+  EXPECT_GT(sl.min_eigenvalue_ratio, 0.0);
+  EXPECT_LT(sl.min_eigenvalue_ratio, 1.0);
+  EXPECT_LE(sl.factorizations, 2);
 }
 
 // With a linear mortar the only nonlinearity is the exact rotation (geometric, of the order of the

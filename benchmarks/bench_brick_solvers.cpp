@@ -153,6 +153,8 @@ void ramp(int bricks) {
   if (const char* tol = std::getenv("BENCH_FORCE_TOL")) o.minimize.force_tolerance = std::atof(tol);
   if (std::getenv("BENCH_REQUIRE_STABLE")) o.require_stable = true;
   if (std::getenv("BENCH_FULL_NEWTON")) o.low_rank = false;  // factorise the exact tangent at every iteration
+  if (const char* t = std::getenv("BENCH_LR_THRESHOLD")) o.low_rank_options.threshold = std::atof(t);
+  if (const char* r = std::getenv("BENCH_LR_RANK")) o.low_rank_options.max_rank = std::atoi(r);
   if (std::getenv("BENCH_FIRE")) {
     o.minimizer = Minimizer::fire;
     o.minimize.max_iterations = 2000000;

@@ -147,6 +147,12 @@ PdStandardSpecimen build_pd_standard(const StandardParameters& p, const PdGridOp
   };
   switch (p.type) {
     case StandardType::sent:
+      if (p.pinned) {
+        column_line("bottom_pin", 0.5 * o.width, delta);
+        column_line("top_pin", 0.5 * o.width, o.height - delta);
+        break;
+      }
+      [[fallthrough]];
     case StandardType::centre_crack:
       collect("bottom_grip", [&](double, double y) { return y < delta; });
       collect("top_grip", [&](double, double y) { return y > o.height - delta; });
@@ -176,8 +182,28 @@ brick_mortar::LoadPattern pd_standard_load_pattern(const PdStandardSpecimen& s, 
   };
   const double d = load.opening;
   const auto& m = s.model;
+  // a pin: v on its column of points, u = 0 on the point nearest its centre (a hinge; both pins on one
+  // vertical line also hold the rigid rotation)
+  auto pin = [&](const char* name, double yc, double v) {
+    const auto& pts = s.set(name);
+    int mid = pts.front();
+    for (int i : pts)
+      if (std::fabs(m.y[static_cast<std::size_t>(i)] - yc) < std::fabs(m.y[static_cast<std::size_t>(mid)] - yc)) mid = i;
+    for (int i : pts) {
+      if (i == mid) prescribe(i, 0, 0.0);
+      prescribe(i, 1, v);
+    }
+  };
   switch (s.type) {
     case StandardType::sent:
+      if (p.pinned) {
+        const double delta = m.delta;
+        pin("bottom_pin", delta, -0.5 * d);
+        pin("top_pin", s.outline_height - delta, 0.5 * d);
+        L.unit_displacement = d;
+        break;
+      }
+      [[fallthrough]];
     case StandardType::centre_crack:
       for (const auto& [name, sign] : {std::pair{"bottom_grip", -0.5}, std::pair{"top_grip", 0.5}})
         for (int i : s.set(name)) {
@@ -203,17 +229,8 @@ brick_mortar::LoadPattern pd_standard_load_pattern(const PdStandardSpecimen& s, 
     }
     case StandardType::ct:
       // each pin's middle point also has u = 0 (the load line), which removes the rigid rotation
-      for (const auto& [name, sign] : {std::pair{"lower_pin", -0.5}, std::pair{"upper_pin", 0.5}}) {
-        const auto& pts = s.set(name);
-        const double yc = s.crack_y + (sign < 0 ? -0.275 : 0.275) * p.width;
-        int mid = pts.front();
-        for (int i : pts)
-          if (std::fabs(m.y[static_cast<std::size_t>(i)] - yc) < std::fabs(m.y[static_cast<std::size_t>(mid)] - yc)) mid = i;
-        for (int i : pts) {
-          if (i == mid) prescribe(i, 0, 0.0);
-          prescribe(i, 1, sign * d);
-        }
-      }
+      pin("lower_pin", s.crack_y - 0.275 * p.width, -0.5 * d);
+      pin("upper_pin", s.crack_y + 0.275 * p.width, 0.5 * d);
       L.unit_displacement = d;
       break;
     case StandardType::kfield: {

@@ -279,6 +279,11 @@ double handbook_k_per_load(const StandardSpecimen& s, const StandardParameters& 
         return ct_f(a / W) / (B * std::sqrt(W));
       case StandardType::centre_crack:
         return std::sqrt(M_PI * 0.5 * a) * centre_crack_F(a / W) / (W * B);
+      case StandardType::sent:
+        // Tada's uniform tension: pinned ends far enough from the crack plane (clamped grips restrain the
+        // bending the one-sided crack causes: the pinned G is 1.5x to 3x the clamped one at H = 4 W)
+        if (!p.pinned || !(p.height >= 3.0 * W)) return kNaN;
+        return std::sqrt(M_PI * a) * sent_F(a / W) / (W * B);
       default: return kNaN;
     }
   } catch (const std::invalid_argument&) {

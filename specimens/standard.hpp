@@ -51,6 +51,9 @@ struct StandardParameters {
   double crack_length = 0.0;  ///< a: from the mouth (SENT, SE(B), K-field), from the load line (C(T)), total (centre crack)
   double orientation = 0.0;   ///< angle between the crack plane and the brick rows [rad]
   double phase_angle = 0.0;   ///< K-field mode mix psi [rad]
+  /// SENT: loaded through a pin at the middle of each end (free rotation: far from the pins the strip is
+  /// in uniform tension, Tada's handbook case) instead of clamped grips. Peridynamic specimens only.
+  bool pinned = false;
 };
 
 struct NamedSet {

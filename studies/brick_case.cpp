@@ -60,6 +60,7 @@ BrickCase read_brick_case(const json& p) {
     st.thickness = s.value("thickness", 1.0);
     st.orientation = s.value("orientation", 0.0);
     st.phase_angle = s.value("phase_angle", 0.0);
+    st.pinned = s.value("grips", std::string("clamped")) == "pinned";
     c.stress_intensity = s.value("stress_intensity", 1e6);
     c.crack_from_ratio = s.contains("a_over_w");
     st.crack_length = c.crack_from_ratio ? s.at("a_over_w").get<double>() * st.width : s.value("crack_length", 0.0);
@@ -106,6 +107,9 @@ std::vector<FieldProblem> check_material_and_solver(const BrickCase& c) {
                    "\"linear\""});
   if (c.arch.segments > 1 && !(c.brick_E > 0.0))
     out.push_back({"/material/brick/youngs_modulus", "the brick's Young's modulus for elastic bricks (segments > 1)", "nothing"});
+  if (c.specimen_type == "sent" && c.standard.pinned)
+    out.push_back({"/specimen/grips", "\"clamped\" for a brick-lattice SENT (pinned ends are available on peridynamic specimens)",
+                   "\"pinned\""});
   if (c.solver.max_increment < c.solver.initial_increment)
     out.push_back({"/solver/max_increment", "at least the initial increment", std::to_string(c.solver.max_increment)});
   return out;

@@ -180,6 +180,11 @@ Schema standard_schema(const std::string& type) {
   m.fields.push_back(t);
   m.fields.push_back(positive("width", Dimension::length));
   if (type == "sent" || type == "centre_crack") m.fields.push_back(positive("height", Dimension::length));
+  if (type == "sent") {
+    Field g = text("grips", false, {"clamped", "pinned"}, "clamped");
+    g.sweepable = false;
+    m.fields.push_back(g);
+  }
   if (type == "senb") {
     m.fields.push_back(positive("span", Dimension::length, false));
     m.fields.push_back(positive("length", Dimension::length, false));

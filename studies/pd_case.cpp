@@ -50,6 +50,7 @@ PdCase read_pd_case(const json& p) {
     st.thickness = s.value("thickness", 1.0);
     st.orientation = 0.0;  // an isotropic solid has none
     st.phase_angle = s.value("phase_angle", 0.0);
+    st.pinned = s.value("grips", std::string("clamped")) == "pinned";
     c.crack_from_ratio = s.contains("a_over_w");
     st.crack_length = c.crack_from_ratio ? s.at("a_over_w").get<double>() * st.width : s.value("crack_length", 0.0);
     if (st.type == sp::StandardType::kfield && !(st.crack_length > 0.0)) st.crack_length = 0.5 * st.width;

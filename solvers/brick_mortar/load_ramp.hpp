@@ -241,8 +241,8 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     auto stats = minimize(sys, fx, x, ostep, &workspace, at_min, lr);
     account(stats);
     if (std::getenv("TOUGHNESS_DEBUG_RAMP"))
-      std::fprintf(stderr, "ramp lambda %.6f dl %.2e at_min %d converged %d iterations %d residual %.3e %s\n", lt, dl,
-                   at_min, stats.converged, stats.iterations, stats.residual, stats.message.c_str());
+      std::fprintf(stderr, "ramp lambda %.6f dl %.2e at_min %d converged %d iterations %d residual %.3e rank %d %s\n", lt, dl,
+                   at_min, stats.converged, stats.iterations, stats.residual, lr ? lr->rank() : 0, stats.message.c_str());
     int step_iterations = stats.iterations;
     bool ok = stats.converged;
     std::vector<int> events;

@@ -35,6 +35,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SparseCore>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -60,6 +61,11 @@ struct LowRankOptions {
 class LowRankTangent {
  public:
   LowRankTangent(NewtonWorkspace& ws, LowRankOptions o = {}) : ws_(ws), o_(o), chol_(ws.backend) {}
+  ~LowRankTangent() {
+    if (std::getenv("TOUGHNESS_DEBUG_LOWRANK"))
+      std::fprintf(stderr, "low-rank tangent: %lld references, %lld columns (%.2f s), dense %.2f s, elements %.2f s, solves %.2f s\n",
+                   reference_factorizations_, columns_, t_columns_, t_dense_, t_elements_, t_solve_);
+  }
 
   /// Drops the reference: the next prepare() factorises the tangent at its point.
   void reset() { have_reference_ = false; }
@@ -73,8 +79,10 @@ class LowRankTangent {
     constexpr int ne = Problem::element_size;
     const std::size_t n = P.size();
     if (!have_reference_ && !refactorize(P, fx, x, st, rep)) return rep;
+    auto t0 = std::chrono::steady_clock::now();
     cur_h_.resize(ne * ne * P.num_elements());
     P.element_hessians(x, cur_h_.data());
+    t_elements_ += detail::seconds_since(t0);
     if (!collect(P, fx)) {
       // too many changed DOFs: start again from the current tangent
       if (!refactorize(P, fx, x, st, rep)) return rep;
@@ -89,6 +97,12 @@ class LowRankTangent {
       rep.min_eigenvalue_ratio = 1.0;
       return rep;
     }
+    t0 = std::chrono::steady_clock::now();
+    struct Timer {
+      double& acc;
+      std::chrono::steady_clock::time_point t;
+      ~Timer() { acc += detail::seconds_since(t); }
+    } timer{t_dense_, t0};
     // D: the changes of the elements in F, on S x S
     Eigen::MatrixXd D = Eigen::MatrixXd::Zero(m, m);
     int dofs[ne];
@@ -109,6 +123,25 @@ class LowRankTangent {
     // H = L^T D L, G = L L^T
     Eigen::MatrixXd H = llt_.matrixU() * D * llt_.matrixL();
     H = 0.5 * (H + H.transpose());
+    // Fast path: the Cholesky factor of M = I + H exists iff the model is positive definite; its smallest
+    // eigenvalue is then estimated by inverse iteration (a Rayleigh quotient, an upper bound). Only an
+    // indefinite or nearly singular model needs the eigendecomposition (for the direction of negative
+    // curvature and the floored solve).
+    spectral_ = false;
+    const Eigen::MatrixXd M = Eigen::MatrixXd::Identity(m, m) + H;
+    mllt_.compute(M);
+    if (mllt_.info() == Eigen::Success) {
+      Eigen::VectorXd v(m);
+      for (Eigen::Index i = 0; i < m; ++i) v[i] = 1.0 + 0.5 * std::sin(1.7 * static_cast<double>(i + 1));
+      for (int it = 0; it < 30; ++it) v = mllt_.solve(v.normalized());
+      v.normalize();
+      const double q = v.dot(M * v);  // Rayleigh quotient: an upper bound of the smallest eigenvalue
+      if (q > 10.0 * o_.mu_floor) {
+        rep.min_eigenvalue_ratio = q;
+        return rep;
+      }
+    }
+    spectral_ = true;
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
     if (es.info() != Eigen::Success) {
       rep.ok = false;
@@ -148,11 +181,23 @@ class LowRankTangent {
   }
 
   Eigen::VectorXd solve(const Eigen::VectorXd& r) const {
+    const auto t0 = std::chrono::steady_clock::now();
+    struct Timer {
+      double& acc;
+      std::chrono::steady_clock::time_point t;
+      ~Timer() { acc += detail::seconds_since(t); }
+    } timer{t_solve_, t0};
     Eigen::VectorXd y = chol_.solve(r);
     const auto m = static_cast<Eigen::Index>(S_.size());
-    if (m == 0 || eig_.empty()) return y;
+    if (m == 0) return y;
     Eigen::VectorXd ys(m);
     for (Eigen::Index a = 0; a < m; ++a) ys[a] = y[S_[static_cast<std::size_t>(a)]];
+    if (!spectral_) {
+      const Eigen::VectorXd t = llt_.matrixL().solve(ys);
+      const Eigen::VectorXd w = llt_.matrixU().solve(Eigen::VectorXd(mllt_.solve(t) - t));
+      y.noalias() += W_.leftCols(m) * w;
+      return y;
+    }
     Eigen::VectorXd u = V_.transpose() * llt_.matrixL().solve(ys);
     for (Eigen::Index i = 0; i < m; ++i) {
       // a direction of negative curvature gets the reference stiffness (the negative-curvature step
@@ -258,8 +303,10 @@ class LowRankTangent {
       F_.push_back(e);
     }
     if (fresh.empty()) return true;
-    std::sort(fresh.begin(), fresh.end());    const auto m0 = static_cast<Eigen::Index>(S_.size());
+    std::sort(fresh.begin(), fresh.end());    const auto tc = std::chrono::steady_clock::now();
+    const auto m0 = static_cast<Eigen::Index>(S_.size());
     const auto k = static_cast<Eigen::Index>(fresh.size());
+    columns_ += k;
     W_.conservativeResize(Eigen::NoChange, m0 + k);
     // new columns A^-1 e_j, solved in blocks (a dense right-hand side block of n x 32 at most)
     constexpr Eigen::Index kBlock = 32;
@@ -278,6 +325,7 @@ class LowRankTangent {
     for (Eigen::Index a = 0; a < m; ++a) G.row(a) = W_.row(S_[static_cast<std::size_t>(a)]);
     G = 0.5 * (G + G.transpose());
     llt_.compute(G);
+    t_columns_ += detail::seconds_since(tc);
     return true;
   }
 
@@ -292,9 +340,14 @@ class LowRankTangent {
   std::vector<int> S_, pos_;  ///< changed DOFs; pos_[dof] = index in S_, -1 (not in S) or -2 (marking)
   Eigen::MatrixXd W_;         ///< n x |S|: A^-1 P^T
   Eigen::LLT<Eigen::MatrixXd> llt_;  ///< G = P A^-1 P^T = L L^T
+  Eigen::LLT<Eigen::MatrixXd> mllt_;  ///< I + H = L_M L_M^T (the fast path)
+  bool spectral_ = false;     ///< the last prepare() needed the eigendecomposition (V_, eig_)
   Eigen::MatrixXd V_;         ///< eigenvectors of H
   std::vector<double> eig_;   ///< 1 + eigenvalues of H
   long long reference_factorizations_ = 0;
+  long long columns_ = 0;
+  double t_columns_ = 0.0, t_dense_ = 0.0, t_elements_ = 0.0;
+  mutable double t_solve_ = 0.0;
 };
 
 }  // namespace toughness::core

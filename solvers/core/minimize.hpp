@@ -371,13 +371,6 @@ MinimizeStats newton_with(const Problem& P, const FixedDofs& fx, std::vector<dou
     residual_history.push_back(rf);
     if (opt.stall_window > 0 && static_cast<int>(residual_history.size()) > opt.stall_window &&
         rf > 0.1 * residual_history[residual_history.size() - 1 - static_cast<std::size_t>(opt.stall_window)]) {
-      if (Tangent::can_reset && !refreshed) {
-        // a modified Newton method creeps where its model is poor: once with the exact tangent
-        tangent.reset();
-        refreshed = true;
-        residual_history.clear();
-        continue;
-      }
       st.message = "Newton stalled (no tenfold residual drop in " + std::to_string(opt.stall_window) + " iterations)";
       break;
     }

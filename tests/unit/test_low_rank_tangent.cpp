@@ -134,7 +134,14 @@ TEST(LowRankTangent, InertiaSolveAndNegativeCurvatureMatchDenseAlgebra) {
     const Eigen::MatrixXd Kf = free_block(P.K, fx, free), Af = free_block(A, fx, free);
     Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ges(Kf, Af);
     const double dense_min = ges.eigenvalues().minCoeff();
-    EXPECT_NEAR(rep.min_eigenvalue_ratio, std::min(dense_min, 1.0), 1e-9 * std::max(1.0, std::fabs(dense_min)));
+    // exact where the model is indefinite (eigendecomposition); where it is positive definite, an
+    // inverse-iteration Rayleigh quotient: an upper bound, within 2 % here
+    if (expect_min_ratio_sign < 0.0)
+      EXPECT_NEAR(rep.min_eigenvalue_ratio, dense_min, 1e-9 * std::max(1.0, std::fabs(dense_min)));
+    else {
+      EXPECT_GE(rep.min_eigenvalue_ratio, std::min(dense_min, 1.0) - 1e-12);
+      EXPECT_NEAR(rep.min_eigenvalue_ratio, std::min(dense_min, 1.0), 0.02);
+    }
     EXPECT_EQ(rep.indefinite, expect_min_ratio_sign < 0.0);
     Eigen::VectorXd r = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
     Eigen::VectorXd rf(static_cast<Eigen::Index>(free.size()));

@@ -308,8 +308,9 @@ class LowRankTangent {
     const auto k = static_cast<Eigen::Index>(fresh.size());
     columns_ += k;
     W_.conservativeResize(Eigen::NoChange, m0 + k);
-    // new columns A^-1 e_j, solved in blocks (a dense right-hand side block of n x 32 at most)
-    constexpr Eigen::Index kBlock = 32;
+    // new columns A^-1 e_j, solved in blocks of up to 128 right-hand sides (BLAS 3 in the supernodal
+    // solve; 32 at a time took 4x longer per column at 100k bricks)
+    constexpr Eigen::Index kBlock = 128;
     for (Eigen::Index j0 = 0; j0 < k; j0 += kBlock) {
       const Eigen::Index kb = std::min(kBlock, k - j0);
       Eigen::MatrixXd E = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), kb);

@@ -73,6 +73,8 @@ BrickCase read_brick_case(const json& p) {
   c.solver.gauss_points = v.value("gauss_points", 2);
   c.solver.stop = v.value("stop", std::string("first_failure"));
   c.solver.tangent = v.value("tangent", std::string("low_rank"));
+  c.solver.initiation = v.value("initiation", std::string("first_failure"));
+  c.solver.crack_advance = v.value("crack_advance", 0.0);
   c.solver.force_tolerance = v.value("force_tolerance", 1e-6);
   c.solver.initial_increment = v.value("initial_increment", 0.02);
   c.solver.max_increment = v.value("max_increment", 0.1);
@@ -107,6 +109,14 @@ std::vector<FieldProblem> check_material_and_solver(const BrickCase& c) {
                    "\"linear\""});
   if (c.arch.segments > 1 && !(c.brick_E > 0.0))
     out.push_back({"/material/brick/youngs_modulus", "the brick's Young's modulus for elastic bricks (segments > 1)", "nothing"});
+  if (c.solver.initiation == "crack_advance" && !(c.solver.crack_advance > 0.0))
+    out.push_back({"/solver/crack_advance", "a positive crack advance for initiation \"crack_advance\"", "nothing"});
+  if (c.solver.initiation != "first_failure" && c.solver.type != "linear" && c.solver.stop == "first_failure")
+    out.push_back({"/solver/stop", "\"load_drop\" or \"full_opening\" for initiation \"" + c.solver.initiation +
+                                       "\" (the ramp must go on past the first failure)", "\"first_failure\""});
+  if (c.solver.initiation != "first_failure" && c.solver.type == "linear")
+    out.push_back({"/solver/initiation", "\"first_failure\" for the linear solver (the elastic-brittle onset)",
+                   "\"" + c.solver.initiation + "\""});
   if (c.specimen_type == "sent" && c.standard.pinned)
     out.push_back({"/specimen/grips", "\"clamped\" for a brick-lattice SENT (pinned ends are available on peridynamic specimens)",
                    "\"pinned\""});

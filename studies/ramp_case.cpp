@@ -61,33 +61,73 @@ CaseResult ramp_with(const BrickCase& c, const bm::MortarLaws<Law>& laws, const 
   r.set("peak_load", peak.reaction, "N");
   r.set("displacement_at_peak", peak.displacement, "m");
   std::string g_init_route;
+  const auto& F = specimen.lattice.interfaces;
+  // crack advance at every step: the farthest failed interface ahead of the initial tip (along +x, the
+  // crack direction of the ramp's specimens)
+  const double tip_x = cs.tips.empty() ? specimen.crack_length : cs.tips.back()[0];
+  std::vector<double> advance(R.steps.size(), 0.0);
+  for (const auto& f : R.failures) {
+    const auto k = static_cast<std::size_t>(f.interface);
+    const double ahead = 0.5 * (F.x0[k] + F.x1[k]) - tip_x;
+    for (std::size_t s = static_cast<std::size_t>(f.step); s < advance.size(); ++s) advance[s] = std::max(advance[s], ahead);
+  }
+  r.set("final_crack_advance", advance.back(), "m");
   if (R.first_failure_step >= 0) {
-    // initiation: the last equilibrium before the first complete failure (the step control puts it within
-    // the event resolution of the failure's load factor)
-    const auto& in = R.steps[static_cast<std::size_t>(R.first_failure_step - 1)];
     const auto& after = R.steps[static_cast<std::size_t>(R.first_failure_step)];
     r.set("P_after_init", after.reaction, "N");
     r.set("initiation_converged", R.initiation_unconverged ? 0.0 : 1.0, "1");
     r.set("lambda_first_failure", after.lambda, "1");
-    const auto& F = specimen.lattice.interfaces;
     const auto k = static_cast<std::size_t>(R.failures.front().interface);
+    r.set("first_failure_x", 0.5 * (F.x0[k] + F.x1[k]), "m");
+    r.set("first_failure_y", 0.5 * (F.y0[k] + F.y1[k]), "m");
+  }
+  // The initiation step by the case's criterion (solver.initiation): the last equilibrium before the
+  // first complete failure (the step control puts it within the event resolution of the failure's load
+  // factor), the peak load, or the last equilibrium before the crack has advanced by solver.crack_advance.
+  int init_step = -1;
+  if (c.solver.initiation == "peak_load") {
+    init_step = R.peak_step;
+  } else if (c.solver.initiation == "crack_advance") {
+    for (std::size_t s = 1; s < advance.size(); ++s)
+      if (advance[s] >= c.solver.crack_advance * (1.0 - 1e-9)) {
+        init_step = static_cast<int>(s) - 1;
+        break;
+      }
+  } else if (R.first_failure_step >= 0) {
+    init_step = R.first_failure_step - 1;
+  }
+  if (init_step >= 0) {
+    const auto& in = R.steps[static_cast<std::size_t>(init_step)];
     r.set("P_init", in.reaction, "N");
     r.set("displacement_init", in.displacement, "m");
     r.set("stored_energy_init", in.stored, "J");
     r.set("dissipated_energy_init", in.dissipated, "J");
-    r.set("first_failure_x", 0.5 * (F.x0[k] + F.x1[k]), "m");
-    r.set("first_failure_y", 0.5 * (F.y0[k] + F.y1[k]), "m");
+    r.set("crack_advance_init", advance[static_cast<std::size_t>(init_step)], "m");
     // Initiation toughness G_init = G(a, P_init) by the elastic compliance route (two linear solves, a
     // and a plus one brick period), K_init from G_init through the architecture's anisotropic solid.
     try {
-      const ElasticComplianceSlope e = elastic_compliance_slope(c, exec);
-      const double G_init = in.reaction * in.reaction / (2.0 * B) * (e.C2 - e.C1) / (e.a2 - e.a1);
+      // at the crack length of the initiation state: a + the advance (crack_advance criterion)
+      BrickCase ca = c;
+      const double da = advance[static_cast<std::size_t>(init_step)];
+      if (da > 0.0) {
+        ca.dcb.crack_length += da;
+        ca.standard.crack_length += da;
+        ca.sent.crack_length += da;
+      }
+      auto slope_of = [&](const BrickCase& bc) {
+        const ElasticComplianceSlope e = elastic_compliance_slope(bc, exec);
+        return (e.C2 - e.C1) / (e.a2 - e.a1);
+      };
+      const double slope0 = slope_of(c), slope = da > 0.0 ? slope_of(ca) : slope0;
+      const double G_init = in.reaction * in.reaction / (2.0 * B) * slope;
       r.set("G_init", G_init, "J/m^2");
-      // The alternative initiation criterion: G at the peak load. When the process zone spreads over the
-      // ligament before any interface fails completely, the load drops first and G_init < G_peak.
-      r.set("G_peak", peak.reaction * peak.reaction / (2.0 * B) * (e.C2 - e.C1) / (e.a2 - e.a1), "J/m^2");
+      // G at the peak load (at the initial crack length), whatever the criterion: when the process zone
+      // spreads over the ligament before any interface fails completely, the load drops first and G at
+      // first failure < G_peak.
+      r.set("G_peak", peak.reaction * peak.reaction / (2.0 * B) * slope0, "J/m^2");
       r.set("K_init", std::sqrt(G_init / anisotropic_g_per_k2(c)), "Pa m^0.5");
-      g_init_route = "compliance: P_init^2/(2B) dC/da of the elastic specimen (a, a + one brick period)";
+      g_init_route = "compliance: P_init^2/(2B) dC/da of the elastic specimen (a, a + one brick period; a includes the "
+                     "crack advance at initiation); initiation: " + c.solver.initiation;
     } catch (const std::exception& ex) {
       g_init_route = std::string("none: ") + ex.what();
     }
@@ -118,8 +158,8 @@ CaseResult ramp_with(const BrickCase& c, const bm::MortarLaws<Law>& laws, const 
     D.values.push_back(s.dissipated);
     nf.values.push_back(s.failed_total);
     it.values.push_back(s.iterations);
-    a.values.push_back(specimen.crack_length);
   }
+  for (double da : advance) a.values.push_back(specimen.crack_length + da);
   r.curves = {lf, disp, P, U, D, nf, it, a};
   Column ek{"kind", "", {}}, ei{"interface", "", {}}, es{"step", "", {}}, el{"load_factor", "1", {}},
       eb{"reaction_before", "N", {}}, ea{"reaction_after", "N", {}};

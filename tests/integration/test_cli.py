@@ -173,6 +173,37 @@ def test_dcb_campaign_gives_three_g_routes(tmp_path):
     assert "Spread across cases" in (rep / "index.html").read_text()
 
 
+def test_dcb_initiation_criteria_peak_load_and_crack_advance(tmp_path):
+    m = dcb_manifest()
+    m["specimens"][0]["a_over_h"] = 6
+    m["materials"][0]["mortar"]["law"] = {"type": "bilinear", "strength": {"value": 100, "unit": "MPa"},
+                                          "work_of_fracture": {"value": 0.2, "unit": "J/m^2"}}
+    m["loading"]["opening"] = {"value": 2, "unit": "um"}
+    out = {}
+    for crit in ["first_failure", "peak_load", "crack_advance"]:
+        m["solver"] = {"type": "newton", "initiation": crit, "stop": "load_drop"}
+        if crit == "crack_advance":
+            m["solver"]["crack_advance"] = {"value": 5, "unit": "um"}
+        path = tmp_path / f"{crit}.json"
+        path.write_text(json.dumps(m))
+        p = run("solve", str(path), "-o", str(tmp_path / f"{crit}.h5"), "--json", check=0)
+        out[crit] = json.loads(p.stdout)["summary"]
+    ff, pk, ca = out["first_failure"], out["peak_load"], out["crack_advance"]
+    # the same ramp, three initiation states: the peak load is the largest P; the advance criterion's
+    # state has a crack advance below 5 um and the ramp went on past it
+    assert pk["P_init"] == pk["peak_load"] and pk["P_init"] >= ff["P_init"] * (1 - 1e-12)
+    assert abs(pk["G_init"] - pk["G_peak"]) <= 1e-12 * pk["G_peak"]
+    assert ca["crack_advance_init"] < 5e-6 <= ca["final_crack_advance"]
+    assert ca["P_init"] <= pk["peak_load"] * (1 + 1e-12)
+    # a criterion that needs the ramp past the first failure with stop = first_failure is an input error
+    m["solver"] = {"type": "newton", "initiation": "peak_load"}
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(m))
+    p = run("validate", str(path), "--json")
+    assert p.returncode == 2
+    assert any("/solver/stop" in e["pointer"] for e in json.loads(p.stdout)["errors"]), p.stdout
+
+
 def test_dcb_errors_name_their_fields(tmp_path):
     m = dcb_manifest()
     m["specimens"][0]["a_over_h"] = 30  # 180 um crack in a 150 um beam

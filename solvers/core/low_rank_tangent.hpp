@@ -120,27 +120,30 @@ class LowRankTangent {
       }
     }
     D = 0.5 * (D + D.transpose());
-    // H = L^T D L, G = L L^T
-    Eigen::MatrixXd H = llt_.matrixU() * D * llt_.matrixL();
-    H = 0.5 * (H + H.transpose());
-    // Fast path: the Cholesky factor of M = I + H exists iff the model is positive definite; its smallest
-    // eigenvalue is then estimated by inverse iteration (a Rayleigh quotient, an upper bound). Only an
-    // indefinite or nearly singular model needs the eigendecomposition (for the direction of negative
-    // curvature and the floored solve).
+    // Fast path, O(m^3 / 3): with A and G^-1 positive definite, the inertia of K = A + P^T D P is that of
+    // the Schur form S = G^-1 + D (Haynsworth), so a Cholesky factor of S exists iff the model is
+    // positive definite. G^-1 changes only when S grows (collect()). The smallest eigenvalue ratio is
+    // estimated by inverse iteration on the pencil (S, G^-1): a Rayleigh quotient, an upper bound. Only an
+    // indefinite or nearly singular model needs the eigendecomposition below (the direction of negative
+    // curvature, the floored solve).
     spectral_ = false;
-    const Eigen::MatrixXd M = Eigen::MatrixXd::Identity(m, m) + H;
-    mllt_.compute(M);
-    if (mllt_.info() == Eigen::Success) {
-      Eigen::VectorXd v(m);
-      for (Eigen::Index i = 0; i < m; ++i) v[i] = 1.0 + 0.5 * std::sin(1.7 * static_cast<double>(i + 1));
-      for (int it = 0; it < 30; ++it) v = mllt_.solve(v.normalized());
-      v.normalize();
-      const double q = v.dot(M * v);  // Rayleigh quotient: an upper bound of the smallest eigenvalue
-      if (q > 10.0 * o_.mu_floor) {
-        rep.min_eigenvalue_ratio = q;
-        return rep;
+    {
+      const Eigen::MatrixXd Sm = Ginv_ + D;
+      sllt_.compute(Sm);
+      if (sllt_.info() == Eigen::Success) {
+        Eigen::VectorXd v(m);
+        for (Eigen::Index i = 0; i < m; ++i) v[i] = 1.0 + 0.5 * std::sin(1.7 * static_cast<double>(i + 1));
+        for (int it = 0; it < 30; ++it) v = sllt_.solve(Ginv_ * v.normalized());
+        const double q = v.dot(Sm * v) / v.dot(Ginv_ * v);
+        if (q > 10.0 * o_.mu_floor) {
+          rep.min_eigenvalue_ratio = q;
+          return rep;
+        }
       }
     }
+    // H = L^T D L, G = L L^T: the eigenvalues 1 + eig(H) are those of the pencil (S, G^-1)
+    Eigen::MatrixXd H = llt_.matrixU() * D * llt_.matrixL();
+    H = 0.5 * (H + H.transpose());
     spectral_ = true;
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
     if (es.info() != Eigen::Success) {
@@ -193,9 +196,10 @@ class LowRankTangent {
     Eigen::VectorXd ys(m);
     for (Eigen::Index a = 0; a < m; ++a) ys[a] = y[S_[static_cast<std::size_t>(a)]];
     if (!spectral_) {
-      const Eigen::VectorXd t = llt_.matrixL().solve(ys);
-      const Eigen::VectorXd w = llt_.matrixU().solve(Eigen::VectorXd(mllt_.solve(t) - t));
-      y.noalias() += W_.leftCols(m) * w;
+      // K^-1 r = y - W (G^-1 - G^-1 S^-1 G^-1) y_S  (Woodbury with S = G^-1 + D)
+      const Eigen::VectorXd t = Ginv_ * ys;
+      const Eigen::VectorXd w = t - Ginv_ * sllt_.solve(t);
+      y.noalias() -= W_.leftCols(m) * w;
       return y;
     }
     Eigen::VectorXd u = V_.transpose() * llt_.matrixL().solve(ys);
@@ -326,6 +330,8 @@ class LowRankTangent {
     for (Eigen::Index a = 0; a < m; ++a) G.row(a) = W_.row(S_[static_cast<std::size_t>(a)]);
     G = 0.5 * (G + G.transpose());
     llt_.compute(G);
+    Ginv_ = llt_.solve(Eigen::MatrixXd::Identity(m, m));
+    Ginv_ = 0.5 * (Ginv_ + Ginv_.transpose());
     t_columns_ += detail::seconds_since(tc);
     return true;
   }
@@ -341,7 +347,8 @@ class LowRankTangent {
   std::vector<int> S_, pos_;  ///< changed DOFs; pos_[dof] = index in S_, -1 (not in S) or -2 (marking)
   Eigen::MatrixXd W_;         ///< n x |S|: A^-1 P^T
   Eigen::LLT<Eigen::MatrixXd> llt_;  ///< G = P A^-1 P^T = L L^T
-  Eigen::LLT<Eigen::MatrixXd> mllt_;  ///< I + H = L_M L_M^T (the fast path)
+  Eigen::MatrixXd Ginv_;      ///< G^-1: the reference's Schur complement onto S
+  Eigen::LLT<Eigen::MatrixXd> sllt_;  ///< S = G^-1 + D (the fast path)
   bool spectral_ = false;     ///< the last prepare() needed the eigendecomposition (V_, eig_)
   Eigen::MatrixXd V_;         ///< eigenvectors of H
   std::vector<double> eig_;   ///< 1 + eigenvalues of H

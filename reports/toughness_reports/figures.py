@@ -202,9 +202,10 @@ def g_routes_figure(res: Results):
             if not sel.any():
                 continue
             filled = marker in ("o", "^", "x")  # "x" takes its color as the face color
+            # an unfilled marker ("x") has no edge: give it only the face color
+            edge = {} if marker == "x" else {"edgecolors": [cmap(k % 10)]}
             ax.scatter(a[sel], g[sel], marker=marker, s=40 if filled else 70,
-                       c=[cmap(k % 10)] if filled else "none", edgecolors=[cmap(k % 10)],
-                       label=f"{name}: {label}")
+                       c=[cmap(k % 10)] if filled else "none", label=f"{name}: {label}", **edge)
     ax.set_xlabel("crack length a [µm]")
     ax.set_ylabel("energy release rate G [J/m$^2$]")
     ax.set_yscale("log")

@@ -84,9 +84,9 @@ class LowRankTangent {
     P.element_hessians(x, cur_h_.data());
     t_elements_ += detail::seconds_since(t0);
     if (!collect(P, fx)) {
-      // too many changed DOFs: start again from the current tangent
+      // too many changed DOFs: a new reference at x (its secant stiffness); cur_h_ still holds the tangent
+      // blocks at x, so the softening elements (tangent != secant) enter the new correction
       if (!refactorize(P, fx, x, st, rep)) return rep;
-      std::copy(ref_h_.begin(), ref_h_.end(), cur_h_.begin());
       collect(P, fx);
     }
     const auto m = static_cast<Eigen::Index>(S_.size());

@@ -29,9 +29,10 @@ struct Quadratic {
     d[0] = ea[e];
     d[1] = eb[e];
   }
-  void element_hessians(const double*, double* h, bool = false) const {
+  /// secant: a spring of negative stiffness (softening) stands in with |k|, as a damage law's secant
+  void element_hessians(const double*, double* h, bool secant = false) const {
     for (std::size_t e = 0; e < ea.size(); ++e) {
-      const double k = ek[e];
+      const double k = secant ? std::fabs(ek[e]) : ek[e];
       if (ea[e] == eb[e]) {
         for (int i = 0; i < 4; ++i) h[4 * e + static_cast<std::size_t>(i)] = 0.25 * k;
       } else {
@@ -73,8 +74,15 @@ struct Quadratic {
     return energy(x);
   }
   Eigen::SparseMatrix<double> hessian(const double*) const { return K; }
-  void hessian_values(const double*, Eigen::SparseMatrix<double>& H, bool) const {
-    std::copy(K.valuePtr(), K.valuePtr() + K.nonZeros(), H.valuePtr());
+  void hessian_values(const double* x, Eigen::SparseMatrix<double>& H, bool secant) const {
+    if (!secant) {
+      std::copy(K.valuePtr(), K.valuePtr() + K.nonZeros(), H.valuePtr());
+      return;
+    }
+    Quadratic s = *this;
+    for (double& k : s.ek) k = std::fabs(k);
+    s.assemble(static_cast<int>(K.rows()));
+    s.hessian_values(x, H, false);
   }
 };
 
@@ -185,10 +193,22 @@ TEST(LowRankTangent, RefactorisesWhenTheChangeOutgrowsItsRank) {
   core::MinimizeStats st;
   ASSERT_TRUE(lr.prepare(P, fx, x.data(), st).ok);
   for (int k = 9; k < 40; k += 3) P.soften(k, k + 8, 0.5);  // vertical neighbours: 22 DOFs
+  P.soften(60, 61, -0.2);  // and one softening (negative) spring: its secant differs from its tangent
   const auto rep = lr.prepare(P, fx, x.data(), st);
   ASSERT_TRUE(rep.ok);
   EXPECT_EQ(lr.reference_factorizations(), 2);
-  EXPECT_EQ(lr.rank(), 0);
+  // the new reference is the secant: the softening spring's tangent - secant change is the correction
+  EXPECT_EQ(lr.rank(), 2);
+  {
+    std::vector<int> free;
+    const Eigen::MatrixXd Kf = free_block(P.K, fx, free);
+    Eigen::VectorXd r = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n)), rf(static_cast<Eigen::Index>(free.size()));
+    for (std::size_t a = 0; a < free.size(); ++a) r[free[a]] = rf[static_cast<Eigen::Index>(a)] = std::cos(0.3 * free[a]);
+    const Eigen::VectorXd y = lr.solve(r), yd = Kf.ldlt().solve(rf);
+    double err = 0.0;
+    for (std::size_t a = 0; a < free.size(); ++a) err = std::max(err, std::fabs(y[free[a]] - yd[static_cast<Eigen::Index>(a)]));
+    EXPECT_LT(err, 1e-10 * yd.lpNorm<Eigen::Infinity>());
+  }
   // Newton on the quadratic converges in one step with the refactorised reference
   P.f = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(n));
   core::MinimizeOptions mo;

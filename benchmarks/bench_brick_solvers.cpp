@@ -151,7 +151,6 @@ void ramp(int bricks) {
   o.lambda_max = 1.0;
   if (const char* dp = std::getenv("BENCH_PROGRESS_STEP")) o.max_progress_increment = std::atof(dp);
   if (const char* tol = std::getenv("BENCH_FORCE_TOL")) o.minimize.force_tolerance = std::atof(tol);
-  if (std::getenv("BENCH_REQUIRE_STABLE")) o.require_stable = true;
   if (std::getenv("BENCH_FULL_NEWTON")) o.low_rank = false;  // factorise the exact tangent at every iteration
   if (const char* t = std::getenv("BENCH_LR_THRESHOLD")) o.low_rank_options.threshold = std::atof(t);
   if (const char* r = std::getenv("BENCH_LR_RANK")) o.low_rank_options.max_rank = std::atoi(r);

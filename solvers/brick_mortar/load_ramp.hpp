@@ -50,11 +50,6 @@ struct RampOptions {
   Minimizer minimizer = Minimizer::newton;
   core::MinimizeOptions minimize{1e-5, 40};
   int fire_fallback_steps = 20000;  ///< FIRE steps per rescue of a stalled Newton solve
-  /// Experimental (off by default): Newton accepts an equilibrium only where its tangent factorises
-  /// without a shift, until the first interface has failed. It exposes the saddle states the default
-  /// accepts past a limit point, but it cannot yet tell a negative eigenvalue from a near-singular
-  /// tangent, and the FIRE rescue it then needs at every step is far too slow (issue-3 note).
-  bool require_stable = false;
   /// Newton with one reference factorisation and a low-rank correction for the softening joints
   /// (core/low_rank_tangent.hpp): an iteration costs a solve instead of a factorisation, and the small
   /// eigenproblem gives the tangent's inertia exactly, so every accepted equilibrium is stable (a saddle
@@ -115,28 +110,13 @@ core::MinimizeStats minimize(const BrickSystem<Law>& sys, const core::FixedDofs&
     mo.require_stable = true;
     return core::newton_with(sys, fx, q, mo, *low_rank);
   };
+  // (the low-rank tangent knows its inertia: its Newton does not accept a saddle, it leaves it along the
+  // negative curvature)
   auto s = newton();
-  // A zero force is not enough: at a saddle (indefinite tangent) the equilibrium is unstable and under
-  // displacement control the system leaves it. Treat it as not converged (the ramp cuts the increment,
-  // and at the smallest one the rescue below perturbs the state and lets FIRE roll off the saddle).
-  auto unstable = [&](const core::MinimizeStats& m) { return o.require_stable && m.converged && m.last_tangent_indefinite; };
-  if (unstable(s)) {
-    s.converged = false;
-    s.message = "equilibrium with an indefinite tangent (unstable)";
-  }
   for (int round = 0; rescue && !s.converged && round < 4; ++round) {
     core::MinimizeOptions fo = o.minimize;
     fo.force_tolerance = std::max(1e-4, o.minimize.force_tolerance);
     fo.max_iterations = o.fire_fallback_steps;
-    if (o.require_stable) {
-      // kick: a small deterministic perturbation of the free DOFs, so that FIRE does not sit on a saddle
-      fo.force_tolerance = o.minimize.force_tolerance;
-      double scale = 0.0;
-      for (std::size_t i = 0; i < q.size(); ++i)
-        if (fx.fixed[i]) scale = std::max(scale, std::fabs(q[i]));
-      for (std::size_t i = 0; i < q.size(); ++i)
-        if (!fx.fixed[i] && i % 3 != 2) q[i] += 1e-4 * scale * std::sin(7.31 * static_cast<double>(i + 1) + round);
-    }
     const auto f = core::fire(sys, fx, q, fo, o.fire);
     const auto n = newton();
     s.iterations += f.iterations + n.iterations;
@@ -144,7 +124,7 @@ core::MinimizeStats minimize(const BrickSystem<Law>& sys, const core::FixedDofs&
     s.energy_evaluations += f.energy_evaluations + n.energy_evaluations;
     s.seconds_factorizing += n.seconds_factorizing;
     s.shifted += n.shifted;
-    s.converged = n.converged && !unstable(n);
+    s.converged = n.converged;
     s.energy = n.energy;
     s.residual = n.residual;
     s.message = n.message;
@@ -185,6 +165,7 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
   RampResult R;
   const std::size_t n = sys.num_dofs();
   const core::FixedDofs fx = core::FixedDofs::from_list(n, load.dofs);
+  const bool debug = std::getenv("TOUGHNESS_DEBUG_RAMP") != nullptr;
   core::NewtonWorkspace workspace(o.minimize.cholesky);
   std::vector<double> q = start.empty() ? std::vector<double>(n, 0.0) : std::move(start);
   core::prepare(workspace, sys, fx, q);
@@ -235,12 +216,11 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     const bool at_min = dl <= dmin * (1.0 + 1e-9);
     // while the increment can still be cut, a creeping Newton solve is abandoned early
     ostep.minimize.stall_window = at_min ? 0 : 6;
-    ostep.require_stable = o.require_stable && R.first_failure_step < 0;
     // Newton alone while the increment can still shrink; at the smallest increment (no equilibrium
     // nearby: an unstable jump) FIRE rescues it (minimize's rescue)
     auto stats = minimize(sys, fx, x, ostep, &workspace, at_min, lr);
     account(stats);
-    if (std::getenv("TOUGHNESS_DEBUG_RAMP"))
+    if (debug)
       std::fprintf(stderr, "ramp lambda %.6f dl %.2e at_min %d converged %d iterations %d residual %.3e rank %d %s\n", lt, dl,
                    at_min, stats.converged, stats.iterations, stats.residual, lr ? lr->rank() : 0, stats.message.c_str());
     int step_iterations = stats.iterations;
@@ -303,7 +283,7 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     }
     const double P = reaction_at(x);
     const double P_before = R.steps.back().reaction;
-    if (std::getenv("TOUGHNESS_DEBUG_RAMP")) std::fprintf(stderr, "ramp   candidate lambda %.6f P %.6e events %zu\n", lt, P, events.size());
+    if (debug) std::fprintf(stderr, "ramp   candidate lambda %.6f P %.6e events %zu\n", lt, P, events.size());
     const bool jump = peak > 0.0 && (P_before - P) > o.jump_tolerance * peak;
     if (jump && !at_min && !unconverged_initiation) {
       sys.set_state(saved_state);

@@ -59,6 +59,13 @@ struct LowRankOptions {
 /// num_elements(), element_dofs(k, int*), element_hessians(x, double* h, bool secant) (row-major
 /// blocks; secant: the positive semi-definite stand-in of a softening element, as in hessian_values).
 class LowRankTangent {
+  /// Adds the seconds of its scope to acc (the TOUGHNESS_DEBUG_LOWRANK profile).
+  struct ScopedTimer {
+    double& acc;
+    std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+    ~ScopedTimer() { acc += detail::seconds_since(t0); }
+  };
+
  public:
   LowRankTangent(NewtonWorkspace& ws, LowRankOptions o = {}) : ws_(ws), o_(o), chol_(ws.backend) {}
   ~LowRankTangent() {
@@ -79,10 +86,11 @@ class LowRankTangent {
     constexpr int ne = Problem::element_size;
     const std::size_t n = P.size();
     if (!have_reference_ && !refactorize(P, fx, x, st, rep)) return rep;
-    auto t0 = std::chrono::steady_clock::now();
-    cur_h_.resize(ne * ne * P.num_elements());
-    P.element_hessians(x, cur_h_.data());
-    t_elements_ += detail::seconds_since(t0);
+    {
+      const ScopedTimer timer{t_elements_};
+      cur_h_.resize(ne * ne * P.num_elements());
+      P.element_hessians(x, cur_h_.data());
+    }
     if (!collect(P, fx)) {
       // too many changed DOFs: a new reference at x (its secant stiffness); cur_h_ still holds the tangent
       // blocks at x, so the softening elements (tangent != secant) enter the new correction
@@ -97,12 +105,7 @@ class LowRankTangent {
       rep.min_eigenvalue_ratio = 1.0;
       return rep;
     }
-    t0 = std::chrono::steady_clock::now();
-    struct Timer {
-      double& acc;
-      std::chrono::steady_clock::time_point t;
-      ~Timer() { acc += detail::seconds_since(t); }
-    } timer{t_dense_, t0};
+    const ScopedTimer timer{t_dense_};
     // D: the changes of the elements in F, on S x S
     Eigen::MatrixXd D = Eigen::MatrixXd::Zero(m, m);
     int dofs[ne];
@@ -126,7 +129,6 @@ class LowRankTangent {
     // estimated by inverse iteration on the pencil (S, G^-1): a Rayleigh quotient, an upper bound. Only an
     // indefinite or nearly singular model needs the eigendecomposition below (the direction of negative
     // curvature, the floored solve).
-    spectral_ = false;
     {
       const Eigen::MatrixXd Sm = Ginv_ + D;
       sllt_.compute(Sm);
@@ -144,7 +146,6 @@ class LowRankTangent {
     // H = L^T D L, G = L L^T: the eigenvalues 1 + eig(H) are those of the pencil (S, G^-1)
     Eigen::MatrixXd H = llt_.matrixU() * D * llt_.matrixL();
     H = 0.5 * (H + H.transpose());
-    spectral_ = true;
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
     if (es.info() != Eigen::Success) {
       rep.ok = false;
@@ -184,18 +185,13 @@ class LowRankTangent {
   }
 
   Eigen::VectorXd solve(const Eigen::VectorXd& r) const {
-    const auto t0 = std::chrono::steady_clock::now();
-    struct Timer {
-      double& acc;
-      std::chrono::steady_clock::time_point t;
-      ~Timer() { acc += detail::seconds_since(t); }
-    } timer{t_solve_, t0};
+    const ScopedTimer timer{t_solve_};
     Eigen::VectorXd y = chol_.solve(r);
     const auto m = static_cast<Eigen::Index>(S_.size());
     if (m == 0) return y;
     Eigen::VectorXd ys(m);
     for (Eigen::Index a = 0; a < m; ++a) ys[a] = y[S_[static_cast<std::size_t>(a)]];
-    if (!spectral_) {
+    if (eig_.empty()) {
       // K^-1 r = y - W (G^-1 - G^-1 S^-1 G^-1) y_S  (Woodbury with S = G^-1 + D)
       const Eigen::VectorXd t = Ginv_ * ys;
       const Eigen::VectorXd w = t - Ginv_ * sllt_.solve(t);
@@ -235,18 +231,14 @@ class LowRankTangent {
     // the model then adds the softening elements' tangent - secant change, so it stays exact
     P.hessian_values(x, ws_.K, true);
     constrain(ws_, fx);
-    double* val = ws_.K.valuePtr();
-    double mean_diag = 0.0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (!fx.fixed[i]) mean_diag += std::fabs(val[ws_.diag_slots[i]]);
-    mean_diag = std::max(mean_diag / static_cast<double>(n), std::numeric_limits<double>::min());
+    const double* val = ws_.K.valuePtr();
+    const double mean_diag = mean_free_diagonal(ws_, fx);
     double mu = 0.0;
     bool ok = false;
     for (int attempt = 0; attempt < 16 && !ok; ++attempt) {
       if (attempt > 0) {
         const double next = attempt == 1 ? 1e-6 * mean_diag : 10.0 * mu;
-        for (std::size_t i = 0; i < n; ++i)
-          if (!fx.fixed[i]) val[ws_.diag_slots[i]] += next - mu;
+        shift_free_diagonal(ws_, fx, next - mu);
         mu = next;
       }
       ok = chol_.factorize(ws_.K);
@@ -307,7 +299,8 @@ class LowRankTangent {
       F_.push_back(e);
     }
     if (fresh.empty()) return true;
-    std::sort(fresh.begin(), fresh.end());    const auto tc = std::chrono::steady_clock::now();
+    std::sort(fresh.begin(), fresh.end());
+    const ScopedTimer timer{t_columns_};
     const auto m0 = static_cast<Eigen::Index>(S_.size());
     const auto k = static_cast<Eigen::Index>(fresh.size());
     columns_ += k;
@@ -332,7 +325,6 @@ class LowRankTangent {
     llt_.compute(G);
     Ginv_ = llt_.solve(Eigen::MatrixXd::Identity(m, m));
     Ginv_ = 0.5 * (Ginv_ + Ginv_.transpose());
-    t_columns_ += detail::seconds_since(tc);
     return true;
   }
 
@@ -349,9 +341,8 @@ class LowRankTangent {
   Eigen::LLT<Eigen::MatrixXd> llt_;  ///< G = P A^-1 P^T = L L^T
   Eigen::MatrixXd Ginv_;      ///< G^-1: the reference's Schur complement onto S
   Eigen::LLT<Eigen::MatrixXd> sllt_;  ///< S = G^-1 + D (the fast path)
-  bool spectral_ = false;     ///< the last prepare() needed the eigendecomposition (V_, eig_)
   Eigen::MatrixXd V_;         ///< eigenvectors of H
-  std::vector<double> eig_;   ///< 1 + eigenvalues of H
+  std::vector<double> eig_;   ///< 1 + eigenvalues of H; empty when the last prepare() took the fast path
   long long reference_factorizations_ = 0;
   long long columns_ = 0;
   double t_columns_ = 0.0, t_dense_ = 0.0, t_elements_ = 0.0;

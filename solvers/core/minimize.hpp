@@ -52,7 +52,6 @@ struct MinimizeStats {
   double reaction = 0.0;     ///< max |g| over fixed DOFs
   double seconds = 0.0;
   double seconds_factorizing = 0.0;
-  bool last_tangent_indefinite = false;  ///< Newton: the last factorised tangent needed a shift
   /// Smallest eigenvalue of the last tangent relative to the reference tangent (LowRankTangent; NaN else)
   double min_eigenvalue_ratio = std::numeric_limits<double>::quiet_NaN();
   std::string message;
@@ -144,6 +143,24 @@ inline void constrain(NewtonWorkspace& ws, const FixedDofs& fx) {
     if (fx.fixed[i]) val[ws.diag_slots[i]] = 1.0;
 }
 
+/// Mean |diagonal| over the free DOFs of ws.K (summed over the free DOFs, divided by all): the scale of
+/// a Levenberg shift.
+inline double mean_free_diagonal(const NewtonWorkspace& ws, const FixedDofs& fx) {
+  const double* val = ws.K.valuePtr();
+  const std::size_t n = fx.fixed.size();
+  double mean = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!fx.fixed[i]) mean += std::fabs(val[ws.diag_slots[i]]);
+  return std::max(mean / static_cast<double>(n), std::numeric_limits<double>::min());
+}
+
+/// Adds delta to the free diagonal of ws.K.
+inline void shift_free_diagonal(NewtonWorkspace& ws, const FixedDofs& fx, double delta) {
+  double* val = ws.K.valuePtr();
+  for (std::size_t i = 0; i < fx.fixed.size(); ++i)
+    if (!fx.fixed[i]) val[ws.diag_slots[i]] += delta;
+}
+
 /// Linearised (Euler) predictor for a change `dc` of the fixed DOFs from the equilibrium q: the free DOFs
 /// move by -K_ff^-1 K_fc dc with the tangent at q (its secant stand-in where softening makes it
 /// indefinite). Writes q + dc + that move into x. Returns false when no factorisation succeeded.
@@ -195,25 +212,18 @@ class FullTangent {
     const std::size_t n = P.size();
     const auto N = static_cast<Eigen::Index>(n);
     Eigen::SparseMatrix<double>& K = ws_.K;
-    double* val = K.valuePtr();
     P.hessian_values(x, K, false);
     constrain(ws_, fx);
-    double mean_diag = 0.0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (!fx.fixed[i]) mean_diag += std::fabs(val[ws_.diag_slots[i]]);
-    mean_diag = std::max(mean_diag / static_cast<double>(n), std::numeric_limits<double>::min());
+    const double mean_diag = mean_free_diagonal(ws_, fx);
     // the exact tangent first, unless the last one needed a shift: then start at a third of that shift
     double mu = ws_.last_mu > 1e-8 * mean_diag ? ws_.last_mu / 3.0 : 0.0;
-    if (mu > 0.0)
-      for (std::size_t i = 0; i < n; ++i)
-        if (!fx.fixed[i]) val[ws_.diag_slots[i]] += mu;
+    if (mu > 0.0) shift_free_diagonal(ws_, fx, mu);
     bool ok = ws_.chol.factorize(K);
     ++st.factorizations;
     if (!ok || mu > 0.0) ++st.shifted;
     double next = mu > 0.0 ? 10.0 * mu : std::max(0.1 * ws_.last_mu, 1e-8 * mean_diag);
     for (int attempt = 0; !ok && attempt < 24; ++attempt) {
-      for (std::size_t i = 0; i < n; ++i)
-        if (!fx.fixed[i]) val[ws_.diag_slots[i]] += next - mu;
+      shift_free_diagonal(ws_, fx, next - mu);
       mu = next;
       ok = ws_.chol.factorize(K);
       ++st.factorizations;
@@ -342,7 +352,6 @@ MinimizeStats newton_with(const Problem& P, const FixedDofs& fx, std::vector<dou
       // the system jumps away from it); leave it along the negative curvature and go on
       const TangentReport rep = tangent.prepare(P, fx, x.data(), st);
       st.min_eigenvalue_ratio = rep.min_eigenvalue_ratio;
-      st.last_tangent_indefinite = rep.indefinite;
       if (!rep.ok || !rep.indefinite || rep.z.size() == 0) break;
       ++st.iterations;
       if (!negative_curvature_step(rep.z, rep.curvature)) {
@@ -382,7 +391,6 @@ MinimizeStats newton_with(const Problem& P, const FixedDofs& fx, std::vector<dou
     const auto tf = std::chrono::steady_clock::now();
     const TangentReport rep = tangent.prepare(P, fx, x.data(), st);
     st.seconds_factorizing += detail::seconds_since(tf);
-    st.last_tangent_indefinite = rep.indefinite;
     st.min_eigenvalue_ratio = rep.min_eigenvalue_ratio;
     if (!rep.ok) {
       st.message = rep.message.empty() ? "tangent could not be made positive definite" : rep.message;

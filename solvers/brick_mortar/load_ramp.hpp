@@ -136,19 +136,18 @@ core::MinimizeStats minimize(const BrickSystem<Law>& sys, const core::FixedDofs&
 /// at q, or the reference tangent where that is indefinite.
 template <class Law>
 bool low_rank_predictor(const BrickSystem<Law>& sys, const core::FixedDofs& fx, const std::vector<double>& q,
-                        const std::vector<double>& dc, core::NewtonWorkspace& ws, core::LowRankTangent& lr,
+                        const std::vector<double>& dc, core::LowRankTangent& lr,
                         std::vector<double>& x, RampResult& R) {
   const std::size_t n = sys.num_dofs();
   const auto N = static_cast<Eigen::Index>(n);
-  sys.hessian_values(q.data(), ws.K, false);
-  Eigen::VectorXd b = -(ws.K * Eigen::Map<const Eigen::VectorXd>(dc.data(), N));
-  core::constrain(ws, fx);
-  for (std::size_t i = 0; i < n; ++i)
-    if (fx.fixed[i]) b[static_cast<Eigen::Index>(i)] = 0.0;
   core::MinimizeStats st;
   const auto rep = lr.prepare(sys, fx, q.data(), st);
   R.factorizations += st.factorizations;
   if (!rep.ok) return false;
+  // -K_fc dc from the element blocks prepare() computed at q
+  Eigen::VectorXd b = -lr.multiply_current(sys, Eigen::Map<const Eigen::VectorXd>(dc.data(), N));
+  for (std::size_t i = 0; i < n; ++i)
+    if (fx.fixed[i]) b[static_cast<Eigen::Index>(i)] = 0.0;
   // where the tangent is indefinite (softening past a limit point) its linearised move is no guide: the
   // reference (elastic) tangent gives a cautious, stiffer one, as the secant does for the full tangent
   const Eigen::VectorXd move = rep.indefinite ? lr.solve_reference(b) : lr.solve(b);
@@ -201,7 +200,7 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     std::vector<double> dc(n, 0.0);
     for (std::size_t i = 0; i < load.dofs.size(); ++i)
       dc[static_cast<std::size_t>(load.dofs[i])] = lt * load.unit_values[i] - q[static_cast<std::size_t>(load.dofs[i])];
-    const bool predicted = lr ? low_rank_predictor(sys, fx, q, dc, workspace, *lr, x, R)
+    const bool predicted = lr ? low_rank_predictor(sys, fx, q, dc, *lr, x, R)
                               : core::tangent_predictor(sys, fx, q, dc, workspace, x);
     if (!predicted) {
       x = q;

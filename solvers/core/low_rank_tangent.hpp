@@ -210,6 +210,23 @@ class LowRankTangent {
     y.noalias() += W_.leftCols(m) * w;
     return y;
   }
+  /// K v with the current tangent's element blocks from the last prepare() (no assembly).
+  template <class Problem>
+  Eigen::VectorXd multiply_current(const Problem& P, const Eigen::VectorXd& v) const {
+    constexpr int ne = Problem::element_size;
+    Eigen::VectorXd y = Eigen::VectorXd::Zero(v.size());
+    int dofs[ne];
+    for (std::size_t e = 0; e < P.num_elements(); ++e) {
+      P.element_dofs(e, dofs);
+      const double* h = cur_h_.data() + static_cast<std::size_t>(ne * ne) * e;
+      for (int i = 0; i < ne; ++i) {
+        double s = 0.0;
+        for (int j = 0; j < ne; ++j) s += h[ne * i + j] * v[dofs[j]];
+        y[dofs[i]] += s;
+      }
+    }
+    return y;
+  }
   /// Solves with the reference tangent alone (stiffer than K where joints soften: a cautious predictor).
   Eigen::VectorXd solve_reference(const Eigen::VectorXd& r) const { return chol_.solve(r); }
   static constexpr bool cheap_inertia = true;

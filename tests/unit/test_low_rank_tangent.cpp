@@ -177,6 +177,10 @@ TEST(LowRankTangent, InertiaSolveAndNegativeCurvatureMatchDenseAlgebra) {
   // a softening (negative) spring network around DOF 71: a negative eigenvalue
   for (int other : {70, 72, 59, 83}) P.soften(71, other, -1.0);
   check(-1.0);
+  // the product with the element blocks of the last prepare() is the assembled K's
+  Eigen::VectorXd v(static_cast<Eigen::Index>(n));
+  for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = std::sin(0.37 * static_cast<double>(i)) + 0.1;
+  EXPECT_LT((lr.multiply_current(P, v) - P.K * v).lpNorm<Eigen::Infinity>(), 1e-12 * (P.K * v).lpNorm<Eigen::Infinity>());
   EXPECT_EQ(lr.reference_factorizations(), 1);
 }
 

@@ -149,6 +149,16 @@ def dcb_manifest():
     return m
 
 
+def dcb_cohesive_manifest():
+    """One DCB (a/h = 6) with a bilinear mortar (100 MPa, 0.2 J/m^2), opened by 2 um."""
+    m = dcb_manifest()
+    m["specimens"][0]["a_over_h"] = 6
+    m["materials"][0]["mortar"]["law"] = {"type": "bilinear", "strength": {"value": 100, "unit": "MPa"},
+                                          "work_of_fracture": {"value": 0.2, "unit": "J/m^2"}}
+    m["loading"]["opening"] = {"value": 2, "unit": "um"}
+    return m
+
+
 def test_dcb_campaign_gives_three_g_routes(tmp_path):
     path = tmp_path / "dcb.json"
     path.write_text(json.dumps(dcb_manifest()))
@@ -174,11 +184,7 @@ def test_dcb_campaign_gives_three_g_routes(tmp_path):
 
 
 def test_dcb_initiation_criteria_peak_load_and_crack_advance(tmp_path):
-    m = dcb_manifest()
-    m["specimens"][0]["a_over_h"] = 6
-    m["materials"][0]["mortar"]["law"] = {"type": "bilinear", "strength": {"value": 100, "unit": "MPa"},
-                                          "work_of_fracture": {"value": 0.2, "unit": "J/m^2"}}
-    m["loading"]["opening"] = {"value": 2, "unit": "um"}
+    m = dcb_cohesive_manifest()
     out = {}
     for crit in ["first_failure", "peak_load", "crack_advance"]:
         m["solver"] = {"type": "newton", "initiation": crit, "stop": "load_drop"}
@@ -216,11 +222,7 @@ def test_dcb_errors_name_their_fields(tmp_path):
 
 @pytest.mark.parametrize("tangent", ["low_rank", "full"])
 def test_dcb_cohesive_ramp_initiates_at_the_crack_tip(tmp_path, tangent):
-    m = dcb_manifest()
-    m["specimens"][0]["a_over_h"] = 6
-    m["materials"][0]["mortar"]["law"] = {"type": "bilinear", "strength": {"value": 100, "unit": "MPa"},
-                                          "work_of_fracture": {"value": 0.2, "unit": "J/m^2"}}
-    m["loading"]["opening"] = {"value": 2, "unit": "um"}
+    m = dcb_cohesive_manifest()
     m["solver"] = {"type": "newton", "tangent": tangent}
     path = tmp_path / "dcbr.json"
     path.write_text(json.dumps(m))

@@ -315,8 +315,8 @@ void set_tips(CaseResult& r, const CaseSpecimen& s) {
   }
 }
 
-ElasticComplianceSlope elastic_compliance_slope(const BrickCase& c, const core::Exec& exec) {
-  const Solve s1 = solve(c, requested_crack_length(c), exec, false);
+ElasticComplianceSlope elastic_compliance_slope(const BrickCase& c, const core::Exec& exec, double a) {
+  const Solve s1 = solve(c, a >= 0.0 ? a : requested_crack_length(c), exec, false);
   const Solve s2 = solve(c, s1.specimen.base.crack_length + c.arch.period(), exec, false);
   const double delta = s1.specimen.load.unit_displacement;
   const ElasticComplianceSlope e{s1.specimen.base.crack_length, s2.specimen.base.crack_length, delta / s1.reaction,

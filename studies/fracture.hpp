@@ -46,7 +46,8 @@ std::vector<Column> lattice_fields(const brick_mortar::BrickLattice& lattice, co
 struct ElasticComplianceSlope {
   double a1 = 0.0, a2 = 0.0, C1 = 0.0, C2 = 0.0;
 };
-ElasticComplianceSlope elastic_compliance_slope(const BrickCase& c, const core::Exec& exec);
+/// At crack length a (< 0: the case's own) and a plus one brick period.
+ElasticComplianceSlope elastic_compliance_slope(const BrickCase& c, const core::Exec& exec, double a = -1.0);
 
 /// The architecture as a homogeneous anisotropic solid: its homogenised in-plane compliance in the
 /// specimen axes (crack along x; the rows at the case's orientation).

@@ -68,9 +68,10 @@ CaseResult ramp_with(const BrickCase& c, const bm::MortarLaws<Law>& laws, const 
   std::vector<double> advance(R.steps.size(), 0.0);
   for (const auto& f : R.failures) {
     const auto k = static_cast<std::size_t>(f.interface);
-    const double ahead = 0.5 * (F.x0[k] + F.x1[k]) - tip_x;
-    for (std::size_t s = static_cast<std::size_t>(f.step); s < advance.size(); ++s) advance[s] = std::max(advance[s], ahead);
+    double& at = advance[static_cast<std::size_t>(f.step)];
+    at = std::max(at, 0.5 * (F.x0[k] + F.x1[k]) - tip_x);
   }
+  for (std::size_t s = 1; s < advance.size(); ++s) advance[s] = std::max(advance[s], advance[s - 1]);
   r.set("final_crack_advance", advance.back(), "m");
   if (R.first_failure_step >= 0) {
     const auto& after = R.steps[static_cast<std::size_t>(R.first_failure_step)];
@@ -107,18 +108,13 @@ CaseResult ramp_with(const BrickCase& c, const bm::MortarLaws<Law>& laws, const 
     // and a plus one brick period), K_init from G_init through the architecture's anisotropic solid.
     try {
       // at the crack length of the initiation state: a + the advance (crack_advance criterion)
-      BrickCase ca = c;
       const double da = advance[static_cast<std::size_t>(init_step)];
-      if (da > 0.0) {
-        ca.dcb.crack_length += da;
-        ca.standard.crack_length += da;
-        ca.sent.crack_length += da;
-      }
-      auto slope_of = [&](const BrickCase& bc) {
-        const ElasticComplianceSlope e = elastic_compliance_slope(bc, exec);
+      auto slope_at = [&](double a) {
+        const ElasticComplianceSlope e = elastic_compliance_slope(c, exec, a);
         return (e.C2 - e.C1) / (e.a2 - e.a1);
       };
-      const double slope0 = slope_of(c), slope = da > 0.0 ? slope_of(ca) : slope0;
+      const double a0 = requested_crack_length(c);
+      const double slope0 = slope_at(a0), slope = da > 0.0 ? slope_at(a0 + da) : slope0;
       const double G_init = in.reaction * in.reaction / (2.0 * B) * slope;
       r.set("G_init", G_init, "J/m^2");
       // G at the peak load (at the initial crack length), whatever the criterion: when the process zone

@@ -1,0 +1,223 @@
+#include "core/block_cholesky.hpp"
+
+#include <Eigen/OrderingMethods>
+#include <algorithm>
+#include <cstdint>
+#include <Eigen/SparseCholesky>
+#include <stdexcept>
+
+#if defined(TOUGHNESS_HAVE_CHOLMOD)
+#include <cholmod.h>
+#endif
+
+namespace toughness::core {
+
+struct BlockCholesky::Impl {
+  bool use_cholmod = false;
+  Eigen::Index n = 0, n_first = 0;
+  std::vector<int> perm;  ///< perm[k]: the unknown at factor position k
+  std::vector<int> trailing;
+  Eigen::MatrixXd Ltt;
+  double nnz = 0.0;
+  // Eigen backend: the matrix permuted by perm, factorised in natural order
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> eigen;
+#if defined(TOUGHNESS_HAVE_CHOLMOD)
+  cholmod_common c{};
+  cholmod_factor* L = nullptr;
+  Impl() { cholmod_start(&c); c.print = 0; }
+  ~Impl() {
+    if (L) cholmod_free_factor(&L, &c);
+    cholmod_finish(&c);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+#endif
+};
+
+BlockCholesky::BlockCholesky(CholeskyBackend backend) : impl_(std::make_unique<Impl>()) {
+  if (backend == CholeskyBackend::cholmod && !cholmod_available())
+    throw std::invalid_argument("this build has no CHOLMOD (install libsuitesparse-dev and reconfigure)");
+  impl_->use_cholmod = backend != CholeskyBackend::eigen && cholmod_available();
+}
+BlockCholesky::~BlockCholesky() = default;
+BlockCholesky::BlockCholesky(BlockCholesky&&) noexcept = default;
+BlockCholesky& BlockCholesky::operator=(BlockCholesky&&) noexcept = default;
+
+Eigen::Index BlockCholesky::size() const { return impl_->n; }
+const std::vector<int>& BlockCholesky::trailing() const { return impl_->trailing; }
+const Eigen::MatrixXd& BlockCholesky::trailing_factor() const { return impl_->Ltt; }
+double BlockCholesky::factor_nonzeros() const { return impl_->nnz; }
+std::string BlockCholesky::name() const { return impl_->use_cholmod ? "cholmod-supernodal-camd" : "eigen-simplicial-block"; }
+
+namespace {
+
+/// AMD order of K restricted to `idx` (a list of unknowns), as positions into idx.
+std::vector<int> amd_of_subset(const Eigen::SparseMatrix<double>& K, const std::vector<int>& idx) {
+  const auto m = static_cast<Eigen::Index>(idx.size());
+  std::vector<int> local(static_cast<std::size_t>(K.rows()), -1);
+  for (std::size_t i = 0; i < idx.size(); ++i) local[static_cast<std::size_t>(idx[i])] = static_cast<int>(i);
+  std::vector<Eigen::Triplet<double>> t;
+  for (std::size_t jj = 0; jj < idx.size(); ++jj) {
+    const int j = idx[jj];
+    for (Eigen::SparseMatrix<double>::InnerIterator it(K, j); it; ++it) {
+      const int i = local[static_cast<std::size_t>(it.row())];
+      if (i >= 0) t.emplace_back(i, static_cast<int>(jj), 1.0);
+    }
+  }
+  Eigen::SparseMatrix<double> sub(m, m);
+  sub.setFromTriplets(t.begin(), t.end());
+  // symmetric pattern (K may be stored as its lower triangle only)
+  Eigen::SparseMatrix<double> sym = sub + Eigen::SparseMatrix<double>(sub.transpose());
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> P;
+  Eigen::AMDOrdering<int> amd;
+  amd(sym, P);
+  // Eigen's ordering P maps old -> new; we want new -> old
+  std::vector<int> order(idx.size());
+  for (Eigen::Index i = 0; i < m; ++i) order[static_cast<std::size_t>(P.indices()[i])] = static_cast<int>(i);
+  return order;
+}
+
+}  // namespace
+
+bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::vector<int>& last) {
+  Impl& m = *impl_;
+  const Eigen::Index n = K.rows();
+  if (K.cols() != n) throw std::invalid_argument("BlockCholesky: the matrix is not square");
+  std::vector<std::uint8_t> is_last(static_cast<std::size_t>(n), 0);
+  for (int i : last) {
+    if (i < 0 || i >= n) throw std::invalid_argument("BlockCholesky: an unknown of the trailing block is out of range");
+    is_last[static_cast<std::size_t>(i)] = 1;
+  }
+  m.n = n;
+  const auto nt = static_cast<Eigen::Index>(std::count(is_last.begin(), is_last.end(), 1));
+  m.n_first = n - nt;
+  m.perm.assign(static_cast<std::size_t>(n), 0);
+  m.trailing.assign(static_cast<std::size_t>(nt), 0);
+  m.Ltt = Eigen::MatrixXd::Zero(nt, nt);
+#if defined(TOUGHNESS_HAVE_CHOLMOD)
+  if (m.use_cholmod) {
+    if (m.L) cholmod_free_factor(&m.L, &m.c);
+    cholmod_sparse A{};
+    A.nrow = A.ncol = static_cast<std::size_t>(n);
+    A.nzmax = static_cast<std::size_t>(K.nonZeros());
+    A.p = const_cast<int*>(K.outerIndexPtr());
+    A.i = const_cast<int*>(K.innerIndexPtr());
+    A.x = const_cast<double*>(K.valuePtr());
+    A.stype = -1;  // the lower triangle is read
+    A.itype = CHOLMOD_INT;
+    A.xtype = CHOLMOD_REAL;
+    A.dtype = CHOLMOD_DOUBLE;
+    A.sorted = 1;
+    A.packed = 1;
+    std::vector<int> cmember(static_cast<std::size_t>(n));
+    for (Eigen::Index i = 0; i < n; ++i) cmember[static_cast<std::size_t>(i)] = is_last[static_cast<std::size_t>(i)];
+    if (!cholmod_camd(&A, nullptr, 0, cmember.data(), m.perm.data(), &m.c))
+      throw std::runtime_error("BlockCholesky: CAMD ordering failed");
+    m.c.nmethods = 1;
+    m.c.method[0].ordering = CHOLMOD_GIVEN;
+    m.c.postorder = 0;  // a postorder could move unknowns of T before others
+    m.c.supernodal = CHOLMOD_SUPERNODAL;
+    m.L = cholmod_analyze_p(&A, m.perm.data(), nullptr, 0, &m.c);
+    if (!m.L) throw std::runtime_error("BlockCholesky: CHOLMOD analysis failed");
+    const int* P = static_cast<const int*>(m.L->Perm);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      m.perm[static_cast<std::size_t>(k)] = P[k];
+      if ((k >= m.n_first) != (is_last[static_cast<std::size_t>(P[k])] == 1))
+        throw std::logic_error("BlockCholesky: CHOLMOD did not keep the trailing block last");
+    }
+    cholmod_factorize(&A, m.L, &m.c);
+    if (m.c.status == CHOLMOD_NOT_POSDEF || m.L->minor < static_cast<std::size_t>(n)) return false;
+    if (!m.L->is_super) throw std::logic_error("BlockCholesky: expected a supernodal factor");
+    // the trailing block from the supernodes that hold its columns
+    const int* super = static_cast<const int*>(m.L->super);
+    const int* pi = static_cast<const int*>(m.L->pi);
+    const int* px = static_cast<const int*>(m.L->px);
+    const int* Ls = static_cast<const int*>(m.L->s);
+    const double* Lx = static_cast<const double*>(m.L->x);
+    m.nnz = 0.0;
+    for (std::size_t s = 0; s < m.L->nsuper; ++s) {
+      const int k1 = super[s], k2 = super[s + 1];
+      const int nsrow = pi[s + 1] - pi[s];
+      m.nnz += static_cast<double>(k2 - k1) * (nsrow - 0.5 * (k2 - k1 - 1));
+      if (k2 <= m.n_first) continue;
+      for (int j = std::max<int>(k1, static_cast<int>(m.n_first)); j < k2; ++j)
+        for (int ii = j - k1; ii < nsrow; ++ii) {
+          const int row = Ls[pi[s] + ii];
+          m.Ltt(row - m.n_first, j - m.n_first) = Lx[px[s] + ii + (j - k1) * nsrow];
+        }
+    }
+    for (Eigen::Index j = 0; j < nt; ++j) m.trailing[static_cast<std::size_t>(j)] = m.perm[static_cast<std::size_t>(m.n_first + j)];
+    return true;
+  }
+#endif
+  std::vector<int> first, second;
+  for (Eigen::Index i = 0; i < n; ++i) (is_last[static_cast<std::size_t>(i)] ? second : first).push_back(static_cast<int>(i));
+  const auto o1 = amd_of_subset(K, first), o2 = amd_of_subset(K, second);
+  for (std::size_t k = 0; k < first.size(); ++k) m.perm[k] = first[static_cast<std::size_t>(o1[k])];
+  for (std::size_t k = 0; k < second.size(); ++k) m.perm[first.size() + k] = second[static_cast<std::size_t>(o2[k])];
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> Pinv(n);  // old -> new
+  for (Eigen::Index k = 0; k < n; ++k) Pinv.indices()[m.perm[static_cast<std::size_t>(k)]] = static_cast<int>(k);
+  Eigen::SparseMatrix<double> Kp(n, n);
+  Kp.selfadjointView<Eigen::Lower>() = K.selfadjointView<Eigen::Lower>().twistedBy(Pinv);
+  m.eigen.compute(Kp);
+  if (m.eigen.info() != Eigen::Success) return false;
+  const Eigen::SparseMatrix<double>& L = m.eigen.matrixL().nestedExpression();
+  m.nnz = static_cast<double>(L.nonZeros());
+  for (Eigen::Index j = m.n_first; j < n; ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(L, j); it; ++it)
+      if (it.row() >= j) m.Ltt(it.row() - m.n_first, j - m.n_first) = it.value();
+  for (Eigen::Index j = 0; j < nt; ++j) m.trailing[static_cast<std::size_t>(j)] = m.perm[static_cast<std::size_t>(m.n_first + j)];
+  return true;
+}
+
+Eigen::VectorXd BlockCholesky::forward(const Eigen::VectorXd& b) const {
+  const Impl& m = *impl_;
+  Eigen::VectorXd y(m.n);
+  for (Eigen::Index k = 0; k < m.n; ++k) y[k] = b[m.perm[static_cast<std::size_t>(k)]];
+#if defined(TOUGHNESS_HAVE_CHOLMOD)
+  if (m.use_cholmod) {
+    cholmod_dense B{};
+    B.nrow = static_cast<std::size_t>(m.n);
+    B.ncol = 1;
+    B.nzmax = B.d = B.nrow;
+    B.x = y.data();
+    B.xtype = CHOLMOD_REAL;
+    B.dtype = CHOLMOD_DOUBLE;
+    auto& c = const_cast<cholmod_common&>(m.c);
+    cholmod_dense* X = cholmod_solve(CHOLMOD_L, m.L, &B, &c);
+    if (!X) throw std::runtime_error("BlockCholesky: CHOLMOD solve failed");
+    std::copy_n(static_cast<const double*>(X->x), m.n, y.data());
+    cholmod_free_dense(&X, &c);
+    return y;
+  }
+#endif
+  m.eigen.matrixL().solveInPlace(y);
+  return y;
+}
+
+Eigen::VectorXd BlockCholesky::backward(const Eigen::VectorXd& y_in) const {
+  const Impl& m = *impl_;
+  Eigen::VectorXd y = y_in;
+#if defined(TOUGHNESS_HAVE_CHOLMOD)
+  if (m.use_cholmod) {
+    cholmod_dense B{};
+    B.nrow = static_cast<std::size_t>(m.n);
+    B.ncol = 1;
+    B.nzmax = B.d = B.nrow;
+    B.x = y.data();
+    B.xtype = CHOLMOD_REAL;
+    B.dtype = CHOLMOD_DOUBLE;
+    auto& c = const_cast<cholmod_common&>(m.c);
+    cholmod_dense* X = cholmod_solve(CHOLMOD_Lt, m.L, &B, &c);
+    if (!X) throw std::runtime_error("BlockCholesky: CHOLMOD solve failed");
+    std::copy_n(static_cast<const double*>(X->x), m.n, y.data());
+    cholmod_free_dense(&X, &c);
+  } else
+#endif
+    m.eigen.matrixU().solveInPlace(y);
+  Eigen::VectorXd x(m.n);
+  for (Eigen::Index k = 0; k < m.n; ++k) x[m.perm[static_cast<std::size_t>(k)]] = y[k];
+  return x;
+}
+
+}  // namespace toughness::core

@@ -1,0 +1,55 @@
+#pragma once
+// Sparse Cholesky factorisation with a chosen set of unknowns T eliminated last (a "bordered" or
+// trailing-block factorisation). With the other unknowns E ordered first (fill-reducing within each
+// group), the factor of P K P^T is
+//     L = [ L_ee   0   ]      L_tt L_tt^T = K_tt - K_te K_ee^-1 K_et = S,
+//         [ L_te  L_tt ]
+// so the trailing block of the factor is the Cholesky factor of the Schur complement of E onto T: the
+// stiffness of the whole structure condensed onto T, computed inside one factorisation instead of one
+// solve per unknown of T. A solver that changes the matrix only on T x T (a softening region) can then
+// work on the dense |T| x |T| system S + dK and reach the rest through one forward and one backward
+// substitution (core/condensed_region.hpp).
+// Backends: CHOLMOD supernodal with a constrained AMD ordering (CAMD), or Eigen's SimplicialLLT on the
+// matrix permuted by AMD of K_ee followed by AMD of K_tt (without CHOLMOD).
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/sparse_cholesky.hpp"
+
+namespace toughness::core {
+
+class BlockCholesky {
+ public:
+  explicit BlockCholesky(CholeskyBackend backend = CholeskyBackend::automatic);
+  ~BlockCholesky();
+  BlockCholesky(BlockCholesky&&) noexcept;
+  BlockCholesky& operator=(BlockCholesky&&) noexcept;
+
+  /// Orders and factorises K (n x n, symmetric, the lower triangle is read) with the unknowns `last`
+  /// eliminated after all others. Returns false when K is not positive definite.
+  bool factorize(const Eigen::SparseMatrix<double>& K, const std::vector<int>& last);
+  Eigen::Index size() const;
+  /// Unknowns of the trailing block in factor order (a permutation of `last`): entry j is the unknown of
+  /// row/column j of trailing_factor().
+  const std::vector<int>& trailing() const;
+  /// The dense lower-triangular L_tt (|T| x |T|).
+  const Eigen::MatrixXd& trailing_factor() const;
+  /// y = L^-1 P b, in factor order: its last |T| entries belong to trailing().
+  Eigen::VectorXd forward(const Eigen::VectorXd& b) const;
+  /// x = P^T L^-T y (y in factor order).
+  Eigen::VectorXd backward(const Eigen::VectorXd& y) const;
+  /// K^-1 b.
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const { return backward(forward(b)); }
+  /// Nonzeros of L (the memory and the cost of a substitution).
+  double factor_nonzeros() const;
+  std::string name() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace toughness::core

@@ -1,0 +1,109 @@
+// The trailing-block factorisation (core/block_cholesky.hpp) against dense linear algebra: the trailing
+// factor is the Cholesky factor of the Schur complement K_tt - K_te K_ee^-1 K_et, and forward/backward
+// substitution solve K x = b; on both backends.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <vector>
+
+#include "core/block_cholesky.hpp"
+
+using namespace toughness;
+
+namespace {
+
+/// A 2D grid Laplacian with a small diagonal shift and some longer-range couplings: sparse, positive
+/// definite, with a nontrivial fill.
+Eigen::SparseMatrix<double> grid_matrix(int nx, int ny) {
+  const int n = nx * ny;
+  std::vector<Eigen::Triplet<double>> t;
+  auto id = [&](int i, int j) { return j * nx + i; };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int a = id(i, j);
+      double d = 0.05 + 0.01 * ((i * 7 + j * 3) % 5);
+      auto couple = [&](int b, double k) {
+        t.emplace_back(a, b, -k);
+        t.emplace_back(b, a, -k);
+        d += k;
+        t.emplace_back(b, b, k);
+      };
+      if (i + 1 < nx) couple(id(i + 1, j), 1.0 + 0.1 * (j % 3));
+      if (j + 1 < ny) couple(id(i, j + 1), 0.7);
+      if (i + 1 < nx && j + 1 < ny) couple(id(i + 1, j + 1), 0.2);
+      t.emplace_back(a, a, d);
+    }
+  Eigen::SparseMatrix<double> K(n, n);
+  K.setFromTriplets(t.begin(), t.end());
+  return K;
+}
+
+void check_backend(core::CholeskyBackend backend) {
+  const Eigen::SparseMatrix<double> K = grid_matrix(17, 13);
+  const Eigen::Index n = K.rows();
+  // a compact block of unknowns in the middle, given in no particular order
+  std::vector<int> last;
+  for (int j = 8; j >= 4; --j)
+    for (int i = 6; i < 11; ++i) last.push_back(j * 17 + i);
+  core::BlockCholesky chol(backend);
+  ASSERT_TRUE(chol.factorize(K, last));
+  const auto& T = chol.trailing();
+  ASSERT_EQ(T.size(), last.size());
+  std::vector<int> sorted_t = T, sorted_last = last;
+  std::sort(sorted_t.begin(), sorted_t.end());
+  std::sort(sorted_last.begin(), sorted_last.end());
+  EXPECT_EQ(sorted_t, sorted_last);
+  // dense Schur complement in the factor's trailing order
+  const Eigen::MatrixXd Kd = Eigen::MatrixXd(K);
+  std::vector<int> first;
+  std::vector<std::uint8_t> in_t(static_cast<std::size_t>(n), 0);
+  for (int i : T) in_t[static_cast<std::size_t>(i)] = 1;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (!in_t[static_cast<std::size_t>(i)]) first.push_back(static_cast<int>(i));
+  const auto nt = static_cast<Eigen::Index>(T.size()), ne = static_cast<Eigen::Index>(first.size());
+  Eigen::MatrixXd Kee(ne, ne), Ket(ne, nt), Ktt(nt, nt);
+  for (Eigen::Index a = 0; a < ne; ++a) {
+    for (Eigen::Index b = 0; b < ne; ++b) Kee(a, b) = Kd(first[static_cast<std::size_t>(a)], first[static_cast<std::size_t>(b)]);
+    for (Eigen::Index b = 0; b < nt; ++b) Ket(a, b) = Kd(first[static_cast<std::size_t>(a)], T[static_cast<std::size_t>(b)]);
+  }
+  for (Eigen::Index a = 0; a < nt; ++a)
+    for (Eigen::Index b = 0; b < nt; ++b) Ktt(a, b) = Kd(T[static_cast<std::size_t>(a)], T[static_cast<std::size_t>(b)]);
+  const Eigen::MatrixXd S = Ktt - Ket.transpose() * Kee.ldlt().solve(Ket);
+  const Eigen::MatrixXd& Ltt = chol.trailing_factor();
+  const Eigen::MatrixXd LLt = Ltt * Ltt.transpose();
+  EXPECT_LT((LLt - S).norm(), 1e-10 * S.norm());
+  // strictly lower triangular part only: the factor is triangular
+  EXPECT_EQ(Ltt.triangularView<Eigen::StrictlyUpper>().toDenseMatrix().norm(), 0.0);
+  // solve
+  Eigen::VectorXd b(n);
+  for (Eigen::Index i = 0; i < n; ++i) b[i] = std::sin(0.37 * static_cast<double>(i) + 1.0);
+  const Eigen::VectorXd x = chol.solve(b);
+  EXPECT_LT((Kd * x - b).norm(), 1e-10 * b.norm());
+  // the trailing part of the forward substitution: L_tt y_t = b_t - K_te K_ee^-1 b_e (condensed load)
+  const Eigen::VectorXd y = chol.forward(b);
+  Eigen::VectorXd be(ne), bt(nt);
+  for (Eigen::Index a = 0; a < ne; ++a) be[a] = b[first[static_cast<std::size_t>(a)]];
+  for (Eigen::Index a = 0; a < nt; ++a) bt[a] = b[T[static_cast<std::size_t>(a)]];
+  const Eigen::VectorXd condensed = bt - Ket.transpose() * Kee.ldlt().solve(be);
+  EXPECT_LT((Ltt * y.tail(nt) - condensed).norm(), 1e-10 * condensed.norm());
+}
+
+}  // namespace
+
+TEST(BlockCholesky, TrailingFactorIsTheSchurComplementEigen) { check_backend(core::CholeskyBackend::eigen); }
+
+TEST(BlockCholesky, TrailingFactorIsTheSchurComplementCholmod) {
+  if (!core::cholmod_available()) GTEST_SKIP() << "this build has no CHOLMOD";
+  check_backend(core::CholeskyBackend::cholmod);
+}
+
+TEST(BlockCholesky, ReportsAMatrixThatIsNotPositiveDefinite) {
+  Eigen::SparseMatrix<double> K = grid_matrix(6, 5);
+  K.coeffRef(7, 7) = -1.0;
+  for (auto backend : {core::CholeskyBackend::eigen, core::CholeskyBackend::cholmod}) {
+    if (backend == core::CholeskyBackend::cholmod && !core::cholmod_available()) continue;
+    core::BlockCholesky chol(backend);
+    EXPECT_FALSE(chol.factorize(K, {1, 2, 3}));
+  }
+}

@@ -151,7 +151,11 @@ void ramp(int bricks) {
   o.lambda_max = 1.0;
   if (const char* dp = std::getenv("BENCH_PROGRESS_STEP")) o.max_progress_increment = std::atof(dp);
   if (const char* tol = std::getenv("BENCH_FORCE_TOL")) o.minimize.force_tolerance = std::atof(tol);
-  if (std::getenv("BENCH_FULL_NEWTON")) o.low_rank = false;  // factorise the exact tangent at every iteration
+  // the default is the condensed region; BENCH_LOW_RANK=1 for the low-rank tangent, BENCH_FULL_NEWTON=1
+  // to factorise the exact tangent at every iteration
+  if (std::getenv("BENCH_LOW_RANK") || std::getenv("BENCH_FULL_NEWTON")) o.condensed = false;
+  if (std::getenv("BENCH_FULL_NEWTON")) o.low_rank = false;
+  if (const char* f = std::getenv("BENCH_REGION_FRACTION")) o.condensed_options.region_fraction = std::atof(f);
   if (const char* t = std::getenv("BENCH_LR_THRESHOLD")) o.low_rank_options.threshold = std::atof(t);
   if (const char* r = std::getenv("BENCH_LR_RANK")) o.low_rank_options.max_rank = std::atoi(r);
   if (std::getenv("BENCH_FIRE")) {

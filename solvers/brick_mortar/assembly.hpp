@@ -101,6 +101,24 @@ class BrickSystem {
   }
   /// The 6 x 6 Hessian of every element at q, row-major, 36 values per element, into h.
   void element_hessians(const double* q, double* h, bool secant = false) const;
+  /// Energy of element k at q, its gradient (6 values, the DOFs of element_dofs) into g.
+  double element_gradient(std::size_t k, const double* q, double* g) const;
+  /// Tangent Hessian of element k at q (36 values, row-major) into h.
+  void element_hessian(std::size_t k, const double* q, double* h) const;
+  /// The stiffness of the undamaged structure at rest (q = 0, every Gauss point with a fresh history):
+  /// a reference that stays positive definite whatever has failed since. K must come from hessian().
+  void initial_hessian_values(Eigen::SparseMatrix<double>& K) const;
+  /// Element k's block of initial_hessian_values (36 values, row-major) into h.
+  void initial_element_hessian(std::size_t k, double* h) const;
+  /// Per element: the largest change of its law's tangent (c_nn, c_nt, c_tt) at q from the undamaged
+  /// tangent at rest, over its Gauss points, relative to that tangent's normal and shear stiffness
+  /// (0 for links and for a linear law): how far the element has left its linear elastic behaviour.
+  std::vector<double> element_softening(const double* q) const;
+  /// Per element: the smallest failure progress over its Gauss points (1 when it fails; 0 for links and
+  /// for elements failed already).
+  std::vector<double> element_failure_progress(const double* q) const;
+  /// The same for element k alone.
+  double element_progress(std::size_t k, const double* q) const;
   /// Energy of each active interface.
   std::vector<double> interface_energies(const double* q) const;
   /// Energy of each active interface in the linearised problem, q_e^T H_e(0) q_e / 2: the split of a
@@ -135,6 +153,8 @@ class BrickSystem {
   }
   const LawState* state_of(std::size_t k) const { return state_.data() + static_cast<std::size_t>(rule_.n) * k; }
   void build_pattern();
+  /// Adds the element blocks ph (36 per element) into the values of K (pattern of hessian()).
+  void scatter_hessian(const double* ph, Eigen::SparseMatrix<double>& K) const;
   /// f(k, law, history) for every mortar interface (0 for links).
   template <class F>
   std::vector<double> per_mortar_interface(F&& f) const;

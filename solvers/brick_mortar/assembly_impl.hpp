@@ -195,11 +195,95 @@ void BrickSystem<Law>::element_hessians(const double* q, double* h, bool secant)
 }
 
 template <class Law>
+double BrickSystem<Law>::element_gradient(std::size_t k, const double* q, double* g) const {
+  return with_law(k, [&](const auto& law, const core::GaussRule& rule, const LawState* st) {
+    return interface_gradient(law, geometry(k), rule, q + 3 * a_[k], q + 3 * b_[k], g, st);
+  });
+}
+
+template <class Law>
+void BrickSystem<Law>::element_hessian(std::size_t k, const double* q, double* h) const {
+  with_law(k, [&](const auto& law, const core::GaussRule& rule, const LawState* st) {
+    interface_hessian(law, geometry(k), rule, q + 3 * a_[k], q + 3 * b_[k], h, st, false);
+  });
+}
+
+template <class Law>
+void BrickSystem<Law>::initial_hessian_values(Eigen::SparseMatrix<double>& K) const {
+  thread_local std::vector<double> h;
+  h.resize(36 * a_.size());
+  double* ph = h.data();
+  core::forall(exec_, a_.size(), [&](std::size_t k) { initial_element_hessian(k, ph + 36 * k); });
+  scatter_hessian(ph, K);
+}
+
+template <class Law>
+void BrickSystem<Law>::initial_element_hessian(std::size_t k, double* h) const {
+  const double zero[3] = {0.0, 0.0, 0.0};
+  const LawState fresh[core::kMaxGaussPoints]{};
+  with_law(k, [&](const auto& law, const core::GaussRule& rule, const LawState* st) {
+    interface_hessian(law, geometry(k), rule, zero, zero, h, st ? fresh : nullptr, false);
+  });
+}
+
+template <class Law>
+std::vector<double> BrickSystem<Law>::element_softening(const double* q) const {
+  std::vector<double> out(a_.size(), 0.0);
+  const int n = rule_.n;
+  core::forall(exec_, a_.size(), [&](std::size_t k) {
+    if (is_link(k)) return;
+    const Law& law = laws_.of(law_[k]);
+    double dn[core::kMaxGaussPoints], dt[core::kMaxGaussPoints];
+    interface_gaps(geometry(k), rule_, q + 3 * a_[k], q + 3 * b_[k], dn, dt);
+    const LawState* st = state_of(k);
+    double c0nn, c0nt, c0tt;
+    law.tangent(0.0, 0.0, LawState{}, c0nn, c0nt, c0tt);
+    const double scale = std::max(std::max(std::fabs(c0nn), std::fabs(c0tt)), 1e-300);
+    double worst = 0.0;
+    for (int p = 0; p < n; ++p) {
+      double cnn, cnt, ctt;
+      law.tangent(dn[p], dt[p], st[p], cnn, cnt, ctt);
+      worst = std::max({worst, std::fabs(cnn - c0nn) / scale, std::fabs(cnt - c0nt) / scale, std::fabs(ctt - c0tt) / scale});
+    }
+    out[k] = worst;
+  });
+  return out;
+}
+
+template <class Law>
+std::vector<double> BrickSystem<Law>::element_failure_progress(const double* q) const {
+  std::vector<double> out(a_.size(), 0.0);
+  core::forall(exec_, a_.size(), [&](std::size_t k) { out[k] = element_progress(k, q); });
+  return out;
+}
+
+template <class Law>
+double BrickSystem<Law>::element_progress(std::size_t k, const double* q) const {
+  if (is_link(k)) return 0.0;
+  const Law& law = laws_.of(law_[k]);
+  double dn[core::kMaxGaussPoints], dt[core::kMaxGaussPoints];
+  interface_gaps(geometry(k), rule_, q + 3 * a_[k], q + 3 * b_[k], dn, dt);
+  const LawState* st = state_of(k);
+  bool all_failed = true;
+  double m = 1e300;
+  for (int g = 0; g < rule_.n; ++g) {
+    all_failed = all_failed && law.damage(st[g]) >= 1.0;
+    m = std::min(m, law.failure_progress(dn[g], dt[g], st[g]));
+  }
+  return all_failed ? 0.0 : m;
+}
+
+template <class Law>
 void BrickSystem<Law>::hessian_values(const double* q, Eigen::SparseMatrix<double>& K, bool secant) const {
   thread_local std::vector<double> h;
   h.resize(36 * a_.size());
   double* ph = h.data();
   element_hessians(q, ph, secant);
+  scatter_hessian(ph, K);
+}
+
+template <class Law>
+void BrickSystem<Law>::scatter_hessian(const double* ph, Eigen::SparseMatrix<double>& K) const {
   double* val = K.valuePtr();
   // Each particle owns its three columns; it gathers its incident interfaces' blocks in incidence order.
   core::forall(exec_, num_bricks_, [&](std::size_t i) {

@@ -24,6 +24,7 @@
 #include "brick_mortar/assembly.hpp"
 #include "brick_mortar/load_pattern.hpp"
 #include "brick_mortar/monte_carlo.hpp"
+#include "core/condensed_region.hpp"
 #include "core/low_rank_tangent.hpp"
 #include "core/minimize.hpp"
 
@@ -56,6 +57,11 @@ struct RampOptions {
   /// past a snap-back is left along its negative curvature, and the jump is reported).
   bool low_rank = true;
   core::LowRankOptions low_rank_options{};
+  /// Newton condensed onto the softening region (core/condensed_region.hpp): one reference
+  /// factorisation with the region's DOFs last, the region solved densely with its exact elements, the
+  /// rest through one substitution per outer iteration. Takes precedence over low_rank.
+  bool condensed = true;
+  core::CondensedOptions condensed_options{};
   core::FireOptions fire{};
   MonteCarloOptions monte_carlo{};
 };
@@ -98,13 +104,36 @@ struct RampResult {
 template <class Law>
 core::MinimizeStats minimize(const BrickSystem<Law>& sys, const core::FixedDofs& fx, std::vector<double>& q,
                              const RampOptions& o, core::NewtonWorkspace* ws = nullptr, bool rescue = true,
-                             core::LowRankTangent* low_rank = nullptr) {
+                             core::LowRankTangent* low_rank = nullptr, core::CondensedRegion* condensed = nullptr) {
   switch (o.minimizer) {
     case Minimizer::fire: return core::fire(sys, fx, q, o.minimize, o.fire);
     case Minimizer::monte_carlo: return monte_carlo(sys, fx, q, o.minimize, o.monte_carlo);
     default: break;
   }
   auto newton = [&] {
+    if (condensed) {
+      // grow the region around elements outside it that soften, and go on from where the solve got
+      core::MinimizeStats s;
+      for (int growth = 0;; ++growth) {
+        const auto si = condensed->solve(sys, fx, q, o.minimize, o.stop == StopAt::first_failure);
+        s.iterations += si.iterations;
+        s.factorizations += si.factorizations;
+        s.energy_evaluations += si.energy_evaluations;
+        s.seconds_factorizing += si.seconds_factorizing;
+        s.converged = si.converged;
+        s.energy = si.energy;
+        s.residual = si.residual;
+        s.reaction = si.reaction;
+        s.message = si.message;
+        s.stopped_at_failure = si.stopped_at_failure || condensed->stopped_at_failure();
+        if (condensed->outside_softening().empty() || growth >= 8) break;
+        if (!condensed->grow(sys, fx, condensed->outside_softening(), s)) {
+          s.message = "the condensed region would exceed its largest size";
+          break;
+        }
+      }
+      return s;
+    }
     if (!low_rank) return core::newton(sys, fx, q, o.minimize, ws);
     core::MinimizeOptions mo = o.minimize;
     mo.require_stable = true;
@@ -113,7 +142,7 @@ core::MinimizeStats minimize(const BrickSystem<Law>& sys, const core::FixedDofs&
   // (the low-rank tangent knows its inertia: its Newton does not accept a saddle, it leaves it along the
   // negative curvature)
   auto s = newton();
-  for (int round = 0; rescue && !s.converged && round < 4; ++round) {
+  for (int round = 0; rescue && !s.converged && !s.stopped_at_failure && round < 4; ++round) {
     core::MinimizeOptions fo = o.minimize;
     fo.force_tolerance = std::max(1e-4, o.minimize.force_tolerance);
     fo.max_iterations = o.fire_fallback_steps;
@@ -169,7 +198,9 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
   std::vector<double> q = start.empty() ? std::vector<double>(n, 0.0) : std::move(start);
   core::prepare(workspace, sys, fx, q);
   core::LowRankTangent low_rank(workspace, o.low_rank_options);
-  core::LowRankTangent* lr = o.low_rank && o.minimizer == Minimizer::newton ? &low_rank : nullptr;
+  core::CondensedRegion condensed(o.minimize.cholesky, o.condensed_options);
+  core::CondensedRegion* cr = o.condensed && o.minimizer == Minimizer::newton ? &condensed : nullptr;
+  core::LowRankTangent* lr = !cr && o.low_rank && o.minimizer == Minimizer::newton ? &low_rank : nullptr;
   std::vector<double> q_prev = q, g(n);
   double lambda = 0.0, lambda_prev = 0.0, dl = o.d_lambda, peak = 0.0, peak_force = 0.0;
   double p_lo = 0.0;  // failure progress at the last equilibrium
@@ -200,8 +231,11 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     std::vector<double> dc(n, 0.0);
     for (std::size_t i = 0; i < load.dofs.size(); ++i)
       dc[static_cast<std::size_t>(load.dofs[i])] = lt * load.unit_values[i] - q[static_cast<std::size_t>(load.dofs[i])];
-    const bool predicted = lr ? low_rank_predictor(sys, fx, q, dc, *lr, x, R)
-                              : core::tangent_predictor(sys, fx, q, dc, workspace, x);
+    core::MinimizeStats pst;
+    const bool predicted = cr ? cr->predict(sys, fx, q, dc, x, pst)
+                           : lr ? low_rank_predictor(sys, fx, q, dc, *lr, x, R)
+                                : core::tangent_predictor(sys, fx, q, dc, workspace, x);
+    account(pst);
     if (!predicted) {
       x = q;
       if (lambda > lambda_prev)
@@ -217,11 +251,12 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     ostep.minimize.stall_window = at_min ? 0 : 6;
     // Newton alone while the increment can still shrink; at the smallest increment (no equilibrium
     // nearby: an unstable jump) FIRE rescues it (minimize's rescue)
-    auto stats = minimize(sys, fx, x, ostep, &workspace, at_min, lr);
+    auto stats = minimize(sys, fx, x, ostep, &workspace, at_min, lr, cr);
     account(stats);
     if (debug)
       std::fprintf(stderr, "ramp lambda %.6f dl %.2e at_min %d converged %d iterations %d residual %.3e rank %d %s\n", lt, dl,
-                   at_min, stats.converged, stats.iterations, stats.residual, lr ? lr->rank() : 0, stats.message.c_str());
+                   at_min, stats.converged, stats.iterations, stats.residual,
+                   cr ? static_cast<int>(cr->region_size()) : lr ? lr->rank() : 0, stats.message.c_str());
     int step_iterations = stats.iterations;
     bool ok = stats.converged;
     std::vector<int> events;
@@ -230,7 +265,7 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
       const auto e = sys.commit(x.data());
       if (e.empty()) break;
       events.insert(events.end(), e.begin(), e.end());
-      stats = minimize(sys, fx, x, ostep, &workspace, true, lr);
+      stats = minimize(sys, fx, x, ostep, &workspace, true, lr, cr);
       account(stats);
       step_iterations += stats.iterations;
       ok = stats.converged;
@@ -311,6 +346,11 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     lambda_prev = lambda;
     lambda = lt;
     p_lo = sys.max_failure_progress(q.data());
+    if (cr && cr->region_size() == 0) {
+      // the first region, from this (elastic) state: the elements closest to failure
+      core::MinimizeStats s;
+      if (cr->anticipate(sys, fx, q.data(), s)) account(s);
+    }
     if (step_iterations <= 8 && events.empty()) dl = std::min(1.5 * dl, o.d_lambda_max);
     if (o.stop == StopAt::first_failure && R.first_failure_step >= 0) {
       R.completed = true;

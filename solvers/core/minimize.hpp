@@ -54,6 +54,8 @@ struct MinimizeStats {
   double seconds_factorizing = 0.0;
   /// Smallest eigenvalue of the last tangent relative to the reference tangent (LowRankTangent; NaN else)
   double min_eigenvalue_ratio = std::numeric_limits<double>::quiet_NaN();
+  /// CondensedRegion with stop_at_failure: stopped in an unstable jump once an interface failed
+  bool stopped_at_failure = false;
   std::string message;
 };
 

@@ -1,0 +1,593 @@
+#pragma once
+// Newton's method for a structure that stays linear elastic except in a region R where it softens (the
+// process zone ahead of a crack), by condensation of everything else onto R.
+//
+// The reference stiffness A (the undamaged structure at rest) is factorised once with the DOFs of R
+// eliminated last (core/block_cholesky.hpp): the trailing factor gives S = L_tt L_tt^T, the stiffness of
+// the whole structure condensed onto R. Split the energy into the elements of R (all of their DOFs in R
+// or fixed), Pi_R, and the rest, Pi_X, which is modelled as quadratic with Hessian A - A_R (A_R: the
+// reference blocks of R's elements). Eliminating the DOFs outside R from that model leaves, for a move
+// d of R's DOFs from the current state x,
+//     m(d) = g^.d + d.(S - A_R)d / 2 + Pi_R(x + d) - Pi_R(x),   g^ = r_R - A_RE A_EE^-1 r_E
+// with r the gradient of Pi_X at x (g^ = L_tt y_R, y = L^-1 P r: one forward substitution). m is
+// minimised by a dense Newton method with R's exact element energies, so every softening interface is
+// followed exactly and the inertia of the dense Hessian S - A_R + K_R(x + d) is that of the condensed
+// tangent (a Cholesky failure is a true negative eigenvalue; an LDL^T factorisation gives the direction).
+// The DOFs outside R then follow by one backward substitution. This outer step is exact where Pi_X is
+// quadratic; the small nonlinearity outside R (exact rotations) is corrected by repeating it from the
+// exact residual, so the converged state is an equilibrium of the full energy to the same test as the
+// other minimisers. Each outer iteration costs one gradient, one forward and one backward substitution;
+// the inner iterations cost O(|R|^3) dense work and no full-size operation.
+//
+// R must hold every element that leaves its linear behaviour. After each solve the elements outside R
+// are checked (Problem::element_softening); any that soften are reported (outside_softening()) and the
+// solve counts as not converged: the caller grows R around them (grow()) and solves again. The first R
+// is chosen from an elastic state by anticipate(): the elements closest to failure.
+//
+// Problem: that of core/minimize.hpp plus elements (element_size, num_elements, element_dofs,
+// element_gradient(k, x, g), element_hessian(k, x, h)), initial_hessian_values(K), initial_element_hessian(k, h),
+// element_softening(x), element_failure_progress(x) and element_progress(k, x) (brick_mortar::BrickSystem).
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/block_cholesky.hpp"
+#include "core/minimize.hpp"
+
+namespace toughness::core {
+
+struct CondensedOptions {
+  double region_fraction = 0.15;      ///< anticipate(): elements within this fraction of the largest failure progress
+  int margin = 2;                     ///< element layers added around the elements R must hold
+  double softening_threshold = 0.02;  ///< element_softening above which an element outside R grows R
+  int max_outer = 40;
+  int max_inner = 500;
+  std::size_t max_region = 9000;     ///< largest |R| (DOFs): the dense work grows as its cube
+};
+
+class CondensedRegion {
+ public:
+  explicit CondensedRegion(CholeskyBackend backend = CholeskyBackend::automatic, CondensedOptions o = {})
+      : o_(o), chol_(backend) {}
+  ~CondensedRegion() {
+    if (std::getenv("TOUGHNESS_DEBUG_CONDENSED"))
+      std::fprintf(stderr, "condensed region: %lld factorisations (%.2f s), region %zu DOFs, outer %lld, inner %lld (%.2f s dense), substitutions %.2f s, checks %.2f s\n",
+                   factorizations_, t_factor_, dofs_.size(), outer_, inner_, t_dense_, t_subst_, t_check_);
+  }
+
+  std::size_t region_size() const { return dofs_.size(); }
+  std::size_t region_elements() const { return elems_.size(); }
+  long long factorizations() const { return factorizations_; }
+  /// Elements outside R found softening by the last solve (empty when R was large enough).
+  const std::vector<int>& outside_softening() const { return outside_; }
+  bool stopped_at_failure() const { return failed_in_jump_; }
+
+  /// The first region from an elastic state x: the elements whose failure progress is at least
+  /// region_fraction of the largest, with `margin` layers around them. Returns false (R unchanged) when
+  /// nothing progresses toward failure.
+  template <class Problem>
+  bool anticipate(const Problem& P, const FixedDofs& fx, const double* x, MinimizeStats& st) {
+    const std::vector<double> p = P.element_failure_progress(x);
+    const double pmax = p.empty() ? 0.0 : *std::max_element(p.begin(), p.end());
+    if (!(pmax > 0.0)) return false;
+    std::vector<int> seed;
+    for (std::size_t k = 0; k < p.size(); ++k)
+      if (p[k] >= o_.region_fraction * pmax) seed.push_back(static_cast<int>(k));
+    return grow(P, fx, seed, st);
+  }
+
+  /// Adds the DOFs of the elements `seed` and of `margin` element layers around them to R and
+  /// refactorises. Returns false when R would exceed max_region.
+  template <class Problem>
+  bool grow(const Problem& P, const FixedDofs& fx, const std::vector<int>& seed, MinimizeStats& st) {
+    build_adjacency(P);
+    std::vector<std::uint8_t> in(P.size(), 0);
+    for (int d : dofs_) in[static_cast<std::size_t>(d)] = 1;
+    constexpr int ne = Problem::element_size;
+    int dofs[ne];
+    std::vector<int> frontier;
+    for (int e : seed) {
+      P.element_dofs(static_cast<std::size_t>(e), dofs);
+      for (int d : dofs)
+        if (!fx.fixed[static_cast<std::size_t>(d)] && !in[static_cast<std::size_t>(d)]) {
+          in[static_cast<std::size_t>(d)] = 1;
+          frontier.push_back(d);
+        }
+    }
+    for (int layer = 0; layer < o_.margin; ++layer) {
+      std::vector<int> next;
+      for (int d : frontier)
+        for (int s = dof_elem_offset_[static_cast<std::size_t>(d)]; s < dof_elem_offset_[static_cast<std::size_t>(d) + 1]; ++s) {
+          P.element_dofs(static_cast<std::size_t>(dof_elem_[static_cast<std::size_t>(s)]), dofs);
+          for (int d2 : dofs)
+            if (!fx.fixed[static_cast<std::size_t>(d2)] && !in[static_cast<std::size_t>(d2)]) {
+              in[static_cast<std::size_t>(d2)] = 1;
+              next.push_back(d2);
+            }
+        }
+      frontier.swap(next);
+    }
+    std::vector<int> region;
+    for (std::size_t i = 0; i < in.size(); ++i)
+      if (in[i]) region.push_back(static_cast<int>(i));
+    if (region.size() > o_.max_region) return false;
+    return set_region(P, fx, region, st);
+  }
+
+  /// Sets R to the given free DOFs and factorises the reference with them last.
+  template <class Problem>
+  bool set_region(const Problem& P, const FixedDofs& fx, const std::vector<int>& region, MinimizeStats& st) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::size_t n = P.size();
+    if (K_.rows() != static_cast<Eigen::Index>(n)) {
+      std::vector<double> zero(n, 0.0);
+      K_ = P.hessian(zero.data());
+    }
+    P.initial_hessian_values(K_);
+    H0_ = K_;
+    // fixed rows and columns: identity
+    double* val = K_.valuePtr();
+    for (int c = 0; c < K_.outerSize(); ++c)
+      for (int q = K_.outerIndexPtr()[c]; q < K_.outerIndexPtr()[c + 1]; ++q) {
+        const int r = K_.innerIndexPtr()[q];
+        if (fx.fixed[static_cast<std::size_t>(r)] || fx.fixed[static_cast<std::size_t>(c)]) val[q] = r == c ? 1.0 : 0.0;
+      }
+    ++factorizations_;
+    ++st.factorizations;
+    if (!chol_.factorize(K_, region)) {
+      ready_ = false;
+      return false;
+    }
+    fixed_ = fx.fixed;
+    dofs_ = chol_.trailing();
+    pos_.assign(n, -1);
+    for (std::size_t j = 0; j < dofs_.size(); ++j) pos_[static_cast<std::size_t>(dofs_[j])] = static_cast<int>(j);
+    // R's elements: every DOF in R or fixed, at least one in R
+    constexpr int ne = Problem::element_size;
+    elems_.clear();
+    in_region_elem_.assign(P.num_elements(), 0);
+    int dofs[ne];
+    for (std::size_t e = 0; e < P.num_elements(); ++e) {
+      P.element_dofs(e, dofs);
+      bool all = true, any = false;
+      for (int d : dofs) {
+        const bool r = pos_[static_cast<std::size_t>(d)] >= 0;
+        any = any || r;
+        all = all && (r || fx.fixed[static_cast<std::size_t>(d)]);
+      }
+      if (all && any) {
+        elems_.push_back(static_cast<int>(e));
+        in_region_elem_[e] = 1;
+      }
+    }
+    // M0 = S - A_R
+    const auto m = static_cast<Eigen::Index>(dofs_.size());
+    const Eigen::MatrixXd& Ltt = chol_.trailing_factor();
+    M0_.resize(m, m);
+    if (m > 0) {
+      M0_.setZero();
+      M0_.selfadjointView<Eigen::Lower>().rankUpdate(Ltt);  // Ltt Ltt^T (lower half)
+      M0_ = M0_.selfadjointView<Eigen::Lower>();
+    }
+    // less the reference blocks of R's elements, as A holds them (at rest, fresh history)
+    double h[ne * ne];
+    for (int e : elems_) {
+      P.initial_element_hessian(static_cast<std::size_t>(e), h);
+      P.element_dofs(static_cast<std::size_t>(e), dofs);
+      for (int a = 0; a < ne; ++a) {
+        const int ia = pos_[static_cast<std::size_t>(dofs[a])];
+        if (ia < 0) continue;
+        for (int b = 0; b < ne; ++b) {
+          const int ib = pos_[static_cast<std::size_t>(dofs[b])];
+          if (ib >= 0) M0_(ia, ib) -= h[ne * a + b];
+        }
+      }
+    }
+    ready_ = true;
+    t_factor_ += detail::seconds_since(t0);
+    st.seconds_factorizing += detail::seconds_since(t0);
+    return true;
+  }
+
+  /// Linear elastic predictor for a change dc of the fixed DOFs from q: x = q + dc - A_ff^-1 A_fc dc with
+  /// the reference stiffness (one substitution). Moving only the fixed DOFs would put the whole
+  /// increment into the joints next to them, far outside the linear range the condensation assumes.
+  template <class Problem>
+  bool predict(const Problem& P, const FixedDofs& fx, const std::vector<double>& q, const std::vector<double>& dc,
+               std::vector<double>& x, MinimizeStats& st) {
+    if (!ready_ || fixed_ != fx.fixed) {
+      if (!set_region(P, fx, dofs_, st)) return false;
+    }
+    const std::size_t n = P.size();
+    const auto N = static_cast<Eigen::Index>(n);
+    Eigen::VectorXd b = -(H0_ * Eigen::Map<const Eigen::VectorXd>(dc.data(), N));
+    for (std::size_t i = 0; i < n; ++i)
+      if (fx.fixed[i]) b[static_cast<Eigen::Index>(i)] = 0.0;
+    const auto ts = std::chrono::steady_clock::now();
+    const Eigen::VectorXd move = chol_.solve(b);
+    t_subst_ += detail::seconds_since(ts);
+    x.resize(n);
+    for (std::size_t i = 0; i < n; ++i) x[i] = q[i] + dc[i] + (fx.fixed[i] ? 0.0 : move[static_cast<Eigen::Index>(i)]);
+    return true;
+  }
+
+  /// Minimises from x. With stop_at_failure, a solve that has met negative curvature (an unstable jump)
+  /// stops as soon as an element of R fails completely: stopped_at_failure() is then true, x is that
+  /// state (not an equilibrium) and the stats say not converged.
+  template <class Problem>
+  MinimizeStats solve(const Problem& P, const FixedDofs& fx, std::vector<double>& x, const MinimizeOptions& opt,
+                      bool stop_at_failure = false) {
+    const auto t0 = std::chrono::steady_clock::now();
+    MinimizeStats st;
+    outside_.clear();
+    stop_at_failure_ = stop_at_failure;
+    went_unstable_ = false;
+    failed_in_jump_ = false;
+    if (!ready_ || fixed_ != fx.fixed) {
+      if (!set_region(P, fx, dofs_, st)) {
+        st.message = "the reference stiffness is not positive definite";
+        return st;
+      }
+    }
+    const std::size_t n = P.size();
+    const auto N = static_cast<Eigen::Index>(n);
+    const auto m = static_cast<Eigen::Index>(dofs_.size());
+    constexpr int ne = Problem::element_size;
+    const bool debug = std::getenv("TOUGHNESS_DEBUG_NEWTON") != nullptr;
+    std::vector<double> g(n), trial(n);
+    Eigen::VectorXd r(N);
+    const Eigen::MatrixXd& Ltt = chol_.trailing_factor();
+    int dofs[ne];
+    double ge[ne];
+    for (int outer = 0;; ++outer) {
+      const double E = P.gradient(x.data(), g.data());
+      ++st.energy_evaluations;
+      double rf, rc;
+      const bool force_ok = detail::record_and_test(st, g, fx, E, opt, rf, rc);
+      if (outer >= o_.max_outer) {
+        st.message = "condensed Newton reached the iteration limit";
+        break;
+      }
+      // r = gradient of Pi_X: the full gradient less that of R's elements
+      for (std::size_t i = 0; i < n; ++i) r[static_cast<Eigen::Index>(i)] = fx.fixed[i] ? 0.0 : g[i];
+      for (int e : elems_) {
+        P.element_gradient(static_cast<std::size_t>(e), x.data(), ge);
+        P.element_dofs(static_cast<std::size_t>(e), dofs);
+        for (int a = 0; a < ne; ++a)
+          if (!fx.fixed[static_cast<std::size_t>(dofs[a])]) r[dofs[a]] -= ge[a];
+      }
+      auto ts = std::chrono::steady_clock::now();
+      const Eigen::VectorXd y = chol_.forward(r);
+      t_subst_ += detail::seconds_since(ts);
+      const double scale = std::max({rc, opt.force_scale, std::numeric_limits<double>::min()});
+      Eigen::VectorXd d = Eigen::VectorXd::Zero(m);
+      bool stable = true;
+      int inner_it = 0;
+      if (m > 0) {
+        const Eigen::VectorXd ghat = Ltt.triangularView<Eigen::Lower>() * y.tail(m);
+        const auto td = std::chrono::steady_clock::now();
+        const bool ok = minimize_inner(P, x, ghat, 0.3 * opt.force_tolerance * scale, d, stable, inner_it);
+        t_dense_ += detail::seconds_since(td);
+        inner_ += inner_it;
+        st.iterations += inner_it;
+        if (!ok) {
+          st.message = "condensed Newton: the region's problem did not converge";
+          break;
+        }
+      }
+      if (!failed_in_jump_ && force_ok && stable && (m == 0 || d.lpNorm<Eigen::Infinity>() == 0.0)) {
+        st.converged = true;
+        break;
+      }
+      ++outer_;
+      ++st.iterations;
+      Eigen::VectorXd w = -y;
+      if (m > 0) w.tail(m) = Ltt.transpose().triangularView<Eigen::Upper>() * d;
+      ts = std::chrono::steady_clock::now();
+      const Eigen::VectorXd step = chol_.backward(w);
+      t_subst_ += detail::seconds_since(ts);
+      // the model is exact up to the nonlinearity outside R: take the step, backtracking only when the
+      // energy rises beyond round-off
+      double alpha = 1.0;
+      bool accepted = false;
+      for (int bt = 0; bt < 20; ++bt) {
+        for (std::size_t i = 0; i < n; ++i) trial[i] = x[i] + alpha * step[static_cast<Eigen::Index>(i)];
+        const double Et = P.energy(trial.data());
+        ++st.energy_evaluations;
+        if (std::isfinite(Et) && Et <= E + 1e-12 * std::fabs(E)) {
+          accepted = true;
+          break;
+        }
+        alpha *= 0.5;
+      }
+      if (debug) {
+        double pred = 0.0;
+        for (std::size_t i = 0; i < n; ++i) pred += 0.5 * r[static_cast<Eigen::Index>(i)] * step[static_cast<Eigen::Index>(i)];
+        std::fprintf(stderr, "condensed it %d E %.15e res %.3e reac %.3e inner %d stable %d alpha %.3g  |step| %.3e  r.step/2 %.3e  dE %.3e\n", outer, E, rf, rc,
+                     inner_it, stable, alpha, step.lpNorm<Eigen::Infinity>(), pred, P.energy(trial.data()) - E);
+      }
+      if (!accepted) {
+        st.message = "condensed Newton: no energy decrease along the step";
+        break;
+      }
+      x.swap(trial);
+      if (failed_in_jump_) {
+        st.message = "an interface fails in an unstable jump (the jump was not followed to its end)";
+        break;
+      }
+    }
+    // R must hold every element that left its linear behaviour
+    {
+      const auto tc = std::chrono::steady_clock::now();
+      const std::vector<double> soft = P.element_softening(x.data());
+      for (std::size_t e = 0; e < soft.size(); ++e)
+        if (!in_region_elem_[e] && soft[e] > o_.softening_threshold) outside_.push_back(static_cast<int>(e));
+      t_check_ += detail::seconds_since(tc);
+      if (!outside_.empty()) {
+        st.converged = false;
+        st.message = "the condensed region is too small (" + std::to_string(outside_.size()) + " elements outside it soften)";
+      }
+    }
+    st.seconds = detail::seconds_since(t0);
+    return st;
+  }
+
+ private:
+  /// Dense Newton on m(d) (file comment) with R's exact elements; d starts at 0. `stable`: the Hessian at
+  /// the final d is positive definite. False when it does not converge.
+  template <class Problem>
+  bool minimize_inner(const Problem& P, const std::vector<double>& x, const Eigen::VectorXd& ghat, double tol,
+                      Eigen::VectorXd& d, bool& stable, int& iterations) {
+    constexpr int ne = Problem::element_size;
+    const auto m = static_cast<Eigen::Index>(dofs_.size());
+    xw_ = x;
+    xbase_ = x;
+    int dofs[ne];
+    double ge[ne], he[ne * ne];
+    // energy of R's elements at x + d (xw_ holds x + d)
+    auto region_energy = [&](Eigen::VectorXd* grad) {
+      double e = 0.0;
+      for (int k : elems_) {
+        e += P.element_gradient(static_cast<std::size_t>(k), xw_.data(), ge);
+        if (!grad) continue;
+        P.element_dofs(static_cast<std::size_t>(k), dofs);
+        for (int a = 0; a < ne; ++a) {
+          const int ia = pos_[static_cast<std::size_t>(dofs[a])];
+          if (ia >= 0) (*grad)[ia] += ge[a];
+        }
+      }
+      return e;
+    };
+    auto set_point = [&](const Eigen::VectorXd& dd) {
+      for (Eigen::Index j = 0; j < m; ++j) xw_[static_cast<std::size_t>(dofs_[static_cast<std::size_t>(j)])] = x[static_cast<std::size_t>(dofs_[static_cast<std::size_t>(j)])] + dd[j];
+    };
+    // model value and gradient at d
+    auto model = [&](const Eigen::VectorXd& dd, Eigen::VectorXd* grad) {
+      set_point(dd);
+      const Eigen::VectorXd Md = M0_ * dd;
+      if (grad) *grad = ghat + Md;
+      return ghat.dot(dd) + 0.5 * dd.dot(Md) + region_energy(grad);
+    };
+    const double e0 = region_energy(nullptr);  // at d = 0 (xw_ = x)
+    Eigen::VectorXd grad(m), gt(m), p(m), dt(m);
+    double f = model(d, &grad) - e0;
+    Eigen::MatrixXd H(m, m);
+    iterations = 0;
+    for (;;) {
+      // Hessian at d
+      H = M0_;
+      set_point(d);
+      for (int k : elems_) {
+        P.element_hessian(static_cast<std::size_t>(k), xw_.data(), he);
+        P.element_dofs(static_cast<std::size_t>(k), dofs);
+        for (int a = 0; a < ne; ++a) {
+          const int ia = pos_[static_cast<std::size_t>(dofs[a])];
+          if (ia < 0) continue;
+          for (int b = 0; b < ne; ++b) {
+            const int ib = pos_[static_cast<std::size_t>(dofs[b])];
+            if (ib >= 0) H(ia, ib) += he[ne * a + b];
+          }
+        }
+      }
+      Eigen::LLT<Eigen::MatrixXd> llt(H);
+      stable = llt.info() == Eigen::Success;
+      const double gmax = grad.lpNorm<Eigen::Infinity>();
+      if (debug_inner_) std::fprintf(stderr, "  inner %d f %.15e |g| %.3e tol %.3e stable %d\n", iterations, f, gmax, tol, stable);
+      if (stable && gmax <= tol) return true;
+      if (iterations >= o_.max_inner) return false;
+      ++iterations;
+      bool have_p = false;
+      if (stable) {
+        p = -llt.solve(grad);
+        have_p = true;
+      } else {
+        went_unstable_ = true;
+        // indefinite: the factorisation of H + mu I (mu from the last one that worked, growing until it is
+        // positive definite) gives by inverse iteration a direction of negative curvature, followed by an
+        // expanding line search (both signs: a joint at its threshold is a kink), else a shifted Newton step
+        const double mean_diag = std::max(H.diagonal().cwiseAbs().mean(), std::numeric_limits<double>::min());
+        Eigen::LLT<Eigen::MatrixXd> shifted;
+        auto try_shift = [&](double mu) {
+          Hs_ = H;
+          Hs_.diagonal().array() += mu;
+          shifted.compute(Hs_);
+          return shifted.info() == Eigen::Success;
+        };
+        // bracket the smallest shift that makes H + mu I positive definite, then narrow it to a factor
+        // 1.2, so that inverse iteration with the shifted factor finds the most negative eigenvector fast
+        double lo = 0.0, mu = std::max(last_mu_, 1e-8 * mean_diag);
+        int attempt = 0;
+        if (try_shift(mu)) {
+          // from above: down until it fails (lo), so that the bracket is tight
+          for (lo = mu / 4.0; attempt < 60 && try_shift(lo); ++attempt) {
+            mu = lo;
+            lo /= 4.0;
+          }
+        } else {
+          for (lo = mu, mu *= 4.0; attempt < 60 && !try_shift(mu); ++attempt) {
+            lo = mu;
+            mu *= 4.0;
+          }
+        }
+        if (attempt == 60) return false;
+        while (mu > 1.2 * lo) {
+          const double mid = std::sqrt(lo * mu);
+          if (try_shift(mid)) mu = mid;
+          else lo = mid;
+        }
+        if (!try_shift(mu)) return false;
+        last_mu_ = mu;
+        Eigen::VectorXd z(m);
+        for (Eigen::Index i = 0; i < m; ++i) z[i] = std::sin(12.9898 * static_cast<double>(i + 1));
+        for (int it = 0; it < 6; ++it) {
+          z = shifted.solve(z);
+          z /= z.lpNorm<Eigen::Infinity>();
+        }
+        const double curv = z.dot(H * z);
+        if (curv < 0.0 && curvature_step(model, z, curv, d, grad, f, e0)) continue;
+        if (gmax <= 3.0 * tol) {
+          // no descent along the negative curvature next to an equilibrium: a joint sits at its damage
+          // threshold, a kink of the incremental potential whose unloading side is stiff: a minimum
+          stable = true;
+          return true;
+        }
+        p = -shifted.solve(grad);
+        have_p = true;
+      }
+      const double slope = grad.dot(p);
+      if (!(slope < 0.0)) return gmax <= tol;  // round-off: nothing left to gain
+      double alpha = 1.0;
+      bool accepted = false;
+      for (int bt = 0; bt < 50; ++bt) {
+        dt = d + alpha * p;
+        const double ft = model(dt, &gt) - e0;
+        if (std::isfinite(ft) && ft <= f + 1e-4 * alpha * slope) {
+          d = dt;
+          grad = gt;
+          f = ft;
+          accepted = true;
+          break;
+        }
+        // below the model's round-off the Armijo test sees noise: accept a smaller gradient
+        if (-alpha * slope < 1e-13 * (std::fabs(f) + std::fabs(e0)) && gt.lpNorm<Eigen::Infinity>() < gmax) {
+          d = dt;
+          grad = gt;
+          f = ft;
+          accepted = true;
+          break;
+        }
+        alpha *= 0.5;
+      }
+      if (!accepted) return gmax <= 10.0 * tol && stable;
+      // in an unstable jump, where the caller only asks whether an interface fails: it has, along a path
+      // of falling energy from the last equilibrium
+      if (stop_at_failure_ && went_unstable_ && region_failed(P, d)) {
+        failed_in_jump_ = true;
+        return true;
+      }
+    }
+  }
+
+  /// True when an element of R fails completely at x + d.
+  template <class Problem>
+  bool region_failed(const Problem& P, const Eigen::VectorXd& d) {
+    const auto m = static_cast<Eigen::Index>(dofs_.size());
+    for (Eigen::Index j = 0; j < m; ++j) {
+      const auto i = static_cast<std::size_t>(dofs_[static_cast<std::size_t>(j)]);
+      xw_[i] = xbase_[i] + d[j];
+    }
+    for (int k : elems_)
+      if (P.element_progress(static_cast<std::size_t>(k), xw_.data()) >= 1.0) return true;
+    return false;
+  }
+
+  /// A step along the negative curvature direction z (both signs, expanding or backtracking); true when
+  /// the model decreased.
+  template <class Model>
+  bool curvature_step(Model& model, const Eigen::VectorXd& z, double curv, Eigen::VectorXd& d, Eigen::VectorXd& grad,
+                      double& f, double e0) {
+    const double gz = grad.dot(z);
+    const double downhill = gz > 0.0 ? -1.0 : 1.0;
+    double best_f = f, best_alpha = 0.0, best_sign = downhill;
+    Eigen::VectorXd dt;
+    for (double sign : {downhill, -downhill}) {
+      double alpha = std::max(2.0 * std::fabs(gz) / -curv, 1e-3 * std::sqrt(std::max(std::fabs(f), 1e-300) / -curv));
+      double side_alpha = 0.0, side_f = f;
+      for (int it = 0; it < 60; ++it) {
+        dt = d + sign * alpha * z;
+        const double ft = model(dt, nullptr) - e0;
+        if (std::isfinite(ft) && ft < side_f) {
+          side_f = ft;
+          side_alpha = alpha;
+          alpha *= 2.0;
+        } else if (side_alpha > 0.0) {
+          break;
+        } else {
+          alpha *= 0.25;
+        }
+      }
+      if (side_alpha > 0.0 && side_f < best_f) {
+        best_f = side_f;
+        best_alpha = side_alpha;
+        best_sign = sign;
+      }
+      if (best_alpha > 0.0 && f - best_f >= 0.25 * -curv * best_alpha * best_alpha) break;
+    }
+    if (debug_inner_) std::fprintf(stderr, "   curvature step: gz %.3e curv %.3e |z| %.3e alpha %.3e sign %g df %.3e\n", gz, curv, z.norm(), best_alpha, best_sign, best_f - f);
+    if (!(best_alpha > 0.0)) return false;
+    d += best_sign * best_alpha * z;
+    f = model(d, &grad) - e0;
+    return true;
+  }
+
+  template <class Problem>
+  void build_adjacency(const Problem& P) {
+    if (!dof_elem_offset_.empty()) return;
+    constexpr int ne = Problem::element_size;
+    const std::size_t n = P.size();
+    dof_elem_offset_.assign(n + 1, 0);
+    int dofs[ne];
+    for (std::size_t e = 0; e < P.num_elements(); ++e) {
+      P.element_dofs(e, dofs);
+      for (int d : dofs) ++dof_elem_offset_[static_cast<std::size_t>(d) + 1];
+    }
+    for (std::size_t i = 0; i < n; ++i) dof_elem_offset_[i + 1] += dof_elem_offset_[i];
+    dof_elem_.assign(static_cast<std::size_t>(dof_elem_offset_[n]), 0);
+    std::vector<int> fill(dof_elem_offset_.begin(), dof_elem_offset_.end() - 1);
+    for (std::size_t e = 0; e < P.num_elements(); ++e) {
+      P.element_dofs(e, dofs);
+      for (int d : dofs) dof_elem_[static_cast<std::size_t>(fill[static_cast<std::size_t>(d)]++)] = static_cast<int>(e);
+    }
+  }
+
+  CondensedOptions o_;
+  BlockCholesky chol_;
+  bool ready_ = false;
+  Eigen::SparseMatrix<double> K_, H0_;  ///< the reference with fixed rows and columns of the identity, and without
+  std::vector<std::uint8_t> fixed_;
+  std::vector<int> dofs_;            ///< R in the trailing factor's order
+  std::vector<int> pos_;             ///< DOF -> position in R (-1 outside)
+  std::vector<int> elems_;           ///< R's elements
+  std::vector<std::uint8_t> in_region_elem_;
+  Eigen::MatrixXd M0_;
+  std::vector<double> xw_, xbase_;
+  Eigen::MatrixXd Hs_;
+  double last_mu_ = 0.0;
+  bool debug_inner_ = std::getenv("TOUGHNESS_DEBUG_INNER") != nullptr;
+  bool stop_at_failure_ = false, went_unstable_ = false, failed_in_jump_ = false;
+  std::vector<int> outside_;
+  std::vector<int> dof_elem_offset_, dof_elem_;
+  long long factorizations_ = 0, outer_ = 0, inner_ = 0;
+  double t_factor_ = 0.0, t_dense_ = 0.0, t_subst_ = 0.0, t_check_ = 0.0;
+};
+
+}  // namespace toughness::core

@@ -72,7 +72,7 @@ BrickCase read_brick_case(const json& p) {
   c.solver.type = v.value("type", std::string("linear"));
   c.solver.gauss_points = v.value("gauss_points", 2);
   c.solver.stop = v.value("stop", std::string("first_failure"));
-  c.solver.tangent = v.value("tangent", std::string("low_rank"));
+  c.solver.tangent = v.value("tangent", std::string("condensed"));
   c.solver.initiation = v.value("initiation", std::string("first_failure"));
   c.solver.crack_advance = v.value("crack_advance", 0.0);
   c.solver.force_tolerance = v.value("force_tolerance", 1e-6);

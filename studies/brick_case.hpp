@@ -27,7 +27,7 @@ struct SolverSpec {
   std::string type = "linear";  ///< linear, newton, fire, monte_carlo
   int gauss_points = 2;
   std::string stop = "first_failure";
-  std::string tangent = "low_rank";  ///< newton: low_rank (one reference factorisation) or full
+  std::string tangent = "condensed";  ///< newton: condensed (onto the softening region), low_rank or full
   std::string initiation = "first_failure";  ///< first_failure, peak_load or crack_advance
   double crack_advance = 0.0;  ///< [m] the crack advance that defines initiation (initiation = crack_advance)
   double force_tolerance = 1e-6, initial_increment = 0.02, max_increment = 0.1;

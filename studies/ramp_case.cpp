@@ -26,7 +26,8 @@ bm::RampOptions ramp_options(const BrickCase& c) {
   o.stop = c.solver.stop == "first_failure" ? bm::StopAt::first_failure
            : c.solver.stop == "load_drop"   ? bm::StopAt::load_drop
                                             : bm::StopAt::lambda_max;
-  o.low_rank = c.solver.tangent != "full";
+  o.condensed = c.solver.tangent == "condensed";
+  o.low_rank = c.solver.tangent == "low_rank";
   o.d_lambda = c.solver.initial_increment;
   o.d_lambda_max = c.solver.max_increment;
   o.minimize.force_tolerance = c.solver.force_tolerance;

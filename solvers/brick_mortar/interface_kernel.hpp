@@ -46,21 +46,30 @@ TOUGH_HD inline Vec2 lerp_arm(Vec2 r0, Vec2 r1, double xi) {
   return 0.5 * (1.0 - xi) * r0 + 0.5 * (1.0 + xi) * r1;
 }
 
-/// Gap g and dg/dq at Gauss coordinate xi. qa, qb: (u, v, theta) of bricks a and b.
-TOUGH_HD inline GapJet gap_jet(const InterfaceGeometry& ig, double xi, const double* qa, const double* qb) {
+/// The rotations of one interface: of brick a, of brick b and the mean -(th_a + th_b)/2. They do not
+/// depend on the Gauss point, so a kernel computes them once per interface.
+struct JointRotations {
+  core::Rotation a, b, phi;
+  TOUGH_HD static JointRotations of(const double* qa, const double* qb) {
+    return {core::Rotation::of(qa[2]), core::Rotation::of(qb[2]), core::Rotation::of(-0.5 * (qa[2] + qb[2]))};
+  }
+};
+
+/// Gap g and dg/dq at Gauss coordinate xi. qa, qb: (u, v, theta) of bricks a and b; jr their rotations.
+TOUGH_HD inline GapJet gap_jet(const InterfaceGeometry& ig, double xi, const double* qa, const double* qb,
+                               const JointRotations& jr) {
   const Vec2 ra = lerp_arm(ig.ra0, ig.ra1, xi), rb = lerp_arm(ig.rb0, ig.rb1, xi);
   GapJet k;
-  k.Rra = Rot2::of(qa[2]) * ra;
-  k.Rrb = Rot2::of(qb[2]) * rb;
+  k.Rra = jr.a.R * ra;
+  k.Rrb = jr.b.R * rb;
   // D = D0 + inner with the reference gap D0 = d0 + rb - ra; g = R D - D0 = (R - I) D0 + R inner. Each
   // term is small and computed without cancelling against the (much longer) centre distance d0, so the
   // gap, and with it the out-of-balance force, has full relative precision.
-  const double phi = -0.5 * (qa[2] + qb[2]);
   const Vec2 D0 = ig.d0 + rb - ra;
-  const Vec2 inner = Vec2{qb[0] - qa[0], qb[1] - qa[1]} + core::Rot2MinusI::of(qb[2]) * rb - core::Rot2MinusI::of(qa[2]) * ra;
+  const Vec2 inner = Vec2{qb[0] - qa[0], qb[1] - qa[1]} + jr.b.RmI * rb - jr.a.RmI * ra;
   k.D = D0 + inner;
-  k.R = Rot2::of(phi);
-  k.g = core::Rot2MinusI::of(phi) * D0 + k.R * inner;
+  k.R = jr.phi.R;
+  k.g = jr.phi.RmI * D0 + k.R * inner;
   const Vec2 half_RJD = 0.5 * (k.R * core::perp(k.D));
   k.dg[0] = k.R * Vec2{-1.0, 0.0};
   k.dg[1] = k.R * Vec2{0.0, -1.0};
@@ -91,8 +100,9 @@ TOUGH_HD double interface_energy(const Law& law, const InterfaceGeometry& ig, co
                                  const double* qa, const double* qb, const LawState* st = nullptr) {
   const Vec2 t{ig.n.y, -ig.n.x};
   double e = 0.0;
+  const JointRotations jr = JointRotations::of(qa, qb);
   for (int p = 0; p < rule.n; ++p) {
-    const GapJet jet = gap_jet(ig, rule.xi[p], qa, qb);
+    const GapJet jet = gap_jet(ig, rule.xi[p], qa, qb, jr);
     e += rule.w[p] * law.energy(dot(ig.n, jet.g), dot(t, jet.g), state_at(st, p));
   }
   return ig.scale * e;
@@ -106,8 +116,9 @@ TOUGH_HD double interface_gradient(const Law& law, const InterfaceGeometry& ig, 
   const Vec2 t{ig.n.y, -ig.n.x};
   double e = 0.0;
   for (int i = 0; i < 6; ++i) grad[i] = 0.0;
+  const JointRotations jr = JointRotations::of(qa, qb);
   for (int p = 0; p < rule.n; ++p) {
-    const GapJet jet = gap_jet(ig, rule.xi[p], qa, qb);
+    const GapJet jet = gap_jet(ig, rule.xi[p], qa, qb, jr);
     const double dn = dot(ig.n, jet.g), dt = dot(t, jet.g);
     double tn = 0.0, tt = 0.0;
     const LawState sp = state_at(st, p);
@@ -129,8 +140,9 @@ TOUGH_HD void interface_hessian(const Law& law, const InterfaceGeometry& ig, con
                                 const LawState* st = nullptr, bool secant = false) {
   const Vec2 t{ig.n.y, -ig.n.x};
   for (int i = 0; i < 36; ++i) H[i] = 0.0;
+  const JointRotations jr = JointRotations::of(qa, qb);
   for (int p = 0; p < rule.n; ++p) {
-    const GapJet k = gap_jet(ig, rule.xi[p], qa, qb);
+    const GapJet k = gap_jet(ig, rule.xi[p], qa, qb, jr);
     const double dn = dot(ig.n, k.g), dt = dot(t, k.g);
     double tn, tt, cnn, cnt, ctt;
     const LawState sp = state_at(st, p);
@@ -170,8 +182,9 @@ TOUGH_HD void interface_hessian(const Law& law, const InterfaceGeometry& ig, con
 TOUGH_HD inline void interface_gaps(const InterfaceGeometry& ig, const core::GaussRule& rule, const double* qa,
                                     const double* qb, double* dn, double* dt) {
   const Vec2 t{ig.n.y, -ig.n.x};
+  const JointRotations jr = JointRotations::of(qa, qb);
   for (int p = 0; p < rule.n; ++p) {
-    const GapJet jet = gap_jet(ig, rule.xi[p], qa, qb);
+    const GapJet jet = gap_jet(ig, rule.xi[p], qa, qb, jr);
     dn[p] = dot(ig.n, jet.g);
     dt[p] = dot(t, jet.g);
   }

@@ -127,7 +127,7 @@ core::MinimizeStats minimize(const BrickSystem<Law>& sys, const core::FixedDofs&
         s.message = si.message;
         s.stopped_at_failure = si.stopped_at_failure || condensed->stopped_at_failure();
         if (condensed->outside_softening().empty() || growth >= 8) break;
-        if (!condensed->grow(sys, fx, condensed->outside_softening(), s)) {
+        if (!condensed->grow(sys, fx, condensed->outside_softening(), s, q.data())) {
           s.message = "the condensed region would exceed its largest size";
           break;
         }
@@ -220,6 +220,7 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     const auto split = sys.energy_split(q.data());
     R.steps.push_back({0.0, 0.0, reaction_at(q), split.stored, split.dissipated, 0, 0});
   }
+  std::vector<double> g_q = g;  // gradient at the last equilibrium q (the history's commit leaves it)
   int failed_total = 0;
   while (lambda < o.lambda_max * (1.0 - 1e-12) && static_cast<int>(R.steps.size()) <= o.max_steps) {
     const double lt = std::min(lambda + dl, o.lambda_max);
@@ -232,7 +233,7 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     for (std::size_t i = 0; i < load.dofs.size(); ++i)
       dc[static_cast<std::size_t>(load.dofs[i])] = lt * load.unit_values[i] - q[static_cast<std::size_t>(load.dofs[i])];
     core::MinimizeStats pst;
-    const bool predicted = cr ? cr->predict(sys, fx, q, dc, x, pst)
+    const bool predicted = cr ? cr->predict(sys, fx, q, dc, x, pst, &g_q)
                            : lr ? low_rank_predictor(sys, fx, q, dc, *lr, x, R)
                                 : core::tangent_predictor(sys, fx, q, dc, workspace, x);
     account(pst);
@@ -343,14 +344,11 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     }
     q_prev.swap(q);
     q.swap(x);
+    g_q = g;
     lambda_prev = lambda;
     lambda = lt;
     p_lo = sys.max_failure_progress(q.data());
-    if (cr && cr->region_size() == 0) {
-      // the first region, from this (elastic) state: the elements closest to failure
-      core::MinimizeStats s;
-      if (cr->anticipate(sys, fx, q.data(), s)) account(s);
-    }
+
     if (step_iterations <= 8 && events.empty()) dl = std::min(1.5 * dl, o.d_lambda_max);
     if (o.stop == StopAt::first_failure && R.first_failure_step >= 0) {
       R.completed = true;

@@ -19,6 +19,8 @@ struct BlockCholesky::Impl {
   std::vector<int> trailing;
   Eigen::MatrixXd Ltt;
   double nnz = 0.0;
+  std::vector<int> base_perm;  ///< fill-reducing order of the whole pattern (CHOLMOD backend)
+  Eigen::Index base_n = -1, base_nnz = -1;
   // Eigen backend: the matrix permuted by perm, factorised in natural order
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> eigen;
 #if defined(TOUGHNESS_HAVE_CHOLMOD)
@@ -47,7 +49,7 @@ Eigen::Index BlockCholesky::size() const { return impl_->n; }
 const std::vector<int>& BlockCholesky::trailing() const { return impl_->trailing; }
 const Eigen::MatrixXd& BlockCholesky::trailing_factor() const { return impl_->Ltt; }
 double BlockCholesky::factor_nonzeros() const { return impl_->nnz; }
-std::string BlockCholesky::name() const { return impl_->use_cholmod ? "cholmod-supernodal-camd" : "eigen-simplicial-block"; }
+std::string BlockCholesky::name() const { return impl_->use_cholmod ? "cholmod-supernodal-metis" : "eigen-simplicial-block"; }
 
 namespace {
 
@@ -109,10 +111,25 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
     A.dtype = CHOLMOD_DOUBLE;
     A.sorted = 1;
     A.packed = 1;
-    std::vector<int> cmember(static_cast<std::size_t>(n));
-    for (Eigen::Index i = 0; i < n; ++i) cmember[static_cast<std::size_t>(i)] = is_last[static_cast<std::size_t>(i)];
-    if (!cholmod_camd(&A, nullptr, 0, cmember.data(), m.perm.data(), &m.c))
-      throw std::runtime_error("BlockCholesky: CAMD ordering failed");
+    // The fill-reducing order of the whole matrix (nested dissection by METIS, computed once per
+    // pattern), with the trailing unknowns moved to the end: T is small, so it acts as one more top
+    // separator, and a new T costs no new ordering.
+    if (m.base_n != n || m.base_nnz != K.nonZeros()) {
+      m.base_perm.assign(static_cast<std::size_t>(n), 0);
+      if (!cholmod_metis(&A, nullptr, 0, 1, m.base_perm.data(), &m.c)) {
+        if (!cholmod_amd(&A, nullptr, 0, m.base_perm.data(), &m.c))
+          throw std::runtime_error("BlockCholesky: no fill-reducing ordering (METIS and AMD failed)");
+      }
+      m.base_n = n;
+      m.base_nnz = K.nonZeros();
+    }
+    {
+      std::size_t k = 0;
+      for (int i : m.base_perm)
+        if (!is_last[static_cast<std::size_t>(i)]) m.perm[k++] = i;
+      for (int i : m.base_perm)
+        if (is_last[static_cast<std::size_t>(i)]) m.perm[k++] = i;
+    }
     m.c.nmethods = 1;
     m.c.method[0].ordering = CHOLMOD_GIVEN;
     m.c.postorder = 0;  // a postorder could move unknowns of T before others

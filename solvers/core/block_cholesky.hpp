@@ -9,8 +9,9 @@
 // solve per unknown of T. A solver that changes the matrix only on T x T (a softening region) can then
 // work on the dense |T| x |T| system S + dK and reach the rest through one forward and one backward
 // substitution (core/condensed_region.hpp).
-// Backends: CHOLMOD supernodal with a constrained AMD ordering (CAMD), or Eigen's SimplicialLLT on the
-// matrix permuted by AMD of K_ee followed by AMD of K_tt (without CHOLMOD).
+// Backends: CHOLMOD supernodal with METIS's nested-dissection order of the whole pattern (computed once
+// per pattern) with T moved to the end, or Eigen's SimplicialLLT on the matrix permuted by AMD of K_ee
+// followed by AMD of K_tt (without CHOLMOD).
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <memory>

@@ -21,8 +21,8 @@
 //
 // R must hold every element that leaves its linear behaviour. After each solve the elements outside R
 // are checked (Problem::element_softening); any that soften are reported (outside_softening()) and the
-// solve counts as not converged: the caller grows R around them (grow()) and solves again. The first R
-// is chosen from an elastic state by anticipate(): the elements closest to failure.
+// solve counts as not converged: the caller grows R around them and around the elements closest to
+// failure (grow()) and solves again. R starts empty: while everything is elastic no region is needed.
 //
 // Problem: that of core/minimize.hpp plus elements (element_size, num_elements, element_dofs,
 // element_gradient(k, x, g), element_hessian(k, x, h)), initial_hessian_values(K), initial_element_hessian(k, h),
@@ -71,25 +71,23 @@ class CondensedRegion {
   const std::vector<int>& outside_softening() const { return outside_; }
   bool stopped_at_failure() const { return failed_in_jump_; }
 
-  /// The first region from an elastic state x: the elements whose failure progress is at least
-  /// region_fraction of the largest, with `margin` layers around them. Returns false (R unchanged) when
-  /// nothing progresses toward failure.
+  /// Adds the DOFs of the elements `seed` (and, given x, of the elements closest to failure there) and of
+  /// `margin` element layers around them to R and refactorises. Returns false when R would exceed
+  /// max_region.
   template <class Problem>
-  bool anticipate(const Problem& P, const FixedDofs& fx, const double* x, MinimizeStats& st) {
-    const std::vector<double> p = P.element_failure_progress(x);
-    const double pmax = p.empty() ? 0.0 : *std::max_element(p.begin(), p.end());
-    if (!(pmax > 0.0)) return false;
-    std::vector<int> seed;
-    for (std::size_t k = 0; k < p.size(); ++k)
-      if (p[k] >= o_.region_fraction * pmax) seed.push_back(static_cast<int>(k));
-    return grow(P, fx, seed, st);
-  }
-
-  /// Adds the DOFs of the elements `seed` and of `margin` element layers around them to R and
-  /// refactorises. Returns false when R would exceed max_region.
-  template <class Problem>
-  bool grow(const Problem& P, const FixedDofs& fx, const std::vector<int>& seed, MinimizeStats& st) {
+  bool grow(const Problem& P, const FixedDofs& fx, const std::vector<int>& seed_in, MinimizeStats& st,
+            const double* x = nullptr) {
     build_adjacency(P);
+    std::vector<int> seed = seed_in;
+    if (x) {
+      // with the elements closest to failure at x (progress within region_fraction of the largest),
+      // which are the next to soften
+      const std::vector<double> p = P.element_failure_progress(x);
+      const double pmax = p.empty() ? 0.0 : *std::max_element(p.begin(), p.end());
+      if (pmax > 0.0)
+        for (std::size_t k = 0; k < p.size(); ++k)
+          if (p[k] >= o_.region_fraction * pmax) seed.push_back(static_cast<int>(k));
+    }
     std::vector<std::uint8_t> in(P.size(), 0);
     for (int d : dofs_) in[static_cast<std::size_t>(d)] = 1;
     constexpr int ne = Problem::element_size;
@@ -128,22 +126,29 @@ class CondensedRegion {
   bool set_region(const Problem& P, const FixedDofs& fx, const std::vector<int>& region, MinimizeStats& st) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::size_t n = P.size();
-    if (K_.rows() != static_cast<Eigen::Index>(n)) {
+    // the reference does not depend on the state: assembled once per set of fixed DOFs
+    if (K_.rows() != static_cast<Eigen::Index>(n) || k_fixed_ != fx.fixed) {
       std::vector<double> zero(n, 0.0);
       K_ = P.hessian(zero.data());
+      P.initial_hessian_values(K_);
+      H0_ = K_;
+      // fixed rows and columns: identity
+      double* val = K_.valuePtr();
+      for (int c = 0; c < K_.outerSize(); ++c)
+        for (int q = K_.outerIndexPtr()[c]; q < K_.outerIndexPtr()[c + 1]; ++q) {
+          const int r = K_.innerIndexPtr()[q];
+          if (fx.fixed[static_cast<std::size_t>(r)] || fx.fixed[static_cast<std::size_t>(c)]) val[q] = r == c ? 1.0 : 0.0;
+        }
+      k_fixed_ = fx.fixed;
     }
-    P.initial_hessian_values(K_);
-    H0_ = K_;
-    // fixed rows and columns: identity
-    double* val = K_.valuePtr();
-    for (int c = 0; c < K_.outerSize(); ++c)
-      for (int q = K_.outerIndexPtr()[c]; q < K_.outerIndexPtr()[c + 1]; ++q) {
-        const int r = K_.innerIndexPtr()[q];
-        if (fx.fixed[static_cast<std::size_t>(r)] || fx.fixed[static_cast<std::size_t>(c)]) val[q] = r == c ? 1.0 : 0.0;
-      }
     ++factorizations_;
     ++st.factorizations;
-    if (!chol_.factorize(K_, region)) {
+    const auto tf = std::chrono::steady_clock::now();
+    const bool factorised = chol_.factorize(K_, region);
+    if (std::getenv("TOUGHNESS_DEBUG_CONDENSED"))
+      std::fprintf(stderr, "condensed region: %zu DOFs, factorisation %.2f s (%.3g nonzeros, %s)\n", region.size(),
+                   detail::seconds_since(tf), chol_.factor_nonzeros(), chol_.name().c_str());
+    if (!factorised) {
       ready_ = false;
       return false;
     }
@@ -198,25 +203,50 @@ class CondensedRegion {
     return true;
   }
 
-  /// Linear elastic predictor for a change dc of the fixed DOFs from q: x = q + dc - A_ff^-1 A_fc dc with
-  /// the reference stiffness (one substitution). Moving only the fixed DOFs would put the whole
-  /// increment into the joints next to them, far outside the linear range the condensation assumes.
+  /// Linear elastic predictor for a change dc of the fixed DOFs from the equilibrium q (g_at_q: the
+  /// gradient there, if known; a commit of the history at q does not change it): x = q + dc, and
+  /// the next solve's first iteration takes the gradient outside R as g(q) + A dc (linearised) instead of
+  /// that at x, where the whole increment sits in the joints next to the fixed DOFs, far outside the
+  /// linear range the condensation assumes. Where R's elements touch a moved DOF (their energy at x is
+  /// then not that at q), x = q + dc - A_ff^-1 A_fc dc instead (one substitution).
   template <class Problem>
   bool predict(const Problem& P, const FixedDofs& fx, const std::vector<double>& q, const std::vector<double>& dc,
-               std::vector<double>& x, MinimizeStats& st) {
+               std::vector<double>& x, MinimizeStats& st, const std::vector<double>* g_at_q = nullptr) {
     if (!ready_ || fixed_ != fx.fixed) {
       if (!set_region(P, fx, dofs_, st)) return false;
     }
     const std::size_t n = P.size();
     const auto N = static_cast<Eigen::Index>(n);
-    Eigen::VectorXd b = -(H0_ * Eigen::Map<const Eigen::VectorXd>(dc.data(), N));
+    Eigen::VectorXd b = H0_ * Eigen::Map<const Eigen::VectorXd>(dc.data(), N);
+    x.resize(n);
+    for (std::size_t i = 0; i < n; ++i) x[i] = q[i] + dc[i];
+    constexpr int ne = Problem::element_size;
+    int dofs[ne];
+    bool touches = false;
+    for (int e : elems_) {
+      P.element_dofs(static_cast<std::size_t>(e), dofs);
+      for (int d : dofs) touches = touches || dc[static_cast<std::size_t>(d)] != 0.0;
+    }
+    if (!touches) {
+      std::vector<double> own;
+      if (!g_at_q) {
+        own.resize(n);
+        P.gradient(q.data(), own.data());
+        ++st.energy_evaluations;
+      }
+      const std::vector<double>& g = g_at_q ? *g_at_q : own;
+      pending_r_.resize(N);
+      for (std::size_t i = 0; i < n; ++i) pending_r_[static_cast<Eigen::Index>(i)] = fx.fixed[i] ? 0.0 : g[i] + b[static_cast<Eigen::Index>(i)];
+      pending_ = true;
+      return true;
+    }
     for (std::size_t i = 0; i < n; ++i)
       if (fx.fixed[i]) b[static_cast<Eigen::Index>(i)] = 0.0;
     const auto ts = std::chrono::steady_clock::now();
     const Eigen::VectorXd move = chol_.solve(b);
     t_subst_ += detail::seconds_since(ts);
-    x.resize(n);
-    for (std::size_t i = 0; i < n; ++i) x[i] = q[i] + dc[i] + (fx.fixed[i] ? 0.0 : move[static_cast<Eigen::Index>(i)]);
+    for (std::size_t i = 0; i < n; ++i)
+      if (!fx.fixed[i]) x[i] -= move[static_cast<Eigen::Index>(i)];
     return true;
   }
 
@@ -248,17 +278,27 @@ class CondensedRegion {
     const Eigen::MatrixXd& Ltt = chol_.trailing_factor();
     int dofs[ne];
     double ge[ne];
+    std::vector<double> gt(n);
+    double E = P.gradient(x.data(), g.data()), rf_prev = std::numeric_limits<double>::infinity();
+    ++st.energy_evaluations;
     for (int outer = 0;; ++outer) {
-      const double E = P.gradient(x.data(), g.data());
-      ++st.energy_evaluations;
       double rf, rc;
       const bool force_ok = detail::record_and_test(st, g, fx, E, opt, rf, rc);
+      // an element outside R that softens makes the outer iteration crawl (its model is the elastic one):
+      // where the force has not dropped tenfold, look, and hand back for growth at once
+      if (!force_ok && outer >= 2 && rf > 0.1 * rf_prev && find_outside_softening(P, x)) break;
+      rf_prev = rf;
       if (outer >= o_.max_outer) {
         st.message = "condensed Newton reached the iteration limit";
         break;
       }
-      // r = gradient of Pi_X: the full gradient less that of R's elements
-      for (std::size_t i = 0; i < n; ++i) r[static_cast<Eigen::Index>(i)] = fx.fixed[i] ? 0.0 : g[i];
+      // r = gradient of Pi_X: the full gradient (or the predictor's linearised one) less that of R's elements
+      if (pending_) {
+        r = pending_r_;
+        pending_ = false;
+      } else {
+        for (std::size_t i = 0; i < n; ++i) r[static_cast<Eigen::Index>(i)] = fx.fixed[i] ? 0.0 : g[i];
+      }
       for (int e : elems_) {
         P.element_gradient(static_cast<std::size_t>(e), x.data(), ge);
         P.element_dofs(static_cast<std::size_t>(e), dofs);
@@ -297,11 +337,11 @@ class CondensedRegion {
       t_subst_ += detail::seconds_since(ts);
       // the model is exact up to the nonlinearity outside R: take the step, backtracking only when the
       // energy rises beyond round-off
-      double alpha = 1.0;
+      double alpha = 1.0, Et = E;
       bool accepted = false;
       for (int bt = 0; bt < 20; ++bt) {
         for (std::size_t i = 0; i < n; ++i) trial[i] = x[i] + alpha * step[static_cast<Eigen::Index>(i)];
-        const double Et = P.energy(trial.data());
+        Et = P.gradient(trial.data(), gt.data());
         ++st.energy_evaluations;
         if (std::isfinite(Et) && Et <= E + 1e-12 * std::fabs(E)) {
           accepted = true;
@@ -313,29 +353,25 @@ class CondensedRegion {
         double pred = 0.0;
         for (std::size_t i = 0; i < n; ++i) pred += 0.5 * r[static_cast<Eigen::Index>(i)] * step[static_cast<Eigen::Index>(i)];
         std::fprintf(stderr, "condensed it %d E %.15e res %.3e reac %.3e inner %d stable %d alpha %.3g  |step| %.3e  r.step/2 %.3e  dE %.3e\n", outer, E, rf, rc,
-                     inner_it, stable, alpha, step.lpNorm<Eigen::Infinity>(), pred, P.energy(trial.data()) - E);
+                     inner_it, stable, alpha, step.lpNorm<Eigen::Infinity>(), pred, Et - E);
       }
       if (!accepted) {
         st.message = "condensed Newton: no energy decrease along the step";
         break;
       }
       x.swap(trial);
+      g.swap(gt);
+      E = Et;
       if (failed_in_jump_) {
         st.message = "an interface fails in an unstable jump (the jump was not followed to its end)";
         break;
       }
     }
     // R must hold every element that left its linear behaviour
-    {
-      const auto tc = std::chrono::steady_clock::now();
-      const std::vector<double> soft = P.element_softening(x.data());
-      for (std::size_t e = 0; e < soft.size(); ++e)
-        if (!in_region_elem_[e] && soft[e] > o_.softening_threshold) outside_.push_back(static_cast<int>(e));
-      t_check_ += detail::seconds_since(tc);
-      if (!outside_.empty()) {
-        st.converged = false;
-        st.message = "the condensed region is too small (" + std::to_string(outside_.size()) + " elements outside it soften)";
-      }
+    if (outside_.empty()) find_outside_softening(P, x);
+    if (!outside_.empty()) {
+      st.converged = false;
+      st.message = "the condensed region is too small (" + std::to_string(outside_.size()) + " elements outside it soften)";
     }
     st.seconds = detail::seconds_since(t0);
     return st;
@@ -405,10 +441,8 @@ class CondensedRegion {
       if (stable && gmax <= tol) return true;
       if (iterations >= o_.max_inner) return false;
       ++iterations;
-      bool have_p = false;
       if (stable) {
         p = -llt.solve(grad);
-        have_p = true;
       } else {
         went_unstable_ = true;
         // indefinite: the factorisation of H + mu I (mu from the last one that worked, growing until it is
@@ -461,7 +495,6 @@ class CondensedRegion {
           return true;
         }
         p = -shifted.solve(grad);
-        have_p = true;
       }
       const double slope = grad.dot(p);
       if (!(slope < 0.0)) return gmax <= tol;  // round-off: nothing left to gain
@@ -495,6 +528,18 @@ class CondensedRegion {
         return true;
       }
     }
+  }
+
+  /// Fills outside_ with the elements outside R that soften at x; true when there are any.
+  template <class Problem>
+  bool find_outside_softening(const Problem& P, const std::vector<double>& x) {
+    const auto tc = std::chrono::steady_clock::now();
+    const std::vector<double> soft = P.element_softening(x.data());
+    outside_.clear();
+    for (std::size_t e = 0; e < soft.size(); ++e)
+      if (!in_region_elem_[e] && soft[e] > o_.softening_threshold) outside_.push_back(static_cast<int>(e));
+    t_check_ += detail::seconds_since(tc);
+    return !outside_.empty();
   }
 
   /// True when an element of R fails completely at x + d.
@@ -573,13 +618,15 @@ class CondensedRegion {
   BlockCholesky chol_;
   bool ready_ = false;
   Eigen::SparseMatrix<double> K_, H0_;  ///< the reference with fixed rows and columns of the identity, and without
-  std::vector<std::uint8_t> fixed_;
+  std::vector<std::uint8_t> fixed_, k_fixed_;
   std::vector<int> dofs_;            ///< R in the trailing factor's order
   std::vector<int> pos_;             ///< DOF -> position in R (-1 outside)
   std::vector<int> elems_;           ///< R's elements
   std::vector<std::uint8_t> in_region_elem_;
   Eigen::MatrixXd M0_;
   std::vector<double> xw_, xbase_;
+  Eigen::VectorXd pending_r_;
+  bool pending_ = false;  ///< the next solve starts from the predictor's linearised gradient
   Eigen::MatrixXd Hs_;
   double last_mu_ = 0.0;
   bool debug_inner_ = std::getenv("TOUGHNESS_DEBUG_INNER") != nullptr;

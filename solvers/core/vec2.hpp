@@ -38,4 +38,17 @@ struct Rot2MinusI {
   TOUGH_HD Vec2 operator*(Vec2 v) const { return {cm1 * v.x - s * v.y, s * v.x + cm1 * v.y}; }
 };
 
+/// R(theta) and R(theta) - I together, from one sine and cosine of the half angle (sin theta =
+/// 2 sin(theta/2) cos(theta/2), cos theta - 1 = -2 sin^2(theta/2)): a kernel that needs both for the same
+/// angle pays one trigonometric evaluation instead of three.
+struct Rotation {
+  Rot2 R;
+  Rot2MinusI RmI;
+  TOUGH_HD static Rotation of(double theta) {
+    const double h = std::sin(0.5 * theta), ch = std::cos(0.5 * theta);
+    const double s = 2.0 * h * ch, cm1 = -2.0 * h * h;
+    return {{1.0 + cm1, s}, {cm1, s}};
+  }
+};
+
 }  // namespace toughness::core

@@ -2,8 +2,11 @@
 
 #include <Eigen/OrderingMethods>
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <Eigen/SparseCholesky>
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 #if defined(TOUGHNESS_HAVE_CHOLMOD)
@@ -134,7 +137,9 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
     m.c.method[0].ordering = CHOLMOD_GIVEN;
     m.c.postorder = 0;  // a postorder could move unknowns of T before others
     m.c.supernodal = CHOLMOD_SUPERNODAL;
+    const auto ta = std::chrono::steady_clock::now();
     m.L = cholmod_analyze_p(&A, m.perm.data(), nullptr, 0, &m.c);
+    const double t_analyse = std::chrono::duration<double>(std::chrono::steady_clock::now() - ta).count();
     if (!m.L) throw std::runtime_error("BlockCholesky: CHOLMOD analysis failed");
     const int* P = static_cast<const int*>(m.L->Perm);
     for (Eigen::Index k = 0; k < n; ++k) {
@@ -142,7 +147,12 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
       if ((k >= m.n_first) != (is_last[static_cast<std::size_t>(P[k])] == 1))
         throw std::logic_error("BlockCholesky: CHOLMOD did not keep the trailing block last");
     }
+    const auto tn = std::chrono::steady_clock::now();
     cholmod_factorize(&A, m.L, &m.c);
+    if (std::getenv("TOUGHNESS_DEBUG_CHOLMOD"))
+      std::fprintf(stderr, "BlockCholesky: n %ld, flops %.3g, lnz %.3g, nsuper %zu, analysis %.2f s, numeric %.2f s\n",
+                   static_cast<long>(n), m.c.fl, m.c.lnz, m.L->nsuper, t_analyse,
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - tn).count());
     if (m.c.status == CHOLMOD_NOT_POSDEF || m.L->minor < static_cast<std::size_t>(n)) return false;
     if (!m.L->is_super) throw std::logic_error("BlockCholesky: expected a supernodal factor");
     // the trailing block from the supernodes that hold its columns

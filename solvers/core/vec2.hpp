@@ -45,7 +45,18 @@ struct Rotation {
   Rot2 R;
   Rot2MinusI RmI;
   TOUGH_HD static Rotation of(double theta) {
-    const double h = std::sin(0.5 * theta), ch = std::cos(0.5 * theta);
+    const double x = 0.5 * theta;
+    double h, ch;
+    if (std::fabs(x) <= 0.05) {
+      // the rotations of a loaded specimen are small: Taylor series to x^9 and x^10, whose remainders
+      // (|x|^11 / 11!, x^12 / 12!) are below 1e-20 relative here, are several times cheaper than libm
+      const double x2 = x * x;
+      h = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0))));
+      ch = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0 * (1.0 - x2 / 90.0))));
+    } else {
+      h = std::sin(x);
+      ch = std::cos(x);
+    }
     const double s = 2.0 * h * ch, cm1 = -2.0 * h * h;
     return {{1.0 + cm1, s}, {cm1, s}};
   }

@@ -169,10 +169,9 @@ class CondensedRegion {
         any = any || r;
         all = all && (r || fx.fixed[static_cast<std::size_t>(d)]);
       }
-      if (all && any) {
-        elems_.push_back(static_cast<int>(e));
-        in_region_elem_[e] = 1;
-      }
+      // (an element with no free DOF cannot move: it is never "outside")
+      if (all) in_region_elem_[e] = 1;
+      if (all && any) elems_.push_back(static_cast<int>(e));
     }
     // M0 = S - A_R
     const auto m = static_cast<Eigen::Index>(dofs_.size());
@@ -521,8 +520,8 @@ class CondensedRegion {
         alpha *= 0.5;
       }
       if (!accepted) return gmax <= 10.0 * tol && stable;
-      // in an unstable jump, where the caller only asks whether an interface fails: it has, along a path
-      // of falling energy from the last equilibrium
+      // in an unstable jump (the Hessian was indefinite in this solve), where the caller only asks whether
+      // an interface fails: it has, along a path of falling energy from the last equilibrium
       if (stop_at_failure_ && went_unstable_ && region_failed(P, d)) {
         failed_in_jump_ = true;
         return true;

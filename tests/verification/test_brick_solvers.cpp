@@ -297,7 +297,12 @@ TEST(LoadRamp, FirstFailureIsAtTheCrackTipAndEnergyBalances) {
   ASSERT_FALSE(r.failures.empty());
   const auto& F = sp.s.lattice.interfaces;
   const auto first = static_cast<std::size_t>(r.failures.front().interface);
-  EXPECT_FALSE(r.initiation_unconverged) << r.message;
+  // the first failure may come inside the unstable jump after the peak (the condensed Newton stops there,
+  // not following the jump to its end): then it must be reported as an instability at that step
+  if (r.initiation_unconverged) {
+    ASSERT_FALSE(r.instabilities.empty()) << r.message;
+    EXPECT_EQ(r.instabilities.back().step, r.first_failure_step);
+  }
   EXPECT_EQ(F.kind[first], JointKind::bed);
   // In this small clamped SENT (20 rows) the tip competes with the free-edge concentration at the ends
   // of the bed joints; the first failure is a bed joint of the ligament ahead of the crack (not behind

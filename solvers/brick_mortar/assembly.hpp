@@ -92,6 +92,7 @@ class BrickSystem {
   void hessian_values(const double* q, Eigen::SparseMatrix<double>& K, bool secant = false) const;
   // ---- elements (one per active interface or link), for tangents that work element by element ----
   static constexpr int element_size = 6;  ///< DOFs per element: (u, v, theta) of brick a, then of brick b
+  static constexpr int dofs_per_particle = 3;  ///< DOFs 3 i .. 3 i + 2 belong to brick i
   std::size_t num_elements() const { return a_.size(); }
   void element_dofs(std::size_t k, int* dofs) const {
     for (int i = 0; i < 3; ++i) {

@@ -205,7 +205,7 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
   double lambda = 0.0, lambda_prev = 0.0, dl = o.d_lambda, peak = 0.0, peak_force = 0.0;
   double p_lo = 0.0;  // failure progress at the last equilibrium
   auto reaction_at = [&](const std::vector<double>& x) {
-    sys.gradient(x.data(), g.data());
+    if (!(cr && cr->cached_gradient(x, g))) sys.gradient(x.data(), g.data());
     double P = 0.0;
     for (std::size_t i = 0; i < load.dofs.size(); ++i) P += load.reaction_weights[i] * g[static_cast<std::size_t>(load.dofs[i])];
     return P;

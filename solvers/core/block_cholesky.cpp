@@ -84,7 +84,7 @@ std::vector<int> amd_of_subset(const Eigen::SparseMatrix<double>& K, const std::
 
 }  // namespace
 
-bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::vector<int>& last) {
+bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::vector<int>& last, int block) {
   Impl& m = *impl_;
   const Eigen::Index n = K.rows();
   if (K.cols() != n) throw std::invalid_argument("BlockCholesky: the matrix is not square");
@@ -119,10 +119,36 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
     // separator, and a new T costs no new ordering.
     if (m.base_n != n || m.base_nnz != K.nonZeros()) {
       m.base_perm.assign(static_cast<std::size_t>(n), 0);
-      if (!cholmod_metis(&A, nullptr, 0, 1, m.base_perm.data(), &m.c)) {
-        if (!cholmod_amd(&A, nullptr, 0, m.base_perm.data(), &m.c))
-          throw std::runtime_error("BlockCholesky: no fill-reducing ordering (METIS and AMD failed)");
-      }
+      const int b = block > 1 && n % block == 0 ? block : 1;
+      // order the graph of the nodes (blocks of b unknowns coupled alike): b^2 fewer edges for METIS
+      const Eigen::Index nb = n / b;
+      std::vector<Eigen::Triplet<double>> t;
+      t.reserve(static_cast<std::size_t>(K.nonZeros() / (b * b) + nb));
+      for (Eigen::Index j = 0; j < n; j += b)
+        for (int jj = 0; jj < b; ++jj)
+          for (Eigen::SparseMatrix<double>::InnerIterator it(K, j + jj); it; ++it)
+            if (it.row() / b >= j / b) t.emplace_back(static_cast<int>(it.row() / b), static_cast<int>(j / b), 1.0);
+      Eigen::SparseMatrix<double> C(nb, nb);
+      C.setFromTriplets(t.begin(), t.end());
+      cholmod_sparse Cs{};
+      Cs.nrow = Cs.ncol = static_cast<std::size_t>(nb);
+      Cs.nzmax = static_cast<std::size_t>(C.nonZeros());
+      Cs.p = C.outerIndexPtr();
+      Cs.i = C.innerIndexPtr();
+      Cs.x = C.valuePtr();
+      Cs.stype = -1;
+      Cs.itype = CHOLMOD_INT;
+      Cs.xtype = CHOLMOD_REAL;
+      Cs.dtype = CHOLMOD_DOUBLE;
+      Cs.sorted = 1;
+      Cs.packed = 1;
+      std::vector<int> node_perm(static_cast<std::size_t>(nb));
+      if (!cholmod_metis(&Cs, nullptr, 0, 1, node_perm.data(), &m.c) &&
+          !cholmod_amd(&Cs, nullptr, 0, node_perm.data(), &m.c))
+        throw std::runtime_error("BlockCholesky: no fill-reducing ordering (METIS and AMD failed)");
+      for (Eigen::Index k = 0; k < nb; ++k)
+        for (int jj = 0; jj < b; ++jj)
+          m.base_perm[static_cast<std::size_t>(k * b + jj)] = node_perm[static_cast<std::size_t>(k)] * b + jj;
       m.base_n = n;
       m.base_nnz = K.nonZeros();
     }

@@ -30,8 +30,10 @@ class BlockCholesky {
   BlockCholesky& operator=(BlockCholesky&&) noexcept;
 
   /// Orders and factorises K (n x n, symmetric, the lower triangle is read) with the unknowns `last`
-  /// eliminated after all others. Returns false when K is not positive definite.
-  bool factorize(const Eigen::SparseMatrix<double>& K, const std::vector<int>& last);
+  /// eliminated after all others. Returns false when K is not positive definite. `block`: K couples its
+  /// unknowns in blocks of this many (the DOFs of one particle), so that the ordering works on the
+  /// graph of the blocks.
+  bool factorize(const Eigen::SparseMatrix<double>& K, const std::vector<int>& last, int block = 1);
   Eigen::Index size() const;
   /// Unknowns of the trailing block in factor order (a permutation of `last`): entry j is the unknown of
   /// row/column j of trailing_factor().

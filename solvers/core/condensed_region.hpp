@@ -24,7 +24,7 @@
 // solve counts as not converged: the caller grows R around them and around the elements closest to
 // failure (grow()) and solves again. R starts empty: while everything is elastic no region is needed.
 //
-// Problem: that of core/minimize.hpp plus elements (element_size, num_elements, element_dofs,
+// Problem: that of core/minimize.hpp plus dofs_per_particle, elements (element_size, num_elements, element_dofs,
 // element_gradient(k, x, g), element_hessian(k, x, h)), initial_hessian_values(K), initial_element_hessian(k, h),
 // element_softening(x), element_failure_progress(x) and element_progress(k, x) (brick_mortar::BrickSystem).
 #include <Eigen/Cholesky>
@@ -46,7 +46,7 @@
 namespace toughness::core {
 
 struct CondensedOptions {
-  double region_fraction = 0.15;      ///< anticipate(): elements within this fraction of the largest failure progress
+  double region_fraction = 0.5;       ///< grow(): also the elements within this fraction of the largest failure progress
   int margin = 2;                     ///< element layers added around the elements R must hold
   double softening_threshold = 0.02;  ///< element_softening above which an element outside R grows R
   int max_outer = 40;
@@ -144,7 +144,7 @@ class CondensedRegion {
     ++factorizations_;
     ++st.factorizations;
     const auto tf = std::chrono::steady_clock::now();
-    const bool factorised = chol_.factorize(K_, region);
+    const bool factorised = chol_.factorize(K_, region, Problem::dofs_per_particle);
     if (std::getenv("TOUGHNESS_DEBUG_CONDENSED"))
       std::fprintf(stderr, "condensed region: %zu DOFs, factorisation %.2f s (%.3g nonzeros, %s)\n", region.size(),
                    detail::seconds_since(tf), chol_.factor_nonzeros(), chol_.name().c_str());
@@ -372,8 +372,19 @@ class CondensedRegion {
       st.converged = false;
       st.message = "the condensed region is too small (" + std::to_string(outside_.size()) + " elements outside it soften)";
     }
+    // the gradient at the final x, for the caller's reaction (cached_gradient)
+    x_last_ = x;
+    g_last_ = g;
     st.seconds = detail::seconds_since(t0);
     return st;
+  }
+
+  /// Copies into g the gradient at x when x is the state the last solve ended at (under the history of
+  /// that solve; committing the history at x does not change it). False otherwise.
+  bool cached_gradient(const std::vector<double>& x, std::vector<double>& g) const {
+    if (x.size() != x_last_.size() || x != x_last_) return false;
+    g = g_last_;
+    return true;
   }
 
  private:
@@ -623,7 +634,7 @@ class CondensedRegion {
   std::vector<int> elems_;           ///< R's elements
   std::vector<std::uint8_t> in_region_elem_;
   Eigen::MatrixXd M0_;
-  std::vector<double> xw_, xbase_;
+  std::vector<double> xw_, xbase_, x_last_, g_last_;
   Eigen::VectorXd pending_r_;
   bool pending_ = false;  ///< the next solve starts from the predictor's linearised gradient
   Eigen::MatrixXd Hs_;

@@ -15,6 +15,7 @@
 #include "brick_mortar/linear_system.hpp"
 #include "brick_mortar/load_ramp.hpp"
 #include "brick_mortar/monte_carlo.hpp"
+#include "core/condensed_region.hpp"
 #include "core/low_rank_tangent.hpp"
 #include "core/minimize.hpp"
 #include "specimens/sent.hpp"
@@ -235,6 +236,60 @@ TEST(Minimisers, LowRankNewtonReachesTheFullNewtonEquilibriumInTheSofteningRange
   EXPECT_GT(sl.min_eigenvalue_ratio, 0.0);
   EXPECT_LT(sl.min_eigenvalue_ratio, 1.0);
   EXPECT_LE(sl.factorizations, 2);
+}
+
+// The condensed-region Newton (core/condensed_region.hpp) on the same softening SENT: it starts with an
+// empty region, finds the joints that soften outside it, grows the region around them (one more
+// factorisation) and must then reach the full Newton equilibrium: same energy, same state, reported
+// stable, with every softening joint inside the region.
+TEST(Minimisers, CondensedNewtonReachesTheFullNewtonEquilibriumInTheSofteningRange) {
+  const auto sp = small_sent(30e-6, 4e-6, 0.4, 0.9e-9);
+  const auto law = make_bilinear(kBed, kStrength, kGamma);
+  BrickSystem<BilinearCohesiveMortar> sys(sp.s.lattice, {law, make_bilinear(kHead, kStrength, kGamma)}, 2, 1e-6);
+  const std::size_t n = sys.num_dofs();
+  std::vector<double> dc(n, 0.0), q0(n, 0.0);
+  const auto fx = fixed_of(sp, n, dc, 1.0);
+  core::MinimizeOptions tight;
+  tight.force_tolerance = 1e-11;
+  tight.max_iterations = 200;
+  std::vector<double> qf(n, 0.0);
+  {
+    core::NewtonWorkspace ws0;
+    ASSERT_TRUE(core::tangent_predictor(sys, fx, std::vector<double>(n, 0.0), dc, ws0, qf));
+  }
+  const auto sf = core::newton(sys, fx, qf, tight);
+  ASSERT_TRUE(sf.converged) << sf.message;
+  ASSERT_GT(sys.max_failure_progress(qf.data()), 0.0) << "the joints ahead of the tip must soften for this test";
+  core::CondensedRegion cr;
+  core::MinimizeStats st;
+  std::vector<double> qc;
+  ASSERT_TRUE(cr.predict(sys, fx, std::vector<double>(n, 0.0), dc, qc, st));  // linear elastic predictor
+  EXPECT_EQ(cr.region_size(), 0u);
+  auto sc = cr.solve(sys, fx, qc, tight);
+  ASSERT_FALSE(cr.outside_softening().empty()) << "an empty region cannot hold the softening joints";
+  EXPECT_FALSE(sc.converged);
+  ASSERT_TRUE(cr.grow(sys, fx, cr.outside_softening(), st, qc.data()));
+  ASSERT_GT(cr.region_size(), 0u);
+  sc = cr.solve(sys, fx, qc, tight);
+  ASSERT_TRUE(sc.converged) << sc.message;
+  EXPECT_TRUE(cr.outside_softening().empty());
+  std::printf("full Newton %d it, %d factorisations; condensed %d it, region %zu DOFs, %lld factorisations\n",
+              sf.iterations, sf.factorizations, sc.iterations, cr.region_size(), cr.factorizations());
+  EXPECT_NEAR(sc.energy / sf.energy, 1.0, 1e-10);
+  double dq = 0.0, qmax = 0.0;
+  for (std::size_t i = 0; i < n; i += 3) {
+    dq = std::max(dq, std::fabs(qc[i] - qf[i]));
+    qmax = std::max(qmax, std::fabs(qf[i]));
+  }
+  EXPECT_LT(dq, 1e-6 * qmax);
+  EXPECT_EQ(cr.factorizations(), 2);
+  // the condensed tangent's inertia is the full tangent's: both positive definite here
+  core::NewtonWorkspace ws;
+  core::prepare(ws, sys, fx, qc);
+  sys.hessian_values(qc.data(), ws.K);
+  core::constrain(ws, fx);
+  core::SparseCholesky chol;
+  EXPECT_TRUE(chol.factorize(ws.K));
 }
 
 // With a linear mortar the only nonlinearity is the exact rotation (geometric, of the order of the

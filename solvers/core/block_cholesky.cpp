@@ -82,6 +82,26 @@ std::vector<int> amd_of_subset(const Eigen::SparseMatrix<double>& K, const std::
   return order;
 }
 
+#if defined(TOUGHNESS_HAVE_CHOLMOD)
+/// CHOLMOD's view of a compressed Eigen matrix, symmetric with its lower triangle read (no copy).
+cholmod_sparse lower_view(const Eigen::SparseMatrix<double>& K) {
+  cholmod_sparse A{};
+  A.nrow = static_cast<std::size_t>(K.rows());
+  A.ncol = static_cast<std::size_t>(K.cols());
+  A.nzmax = static_cast<std::size_t>(K.nonZeros());
+  A.p = const_cast<int*>(K.outerIndexPtr());
+  A.i = const_cast<int*>(K.innerIndexPtr());
+  A.x = const_cast<double*>(K.valuePtr());
+  A.stype = -1;
+  A.itype = CHOLMOD_INT;
+  A.xtype = CHOLMOD_REAL;
+  A.dtype = CHOLMOD_DOUBLE;
+  A.sorted = 1;
+  A.packed = 1;
+  return A;
+}
+#endif
+
 }  // namespace
 
 bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::vector<int>& last, int block) {
@@ -102,18 +122,7 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
 #if defined(TOUGHNESS_HAVE_CHOLMOD)
   if (m.use_cholmod) {
     if (m.L) cholmod_free_factor(&m.L, &m.c);
-    cholmod_sparse A{};
-    A.nrow = A.ncol = static_cast<std::size_t>(n);
-    A.nzmax = static_cast<std::size_t>(K.nonZeros());
-    A.p = const_cast<int*>(K.outerIndexPtr());
-    A.i = const_cast<int*>(K.innerIndexPtr());
-    A.x = const_cast<double*>(K.valuePtr());
-    A.stype = -1;  // the lower triangle is read
-    A.itype = CHOLMOD_INT;
-    A.xtype = CHOLMOD_REAL;
-    A.dtype = CHOLMOD_DOUBLE;
-    A.sorted = 1;
-    A.packed = 1;
+    cholmod_sparse A = lower_view(K);
     // The fill-reducing order of the whole matrix (nested dissection by METIS, computed once per
     // pattern), with the trailing unknowns moved to the end: T is small, so it acts as one more top
     // separator, and a new T costs no new ordering.
@@ -130,18 +139,7 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
             if (it.row() / b >= j / b) t.emplace_back(static_cast<int>(it.row() / b), static_cast<int>(j / b), 1.0);
       Eigen::SparseMatrix<double> C(nb, nb);
       C.setFromTriplets(t.begin(), t.end());
-      cholmod_sparse Cs{};
-      Cs.nrow = Cs.ncol = static_cast<std::size_t>(nb);
-      Cs.nzmax = static_cast<std::size_t>(C.nonZeros());
-      Cs.p = C.outerIndexPtr();
-      Cs.i = C.innerIndexPtr();
-      Cs.x = C.valuePtr();
-      Cs.stype = -1;
-      Cs.itype = CHOLMOD_INT;
-      Cs.xtype = CHOLMOD_REAL;
-      Cs.dtype = CHOLMOD_DOUBLE;
-      Cs.sorted = 1;
-      Cs.packed = 1;
+      cholmod_sparse Cs = lower_view(C);
       std::vector<int> node_perm(static_cast<std::size_t>(nb));
       if (!cholmod_metis(&Cs, nullptr, 0, 1, node_perm.data(), &m.c) &&
           !cholmod_amd(&Cs, nullptr, 0, node_perm.data(), &m.c))
@@ -223,24 +221,32 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
   return true;
 }
 
+namespace {
+#if defined(TOUGHNESS_HAVE_CHOLMOD)
+/// y <- L^-1 y (sys = CHOLMOD_L) or L^-T y (CHOLMOD_Lt) with a CHOLMOD factor.
+void cholmod_triangular(int sys, cholmod_factor* L, cholmod_common& c, Eigen::VectorXd& y) {
+  cholmod_dense B{};
+  B.nrow = static_cast<std::size_t>(y.size());
+  B.ncol = 1;
+  B.nzmax = B.d = B.nrow;
+  B.x = y.data();
+  B.xtype = CHOLMOD_REAL;
+  B.dtype = CHOLMOD_DOUBLE;
+  cholmod_dense* X = cholmod_solve(sys, L, &B, &c);
+  if (!X) throw std::runtime_error("BlockCholesky: CHOLMOD solve failed");
+  std::copy_n(static_cast<const double*>(X->x), y.size(), y.data());
+  cholmod_free_dense(&X, &c);
+}
+#endif
+}  // namespace
+
 Eigen::VectorXd BlockCholesky::forward(const Eigen::VectorXd& b) const {
   const Impl& m = *impl_;
   Eigen::VectorXd y(m.n);
   for (Eigen::Index k = 0; k < m.n; ++k) y[k] = b[m.perm[static_cast<std::size_t>(k)]];
 #if defined(TOUGHNESS_HAVE_CHOLMOD)
   if (m.use_cholmod) {
-    cholmod_dense B{};
-    B.nrow = static_cast<std::size_t>(m.n);
-    B.ncol = 1;
-    B.nzmax = B.d = B.nrow;
-    B.x = y.data();
-    B.xtype = CHOLMOD_REAL;
-    B.dtype = CHOLMOD_DOUBLE;
-    auto& c = const_cast<cholmod_common&>(m.c);
-    cholmod_dense* X = cholmod_solve(CHOLMOD_L, m.L, &B, &c);
-    if (!X) throw std::runtime_error("BlockCholesky: CHOLMOD solve failed");
-    std::copy_n(static_cast<const double*>(X->x), m.n, y.data());
-    cholmod_free_dense(&X, &c);
+    cholmod_triangular(CHOLMOD_L, m.L, const_cast<cholmod_common&>(m.c), y);
     return y;
   }
 #endif
@@ -252,20 +258,9 @@ Eigen::VectorXd BlockCholesky::backward(const Eigen::VectorXd& y_in) const {
   const Impl& m = *impl_;
   Eigen::VectorXd y = y_in;
 #if defined(TOUGHNESS_HAVE_CHOLMOD)
-  if (m.use_cholmod) {
-    cholmod_dense B{};
-    B.nrow = static_cast<std::size_t>(m.n);
-    B.ncol = 1;
-    B.nzmax = B.d = B.nrow;
-    B.x = y.data();
-    B.xtype = CHOLMOD_REAL;
-    B.dtype = CHOLMOD_DOUBLE;
-    auto& c = const_cast<cholmod_common&>(m.c);
-    cholmod_dense* X = cholmod_solve(CHOLMOD_Lt, m.L, &B, &c);
-    if (!X) throw std::runtime_error("BlockCholesky: CHOLMOD solve failed");
-    std::copy_n(static_cast<const double*>(X->x), m.n, y.data());
-    cholmod_free_dense(&X, &c);
-  } else
+  if (m.use_cholmod)
+    cholmod_triangular(CHOLMOD_Lt, m.L, const_cast<cholmod_common&>(m.c), y);
+  else
 #endif
     m.eigen.matrixU().solveInPlace(y);
   Eigen::VectorXd x(m.n);

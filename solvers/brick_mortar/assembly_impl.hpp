@@ -381,22 +381,7 @@ std::vector<double> BrickSystem<Law>::damage() const {
 
 template <class Law>
 double BrickSystem<Law>::max_failure_progress(const double* q) const {
-  std::vector<double> p(a_.size(), 0.0);
-  core::forall(exec_, a_.size(), [&](std::size_t k) {
-    if (is_link(k)) return;
-    const Law& law = laws_.of(law_[k]);
-    double dn[core::kMaxGaussPoints], dt[core::kMaxGaussPoints];
-    interface_gaps(geometry(k), rule_, q + 3 * a_[k], q + 3 * b_[k], dn, dt);
-    const LawState* st = state_of(k);
-    bool all_failed = true;
-    double m = 1e300;
-    for (int g = 0; g < rule_.n; ++g) {
-      all_failed = all_failed && law.damage(st[g]) >= 1.0;
-      const double v = law.failure_progress(dn[g], dt[g], st[g]);
-      m = v < m ? v : m;
-    }
-    p[k] = all_failed ? 0.0 : m;
-  });
+  const std::vector<double> p = element_failure_progress(q);
   double best = 0.0;
   for (double v : p) best = v > best ? v : best;
   return best;

@@ -116,16 +116,7 @@ core::MinimizeStats minimize(const BrickSystem<Law>& sys, const core::FixedDofs&
       core::MinimizeStats s;
       for (int growth = 0;; ++growth) {
         const auto si = condensed->solve(sys, fx, q, o.minimize, o.stop == StopAt::first_failure);
-        s.iterations += si.iterations;
-        s.factorizations += si.factorizations;
-        s.energy_evaluations += si.energy_evaluations;
-        s.seconds_factorizing += si.seconds_factorizing;
-        s.converged = si.converged;
-        s.energy = si.energy;
-        s.residual = si.residual;
-        s.reaction = si.reaction;
-        s.message = si.message;
-        s.stopped_at_failure = si.stopped_at_failure || condensed->stopped_at_failure();
+        s.then(si);
         if (condensed->outside_softening().empty() || growth >= 8) break;
         if (!condensed->grow(sys, fx, condensed->outside_softening(), s, q.data())) {
           s.message = "the condensed region would exceed its largest size";
@@ -147,16 +138,8 @@ core::MinimizeStats minimize(const BrickSystem<Law>& sys, const core::FixedDofs&
     fo.force_tolerance = std::max(1e-4, o.minimize.force_tolerance);
     fo.max_iterations = o.fire_fallback_steps;
     const auto f = core::fire(sys, fx, q, fo, o.fire);
-    const auto n = newton();
-    s.iterations += f.iterations + n.iterations;
-    s.factorizations += n.factorizations;
-    s.energy_evaluations += f.energy_evaluations + n.energy_evaluations;
-    s.seconds_factorizing += n.seconds_factorizing;
-    s.shifted += n.shifted;
-    s.converged = n.converged;
-    s.energy = n.energy;
-    s.residual = n.residual;
-    s.message = n.message;
+    s.then(f);
+    s.then(newton());
   }
   return s;
 }
@@ -196,10 +179,10 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
   const bool debug = std::getenv("TOUGHNESS_DEBUG_RAMP") != nullptr;
   core::NewtonWorkspace workspace(o.minimize.cholesky);
   std::vector<double> q = start.empty() ? std::vector<double>(n, 0.0) : std::move(start);
-  core::prepare(workspace, sys, fx, q);
-  core::LowRankTangent low_rank(workspace, o.low_rank_options);
   core::CondensedRegion condensed(o.minimize.cholesky, o.condensed_options);
   core::CondensedRegion* cr = o.condensed && o.minimizer == Minimizer::newton ? &condensed : nullptr;
+  if (!cr) core::prepare(workspace, sys, fx, q);  // (the condensed region keeps its own reference)
+  core::LowRankTangent low_rank(workspace, o.low_rank_options);
   core::LowRankTangent* lr = !cr && o.low_rank && o.minimizer == Minimizer::newton ? &low_rank : nullptr;
   std::vector<double> q_prev = q, g(n);
   double lambda = 0.0, lambda_prev = 0.0, dl = o.d_lambda, peak = 0.0, peak_force = 0.0;

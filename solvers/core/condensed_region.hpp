@@ -57,7 +57,7 @@ struct CondensedOptions {
 class CondensedRegion {
  public:
   explicit CondensedRegion(CholeskyBackend backend = CholeskyBackend::automatic, CondensedOptions o = {})
-      : o_(o), chol_(backend) {}
+      : o_(o), chol_(backend), ws_(backend) {}
   ~CondensedRegion() {
     if (std::getenv("TOUGHNESS_DEBUG_CONDENSED"))
       std::fprintf(stderr, "condensed region: %lld factorisations (%.2f s), region %zu DOFs, outer %lld, inner %lld (%.2f s dense), substitutions %.2f s, checks %.2f s\n",
@@ -69,7 +69,6 @@ class CondensedRegion {
   long long factorizations() const { return factorizations_; }
   /// Elements outside R found softening by the last solve (empty when R was large enough).
   const std::vector<int>& outside_softening() const { return outside_; }
-  bool stopped_at_failure() const { return failed_in_jump_; }
 
   /// Adds the DOFs of the elements `seed` (and, given x, of the elements closest to failure there) and of
   /// `margin` element layers around them to R and refactorises. Returns false when R would exceed
@@ -126,25 +125,18 @@ class CondensedRegion {
   bool set_region(const Problem& P, const FixedDofs& fx, const std::vector<int>& region, MinimizeStats& st) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::size_t n = P.size();
-    // the reference does not depend on the state: assembled once per set of fixed DOFs
-    if (K_.rows() != static_cast<Eigen::Index>(n) || k_fixed_ != fx.fixed) {
-      std::vector<double> zero(n, 0.0);
-      K_ = P.hessian(zero.data());
-      P.initial_hessian_values(K_);
-      H0_ = K_;
-      // fixed rows and columns: identity
-      double* val = K_.valuePtr();
-      for (int c = 0; c < K_.outerSize(); ++c)
-        for (int q = K_.outerIndexPtr()[c]; q < K_.outerIndexPtr()[c + 1]; ++q) {
-          const int r = K_.innerIndexPtr()[q];
-          if (fx.fixed[static_cast<std::size_t>(r)] || fx.fixed[static_cast<std::size_t>(c)]) val[q] = r == c ? 1.0 : 0.0;
-        }
-      k_fixed_ = fx.fixed;
+    // the reference does not depend on the state: assembled once per set of fixed DOFs, with the fixed
+    // rows and columns of the identity
+    if (ws_.K.rows() != static_cast<Eigen::Index>(n) || ws_.fixed != fx.fixed) {
+      prepare(ws_, P, fx, std::vector<double>(n, 0.0));
+      P.initial_hessian_values(ws_.K);
+      H0_ = ws_.K;
+      constrain(ws_, fx);
     }
     ++factorizations_;
     ++st.factorizations;
     const auto tf = std::chrono::steady_clock::now();
-    const bool factorised = chol_.factorize(K_, region, Problem::dofs_per_particle);
+    const bool factorised = chol_.factorize(ws_.K, region, Problem::dofs_per_particle);
     if (std::getenv("TOUGHNESS_DEBUG_CONDENSED"))
       std::fprintf(stderr, "condensed region: %zu DOFs, factorisation %.2f s (%.3g nonzeros, %s)\n", region.size(),
                    detail::seconds_since(tf), chol_.factor_nonzeros(), chol_.name().c_str());
@@ -152,7 +144,6 @@ class CondensedRegion {
       ready_ = false;
       return false;
     }
-    fixed_ = fx.fixed;
     dofs_ = chol_.trailing();
     pos_.assign(n, -1);
     for (std::size_t j = 0; j < dofs_.size(); ++j) pos_[static_cast<std::size_t>(dofs_[j])] = static_cast<int>(j);
@@ -211,7 +202,7 @@ class CondensedRegion {
   template <class Problem>
   bool predict(const Problem& P, const FixedDofs& fx, const std::vector<double>& q, const std::vector<double>& dc,
                std::vector<double>& x, MinimizeStats& st, const std::vector<double>* g_at_q = nullptr) {
-    if (!ready_ || fixed_ != fx.fixed) {
+    if (!ready_ || ws_.fixed != fx.fixed) {
       if (!set_region(P, fx, dofs_, st)) return false;
     }
     const std::size_t n = P.size();
@@ -250,8 +241,8 @@ class CondensedRegion {
   }
 
   /// Minimises from x. With stop_at_failure, a solve that has met negative curvature (an unstable jump)
-  /// stops as soon as an element of R fails completely: stopped_at_failure() is then true, x is that
-  /// state (not an equilibrium) and the stats say not converged.
+  /// stops as soon as an element of R fails completely: the stats' stopped_at_failure is then true, x is
+  /// that state (not an equilibrium) and the stats say not converged.
   template <class Problem>
   MinimizeStats solve(const Problem& P, const FixedDofs& fx, std::vector<double>& x, const MinimizeOptions& opt,
                       bool stop_at_failure = false) {
@@ -261,7 +252,7 @@ class CondensedRegion {
     stop_at_failure_ = stop_at_failure;
     went_unstable_ = false;
     failed_in_jump_ = false;
-    if (!ready_ || fixed_ != fx.fixed) {
+    if (!ready_ || ws_.fixed != fx.fixed) {
       if (!set_region(P, fx, dofs_, st)) {
         st.message = "the reference stiffness is not positive definite";
         return st;
@@ -362,6 +353,7 @@ class CondensedRegion {
       g.swap(gt);
       E = Et;
       if (failed_in_jump_) {
+        st.stopped_at_failure = true;
         st.message = "an interface fails in an unstable jump (the jump was not followed to its end)";
         break;
       }
@@ -565,41 +557,24 @@ class CondensedRegion {
     return false;
   }
 
-  /// A step along the negative curvature direction z (both signs, expanding or backtracking); true when
-  /// the model decreased.
+  /// A step of d along the negative curvature direction z (core::negative_curvature_search on the model);
+  /// true when the model decreased.
   template <class Model>
   bool curvature_step(Model& model, const Eigen::VectorXd& z, double curv, Eigen::VectorXd& d, Eigen::VectorXd& grad,
                       double& f, double e0) {
     const double gz = grad.dot(z);
-    const double downhill = gz > 0.0 ? -1.0 : 1.0;
-    double best_f = f, best_alpha = 0.0, best_sign = downhill;
     Eigen::VectorXd dt;
-    for (double sign : {downhill, -downhill}) {
-      double alpha = std::max(2.0 * std::fabs(gz) / -curv, 1e-3 * std::sqrt(std::max(std::fabs(f), 1e-300) / -curv));
-      double side_alpha = 0.0, side_f = f;
-      for (int it = 0; it < 60; ++it) {
-        dt = d + sign * alpha * z;
-        const double ft = model(dt, nullptr) - e0;
-        if (std::isfinite(ft) && ft < side_f) {
-          side_f = ft;
-          side_alpha = alpha;
-          alpha *= 2.0;
-        } else if (side_alpha > 0.0) {
-          break;
-        } else {
-          alpha *= 0.25;
-        }
-      }
-      if (side_alpha > 0.0 && side_f < best_f) {
-        best_f = side_f;
-        best_alpha = side_alpha;
-        best_sign = sign;
-      }
-      if (best_alpha > 0.0 && f - best_f >= 0.25 * -curv * best_alpha * best_alpha) break;
-    }
-    if (debug_inner_) std::fprintf(stderr, "   curvature step: gz %.3e curv %.3e |z| %.3e alpha %.3e sign %g df %.3e\n", gz, curv, z.norm(), best_alpha, best_sign, best_f - f);
-    if (!(best_alpha > 0.0)) return false;
-    d += best_sign * best_alpha * z;
+    const auto step = negative_curvature_search(
+        [&](double t) {
+          dt = d + t * z;
+          return model(dt, nullptr) - e0;
+        },
+        f, gz, curv, 1e-3 * std::sqrt(std::max(std::fabs(f), 1e-300) / -curv));
+    if (debug_inner_)
+      std::fprintf(stderr, "   curvature step: gz %.3e curv %.3e |z| %.3e t %.3e df %.3e\n", gz, curv, z.norm(), step.t,
+                   step.energy - f);
+    if (step.t == 0.0) return false;
+    d += step.t * z;
     f = model(d, &grad) - e0;
     return true;
   }
@@ -627,8 +602,8 @@ class CondensedRegion {
   CondensedOptions o_;
   BlockCholesky chol_;
   bool ready_ = false;
-  Eigen::SparseMatrix<double> K_, H0_;  ///< the reference with fixed rows and columns of the identity, and without
-  std::vector<std::uint8_t> fixed_, k_fixed_;
+  NewtonWorkspace ws_;         ///< ws_.K: the reference, fixed rows and columns of the identity
+  Eigen::SparseMatrix<double> H0_;  ///< the reference as assembled
   std::vector<int> dofs_;            ///< R in the trailing factor's order
   std::vector<int> pos_;             ///< DOF -> position in R (-1 outside)
   std::vector<int> elems_;           ///< R's elements

@@ -57,6 +57,23 @@ struct MinimizeStats {
   /// CondensedRegion with stop_at_failure: stopped in an unstable jump once an interface failed
   bool stopped_at_failure = false;
   std::string message;
+  /// Continues these stats with a solve that started where they ended: its counts add, its outcome
+  /// (convergence, energy, residuals, message) replaces.
+  void then(const MinimizeStats& next) {
+    iterations += next.iterations;
+    factorizations += next.factorizations;
+    shifted += next.shifted;
+    energy_evaluations += next.energy_evaluations;
+    seconds += next.seconds;
+    seconds_factorizing += next.seconds_factorizing;
+    converged = next.converged;
+    energy = next.energy;
+    residual = next.residual;
+    reaction = next.reaction;
+    min_eigenvalue_ratio = next.min_eigenvalue_ratio;
+    stopped_at_failure = next.stopped_at_failure;
+    message = next.message;
+  }
 };
 
 /// Which DOFs are fixed (value prescribed in x before the call).
@@ -188,6 +205,42 @@ bool tangent_predictor(const Problem& P, const FixedDofs& fx, const std::vector<
   return false;
 }
 
+/// Line search along a direction z of negative curvature (curvature = z^T K z < 0, gz = g . z) of an
+/// energy phi(t) = E(x + t z), phi(0) = E0: both signs, downhill first, each side expanding while the
+/// energy falls (from max(2 |gz| / -curvature, t_floor)) or backtracking until it does. The downhill side
+/// is enough when it gave at least what the quadratic model promises at its step. Both signs are tried
+/// because an interface sitting at its damage threshold is a kink of the incremental potential: the
+/// tangent shows the loading (softening) side, and the downhill side of a small residual may be the
+/// unloading one. Returns the signed step t and phi(t); t = 0 when neither side lowered the energy.
+struct CurvatureStep {
+  double t = 0.0;
+  double energy = 0.0;
+};
+template <class Phi>
+CurvatureStep negative_curvature_search(Phi&& phi, double E0, double gz, double curvature, double t_floor) {
+  const double downhill = gz > 0.0 ? -1.0 : 1.0;
+  CurvatureStep best{0.0, E0};
+  for (double sign : {downhill, -downhill}) {
+    double alpha = std::max(2.0 * std::fabs(gz) / -curvature, t_floor);
+    double side_alpha = 0.0, side_E = E0;
+    for (int it = 0; it < 60; ++it) {
+      const double Et = phi(sign * alpha);
+      if (std::isfinite(Et) && Et < side_E) {
+        side_E = Et;
+        side_alpha = alpha;
+        alpha *= 2.0;
+      } else if (side_alpha > 0.0) {
+        break;
+      } else {
+        alpha *= 0.25;
+      }
+    }
+    if (side_alpha > 0.0 && side_E < best.energy) best = {sign * side_alpha, side_E};
+    if (best.t != 0.0 && E0 - best.energy >= 0.25 * -curvature * best.t * best.t) break;
+  }
+  return best;
+}
+
 /// What a tangent strategy reports after preparing the linear solve at a point (see FullTangent and
 /// LowRankTangent in core/low_rank_tangent.hpp).
 struct TangentReport {
@@ -290,42 +343,19 @@ MinimizeStats newton_with(const Problem& P, const FixedDofs& fx, std::vector<dou
   double E_three_ago = E;
   const bool debug = std::getenv("TOUGHNESS_DEBUG_NEWTON") != nullptr;
   bool refreshed = false;  ///< the tangent's reference was renewed once in this solve
-  // Takes the best step along z or -z (the quadratic model's first trial, then expand or backtrack),
-  // downhill side first; true when it lowered the energy. Both sides are tried because an interface
-  // sitting at its damage threshold is a kink of the incremental potential: the tangent shows the
-  // loading (softening) side, and the downhill side of a small residual may be the unloading one.
+  // leaves an unstable state along z (negative_curvature_search); true when it lowered the energy
   auto negative_curvature_step = [&](const Eigen::VectorXd& z, double curvature) {
     double gz = 0.0;
     for (std::size_t i = 0; i < n; ++i) gz += g[i] * z[static_cast<Eigen::Index>(i)];
-    const double downhill = gz > 0.0 ? -1.0 : 1.0;
-    double best_alpha = 0.0, best_E = E, best_sign = downhill;
-    for (double sign : {downhill, -downhill}) {
-      double alpha = std::max(2.0 * std::fabs(gz) / -curvature, 1e-6 * std::sqrt(2.0 * std::fabs(E) / -curvature));
-      double side_alpha = 0.0, side_E = E;
-      for (int it = 0; it < 60; ++it) {
-        for (std::size_t i = 0; i < n; ++i) trial[i] = x[i] + sign * alpha * z[static_cast<Eigen::Index>(i)];
-        const double Et = P.energy(trial.data());
-        ++st.energy_evaluations;
-        if (std::isfinite(Et) && Et < side_E) {
-          side_E = Et;
-          side_alpha = alpha;
-          alpha *= 2.0;
-        } else if (side_alpha > 0.0) {
-          break;
-        } else {
-          alpha *= 0.25;
-        }
-      }
-      if (side_alpha > 0.0 && side_E < best_E) {
-        best_E = side_E;
-        best_alpha = side_alpha;
-        best_sign = sign;
-      }
-      // the downhill side is enough when it gave at least what the quadratic model promises at its step
-      if (best_alpha > 0.0 && E - best_E >= 0.25 * -curvature * best_alpha * best_alpha) break;
-    }
-    if (!(best_alpha > 0.0 && best_E < E - 1e-14 * std::fabs(E))) return false;
-    for (std::size_t i = 0; i < n; ++i) x[i] += best_sign * best_alpha * z[static_cast<Eigen::Index>(i)];
+    const auto step = negative_curvature_search(
+        [&](double t) {
+          for (std::size_t i = 0; i < n; ++i) trial[i] = x[i] + t * z[static_cast<Eigen::Index>(i)];
+          ++st.energy_evaluations;
+          return P.energy(trial.data());
+        },
+        E, gz, curvature, 1e-6 * std::sqrt(2.0 * std::fabs(E) / -curvature));
+    if (!(step.t != 0.0 && step.energy < E - 1e-14 * std::fabs(E))) return false;
+    for (std::size_t i = 0; i < n; ++i) x[i] += step.t * z[static_cast<Eigen::Index>(i)];
     E = P.gradient(x.data(), g.data());
     ++st.energy_evaluations;
     if (debug) std::fprintf(stderr, "newton it %d negative curvature step, E %.15e\n", st.iterations, E);

@@ -186,52 +186,69 @@ TEST(Minimisers, NewtonFireAndMonteCarloReachTheSameEnergy) {
   EXPECT_GE(sf.energy, sn.energy * (1.0 - 1e-12));
 }
 
+namespace {
+/// The softening SENT of the two tests below (30 x 4 um, a/W = 0.4, opening 0.9 nm: the joints ahead of
+/// the tip have passed their onset, loading branch, no history yet), its linear elastic start (the ramp's
+/// first predictor) and the equilibrium Newton with the full tangent reaches from there.
+struct SofteningSent {
+  SmallSpecimen sp = small_sent(30e-6, 4e-6, 0.4, 0.9e-9);
+  BrickSystem<BilinearCohesiveMortar> sys{sp.s.lattice,
+                                          {make_bilinear(kBed, kStrength, kGamma), make_bilinear(kHead, kStrength, kGamma)},
+                                          2,
+                                          1e-6};
+  std::size_t n = sys.num_dofs();
+  std::vector<double> dc = std::vector<double>(n, 0.0);  ///< the prescribed move
+  core::FixedDofs fx = fixed_of(sp, n, dc, 1.0);
+  core::MinimizeOptions tight;
+  std::vector<double> q0, qf;  ///< start, full-Newton equilibrium
+  core::MinimizeStats sf;
+  bool started = false;
+  SofteningSent() {
+    tight.force_tolerance = 1e-11;
+    tight.max_iterations = 200;
+    core::NewtonWorkspace ws0;
+    started = core::tangent_predictor(sys, fx, std::vector<double>(n, 0.0), dc, ws0, q0);
+    qf = q0;
+    if (started) sf = core::newton(sys, fx, qf, tight);
+  }
+  /// Largest difference of the translations from qf, relative to qf's largest.
+  double mismatch(const std::vector<double>& q) const {
+    double dq = 0.0, qmax = 0.0;
+    for (std::size_t i = 0; i < n; i += 3) {
+      dq = std::max(dq, std::fabs(q[i] - qf[i]));
+      qmax = std::max(qmax, std::fabs(qf[i]));
+    }
+    return dq / qmax;
+  }
+};
+}  // namespace
+
 // The low-rank Newton (one reference factorisation, the softening joints' change as a low-rank
 // correction; core/low_rank_tangent.hpp) against Newton with the tangent factorised at every iteration,
-// on a SENT whose joints ahead of the tip soften (loading branch, no history yet; at 0.9 nm the tip joints
-// have passed their onset and the model's smallest eigenvalue ratio is about 0.1, at 1.1 nm there is no
-// stable equilibrium left near the elastic solution). Both minimise the same
-// energy from the same start, so they must reach the same equilibrium to the tolerance; the low-rank one
-// must report it stable (the smallest eigenvalue ratio of its model is positive) and factorise once.
+// on the softening SENT (at 0.9 nm the model's smallest eigenvalue ratio is about 0.1, at 1.1 nm there is
+// no stable equilibrium left near the elastic solution). Both minimise the same energy from the same
+// start, so they must reach the same equilibrium to the tolerance; the low-rank one must report it stable
+// (the smallest eigenvalue ratio of its model is positive) and factorise once.
 TEST(Minimisers, LowRankNewtonReachesTheFullNewtonEquilibriumInTheSofteningRange) {
-  const auto sp = small_sent(30e-6, 4e-6, 0.4, 0.9e-9);
-  const auto law = make_bilinear(kBed, kStrength, kGamma);
-  BrickSystem<BilinearCohesiveMortar> sys(sp.s.lattice, {law, make_bilinear(kHead, kStrength, kGamma)}, 2, 1e-6);
-  const std::size_t n = sys.num_dofs();
-  std::vector<double> dc(n, 0.0), q0(n, 0.0);
-  const auto fx = fixed_of(sp, n, dc, 1.0);
-  {
-    // start: the linear elastic solve (the ramp's first predictor)
-    core::NewtonWorkspace ws0;
-    ASSERT_TRUE(core::tangent_predictor(sys, fx, std::vector<double>(n, 0.0), dc, ws0, q0));
-  }
-  core::MinimizeOptions tight;
-  tight.force_tolerance = 1e-11;
-  tight.max_iterations = 200;
-  std::vector<double> qf = q0, ql = q0;
-  const auto sf = core::newton(sys, fx, qf, tight);
-  ASSERT_TRUE(sf.converged) << sf.message;
-  const double progress = sys.max_failure_progress(qf.data());
+  SofteningSent t;
+  ASSERT_TRUE(t.started);
+  ASSERT_TRUE(t.sf.converged) << t.sf.message;
+  const double progress = t.sys.max_failure_progress(t.qf.data());
   ASSERT_GT(progress, 0.0) << "the joints ahead of the tip must soften for this test";
   std::printf("failure progress %.3g\n", progress);
   ASSERT_LT(progress, 1.0);
+  std::vector<double> ql = t.q0;
   core::NewtonWorkspace ws;
-  core::prepare(ws, sys, fx, ql);
+  core::prepare(ws, t.sys, t.fx, ql);
   core::LowRankTangent lr(ws);
-  core::MinimizeOptions lo = tight;
+  core::MinimizeOptions lo = t.tight;
   lo.require_stable = true;
-  lo.max_iterations = 200;
-  const auto sl = core::newton_with(sys, fx, ql, lo, lr);
+  const auto sl = core::newton_with(t.sys, t.fx, ql, lo, lr);
   ASSERT_TRUE(sl.converged) << sl.message;
   std::printf("full Newton %d it, %d factorisations; low-rank %d it, %d factorisations, rank %d, min ratio %.3g\n",
-              sf.iterations, sf.factorizations, sl.iterations, sl.factorizations, lr.rank(), sl.min_eigenvalue_ratio);
-  EXPECT_NEAR(sl.energy / sf.energy, 1.0, 1e-10);
-  double dq = 0.0, qmax = 0.0;
-  for (std::size_t i = 0; i < n; i += 3) {
-    dq = std::max(dq, std::fabs(ql[i] - qf[i]));
-    qmax = std::max(qmax, std::fabs(qf[i]));
-  }
-  EXPECT_LT(dq, 1e-6 * qmax);
+              t.sf.iterations, t.sf.factorizations, sl.iterations, sl.factorizations, lr.rank(), sl.min_eigenvalue_ratio);
+  EXPECT_NEAR(sl.energy / t.sf.energy, 1.0, 1e-10);
+  EXPECT_LT(t.mismatch(ql), 1e-6);
   EXPECT_GT(lr.rank(), 0);
   EXPECT_GT(sl.min_eigenvalue_ratio, 0.0);
   EXPECT_LT(sl.min_eigenvalue_ratio, 1.0);
@@ -243,45 +260,29 @@ TEST(Minimisers, LowRankNewtonReachesTheFullNewtonEquilibriumInTheSofteningRange
 // factorisation) and must then reach the full Newton equilibrium: same energy, same state, reported
 // stable, with every softening joint inside the region.
 TEST(Minimisers, CondensedNewtonReachesTheFullNewtonEquilibriumInTheSofteningRange) {
-  const auto sp = small_sent(30e-6, 4e-6, 0.4, 0.9e-9);
-  const auto law = make_bilinear(kBed, kStrength, kGamma);
-  BrickSystem<BilinearCohesiveMortar> sys(sp.s.lattice, {law, make_bilinear(kHead, kStrength, kGamma)}, 2, 1e-6);
-  const std::size_t n = sys.num_dofs();
-  std::vector<double> dc(n, 0.0), q0(n, 0.0);
-  const auto fx = fixed_of(sp, n, dc, 1.0);
-  core::MinimizeOptions tight;
-  tight.force_tolerance = 1e-11;
-  tight.max_iterations = 200;
-  std::vector<double> qf(n, 0.0);
-  {
-    core::NewtonWorkspace ws0;
-    ASSERT_TRUE(core::tangent_predictor(sys, fx, std::vector<double>(n, 0.0), dc, ws0, qf));
-  }
-  const auto sf = core::newton(sys, fx, qf, tight);
-  ASSERT_TRUE(sf.converged) << sf.message;
-  ASSERT_GT(sys.max_failure_progress(qf.data()), 0.0) << "the joints ahead of the tip must soften for this test";
+  SofteningSent t;
+  ASSERT_TRUE(t.started);
+  ASSERT_TRUE(t.sf.converged) << t.sf.message;
+  ASSERT_GT(t.sys.max_failure_progress(t.qf.data()), 0.0) << "the joints ahead of the tip must soften for this test";
+  const auto& sys = t.sys;
+  const auto& fx = t.fx;
   core::CondensedRegion cr;
   core::MinimizeStats st;
   std::vector<double> qc;
-  ASSERT_TRUE(cr.predict(sys, fx, std::vector<double>(n, 0.0), dc, qc, st));  // linear elastic predictor
+  ASSERT_TRUE(cr.predict(sys, fx, std::vector<double>(t.n, 0.0), t.dc, qc, st));  // linear elastic predictor
   EXPECT_EQ(cr.region_size(), 0u);
-  auto sc = cr.solve(sys, fx, qc, tight);
+  auto sc = cr.solve(sys, fx, qc, t.tight);
   ASSERT_FALSE(cr.outside_softening().empty()) << "an empty region cannot hold the softening joints";
   EXPECT_FALSE(sc.converged);
   ASSERT_TRUE(cr.grow(sys, fx, cr.outside_softening(), st, qc.data()));
   ASSERT_GT(cr.region_size(), 0u);
-  sc = cr.solve(sys, fx, qc, tight);
+  sc = cr.solve(sys, fx, qc, t.tight);
   ASSERT_TRUE(sc.converged) << sc.message;
   EXPECT_TRUE(cr.outside_softening().empty());
   std::printf("full Newton %d it, %d factorisations; condensed %d it, region %zu DOFs, %lld factorisations\n",
-              sf.iterations, sf.factorizations, sc.iterations, cr.region_size(), cr.factorizations());
-  EXPECT_NEAR(sc.energy / sf.energy, 1.0, 1e-10);
-  double dq = 0.0, qmax = 0.0;
-  for (std::size_t i = 0; i < n; i += 3) {
-    dq = std::max(dq, std::fabs(qc[i] - qf[i]));
-    qmax = std::max(qmax, std::fabs(qf[i]));
-  }
-  EXPECT_LT(dq, 1e-6 * qmax);
+              t.sf.iterations, t.sf.factorizations, sc.iterations, cr.region_size(), cr.factorizations());
+  EXPECT_NEAR(sc.energy / t.sf.energy, 1.0, 1e-10);
+  EXPECT_LT(t.mismatch(qc), 1e-6);
   EXPECT_EQ(cr.factorizations(), 2);
   // the condensed tangent's inertia is the full tangent's: both positive definite here
   core::NewtonWorkspace ws;

@@ -130,7 +130,11 @@ class CondensedRegion {
     if (ws_.K.rows() != static_cast<Eigen::Index>(n) || ws_.fixed != fx.fixed) {
       prepare(ws_, P, fx, std::vector<double>(n, 0.0));
       P.initial_hessian_values(ws_.K);
-      H0_ = ws_.K;
+      // its coupling of free to fixed DOFs, the part constrain() removes and the predictor needs
+      coupling_ = ws_.K;
+      coupling_.prune([&](Eigen::Index r, Eigen::Index c, double) {
+        return fx.fixed[static_cast<std::size_t>(c)] && !fx.fixed[static_cast<std::size_t>(r)];
+      });
       constrain(ws_, fx);
     }
     ++factorizations_;
@@ -207,7 +211,7 @@ class CondensedRegion {
     }
     const std::size_t n = P.size();
     const auto N = static_cast<Eigen::Index>(n);
-    Eigen::VectorXd b = H0_ * Eigen::Map<const Eigen::VectorXd>(dc.data(), N);
+    Eigen::VectorXd b = coupling_ * Eigen::Map<const Eigen::VectorXd>(dc.data(), N);
     x.resize(n);
     for (std::size_t i = 0; i < n; ++i) x[i] = q[i] + dc[i];
     constexpr int ne = Problem::element_size;
@@ -603,7 +607,7 @@ class CondensedRegion {
   BlockCholesky chol_;
   bool ready_ = false;
   NewtonWorkspace ws_;         ///< ws_.K: the reference, fixed rows and columns of the identity
-  Eigen::SparseMatrix<double> H0_;  ///< the reference as assembled
+  Eigen::SparseMatrix<double> coupling_;  ///< the reference's entries A_fc (free rows, fixed columns)
   std::vector<int> dofs_;            ///< R in the trailing factor's order
   std::vector<int> pos_;             ///< DOF -> position in R (-1 outside)
   std::vector<int> elems_;           ///< R's elements

@@ -19,6 +19,9 @@ struct BlockCholesky::Impl {
   bool use_cholmod = false;
   Eigen::Index n = 0, n_first = 0;
   std::vector<int> perm;  ///< perm[k]: the unknown at factor position k
+  std::vector<int> iperm;  ///< iperm[u]: the factor position of unknown u
+  /// elimination tree: CHOLMOD, of the supernodes (col_node: a column's supernode); Eigen, of the columns
+  std::vector<int> col_node, parent;
   std::vector<int> trailing;
   Eigen::MatrixXd Ltt;
   double nnz = 0.0;
@@ -198,6 +201,18 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
         }
     }
     for (Eigen::Index j = 0; j < nt; ++j) m.trailing[static_cast<std::size_t>(j)] = m.perm[static_cast<std::size_t>(m.n_first + j)];
+    // the supernodal elimination tree: a supernode's parent holds its first row below the diagonal block
+    m.col_node.assign(static_cast<std::size_t>(n), 0);
+    m.parent.assign(m.L->nsuper, -1);
+    for (std::size_t s = 0; s < m.L->nsuper; ++s) {
+      for (int k = super[s]; k < super[s + 1]; ++k) m.col_node[static_cast<std::size_t>(k)] = static_cast<int>(s);
+    }
+    for (std::size_t s = 0; s < m.L->nsuper; ++s) {
+      const int nscol = super[s + 1] - super[s];
+      if (pi[s + 1] - pi[s] > nscol) m.parent[s] = m.col_node[static_cast<std::size_t>(Ls[pi[s] + nscol])];
+    }
+    m.iperm.assign(static_cast<std::size_t>(n), 0);
+    for (Eigen::Index k = 0; k < n; ++k) m.iperm[static_cast<std::size_t>(m.perm[static_cast<std::size_t>(k)])] = static_cast<int>(k);
     return true;
   }
 #endif
@@ -218,6 +233,17 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
     for (Eigen::SparseMatrix<double>::InnerIterator it(L, j); it; ++it)
       if (it.row() >= j) m.Ltt(it.row() - m.n_first, j - m.n_first) = it.value();
   for (Eigen::Index j = 0; j < nt; ++j) m.trailing[static_cast<std::size_t>(j)] = m.perm[static_cast<std::size_t>(m.n_first + j)];
+  // the elimination tree of the columns: a column's parent is its smallest row below the diagonal
+  m.col_node.resize(static_cast<std::size_t>(n));
+  m.parent.assign(static_cast<std::size_t>(n), -1);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    m.col_node[static_cast<std::size_t>(j)] = static_cast<int>(j);
+    int& p = m.parent[static_cast<std::size_t>(j)];
+    for (Eigen::SparseMatrix<double>::InnerIterator it(L, j); it; ++it)
+      if (it.row() > j && (p < 0 || it.row() < p)) p = static_cast<int>(it.row());
+  }
+  m.iperm.assign(static_cast<std::size_t>(n), 0);
+  for (Eigen::Index k = 0; k < n; ++k) m.iperm[static_cast<std::size_t>(m.perm[static_cast<std::size_t>(k)])] = static_cast<int>(k);
   return true;
 }
 
@@ -266,6 +292,97 @@ Eigen::VectorXd BlockCholesky::backward(const Eigen::VectorXd& y_in) const {
   Eigen::VectorXd x(m.n);
   for (Eigen::Index k = 0; k < m.n; ++k) x[m.perm[static_cast<std::size_t>(k)]] = y[k];
   return x;
+}
+
+namespace {
+/// The tree nodes (supernodes or columns) on the paths from the positions of `unknowns` to the roots,
+/// ascending (children before parents).
+std::vector<int> reach_nodes(const std::vector<int>& iperm, const std::vector<int>& col_node,
+                             const std::vector<int>& parent, const std::vector<int>& unknowns) {
+  std::vector<std::uint8_t> mark(parent.size(), 0);
+  std::vector<int> nodes;
+  for (int u : unknowns) {
+    if (u < 0 || static_cast<std::size_t>(u) >= iperm.size())
+      throw std::invalid_argument("BlockCholesky: an unknown is out of range");
+    for (int s = col_node[static_cast<std::size_t>(iperm[static_cast<std::size_t>(u)])]; s >= 0 && !mark[static_cast<std::size_t>(s)];
+         s = parent[static_cast<std::size_t>(s)]) {
+      mark[static_cast<std::size_t>(s)] = 1;
+      nodes.push_back(s);
+    }
+  }
+  std::sort(nodes.begin(), nodes.end());
+  return nodes;
+}
+}  // namespace
+
+std::size_t BlockCholesky::reach(const std::vector<int>& unknowns) const {
+  const Impl& m = *impl_;
+  const std::vector<int> nodes = reach_nodes(m.iperm, m.col_node, m.parent, unknowns);
+#if defined(TOUGHNESS_HAVE_CHOLMOD)
+  if (m.use_cholmod) {
+    const int* super = static_cast<const int*>(m.L->super);
+    std::size_t rows = 0;
+    for (int s : nodes) rows += static_cast<std::size_t>(super[s + 1] - super[s]);
+    return rows;
+  }
+#endif
+  return nodes.size();
+}
+
+BlockCholesky::Columns BlockCholesky::forward_columns(const std::vector<int>& unknowns) const {
+  const Impl& m = *impl_;
+  const std::vector<int> nodes = reach_nodes(m.iperm, m.col_node, m.parent, unknowns);
+  Columns out;
+  const auto r = static_cast<Eigen::Index>(unknowns.size());
+  std::vector<int> local(static_cast<std::size_t>(m.n), -1);
+#if defined(TOUGHNESS_HAVE_CHOLMOD)
+  if (m.use_cholmod) {
+    const int* super = static_cast<const int*>(m.L->super);
+    const int* pi = static_cast<const int*>(m.L->pi);
+    const int* px = static_cast<const int*>(m.L->px);
+    const int* Ls = static_cast<const int*>(m.L->s);
+    const double* Lx = static_cast<const double*>(m.L->x);
+    for (int s : nodes)
+      for (int k = super[s]; k < super[s + 1]; ++k) {
+        local[static_cast<std::size_t>(k)] = static_cast<int>(out.rows.size());
+        out.rows.push_back(k);
+      }
+    Eigen::MatrixXd& X = out.values;
+    X = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(out.rows.size()), r);
+    for (Eigen::Index j = 0; j < r; ++j)
+      X(local[static_cast<std::size_t>(m.iperm[static_cast<std::size_t>(unknowns[static_cast<std::size_t>(j)])])], j) = 1.0;
+    Eigen::MatrixXd T;
+    for (int s : nodes) {
+      const int nscol = super[s + 1] - super[s], nsrow = pi[s + 1] - pi[s];
+      const Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>> B(Lx + px[s], nsrow, nscol, Eigen::OuterStride<>(nsrow));
+      auto Xs = X.middleRows(local[static_cast<std::size_t>(super[s])], nscol);
+      B.topRows(nscol).triangularView<Eigen::Lower>().solveInPlace(Xs);
+      if (nsrow == nscol) continue;
+      T.noalias() = B.bottomRows(nsrow - nscol) * Xs;
+      for (int i = 0; i < nsrow - nscol; ++i) X.row(local[static_cast<std::size_t>(Ls[pi[s] + nscol + i])]) -= T.row(i);
+    }
+    return out;
+  }
+#endif
+  for (int k : nodes) {
+    local[static_cast<std::size_t>(k)] = static_cast<int>(out.rows.size());
+    out.rows.push_back(k);
+  }
+  Eigen::MatrixXd& X = out.values;
+  X = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(out.rows.size()), r);
+  for (Eigen::Index j = 0; j < r; ++j)
+    X(local[static_cast<std::size_t>(m.iperm[static_cast<std::size_t>(unknowns[static_cast<std::size_t>(j)])])], j) = 1.0;
+  const Eigen::SparseMatrix<double>& L = m.eigen.matrixL().nestedExpression();
+  for (int k : nodes) {
+    const int lk = local[static_cast<std::size_t>(k)];
+    double diag = 0.0;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(L, k); it; ++it)
+      if (it.row() == k) diag = it.value();
+    X.row(lk) /= diag;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(L, k); it; ++it)
+      if (it.row() > k) X.row(local[static_cast<std::size_t>(it.row())]) -= it.value() * X.row(lk);
+  }
+  return out;
 }
 
 }  // namespace toughness::core

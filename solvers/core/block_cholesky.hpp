@@ -46,6 +46,20 @@ class BlockCholesky {
   Eigen::VectorXd backward(const Eigen::VectorXd& y) const;
   /// K^-1 b.
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const { return backward(forward(b)); }
+
+  /// The columns L^-1 P e_u for the unknowns u of a set U. Each is nonzero only on the factor rows that
+  /// u's position reaches in the elimination tree (its ancestors: for a nested-dissection order, the
+  /// separators above it), so they are computed on the union of those rows alone, by blocked dense
+  /// substitutions with the supernodes on the way: for a compact U, a small fraction of a full solve per
+  /// column. With W these columns, W^T W = (K^-1)_UU, whose inverse is the stiffness condensed onto U
+  /// for any U, from the one factorisation (core/condensed_region.hpp).
+  struct Columns {
+    std::vector<int> rows;   ///< factor positions, ascending
+    Eigen::MatrixXd values;  ///< |rows| x |U|: column j belongs to U[j]
+  };
+  Columns forward_columns(const std::vector<int>& unknowns) const;
+  /// The number of rows forward_columns(unknowns) would have (its cost, before computing it).
+  std::size_t reach(const std::vector<int>& unknowns) const;
   /// Nonzeros of L (the memory and the cost of a substitution).
   double factor_nonzeros() const;
   std::string name() const;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -89,7 +90,58 @@ void check_backend(core::CholeskyBackend backend) {
   EXPECT_LT((Ltt * y.tail(nt) - condensed).norm(), 1e-10 * condensed.norm());
 }
 
+/// forward_columns against full forward substitutions of unit vectors, and W^T W against the dense
+/// inverse, for a set that mixes trailing unknowns with a compact block elsewhere.
+void check_columns(core::CholeskyBackend backend) {
+  const Eigen::SparseMatrix<double> K = grid_matrix(30, 20);
+  const Eigen::Index n = K.rows();
+  std::vector<int> last, U;
+  for (int j = 10; j < 13; ++j)
+    for (int i = 14; i < 17; ++i) last.push_back(j * 30 + i);
+  for (int j = 2; j < 5; ++j)
+    for (int i = 3; i < 6; ++i) U.push_back(j * 30 + i);
+  U.push_back(last[4]);
+  U.push_back(last[0]);
+  core::BlockCholesky chol(backend);
+  ASSERT_TRUE(chol.factorize(K, last));
+  const core::BlockCholesky::Columns W = chol.forward_columns(U);
+  ASSERT_EQ(W.values.cols(), static_cast<Eigen::Index>(U.size()));
+  ASSERT_EQ(W.values.rows(), static_cast<Eigen::Index>(W.rows.size()));
+  EXPECT_EQ(chol.reach(U), W.rows.size());
+  EXPECT_TRUE(std::is_sorted(W.rows.begin(), W.rows.end()));
+  // a compact set reaches only part of the factor (the separators above it)
+  EXPECT_LT(W.rows.size(), static_cast<std::size_t>(n) / 2);
+  std::vector<int> local(static_cast<std::size_t>(n), -1);
+  for (std::size_t k = 0; k < W.rows.size(); ++k) local[static_cast<std::size_t>(W.rows[k])] = static_cast<int>(k);
+  for (std::size_t j = 0; j < U.size(); ++j) {
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+    e[U[j]] = 1.0;
+    const Eigen::VectorXd y = chol.forward(e);
+    double outside = 0.0, diff = 0.0;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const int l = local[static_cast<std::size_t>(k)];
+      if (l < 0) outside = std::max(outside, std::fabs(y[k]));
+      else diff = std::max(diff, std::fabs(y[k] - W.values(l, static_cast<Eigen::Index>(j))));
+    }
+    EXPECT_EQ(outside, 0.0) << "column " << j << " is nonzero outside its reach";
+    EXPECT_LT(diff, 1e-12 * y.lpNorm<Eigen::Infinity>()) << "column " << j;
+  }
+  const Eigen::MatrixXd Kinv = Eigen::MatrixXd(K).ldlt().solve(Eigen::MatrixXd::Identity(n, n));
+  const auto r = static_cast<Eigen::Index>(U.size());
+  Eigen::MatrixXd G(r, r);
+  for (Eigen::Index a = 0; a < r; ++a)
+    for (Eigen::Index b = 0; b < r; ++b) G(a, b) = Kinv(U[static_cast<std::size_t>(a)], U[static_cast<std::size_t>(b)]);
+  EXPECT_LT((W.values.transpose() * W.values - G).norm(), 1e-10 * G.norm());
+}
+
 }  // namespace
+
+TEST(BlockCholesky, SparseForwardColumnsGiveTheInverseOnASetEigen) { check_columns(core::CholeskyBackend::eigen); }
+
+TEST(BlockCholesky, SparseForwardColumnsGiveTheInverseOnASetCholmod) {
+  if (!core::cholmod_available()) GTEST_SKIP() << "this build has no CHOLMOD";
+  check_columns(core::CholeskyBackend::cholmod);
+}
 
 TEST(BlockCholesky, TrailingFactorIsTheSchurComplementEigen) { check_backend(core::CholeskyBackend::eigen); }
 

@@ -128,7 +128,8 @@ class BrickSystem {
 
   // ---- history ----
   const std::vector<LawState>& state() const { return state_; }
-  void set_state(std::vector<LawState> s) { state_ = std::move(s); }
+  void set_state(const std::vector<LawState>& s) { state_ = s; }  // (copy-assigned: no new memory)
+  void set_state(std::vector<LawState>&& s) { state_ = std::move(s); }
   /// Advances every Gauss point's history to the converged configuration q. Returns the active
   /// interfaces that failed completely (every Gauss point damage 1) in this update and not before.
   std::vector<int> commit(const double* q);

@@ -5,7 +5,10 @@
 // every interface that failed completely (with the load factor). Step control:
 //  - a step whose minimiser does not converge is retried with half the increment;
 //  - the step in which the first interface fails is bisected until its increment is below
-//    event_resolution * lambda, so the initiation load is located to that relative accuracy;
+//    event_resolution * lambda, so the initiation load is located to that relative accuracy; until the
+//    first failure is accepted, a trial that failed (or did not converge) bounds the next ones: an
+//    increment after an accepted step grows at most to half the distance to that bound (bisection
+//    instead of overshooting it again);
 //  - a step whose reaction falls by more than jump_tolerance of the peak is bisected; if it still falls
 //    at the smallest increment the equilibrium path has no continuation under displacement control (a
 //    snap-back or snap-through): the ramp records an instability event with the reactions before and
@@ -204,10 +207,37 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     R.steps.push_back({0.0, 0.0, reaction_at(q), split.stored, split.dissipated, 0, 0});
   }
   std::vector<double> g_q = g;  // gradient at the last equilibrium q (the history's commit leaves it)
+  auto saved_state = sys.state();  // (one buffer for the whole ramp)
+  // time split for TOUGHNESS_DEBUG_RAMP: predictor, minimiser, commits, failure progress, energies, states
+  double t_pred = 0.0, t_min = 0.0, t_commit = 0.0, t_prog = 0.0, t_energy = 0.0, t_state = 0.0;
+  auto timed = [](double& acc, auto&& f) {
+    const auto ts = std::chrono::steady_clock::now();
+    f();
+    acc += core::detail::seconds_since(ts);
+  };
   int failed_total = 0;
+  // before the first failure: the smallest load factor of a trial that failed (or did not converge)
+  double lambda_fail = std::numeric_limits<double>::infinity();
   while (lambda < o.lambda_max * (1.0 - 1e-12) && static_cast<int>(R.steps.size()) <= o.max_steps) {
+    // the smallest increment: absolute, or half the event resolution relative to the load factor
+    const double dmin = std::max(o.d_lambda_min, 0.5 * o.event_resolution * lambda);
+    if (R.first_failure_step < 0 && lambda_fail > lambda && std::isfinite(lambda_fail))
+      dl = std::min(dl, std::max(0.5 * (lambda_fail - lambda), dmin));
     const double lt = std::min(lambda + dl, o.lambda_max);
-    const auto saved_state = sys.state();
+    // the history at the start of the step, saved before its first commit (a trial that commits nothing
+    // leaves the history as it was)
+    bool saved = false;
+    auto commit = [&](const std::vector<double>& xc) {
+      if (!saved) timed(t_state, [&] { saved_state = sys.state(); });
+      saved = true;
+      std::vector<int> e;
+      timed(t_commit, [&] { e = sys.commit(xc.data()); });
+      return e;
+    };
+    auto restore = [&] {
+      if (saved) timed(t_state, [&] { sys.set_state(saved_state); });
+      saved = false;
+    };
     std::vector<double> x = q;
     // Predictor: linearised about the last equilibrium (a linear elastic solve for the first step). Moving
     // only the grips would put the whole increment into the joints next to them, which a cohesive law
@@ -216,9 +246,11 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     for (std::size_t i = 0; i < load.dofs.size(); ++i)
       dc[static_cast<std::size_t>(load.dofs[i])] = lt * load.unit_values[i] - q[static_cast<std::size_t>(load.dofs[i])];
     core::MinimizeStats pst;
+    auto ts0 = std::chrono::steady_clock::now();
     const bool predicted = cr ? cr->predict(sys, fx, q, dc, x, pst, &g_q)
                            : lr ? low_rank_predictor(sys, fx, q, dc, *lr, x, R)
                                 : core::tangent_predictor(sys, fx, q, dc, workspace, x);
+    t_pred += core::detail::seconds_since(ts0);
     account(pst);
     if (!predicted) {
       x = q;
@@ -228,14 +260,13 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     for (std::size_t i = 0; i < load.dofs.size(); ++i) x[static_cast<std::size_t>(load.dofs[i])] = lt * load.unit_values[i];
     RampOptions ostep = o;
     ostep.minimize.force_scale = std::max(o.minimize.force_scale, peak_force);
-    // the smallest increment: absolute, or half the event resolution relative to the load factor
-    const double dmin = std::max(o.d_lambda_min, 0.5 * o.event_resolution * lambda);
     const bool at_min = dl <= dmin * (1.0 + 1e-9);
     // while the increment can still be cut, a creeping Newton solve is abandoned early
     ostep.minimize.stall_window = at_min ? 0 : 6;
     // Newton alone while the increment can still shrink; at the smallest increment (no equilibrium
     // nearby: an unstable jump) FIRE rescues it (minimize's rescue)
-    auto stats = minimize(sys, fx, x, ostep, &workspace, at_min, lr, cr);
+    core::MinimizeStats stats;
+    timed(t_min, [&] { stats = minimize(sys, fx, x, ostep, &workspace, at_min, lr, cr); });
     account(stats);
     if (debug)
       std::fprintf(stderr, "ramp lambda %.6f dl %.2e at_min %d converged %d iterations %d residual %.3e rank %d %s\n", lt, dl,
@@ -246,20 +277,21 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     std::vector<int> events;
     // commit, re-equilibrating while discrete failures change the potential
     for (int cascade = 0; ok && cascade < 1000; ++cascade) {
-      const auto e = sys.commit(x.data());
+      const auto e = commit(x);
       if (e.empty()) break;
       events.insert(events.end(), e.begin(), e.end());
-      stats = minimize(sys, fx, x, ostep, &workspace, true, lr, cr);
+      timed(t_min, [&] { stats = minimize(sys, fx, x, ostep, &workspace, true, lr, cr); });
       account(stats);
       step_iterations += stats.iterations;
       ok = stats.converged;
     }
     // Resolve the growth of damage: a step may advance the failure progress of any interface by at
     // most max_progress_increment (history makes the result depend on the step otherwise).
+    double p_new = -1.0;  // failure progress at x, once computed
     if (ok && !at_min && R.first_failure_step < 0) {
-      const double p_new = sys.max_failure_progress(x.data());
+      timed(t_prog, [&] { p_new = sys.max_failure_progress(x.data()); });
       if (p_new > o.progress_free && p_new - p_lo > o.max_progress_increment) {
-        sys.set_state(saved_state);
+        restore();
         dl = std::max(dl * std::max(0.2, 0.8 * o.max_progress_increment / (p_new - p_lo)), dmin);
         continue;
       }
@@ -268,7 +300,7 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     if (!ok && at_min && o.stop == StopAt::first_failure && R.first_failure_step < 0) {
       // The jump could not be followed to its end, but initiation only needs to know that an interface
       // fails within this smallest increment: commit the furthest state reached and look.
-      const auto e = sys.commit(x.data());
+      const auto e = commit(x);
       if (!e.empty()) {
         events.insert(events.end(), e.begin(), e.end());
         ok = true;
@@ -276,7 +308,8 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
       }
     }
     auto retry = [&](const char* why) {
-      sys.set_state(saved_state);
+      restore();
+      if (R.first_failure_step < 0) lambda_fail = std::min(lambda_fail, lt);
       if (at_min) {
         R.message = std::string(why) + " at the smallest load increment (lambda = " + std::to_string(lt) + ")";
         return false;
@@ -292,19 +325,21 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
       // Locate the first failure: interpolate the failure progress (1 at failure) between the last
       // equilibrium and this trial (regula falsi, kept within 10..90 % of the increment; a jump in the
       // progress falls back to halving).
-      sys.set_state(saved_state);
+      restore();
+      lambda_fail = std::min(lambda_fail, lt);
       const double p_hi = sys.max_failure_progress(x.data());
       double f = 0.5;
       if (p_lo < 1.0 && p_hi > 1.0) f = std::clamp((1.0 - p_lo) / (p_hi - p_lo), 0.1, 0.9);
       dl = std::max(f * dl * (1.0 + 0.5 * o.event_resolution), dmin);
       continue;
     }
-    const double P = reaction_at(x);
+    double P = 0.0;
+    timed(t_energy, [&] { P = reaction_at(x); });
     const double P_before = R.steps.back().reaction;
     if (debug) std::fprintf(stderr, "ramp   candidate lambda %.6f P %.6e events %zu\n", lt, P, events.size());
     const bool jump = peak > 0.0 && (P_before - P) > o.jump_tolerance * peak;
     if (jump && !at_min && !unconverged_initiation) {
-      sys.set_state(saved_state);
+      restore();
       dl = std::max(0.5 * dl, dmin);
       continue;
     }
@@ -318,7 +353,9 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     failed_total += static_cast<int>(events.size());
     for (int k : events) R.failures.push_back({sys.lattice_interface(static_cast<std::size_t>(k)), step, lt});
     if (!events.empty() && R.first_failure_step < 0) R.first_failure_step = step;
+    ts0 = std::chrono::steady_clock::now();
     const auto split = sys.energy_split(x.data());
+    t_energy += core::detail::seconds_since(ts0);
     R.steps.push_back({lt, lt * load.unit_displacement, P, split.stored, split.dissipated, step_iterations, failed_total});
     for (double v : g) peak_force = std::max(peak_force, std::fabs(v));  // g: gradient at x (reaction_at)
     if (std::fabs(P) > peak) {
@@ -330,7 +367,7 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     g_q = g;
     lambda_prev = lambda;
     lambda = lt;
-    p_lo = sys.max_failure_progress(q.data());
+    p_lo = p_new >= 0.0 ? p_new : sys.max_failure_progress(q.data());  // (same state, same history)
 
     if (step_iterations <= 8 && events.empty()) dl = std::min(1.5 * dl, o.d_lambda_max);
     if (o.stop == StopAt::first_failure && R.first_failure_step >= 0) {
@@ -349,6 +386,9 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
   }
   R.q = std::move(q);
   R.seconds = core::detail::seconds_since(t0);
+  if (debug)
+    std::fprintf(stderr, "ramp time: %.2f s; predictor %.2f, minimiser %.2f, commits %.2f, failure progress %.2f, energies %.2f, states %.2f\n",
+                 R.seconds, t_pred, t_min, t_commit, t_prog, t_energy, t_state);
   return R;
 }
 

@@ -2,27 +2,32 @@
 // Newton's method for a structure that stays linear elastic except in a region R where it softens (the
 // process zone ahead of a crack), by condensation of everything else onto R.
 //
-// The reference stiffness A (the undamaged structure at rest) is factorised once with the DOFs of R
-// eliminated last (core/block_cholesky.hpp): the trailing factor gives S = L_tt L_tt^T, the stiffness of
-// the whole structure condensed onto R. Split the energy into the elements of R (all of their DOFs in R
-// or fixed), Pi_R, and the rest, Pi_X, which is modelled as quadratic with Hessian A - A_R (A_R: the
+// The reference stiffness A (the undamaged structure at rest) is factorised once, A = P^T L L^T P (core/
+// block_cholesky.hpp). For any region, W = L^-1 P U_R (U_R: the unit columns of R's DOFs) is sparse: a
+// column reaches only the factor rows of its ancestors in the elimination tree. W^T W = (A^-1)_RR, so
+// S = (W^T W)^-1 is the stiffness of the whole structure condensed onto R, and a new region costs these
+// columns, not a new factorisation. Split the energy into the elements of R (all of their DOFs in R or
+// fixed), Pi_R, and the rest, Pi_X, which is modelled as quadratic with Hessian A - A_R (A_R: the
 // reference blocks of R's elements). Eliminating the DOFs outside R from that model leaves, for a move
 // d of R's DOFs from the current state x,
-//     m(d) = g^.d + d.(S - A_R)d / 2 + Pi_R(x + d) - Pi_R(x),   g^ = r_R - A_RE A_EE^-1 r_E
-// with r the gradient of Pi_X at x (g^ = L_tt y_R, y = L^-1 P r: one forward substitution). m is
+//     m(d) = g^.d + d.(S - A_R)d / 2 + Pi_R(x + d) - Pi_R(x),   g^ = r_R - A_RE A_EE^-1 r_E = S (A^-1 r)_R
+// with r the gradient of Pi_X at x ((A^-1 r)_R = W^T y, y = L^-1 P r: one forward substitution). m is
 // minimised by a dense Newton method with R's exact element energies, so every softening interface is
 // followed exactly and the inertia of the dense Hessian S - A_R + K_R(x + d) is that of the condensed
-// tangent (a Cholesky failure is a true negative eigenvalue; an LDL^T factorisation gives the direction).
-// The DOFs outside R then follow by one backward substitution. This outer step is exact where Pi_X is
-// quadratic; the small nonlinearity outside R (exact rotations) is corrected by repeating it from the
-// exact residual, so the converged state is an equilibrium of the full energy to the same test as the
-// other minimisers. Each outer iteration costs one gradient, one forward and one backward substitution;
+// tangent (a Cholesky failure is a true negative eigenvalue). The DOFs outside R then follow by one
+// backward substitution: s = A^-1 (-r + U_R lambda) with lambda = S (d + (A^-1 r)_R), so that s_R = d.
+// This outer step is exact where Pi_X is quadratic; the small nonlinearity outside R (exact rotations)
+// is corrected by repeating it from the exact residual, so the converged state is an equilibrium of the
+// full energy to the same test as the other minimisers. Each outer iteration costs one gradient, one
+// forward and one backward substitution;
 // the inner iterations cost O(|R|^3) dense work and no full-size operation.
 //
 // R must hold every element that leaves its linear behaviour. After each solve the elements outside R
 // are checked (Problem::element_softening); any that soften are reported (outside_softening()) and the
 // solve counts as not converged: the caller grows R around them and around the elements closest to
 // failure (grow()) and solves again. R starts empty: while everything is elastic no region is needed.
+// The reference is refactorised (with R last, where W is L_tt^-1 on R's rows alone) only for new fixed
+// DOFs or when W would be too large (CondensedOptions::max_columns).
 //
 // Problem: that of core/minimize.hpp plus dofs_per_particle, elements (element_size, num_elements, element_dofs,
 // element_gradient(k, x, g), element_hessian(k, x, h)), initial_hessian_values(K), initial_element_hessian(k, h),
@@ -52,6 +57,7 @@ struct CondensedOptions {
   int max_outer = 40;
   int max_inner = 500;
   std::size_t max_region = 9000;     ///< largest |R| (DOFs): the dense work grows as its cube
+  double max_columns = 3e7;          ///< largest |R| x (factor rows R reaches) before R is refactorised last
 };
 
 class CondensedRegion {
@@ -120,13 +126,20 @@ class CondensedRegion {
     return set_region(P, fx, region, st);
   }
 
-  /// Sets R to the given free DOFs and factorises the reference with them last.
+  /// Sets R to the given free DOFs. The reference is factorised (with R last) only when it has not been
+  /// for these fixed DOFs, or when R reaches too much of the factor; otherwise the condensed stiffness on
+  /// R comes from the factor at hand: S = ((A^-1)_RR)^-1 = (W^T W)^-1 with W = L^-1 P U_R, whose columns
+  /// are sparse (BlockCholesky::forward_columns).
   template <class Problem>
-  bool set_region(const Problem& P, const FixedDofs& fx, const std::vector<int>& region, MinimizeStats& st) {
+  bool set_region(const Problem& P, const FixedDofs& fx, const std::vector<int>& region_in, MinimizeStats& st) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::size_t n = P.size();
+    const bool debug = std::getenv("TOUGHNESS_DEBUG_CONDENSED") != nullptr;
+    std::vector<int> region = region_in;
+    std::sort(region.begin(), region.end());
     // the reference does not depend on the state: assembled once per set of fixed DOFs, with the fixed
     // rows and columns of the identity
+    bool refactor = !factorised_;
     if (ws_.K.rows() != static_cast<Eigen::Index>(n) || ws_.fixed != fx.fixed) {
       prepare(ws_, P, fx, std::vector<double>(n, 0.0));
       P.initial_hessian_values(ws_.K);
@@ -136,19 +149,29 @@ class CondensedRegion {
         return fx.fixed[static_cast<std::size_t>(c)] && !fx.fixed[static_cast<std::size_t>(r)];
       });
       constrain(ws_, fx);
+      refactor = true;
     }
-    ++factorizations_;
-    ++st.factorizations;
-    const auto tf = std::chrono::steady_clock::now();
-    const bool factorised = chol_.factorize(ws_.K, region, Problem::dofs_per_particle);
-    if (std::getenv("TOUGHNESS_DEBUG_CONDENSED"))
-      std::fprintf(stderr, "condensed region: %zu DOFs, factorisation %.2f s (%.3g nonzeros, %s)\n", region.size(),
-                   detail::seconds_since(tf), chol_.factor_nonzeros(), chol_.name().c_str());
-    if (!factorised) {
-      ready_ = false;
-      return false;
+    // the columns of W cost |R| x (rows they reach) in memory and about twice that times the reached
+    // supernodes' widths in work: past o_.max_columns entries a factorisation with R last (where W is
+    // L_tt^-1 on R's rows alone) is the cheaper way
+    if (!refactor && static_cast<double>(chol_.reach(region)) * static_cast<double>(region.size()) > o_.max_columns)
+      refactor = true;
+    if (refactor) {
+      ++factorizations_;
+      ++st.factorizations;
+      factorised_ = false;
+      const auto tf = std::chrono::steady_clock::now();
+      const bool ok = chol_.factorize(ws_.K, region, Problem::dofs_per_particle);
+      if (debug)
+        std::fprintf(stderr, "condensed region: %zu DOFs, factorisation %.2f s (%.3g nonzeros, %s)\n", region.size(),
+                     detail::seconds_since(tf), chol_.factor_nonzeros(), chol_.name().c_str());
+      if (!ok) {
+        ready_ = false;
+        return false;
+      }
+      factorised_ = true;
     }
-    dofs_ = chol_.trailing();
+    dofs_ = region;
     pos_.assign(n, -1);
     for (std::size_t j = 0; j < dofs_.size(); ++j) pos_[static_cast<std::size_t>(dofs_[j])] = static_cast<int>(j);
     // R's elements: every DOF in R or fixed, at least one in R
@@ -168,15 +191,27 @@ class CondensedRegion {
       if (all) in_region_elem_[e] = 1;
       if (all && any) elems_.push_back(static_cast<int>(e));
     }
-    // M0 = S - A_R
+    // S, then M0 = S - A_R
     const auto m = static_cast<Eigen::Index>(dofs_.size());
-    const Eigen::MatrixXd& Ltt = chol_.trailing_factor();
-    M0_.resize(m, m);
+    const auto tw = std::chrono::steady_clock::now();
+    W_ = chol_.forward_columns(dofs_);
+    S_.resize(m, m);
     if (m > 0) {
-      M0_.setZero();
-      M0_.selfadjointView<Eigen::Lower>().rankUpdate(Ltt);  // Ltt Ltt^T (lower half)
-      M0_ = M0_.selfadjointView<Eigen::Lower>();
+      Eigen::MatrixXd G(m, m);
+      G.setZero();
+      G.selfadjointView<Eigen::Lower>().rankUpdate(W_.values.transpose());  // W^T W (lower half)
+      Eigen::LLT<Eigen::MatrixXd> llt(G);
+      if (llt.info() != Eigen::Success) {
+        ready_ = false;
+        return false;
+      }
+      S_ = llt.solve(Eigen::MatrixXd::Identity(m, m));
+      S_ = (0.5 * (S_ + S_.transpose())).eval();
     }
+    if (debug)
+      std::fprintf(stderr, "condensed region: %lld DOFs, condensed stiffness from %zu factor rows in %.2f s\n",
+                   static_cast<long long>(m), W_.rows.size(), detail::seconds_since(tw));
+    M0_ = S_;
     // less the reference blocks of R's elements, as A holds them (at rest, fresh history)
     double h[ne * ne];
     for (int e : elems_) {
@@ -269,7 +304,6 @@ class CondensedRegion {
     const bool debug = std::getenv("TOUGHNESS_DEBUG_NEWTON") != nullptr;
     std::vector<double> g(n), trial(n);
     Eigen::VectorXd r(N);
-    const Eigen::MatrixXd& Ltt = chol_.trailing_factor();
     int dofs[ne];
     double ge[ne];
     std::vector<double> gt(n);
@@ -282,6 +316,12 @@ class CondensedRegion {
       // where the force has not dropped tenfold, look, and hand back for growth at once
       if (!force_ok && outer >= 2 && rf > 0.1 * rf_prev && find_outside_softening(P, x)) break;
       rf_prev = rf;
+      // at a small enough force, only stability is left to check: R's condensed tangent (that outside R
+      // is the reference, positive definite)
+      if (force_ok && !failed_in_jump_ && region_stable(P, x)) {
+        st.converged = true;
+        break;
+      }
       if (outer >= o_.max_outer) {
         st.message = "condensed Newton reached the iteration limit";
         break;
@@ -303,11 +343,13 @@ class CondensedRegion {
       const Eigen::VectorXd y = chol_.forward(r);
       t_subst_ += detail::seconds_since(ts);
       const double scale = std::max({rc, opt.force_scale, std::numeric_limits<double>::min()});
-      Eigen::VectorXd d = Eigen::VectorXd::Zero(m);
+      Eigen::VectorXd d = Eigen::VectorXd::Zero(m), vR;
       bool stable = true;
       int inner_it = 0;
       if (m > 0) {
-        const Eigen::VectorXd ghat = Ltt.triangularView<Eigen::Lower>() * y.tail(m);
+        // (A^-1 r)_R = W^T y, and the condensed gradient g^ = S (A^-1 r)_R
+        vR = W_.values.transpose() * y(W_.rows);
+        const Eigen::VectorXd ghat = S_ * vR;
         const auto td = std::chrono::steady_clock::now();
         const bool ok = minimize_inner(P, x, ghat, 0.3 * opt.force_tolerance * scale, d, stable, inner_it);
         t_dense_ += detail::seconds_since(td);
@@ -324,8 +366,10 @@ class CondensedRegion {
       }
       ++outer_;
       ++st.iterations;
+      // the step s = A^-1 (-r + U_R lambda) with s_R = d: lambda = S (d + (A^-1 r)_R), and in factor
+      // order s = L^-T (-y + W lambda)
       Eigen::VectorXd w = -y;
-      if (m > 0) w.tail(m) = Ltt.transpose().triangularView<Eigen::Upper>() * d;
+      if (m > 0) w(W_.rows) += W_.values * (S_ * (d + vR));
       ts = std::chrono::steady_clock::now();
       const Eigen::VectorXd step = chol_.backward(w);
       t_subst_ += detail::seconds_since(ts);
@@ -394,7 +438,7 @@ class CondensedRegion {
     xw_ = x;
     xbase_ = x;
     int dofs[ne];
-    double ge[ne], he[ne * ne];
+    double ge[ne];
     // energy of R's elements at x + d (xw_ holds x + d)
     auto region_energy = [&](Eigen::VectorXd* grad) {
       double e = 0.0;
@@ -428,18 +472,7 @@ class CondensedRegion {
       // Hessian at d
       H = M0_;
       set_point(d);
-      for (int k : elems_) {
-        P.element_hessian(static_cast<std::size_t>(k), xw_.data(), he);
-        P.element_dofs(static_cast<std::size_t>(k), dofs);
-        for (int a = 0; a < ne; ++a) {
-          const int ia = pos_[static_cast<std::size_t>(dofs[a])];
-          if (ia < 0) continue;
-          for (int b = 0; b < ne; ++b) {
-            const int ib = pos_[static_cast<std::size_t>(dofs[b])];
-            if (ib >= 0) H(ia, ib) += he[ne * a + b];
-          }
-        }
-      }
+      add_region_hessian(P, xw_, H);
       Eigen::LLT<Eigen::MatrixXd> llt(H);
       stable = llt.info() == Eigen::Success;
       const double gmax = grad.lpNorm<Eigen::Infinity>();
@@ -536,6 +569,35 @@ class CondensedRegion {
     }
   }
 
+  /// H += the exact Hessians of R's elements at xw (on R's DOFs).
+  template <class Problem>
+  void add_region_hessian(const Problem& P, const std::vector<double>& xw, Eigen::MatrixXd& H) const {
+    constexpr int ne = Problem::element_size;
+    int dofs[ne];
+    double he[ne * ne];
+    for (int k : elems_) {
+      P.element_hessian(static_cast<std::size_t>(k), xw.data(), he);
+      P.element_dofs(static_cast<std::size_t>(k), dofs);
+      for (int a = 0; a < ne; ++a) {
+        const int ia = pos_[static_cast<std::size_t>(dofs[a])];
+        if (ia < 0) continue;
+        for (int b = 0; b < ne; ++b) {
+          const int ib = pos_[static_cast<std::size_t>(dofs[b])];
+          if (ib >= 0) H(ia, ib) += he[ne * a + b];
+        }
+      }
+    }
+  }
+
+  /// True when the condensed tangent S - A_R + K_R(x) is positive definite.
+  template <class Problem>
+  bool region_stable(const Problem& P, const std::vector<double>& x) {
+    if (dofs_.empty()) return true;
+    Eigen::MatrixXd H = M0_;
+    add_region_hessian(P, x, H);
+    return Eigen::LLT<Eigen::MatrixXd>(H).info() == Eigen::Success;
+  }
+
   /// Fills outside_ with the elements outside R that soften at x; true when there are any.
   template <class Problem>
   bool find_outside_softening(const Problem& P, const std::vector<double>& x) {
@@ -605,13 +667,15 @@ class CondensedRegion {
 
   CondensedOptions o_;
   BlockCholesky chol_;
-  bool ready_ = false;
+  bool ready_ = false, factorised_ = false;
   NewtonWorkspace ws_;         ///< ws_.K: the reference, fixed rows and columns of the identity
   Eigen::SparseMatrix<double> coupling_;  ///< the reference's entries A_fc (free rows, fixed columns)
-  std::vector<int> dofs_;            ///< R in the trailing factor's order
+  std::vector<int> dofs_;            ///< R, ascending
   std::vector<int> pos_;             ///< DOF -> position in R (-1 outside)
   std::vector<int> elems_;           ///< R's elements
   std::vector<std::uint8_t> in_region_elem_;
+  BlockCholesky::Columns W_;  ///< L^-1 P U_R on the factor rows R reaches
+  Eigen::MatrixXd S_;          ///< the reference condensed onto R, (W^T W)^-1
   Eigen::MatrixXd M0_;
   std::vector<double> xw_, xbase_, x_last_, g_last_;
   Eigen::VectorXd pending_r_;

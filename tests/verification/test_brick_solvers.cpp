@@ -256,9 +256,10 @@ TEST(Minimisers, LowRankNewtonReachesTheFullNewtonEquilibriumInTheSofteningRange
 }
 
 // The condensed-region Newton (core/condensed_region.hpp) on the same softening SENT: it starts with an
-// empty region, finds the joints that soften outside it, grows the region around them (one more
-// factorisation) and must then reach the full Newton equilibrium: same energy, same state, reported
-// stable, with every softening joint inside the region.
+// empty region, finds the joints that soften outside it, grows the region around them and must then reach
+// the full Newton equilibrium: same energy, same state, reported stable, with every softening joint
+// inside the region. The grown region's condensed stiffness comes from the first factorisation (sparse
+// columns of L^-1); with max_columns = 0 it comes from a refactorisation with the region last instead.
 TEST(Minimisers, CondensedNewtonReachesTheFullNewtonEquilibriumInTheSofteningRange) {
   SofteningSent t;
   ASSERT_TRUE(t.started);
@@ -266,31 +267,36 @@ TEST(Minimisers, CondensedNewtonReachesTheFullNewtonEquilibriumInTheSofteningRan
   ASSERT_GT(t.sys.max_failure_progress(t.qf.data()), 0.0) << "the joints ahead of the tip must soften for this test";
   const auto& sys = t.sys;
   const auto& fx = t.fx;
-  core::CondensedRegion cr;
-  core::MinimizeStats st;
-  std::vector<double> qc;
-  ASSERT_TRUE(cr.predict(sys, fx, std::vector<double>(t.n, 0.0), t.dc, qc, st));  // linear elastic predictor
-  EXPECT_EQ(cr.region_size(), 0u);
-  auto sc = cr.solve(sys, fx, qc, t.tight);
-  ASSERT_FALSE(cr.outside_softening().empty()) << "an empty region cannot hold the softening joints";
-  EXPECT_FALSE(sc.converged);
-  ASSERT_TRUE(cr.grow(sys, fx, cr.outside_softening(), st, qc.data()));
-  ASSERT_GT(cr.region_size(), 0u);
-  sc = cr.solve(sys, fx, qc, t.tight);
-  ASSERT_TRUE(sc.converged) << sc.message;
-  EXPECT_TRUE(cr.outside_softening().empty());
-  std::printf("full Newton %d it, %d factorisations; condensed %d it, region %zu DOFs, %lld factorisations\n",
-              t.sf.iterations, t.sf.factorizations, sc.iterations, cr.region_size(), cr.factorizations());
-  EXPECT_NEAR(sc.energy / t.sf.energy, 1.0, 1e-10);
-  EXPECT_LT(t.mismatch(qc), 1e-6);
-  EXPECT_EQ(cr.factorizations(), 2);
-  // the condensed tangent's inertia is the full tangent's: both positive definite here
-  core::NewtonWorkspace ws;
-  core::prepare(ws, sys, fx, qc);
-  sys.hessian_values(qc.data(), ws.K);
-  core::constrain(ws, fx);
-  core::SparseCholesky chol;
-  EXPECT_TRUE(chol.factorize(ws.K));
+  for (const bool refactor : {false, true}) {
+    SCOPED_TRACE(refactor ? "region refactorised last" : "region from the first factor");
+    core::CondensedOptions o;
+    if (refactor) o.max_columns = 0.0;
+    core::CondensedRegion cr(core::CholeskyBackend::automatic, o);
+    core::MinimizeStats st;
+    std::vector<double> qc;
+    ASSERT_TRUE(cr.predict(sys, fx, std::vector<double>(t.n, 0.0), t.dc, qc, st));  // linear elastic predictor
+    EXPECT_EQ(cr.region_size(), 0u);
+    auto sc = cr.solve(sys, fx, qc, t.tight);
+    ASSERT_FALSE(cr.outside_softening().empty()) << "an empty region cannot hold the softening joints";
+    EXPECT_FALSE(sc.converged);
+    ASSERT_TRUE(cr.grow(sys, fx, cr.outside_softening(), st, qc.data()));
+    ASSERT_GT(cr.region_size(), 0u);
+    sc = cr.solve(sys, fx, qc, t.tight);
+    ASSERT_TRUE(sc.converged) << sc.message;
+    EXPECT_TRUE(cr.outside_softening().empty());
+    std::printf("full Newton %d it, %d factorisations; condensed %d it, region %zu DOFs, %lld factorisations\n",
+                t.sf.iterations, t.sf.factorizations, sc.iterations, cr.region_size(), cr.factorizations());
+    EXPECT_NEAR(sc.energy / t.sf.energy, 1.0, 1e-10);
+    EXPECT_LT(t.mismatch(qc), 1e-6);
+    EXPECT_EQ(cr.factorizations(), refactor ? 2 : 1);
+    // the condensed tangent's inertia is the full tangent's: both positive definite here
+    core::NewtonWorkspace ws;
+    core::prepare(ws, sys, fx, qc);
+    sys.hessian_values(qc.data(), ws.K);
+    core::constrain(ws, fx);
+    core::SparseCholesky chol;
+    EXPECT_TRUE(chol.factorize(ws.K));
+  }
 }
 
 // With a linear mortar the only nonlinearity is the exact rotation (geometric, of the order of the

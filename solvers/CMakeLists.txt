@@ -2,7 +2,7 @@ add_library(toughness_core STATIC core/exec.cpp core/sparse_cholesky.cpp core/bl
 add_library(toughness::core ALIAS toughness_core)
 target_include_directories(toughness_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(toughness_core PUBLIC cxx_std_20)
-target_link_libraries(toughness_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen)
+target_link_libraries(toughness_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen ${CMAKE_DL_LIBS})
 # CHOLMOD (SuiteSparse) for the supernodal sparse Cholesky; optional, Eigen's simplicial one is the fallback.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
 find_library(CHOLMOD_LIBRARY cholmod)

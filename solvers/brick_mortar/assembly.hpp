@@ -106,6 +106,8 @@ class BrickSystem {
   double element_gradient(std::size_t k, const double* q, double* g) const;
   /// Tangent Hessian of element k at q (36 values, row-major) into h.
   void element_hessian(std::size_t k, const double* q, double* h) const;
+  /// The pattern of hessian() (zero values).
+  const Eigen::SparseMatrix<double>& hessian_pattern() const { return pattern_; }
   /// The stiffness of the undamaged structure at rest (q = 0, every Gauss point with a fresh history):
   /// a reference that stays positive definite whatever has failed since. K must come from hessian().
   void initial_hessian_values(Eigen::SparseMatrix<double>& K) const;

@@ -46,6 +46,7 @@ BlockCholesky::BlockCholesky(CholeskyBackend backend) : impl_(std::make_unique<I
   if (backend == CholeskyBackend::cholmod && !cholmod_available())
     throw std::invalid_argument("this build has no CHOLMOD (install libsuitesparse-dev and reconfigure)");
   impl_->use_cholmod = backend != CholeskyBackend::eigen && cholmod_available();
+  single_threaded_blas();
 }
 BlockCholesky::~BlockCholesky() = default;
 BlockCholesky::BlockCholesky(BlockCholesky&&) noexcept = default;
@@ -129,30 +130,46 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
     // The fill-reducing order of the whole matrix (nested dissection by METIS, computed once per
     // pattern), with the trailing unknowns moved to the end: T is small, so it acts as one more top
     // separator, and a new T costs no new ordering.
+    const auto to = std::chrono::steady_clock::now();
     if (m.base_n != n || m.base_nnz != K.nonZeros()) {
       m.base_perm.assign(static_cast<std::size_t>(n), 0);
       const int b = block > 1 && n % block == 0 ? block : 1;
       // order the graph of the nodes (blocks of b unknowns coupled alike): b^2 fewer edges for METIS
       const Eigen::Index nb = n / b;
-      std::vector<Eigen::Triplet<double>> t;
-      t.reserve(static_cast<std::size_t>(K.nonZeros() / (b * b) + nb));
-      for (Eigen::Index j = 0; j < n; j += b)
-        for (int jj = 0; jj < b; ++jj)
-          for (Eigen::SparseMatrix<double>::InnerIterator it(K, j + jj); it; ++it)
-            if (it.row() / b >= j / b) t.emplace_back(static_cast<int>(it.row() / b), static_cast<int>(j / b), 1.0);
+      // (lower triangle, CSC, from the first column of each block: its rows are sorted, so one block
+      // row's entries are adjacent)
       Eigen::SparseMatrix<double> C(nb, nb);
-      C.setFromTriplets(t.begin(), t.end());
+      {
+        std::vector<int> outer(static_cast<std::size_t>(nb) + 1, 0), inner;
+        inner.reserve(static_cast<std::size_t>(K.nonZeros() / (b * b) + nb));
+        for (Eigen::Index jb = 0; jb < nb; ++jb) {
+          int last_row = -1;
+          for (Eigen::SparseMatrix<double>::InnerIterator it(K, jb * b); it; ++it) {
+            const auto rb = static_cast<int>(it.row() / b);
+            if (rb >= jb && rb != last_row) inner.push_back(rb);
+            last_row = rb;
+          }
+          outer[static_cast<std::size_t>(jb) + 1] = static_cast<int>(inner.size());
+        }
+        C = Eigen::Map<const Eigen::SparseMatrix<double>>(nb, nb, static_cast<Eigen::Index>(inner.size()), outer.data(), inner.data(),
+                                                         std::vector<double>(inner.size(), 1.0).data());
+      }
+      const double t_graph = std::chrono::duration<double>(std::chrono::steady_clock::now() - to).count();
       cholmod_sparse Cs = lower_view(C);
       std::vector<int> node_perm(static_cast<std::size_t>(nb));
       if (!cholmod_metis(&Cs, nullptr, 0, 1, node_perm.data(), &m.c) &&
           !cholmod_amd(&Cs, nullptr, 0, node_perm.data(), &m.c))
         throw std::runtime_error("BlockCholesky: no fill-reducing ordering (METIS and AMD failed)");
+      if (std::getenv("TOUGHNESS_DEBUG_CHOLMOD"))
+        std::fprintf(stderr, "BlockCholesky: node graph %ld nodes %.2f s, METIS %.2f s\n", static_cast<long>(nb), t_graph,
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - to).count() - t_graph);
       for (Eigen::Index k = 0; k < nb; ++k)
         for (int jj = 0; jj < b; ++jj)
           m.base_perm[static_cast<std::size_t>(k * b + jj)] = node_perm[static_cast<std::size_t>(k)] * b + jj;
       m.base_n = n;
       m.base_nnz = K.nonZeros();
     }
+    const double t_order = std::chrono::duration<double>(std::chrono::steady_clock::now() - to).count();
     {
       std::size_t k = 0;
       for (int i : m.base_perm)
@@ -177,8 +194,8 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
     const auto tn = std::chrono::steady_clock::now();
     cholmod_factorize(&A, m.L, &m.c);
     if (std::getenv("TOUGHNESS_DEBUG_CHOLMOD"))
-      std::fprintf(stderr, "BlockCholesky: n %ld, flops %.3g, lnz %.3g, nsuper %zu, analysis %.2f s, numeric %.2f s\n",
-                   static_cast<long>(n), m.c.fl, m.c.lnz, m.L->nsuper, t_analyse,
+      std::fprintf(stderr, "BlockCholesky: n %ld, flops %.3g, lnz %.3g, nsuper %zu, ordering %.2f s, analysis %.2f s, numeric %.2f s\n",
+                   static_cast<long>(n), m.c.fl, m.c.lnz, m.L->nsuper, t_order, t_analyse,
                    std::chrono::duration<double>(std::chrono::steady_clock::now() - tn).count());
     if (m.c.status == CHOLMOD_NOT_POSDEF || m.L->minor < static_cast<std::size_t>(n)) return false;
     if (!m.L->is_super) throw std::logic_error("BlockCholesky: expected a supernodal factor");

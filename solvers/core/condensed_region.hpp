@@ -29,7 +29,7 @@
 // The reference is refactorised (with R last, where W is L_tt^-1 on R's rows alone) only for new fixed
 // DOFs or when W would be too large (CondensedOptions::max_columns).
 //
-// Problem: that of core/minimize.hpp plus dofs_per_particle, elements (element_size, num_elements, element_dofs,
+// Problem: that of core/minimize.hpp plus hessian_pattern(), dofs_per_particle, elements (element_size, num_elements, element_dofs,
 // element_gradient(k, x, g), element_hessian(k, x, h)), initial_hessian_values(K), initial_element_hessian(k, h),
 // element_softening(x), element_failure_progress(x) and element_progress(k, x) (brick_mortar::BrickSystem).
 #include <Eigen/Cholesky>
@@ -141,14 +141,20 @@ class CondensedRegion {
     // rows and columns of the identity
     bool refactor = !factorised_;
     if (ws_.K.rows() != static_cast<Eigen::Index>(n) || ws_.fixed != fx.fixed) {
-      prepare(ws_, P, fx, std::vector<double>(n, 0.0));
+      auto ta = std::chrono::steady_clock::now();
+      prepare_pattern(ws_, P.hessian_pattern(), fx);
       P.initial_hessian_values(ws_.K);
-      // its coupling of free to fixed DOFs, the part constrain() removes and the predictor needs
-      coupling_ = ws_.K;
-      coupling_.prune([&](Eigen::Index r, Eigen::Index c, double) {
-        return fx.fixed[static_cast<std::size_t>(c)] && !fx.fixed[static_cast<std::size_t>(r)];
-      });
+      // its coupling of free to fixed DOFs, the part constrain() removes and the predictor needs: the
+      // fixed columns' free rows
+      std::vector<Eigen::Triplet<double>> t;
+      for (std::size_t c = 0; c < n; ++c)
+        if (fx.fixed[c])
+          for (Eigen::SparseMatrix<double>::InnerIterator it(ws_.K, static_cast<Eigen::Index>(c)); it; ++it)
+            if (!fx.fixed[static_cast<std::size_t>(it.row())]) t.emplace_back(static_cast<int>(it.row()), static_cast<int>(c), it.value());
+      coupling_.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+      coupling_.setFromTriplets(t.begin(), t.end());
       constrain(ws_, fx);
+      if (debug) std::fprintf(stderr, "condensed region: reference assembled in %.2f s\n", detail::seconds_since(ta));
       refactor = true;
     }
     // the columns of W cost |R| x (rows they reach) in memory and about twice that times the reached

@@ -137,12 +137,10 @@ struct NewtonWorkspace {
   explicit NewtonWorkspace(CholeskyBackend b = CholeskyBackend::automatic) : chol(b), backend(b) {}
 };
 
-/// Sets up ws for P with the fixed DOFs fx (pattern, fixed and diagonal slots); a no-op when it already is.
-template <class Problem>
-void prepare(NewtonWorkspace& ws, const Problem& P, const FixedDofs& fx, const std::vector<double>& x) {
-  const std::size_t n = P.size();
-  if (ws.K.rows() == static_cast<Eigen::Index>(n) && ws.fixed == fx.fixed) return;
-  ws.K = P.hessian(x.data());
+/// prepare() from the Hessian's pattern K (values left to the caller).
+inline void prepare_pattern(NewtonWorkspace& ws, Eigen::SparseMatrix<double> K, const FixedDofs& fx) {
+  const std::size_t n = fx.fixed.size();
+  ws.K = std::move(K);
   ws.fixed = fx.fixed;
   ws.fixed_slots.clear();
   ws.diag_slots.assign(n, -1);
@@ -152,6 +150,14 @@ void prepare(NewtonWorkspace& ws, const Problem& P, const FixedDofs& fx, const s
       if (fx.fixed[static_cast<std::size_t>(r)] || fx.fixed[static_cast<std::size_t>(c)]) ws.fixed_slots.push_back(p);
       if (r == c) ws.diag_slots[static_cast<std::size_t>(c)] = p;
     }
+}
+
+/// Sets up ws for P with the fixed DOFs fx (pattern, fixed and diagonal slots); a no-op when it already is.
+template <class Problem>
+void prepare(NewtonWorkspace& ws, const Problem& P, const FixedDofs& fx, const std::vector<double>& x) {
+  const std::size_t n = P.size();
+  if (ws.K.rows() == static_cast<Eigen::Index>(n) && ws.fixed == fx.fixed) return;
+  prepare_pattern(ws, P.hessian(x.data()), fx);
 }
 
 /// Replaces the fixed rows and columns of ws.K by those of the identity (the free block is untouched).

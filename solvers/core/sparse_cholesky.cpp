@@ -1,6 +1,11 @@
 #include "core/sparse_cholesky.hpp"
 
+#include <dlfcn.h>
+
 #include <Eigen/SparseCholesky>
+#include <cstdlib>
+#include <cstring>
+#include <mutex>
 #include <stdexcept>
 
 #if defined(TOUGHNESS_HAVE_CHOLMOD)
@@ -15,6 +20,18 @@ bool cholmod_available() {
 #else
   return false;
 #endif
+}
+
+void single_threaded_blas() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (std::getenv("OPENBLAS_NUM_THREADS")) return;  // the user's choice
+    void* sym = dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
+    if (!sym) return;  // not OpenBLAS
+    void (*set)(int) = nullptr;
+    std::memcpy(&set, &sym, sizeof set);
+    set(1);
+  });
 }
 
 constexpr Eigen::Index kCholmodFromSize = 30000;
@@ -35,6 +52,7 @@ SparseCholesky::SparseCholesky(CholeskyBackend backend) : impl_(std::make_unique
     throw std::invalid_argument("this build has no CHOLMOD (install libsuitesparse-dev and reconfigure)");
   impl_->use_cholmod = backend == CholeskyBackend::cholmod;
   impl_->automatic = backend == CholeskyBackend::automatic && cholmod_available();
+  single_threaded_blas();
 #if defined(TOUGHNESS_HAVE_CHOLMOD)
   impl_->cholmod.cholmod().print = 0;  // an indefinite tangent is an expected outcome, reported by info()
 #endif

@@ -16,6 +16,14 @@ enum class CholeskyBackend { automatic, eigen, cholmod };
 /// True when this build links CHOLMOD.
 bool cholmod_available();
 
+/// Runs a multithreaded OpenBLAS (the BLAS under CHOLMOD) on one thread, once per process, unless
+/// OPENBLAS_NUM_THREADS is set; any other BLAS is left alone. Measured on the two-core machine
+/// (BENCHMARKS.md): the supernodes of these 2D lattices are too small for BLAS threads to pay, and
+/// OpenBLAS's idle threads spin, taking the core the OpenMP kernels need (a 300k-brick ramp: 10.5 s
+/// numeric factorisation either way, 13.2 s instead of 16.8 s of substitutions). It also keeps the
+/// study driver's concurrent cases from sharing one BLAS thread pool. Called by the Cholesky classes.
+void single_threaded_blas();
+
 class SparseCholesky {
  public:
   explicit SparseCholesky(CholeskyBackend backend = CholeskyBackend::automatic);

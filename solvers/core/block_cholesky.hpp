@@ -6,9 +6,11 @@
 //         [ L_te  L_tt ]
 // so the trailing block of the factor is the Cholesky factor of the Schur complement of E onto T: the
 // stiffness of the whole structure condensed onto T, computed inside one factorisation instead of one
-// solve per unknown of T. A solver that changes the matrix only on T x T (a softening region) can then
-// work on the dense |T| x |T| system S + dK and reach the rest through one forward and one backward
-// substitution (core/condensed_region.hpp).
+// solve per unknown of T. For a set U that was not ordered last, forward_columns() gives the sparse
+// columns L^-1 P e_u, from which the Schur complement onto U follows without a new factorisation. A
+// solver that changes the matrix only on U x U (a softening region) can then work on the dense |U| x |U|
+// system S + dK and reach the rest through one forward and one backward substitution
+// (core/condensed_region.hpp).
 // Backends: CHOLMOD supernodal with METIS's nested-dissection order of the whole pattern (computed once
 // per pattern) with T moved to the end, or Eigen's SimplicialLLT on the matrix permuted by AMD of K_ee
 // followed by AMD of K_tt (without CHOLMOD).

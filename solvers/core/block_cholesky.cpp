@@ -20,8 +20,9 @@ struct BlockCholesky::Impl {
   Eigen::Index n = 0, n_first = 0;
   std::vector<int> perm;  ///< perm[k]: the unknown at factor position k
   std::vector<int> iperm;  ///< iperm[u]: the factor position of unknown u
-  /// elimination tree: CHOLMOD, of the supernodes (col_node: a column's supernode); Eigen, of the columns
-  std::vector<int> col_node, parent;
+  /// elimination tree: CHOLMOD, of the supernodes; Eigen, of the columns. col_node: a column's node;
+  /// node_start: the first column of each node (and n at the end)
+  std::vector<int> col_node, parent, node_start;
   std::vector<int> trailing;
   Eigen::MatrixXd Ltt;
   double nnz = 0.0;
@@ -221,6 +222,7 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
     // the supernodal elimination tree: a supernode's parent holds its first row below the diagonal block
     m.col_node.assign(static_cast<std::size_t>(n), 0);
     m.parent.assign(m.L->nsuper, -1);
+    m.node_start.assign(super, super + m.L->nsuper + 1);
     for (std::size_t s = 0; s < m.L->nsuper; ++s) {
       for (int k = super[s]; k < super[s + 1]; ++k) m.col_node[static_cast<std::size_t>(k)] = static_cast<int>(s);
     }
@@ -253,6 +255,8 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
   // the elimination tree of the columns: a column's parent is its smallest row below the diagonal
   m.col_node.resize(static_cast<std::size_t>(n));
   m.parent.assign(static_cast<std::size_t>(n), -1);
+  m.node_start.resize(static_cast<std::size_t>(n) + 1);
+  for (Eigen::Index j = 0; j <= n; ++j) m.node_start[static_cast<std::size_t>(j)] = static_cast<int>(j);
   for (Eigen::Index j = 0; j < n; ++j) {
     m.col_node[static_cast<std::size_t>(j)] = static_cast<int>(j);
     int& p = m.parent[static_cast<std::size_t>(j)];
@@ -334,16 +338,11 @@ std::vector<int> reach_nodes(const std::vector<int>& iperm, const std::vector<in
 
 std::size_t BlockCholesky::reach(const std::vector<int>& unknowns) const {
   const Impl& m = *impl_;
-  const std::vector<int> nodes = reach_nodes(m.iperm, m.col_node, m.parent, unknowns);
-#if defined(TOUGHNESS_HAVE_CHOLMOD)
-  if (m.use_cholmod) {
-    const int* super = static_cast<const int*>(m.L->super);
-    std::size_t rows = 0;
-    for (int s : nodes) rows += static_cast<std::size_t>(super[s + 1] - super[s]);
-    return rows;
+  std::size_t rows = 0;
+  for (int s : reach_nodes(m.iperm, m.col_node, m.parent, unknowns)) {
+    rows += static_cast<std::size_t>(m.node_start[static_cast<std::size_t>(s) + 1] - m.node_start[static_cast<std::size_t>(s)]);
   }
-#endif
-  return nodes.size();
+  return rows;
 }
 
 BlockCholesky::Columns BlockCholesky::forward_columns(const std::vector<int>& unknowns) const {
@@ -351,23 +350,26 @@ BlockCholesky::Columns BlockCholesky::forward_columns(const std::vector<int>& un
   const std::vector<int> nodes = reach_nodes(m.iperm, m.col_node, m.parent, unknowns);
   Columns out;
   const auto r = static_cast<Eigen::Index>(unknowns.size());
+  // the rows: the columns of the reached nodes, ascending; X starts as the unit columns
   std::vector<int> local(static_cast<std::size_t>(m.n), -1);
+  for (int s : nodes) {
+    for (int k = m.node_start[static_cast<std::size_t>(s)]; k < m.node_start[static_cast<std::size_t>(s) + 1]; ++k) {
+      local[static_cast<std::size_t>(k)] = static_cast<int>(out.rows.size());
+      out.rows.push_back(k);
+    }
+  }
+  Eigen::MatrixXd& X = out.values;
+  X = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(out.rows.size()), r);
+  for (Eigen::Index j = 0; j < r; ++j)
+    X(local[static_cast<std::size_t>(m.iperm[static_cast<std::size_t>(unknowns[static_cast<std::size_t>(j)])])], j) = 1.0;
 #if defined(TOUGHNESS_HAVE_CHOLMOD)
   if (m.use_cholmod) {
+    // per supernode: its diagonal block solved in place, its rows below updated (dense, all columns)
     const int* super = static_cast<const int*>(m.L->super);
     const int* pi = static_cast<const int*>(m.L->pi);
     const int* px = static_cast<const int*>(m.L->px);
     const int* Ls = static_cast<const int*>(m.L->s);
     const double* Lx = static_cast<const double*>(m.L->x);
-    for (int s : nodes)
-      for (int k = super[s]; k < super[s + 1]; ++k) {
-        local[static_cast<std::size_t>(k)] = static_cast<int>(out.rows.size());
-        out.rows.push_back(k);
-      }
-    Eigen::MatrixXd& X = out.values;
-    X = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(out.rows.size()), r);
-    for (Eigen::Index j = 0; j < r; ++j)
-      X(local[static_cast<std::size_t>(m.iperm[static_cast<std::size_t>(unknowns[static_cast<std::size_t>(j)])])], j) = 1.0;
     Eigen::MatrixXd T;
     for (int s : nodes) {
       const int nscol = super[s + 1] - super[s], nsrow = pi[s + 1] - pi[s];
@@ -381,14 +383,6 @@ BlockCholesky::Columns BlockCholesky::forward_columns(const std::vector<int>& un
     return out;
   }
 #endif
-  for (int k : nodes) {
-    local[static_cast<std::size_t>(k)] = static_cast<int>(out.rows.size());
-    out.rows.push_back(k);
-  }
-  Eigen::MatrixXd& X = out.values;
-  X = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(out.rows.size()), r);
-  for (Eigen::Index j = 0; j < r; ++j)
-    X(local[static_cast<std::size_t>(m.iperm[static_cast<std::size_t>(unknowns[static_cast<std::size_t>(j)])])], j) = 1.0;
   const Eigen::SparseMatrix<double>& L = m.eigen.matrixL().nestedExpression();
   for (int k : nodes) {
     const int lk = local[static_cast<std::size_t>(k)];

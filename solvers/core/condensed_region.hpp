@@ -222,15 +222,7 @@ class CondensedRegion {
     double h[ne * ne];
     for (int e : elems_) {
       P.initial_element_hessian(static_cast<std::size_t>(e), h);
-      P.element_dofs(static_cast<std::size_t>(e), dofs);
-      for (int a = 0; a < ne; ++a) {
-        const int ia = pos_[static_cast<std::size_t>(dofs[a])];
-        if (ia < 0) continue;
-        for (int b = 0; b < ne; ++b) {
-          const int ib = pos_[static_cast<std::size_t>(dofs[b])];
-          if (ib >= 0) M0_(ia, ib) -= h[ne * a + b];
-        }
-      }
+      scatter_to_region(P, e, h, -1.0, M0_);
     }
     ready_ = true;
     t_factor_ += detail::seconds_since(t0);
@@ -575,23 +567,29 @@ class CondensedRegion {
     }
   }
 
+  /// M += sign * the element block h (row-major) of element e, on R's DOFs.
+  template <class Problem>
+  void scatter_to_region(const Problem& P, int e, const double* h, double sign, Eigen::MatrixXd& M) const {
+    constexpr int ne = Problem::element_size;
+    int dofs[ne];
+    P.element_dofs(static_cast<std::size_t>(e), dofs);
+    for (int a = 0; a < ne; ++a) {
+      const int ia = pos_[static_cast<std::size_t>(dofs[a])];
+      if (ia < 0) continue;
+      for (int b = 0; b < ne; ++b) {
+        const int ib = pos_[static_cast<std::size_t>(dofs[b])];
+        if (ib >= 0) M(ia, ib) += sign * h[ne * a + b];
+      }
+    }
+  }
+
   /// H += the exact Hessians of R's elements at xw (on R's DOFs).
   template <class Problem>
   void add_region_hessian(const Problem& P, const std::vector<double>& xw, Eigen::MatrixXd& H) const {
-    constexpr int ne = Problem::element_size;
-    int dofs[ne];
-    double he[ne * ne];
+    double he[Problem::element_size * Problem::element_size];
     for (int k : elems_) {
       P.element_hessian(static_cast<std::size_t>(k), xw.data(), he);
-      P.element_dofs(static_cast<std::size_t>(k), dofs);
-      for (int a = 0; a < ne; ++a) {
-        const int ia = pos_[static_cast<std::size_t>(dofs[a])];
-        if (ia < 0) continue;
-        for (int b = 0; b < ne; ++b) {
-          const int ib = pos_[static_cast<std::size_t>(dofs[b])];
-          if (ib >= 0) H(ia, ib) += he[ne * a + b];
-        }
-      }
+      scatter_to_region(P, k, he, 1.0, H);
     }
   }
 

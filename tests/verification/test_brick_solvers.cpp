@@ -259,7 +259,8 @@ TEST(Minimisers, LowRankNewtonReachesTheFullNewtonEquilibriumInTheSofteningRange
 // empty region, finds the joints that soften outside it, grows the region around them and must then reach
 // the full Newton equilibrium: same energy, same state, reported stable, with every softening joint
 // inside the region. The grown region's condensed stiffness comes from the first factorisation (sparse
-// columns of L^-1); with max_columns = 0 it comes from a refactorisation with the region last instead.
+// columns of L^-1); with max_columns = 0 it comes from a refactorisation with the region last instead;
+// and the same with Eigen's simplicial factor (builds without CHOLMOD).
 TEST(Minimisers, CondensedNewtonReachesTheFullNewtonEquilibriumInTheSofteningRange) {
   SofteningSent t;
   ASSERT_TRUE(t.started);
@@ -267,11 +268,19 @@ TEST(Minimisers, CondensedNewtonReachesTheFullNewtonEquilibriumInTheSofteningRan
   ASSERT_GT(t.sys.max_failure_progress(t.qf.data()), 0.0) << "the joints ahead of the tip must soften for this test";
   const auto& sys = t.sys;
   const auto& fx = t.fx;
-  for (const bool refactor : {false, true}) {
-    SCOPED_TRACE(refactor ? "region refactorised last" : "region from the first factor");
+  struct Variant {
+    const char* name;
+    core::CholeskyBackend backend;
+    bool refactor;
+  };
+  for (const Variant v : {Variant{"region from the first factor", core::CholeskyBackend::automatic, false},
+                          Variant{"region refactorised last", core::CholeskyBackend::automatic, true},
+                          Variant{"Eigen backend, region from the first factor", core::CholeskyBackend::eigen, false}}) {
+    SCOPED_TRACE(v.name);
+    const bool refactor = v.refactor;
     core::CondensedOptions o;
     if (refactor) o.max_columns = 0.0;
-    core::CondensedRegion cr(core::CholeskyBackend::automatic, o);
+    core::CondensedRegion cr(v.backend, o);
     core::MinimizeStats st;
     std::vector<double> qc;
     ASSERT_TRUE(cr.predict(sys, fx, std::vector<double>(t.n, 0.0), t.dc, qc, st));  // linear elastic predictor

@@ -215,12 +215,12 @@ brick_mortar::LoadPattern pd_standard_load_pattern(const PdStandardSpecimen& s, 
     case StandardType::senb: {
       // v = 0 at the lower roller's point on the face, against the rigid slide along y
       const auto& lower = s.set("lower_roller");
-      int pin = lower.front();
+      int leftmost = lower.front();
       for (int i : lower)
-        if (m.x[static_cast<std::size_t>(i)] < m.x[static_cast<std::size_t>(pin)]) pin = i;
+        if (m.x[static_cast<std::size_t>(i)] < m.x[static_cast<std::size_t>(leftmost)]) leftmost = i;
       for (int i : lower) {
         prescribe(i, 0, 0.0);
-        if (i == pin) prescribe(i, 1, 0.0);
+        if (i == leftmost) prescribe(i, 1, 0.0);
       }
       for (int i : s.set("upper_roller")) prescribe(i, 0, 0.0);
       for (int i : s.set("load_point")) prescribe(i, 0, -d);

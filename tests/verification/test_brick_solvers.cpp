@@ -346,15 +346,44 @@ namespace {
 // stress concentration at the clamped corners does not compete with the crack tip.
 constexpr double kTipStrength = 100e6, kTipGamma = 0.2;  // d0 = 0.39 nm, df = 4 nm
 
-BrickSystem<BilinearCohesiveMortar> tip_system(SmallSpecimen& sp) {
+BrickSystem<BilinearCohesiveMortar> tip_system(SmallSpecimen& sp, core::Exec exec = {}) {
   const double pitch = sp.s.lattice.arch.row_pitch();
   assign_law_in_box(sp.s.lattice, -1, 0, 1, pitch, 2);
   assign_law_in_box(sp.s.lattice, -1, sp.s.lattice.height - pitch, 1, sp.s.lattice.height, 2);
   MortarLaws<BilinearCohesiveMortar> laws{make_bilinear(kBed, kTipStrength, kTipGamma), make_bilinear(kHead, kTipStrength, kTipGamma)};
   laws.set(2, make_bilinear(kBed, 10 * kTipStrength, 100 * kTipGamma));
-  return BrickSystem<BilinearCohesiveMortar>(sp.s.lattice, laws, 2, 1e-6);
+  return BrickSystem<BilinearCohesiveMortar>(sp.s.lattice, laws, 2, 1e-6, exec);
 }
 }  // namespace
+
+// The whole ramp to first failure with the condensed Newton (its sparse columns, dense region, the
+// softening checks and reductions over the interfaces) gives the same bits on one thread and on two.
+TEST(LoadRamp, CondensedRampIsIndependentOfTheThreadCount) {
+  std::vector<RampResult> runs;
+  for (int threads : {1, 2}) {
+    auto sp = small_sent(160e-6, 40e-6, 0.5, 60e-9);
+    auto sys = tip_system(sp, core::Exec{core::Backend::host, threads});
+    ASSERT_GT(sys.num_interfaces(), 2 * core::kReduceChunk) << "too small to split the reductions";
+    RampOptions o;
+    o.stop = StopAt::first_failure;
+    o.d_lambda = 0.01;
+    o.d_lambda_max = 0.02;
+    runs.push_back(run_load_ramp(sys, sp.load, o));
+    ASSERT_TRUE(runs.back().completed) << runs.back().message;
+  }
+  const auto &a = runs[0], &b = runs[1];
+  EXPECT_GT(a.steps.back().dissipated, 0.0) << "the joints must soften (a region must form)";
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (std::size_t i = 0; i < a.steps.size(); ++i) {
+    EXPECT_EQ(a.steps[i].lambda, b.steps[i].lambda) << "step " << i;
+    EXPECT_EQ(a.steps[i].reaction, b.steps[i].reaction) << "step " << i;
+    EXPECT_EQ(a.steps[i].stored, b.steps[i].stored) << "step " << i;
+    EXPECT_EQ(a.steps[i].dissipated, b.steps[i].dissipated) << "step " << i;
+  }
+  ASSERT_EQ(a.failures.size(), b.failures.size());
+  EXPECT_EQ(a.failures.front().interface, b.failures.front().interface);
+  EXPECT_EQ(a.q, b.q);
+}
 
 TEST(LoadRamp, FirstFailureIsAtTheCrackTipAndEnergyBalances) {
   auto sp = small_sent(40e-6, 10e-6, 0.5, 60e-9);

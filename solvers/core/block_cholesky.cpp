@@ -109,7 +109,7 @@ cholmod_sparse lower_view(const Eigen::SparseMatrix<double>& K) {
 
 }  // namespace
 
-bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::vector<int>& last, int block) {
+bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::vector<int>& last, [[maybe_unused]] int block) {
   Impl& m = *impl_;
   const Eigen::Index n = K.rows();
   if (K.cols() != n) throw std::invalid_argument("BlockCholesky: the matrix is not square");

@@ -20,11 +20,9 @@ struct BlockCholesky::Impl {
   Eigen::Index n = 0, n_first = 0;
   std::vector<int> perm;  ///< perm[k]: the unknown at factor position k
   std::vector<int> iperm;  ///< iperm[u]: the factor position of unknown u
-  /// elimination tree: CHOLMOD, of the supernodes; Eigen, of the columns. col_node: a column's node;
-  /// node_start: the first column of each node (and n at the end)
-  std::vector<int> col_node, parent, node_start;
-  std::vector<int> trailing;
-  Eigen::MatrixXd Ltt;
+  /// elimination tree: CHOLMOD, of the supernodes; Eigen, of the columns. node_start: the first column
+  /// of each node (and n at the end); a column's node is found in it by bisection
+  std::vector<int> parent, node_start;
   double nnz = 0.0;
   std::vector<int> base_perm;  ///< fill-reducing order of the whole pattern (CHOLMOD backend)
   Eigen::Index base_n = -1, base_nnz = -1;
@@ -54,12 +52,18 @@ BlockCholesky::BlockCholesky(BlockCholesky&&) noexcept = default;
 BlockCholesky& BlockCholesky::operator=(BlockCholesky&&) noexcept = default;
 
 Eigen::Index BlockCholesky::size() const { return impl_->n; }
-const std::vector<int>& BlockCholesky::trailing() const { return impl_->trailing; }
-const Eigen::MatrixXd& BlockCholesky::trailing_factor() const { return impl_->Ltt; }
+std::vector<int> BlockCholesky::trailing() const {
+  return {impl_->perm.begin() + impl_->n_first, impl_->perm.end()};
+}
 double BlockCholesky::factor_nonzeros() const { return impl_->nnz; }
 std::string BlockCholesky::name() const { return impl_->use_cholmod ? "cholmod-supernodal-metis" : "eigen-simplicial-block"; }
 
 namespace {
+
+/// The elimination-tree node holding factor column k (node_start: each node's first column, then n).
+int node_of(const std::vector<int>& node_start, int k) {
+  return static_cast<int>(std::upper_bound(node_start.begin(), node_start.end(), k) - node_start.begin()) - 1;
+}
 
 /// AMD order of K restricted to `idx` (a list of unknowns), as positions into idx.
 std::vector<int> amd_of_subset(const Eigen::SparseMatrix<double>& K, const std::vector<int>& idx) {
@@ -122,8 +126,6 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
   const auto nt = static_cast<Eigen::Index>(std::count(is_last.begin(), is_last.end(), 1));
   m.n_first = n - nt;
   m.perm.assign(static_cast<std::size_t>(n), 0);
-  m.trailing.assign(static_cast<std::size_t>(nt), 0);
-  m.Ltt = Eigen::MatrixXd::Zero(nt, nt);
 #if defined(TOUGHNESS_HAVE_CHOLMOD)
   if (m.use_cholmod) {
     if (m.L) cholmod_free_factor(&m.L, &m.c);
@@ -200,35 +202,20 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
                    std::chrono::duration<double>(std::chrono::steady_clock::now() - tn).count());
     if (m.c.status == CHOLMOD_NOT_POSDEF || m.L->minor < static_cast<std::size_t>(n)) return false;
     if (!m.L->is_super) throw std::logic_error("BlockCholesky: expected a supernodal factor");
-    // the trailing block from the supernodes that hold its columns
     const int* super = static_cast<const int*>(m.L->super);
     const int* pi = static_cast<const int*>(m.L->pi);
-    const int* px = static_cast<const int*>(m.L->px);
     const int* Ls = static_cast<const int*>(m.L->s);
-    const double* Lx = static_cast<const double*>(m.L->x);
     m.nnz = 0.0;
     for (std::size_t s = 0; s < m.L->nsuper; ++s) {
-      const int k1 = super[s], k2 = super[s + 1];
-      const int nsrow = pi[s + 1] - pi[s];
-      m.nnz += static_cast<double>(k2 - k1) * (nsrow - 0.5 * (k2 - k1 - 1));
-      if (k2 <= m.n_first) continue;
-      for (int j = std::max<int>(k1, static_cast<int>(m.n_first)); j < k2; ++j)
-        for (int ii = j - k1; ii < nsrow; ++ii) {
-          const int row = Ls[pi[s] + ii];
-          m.Ltt(row - m.n_first, j - m.n_first) = Lx[px[s] + ii + (j - k1) * nsrow];
-        }
+      const int nscol = super[s + 1] - super[s], nsrow = pi[s + 1] - pi[s];
+      m.nnz += static_cast<double>(nscol) * (nsrow - 0.5 * (nscol - 1));
     }
-    for (Eigen::Index j = 0; j < nt; ++j) m.trailing[static_cast<std::size_t>(j)] = m.perm[static_cast<std::size_t>(m.n_first + j)];
     // the supernodal elimination tree: a supernode's parent holds its first row below the diagonal block
-    m.col_node.assign(static_cast<std::size_t>(n), 0);
-    m.parent.assign(m.L->nsuper, -1);
     m.node_start.assign(super, super + m.L->nsuper + 1);
-    for (std::size_t s = 0; s < m.L->nsuper; ++s) {
-      for (int k = super[s]; k < super[s + 1]; ++k) m.col_node[static_cast<std::size_t>(k)] = static_cast<int>(s);
-    }
+    m.parent.assign(m.L->nsuper, -1);
     for (std::size_t s = 0; s < m.L->nsuper; ++s) {
       const int nscol = super[s + 1] - super[s];
-      if (pi[s + 1] - pi[s] > nscol) m.parent[s] = m.col_node[static_cast<std::size_t>(Ls[pi[s] + nscol])];
+      if (pi[s + 1] - pi[s] > nscol) m.parent[s] = node_of(m.node_start, Ls[pi[s] + nscol]);
     }
     m.iperm.assign(static_cast<std::size_t>(n), 0);
     for (Eigen::Index k = 0; k < n; ++k) m.iperm[static_cast<std::size_t>(m.perm[static_cast<std::size_t>(k)])] = static_cast<int>(k);
@@ -248,17 +235,11 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
   if (m.eigen.info() != Eigen::Success) return false;
   const Eigen::SparseMatrix<double>& L = m.eigen.matrixL().nestedExpression();
   m.nnz = static_cast<double>(L.nonZeros());
-  for (Eigen::Index j = m.n_first; j < n; ++j)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(L, j); it; ++it)
-      if (it.row() >= j) m.Ltt(it.row() - m.n_first, j - m.n_first) = it.value();
-  for (Eigen::Index j = 0; j < nt; ++j) m.trailing[static_cast<std::size_t>(j)] = m.perm[static_cast<std::size_t>(m.n_first + j)];
   // the elimination tree of the columns: a column's parent is its smallest row below the diagonal
-  m.col_node.resize(static_cast<std::size_t>(n));
   m.parent.assign(static_cast<std::size_t>(n), -1);
   m.node_start.resize(static_cast<std::size_t>(n) + 1);
   for (Eigen::Index j = 0; j <= n; ++j) m.node_start[static_cast<std::size_t>(j)] = static_cast<int>(j);
   for (Eigen::Index j = 0; j < n; ++j) {
-    m.col_node[static_cast<std::size_t>(j)] = static_cast<int>(j);
     int& p = m.parent[static_cast<std::size_t>(j)];
     for (Eigen::SparseMatrix<double>::InnerIterator it(L, j); it; ++it)
       if (it.row() > j && (p < 0 || it.row() < p)) p = static_cast<int>(it.row());
@@ -318,14 +299,14 @@ Eigen::VectorXd BlockCholesky::backward(const Eigen::VectorXd& y_in) const {
 namespace {
 /// The tree nodes (supernodes or columns) on the paths from the positions of `unknowns` to the roots,
 /// ascending (children before parents).
-std::vector<int> reach_nodes(const std::vector<int>& iperm, const std::vector<int>& col_node,
+std::vector<int> reach_nodes(const std::vector<int>& iperm, const std::vector<int>& node_start,
                              const std::vector<int>& parent, const std::vector<int>& unknowns) {
   std::vector<std::uint8_t> mark(parent.size(), 0);
   std::vector<int> nodes;
   for (int u : unknowns) {
     if (u < 0 || static_cast<std::size_t>(u) >= iperm.size())
       throw std::invalid_argument("BlockCholesky: an unknown is out of range");
-    for (int s = col_node[static_cast<std::size_t>(iperm[static_cast<std::size_t>(u)])]; s >= 0 && !mark[static_cast<std::size_t>(s)];
+    for (int s = node_of(node_start, iperm[static_cast<std::size_t>(u)]); s >= 0 && !mark[static_cast<std::size_t>(s)];
          s = parent[static_cast<std::size_t>(s)]) {
       mark[static_cast<std::size_t>(s)] = 1;
       nodes.push_back(s);
@@ -339,7 +320,7 @@ std::vector<int> reach_nodes(const std::vector<int>& iperm, const std::vector<in
 std::size_t BlockCholesky::reach(const std::vector<int>& unknowns) const {
   const Impl& m = *impl_;
   std::size_t rows = 0;
-  for (int s : reach_nodes(m.iperm, m.col_node, m.parent, unknowns)) {
+  for (int s : reach_nodes(m.iperm, m.node_start, m.parent, unknowns)) {
     rows += static_cast<std::size_t>(m.node_start[static_cast<std::size_t>(s) + 1] - m.node_start[static_cast<std::size_t>(s)]);
   }
   return rows;
@@ -347,7 +328,7 @@ std::size_t BlockCholesky::reach(const std::vector<int>& unknowns) const {
 
 BlockCholesky::Columns BlockCholesky::forward_columns(const std::vector<int>& unknowns) const {
   const Impl& m = *impl_;
-  const std::vector<int> nodes = reach_nodes(m.iperm, m.col_node, m.parent, unknowns);
+  const std::vector<int> nodes = reach_nodes(m.iperm, m.node_start, m.parent, unknowns);
   Columns out;
   const auto r = static_cast<Eigen::Index>(unknowns.size());
   // the rows: the columns of the reached nodes, ascending; X starts as the unit columns
@@ -394,6 +375,35 @@ BlockCholesky::Columns BlockCholesky::forward_columns(const std::vector<int>& un
       if (it.row() > k) X.row(local[static_cast<std::size_t>(it.row())]) -= it.value() * X.row(lk);
   }
   return out;
+}
+
+Eigen::MatrixXd BlockCholesky::trailing_factor() const {
+  const Impl& m = *impl_;
+  const Eigen::Index nt = m.n - m.n_first;
+  Eigen::MatrixXd Ltt = Eigen::MatrixXd::Zero(nt, nt);
+  if (nt == 0) return Ltt;
+#if defined(TOUGHNESS_HAVE_CHOLMOD)
+  if (m.use_cholmod) {
+    // from the supernodes that hold the trailing columns (the last ones)
+    const int* super = static_cast<const int*>(m.L->super);
+    const int* pi = static_cast<const int*>(m.L->pi);
+    const int* px = static_cast<const int*>(m.L->px);
+    const int* Ls = static_cast<const int*>(m.L->s);
+    const double* Lx = static_cast<const double*>(m.L->x);
+    for (auto s = static_cast<std::size_t>(node_of(m.node_start, static_cast<int>(m.n_first))); s < m.L->nsuper; ++s) {
+      const int k1 = super[s], k2 = super[s + 1], nsrow = pi[s + 1] - pi[s];
+      for (int j = std::max<int>(k1, static_cast<int>(m.n_first)); j < k2; ++j)
+        for (int ii = j - k1; ii < nsrow; ++ii)
+          Ltt(Ls[pi[s] + ii] - m.n_first, j - m.n_first) = Lx[px[s] + ii + (j - k1) * nsrow];
+    }
+    return Ltt;
+  }
+#endif
+  const Eigen::SparseMatrix<double>& L = m.eigen.matrixL().nestedExpression();
+  for (Eigen::Index j = m.n_first; j < m.n; ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(L, j); it; ++it)
+      if (it.row() >= j) Ltt(it.row() - m.n_first, j - m.n_first) = it.value();
+  return Ltt;
 }
 
 }  // namespace toughness::core

@@ -39,9 +39,9 @@ class BlockCholesky {
   Eigen::Index size() const;
   /// Unknowns of the trailing block in factor order (a permutation of `last`): entry j is the unknown of
   /// row/column j of trailing_factor().
-  const std::vector<int>& trailing() const;
-  /// The dense lower-triangular L_tt (|T| x |T|).
-  const Eigen::MatrixXd& trailing_factor() const;
+  std::vector<int> trailing() const;
+  /// The dense lower-triangular L_tt (|T| x |T|), read from the factor.
+  Eigen::MatrixXd trailing_factor() const;
   /// y = L^-1 P b, in factor order: its last |T| entries belong to trailing().
   Eigen::VectorXd forward(const Eigen::VectorXd& b) const;
   /// x = P^T L^-T y (y in factor order).

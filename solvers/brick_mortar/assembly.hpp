@@ -156,6 +156,20 @@ class BrickSystem {
     return f(laws_.of(law_[k]), rule_, state_of(k));
   }
   const LawState* state_of(std::size_t k) const { return state_.data() + static_cast<std::size_t>(rule_.n) * k; }
+  /// Normal and tangential gaps of mortar interface k at its Gauss points, at q.
+  void gaps_of(std::size_t k, const double* q, double* dn, double* dt) const {
+    interface_gaps(geometry(k), rule_, q + 3 * a_[k], q + 3 * b_[k], dn, dt);
+  }
+  /// f(k, law, dn, dt) for every mortar interface k (links skipped), in parallel, with its gaps at q.
+  template <class F>
+  void for_each_mortar_gaps(const double* q, F&& f) const {
+    core::forall(exec_, a_.size(), [&](std::size_t k) {
+      if (is_link(k)) return;
+      double dn[core::kMaxGaussPoints], dt[core::kMaxGaussPoints];
+      gaps_of(k, q, dn, dt);
+      f(k, laws_.of(law_[k]), dn, dt);
+    });
+  }
   void build_pattern();
   /// Adds the element blocks ph (36 per element) into the values of K (pattern of hessian()).
   void scatter_hessian(const double* ph, Eigen::SparseMatrix<double>& K) const;

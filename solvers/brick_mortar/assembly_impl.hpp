@@ -230,11 +230,7 @@ template <class Law>
 std::vector<double> BrickSystem<Law>::element_softening(const double* q) const {
   std::vector<double> out(a_.size(), 0.0);
   const int n = rule_.n;
-  core::forall(exec_, a_.size(), [&](std::size_t k) {
-    if (is_link(k)) return;
-    const Law& law = laws_.of(law_[k]);
-    double dn[core::kMaxGaussPoints], dt[core::kMaxGaussPoints];
-    interface_gaps(geometry(k), rule_, q + 3 * a_[k], q + 3 * b_[k], dn, dt);
+  for_each_mortar_gaps(q, [&](std::size_t k, const Law& law, const double* dn, const double* dt) {
     const LawState* st = state_of(k);
     double c0nn, c0nt, c0tt;
     law.tangent(0.0, 0.0, LawState{}, c0nn, c0nt, c0tt);
@@ -262,7 +258,7 @@ double BrickSystem<Law>::element_progress(std::size_t k, const double* q) const 
   if (is_link(k)) return 0.0;
   const Law& law = laws_.of(law_[k]);
   double dn[core::kMaxGaussPoints], dt[core::kMaxGaussPoints];
-  interface_gaps(geometry(k), rule_, q + 3 * a_[k], q + 3 * b_[k], dn, dt);
+  gaps_of(k, q, dn, dt);
   const LawState* st = state_of(k);
   bool all_failed = true;
   double m = 1e300;
@@ -341,11 +337,7 @@ template <class Law>
 std::vector<int> BrickSystem<Law>::commit(const double* q) {
   std::vector<std::uint8_t> newly(a_.size(), 0);
   const int n = rule_.n;
-  core::forall(exec_, a_.size(), [&](std::size_t k) {
-    if (is_link(k)) return;
-    const Law& law = laws_.of(law_[k]);
-    double dn[core::kMaxGaussPoints], dt[core::kMaxGaussPoints];
-    interface_gaps(geometry(k), rule_, q + 3 * a_[k], q + 3 * b_[k], dn, dt);
+  for_each_mortar_gaps(q, [&](std::size_t k, const Law& law, const double* dn, const double* dt) {
     LawState* st = state_.data() + static_cast<std::size_t>(n) * k;
     bool before = true, after = true;
     for (int p = 0; p < n; ++p) {

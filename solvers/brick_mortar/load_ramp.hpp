@@ -60,9 +60,10 @@ struct RampOptions {
   /// past a snap-back is left along its negative curvature, and the jump is reported).
   bool low_rank = true;
   core::LowRankOptions low_rank_options{};
-  /// Newton condensed onto the softening region (core/condensed_region.hpp): one reference
-  /// factorisation with the region's DOFs last, the region solved densely with its exact elements, the
-  /// rest through one substitution per outer iteration. Takes precedence over low_rank.
+  /// Newton condensed onto the softening region (core/condensed_region.hpp): one factorisation of the
+  /// undamaged stiffness, the region's condensed stiffness from sparse columns of its inverse factor, the
+  /// region solved densely with its exact elements, the rest through one substitution per outer
+  /// iteration. Takes precedence over low_rank.
   bool condensed = true;
   core::CondensedOptions condensed_options{};
   core::FireOptions fire{};
@@ -364,7 +365,7 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     }
     q_prev.swap(q);
     q.swap(x);
-    g_q = g;
+    g_q.swap(g);  // (g is rewritten by the next reaction_at)
     lambda_prev = lambda;
     lambda = lt;
     p_lo = p_new >= 0.0 ? p_new : sys.max_failure_progress(q.data());  // (same state, same history)

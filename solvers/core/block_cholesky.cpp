@@ -92,6 +92,16 @@ std::vector<int> amd_of_subset(const Eigen::SparseMatrix<double>& K, const std::
 }
 
 #if defined(TOUGHNESS_HAVE_CHOLMOD)
+/// The arrays of a supernodal CHOLMOD factor: supernode s holds columns super[s] .. super[s + 1] - 1,
+/// its row indices s[pi[s]] .. and its values x[px[s]] .. (column-major, pi[s + 1] - pi[s] rows).
+struct Supernodes {
+  const int *super, *pi, *px, *s;
+  const double* x;
+  explicit Supernodes(const cholmod_factor* L)
+      : super(static_cast<const int*>(L->super)), pi(static_cast<const int*>(L->pi)), px(static_cast<const int*>(L->px)),
+        s(static_cast<const int*>(L->s)), x(static_cast<const double*>(L->x)) {}
+};
+
 /// CHOLMOD's view of a compressed Eigen matrix, symmetric with its lower triangle read (no copy).
 cholmod_sparse lower_view(const Eigen::SparseMatrix<double>& K) {
   cholmod_sparse A{};
@@ -202,9 +212,8 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
                    std::chrono::duration<double>(std::chrono::steady_clock::now() - tn).count());
     if (m.c.status == CHOLMOD_NOT_POSDEF || m.L->minor < static_cast<std::size_t>(n)) return false;
     if (!m.L->is_super) throw std::logic_error("BlockCholesky: expected a supernodal factor");
-    const int* super = static_cast<const int*>(m.L->super);
-    const int* pi = static_cast<const int*>(m.L->pi);
-    const int* Ls = static_cast<const int*>(m.L->s);
+    const Supernodes sn(m.L);
+    const int *super = sn.super, *pi = sn.pi, *Ls = sn.s;
     m.nnz = 0.0;
     for (std::size_t s = 0; s < m.L->nsuper; ++s) {
       const int nscol = super[s + 1] - super[s], nsrow = pi[s + 1] - pi[s];
@@ -346,11 +355,9 @@ BlockCholesky::Columns BlockCholesky::forward_columns(const std::vector<int>& un
 #if defined(TOUGHNESS_HAVE_CHOLMOD)
   if (m.use_cholmod) {
     // per supernode: its diagonal block solved in place, its rows below updated (dense, all columns)
-    const int* super = static_cast<const int*>(m.L->super);
-    const int* pi = static_cast<const int*>(m.L->pi);
-    const int* px = static_cast<const int*>(m.L->px);
-    const int* Ls = static_cast<const int*>(m.L->s);
-    const double* Lx = static_cast<const double*>(m.L->x);
+    const Supernodes sn(m.L);
+    const int *super = sn.super, *pi = sn.pi, *px = sn.px, *Ls = sn.s;
+    const double* Lx = sn.x;
     Eigen::MatrixXd T;
     for (int s : nodes) {
       const int nscol = super[s + 1] - super[s], nsrow = pi[s + 1] - pi[s];
@@ -385,11 +392,9 @@ Eigen::MatrixXd BlockCholesky::trailing_factor() const {
 #if defined(TOUGHNESS_HAVE_CHOLMOD)
   if (m.use_cholmod) {
     // from the supernodes that hold the trailing columns (the last ones)
-    const int* super = static_cast<const int*>(m.L->super);
-    const int* pi = static_cast<const int*>(m.L->pi);
-    const int* px = static_cast<const int*>(m.L->px);
-    const int* Ls = static_cast<const int*>(m.L->s);
-    const double* Lx = static_cast<const double*>(m.L->x);
+    const Supernodes sn(m.L);
+    const int *super = sn.super, *pi = sn.pi, *px = sn.px, *Ls = sn.s;
+    const double* Lx = sn.x;
     for (auto s = static_cast<std::size_t>(node_of(m.node_start, static_cast<int>(m.n_first))); s < m.L->nsuper; ++s) {
       const int k1 = super[s], k2 = super[s + 1], nsrow = pi[s + 1] - pi[s];
       for (int j = std::max<int>(k1, static_cast<int>(m.n_first)); j < k2; ++j)

@@ -77,8 +77,7 @@ class CondensedRegion {
   const std::vector<int>& outside_softening() const { return outside_; }
 
   /// Adds the DOFs of the elements `seed` (and, given x, of the elements closest to failure there) and of
-  /// `margin` element layers around them to R and refactorises. Returns false when R would exceed
-  /// max_region.
+  /// `margin` element layers around them to R (set_region). Returns false when R would exceed max_region.
   template <class Problem>
   bool grow(const Problem& P, const FixedDofs& fx, const std::vector<int>& seed_in, MinimizeStats& st,
             const double* x = nullptr) {
@@ -412,7 +411,7 @@ class CondensedRegion {
     }
     // the gradient at the final x, for the caller's reaction (cached_gradient)
     x_last_ = x;
-    g_last_ = g;
+    g_last_.swap(g);
     st.seconds = detail::seconds_since(t0);
     return st;
   }

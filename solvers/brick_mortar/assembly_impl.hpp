@@ -230,10 +230,16 @@ template <class Law>
 std::vector<double> BrickSystem<Law>::element_softening(const double* q) const {
   std::vector<double> out(a_.size(), 0.0);
   const int n = rule_.n;
+  // each law slot's tangent at rest, once per call instead of once per interface
+  std::array<std::array<double, 3>, kMaxLaws> c0{};
+  for (int slot = 0; slot < kMaxLaws; ++slot) {
+    auto& c = c0[static_cast<std::size_t>(slot)];
+    laws_.of(slot).tangent(0.0, 0.0, LawState{}, c[0], c[1], c[2]);
+  }
   for_each_mortar_gaps(q, [&](std::size_t k, const Law& law, const double* dn, const double* dt) {
     const LawState* st = state_of(k);
-    double c0nn, c0nt, c0tt;
-    law.tangent(0.0, 0.0, LawState{}, c0nn, c0nt, c0tt);
+    const auto& c = c0[law_[k]];
+    const double c0nn = c[0], c0nt = c[1], c0tt = c[2];
     const double scale = std::max(std::max(std::fabs(c0nn), std::fabs(c0tt)), 1e-300);
     double worst = 0.0;
     for (int p = 0; p < n; ++p) {

@@ -6,10 +6,10 @@
 //                   crack): Newton, FIRE and Monte Carlo from the same start to the same energy (Newton's
 //                   minimum + 1e-6 relative), each capped in time
 //   ramp     N...   a cohesive SENT loaded to first failure ahead of the pre-crack with Newton
-//   gamma-sweep N...  that ramp for Gamma = 0.2, 1, 5 J/m^2 (BENCH_GAMMAS to change) with every tangent
-//                   (BENCH_TANGENTS, default "condensed,full,low_rank,auto"), each run in a child process
-//                   stopped at --cap seconds; a table of times and the ratio of auto (the cost-based
-//                   choice) to the fastest other
+//   gamma-sweep N...  that ramp for Gamma = 0.2, 1, 5 J/m^2 (BENCH_GAMMAS to change) with each method
+//                   (BENCH_TANGENTS, default "condensed,dense,sparse,full"; also low_rank), each run in a
+//                   child process stopped at --cap seconds; a table of times and the ratio of condensed
+//                   (its region dense or sparse by cost) to the fastest other
 // Run: ./build/benchmarks/bench_brick_solvers elastic 10000 100000 300000
 #include <signal.h>
 #include <sys/wait.h>
@@ -155,16 +155,23 @@ void compare(int bricks, double cap) {
   std::fflush(stdout);
 }
 
-Tangent tangent_of(const std::string& name) {
-  return name == "auto"       ? Tangent::automatic
-         : name == "low_rank" ? Tangent::low_rank
-         : name == "full"     ? Tangent::full
-                              : Tangent::condensed;
+/// A ramp method by name: condensed (the default: its region dense or sparse by cost), dense and sparse
+/// (the condensed region held to one region solver), low_rank, full.
+struct Method {
+  Tangent tangent = Tangent::condensed;
+  core::RegionSolver region = core::RegionSolver::automatic;
+};
+Method method_of(const std::string& name) {
+  if (name == "dense") return {Tangent::condensed, core::RegionSolver::dense};
+  if (name == "sparse") return {Tangent::condensed, core::RegionSolver::sparse};
+  if (name == "low_rank") return {Tangent::low_rank};
+  if (name == "full") return {Tangent::full};
+  return {};
 }
 
 /// The cohesive SENT of about `bricks` bricks (work of fracture gamma) ramped to first failure with the
-/// tangent `tangent`; t_build: the seconds to build the system.
-RampResult ramp_run(int bricks, double gamma, Tangent tangent, double& t_build, std::size_t& n_bricks) {
+/// method `method`; t_build: the seconds to build the system.
+RampResult ramp_run(int bricks, double gamma, Method method, double& t_build, std::size_t& n_bricks) {
   const double t0 = now();
   const auto s = specimen(bricks);
   const auto law = make_bilinear(kElastic, kStrength, gamma);
@@ -174,7 +181,8 @@ RampResult ramp_run(int bricks, double gamma, Tangent tangent, double& t_build, 
   RampOptions o;
   o.stop = StopAt::first_failure;
   o.lambda_max = 1.0;
-  o.tangent = tangent;
+  o.tangent = method.tangent;
+  o.condensed_options.region_solver = method.region;
   if (const char* dp = std::getenv("BENCH_PROGRESS_STEP")) o.max_progress_increment = std::atof(dp);
   if (const char* tol = std::getenv("BENCH_FORCE_TOL")) o.minimize.force_tolerance = std::atof(tol);
   if (const char* f = std::getenv("BENCH_REGION_FRACTION")) o.condensed_options.region_fraction = std::atof(f);
@@ -195,11 +203,11 @@ double initiation_load(const RampResult& r) {
 }
 
 void ramp(int bricks) {
-  // the default tangent (condensed); BENCH_TANGENT=auto|low_rank|full for another
+  // the default method (condensed); BENCH_TANGENT=dense|sparse|low_rank|full for another
   const char* t = std::getenv("BENCH_TANGENT");
   double t_build = 0.0;
   std::size_t nb = 0;
-  const auto r = ramp_run(bricks, kGamma, tangent_of(t ? t : "condensed"), t_build, nb);
+  const auto r = ramp_run(bricks, kGamma, method_of(t ? t : "condensed"), t_build, nb);
   std::printf(
       "ramp     %8zu bricks  build %6.2f s  ramp %7.2f s  steps %3zu  iterations %5lld  factorisations %5lld "
       "(%.2f s)  first failure at lambda %.4f (P %.4g N; peak %.4g N at lambda %.4f)  completed %d %s\n",
@@ -215,7 +223,6 @@ struct SweepRun {
   bool finished = false;
   double seconds = 0.0, lambda = 0.0, P = 0.0;
   std::size_t bricks = 0;
-  int full_from = -1;
   std::string message;
 };
 
@@ -228,11 +235,11 @@ SweepRun sweep_run(int bricks, double gamma, const std::string& tangent, double 
     close(fd[0]);
     double t_build = 0.0;
     std::size_t nb = 0;
-    const auto r = ramp_run(bricks, gamma, tangent_of(tangent), t_build, nb);
+    const auto r = ramp_run(bricks, gamma, method_of(tangent), t_build, nb);
     char line[512];
-    const int len = std::snprintf(line, sizeof line, "%zu %.6f %.9g %.9g %d %d\n", nb, r.seconds,
-                                  r.failures.empty() ? -1.0 : r.failures.front().lambda, initiation_load(r),
-                                  r.full_tangent_from, r.completed ? 1 : 0);
+    const int len =
+        std::snprintf(line, sizeof line, "%zu %.6f %.9g %.9g %d\n", nb, r.seconds,
+                      r.failures.empty() ? -1.0 : r.failures.front().lambda, initiation_load(r), r.completed ? 1 : 0);
     if (write(fd[1], line, static_cast<std::size_t>(len)) != len) _exit(1);
     _exit(0);
   }
@@ -253,8 +260,8 @@ SweepRun sweep_run(int bricks, double gamma, const std::string& tangent, double 
   const ssize_t got = read(fd[0], buf, sizeof buf - 1);
   close(fd[0]);
   int completed = 0;
-  if (got > 0 && std::sscanf(buf, "%zu %lf %lf %lf %d %d", &out.bricks, &out.seconds, &out.lambda, &out.P,
-                             &out.full_from, &completed) == 6)
+  if (got > 0 &&
+      std::sscanf(buf, "%zu %lf %lf %lf %d", &out.bricks, &out.seconds, &out.lambda, &out.P, &completed) == 5)
     out.finished = completed == 1;
   if (!out.finished) out.message = "did not reach the first failure";
   return out;
@@ -271,10 +278,10 @@ void gamma_sweep(const std::vector<int>& sizes, double cap) {
   const char* g = std::getenv("BENCH_GAMMAS");
   const char* t = std::getenv("BENCH_TANGENTS");
   const auto gammas = split(g ? g : "0.2,1,5");
-  const auto tangents = split(t ? t : "condensed,full,low_rank,auto");
+  const auto tangents = split(t ? t : "condensed,dense,sparse,full");
   std::printf("| bricks | Gamma (J/m^2) |");
   for (const auto& name : tangents) std::printf(" %s |", name.c_str());
-  std::printf(" auto / fastest other | first failure lambda (P, mN) |\n|---|---|");
+  std::printf(" condensed / fastest other | first failure lambda (P, mN) |\n|---|---|");
   for (std::size_t i = 0; i < tangents.size() + 2; ++i) std::printf("---|");
   std::printf("\n");
   std::fflush(stdout);
@@ -283,13 +290,13 @@ void gamma_sweep(const std::vector<int>& sizes, double cap) {
       std::vector<SweepRun> runs;
       for (const auto& name : tangents) runs.push_back(sweep_run(n, std::atof(gs.c_str()), name, cap));
       std::size_t nb = 0;
-      double best_other = -1.0, t_auto = -1.0;
+      double best_other = -1.0, t_cond = -1.0;
       std::string lambdas;
       for (std::size_t i = 0; i < runs.size(); ++i) {
         const auto& r = runs[i];
         if (r.bricks) nb = r.bricks;
-        if (tangents[i] == "auto") {
-          if (r.finished) t_auto = r.seconds;
+        if (tangents[i] == "condensed") {
+          if (r.finished) t_cond = r.seconds;
           continue;
         }
         if (r.finished && (best_other < 0.0 || r.seconds < best_other)) best_other = r.seconds;
@@ -298,10 +305,7 @@ void gamma_sweep(const std::vector<int>& sizes, double cap) {
       for (std::size_t i = 0; i < runs.size(); ++i) {
         const auto& r = runs[i];
         if (r.finished) {
-          if (tangents[i] == "auto" && r.full_from >= 0)
-            std::printf(" %.2f s (full from step %d) |", r.seconds, r.full_from);
-          else
-            std::printf(" %.2f s |", r.seconds);
+          std::printf(" %.2f s |", r.seconds);
           char l[96];
           std::snprintf(l, sizeof l, "%s%s %.4f (%.3f)", lambdas.empty() ? "" : ", ", tangents[i].c_str(), r.lambda,
                         1e3 * r.P);
@@ -312,10 +316,10 @@ void gamma_sweep(const std::vector<int>& sizes, double cap) {
           std::printf(" failed |");
         }
       }
-      if (t_auto >= 0.0 && best_other > 0.0)
-        std::printf(" %.2f |", t_auto / best_other);
-      else if (t_auto >= 0.0)
-        std::printf(" < %.2f (every other > cap) |", t_auto / cap);
+      if (t_cond >= 0.0 && best_other > 0.0)
+        std::printf(" %.2f |", t_cond / best_other);
+      else if (t_cond >= 0.0)
+        std::printf(" < %.2f (every other > cap) |", t_cond / cap);
       else
         std::printf(" - |");
       std::printf(" %s |\n", lambdas.c_str());

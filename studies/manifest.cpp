@@ -241,7 +241,7 @@ const Schema& solver_schema() {
     gp.kind = Kind::integer;
     m.fields.push_back(gp);
     m.fields.push_back(text("stop", false, {"first_failure", "full_opening", "load_drop"}, "first_failure"));
-    m.fields.push_back(text("tangent", false, {"condensed", "auto", "low_rank", "full"}, "condensed"));
+    m.fields.push_back(text("tangent", false, {"condensed", "low_rank", "full"}, "condensed"));
     m.fields.push_back(text("initiation", false, {"first_failure", "peak_load", "crack_advance"}, "first_failure"));
     m.fields.push_back(positive("crack_advance", Dimension::length, false));
     m.fields.push_back(fraction("force_tolerance", 0.0, 1.0, true, true, false, 1e-6));

@@ -26,10 +26,9 @@ bm::RampOptions ramp_options(const BrickCase& c) {
   o.stop = c.solver.stop == "first_failure" ? bm::StopAt::first_failure
            : c.solver.stop == "load_drop"   ? bm::StopAt::load_drop
                                             : bm::StopAt::lambda_max;
-  o.tangent = c.solver.tangent == "auto"       ? bm::Tangent::automatic
-              : c.solver.tangent == "low_rank" ? bm::Tangent::low_rank
-              : c.solver.tangent == "full"     ? bm::Tangent::full
-                                               : bm::Tangent::condensed;
+  o.tangent = c.solver.tangent == "low_rank" ? bm::Tangent::low_rank
+              : c.solver.tangent == "full"   ? bm::Tangent::full
+                                             : bm::Tangent::condensed;
   o.d_lambda = c.solver.initial_increment;
   o.d_lambda_max = c.solver.max_increment;
   o.minimize.force_tolerance = c.solver.force_tolerance;

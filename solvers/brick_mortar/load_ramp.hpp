@@ -43,14 +43,13 @@ enum class StopAt { lambda_max, first_failure, load_drop };
 
 /// Newton's tangent in the ramp. condensed: onto the softening region (core/condensed_region.hpp: one
 /// factorisation of the undamaged stiffness, the region's condensed stiffness from sparse columns of its
-/// inverse factor, the region solved densely with its exact elements, the rest through one substitution
-/// per outer iteration). low_rank: one reference factorisation and a low-rank correction for the
-/// softening joints (core/low_rank_tangent.hpp). full: the exact tangent factorised at every iteration.
-/// automatic: condensed while the region is cheaper per iteration than a sparse factorisation of the
-/// whole tangent (a small process zone), full from the step where it is not (choose_tangent). Every
-/// variant refuses saddles: an accepted equilibrium has a positive definite tangent (the condensed and
-/// low-rank ones know their inertia; the full one checks it with an unshifted factorisation).
-enum class Tangent { condensed, automatic, low_rank, full };
+/// inverse factor, the region solved with its exact elements, densely while it is small and by sparse
+/// factorisations of the tangent once that is cheaper, the rest through one substitution per outer
+/// iteration). low_rank: one reference factorisation and a low-rank correction for the softening joints
+/// (core/low_rank_tangent.hpp). full: the exact tangent factorised at every iteration. Every variant
+/// refuses saddles: an accepted equilibrium has a positive definite tangent (the condensed and low-rank
+/// ones know their inertia; the full one checks it with an unshifted factorisation).
+enum class Tangent { condensed, low_rank, full };
 
 struct RampOptions {
   double lambda_max = 1.0;
@@ -66,7 +65,6 @@ struct RampOptions {
   core::MinimizeOptions minimize{1e-5, 40};
   int fire_fallback_steps = 20000;  ///< FIRE steps per rescue of a stalled Newton solve
   Tangent tangent = Tangent::condensed;
-  double full_cost_factor = 2.0;  ///< Tangent::automatic: a full iteration's cost in reference factorisations
   core::LowRankOptions low_rank_options{};
   core::CondensedOptions condensed_options{};
   core::FireOptions fire{};
@@ -97,35 +95,12 @@ struct RampResult {
   int first_failure_step = -1;
   bool initiation_unconverged = false;  ///< the first failure was found in a jump not followed to equilibrium
   int peak_step = 0;
-  int full_tangent_from = -1;  ///< Tangent::automatic: the first step solved with the full tangent (-1: none)
-  bool completed = false;      ///< reached the stop condition
+  int sparse_region_from = -1;  ///< the first step whose condensed region was solved sparse (-1: none)
+  bool completed = false;       ///< reached the stop condition
   std::string message;
   long long iterations = 0, factorizations = 0, energy_evaluations = 0;
   double seconds = 0.0, seconds_factorizing = 0.0;
   std::vector<double> q;  ///< final configuration
-};
-
-/// Tangent::automatic's choice between the condensed region and the full tangent, by their cost per
-/// Newton iteration: the region's dense work per inner iteration, predicted for its current size from
-/// that measured so far (core::CondensedRegion::seconds_per_inner_iteration), against
-/// RampOptions::full_cost_factor numeric factorisations of the undamaged stiffness (measured once by the region's own
-/// reference): the factorisation of the tangent, plus the assembly, the gradients and the shifted refactorisations of
-/// softening iterations. The region only grows along a ramp, so the choice is made once.
-struct TangentChoice {
-  double full_cost_factor;
-  std::string why;
-  bool prefers_full(const core::CondensedRegion& cr) {
-    if (cr.at_size_limit()) {
-      why = "the region reached its largest size";
-      return true;
-    }
-    const double region = cr.seconds_per_inner_iteration(),
-                 full = full_cost_factor * cr.reference_factorization_seconds();
-    if (region <= full) return false;
-    why = "region " + std::to_string(cr.region_size()) + " DOFs: about " + std::to_string(region) +
-          " s per inner iteration, a full one about " + std::to_string(full) + " s";
-    return true;
-  }
 };
 
 /// One equilibrium solve with the chosen minimiser. Newton stalls at saddle points of a softening
@@ -135,8 +110,7 @@ struct TangentChoice {
 template <class Law>
 core::MinimizeStats minimize(const BrickSystem<Law>& sys, const core::FixedDofs& fx, std::vector<double>& q,
                              const RampOptions& o, core::NewtonWorkspace* ws = nullptr, bool rescue = true,
-                             core::LowRankTangent* low_rank = nullptr, core::CondensedRegion** condensed_in = nullptr,
-                             TangentChoice* choice = nullptr) {
+                             core::LowRankTangent* low_rank = nullptr, core::CondensedRegion* condensed = nullptr) {
   switch (o.minimizer) {
     case Minimizer::fire:
       return core::fire(sys, fx, q, o.minimize, o.fire);
@@ -145,7 +119,6 @@ core::MinimizeStats minimize(const BrickSystem<Law>& sys, const core::FixedDofs&
     default:
       break;
   }
-  core::CondensedRegion* const* condensed = condensed_in;
   // (a saddle is not accepted: it is left along the negative curvature)
   core::MinimizeOptions mo = o.minimize;
   mo.require_stable = true;
@@ -156,23 +129,15 @@ core::MinimizeStats minimize(const BrickSystem<Law>& sys, const core::FixedDofs&
   // stop_at_failure (the condensed region): a solve that meets negative curvature may stop once a joint
   // fails along its path of falling energy
   auto newton = [&](bool stop_at_failure) {
-    if (!condensed || !*condensed) return full();
-    core::CondensedRegion& cr = **condensed;
+    if (!condensed) return full();
+    core::CondensedRegion& cr = *condensed;
     // grow the region around elements outside it that soften, and go on from where the solve got
     core::MinimizeStats s;
     for (int growth = 0;; ++growth) {
       const auto si = cr.solve(sys, fx, q, o.minimize, stop_at_failure);
       s.then(si);
       if (cr.outside_softening().empty() || growth >= 8) break;
-      const bool grown = cr.grow(sys, fx, cr.outside_softening(), s, q.data());
-      if (choice && choice->prefers_full(cr)) {
-        // (Tangent::automatic) the grown region costs more than the full tangent: from here on, the full one
-        *condensed_in = nullptr;
-        core::prepare(*ws, sys, fx, q);
-        s.then(full());
-        return s;
-      }
-      if (!grown) {
+      if (!cr.grow(sys, fx, cr.outside_softening(), s, q.data())) {
         s.message = "the condensed region would exceed its largest size";
         break;
       }
@@ -229,18 +194,10 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
   std::vector<double> q = start.empty() ? std::vector<double>(n, 0.0) : std::move(start);
   const bool newton = o.minimizer == Minimizer::newton;
   core::CondensedRegion condensed(o.minimize.cholesky, o.condensed_options);
-  core::CondensedRegion* cr =
-      newton && (o.tangent == Tangent::condensed || o.tangent == Tangent::automatic) ? &condensed : nullptr;
+  core::CondensedRegion* cr = newton && o.tangent == Tangent::condensed ? &condensed : nullptr;
   if (!cr) core::prepare(workspace, sys, fx, q);  // (the condensed region keeps its own reference)
   core::LowRankTangent low_rank(workspace, o.low_rank_options);
   core::LowRankTangent* lr = newton && o.tangent == Tangent::low_rank ? &low_rank : nullptr;
-  TangentChoice choice{o.full_cost_factor, {}};
-  TangentChoice* chooser = o.tangent == Tangent::automatic ? &choice : nullptr;
-  auto note_switch = [&](double at) {
-    if (!chooser || cr || R.full_tangent_from >= 0) return;
-    R.full_tangent_from = static_cast<int>(R.steps.size());
-    if (debug) std::fprintf(stderr, "ramp: the full tangent from lambda %.6f on (%s)\n", at, choice.why.c_str());
-  };
   std::vector<double> q_prev = q, g(n);
   double lambda = 0.0, lambda_prev = 0.0, dl = o.d_lambda, peak = 0.0, peak_force = 0.0;
   double p_lo = 0.0;  // failure progress at the last equilibrium
@@ -252,6 +209,7 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     return P;
   };
   auto account = [&](const core::MinimizeStats& s) {
+    if (cr && cr->sparse() && R.sparse_region_from < 0) R.sparse_region_from = static_cast<int>(R.steps.size());
     R.iterations += s.iterations;
     R.factorizations += s.factorizations;
     R.energy_evaluations += s.energy_evaluations;
@@ -279,11 +237,6 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     if (R.first_failure_step < 0 && lambda_fail > lambda && std::isfinite(lambda_fail))
       dl = std::min(dl, std::max(0.5 * (lambda_fail - lambda), dmin));
     const double lt = std::min(lambda + dl, o.lambda_max);
-    if (chooser && cr && chooser->prefers_full(*cr)) {
-      cr = nullptr;  // (Tangent::automatic: also between steps, from the cost of the last solves)
-      core::prepare(workspace, sys, fx, q);
-      note_switch(lt);
-    }
     // the history at the start of the step, saved before its first commit (a trial that commits nothing
     // leaves the history as it was)
     bool saved = false;
@@ -327,9 +280,8 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     // Newton alone while the increment can still shrink; at the smallest increment (no equilibrium
     // nearby: an unstable jump) FIRE rescues it (minimize's rescue)
     core::MinimizeStats stats;
-    timed(t_min, [&] { stats = minimize(sys, fx, x, ostep, &workspace, at_min, lr, &cr, chooser); });
+    timed(t_min, [&] { stats = minimize(sys, fx, x, ostep, &workspace, at_min, lr, cr); });
     account(stats);
-    note_switch(lt);
     if (debug)
       std::fprintf(stderr, "ramp lambda %.6f dl %.2e at_min %d converged %d iterations %d residual %.3e rank %d %s\n",
                    lt, dl, at_min, stats.converged, stats.iterations, stats.residual,
@@ -345,9 +297,8 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
       const auto e = commit(x);
       if (e.empty()) break;
       events.insert(events.end(), e.begin(), e.end());
-      timed(t_min, [&] { stats = minimize(sys, fx, x, ostep, &workspace, true, lr, &cr, chooser); });
+      timed(t_min, [&] { stats = minimize(sys, fx, x, ostep, &workspace, true, lr, cr); });
       account(stats);
-      note_switch(lt);
       step_iterations += stats.iterations;
       ok = stats.converged;
     }

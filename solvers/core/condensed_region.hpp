@@ -19,8 +19,18 @@
 // This outer step is exact where Pi_X is quadratic; the small nonlinearity outside R (exact rotations)
 // is corrected by repeating it from the exact residual, so the converged state is an equilibrium of the
 // full energy to the same test as the other minimisers. Each outer iteration costs one gradient, one
-// forward and one backward substitution;
-// the inner iterations cost O(|R|^3) dense work and no full-size operation.
+// forward and one backward substitution; the inner iterations cost O(|R|^3) dense work and no full-size
+// operation.
+//
+// A long process zone makes that cube the whole cost. The same inner Newton then runs on a sparse form
+// of its matrices (RegionSolver::sparse): the tangent with R's exact elements and the reference outside,
+// K = A - A_R + K_R(x + d), has the Schur complement S - A_R + K_R(x + d) onto R, because R's elements
+// touch no DOF outside R. So a sparse Cholesky factorisation of K (plus mu on R's diagonal for a
+// shift) succeeds exactly when the dense Hessian is positive definite, (K^-1 [0; v])_R is the dense
+// Hessian's inverse times v, and with A_OO (the reference on the free DOFs outside R, factorised once
+// per region) S v = A_RR v - A_RO A_OO^-1 A_OR v, g^ = r_R - A_RO A_OO^-1 r_O and the outer step's
+// s_O = -A_OO^-1 (r_O + A_OR d). The iterates are the dense ones to round-off, at a sparse factorisation
+// per dense one: the choice (RegionSolver::automatic) is by measured cost alone.
 //
 // R must hold every element that leaves its linear behaviour. After each solve the elements outside R
 // are checked (Problem::element_softening); any that soften are reported (outside_softening()) and the
@@ -51,26 +61,36 @@
 
 namespace toughness::core {
 
+/// How the region's Newton systems are solved. dense: the condensed Hessian as an |R| x |R| matrix
+/// (O(|R|^3) per factorisation, nothing of full size). sparse: the structure's tangent with R's exact
+/// elements, factorised as a sparse matrix (its Schur complement onto R is the dense Hessian, so the
+/// iterates are the dense ones to round-off; O(a sparse factorisation) each, whatever |R|). automatic:
+/// dense while its measured cost per factorisation, extrapolated to the next region as |R|^3, stays
+/// below that of a sparse factorisation, sparse from then on.
+enum class RegionSolver { automatic, dense, sparse };
+
 struct CondensedOptions {
   double region_fraction = 0.5;  ///< grow(): also the elements within this fraction of the largest failure progress
   int margin = 2;                ///< element layers added around the elements R must hold
   double softening_threshold = 0.02;  ///< element_softening above which an element outside R grows R
   int max_outer = 40;
   int max_inner = 500;
-  std::size_t max_region = 9000;  ///< largest |R| (DOFs): the dense work grows as its cube
+  std::size_t max_region = 9000;  ///< largest |R| (DOFs) of the dense region: its work grows as the cube
   double max_columns = 3e7;       ///< largest |R| x (factor rows R reaches) before R is refactorised last
+  RegionSolver region_solver = RegionSolver::automatic;
 };
 
 class CondensedRegion {
  public:
   explicit CondensedRegion(CholeskyBackend backend = CholeskyBackend::automatic, CondensedOptions o = {})
-      : o_(o), chol_(backend), ws_(backend) {}
+      : o_(o), chol_(backend), ws_(backend), oo_chol_(backend), hess_chol_(backend) {}
   ~CondensedRegion() {
     if (std::getenv("TOUGHNESS_DEBUG_CONDENSED"))
       std::fprintf(stderr,
-                   "condensed region: %lld factorisations (%.2f s), region %zu DOFs, outer %lld, inner %lld (%.2f s "
-                   "dense), substitutions %.2f s, checks %.2f s\n",
-                   factorizations_, t_factor_, dofs_.size(), outer_, inner_, t_dense_, t_subst_, t_check_);
+                   "condensed region: %lld factorisations (%.2f s), region %zu DOFs (%s), outer %lld, inner %lld "
+                   "(%.2f s), substitutions %.2f s, checks %.2f s, sparse factorisations %lld (%.2f s)\n",
+                   factorizations_, t_factor_, dofs_.size(), sparse_ ? "sparse" : "dense", outer_, inner_, t_dense_,
+                   t_subst_, t_check_, sparse_factorizations_, t_sparse_factor_);
   }
 
   std::size_t region_size() const { return dofs_.size(); }
@@ -78,16 +98,8 @@ class CondensedRegion {
   long long factorizations() const { return factorizations_; }
   /// Elements outside R found softening by the last solve (empty when R was large enough).
   const std::vector<int>& outside_softening() const { return outside_; }
-  /// The cost of the region, for a choice of method: the seconds of its dense work per inner Newton
-  /// iteration at the current |R|, predicted from those measured so far (the inner iterations and the
-  /// condensed stiffness of each new region, both growing as |R|^3; 0 before the first inner iteration),
-  /// and the seconds of one numeric factorisation of the reference (about what a Newton iteration on the
-  /// whole sparse tangent costs).
-  double seconds_per_inner_iteration() const {
-    const double m = static_cast<double>(dofs_.size());
-    return inner_cubes_ > 0.0 ? (t_dense_ + t_region_) / inner_cubes_ * m * m * m : 0.0;
-  }
-  double reference_factorization_seconds() const { return chol_.numeric_seconds(); }
+  /// True while the region is solved sparse (RegionSolver).
+  bool sparse() const { return sparse_; }
   /// True once grow() refused a region larger than max_region.
   bool at_size_limit() const { return at_size_limit_; }
 
@@ -137,7 +149,7 @@ class CondensedRegion {
     std::vector<int> region;
     for (std::size_t i = 0; i < in.size(); ++i)
       if (in[i]) region.push_back(static_cast<int>(i));
-    if (region.size() > o_.max_region) {
+    if (region.size() > o_.max_region && !use_sparse(region.size())) {
       at_size_limit_ = true;
       return false;
     }
@@ -176,10 +188,14 @@ class CondensedRegion {
       if (debug) std::fprintf(stderr, "condensed region: reference assembled in %.2f s\n", detail::seconds_since(ta));
       refactor = true;
     }
+    roll_llt_rate();
+    const bool sparse = use_sparse(region.size());
     // the columns of W cost |R| x (rows they reach) in memory and about twice that times the reached
     // supernodes' widths in work: past o_.max_columns entries a factorisation with R last (where W is
-    // L_tt^-1 on R's rows alone) is the cheaper way
-    if (!refactor && static_cast<double>(chol_.reach(region)) * static_cast<double>(region.size()) > o_.max_columns)
+    // L_tt^-1 on R's rows alone) is the cheaper way. The sparse region needs the reference only for the
+    // predictor's solves.
+    if (!refactor && !sparse &&
+        static_cast<double>(chol_.reach(region)) * static_cast<double>(region.size()) > o_.max_columns)
       refactor = true;
     double t_refactor = 0.0;
     if (refactor) {
@@ -187,7 +203,7 @@ class CondensedRegion {
       ++st.factorizations;
       factorised_ = false;
       const auto tf = std::chrono::steady_clock::now();
-      const bool ok = chol_.factorize(ws_.K, region, Problem::dofs_per_particle);
+      const bool ok = chol_.factorize(ws_.K, sparse ? std::vector<int>{} : region, Problem::dofs_per_particle);
       t_refactor = detail::seconds_since(tf);
       if (debug)
         std::fprintf(stderr, "condensed region: %zu DOFs, factorisation %.2f s (%.3g nonzeros, %s)\n", region.size(),
@@ -201,55 +217,20 @@ class CondensedRegion {
     dofs_ = region;
     pos_.assign(n, -1);
     for (std::size_t j = 0; j < dofs_.size(); ++j) pos_[static_cast<std::size_t>(dofs_[j])] = static_cast<int>(j);
-    // R's elements: every DOF in R or fixed, at least one in R
-    constexpr int ne = Problem::element_size;
-    elems_.clear();
-    in_region_elem_.assign(P.num_elements(), 0);
-    int dofs[ne];
-    for (std::size_t e = 0; e < P.num_elements(); ++e) {
-      P.element_dofs(e, dofs);
-      bool all = true, any = false;
-      for (int d : dofs) {
-        const bool r = pos_[static_cast<std::size_t>(d)] >= 0;
-        any = any || r;
-        all = all && (r || fx.fixed[static_cast<std::size_t>(d)]);
-      }
-      // (an element with no free DOF cannot move: it is never "outside")
-      if (all) in_region_elem_[e] = 1;
-      if (all && any) elems_.push_back(static_cast<int>(e));
-    }
-    // S, then M0 = S - A_R
-    const auto m = static_cast<Eigen::Index>(dofs_.size());
+    find_region_elements(P, fx);
     const auto tw = std::chrono::steady_clock::now();
-    W_ = chol_.forward_columns(dofs_);
-    S_.resize(m, m);
-    if (m > 0) {
-      Eigen::MatrixXd G(m, m);
-      G.setZero();
-      G.selfadjointView<Eigen::Lower>().rankUpdate(W_.values.transpose());  // W^T W (lower half)
-      Eigen::LLT<Eigen::MatrixXd> llt(G);
-      if (llt.info() != Eigen::Success) {
-        ready_ = false;
-        return false;
-      }
-      S_ = llt.solve(Eigen::MatrixXd::Identity(m, m));
-      S_ = (0.5 * (S_ + S_.transpose())).eval();
-    }
+    const bool ok = sparse ? set_sparse_region(P) : set_dense_region(P);
     if (debug)
-      std::fprintf(stderr, "condensed region: %lld DOFs, condensed stiffness from %zu factor rows in %.2f s\n",
-                   static_cast<long long>(m), W_.rows.size(), detail::seconds_since(tw));
-    M0_ = S_;
-    // less the reference blocks of R's elements, as A holds them (at rest, fresh history)
-    double h[ne * ne];
-    for (int e : elems_) {
-      P.initial_element_hessian(static_cast<std::size_t>(e), h);
-      scatter_to_region(P, e, h, -1.0, M0_);
+      std::fprintf(stderr, "condensed region: %zu DOFs (%s), set up in %.2f s; dense %.3g s per |R|^3, sparse %.3g s\n",
+                   dofs_.size(), sparse ? "sparse" : "dense", detail::seconds_since(tw), llt_cube_rate_,
+                   t_sparse_factor_ / static_cast<double>(std::max(sparse_factorizations_, 1LL)));
+    if (!ok) {
+      ready_ = false;
+      return false;
     }
     ready_ = true;
     const double t_set = detail::seconds_since(t0);
     t_factor_ += t_set;
-    // (the region's dense share: with R last, a refactorisation's trailing block is dense too)
-    t_region_ += refactor && !dofs_.empty() ? t_set : t_set - t_refactor;
     st.seconds_factorizing += t_set;
     return true;
   }
@@ -362,23 +343,16 @@ class CondensedRegion {
         for (int a = 0; a < ne; ++a)
           if (!fx.fixed[static_cast<std::size_t>(dofs[a])]) r[dofs[a]] -= ge[a];
       }
-      auto ts = std::chrono::steady_clock::now();
-      const Eigen::VectorXd y = chol_.forward(r);
-      t_subst_ += detail::seconds_since(ts);
       const double scale = std::max({rc, opt.force_scale, std::numeric_limits<double>::min()});
-      Eigen::VectorXd d = Eigen::VectorXd::Zero(m), vR;
+      const Eigen::VectorXd ghat = condensed_gradient(r);
+      Eigen::VectorXd d = Eigen::VectorXd::Zero(m);
       bool stable = true;
       int inner_it = 0;
       if (m > 0) {
-        // (A^-1 r)_R = W^T y, and the condensed gradient g^ = S (A^-1 r)_R
-        vR = W_.values.transpose() * y(W_.rows);
-        const Eigen::VectorXd ghat = S_ * vR;
         const auto td = std::chrono::steady_clock::now();
         const bool ok = minimize_inner(P, x, ghat, 0.3 * opt.force_tolerance * scale, d, stable, inner_it);
         t_dense_ += detail::seconds_since(td);
         inner_ += inner_it;
-        inner_cubes_ += static_cast<double>(std::max(inner_it, 1)) * static_cast<double>(m) * static_cast<double>(m) *
-                        static_cast<double>(m);
         st.iterations += inner_it;
         if (!ok) {
           st.message = "condensed Newton: the region's problem did not converge";
@@ -391,13 +365,7 @@ class CondensedRegion {
       }
       ++outer_;
       ++st.iterations;
-      // the step s = A^-1 (-r + U_R lambda) with s_R = d: lambda = S (d + (A^-1 r)_R), and in factor
-      // order s = L^-T (-y + W lambda)
-      Eigen::VectorXd w = -y;
-      if (m > 0) w(W_.rows) += W_.values * (S_ * (d + vR));
-      ts = std::chrono::steady_clock::now();
-      const Eigen::VectorXd step = chol_.backward(w);
-      t_subst_ += detail::seconds_since(ts);
+      const Eigen::VectorXd step = outer_step(r, d);
       // the model is exact up to the nonlinearity outside R: take the step, backtracking only when the
       // energy rises beyond round-off
       double alpha = 1.0, Et = E;
@@ -457,6 +425,328 @@ class CondensedRegion {
   }
 
  private:
+  /// R's elements (every DOF in R or fixed, at least one in R) and the mask of the elements inside R.
+  template <class Problem>
+  void find_region_elements(const Problem& P, const FixedDofs& fx) {
+    constexpr int ne = Problem::element_size;
+    elems_.clear();
+    in_region_elem_.assign(P.num_elements(), 0);
+    int dofs[ne];
+    for (std::size_t e = 0; e < P.num_elements(); ++e) {
+      P.element_dofs(e, dofs);
+      bool all = true, any = false;
+      for (int d : dofs) {
+        const bool r = pos_[static_cast<std::size_t>(d)] >= 0;
+        any = any || r;
+        all = all && (r || fx.fixed[static_cast<std::size_t>(d)]);
+      }
+      // (an element with no free DOF cannot move: it is never "outside")
+      if (all) in_region_elem_[e] = 1;
+      if (all && any) elems_.push_back(static_cast<int>(e));
+    }
+  }
+
+  /// Whether a region of m DOFs is solved sparse (RegionSolver): automatic compares the dense
+  /// seconds per factorisation and |R|^3 (measured on the last region with its set-up, or on a test
+  /// matrix before any), times m^3, with the seconds of a sparse factorisation of the tangent, measured once the dense
+  /// cost comes within a tenth of the reference's factorisation. Once sparse, it stays sparse: the region only grows.
+  bool use_sparse(std::size_t m) {
+    if (o_.region_solver != RegionSolver::automatic) return o_.region_solver == RegionSolver::sparse;
+    if (sparse_) return true;
+    if (!factorised_ || m == 0) return false;
+    const double md = static_cast<double>(m);
+    const double rate = llt_cube_rate_ > 0.0 ? llt_cube_rate_ : dense_factorization_rate();
+    const double dense_cost = rate * md * md * md;
+    if (dense_cost < 0.1 * chol_.numeric_seconds()) return false;
+    if (sparse_factorizations_ == 0) time_sparse_factorization();
+    return dense_cost > t_sparse_factor_ / static_cast<double>(std::max(sparse_factorizations_, 1LL));
+  }
+
+  /// Times one numeric sparse factorisation of the reference's pattern (after its symbolic analysis).
+  void time_sparse_factorization() {
+    hess_chol_.factorize(ws_.K);
+    const auto t0 = std::chrono::steady_clock::now();
+    hess_chol_.factorize(ws_.K);
+    t_sparse_factor_ += detail::seconds_since(t0);
+    ++sparse_factorizations_;
+  }
+
+  /// Seconds per m^3 of a dense Cholesky factorisation on this machine, measured once per process on a
+  /// 256 x 256 matrix: the dense cost of a region before any of its own factorisations was timed.
+  static double dense_factorization_rate() {
+    static const double rate = [] {
+      constexpr int m = 256;
+      Eigen::MatrixXd A(m, m);
+      for (int i = 0; i < m; ++i)
+        for (int j = 0; j < m; ++j) A(i, j) = (i == j ? m : 0.0) + 1.0 / (1.0 + std::abs(i - j));
+      Eigen::LLT<Eigen::MatrixXd> llt;
+      const auto t0 = std::chrono::steady_clock::now();
+      int reps = 0;
+      do {
+        llt.compute(A);
+        ++reps;
+      } while (detail::seconds_since(t0) < 5e-3);
+      return detail::seconds_since(t0) / (reps * static_cast<double>(m) * m * m);
+    }();
+    return rate;
+  }
+
+  /// The dense region: S = (W^T W)^-1 and M0 = S - A_R as |R| x |R| matrices.
+  template <class Problem>
+  bool set_dense_region(const Problem& P) {
+    const auto t0 = std::chrono::steady_clock::now();
+    sparse_ = false;
+    const auto m = static_cast<Eigen::Index>(dofs_.size());
+    W_ = chol_.forward_columns(dofs_);
+    S_.resize(m, m);
+    if (m > 0) {
+      Eigen::MatrixXd G(m, m);
+      G.setZero();
+      G.selfadjointView<Eigen::Lower>().rankUpdate(W_.values.transpose());  // W^T W (lower half)
+      Eigen::LLT<Eigen::MatrixXd> llt(G);
+      if (llt.info() != Eigen::Success) return false;
+      S_ = llt.solve(Eigen::MatrixXd::Identity(m, m));
+      S_ = (0.5 * (S_ + S_.transpose())).eval();
+    }
+    M0_ = S_;
+    // less the reference blocks of R's elements, as A holds them (at rest, fresh history)
+    double h[Problem::element_size * Problem::element_size];
+    for (int e : elems_) {
+      P.initial_element_hessian(static_cast<std::size_t>(e), h);
+      scatter_to_region(P, e, h, -1.0, M0_);
+    }
+    local_diag0_ = local_reference_diagonal(P);
+    t_llt_ += detail::seconds_since(t0);  // (its set-up counts toward the region's dense cost)
+    return true;
+  }
+
+  /// The sparse region: the reference with R's rows and columns replaced by the identity (A_OO, O: the
+  /// free DOFs outside R) factorised, and the reference less R's element blocks (A - A_R) whose R rows
+  /// take R's exact elements in each Hessian.
+  template <class Problem>
+  bool set_sparse_region(const Problem& P) {
+    sparse_ = true;
+    W_ = {};
+    S_.resize(0, 0);
+    M0_.resize(0, 0);
+    H_.resize(0, 0);
+    constexpr int ne = Problem::element_size;
+    const double* ref = ws_.K.valuePtr();
+    const auto nnz = static_cast<std::size_t>(ws_.K.nonZeros());
+    oo_values_.assign(ref, ref + nnz);
+    for (int c = 0; c < ws_.K.outerSize(); ++c)
+      for (int p = ws_.K.outerIndexPtr()[c]; p < ws_.K.outerIndexPtr()[c + 1]; ++p) {
+        const int r = ws_.K.innerIndexPtr()[p];
+        if (pos_[static_cast<std::size_t>(r)] >= 0 || pos_[static_cast<std::size_t>(c)] >= 0)
+          oo_values_[static_cast<std::size_t>(p)] = r == c ? 1.0 : 0.0;
+      }
+    const auto tf = std::chrono::steady_clock::now();
+    if (!oo_chol_.factorize(matrix_with(oo_values_.data()))) return false;
+    t_sparse_factor_ += detail::seconds_since(tf);
+    ++sparse_factorizations_;
+    // each element's 36 (ne^2) positions in K's values (-1 off the free block)
+    slots_.assign(elems_.size() * ne * ne, -1);
+    int dofs[ne];
+    for (std::size_t k = 0; k < elems_.size(); ++k) {
+      P.element_dofs(static_cast<std::size_t>(elems_[k]), dofs);
+      for (int a = 0; a < ne; ++a)
+        for (int b = 0; b < ne; ++b)
+          if (pos_[static_cast<std::size_t>(dofs[a])] >= 0 && pos_[static_cast<std::size_t>(dofs[b])] >= 0)
+            slots_[(k * ne + static_cast<std::size_t>(a)) * ne + static_cast<std::size_t>(b)] =
+                value_slot(dofs[a], dofs[b]);
+    }
+    base_values_.assign(ref, ref + nnz);
+    double h[ne * ne];
+    for (std::size_t k = 0; k < elems_.size(); ++k) {
+      P.initial_element_hessian(static_cast<std::size_t>(elems_[k]), h);
+      add_element_values(k, ne, h, -1.0, base_values_);
+    }
+    local_diag0_ = local_reference_diagonal(P);
+    return true;
+  }
+
+  /// The position of entry (row, col) in ws_.K's values (it must be in the pattern).
+  int value_slot(int row, int col) const {
+    const int* inner = ws_.K.innerIndexPtr();
+    const int b = ws_.K.outerIndexPtr()[col], e = ws_.K.outerIndexPtr()[col + 1];
+    const int* it = std::lower_bound(inner + b, inner + e, row);
+    if (it == inner + e || *it != row)
+      throw std::logic_error("condensed region: an element entry is not in the pattern");
+    return static_cast<int>(it - inner);
+  }
+
+  /// values += sign * the block h of R's k-th element on its free-free entries.
+  void add_element_values(std::size_t k, int ne, const double* h, double sign, std::vector<double>& values) const {
+    const int* sl = slots_.data() + k * static_cast<std::size_t>(ne * ne);
+    for (int i = 0; i < ne * ne; ++i)
+      if (sl[i] >= 0) values[static_cast<std::size_t>(sl[i])] += sign * h[i];
+  }
+
+  /// ws_.K's pattern with other values.
+  Eigen::Map<const Eigen::SparseMatrix<double>> matrix_with(const double* values) const {
+    return {ws_.K.rows(), ws_.K.cols(), ws_.K.nonZeros(), ws_.K.outerIndexPtr(), ws_.K.innerIndexPtr(), values};
+  }
+
+  /// diag(A_RR - A_R): the diagonal of the region's own stiffness without its elements, the scale of the
+  /// shifts (the same in both region solvers, so that they take the same steps).
+  template <class Problem>
+  Eigen::VectorXd local_reference_diagonal(const Problem& P) const {
+    Eigen::VectorXd diag(static_cast<Eigen::Index>(dofs_.size()));
+    for (std::size_t j = 0; j < dofs_.size(); ++j)
+      diag[static_cast<Eigen::Index>(j)] = ws_.K.valuePtr()[ws_.diag_slots[static_cast<std::size_t>(dofs_[j])]];
+    constexpr int ne = Problem::element_size;
+    double h[ne * ne];
+    int dofs[ne];
+    for (int e : elems_) {
+      P.initial_element_hessian(static_cast<std::size_t>(e), h);
+      P.element_dofs(static_cast<std::size_t>(e), dofs);
+      for (int a = 0; a < ne; ++a)
+        if (const int ia = pos_[static_cast<std::size_t>(dofs[a])]; ia >= 0) diag[ia] -= h[ne * a + a];
+    }
+    return diag;
+  }
+
+  /// Keeps the dense seconds per |R|^3 of the region just left, its set-up spread over its
+  /// factorisations (use_sparse).
+  void roll_llt_rate() {
+    if (llt_cubes_ <= 0.0) return;
+    llt_cube_rate_ = t_llt_ / llt_cubes_;
+    t_llt_ = llt_cubes_ = 0.0;
+  }
+
+  // ---- the region's linear algebra, dense or sparse ----
+
+  Eigen::VectorXd embed(const Eigen::VectorXd& v) const {
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(ws_.K.rows());
+    for (std::size_t j = 0; j < dofs_.size(); ++j) u[dofs_[j]] = v[static_cast<Eigen::Index>(j)];
+    return u;
+  }
+  Eigen::VectorXd restrict_to_region(const Eigen::VectorXd& u) const {
+    Eigen::VectorXd v(static_cast<Eigen::Index>(dofs_.size()));
+    for (std::size_t j = 0; j < dofs_.size(); ++j) v[static_cast<Eigen::Index>(j)] = u[dofs_[j]];
+    return v;
+  }
+  /// u with its entries on R and on the fixed DOFs set to zero (the free DOFs outside R).
+  void keep_outside(Eigen::VectorXd& u) const {
+    for (Eigen::Index i = 0; i < u.size(); ++i)
+      if (pos_[static_cast<std::size_t>(i)] >= 0 || ws_.fixed[static_cast<std::size_t>(i)]) u[i] = 0.0;
+  }
+
+  /// The Schur complement onto R of the matrix with K's pattern and these values (equal to the reference
+  /// off R x R), times v: K_RR v - A_RO A_OO^-1 A_OR v.
+  Eigen::VectorXd schur_times(const double* values, const Eigen::VectorXd& v) const {
+    const auto K = matrix_with(values);
+    Eigen::VectorXd t = K * embed(v);
+    Eigen::VectorXd out = restrict_to_region(t);
+    keep_outside(t);
+    const Eigen::VectorXd w = oo_chol_.solve(t);
+    out -= restrict_to_region(ws_.K * w);
+    return out;
+  }
+
+  /// (S - A_R) v.
+  Eigen::VectorXd m0_times(const Eigen::VectorXd& v) const {
+    return sparse_ ? schur_times(base_values_.data(), v) : Eigen::VectorXd(M0_ * v);
+  }
+
+  /// Assembles the Hessian of the region's model at xw (with R's exact elements at xw).
+  template <class Problem>
+  void assemble_hessian(const Problem& P, const std::vector<double>& xw) {
+    constexpr int ne = Problem::element_size;
+    double he[ne * ne];
+    if (!sparse_) {
+      H_ = M0_;
+      for (int k : elems_) {
+        P.element_hessian(static_cast<std::size_t>(k), xw.data(), he);
+        scatter_to_region(P, k, he, 1.0, H_);
+      }
+      local_diag_ = local_diag0_ + H_.diagonal() - M0_.diagonal();
+      return;
+    }
+    hess_values_ = base_values_;
+    for (std::size_t k = 0; k < elems_.size(); ++k) {
+      P.element_hessian(static_cast<std::size_t>(elems_[k]), xw.data(), he);
+      add_element_values(k, ne, he, 1.0, hess_values_);
+    }
+    local_diag_ = local_diag0_;
+    for (std::size_t j = 0; j < dofs_.size(); ++j) {
+      const auto s = static_cast<std::size_t>(ws_.diag_slots[static_cast<std::size_t>(dofs_[j])]);
+      local_diag_[static_cast<Eigen::Index>(j)] += hess_values_[s] - base_values_[s];
+    }
+  }
+
+  /// Factorises the assembled Hessian plus mu I; true when that is positive definite.
+  bool factor_hessian(double mu) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!sparse_) {
+      const auto m = static_cast<double>(H_.rows());
+      if (mu == 0.0) {
+        llt_.compute(H_);
+      } else {
+        Hs_ = H_;
+        Hs_.diagonal().array() += mu;
+        llt_.compute(Hs_);
+      }
+      t_llt_ += detail::seconds_since(t0);
+      llt_cubes_ += m * m * m;
+      return llt_.info() == Eigen::Success;
+    }
+    shifted_values_ = hess_values_;
+    if (mu != 0.0)
+      for (int d : dofs_) shifted_values_[static_cast<std::size_t>(ws_.diag_slots[static_cast<std::size_t>(d)])] += mu;
+    const bool ok = hess_chol_.factorize(matrix_with(shifted_values_.data()));
+    t_sparse_factor_ += detail::seconds_since(t0);
+    ++sparse_factorizations_;
+    return ok;
+  }
+
+  /// (Hessian + mu I)^-1 v with the last successful factor_hessian.
+  Eigen::VectorXd solve_hessian(const Eigen::VectorXd& v) const {
+    if (!sparse_) return llt_.solve(v);
+    return restrict_to_region(hess_chol_.solve(embed(v)));
+  }
+
+  /// The assembled Hessian times v.
+  Eigen::VectorXd hessian_times(const Eigen::VectorXd& v) const {
+    return sparse_ ? schur_times(hess_values_.data(), v) : Eigen::VectorXd(H_ * v);
+  }
+
+  /// The condensed gradient g^ = S (A^-1 r)_R = r_R - A_RO A_OO^-1 r_O of Pi_X's gradient r (dense: from
+  /// y = L^-1 P r, kept for outer_step).
+  Eigen::VectorXd condensed_gradient(const Eigen::VectorXd& r) {
+    if (!sparse_) {
+      const auto ts = std::chrono::steady_clock::now();
+      y_ = chol_.forward(r);
+      t_subst_ += detail::seconds_since(ts);
+      if (dofs_.empty()) return {};
+      vR_ = W_.values.transpose() * y_(W_.rows);
+      return S_ * vR_;
+    }
+    Eigen::VectorXd t = r;
+    keep_outside(t);
+    const Eigen::VectorXd w = oo_chol_.solve(t);
+    return restrict_to_region(r - ws_.K * w);
+  }
+
+  /// The outer step s with s_R = d that minimises the quadratic model of Pi_X outside R:
+  /// s_O = -A_OO^-1 (r_O + A_OR d) (dense: s = L^-T (-y + W S (d + (A^-1 r)_R)) in factor order).
+  Eigen::VectorXd outer_step(const Eigen::VectorXd& r, const Eigen::VectorXd& d) {
+    const auto ts = std::chrono::steady_clock::now();
+    Eigen::VectorXd step;
+    if (!sparse_) {
+      Eigen::VectorXd w = -y_;
+      if (!dofs_.empty()) w(W_.rows) += W_.values * (S_ * (d + vR_));
+      step = chol_.backward(w);
+    } else {
+      const Eigen::VectorXd u = embed(d);
+      Eigen::VectorXd t = r + ws_.K * u;
+      keep_outside(t);
+      step = -oo_chol_.solve(t) + u;
+    }
+    t_subst_ += detail::seconds_since(ts);
+    return step;
+  }
+
   /// Dense Newton on m(d) (file comment) with R's exact elements; d starts at 0. `stable`: the Hessian at
   /// the final d is positive definite. False when it does not converge.
   template <class Problem>
@@ -490,22 +780,19 @@ class CondensedRegion {
     // model value and gradient at d
     auto model = [&](const Eigen::VectorXd& dd, Eigen::VectorXd* grad) {
       set_point(dd);
-      const Eigen::VectorXd Md = M0_ * dd;
+      const Eigen::VectorXd Md = m0_times(dd);
       if (grad) *grad = ghat + Md;
       return ghat.dot(dd) + 0.5 * dd.dot(Md) + region_energy(grad);
     };
     const double e0 = region_energy(nullptr);  // at d = 0 (xw_ = x)
     Eigen::VectorXd grad(m), gt(m), p(m), dt(m);
     double f = model(d, &grad) - e0;
-    Eigen::MatrixXd H(m, m);
     iterations = 0;
     for (;;) {
       // Hessian at d
-      H = M0_;
       set_point(d);
-      add_region_hessian(P, xw_, H);
-      Eigen::LLT<Eigen::MatrixXd> llt(H);
-      stable = llt.info() == Eigen::Success;
+      assemble_hessian(P, xw_);
+      stable = factor_hessian(0.0);
       const double gmax = grad.lpNorm<Eigen::Infinity>();
       if (debug_inner_)
         std::fprintf(stderr, "  inner %d f %.15e |g| %.3e tol %.3e stable %d\n", iterations, f, gmax, tol, stable);
@@ -513,53 +800,21 @@ class CondensedRegion {
       if (iterations >= o_.max_inner) return false;
       ++iterations;
       if (stable) {
-        p = -llt.solve(grad);
+        p = -solve_hessian(grad);
       } else {
         went_unstable_ = true;
         // indefinite: the factorisation of H + mu I (mu from the last one that worked, growing until it is
         // positive definite) gives by inverse iteration a direction of negative curvature, followed by an
         // expanding line search (both signs: a joint at its threshold is a kink), else a shifted Newton step
-        const double mean_diag = std::max(H.diagonal().cwiseAbs().mean(), std::numeric_limits<double>::min());
-        Eigen::LLT<Eigen::MatrixXd> shifted;
-        auto try_shift = [&](double mu) {
-          Hs_ = H;
-          Hs_.diagonal().array() += mu;
-          shifted.compute(Hs_);
-          return shifted.info() == Eigen::Success;
-        };
-        // bracket the smallest shift that makes H + mu I positive definite, then narrow it to a factor
-        // 1.2, so that inverse iteration with the shifted factor finds the most negative eigenvector fast
-        double lo = 0.0, mu = std::max(last_mu_, 1e-8 * mean_diag);
-        int attempt = 0;
-        if (try_shift(mu)) {
-          // from above: down until it fails (lo), so that the bracket is tight
-          for (lo = mu / 4.0; attempt < 60 && try_shift(lo); ++attempt) {
-            mu = lo;
-            lo /= 4.0;
-          }
-        } else {
-          for (lo = mu, mu *= 4.0; attempt < 60 && !try_shift(mu); ++attempt) {
-            lo = mu;
-            mu *= 4.0;
-          }
-        }
-        if (attempt == 60) return false;
-        while (mu > 1.2 * lo) {
-          const double mid = std::sqrt(lo * mu);
-          if (try_shift(mid))
-            mu = mid;
-          else
-            lo = mid;
-        }
-        if (!try_shift(mu)) return false;
-        last_mu_ = mu;
+        const double mean_diag = std::max(local_diag_.cwiseAbs().mean(), std::numeric_limits<double>::min());
+        if (!bracket_shift(mean_diag)) return false;
         Eigen::VectorXd z(m);
         for (Eigen::Index i = 0; i < m; ++i) z[i] = std::sin(12.9898 * static_cast<double>(i + 1));
         for (int it = 0; it < 6; ++it) {
-          z = shifted.solve(z);
+          z = solve_hessian(z);
           z /= z.lpNorm<Eigen::Infinity>();
         }
-        const double curv = z.dot(H * z);
+        const double curv = z.dot(hessian_times(z));
         if (curv < 0.0 && curvature_step(model, z, curv, d, grad, f, e0)) continue;
         if (gmax <= 3.0 * tol) {
           // no descent along the negative curvature next to an equilibrium: a joint sits at its damage
@@ -567,7 +822,7 @@ class CondensedRegion {
           stable = true;
           return true;
         }
-        p = -shifted.solve(grad);
+        p = -solve_hessian(grad);
       }
       const double slope = grad.dot(p);
       if (!(slope < 0.0)) return gmax <= tol;  // round-off: nothing left to gain
@@ -603,6 +858,37 @@ class CondensedRegion {
     }
   }
 
+  /// Factorises H + mu I for the smallest mu that makes it positive definite, to a factor 1.2 (bracketed
+  /// from the last mu that worked), so that inverse iteration with the factor finds the most negative
+  /// eigenvector fast. False when no shift works.
+  bool bracket_shift(double mean_diag) {
+    double lo = 0.0, mu = std::max(last_mu_, 1e-8 * mean_diag);
+    int attempt = 0;
+    if (factor_hessian(mu)) {
+      // from above: down until it fails (lo), so that the bracket is tight
+      for (lo = mu / 4.0; attempt < 60 && factor_hessian(lo); ++attempt) {
+        mu = lo;
+        lo /= 4.0;
+      }
+    } else {
+      for (lo = mu, mu *= 4.0; attempt < 60 && !factor_hessian(mu); ++attempt) {
+        lo = mu;
+        mu *= 4.0;
+      }
+    }
+    if (attempt == 60) return false;
+    while (mu > 1.2 * lo) {
+      const double mid = std::sqrt(lo * mu);
+      if (factor_hessian(mid))
+        mu = mid;
+      else
+        lo = mid;
+    }
+    if (!factor_hessian(mu)) return false;
+    last_mu_ = mu;
+    return true;
+  }
+
   /// M += sign * the element block h (row-major) of element e, on R's DOFs.
   template <class Problem>
   void scatter_to_region(const Problem& P, int e, const double* h, double sign, Eigen::MatrixXd& M) const {
@@ -619,23 +905,12 @@ class CondensedRegion {
     }
   }
 
-  /// H += the exact Hessians of R's elements at xw (on R's DOFs).
-  template <class Problem>
-  void add_region_hessian(const Problem& P, const std::vector<double>& xw, Eigen::MatrixXd& H) const {
-    double he[Problem::element_size * Problem::element_size];
-    for (int k : elems_) {
-      P.element_hessian(static_cast<std::size_t>(k), xw.data(), he);
-      scatter_to_region(P, k, he, 1.0, H);
-    }
-  }
-
   /// True when the condensed tangent S - A_R + K_R(x) is positive definite.
   template <class Problem>
   bool region_stable(const Problem& P, const std::vector<double>& x) {
     if (dofs_.empty()) return true;
-    Eigen::MatrixXd H = M0_;
-    add_region_hessian(P, x, H);
-    return Eigen::LLT<Eigen::MatrixXd>(H).info() == Eigen::Success;
+    assemble_hessian(P, x);
+    return factor_hessian(0.0);
   }
 
   /// Fills outside_ with the elements outside R that soften at x; true when there are any.
@@ -727,8 +1002,21 @@ class CondensedRegion {
   std::vector<int> outside_;
   std::vector<int> dof_elem_offset_, dof_elem_;
   long long factorizations_ = 0, outer_ = 0, inner_ = 0;
-  double t_factor_ = 0.0, t_region_ = 0.0, t_dense_ = 0.0, t_subst_ = 0.0, t_check_ = 0.0;
-  double inner_cubes_ = 0.0;  ///< sum of |R|^3 over the inner iterations
+  double t_factor_ = 0.0, t_dense_ = 0.0, t_subst_ = 0.0, t_check_ = 0.0;
+  // the region solvers' costs (use_sparse): dense factorisations of this region (seconds, sum of |R|^3),
+  // the rate of the last region, the sparse factorisations
+  double t_llt_ = 0.0, llt_cubes_ = 0.0, llt_cube_rate_ = 0.0, t_sparse_factor_ = 0.0;
+  long long sparse_factorizations_ = 0;
+  bool sparse_ = false;
+  Eigen::MatrixXd H_;  ///< dense: the Hessian of the region's model, assembled at a point
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::VectorXd y_, vR_;  ///< dense: L^-1 P r and (A^-1 r)_R of the outer iteration
+  // sparse: A_OO's factor and values, (A - A_R)'s values, the Hessian's values at a point and shifted,
+  // its factor, each element's value slots
+  SparseCholesky oo_chol_, hess_chol_;
+  std::vector<double> oo_values_, base_values_, hess_values_, shifted_values_;
+  std::vector<int> slots_;
+  Eigen::VectorXd local_diag0_, local_diag_;  ///< diag(A_RR - A_R), and with R's elements at a point
   bool at_size_limit_ = false;
 };
 

@@ -222,7 +222,7 @@ def test_dcb_errors_name_their_fields(tmp_path):
 
 # The full tangent is not among them: on the pinned DCB it stalls at the smallest increment past the peak
 # (lambda = 0.065) before any joint fails.
-@pytest.mark.parametrize("tangent", ["condensed", "auto", "low_rank"])
+@pytest.mark.parametrize("tangent", ["condensed", "low_rank"])
 def test_dcb_cohesive_ramp_initiates_at_the_crack_tip(tmp_path, tangent):
     m = dcb_cohesive_manifest()
     m["solver"] = {"type": "newton", "tangent": tangent}

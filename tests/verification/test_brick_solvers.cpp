@@ -391,39 +391,44 @@ TEST(LoadRamp, CondensedRampIsIndependentOfTheThreadCount) {
   EXPECT_EQ(a.q, b.q);
 }
 
-// Tangent::automatic keeps the condensed region while it is cheaper per iteration than a factorisation
-// of the whole tangent: on the small-process-zone SENT of the test above (Gamma = 0.2 J/m^2) it never
-// hands over and gives the condensed ramp's bits. Forced to hand over at the first growth of the region
-// (full_cost_factor = 0), it gives the condensed ramp's steps up to the hand-over and goes on with the
-// full tangent to a first failure in the ligament.
-TEST(LoadRamp, AutomaticTangentKeepsASmallRegionAndHandsOverAtItsCost) {
-  auto run = [](Tangent t, double full_cost_factor) {
-    auto sp = small_sent(160e-6, 40e-6, 0.5, 60e-9);
-    auto sys = tip_system(sp);
+// The condensed region's two solvers compute the region's Newton systems independently: dense from
+// the Schur complement S = (W^T W)^-1 of the reference's sparse inverse-factor columns, sparse from a
+// factorisation of the whole tangent with the region's exact elements. With a long process zone
+// (Gamma = 1 J/m^2, the region grows to hundreds of DOFs, unstable jumps included) the ramps must agree
+// step by step to round-off amplified by the Newton tolerance (1e-9 of the peak reaction, a thousandth
+// of the force tolerance's share), fail the same interface at the same load factor, and the automatic
+// choice must keep the dense solver while it is cheaper and give the same ramp.
+TEST(LoadRamp, SparseAndDenseRegionSolversFollowTheSameRamp) {
+  auto run = [](core::RegionSolver solver) {
+    auto sp = small_sent(48e-6, 12e-6, 0.5, 60e-9);
+    auto sys = tip_system(sp, {}, 1.0);
     RampOptions o;
     o.stop = StopAt::first_failure;
     o.d_lambda = 0.01;
     o.d_lambda_max = 0.02;
-    o.tangent = t;
-    o.full_cost_factor = full_cost_factor;
+    o.condensed_options.region_solver = solver;
     auto r = run_load_ramp(sys, sp.load, o);
     EXPECT_TRUE(r.completed) << r.message;
     return r;
   };
-  const auto cond = run(Tangent::condensed, 2.0), aut = run(Tangent::automatic, 2.0),
-             forced = run(Tangent::automatic, 0.0);
-  EXPECT_EQ(aut.full_tangent_from, -1);
-  ASSERT_EQ(aut.steps.size(), cond.steps.size());
-  for (std::size_t i = 0; i < cond.steps.size(); ++i)
-    EXPECT_EQ(aut.steps[i].reaction, cond.steps[i].reaction) << "step " << i;
-  EXPECT_EQ(aut.q, cond.q);
-  ASSERT_GT(forced.full_tangent_from, 0) << "the region must have grown";
-  ASSERT_LE(static_cast<std::size_t>(forced.full_tangent_from), cond.steps.size());
-  for (int i = 0; i < forced.full_tangent_from; ++i)
-    EXPECT_EQ(forced.steps[static_cast<std::size_t>(i)].reaction, cond.steps[static_cast<std::size_t>(i)].reaction)
-        << "step " << i;
-  ASSERT_FALSE(forced.failures.empty());
-  EXPECT_GT(forced.first_failure_step, forced.full_tangent_from);
+  const auto dense = run(core::RegionSolver::dense), sparse = run(core::RegionSolver::sparse),
+             automatic = run(core::RegionSolver::automatic);
+  EXPECT_EQ(dense.sparse_region_from, -1);
+  EXPECT_EQ(sparse.sparse_region_from, 1);
+  ASSERT_FALSE(dense.failures.empty());
+  ASSERT_FALSE(sparse.failures.empty());
+  double peak = 0.0;
+  for (const auto& s : dense.steps) peak = std::max(peak, std::fabs(s.reaction));
+  ASSERT_GT(dense.steps[static_cast<std::size_t>(dense.peak_step)].dissipated, 0.0) << "a process zone must form";
+  for (const auto* other : {&sparse, &automatic}) {
+    ASSERT_EQ(other->steps.size(), dense.steps.size());
+    for (std::size_t i = 0; i < dense.steps.size(); ++i) {
+      EXPECT_NEAR(other->steps[i].lambda, dense.steps[i].lambda, 1e-9) << "step " << i;
+      EXPECT_NEAR(other->steps[i].reaction, dense.steps[i].reaction, 1e-9 * peak) << "step " << i;
+    }
+    EXPECT_EQ(other->failures.front().interface, dense.failures.front().interface);
+    EXPECT_NEAR(other->failures.front().lambda, dense.failures.front().lambda, 1e-9);
+  }
 }
 
 TEST(LoadRamp, FirstFailureIsAtTheCrackTipAndEnergyBalances) {

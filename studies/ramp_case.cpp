@@ -145,6 +145,8 @@ CaseResult ramp_with(const BrickCase& c, const bm::MortarLaws<Law>& laws, const 
                     {"seconds", R.seconds},
                     {"seconds_factorizing", R.seconds_factorizing}};
   if (!R.completed) r.solver_stats["warning"] = "stop condition not reached: " + R.message;
+  // (the step from which the condensed region was solved by sparse factorisations, docs/decisions.md 39)
+  if (R.sparse_region_from >= 0) r.solver_stats["sparse_region_from_step"] = R.sparse_region_from;
   if (!g_init_route.empty()) r.solver_stats["G_init_route"] = g_init_route;
 
   Column lf{"load_factor", "1", {}}, disp{"load_point_displacement", "m", {}}, P{"reaction", "N", {}},

@@ -23,7 +23,7 @@ struct BlockCholesky::Impl {
   /// elimination tree: CHOLMOD, of the supernodes; Eigen, of the columns. node_start: the first column
   /// of each node (and n at the end); a column's node is found in it by bisection
   std::vector<int> parent, node_start;
-  double nnz = 0.0, numeric_seconds = 0.0;
+  double nnz = 0.0, flops = 0.0, numeric_seconds = 0.0;
   std::vector<int> base_perm;  ///< fill-reducing order of the whole pattern (CHOLMOD backend)
   Eigen::Index base_n = -1, base_nnz = -1;
   // Eigen backend: the matrix permuted by perm, factorised in natural order
@@ -58,6 +58,7 @@ Eigen::Index BlockCholesky::size() const { return impl_->n; }
 std::vector<int> BlockCholesky::trailing() const { return {impl_->perm.begin() + impl_->n_first, impl_->perm.end()}; }
 double BlockCholesky::factor_nonzeros() const { return impl_->nnz; }
 double BlockCholesky::numeric_seconds() const { return impl_->numeric_seconds; }
+double BlockCholesky::factor_flops() const { return impl_->flops; }
 std::string BlockCholesky::name() const {
   return impl_->use_cholmod ? "cholmod-supernodal-metis" : "eigen-simplicial-block";
 }
@@ -225,6 +226,7 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
     const Supernodes sn(m.L);
     const int *super = sn.super, *pi = sn.pi, *Ls = sn.s;
     m.nnz = 0.0;
+    m.flops = m.c.fl;
     for (std::size_t s = 0; s < m.L->nsuper; ++s) {
       const int nscol = super[s + 1] - super[s], nsrow = pi[s + 1] - pi[s];
       m.nnz += static_cast<double>(nscol) * (nsrow - 0.5 * (nscol - 1));
@@ -259,6 +261,13 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
   if (m.eigen.info() != Eigen::Success) return false;
   const Eigen::SparseMatrix<double>& L = m.eigen.matrixL().nestedExpression();
   m.nnz = static_cast<double>(L.nonZeros());
+  // (column j with c_j entries costs about c_j^2 operations)
+  m.flops = 0.0;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double c = 0.0;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(L, j); it; ++it) c += 1.0;
+    m.flops += c * c;
+  }
   // the elimination tree of the columns: a column's parent is its smallest row below the diagonal
   m.parent.assign(static_cast<std::size_t>(n), -1);
   m.node_start.resize(static_cast<std::size_t>(n) + 1);

@@ -67,6 +67,9 @@ class BlockCholesky {
   /// Seconds of the last numeric factorisation (without the ordering and the symbolic analysis): what a
   /// factorisation of a matrix of this pattern costs.
   double numeric_seconds() const;
+  /// Floating-point operations of the numeric factorisation (CHOLMOD's count; sum of squared column
+  /// counts for Eigen's): a machine-independent measure of its cost.
+  double factor_flops() const;
   std::string name() const;
 
  private:

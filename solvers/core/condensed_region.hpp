@@ -65,8 +65,10 @@ namespace toughness::core {
 /// (O(|R|^3) per factorisation, nothing of full size). sparse: the structure's tangent with R's exact
 /// elements, factorised as a sparse matrix (its Schur complement onto R is the dense Hessian, so the
 /// iterates are the dense ones to round-off; O(a sparse factorisation) each, whatever |R|). automatic:
-/// dense while its measured cost per factorisation, extrapolated to the next region as |R|^3, stays
-/// below that of a sparse factorisation, sparse from then on.
+/// dense while a dense factorisation's operations (|R|^3 / 3) cost less than those of a sparse one
+/// (counted on the reference's factorisation, times CondensedOptions::sparse_operation_cost), sparse
+/// from then on. The choice is by operation counts, not by timings, so that it, and with it every
+/// result, is the same on any machine and at any load.
 enum class RegionSolver { automatic, dense, sparse };
 
 struct CondensedOptions {
@@ -78,6 +80,9 @@ struct CondensedOptions {
   std::size_t max_region = 9000;  ///< largest |R| (DOFs) of the dense region: its work grows as the cube
   double max_columns = 3e7;       ///< largest |R| x (factor rows R reaches) before R is refactorised last
   RegionSolver region_solver = RegionSolver::automatic;
+  /// automatic: the cost of a sparse factorisation's operation in dense ones (Eigen's blocked dense
+  /// Cholesky against the sparse factorisations of these lattices, measured, docs/decisions.md item 39)
+  double sparse_operation_cost = 8.0;
 };
 
 class CondensedRegion {
@@ -86,11 +91,12 @@ class CondensedRegion {
       : o_(o), chol_(backend), ws_(backend), oo_chol_(backend), hess_chol_(backend) {}
   ~CondensedRegion() {
     if (std::getenv("TOUGHNESS_DEBUG_CONDENSED"))
-      std::fprintf(stderr,
-                   "condensed region: %lld factorisations (%.2f s), region %zu DOFs (%s), outer %lld, inner %lld "
-                   "(%.2f s), substitutions %.2f s, checks %.2f s, sparse factorisations %lld (%.2f s)\n",
-                   factorizations_, t_factor_, dofs_.size(), sparse_ ? "sparse" : "dense", outer_, inner_, t_dense_,
-                   t_subst_, t_check_, sparse_factorizations_, t_sparse_factor_);
+      std::fprintf(
+          stderr,
+          "condensed region: %lld factorisations (%.2f s), region %zu DOFs (%s), outer %lld, inner %lld "
+          "(%.2f s), substitutions %.2f s, checks %.2f s, dense factorisations %lld (%.2f s), sparse %lld (%.2f s)\n",
+          factorizations_, t_factor_, dofs_.size(), sparse_ ? "sparse" : "dense", outer_, inner_, t_dense_, t_subst_,
+          t_check_, dense_factorizations_, t_llt_, sparse_factorizations_, t_sparse_factor_);
   }
 
   std::size_t region_size() const { return dofs_.size(); }
@@ -149,7 +155,7 @@ class CondensedRegion {
     std::vector<int> region;
     for (std::size_t i = 0; i < in.size(); ++i)
       if (in[i]) region.push_back(static_cast<int>(i));
-    if (region.size() > o_.max_region && !use_sparse(region.size())) {
+    if (region.size() > o_.max_region && !use_sparse(region.size())) {  // (held dense)
       at_size_limit_ = true;
       return false;
     }
@@ -188,7 +194,6 @@ class CondensedRegion {
       if (debug) std::fprintf(stderr, "condensed region: reference assembled in %.2f s\n", detail::seconds_since(ta));
       refactor = true;
     }
-    roll_llt_rate();
     const bool sparse = use_sparse(region.size());
     // the columns of W cost |R| x (rows they reach) in memory and about twice that times the reached
     // supernodes' widths in work: past o_.max_columns entries a factorisation with R last (where W is
@@ -203,8 +208,10 @@ class CondensedRegion {
       ++st.factorizations;
       factorised_ = false;
       const auto tf = std::chrono::steady_clock::now();
-      const bool ok = chol_.factorize(ws_.K, sparse ? std::vector<int>{} : region, Problem::dofs_per_particle);
+      const std::vector<int> last = sparse ? std::vector<int>{} : region;
+      const bool ok = chol_.factorize(ws_.K, last, Problem::dofs_per_particle);
       t_refactor = detail::seconds_since(tf);
+      if (ok && last.empty()) reference_flops_ = chol_.factor_flops();
       if (debug)
         std::fprintf(stderr, "condensed region: %zu DOFs, factorisation %.2f s (%.3g nonzeros, %s)\n", region.size(),
                      t_refactor, chol_.factor_nonzeros(), chol_.name().c_str());
@@ -221,9 +228,8 @@ class CondensedRegion {
     const auto tw = std::chrono::steady_clock::now();
     const bool ok = sparse ? set_sparse_region(P) : set_dense_region(P);
     if (debug)
-      std::fprintf(stderr, "condensed region: %zu DOFs (%s), set up in %.2f s; dense %.3g s per |R|^3, sparse %.3g s\n",
-                   dofs_.size(), sparse ? "sparse" : "dense", detail::seconds_since(tw), llt_cube_rate_,
-                   t_sparse_factor_ / static_cast<double>(std::max(sparse_factorizations_, 1LL)));
+      std::fprintf(stderr, "condensed region: %zu DOFs (%s), set up in %.2f s (reference factorisation %.3g flops)\n",
+                   dofs_.size(), sparse ? "sparse" : "dense", detail::seconds_since(tw), reference_flops_);
     if (!ok) {
       ready_ = false;
       return false;
@@ -446,55 +452,20 @@ class CondensedRegion {
     }
   }
 
-  /// Whether a region of m DOFs is solved sparse (RegionSolver): automatic compares the dense
-  /// seconds per factorisation and |R|^3 (measured on the last region with its set-up, or on a test
-  /// matrix before any), times m^3, with the seconds of a sparse factorisation of the tangent, measured once the dense
-  /// cost comes within a tenth of the reference's factorisation. Once sparse, it stays sparse: the region only grows.
-  bool use_sparse(std::size_t m) {
+  /// Whether a region of m DOFs is solved sparse (RegionSolver). automatic: once the operations of a
+  /// dense factorisation exceed those of a sparse one, weighted, or m exceeds the dense region's largest
+  /// size; it stays sparse then, since the region only grows.
+  bool use_sparse(std::size_t m) const {
     if (o_.region_solver != RegionSolver::automatic) return o_.region_solver == RegionSolver::sparse;
-    if (sparse_) return true;
-    if (!factorised_ || m == 0) return false;
+    if (sparse_ || m > o_.max_region) return true;
+    if (reference_flops_ <= 0.0) return false;
     const double md = static_cast<double>(m);
-    const double rate = llt_cube_rate_ > 0.0 ? llt_cube_rate_ : dense_factorization_rate();
-    const double dense_cost = rate * md * md * md;
-    if (dense_cost < 0.1 * chol_.numeric_seconds()) return false;
-    if (sparse_factorizations_ == 0) time_sparse_factorization();
-    return dense_cost > t_sparse_factor_ / static_cast<double>(std::max(sparse_factorizations_, 1LL));
-  }
-
-  /// Times one numeric sparse factorisation of the reference's pattern (after its symbolic analysis).
-  void time_sparse_factorization() {
-    hess_chol_.factorize(ws_.K);
-    const auto t0 = std::chrono::steady_clock::now();
-    hess_chol_.factorize(ws_.K);
-    t_sparse_factor_ += detail::seconds_since(t0);
-    ++sparse_factorizations_;
-  }
-
-  /// Seconds per m^3 of a dense Cholesky factorisation on this machine, measured once per process on a
-  /// 256 x 256 matrix: the dense cost of a region before any of its own factorisations was timed.
-  static double dense_factorization_rate() {
-    static const double rate = [] {
-      constexpr int m = 256;
-      Eigen::MatrixXd A(m, m);
-      for (int i = 0; i < m; ++i)
-        for (int j = 0; j < m; ++j) A(i, j) = (i == j ? m : 0.0) + 1.0 / (1.0 + std::abs(i - j));
-      Eigen::LLT<Eigen::MatrixXd> llt;
-      const auto t0 = std::chrono::steady_clock::now();
-      int reps = 0;
-      do {
-        llt.compute(A);
-        ++reps;
-      } while (detail::seconds_since(t0) < 5e-3);
-      return detail::seconds_since(t0) / (reps * static_cast<double>(m) * m * m);
-    }();
-    return rate;
+    return md * md * md / 3.0 > o_.sparse_operation_cost * reference_flops_;
   }
 
   /// The dense region: S = (W^T W)^-1 and M0 = S - A_R as |R| x |R| matrices.
   template <class Problem>
   bool set_dense_region(const Problem& P) {
-    const auto t0 = std::chrono::steady_clock::now();
     sparse_ = false;
     const auto m = static_cast<Eigen::Index>(dofs_.size());
     W_ = chol_.forward_columns(dofs_);
@@ -516,7 +487,6 @@ class CondensedRegion {
       scatter_to_region(P, e, h, -1.0, M0_);
     }
     local_diag0_ = local_reference_diagonal(P);
-    t_llt_ += detail::seconds_since(t0);  // (its set-up counts toward the region's dense cost)
     return true;
   }
 
@@ -606,14 +576,6 @@ class CondensedRegion {
     return diag;
   }
 
-  /// Keeps the dense seconds per |R|^3 of the region just left, its set-up spread over its
-  /// factorisations (use_sparse).
-  void roll_llt_rate() {
-    if (llt_cubes_ <= 0.0) return;
-    llt_cube_rate_ = t_llt_ / llt_cubes_;
-    t_llt_ = llt_cubes_ = 0.0;
-  }
-
   // ---- the region's linear algebra, dense or sparse ----
 
   Eigen::VectorXd embed(const Eigen::VectorXd& v) const {
@@ -679,7 +641,6 @@ class CondensedRegion {
   bool factor_hessian(double mu) {
     const auto t0 = std::chrono::steady_clock::now();
     if (!sparse_) {
-      const auto m = static_cast<double>(H_.rows());
       if (mu == 0.0) {
         llt_.compute(H_);
       } else {
@@ -688,7 +649,7 @@ class CondensedRegion {
         llt_.compute(Hs_);
       }
       t_llt_ += detail::seconds_since(t0);
-      llt_cubes_ += m * m * m;
+      ++dense_factorizations_;
       return llt_.info() == Eigen::Success;
     }
     shifted_values_ = hess_values_;
@@ -1003,10 +964,10 @@ class CondensedRegion {
   std::vector<int> dof_elem_offset_, dof_elem_;
   long long factorizations_ = 0, outer_ = 0, inner_ = 0;
   double t_factor_ = 0.0, t_dense_ = 0.0, t_subst_ = 0.0, t_check_ = 0.0;
-  // the region solvers' costs (use_sparse): dense factorisations of this region (seconds, sum of |R|^3),
-  // the rate of the last region, the sparse factorisations
-  double t_llt_ = 0.0, llt_cubes_ = 0.0, llt_cube_rate_ = 0.0, t_sparse_factor_ = 0.0;
-  long long sparse_factorizations_ = 0;
+  double reference_flops_ = 0.0;  ///< operations of the reference's factorisation without a trailing block
+  // the region's factorisations (TOUGHNESS_DEBUG_CONDENSED)
+  double t_llt_ = 0.0, t_sparse_factor_ = 0.0;
+  long long dense_factorizations_ = 0, sparse_factorizations_ = 0;
   bool sparse_ = false;
   Eigen::MatrixXd H_;  ///< dense: the Hessian of the region's model, assembled at a point
   Eigen::LLT<Eigen::MatrixXd> llt_;

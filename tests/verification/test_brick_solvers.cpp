@@ -397,7 +397,8 @@ TEST(LoadRamp, CondensedRampIsIndependentOfTheThreadCount) {
 // (Gamma = 1 J/m^2, the region grows to hundreds of DOFs, unstable jumps included) the ramps must agree
 // step by step to round-off amplified by the Newton tolerance (1e-9 of the peak reaction, a thousandth
 // of the force tolerance's share), fail the same interface at the same load factor, and the automatic
-// choice must keep the dense solver while it is cheaper and give the same ramp.
+// choice (by operation counts: the 447-DOF region costs 3e7 dense operations per factorisation, more than
+// 8 times the sparse tangent's) must start dense, go sparse when the region grows and give the same ramp.
 TEST(LoadRamp, SparseAndDenseRegionSolversFollowTheSameRamp) {
   auto run = [](core::RegionSolver solver) {
     auto sp = small_sent(48e-6, 12e-6, 0.5, 60e-9);
@@ -415,6 +416,7 @@ TEST(LoadRamp, SparseAndDenseRegionSolversFollowTheSameRamp) {
              automatic = run(core::RegionSolver::automatic);
   EXPECT_EQ(dense.sparse_region_from, -1);
   EXPECT_EQ(sparse.sparse_region_from, 1);
+  EXPECT_GT(automatic.sparse_region_from, 1);
   ASSERT_FALSE(dense.failures.empty());
   ASSERT_FALSE(sparse.failures.empty());
   double peak = 0.0;

@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "core/exec.hpp"
 #include "fracture.hpp"
+#include "result_store.hpp"
 #include "runner.hpp"
 
 namespace toughness::cli {
@@ -126,6 +127,8 @@ int calibrate(const std::string& file, std::string output, int jobs, bool as_jso
   } catch (const studies::InputError& e) {
     print_input_error(e, false, file);
     return kExitBadInput;
+  } catch (const std::exception& e) {
+    return run_error_exit(e);
   }
   studies::install_interrupt_handler();
   const bool tty = ::isatty(STDERR_FILENO) == 1;
@@ -150,6 +153,9 @@ int calibrate(const std::string& file, std::string output, int jobs, bool as_jso
   try {
     r = cal::calibrate(*model, progress, studies::interrupt_requested);
     cal::write_results(*model, r);
+  } catch (const studies::WriteError& e) {
+    if (tty) std::cerr << "\n";
+    return run_error_exit(e);
   } catch (const std::exception& e) {
     std::cerr << (tty ? "\n" : "") << "error: " << e.what() << "\n";
     return kExitFailedCases;

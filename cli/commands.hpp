@@ -1,5 +1,6 @@
 #pragma once
 // What the subcommands of the `toughness` program share, and the calibration commands.
+#include <exception>
 #include <string>
 
 #include "diagnostics.hpp"
@@ -8,7 +9,12 @@ namespace toughness::cli {
 
 constexpr int kExitFailedCases = 1;
 constexpr int kExitBadInput = 2;
+constexpr int kExitWriteFailed = 3;  ///< disk full or I/O error; what was stored before is intact
 constexpr int kExitInterrupted = 130;
+
+/// Prints "error: <what>" for an exception that ended a run and returns its exit code: kExitWriteFailed
+/// for a failed write, kExitBadInput for the rest (a busy store, a refused output path).
+int run_error_exit(const std::exception& e);
 
 /// Every diagnostic of `e` on stderr (or as JSON on stdout), then "N errors in FILE; nothing was run".
 void print_input_error(const studies::InputError& e, bool as_json, const std::string& file);

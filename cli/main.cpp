@@ -51,9 +51,16 @@ void toughness::cli::print_input_error(const InputError& e, bool as_json, const 
             << "; nothing was run\n";
 }
 
+int toughness::cli::run_error_exit(const std::exception& e) {
+  const bool write = dynamic_cast<const WriteError*>(&e) != nullptr;
+  std::cerr << "error: " << e.what() << (write ? " (results stored before are intact)" : "") << "\n";
+  return write ? kExitWriteFailed : kExitBadInput;
+}
+
 namespace {
 
 using toughness::cli::print_input_error;
+using toughness::cli::run_error_exit;
 
 std::string fmt_g(double v, int prec = 4) {
   if (!std::isfinite(v)) return "-";
@@ -150,8 +157,7 @@ int cmd_run(const std::string& file, std::string output, const RunOptions& opt) 
       return r;
     });
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kExitBadInput;
+    return run_error_exit(e);
   }
   if (!opt.quiet) {
     std::fprintf(stderr,
@@ -420,8 +426,7 @@ int cmd_solve(const std::string& file, const std::string& which, std::string out
       return result;
     });
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kExitBadInput;
+    return run_error_exit(e);
   }
   if (s.interrupted) return kExitInterrupted;
   if (s.failed_total > 0) {

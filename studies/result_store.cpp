@@ -1,9 +1,11 @@
 #include "result_store.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -28,6 +30,33 @@ void fsync_path(const std::string& p) {
     ::fsync(fd);
     ::close(fd);
   }
+}
+
+StoreLock::StoreLock(const std::string& results_path) {
+  const std::string lock_path = results_path + ".lock";
+  const fs::path parent = fs::path(results_path).parent_path();
+  std::error_code ec;
+  if (!parent.empty()) fs::create_directories(parent, ec);
+  fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw WriteError(lock_path + ": cannot create the lock file: " + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    char pid[32] = {0};
+    const ssize_t n = ::pread(fd_, pid, sizeof pid - 1, 0);
+    ::close(fd_);
+    fd_ = -1;
+    if (err != EWOULDBLOCK) throw WriteError(lock_path + ": cannot lock: " + std::strerror(err));
+    const std::string holder = n > 0 ? " (pid " + std::string(pid, static_cast<std::size_t>(n)) + ")" : "";
+    throw StoreBusy(results_path + ": in use by another toughness process" + holder +
+                    "; wait for it to finish or choose another -o");
+  }
+  const std::string me = std::to_string(::getpid());
+  // the holder's pid is only for the other process's message: failing to record it is harmless
+  if (::ftruncate(fd_, 0) == 0) (void)!::pwrite(fd_, me.data(), me.size(), 0);
+}
+
+StoreLock::~StoreLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing the descriptor releases the flock
 }
 
 namespace {
@@ -76,7 +105,7 @@ struct Row {
 
 }  // namespace
 
-ResultStore::ResultStore(std::string path) : path_(std::move(path)) {
+ResultStore::ResultStore(std::string path) : path_(std::move(path)), lock_(path_) {
   const fs::path parent = fs::path(path_).parent_path();
   if (!parent.empty()) fs::create_directories(parent);
   fs::create_directories(parts_dir());

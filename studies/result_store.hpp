@@ -9,6 +9,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -17,13 +18,40 @@
 
 namespace toughness::studies {
 
+/// Another process holds the results store (its lock file is locked).
+class StoreBusy : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A write to the results store failed (disk full, quota, I/O error); what was stored before is intact.
+class WriteError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// An exclusive advisory lock (flock) on <results>.lock, held for the life of the object, so that two
+/// processes never write one store. The lock file records the holder's pid for the message and is left
+/// in place: removing it would let a third process lock a file the second one no longer sees.
+class StoreLock {
+ public:
+  /// Throws StoreBusy when another process holds the lock, WriteError when the lock file cannot be made.
+  explicit StoreLock(const std::string& results_path);
+  ~StoreLock();
+  StoreLock(const StoreLock&) = delete;
+  StoreLock& operator=(const StoreLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 struct AssemblyCounts {
   std::size_t done = 0, failed = 0, missing = 0;
 };
 
 class ResultStore {
  public:
-  /// Prepares <path>.parts/ and removes temporary files a crash may have left.
+  /// Locks the store (StoreLock), prepares <path>.parts/ and removes temporary files a crash may have left.
   explicit ResultStore(std::string path);
 
   const std::string& path() const { return path_; }
@@ -43,6 +71,7 @@ class ResultStore {
 
  private:
   std::string path_;
+  StoreLock lock_;
   mutable std::mutex mutex_;
 };
 

@@ -59,6 +59,13 @@ int injected_delay_ms() {
   return e ? std::atoi(e) : 0;
 }
 
+CaseResult failed_result(std::string why) {
+  CaseResult r;
+  r.status = "failed";
+  r.message = std::move(why);
+  return r;
+}
+
 }  // namespace
 
 void apply_test_hooks(std::size_t index) {
@@ -66,6 +73,26 @@ void apply_test_hooks(std::size_t index) {
   static const int delay = injected_delay_ms();
   if (delay > 0) std::this_thread::sleep_for(std::chrono::milliseconds(delay));
   if (fail_set.count(index)) throw std::runtime_error("injected failure (TOUGHNESS_TEST_FAIL_CASES)");
+}
+
+CaseResult solve_safely(const CaseSpec& c, const core::Exec& exec, const CaseFunction& run_one) {
+  const auto c0 = std::chrono::steady_clock::now();
+  CaseResult r;
+  try {
+    apply_test_hooks(c.index);
+    r = run_one(c, exec);
+  } catch (const std::bad_alloc&) {
+    r = failed_result("out of memory");
+  } catch (const std::exception& e) {
+    r = failed_result(e.what());
+  } catch (...) {
+    r = failed_result("unknown exception");
+  }
+  r.id = c.id;
+  r.index = c.index;
+  r.parameters = c.parameters;
+  r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+  return r;
 }
 
 void install_interrupt_handler() {
@@ -106,53 +133,52 @@ RunSummary run_campaign(const Manifest& m, const std::string& results_path, cons
   }
 
   std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
   std::mutex progress_mutex;
   std::size_t finished = 0, failed = 0;
   double last_print = -1.0, last_checkpoint = 0.0;
+  std::string store_error;  // the first failure to write the store; it ends the run
 
+  auto record = [&](const CaseSpec& c, const CaseResult& r) {
+    std::lock_guard lock(progress_mutex);
+    ++finished;
+    if (r.status != "done") {
+      ++failed;
+      if (!opt.quiet)
+        std::fprintf(stderr, "%scase %zu (%s) failed: %s\n", tty ? "\r\033[K" : "", c.index, c.id.c_str(),
+                     r.message.c_str());
+    }
+    const double now = elapsed();
+    if (!opt.quiet && (now - last_print >= 0.5 || finished == todo.size())) {
+      last_print = now;
+      const double eta =
+          finished ? now / static_cast<double>(finished) * static_cast<double>(todo.size() - finished) : -1.0;
+      std::fprintf(stderr, "%s[%*zu/%zu] %3.0f%%  failed %zu  elapsed %s  ETA %s  %s%s", tty ? "\r\033[K" : "",
+                   static_cast<int>(std::to_string(todo.size()).size()), finished, todo.size(),
+                   100.0 * static_cast<double>(finished) / static_cast<double>(todo.size()), failed,
+                   clock_text(now).c_str(), clock_text(eta).c_str(), c.label().c_str(), tty ? "" : "\n");
+      std::fflush(stderr);
+    }
+    if (now - last_checkpoint >= opt.checkpoint_seconds && finished < todo.size()) {
+      last_checkpoint = now;
+      store.assemble(m);
+    }
+  };
+  // No exception leaves a worker: a case's own failure is a failed case (solve_safely), and a failure
+  // to store it stops the run and is raised once every worker has returned.
   auto worker = [&] {
-    while (!interrupt_requested()) {
+    while (!interrupt_requested() && !stop.load()) {
       const std::size_t k = next.fetch_add(1);
       if (k >= todo.size()) break;
       const CaseSpec& c = *todo[k];
-      const auto c0 = std::chrono::steady_clock::now();
-      CaseResult r;
+      const CaseResult r = solve_safely(c, case_exec, run_one);
       try {
-        apply_test_hooks(c.index);
-        r = run_one(c, case_exec);
+        store.write(r);
+        record(c, r);
       } catch (const std::exception& e) {
-        r = CaseResult{};
-        r.status = "failed";
-        r.message = e.what();
-      }
-      r.id = c.id;
-      r.index = c.index;
-      r.parameters = c.parameters;
-      r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
-      store.write(r);
-
-      std::lock_guard lock(progress_mutex);
-      ++finished;
-      if (r.status != "done") {
-        ++failed;
-        if (!opt.quiet)
-          std::fprintf(stderr, "%scase %zu (%s) failed: %s\n", tty ? "\r\033[K" : "", c.index, c.id.c_str(),
-                       r.message.c_str());
-      }
-      const double now = elapsed();
-      if (!opt.quiet && (now - last_print >= 0.5 || finished == todo.size())) {
-        last_print = now;
-        const double eta =
-            finished ? now / static_cast<double>(finished) * static_cast<double>(todo.size() - finished) : -1.0;
-        std::fprintf(stderr, "%s[%*zu/%zu] %3.0f%%  failed %zu  elapsed %s  ETA %s  %s%s", tty ? "\r\033[K" : "",
-                     static_cast<int>(std::to_string(todo.size()).size()), finished, todo.size(),
-                     100.0 * static_cast<double>(finished) / static_cast<double>(todo.size()), failed,
-                     clock_text(now).c_str(), clock_text(eta).c_str(), c.label().c_str(), tty ? "" : "\n");
-        std::fflush(stderr);
-      }
-      if (now - last_checkpoint >= opt.checkpoint_seconds && finished < todo.size()) {
-        last_checkpoint = now;
-        store.assemble(m);
+        std::lock_guard lock(progress_mutex);
+        if (store_error.empty()) store_error = e.what();
+        stop = true;
       }
     }
   };
@@ -161,6 +187,7 @@ RunSummary run_campaign(const Manifest& m, const std::string& results_path, cons
   if (!todo.empty()) worker();
   for (auto& t : pool) t.join();
   if (!opt.quiet && tty && !todo.empty()) std::fprintf(stderr, "\n");
+  if (!store_error.empty()) throw WriteError(store_error);
 
   const AssemblyCounts counts = store.assemble(m);
   sum.ran = finished;

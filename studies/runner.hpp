@@ -35,6 +35,10 @@ using CaseFunction = std::function<CaseResult(const CaseSpec&, const core::Exec&
 RunSummary run_campaign(const Manifest& manifest, const std::string& results_path, const RunOptions& options,
                         const CaseFunction& run_one);
 
+/// One case through `run_one` with the test hooks, never throwing: any exception becomes a failed result
+/// with the reason as its message. Id, index, parameters and wall time are filled in.
+CaseResult solve_safely(const CaseSpec& c, const core::Exec& exec, const CaseFunction& run_one);
+
 /// Seconds as "mm:ss" (or "h:mm:ss"); "--:--" when negative or absurd. For progress lines.
 std::string clock_text(double seconds);
 

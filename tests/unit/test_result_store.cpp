@@ -1,6 +1,5 @@
 // HDF5 round trip of the result store: parts, assembly, summary, resume bookkeeping.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <filesystem>
@@ -8,6 +7,7 @@
 
 #include "manifest.hpp"
 #include "result_store.hpp"
+#include "runner.hpp"
 
 using namespace toughness::studies;
 namespace fs = std::filesystem;
@@ -20,7 +20,8 @@ Manifest small_manifest() {
                    "mortar": {"youngs_modulus": 4e9, "poisson_ratio": 0.35, "bed_thickness": 2.5e-8}}],
     "specimens": [{"name": "s", "type": "sent", "width": 6e-5, "height": 1e-5, "a_over_w": {"sweep": [0.2, 0.3, 0.4]}}],
     "loading": {"opening": 1e-8}
-  })", "store.json");
+  })",
+                        "store.json");
 }
 
 CaseResult result_for(const CaseSpec& c, double g) {
@@ -83,5 +84,62 @@ TEST(ResultStore, RoundTripAndResume) {
   EXPECT_EQ(prov["campaign"], "store");
   EXPECT_EQ(prov["manifest_hash"], m.hash);
   EXPECT_EQ(prov["n_cases"], 3);
+  fs::remove_all(dir);
+}
+
+namespace {
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("toughness-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+RunOptions quiet_options(int jobs) {
+  RunOptions o;
+  o.jobs = jobs;
+  o.quiet = true;
+  return o;
+}
+}  // namespace
+
+TEST(StoreLock, ASecondHolderIsRefused) {
+  const fs::path dir = fresh_dir("lock");
+  const std::string path = (dir / "r.h5").string();
+  {
+    ResultStore store(path);
+    EXPECT_THROW(ResultStore other(path), StoreBusy);
+    EXPECT_THROW(StoreLock lock(path), StoreBusy);
+  }
+  EXPECT_NO_THROW(StoreLock lock(path));  // released with the store
+  fs::remove_all(dir);
+}
+
+TEST(Runner, AnyExceptionOfACaseIsAFailedCaseWithItsReason) {
+  const fs::path dir = fresh_dir("throw");
+  const Manifest m = small_manifest();
+  const RunSummary s = run_campaign(m, (dir / "r.h5").string(), quiet_options(2), [](const CaseSpec& c, auto&) {
+    if (c.index == 1) throw 42;
+    if (c.index == 2) throw std::bad_alloc();
+    return result_for(c, 1.0);
+  });
+  EXPECT_EQ(s.failed_total, 2u);
+  EXPECT_EQ(s.done_total, 1u);
+  const json rows = read_summary((dir / "r.h5").string());
+  EXPECT_EQ(rows[1]["message"], "unknown exception");
+  EXPECT_EQ(rows[2]["message"], "out of memory");
+  fs::remove_all(dir);
+}
+
+TEST(Runner, AFailedWriteEndsTheRunWithAWriteError) {
+  const fs::path dir = fresh_dir("write");
+  const Manifest m = small_manifest();
+  const fs::path parts = dir / "r.h5.parts";
+  auto sabotage = [&](const CaseSpec& c, auto&) {
+    std::error_code ec;  // a file where the parts folder was: every part write fails
+    fs::remove_all(parts, ec);
+    std::ofstream(parts) << "not a folder";
+    return result_for(c, 1.0);
+  };
+  EXPECT_THROW(run_campaign(m, (dir / "r.h5").string(), quiet_options(2), sabotage), WriteError);
   fs::remove_all(dir);
 }

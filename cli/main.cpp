@@ -1,5 +1,6 @@
 // The `toughness` program: run, validate, cases, solve, homogenize, pd, calibrate, report, inspect, version.
 // Exit codes: 0 success, 1 some cases failed, 2 bad input, 130 interrupted.
+#include <hdf5.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -246,8 +247,11 @@ int cmd_inspect(const std::string& results, const std::string& id, bool as_json)
     }
     std::cout << "\n(G in J/m^2; details of one case: toughness inspect " << results << " <id>)\n";
     return 0;
-  } catch (const std::exception& e) {
+  } catch (const std::out_of_range& e) {  // no such case
     std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << results << ": cannot read it as a toughness results file (" << e.what() << ")\n";
     return kExitBadInput;
   }
 }
@@ -317,51 +321,70 @@ int cmd_version(bool as_json) {
 
 }  // namespace
 
+namespace {
+
+/// The periodic cell of one resolved material as the JSON row `homogenize` prints. Throws
+/// std::runtime_error with the reason when the cell is singular or its moduli are not physical.
+json homogenize_row(const json& m, double angle_deg) {
+  BrickCase c;
+  read_material(m, c);
+  const auto msg = c.arch.check();
+  if (!msg.empty()) throw std::runtime_error(msg);
+  if (c.arch.elastic() && !(c.brick_E > 0.0))
+    throw std::runtime_error("elastic bricks (segments other than 1) need brick.youngs_modulus");
+  namespace bm = toughness::brick_mortar;
+  bm::Homogenized h = bm::homogenize(c.arch, c.bed_elastic(), c.head_elastic(), c.brick_elasticity(), 2);
+  if (angle_deg != 0.0) h = bm::rotate(h, angle_deg * std::acos(-1.0) / 180.0);
+  for (const double v : {h.E1, h.E2, h.G12})
+    if (!std::isfinite(v) || !(v > 0.0))
+      throw std::runtime_error("the periodic cell gives non-physical moduli (E1 " + fmt_g(h.E1) + ", E2 " +
+                               fmt_g(h.E2) + ", G12 " + fmt_g(h.G12) +
+                               " Pa): the moduli and sizes are outside the range the cell can resolve");
+  // the mortar's constrained and shear moduli, as the bed-joint law holds them (k = modulus / h)
+  const double M = c.bed_elastic().k_n * c.arch.bed_thickness, G = c.bed_elastic().k_t * c.arch.bed_thickness;
+  json closed = {{"E22_bed_joints_in_series", M * c.arch.row_pitch() / c.arch.bed_thickness},
+                 {"E11_shear_lag_rigid_bricks", bm::shear_lag_rigid_modulus(c.arch, M, G)}};
+  if (c.brick_E > 0.0)
+    closed["E11_shear_lag"] = bm::shear_lag_modulus(c.arch, M, G, c.brick_elasticity().axial_modulus);
+  return {{"material", m.value("name", "")},
+          {"segments", static_cast<int>(bm::segment_edges(c.arch, false).size()) - 1},
+          {"segments_graded", c.arch.segments == bm::kAutoSegments},
+          {"plane", c.plane_strain ? "strain" : "stress"},
+          {"angle_deg", angle_deg},
+          {"a11", h.a11},
+          {"a22", h.a22},
+          {"a12", h.a12},
+          {"a66", h.a66},
+          {"a16", h.a16},
+          {"a26", h.a26},
+          {"E1", h.E1},
+          {"E2", h.E2},
+          {"G12", h.G12},
+          {"nu12", h.nu12},
+          {"closed_forms_at_0_deg", closed},
+          {"units", {{"a", "1/Pa"}, {"E", "Pa"}}}};
+}
+
+}  // namespace
+
 int cmd_homogenize(const std::string& file, double angle_deg, bool as_json) {
   std::vector<json> materials;
+  std::vector<std::string> pointers;
   try {
-    materials = load_materials(file);
+    materials = load_materials(file, &pointers);
   } catch (const InputError& e) {
     print_input_error(e, as_json, file);
     return kExitBadInput;
   }
   json out = json::array();
-  for (const auto& m : materials) {
-    BrickCase c;
-    read_material(m, c);
-    const auto msg = c.arch.check();
-    if (!msg.empty() || (c.arch.elastic() && !(c.brick_E > 0.0))) {
-      std::cerr << "error: " << file << ": material \"" << m.value("name", "")
-                << "\": " << (msg.empty() ? "elastic bricks (segments other than 1) need brick.youngs_modulus" : msg)
-                << "\n";
+  for (std::size_t i = 0; i < materials.size(); ++i) {
+    try {
+      out.push_back(homogenize_row(materials[i], angle_deg));
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << file << ": " << (pointers[i].empty() ? "(document)" : pointers[i]) << ": material \""
+                << materials[i].value("name", "") << "\": " << e.what() << "\n";
       return kExitBadInput;
     }
-    namespace bm = toughness::brick_mortar;
-    bm::Homogenized h = bm::homogenize(c.arch, c.bed_elastic(), c.head_elastic(), c.brick_elasticity(), 2);
-    if (angle_deg != 0.0) h = bm::rotate(h, angle_deg * std::acos(-1.0) / 180.0);
-    // the mortar's constrained and shear moduli, as the bed-joint law holds them (k = modulus / h)
-    const double M = c.bed_elastic().k_n * c.arch.bed_thickness, G = c.bed_elastic().k_t * c.arch.bed_thickness;
-    json closed = {{"E22_bed_joints_in_series", M * c.arch.row_pitch() / c.arch.bed_thickness},
-                   {"E11_shear_lag_rigid_bricks", bm::shear_lag_rigid_modulus(c.arch, M, G)}};
-    if (c.brick_E > 0.0)
-      closed["E11_shear_lag"] = bm::shear_lag_modulus(c.arch, M, G, c.brick_elasticity().axial_modulus);
-    out.push_back({{"material", m.value("name", "")},
-                   {"segments", static_cast<int>(bm::segment_edges(c.arch, false).size()) - 1},
-                   {"segments_graded", c.arch.segments == bm::kAutoSegments},
-                   {"plane", c.plane_strain ? "strain" : "stress"},
-                   {"angle_deg", angle_deg},
-                   {"a11", h.a11},
-                   {"a22", h.a22},
-                   {"a12", h.a12},
-                   {"a66", h.a66},
-                   {"a16", h.a16},
-                   {"a26", h.a26},
-                   {"E1", h.E1},
-                   {"E2", h.E2},
-                   {"G12", h.G12},
-                   {"nu12", h.nu12},
-                   {"closed_forms_at_0_deg", closed},
-                   {"units", {{"a", "1/Pa"}, {"E", "Pa"}}}});
   }
   if (as_json) {
     std::cout << out.dump(2) << "\n";
@@ -454,6 +477,9 @@ int cmd_solve(const std::string& file, const std::string& which, std::string out
 }
 
 int main(int argc, char** argv) {
+  // HDF5 failures are reported as one line each by the code that meets them; its own stack dumps are
+  // for debugging only
+  if (!std::getenv("TOUGHNESS_DEBUG_HDF5")) H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   CLI::App app{
       "toughness: fracture toughness of architected materials from particle models.\n"
       "Expand a campaign manifest into cases, run them, store everything in HDF5, report."};
@@ -589,31 +615,41 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
 
-  if (*run) {
-    if (!shard.empty()) {
-      const auto slash = shard.find('/');
-      try {
-        if (slash == std::string::npos) throw std::invalid_argument("no slash");
-        ro.shard_index = std::stoi(shard.substr(0, slash));
-        ro.shard_count = std::stoi(shard.substr(slash + 1));
-      } catch (const std::exception&) {
-        ro.shard_count = 0;
+  auto dispatch = [&]() -> int {
+    if (*run) {
+      if (!shard.empty()) {
+        const auto slash = shard.find('/');
+        try {
+          if (slash == std::string::npos) throw std::invalid_argument("no slash");
+          ro.shard_index = std::stoi(shard.substr(0, slash));
+          ro.shard_count = std::stoi(shard.substr(slash + 1));
+        } catch (const std::exception&) {
+          ro.shard_count = 0;
+        }
+        if (ro.shard_count < 1 || ro.shard_index < 0 || ro.shard_index >= ro.shard_count) {
+          std::cerr << "error: --shard: expected i/N with 0 <= i < N, found \"" << shard << "\"\n";
+          return kExitBadInput;
+        }
       }
-      if (ro.shard_count < 1 || ro.shard_index < 0 || ro.shard_index >= ro.shard_count) {
-        std::cerr << "error: --shard: expected i/N with 0 <= i < N, found \"" << shard << "\"\n";
-        return kExitBadInput;
-      }
+      return cmd_run(manifest, output, ro);
     }
-    return cmd_run(manifest, output, ro);
+    if (*val) return cmd_validate(manifest, as_json);
+    if (*sol) return cmd_solve(manifest, which, output, threads, as_json);
+    if (*hom) return cmd_homogenize(manifest, angle, as_json);
+    if (*pdc) return cmd_pd(manifest, output, threads, as_json);
+    if (*cases) return cmd_cases(manifest, as_json);
+    if (*calc) return cli::calibrate(manifest, output, cal_jobs, as_json, quiet);
+    if (*rep) return cmd_report(results, output);
+    if (*ins) return cmd_inspect(results, case_id_arg, as_json);
+    if (*ver) return cmd_version(as_json);
+    return kExitBadInput;
+  };
+  try {
+    return dispatch();
+  } catch (const std::exception& e) {  // a last resort: every known failure has its own message above
+    return run_error_exit(e);
+  } catch (...) {
+    std::cerr << "error: unknown exception\n";
+    return kExitBadInput;
   }
-  if (*val) return cmd_validate(manifest, as_json);
-  if (*sol) return cmd_solve(manifest, which, output, threads, as_json);
-  if (*hom) return cmd_homogenize(manifest, angle, as_json);
-  if (*pdc) return cmd_pd(manifest, output, threads, as_json);
-  if (*cases) return cmd_cases(manifest, as_json);
-  if (*calc) return cli::calibrate(manifest, output, cal_jobs, as_json, quiet);
-  if (*rep) return cmd_report(results, output);
-  if (*ins) return cmd_inspect(results, case_id_arg, as_json);
-  if (*ver) return cmd_version(as_json);
-  return kExitBadInput;
 }

@@ -587,7 +587,7 @@ json parse_json_text(const std::string& text, const std::string& file) {
   }
 }
 
-std::vector<json> load_materials(const std::string& path) {
+std::vector<json> load_materials(const std::string& path, std::vector<std::string>* pointers) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({{path, "", "a readable JSON file", "no such file or no permission"}});
   std::stringstream ss;
@@ -612,6 +612,7 @@ std::vector<json> load_materials(const std::string& path) {
       val.error(sw.source, "a single value (homogenize takes materials without sweeps)", "a sweep");
     for (const auto& l : t.links) resolved[json::json_pointer(l.target)] = resolved[json::json_pointer(l.source)];
     out.push_back(resolved);
+    if (pointers) pointers->push_back(ptr);
   }
   if (!val.diags.empty()) throw InputError(val.diags);
   return out;
@@ -647,8 +648,11 @@ Manifest parse_manifest(const std::string& text, const std::string& file) {
   m.description = campaign.contains("description") && campaign["description"].is_string()
                       ? campaign["description"].get<std::string>()
                       : "";
-  m.output.store_fields = output.value("store_fields", true);
-  m.output.field_window = output.value("field_window", 0.0);
+  // a value the validator refused is null here (its error is already collected): keep the default
+  if (output.contains("store_fields") && output["store_fields"].is_boolean())
+    m.output.store_fields = output["store_fields"].get<bool>();
+  if (output.contains("field_window") && output["field_window"].is_number())
+    m.output.field_window = output["field_window"].get<double>();
 
   auto entries = [&](const char* key, const Schema* (*pick)(const json&, const std::string&, Validator&)) {
     std::vector<Template> out;

@@ -47,8 +47,9 @@ Manifest parse_manifest(const std::string& text, const std::string& file);
 
 /// Reads the materials of `path` for `homogenize`: either one material object (the schema of a
 /// manifest's materials entry) or any JSON with a "materials" array (a manifest). Validated like a
-/// manifest, sweeps refused; returns the resolved materials (SI). Throws InputError.
-std::vector<json> load_materials(const std::string& path);
+/// manifest, sweeps refused; returns the resolved materials (SI), and in `pointers` (when given) the JSON
+/// pointer of each ("" for a lone material). Throws InputError.
+std::vector<json> load_materials(const std::string& path, std::vector<std::string>* pointers = nullptr);
 
 /// 64-bit FNV-1a of `text` as 16 hex digits.
 std::string hash_hex(const std::string& text);

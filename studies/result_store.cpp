@@ -166,6 +166,7 @@ void ResultStore::forget(const std::string& id) {
 
 void ResultStore::write(const CaseResult& r) {
   std::lock_guard lock(mutex_);
+  h5::QuietErrors quiet;  // a failure is raised with its reason; HDF5's stack dump would only add noise
   const std::string final_path = (fs::path(parts_dir()) / (r.id + ".h5")).string();
   const std::string tmp = final_path + ".tmp";
   {
@@ -249,6 +250,7 @@ json spread_statistics(const std::vector<Row>& rows, TextOf&& text_of, RealOf&& 
 
 AssemblyCounts ResultStore::assemble(const Manifest& m) {
   std::lock_guard lock(mutex_);
+  h5::QuietErrors quiet;
   AssemblyCounts counts;
   // gather rows in manifest order
   std::vector<Row> rows;
@@ -404,6 +406,7 @@ AssemblyCounts ResultStore::assemble(const Manifest& m) {
 // ------------------------------------------------------------------------------------------- reading
 
 json read_provenance(const std::string& path) {
+  h5::QuietErrors quiet;
   h5::Handle f = h5::open_file_read(path);
   json out;
   for (const char* k : {"toolkit_version", "model_version", "git_sha", "created", "campaign", "description",
@@ -420,6 +423,7 @@ json read_provenance(const std::string& path) {
 }
 
 json read_summary(const std::string& path) {
+  h5::QuietErrors quiet;
   h5::Handle f = h5::open_file_read(path);
   h5::Handle dset(h5::check(H5Dopen2(f, "summary", H5P_DEFAULT), path + ": /summary"));
   h5::Handle ftype(H5Dget_type(dset));
@@ -471,9 +475,10 @@ json read_summary(const std::string& path) {
 }
 
 json read_case(const std::string& path, const std::string& id) {
+  h5::QuietErrors quiet;
   h5::Handle f = h5::open_file_read(path);
   if (!h5::exists(f, "cases") || !h5::exists(h5::open_group(f, "cases"), id))
-    throw std::runtime_error(path + ": no case with id " + id);
+    throw std::out_of_range(path + ": no case with id " + id);
   h5::Handle g = h5::open_group(h5::open_group(f, "cases"), id);
   json out;
   for (const char* k : {"id", "status", "message", "model_version"}) out[k] = h5::read_attr_string(g, k).value_or("");

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import errno
 import html
 import os
+import shutil
 import sys
 
 import numpy as np
@@ -116,11 +118,29 @@ lengths in m.</p>
     return written
 
 
+WRITE_ERRNOS = {errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.EIO, errno.EROFS}
+
+
+def _replace_dir(new: str, target: str) -> None:
+    """Moves the finished report `new` to `target`, replacing an earlier report there."""
+    old = None
+    if os.path.lexists(target):
+        old = f"{target}.old-{os.getpid()}"
+        os.rename(target, old)
+    os.rename(new, target)
+    if old:
+        shutil.rmtree(old, ignore_errors=True) if os.path.isdir(old) else os.remove(old)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="toughness report", description=__doc__)
     ap.add_argument("results", help="results file (HDF5) written by toughness run, solve, pd or calibrate")
     ap.add_argument("-o", "--output", required=True, help="report directory")
     args = ap.parse_args(argv)
+    out = os.path.normpath(args.output)
+    # the report is written beside its destination and moved there complete: a failure (a damaged results
+    # file, a full disk) leaves no partial report and keeps an earlier one
+    partial = f"{out}.partial-{os.getpid()}"
     try:
         if is_pd_results(args.results):
             writer = write_pd_report
@@ -128,10 +148,15 @@ def main(argv=None) -> int:
             writer = write_calibration_report
         else:
             writer = write_report
-        written = writer(args.results, args.output)
-    except (OSError, KeyError) as e:
-        print(f"toughness report: {args.results}: {e}", file=sys.stderr)
-        return 2
+        written = writer(args.results, partial)
+        _replace_dir(partial, out)
+    except Exception as e:  # one line, never a traceback: the file is damaged or the disk is full
+        shutil.rmtree(partial, ignore_errors=True)
+        write_failed = isinstance(e, OSError) and e.errno in WRITE_ERRNOS
+        what = "cannot write the report" if write_failed else "cannot read it as a toughness results file"
+        detail = " ".join(str(e).split()) or type(e).__name__
+        print(f"toughness report: {args.results}: {what} ({detail})", file=sys.stderr)
+        return 3 if write_failed else 2
     print(f"report: {len(written)} files in {args.output}; open {os.path.join(args.output, 'index.html')}")
     return 0
 

@@ -50,3 +50,61 @@ def test_a_second_run_on_the_same_results_file_is_refused(tmp_path, manifest):
     assert first.returncode == 0, err
     # the lock goes with the process: the next run resumes normally
     run("run", str(manifest), "-o", str(out), "-q", check=0)
+
+
+# ------------------------------------------------------------------------- invalid values: exit 2, never abort
+
+BAD_OUTPUT = [("store_fields", "yes"), ("store_fields", 1), ("store_fields", None), ("field_window", "10um"),
+              ("field_window", -1e-6), ("field_window", 0), ("field_window", {"sweep": [1e-6, 2e-6]}),
+              ("field_window", {"value": 3, "unit": "parsec"})]
+
+
+@pytest.mark.parametrize("key,value", BAD_OUTPUT)
+def test_an_invalid_output_value_is_an_input_error_in_every_command(tmp_path, key, value):
+    m = one_case_manifest()
+    m["output"] = {key: value}
+    path = write_manifest(tmp_path, m)
+    for cmd in (["validate"], ["cases"], ["run", "-q", "-o", str(tmp_path / "r.h5")],
+                ["solve", "-o", str(tmp_path / "s.h5")]):
+        p = run(cmd[0], str(path), *cmd[1:], check=2)
+        assert f"{path}: /output/{key}" in p.stderr, (cmd, p.stderr)
+    assert not (tmp_path / "r.h5").exists() and not (tmp_path / "s.h5").exists()
+
+
+@pytest.mark.parametrize("where,value", [("mortar/youngs_modulus", 1e308), ("mortar/youngs_modulus", 1e-300),
+                                         ("brick/length", 1e308), ("mortar/bed_thickness", 1.0),
+                                         ("brick/youngs_modulus", 1e308)])
+def test_homogenize_on_an_absurd_cell_says_why(tmp_path, where, value):
+    with open(os.path.join(SRC, "examples", "materials", "nacre.json")) as f:
+        mat = json.load(f)
+    group, key = where.split("/")
+    mat[group][key] = value
+    path = write_manifest(tmp_path, mat, "mat.json")
+    p = run("homogenize", str(path), check=2)
+    assert p.stderr.startswith(f"error: {path}: (document): material"), p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1, p.stderr
+
+
+def damaged_copies(tmp_path, good):
+    data = good.read_bytes()
+    (tmp_path / "text.h5").write_text("not HDF5 at all\n")
+    (tmp_path / "truncated.h5").write_bytes(data[:3000])
+    flipped = bytearray(data)
+    for i in range(800, len(flipped), 97):
+        flipped[i] ^= 0xFF
+    (tmp_path / "flipped.h5").write_bytes(bytes(flipped))
+    return [tmp_path / n for n in ("text.h5", "truncated.h5", "flipped.h5")]
+
+
+def test_report_and_inspect_on_a_damaged_file_print_one_line(tmp_path):
+    path = write_manifest(tmp_path, one_case_manifest())
+    good = tmp_path / "good.h5"
+    run("run", str(path), "-o", str(good), "-q", check=0)
+    for bad in damaged_copies(tmp_path, good):
+        for cmd in (["inspect", str(bad)], ["inspect", str(bad), "--json"],
+                    ["report", str(bad), "-o", str(tmp_path / "rep")]):
+            p = run(*cmd, check=2)
+            no_traceback(p)
+            assert len(p.stderr.strip().splitlines()) == 1, (cmd, p.stderr)
+            assert str(bad) in p.stderr
+        assert not (tmp_path / "rep").exists()

@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "core/exec.hpp"
 #include "fracture.hpp"
+#include "manifest.hpp"
 #include "result_store.hpp"
 #include "runner.hpp"
 
@@ -66,9 +67,9 @@ bool is_calibration_file(const std::string& file) {
   std::stringstream ss;
   ss << in.rdbuf();
   try {
-    return cal::is_calibration(json::parse(ss.str()));
-  } catch (const json::exception&) {
-    return false;
+    return cal::is_calibration(studies::parse_json_text(ss.str(), file));
+  } catch (const studies::InputError&) {
+    return false;  // the manifest reader reports it
   }
 }
 

@@ -443,7 +443,8 @@ class Validator {
       };
       const auto start = num_field("start"), stop = num_field("stop"), num = num_field("num");
       if (!start || !stop || !num) return;
-      if (*num < 1 || std::floor(*num) != *num) return error(rp + "/num", "a positive integer", show(r["num"]));
+      if (*num < 1 || std::floor(*num) != *num || *num > static_cast<double>(kMaxRangeValues))
+        return error(rp + "/num", "a positive integer of at most " + std::to_string(kMaxRangeValues), show(r["num"]));
       bool log = false;
       if (r.contains("spacing")) {
         if (r["spacing"] == "log")
@@ -574,10 +575,69 @@ Manifest load_manifest(const std::string& path) {
   return parse_manifest(ss.str(), path);
 }
 
+namespace {
+
+/// The parser callback's state: where the parser is (a JSON pointer) and the keys seen in each open
+/// object. Refuses nesting deeper than kMaxJsonDepth before the parser descends further, so no later
+/// recursion (dump, validation) meets a deep document.
+class ParseGuard {
+ public:
+  explicit ParseGuard(std::string file) : file_(std::move(file)) {}
+
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    using E = json::parse_event_t;
+    switch (event) {
+      case E::object_start:
+      case E::array_start:
+        if (stack_.size() >= kMaxJsonDepth)
+          fail("at most " + std::to_string(kMaxJsonDepth) + " levels of nested objects and arrays", "deeper nesting");
+        stack_.push_back({event == E::object_start, {}, {}, 0});
+        break;
+      case E::key:
+        stack_.back().key = parsed.get<std::string>();
+        if (!stack_.back().keys.insert(stack_.back().key).second)
+          fail("each key once in an object", "key \"" + stack_.back().key + "\" again");
+        break;
+      case E::object_end:
+      case E::array_end:
+        stack_.pop_back();
+        next_element();
+        break;
+      case E::value:
+        next_element();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;    ///< the current key of an object
+    std::size_t index;  ///< the current element of an array
+  };
+  void next_element() {
+    if (!stack_.empty() && !stack_.back().object) ++stack_.back().index;
+  }
+  std::string pointer() const {
+    std::string p;
+    for (const auto& f : stack_) p += "/" + (f.object ? escape_pointer_key(f.key) : std::to_string(f.index));
+    return p;
+  }
+  [[noreturn]] void fail(std::string expected, std::string found) const {
+    throw InputError({{file_, pointer(), std::move(expected), std::move(found)}});
+  }
+  std::string file_;
+  std::vector<Frame> stack_;
+};
+
+}  // namespace
+
 /// JSON from text, or an InputError naming the file, line and column.
 json parse_json_text(const std::string& text, const std::string& file) {
   try {
-    return json::parse(text);
+    return json::parse(text, ParseGuard(file));
   } catch (const json::parse_error& e) {
     std::string what = e.what();
     if (auto p = what.find("parse error"); p != std::string::npos) what = what.substr(p);

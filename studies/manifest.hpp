@@ -53,7 +53,15 @@ std::vector<json> load_materials(const std::string& path, std::vector<std::strin
 
 /// 64-bit FNV-1a of `text` as 16 hex digits.
 std::string hash_hex(const std::string& text);
-/// JSON from text, or an InputError naming the file, line and column.
+/// Most values one "range" may generate (docs/manifest.md); more is a typo, not a campaign.
+inline constexpr std::size_t kMaxRangeValues = 100000;
+
+/// Deepest nesting of objects and arrays an input may have (docs/manifest.md).
+inline constexpr std::size_t kMaxJsonDepth = 200;
+
+/// JSON from text, or an InputError naming the file, line and column. Refuses nesting deeper than
+/// kMaxJsonDepth and a key repeated within one object, each with its JSON pointer. Every input file
+/// (manifests, materials, PD inputs, calibration files and their JSON data) is read through it.
 json parse_json_text(const std::string& text, const std::string& file);
 /// Case id: hash of the model version and the canonical resolved parameters.
 std::string case_id(const json& parameters);

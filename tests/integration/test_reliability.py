@@ -108,3 +108,23 @@ def test_report_and_inspect_on_a_damaged_file_print_one_line(tmp_path):
             assert len(p.stderr.strip().splitlines()) == 1, (cmd, p.stderr)
             assert str(bad) in p.stderr
         assert not (tmp_path / "rep").exists()
+
+
+# ----------------------------------------------------------------------------------------------- hostile JSON
+
+
+@pytest.mark.parametrize("text", ["[" * 100000 + "]" * 100000, '{"a":' * 100000 + "1" + "}" * 100000],
+                         ids=["arrays", "objects"])
+def test_deep_nesting_is_refused_by_every_reader(tmp_path, text):
+    path = write_manifest(tmp_path, text, "deep.json")
+    for cmd in ("validate", "cases", "homogenize", "pd", "calibrate", "run", "solve"):
+        p = run(cmd, str(path), check=2)
+        assert "at most 200 levels of nested objects and arrays" in p.stderr, (cmd, p.stderr[-300:])
+
+
+@pytest.mark.parametrize("num", ["18446744073709551616", "1e9", "-1", "2.5", "0"])
+def test_a_range_with_an_impossible_count_is_refused(tmp_path, num):
+    text = json.dumps(small_manifest()).replace('"num": 6', '"num": ' + num)
+    path = write_manifest(tmp_path, text)
+    p = run("validate", str(path), check=2)
+    assert f"{path}: /specimens/0/a_over_w/range/num: expected a positive integer" in p.stderr, p.stderr

@@ -103,7 +103,8 @@ TEST(Manifest, UnknownKeySuggestsNearest) {
   j["specimens"][0]["widht"] = 1.0;
   const auto d = errors_of(j);
   ASSERT_TRUE(has_pointer(d, "/specimens/0/widht"));
-  const auto it = std::find_if(d.begin(), d.end(), [](const Diagnostic& x) { return x.pointer == "/specimens/0/widht"; });
+  const auto it =
+      std::find_if(d.begin(), d.end(), [](const Diagnostic& x) { return x.pointer == "/specimens/0/widht"; });
   EXPECT_NE(it->found.find("did you mean \"width\""), std::string::npos) << it->found;
   j = base();
   j["loadng"] = json::object();
@@ -112,10 +113,10 @@ TEST(Manifest, UnknownKeySuggestsNearest) {
 
 TEST(Manifest, RejectsNonFiniteNegativeAndEmpty) {
   json j = base();
-  j["materials"][0]["brick"]["length"] = -5e-6;                 // negative size
-  j["materials"][0]["mortar"]["poisson_ratio"] = "NaN";          // not a number
-  j["loading"]["opening"] = json::parse(R"({"sweep": []})");      // empty sweep
-  j["materials"][0]["overlap"] = 1.5;                             // outside (0, 1)
+  j["materials"][0]["brick"]["length"] = -5e-6;               // negative size
+  j["materials"][0]["mortar"]["poisson_ratio"] = "NaN";       // not a number
+  j["loading"]["opening"] = json::parse(R"({"sweep": []})");  // empty sweep
+  j["materials"][0]["overlap"] = 1.5;                         // outside (0, 1)
   j["specimens"][0]["height"] = 1e-5;
   std::string text = j.dump();
   const auto d = errors_of(j);
@@ -186,5 +187,29 @@ TEST(CaseId, StableAndSensitive) {
     const json::json_pointer jp(ptr);
     c[jp] = c.contains(jp) ? c[jp].get<double>() * 1.01 : 0.51;
     EXPECT_NE(parse_manifest(c.dump(), "t.json").cases[0].id, a.cases[0].id) << ptr;
+  }
+}
+
+TEST(Manifest, NestingDeeperThanTheCapIsAnInputError) {
+  for (const std::size_t depth : {kMaxJsonDepth + 1, std::size_t{100000}}) {
+    const std::string text = std::string(depth, '[') + std::string(depth, ']');
+    try {
+      parse_manifest(text, "deep.json");
+      ADD_FAILURE() << "depth " << depth << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("levels of nested"), std::string::npos) << e.what();
+    }
+  }
+  // at the cap the document parses (and is then refused only for not being a manifest)
+  const std::string ok = std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']');
+  EXPECT_NO_THROW(parse_json_text(ok, "ok.json"));
+}
+
+TEST(Manifest, RangeCountsOutsideTheLimitAreRefused) {
+  for (const char* num : {"18446744073709551616", "1e9", "-1", "2.5", "100001"}) {
+    json j = base();
+    j["specimens"][0]["a_over_w"] =
+        json::parse(std::string(R"({"range": {"start": 0.2, "stop": 0.6, "num": )") + num + "}}");
+    EXPECT_TRUE(has_pointer(errors_of(j), "/specimens/0/a_over_w/range/num")) << num;
   }
 }

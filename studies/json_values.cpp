@@ -1,5 +1,6 @@
 #include "json_values.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -7,12 +8,18 @@ namespace toughness::studies {
 
 std::string show_json(const nlohmann::json& v) {
   std::string s;
-  if (v.is_string()) s = "string \"" + v.get<std::string>() + "\"";
-  else if (v.is_object()) s = "object " + v.dump();
-  else if (v.is_array()) s = "array " + v.dump();
-  else if (v.is_boolean()) s = "boolean " + v.dump();
-  else if (v.is_null()) s = "null";
-  else s = v.dump();
+  if (v.is_string())
+    s = "string \"" + v.get<std::string>() + "\"";
+  else if (v.is_object())
+    s = "object " + v.dump();
+  else if (v.is_array())
+    s = "array " + v.dump();
+  else if (v.is_boolean())
+    s = "boolean " + v.dump();
+  else if (v.is_null())
+    s = "null";
+  else
+    s = v.dump();
   if (s.size() > 80) s = s.substr(0, 77) + "...";
   return s;
 }
@@ -20,21 +27,34 @@ std::string show_json(const nlohmann::json& v) {
 std::string escape_pointer_key(const std::string& k) {
   std::string o;
   for (char c : k) {
-    if (c == '~') o += "~0";
-    else if (c == '/') o += "~1";
-    else o += c;
+    if (c == '~')
+      o += "~0";
+    else if (c == '/')
+      o += "~1";
+    else
+      o += c;
   }
   return o;
 }
 
 std::optional<double> quantity_to_si(const nlohmann::json& v, Dimension dim, const std::string& ptr,
                                      const ErrorSink& error, bool integer) {
-  if (v.is_number()) return v.get<double>();
+  if (v.is_number()) {
+    // a bare angle is in radians; beyond one turn it is almost surely degrees without a unit
+    const double x = v.get<double>();
+    if (dim == Dimension::angle && std::abs(x) > kMaxBareAngle) {
+      error(ptr, "an angle in radians in [-2 pi, 2 pi] (or with a unit: {\"value\": x, \"unit\": \"deg\"})",
+            show_json(v));
+      return std::nullopt;
+    }
+    return x;
+  }
   if (v.is_object() && dim != Dimension::dimensionless && (v.contains("value") || v.contains("unit"))) {
     bool ok = true;
     for (const auto& [k, _] : v.items())
       if (k != "value" && k != "unit") {
-        error(ptr + "/" + escape_pointer_key(k), "only the keys \"value\" and \"unit\" in a quantity", "key \"" + k + "\"");
+        error(ptr + "/" + escape_pointer_key(k), "only the keys \"value\" and \"unit\" in a quantity",
+              "key \"" + k + "\"");
         ok = false;
       }
     if (!v.contains("value") || !v["value"].is_number()) {
@@ -42,7 +62,8 @@ std::optional<double> quantity_to_si(const nlohmann::json& v, Dimension dim, con
       ok = false;
     }
     if (!v.contains("unit") || !v["unit"].is_string()) {
-      error(ptr + "/unit", "a unit of " + dimension_phrase(dim).substr(2), v.contains("unit") ? show_json(v["unit"]) : "nothing");
+      error(ptr + "/unit", "a unit of " + dimension_phrase(dim).substr(2),
+            v.contains("unit") ? show_json(v["unit"]) : "nothing");
       ok = false;
     }
     if (!ok) return std::nullopt;
@@ -57,9 +78,9 @@ std::optional<double> quantity_to_si(const nlohmann::json& v, Dimension dim, con
     std::snprintf(buf, sizeof buf, "%.*g", 15, v["value"].get<double>() * *factor);
     return std::strtod(buf, nullptr);
   }
-  const std::string what = dim == Dimension::dimensionless
-                               ? (integer ? "an integer" : "a number")
-                               : dimension_phrase(dim) + " (a number in " + si_unit(dim) + " or {\"value\": x, \"unit\": \"...\"})";
+  const std::string what = dim == Dimension::dimensionless ? (integer ? "an integer" : "a number")
+                                                           : dimension_phrase(dim) + " (a number in " + si_unit(dim) +
+                                                                 " or {\"value\": x, \"unit\": \"...\"})";
   error(ptr, what, show_json(v));
   return std::nullopt;
 }

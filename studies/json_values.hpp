@@ -1,9 +1,8 @@
 #pragma once
 // Reading values out of input JSON, shared by the manifest validator and the `toughness pd` reader: how a
 // value is shown in a message, JSON-pointer key escaping, and physical quantities in SI.
-#include <nlohmann/json.hpp>
-
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -20,10 +19,13 @@ std::string escape_pointer_key(const std::string& k);
 /// Receives one problem: (JSON pointer, what was expected, what was found).
 using ErrorSink = std::function<void(const std::string&, const std::string&, const std::string&)>;
 
+/// Largest bare angle accepted (radians, one turn): a bare 30 meant as degrees is an error.
+inline constexpr double kMaxBareAngle = 2.0 * 3.14159265358979323846;
+
 /// A quantity at `ptr` in SI: a bare number (SI already) or, for dimensions with units, {"value": x,
 /// "unit": "..."}, rounded to 15 significant digits so that one quantity written in different units
 /// (60 um, 0.06 mm) gives one double. Reports every problem to `error` and returns nullopt. Range checks
-/// are the caller's.
+/// are the caller's, except that a bare angle must lie in [-kMaxBareAngle, kMaxBareAngle].
 std::optional<double> quantity_to_si(const nlohmann::json& v, Dimension dim, const std::string& ptr,
                                      const ErrorSink& error, bool integer = false);
 

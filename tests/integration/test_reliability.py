@@ -128,3 +128,44 @@ def test_a_range_with_an_impossible_count_is_refused(tmp_path, num):
     path = write_manifest(tmp_path, text)
     p = run("validate", str(path), check=2)
     assert f"{path}: /specimens/0/a_over_w/range/num: expected a positive integer" in p.stderr, p.stderr
+
+
+# ------------------------------------------------------------------------------ accepted but wrong inputs
+
+
+def with_duplicate_top_key(doc):
+    key = next(iter(doc))
+    return json.dumps(doc)[:-1] + f', "{key}": ' + json.dumps(doc[key]) + "}", key
+
+
+@pytest.mark.parametrize("example,cmd", [("campaigns/quickstart.json", "validate"),
+                                         ("materials/nacre.json", "homogenize"),
+                                         ("pd/plate-tension.json", "pd"),
+                                         ("calibration/mortar-modulus.json", "validate"),
+                                         ("calibration/mortar-modulus.json", "calibrate")])
+def test_a_duplicate_key_is_refused_in_every_input_kind(tmp_path, example, cmd):
+    with open(os.path.join(SRC, "examples", example)) as f:
+        doc = json.load(f)
+    text, key = with_duplicate_top_key(doc)
+    path = write_manifest(tmp_path, text, os.path.basename(example))
+    p = run(cmd, str(path), "-o", str(tmp_path / "out.h5"), check=2) if cmd in ("pd", "calibrate") else \
+        run(cmd, str(path), check=2)
+    assert f'{path}: /{key}: expected each key once in an object, found key "{key}" again' in p.stderr, p.stderr
+    assert not (tmp_path / "out.h5").exists()
+
+
+def test_a_nested_duplicate_key_names_its_path(tmp_path):
+    text = json.dumps(small_manifest()).replace('"poisson_ratio": 0.35', '"poisson_ratio": 0.35, "poisson_ratio": 0.3')
+    path = write_manifest(tmp_path, text)
+    p = run("validate", str(path), check=2)
+    assert f"{path}: /materials/0/mortar/poisson_ratio: expected each key once" in p.stderr, p.stderr
+
+
+@pytest.mark.parametrize("angle,ok", [(30, False), (-7, False), (6.0, True), ({"value": 720, "unit": "deg"}, True)])
+def test_a_bare_angle_beyond_one_turn_is_refused(tmp_path, angle, ok):
+    m = one_case_manifest()
+    m["specimens"][0]["orientation"] = angle
+    path = write_manifest(tmp_path, m)
+    p = run("validate", str(path), check=0 if ok else 2)
+    if not ok:
+        assert f"{path}: /specimens/0/orientation: expected an angle in radians in [-2 pi, 2 pi]" in p.stderr, p.stderr

@@ -97,6 +97,13 @@ const std::vector<std::string>& preferred_order() {
   return order;
 }
 
+/// A JSON-object attribute of a part; {} when it is absent, not JSON or not an object, so that a
+/// damaged value never stops an assembly.
+json stored_object(hid_t g, const char* name) {
+  json v = json::parse(h5::read_attr_string(g, name).value_or("{}"), nullptr, false);
+  return v.is_object() ? v : json::object();
+}
+
 struct Row {
   json part;  ///< attributes of the part's /case group
   std::size_t index;
@@ -268,8 +275,7 @@ AssemblyCounts ResultStore::assemble(const Manifest& m) {
     }
     json a;
     for (const char* k : {"id", "status", "message"}) a[k] = h5::read_attr_string(g, k).value_or("");
-    for (const char* k : {"parameters", "summary", "units"})
-      a[k] = json::parse(h5::read_attr_string(g, k).value_or("{}"));
+    for (const char* k : {"parameters", "summary", "units"}) a[k] = stored_object(g, k);
     a["wall_time"] = h5::read_attr_double(g, "wall_time").value_or(std::nan(""));
     (a["status"] == "done" ? counts.done : counts.failed)++;
     rows.push_back({a, c.index, p});
@@ -309,8 +315,10 @@ AssemblyCounts ResultStore::assemble(const Manifest& m) {
     return "";
   };
   auto real_of = [&](const Row& r, const SummaryColumn& c) -> double {
-    if (c.name == "wall_time") return r.part["wall_time"].get<double>();
-    if (r.part["summary"].contains(c.name)) return r.part["summary"][c.name].get<double>();
+    // anything but a number stored under a column (null for a non-finite value, text) is NaN there
+    const auto number = [](const json& v) { return v.is_number() ? v.get<double>() : std::nan(""); };
+    if (c.name == "wall_time") return number(r.part["wall_time"]);
+    if (r.part["summary"].is_object() && r.part["summary"].contains(c.name)) return number(r.part["summary"][c.name]);
     for (const auto& p : m.swept_parameters)
       if (column_of_pointer(p) == c.name) {
         const json::json_pointer jp(p);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -59,6 +60,15 @@ int injected_delay_ms() {
   return e ? std::atoi(e) : 0;
 }
 
+/// "name = value" of the first summary entry that is not a finite number (JSON stores inf and NaN as
+/// null), or "" when all are finite.
+std::string non_finite_entry(const nlohmann::json& summary) {
+  for (const auto& [k, v] : summary.items())
+    if (v.is_null() || (v.is_number() && !std::isfinite(v.get<double>())))
+      return k + " = " + (v.is_null() ? std::string("null") : std::to_string(v.get<double>()));
+  return "";
+}
+
 CaseResult failed_result(std::string why) {
   CaseResult r;
   r.status = "failed";
@@ -81,6 +91,9 @@ CaseResult solve_safely(const CaseSpec& c, const core::Exec& exec, const CaseFun
   try {
     apply_test_hooks(c.index);
     r = run_one(c, exec);
+    if (r.status == "done")
+      if (const std::string bad = non_finite_entry(r.summary); !bad.empty())
+        r = failed_result("non-finite result " + bad + ": the inputs are outside the range the solver resolves");
   } catch (const std::bad_alloc&) {
     r = failed_result("out of memory");
   } catch (const std::exception& e) {

@@ -169,3 +169,18 @@ def test_a_bare_angle_beyond_one_turn_is_refused(tmp_path, angle, ok):
     p = run("validate", str(path), check=0 if ok else 2)
     if not ok:
         assert f"{path}: /specimens/0/orientation: expected an angle in radians in [-2 pi, 2 pi]" in p.stderr, p.stderr
+
+
+# ------------------------------------------------------------------------------------- non-finite results
+
+
+def test_a_non_finite_result_is_a_failed_case_and_reruns_still_assemble(tmp_path):
+    m = small_manifest(n_crack=2, heights=(8e-6,))
+    m["loading"]["opening"] = 1e308
+    path = write_manifest(tmp_path, m)
+    out = tmp_path / "r.h5"
+    p = run("run", str(path), "-o", str(out), "-q", check=1)
+    rows = json.loads(run("inspect", str(out), "--json", check=0).stdout)["summary"]
+    assert [r["status"] for r in rows] == ["failed", "failed"]
+    assert all("non-finite result" in r["message"] for r in rows), rows
+    run("run", str(path), "-o", str(out), "-q", check=1)  # a rerun skips them and assembles again

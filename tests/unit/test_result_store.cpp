@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "manifest.hpp"
 #include "result_store.hpp"
@@ -141,5 +142,36 @@ TEST(Runner, AFailedWriteEndsTheRunWithAWriteError) {
     return result_for(c, 1.0);
   };
   EXPECT_THROW(run_campaign(m, (dir / "r.h5").string(), quiet_options(2), sabotage), WriteError);
+  fs::remove_all(dir);
+}
+
+TEST(Runner, ANonFiniteResultIsAFailedCaseWithItsReason) {
+  const fs::path dir = fresh_dir("inf");
+  const Manifest m = small_manifest();
+  const RunSummary s = run_campaign(m, (dir / "r.h5").string(), quiet_options(1), [](const CaseSpec& c, auto&) {
+    return result_for(c, c.index == 1 ? std::numeric_limits<double>::infinity() : 1.0);
+  });
+  EXPECT_EQ(s.failed_total, 1u);
+  const json rows = read_summary((dir / "r.h5").string());
+  EXPECT_EQ(rows[1]["status"], "failed");
+  EXPECT_NE(rows[1]["message"].get<std::string>().find("non-finite result G_energy"), std::string::npos)
+      << rows[1]["message"];
+  fs::remove_all(dir);
+}
+
+TEST(ResultStore, AssemblyNeverFailsOnStoredValues) {
+  const fs::path dir = fresh_dir("stored");
+  const std::string path = (dir / "r.h5").string();
+  const Manifest m = small_manifest();
+  ResultStore store(path);
+  CaseResult inf = result_for(m.cases[0], std::numeric_limits<double>::infinity());  // stored as null
+  inf.summary["note"] = "text where a number belongs";
+  store.write(inf);
+  store.write(result_for(m.cases[1], 2.0));
+  const auto counts = store.assemble(m);
+  EXPECT_EQ(counts.done, 2u);
+  const json rows = read_summary(path);
+  EXPECT_TRUE(rows[0]["G_energy"].is_null());
+  EXPECT_DOUBLE_EQ(rows[1]["G_energy"].get<double>(), 2.0);
   fs::remove_all(dir);
 }

@@ -121,6 +121,10 @@ int calibrate(const std::string& file, std::string output, int jobs, bool as_jso
     return kExitBadInput;
   }
   if (output.empty()) output = fs::path(file).stem().string() + ".h5";
+  if (const auto why = output_conflict(output, file); !why.empty()) {
+    std::cerr << "error: " << why << "\n";
+    return kExitBadInput;
+  }
   if (jobs <= 0) jobs = core::available_threads();
   std::unique_ptr<cal::Model> model;
   try {

@@ -19,6 +19,12 @@ int run_error_exit(const std::exception& e);
 /// Every diagnostic of `e` on stderr (or as JSON on stdout), then "N errors in FILE; nothing was run".
 void print_input_error(const studies::InputError& e, bool as_json, const std::string& file);
 
+/// Why a command reading `input` must not write `output` (a folder, or the input itself); "" when it may.
+std::string output_conflict(const std::string& output, const std::string& input);
+/// Why the results of `campaign` must not replace `output` unless asked (a file that is not a results
+/// file, or another campaign's results); "" when `output` is absent or holds this campaign.
+std::string campaign_conflict(const std::string& output, const std::string& campaign);
+
 /// True when `file` holds a calibration file (a JSON object with "base" and "parameters").
 bool is_calibration_file(const std::string& file);
 /// `toughness validate` on a calibration file: the file, its base manifest and the matching of every

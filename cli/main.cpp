@@ -147,6 +147,14 @@ int cmd_run(const std::string& file, std::string output, const RunOptions& opt) 
     return kExitBadInput;
   }
   if (output.empty()) output = fs::path(file).stem().string() + ".h5";
+  if (const auto why = cli::output_conflict(output, file); !why.empty()) {
+    std::cerr << "error: " << why << "\n";
+    return kExitBadInput;
+  }
+  if (const auto why = cli::campaign_conflict(output, m.name); !why.empty() && !opt.force) {
+    std::cerr << "error: " << why << "; --force replaces it (and reruns every case)\n";
+    return kExitBadInput;
+  }
   install_interrupt_handler();
   const bool fields = m.output.store_fields;
   const double window = m.output.field_window;
@@ -261,6 +269,10 @@ int cmd_pd(const std::string& file, const std::string& output, int threads, bool
     const PdInput in = load_pd_input(file);
     PdRunOptions opt;
     opt.output = output.empty() ? std::filesystem::path(file).stem().string() + ".h5" : output;
+    if (const auto why = cli::output_conflict(opt.output, file); !why.empty()) {
+      std::cerr << "error: " << why << "\n";
+      return kExitBadInput;
+    }
     opt.threads = threads;
     opt.progress = true;
     const json s = run_pd(in, opt);
@@ -433,6 +445,11 @@ int cmd_solve(const std::string& file, const std::string& which, std::string out
   m.cases = {chosen};
   m.cases[0].index = 0;
   if (output.empty()) output = fs::path(file).stem().string() + ".h5";
+  for (const auto& why : {cli::output_conflict(output, file), cli::campaign_conflict(output, m.name)})
+    if (!why.empty()) {
+      std::cerr << "error: " << why << "; choose another -o\n";
+      return kExitBadInput;
+    }
   RunOptions ro;
   ro.jobs = 1;
   ro.force = true;

@@ -121,15 +121,16 @@ lengths in m.</p>
 WRITE_ERRNOS = {errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.EIO, errno.EROFS}
 
 
-def _replace_dir(new: str, target: str) -> None:
-    """Moves the finished report `new` to `target`, replacing an earlier report there."""
-    old = None
-    if os.path.lexists(target):
-        old = f"{target}.old-{os.getpid()}"
-        os.rename(target, old)
-    os.rename(new, target)
-    if old:
-        shutil.rmtree(old, ignore_errors=True) if os.path.isdir(old) else os.remove(old)
+def _move_into(partial: str, target: str) -> None:
+    """Moves each entry of the finished report `partial` into the folder `target`, replacing the entries
+    of an earlier report and leaving everything else there alone."""
+    os.makedirs(target, exist_ok=True)
+    for name in os.listdir(partial):
+        dst = os.path.join(target, name)
+        if os.path.isdir(dst) and not os.path.islink(dst):
+            shutil.rmtree(dst)
+        os.replace(os.path.join(partial, name), dst)
+    os.rmdir(partial)
 
 
 def main(argv=None) -> int:
@@ -137,7 +138,11 @@ def main(argv=None) -> int:
     ap.add_argument("results", help="results file (HDF5) written by toughness run, solve, pd or calibrate")
     ap.add_argument("-o", "--output", required=True, help="report directory")
     args = ap.parse_args(argv)
-    out = os.path.normpath(args.output)
+    out = os.path.abspath(args.output)
+    if os.path.exists(out) and not os.path.isdir(out):
+        print(f"toughness report: {args.output}: exists and is not a folder (-o names the report folder)",
+              file=sys.stderr)
+        return 2
     # the report is written beside its destination and moved there complete: a failure (a damaged results
     # file, a full disk) leaves no partial report and keeps an earlier one
     partial = f"{out}.partial-{os.getpid()}"
@@ -149,7 +154,7 @@ def main(argv=None) -> int:
         else:
             writer = write_report
         written = writer(args.results, partial)
-        _replace_dir(partial, out)
+        _move_into(partial, out)
     except Exception as e:  # one line, never a traceback: the file is damaged or the disk is full
         shutil.rmtree(partial, ignore_errors=True)
         write_failed = isinstance(e, OSError) and e.errno in WRITE_ERRNOS

@@ -184,3 +184,42 @@ def test_a_non_finite_result_is_a_failed_case_and_reruns_still_assemble(tmp_path
     assert [r["status"] for r in rows] == ["failed", "failed"]
     assert all("non-finite result" in r["message"] for r in rows), rows
     run("run", str(path), "-o", str(out), "-q", check=1)  # a rerun skips them and assembles again
+
+
+# --------------------------------------------------------------------------------- output paths refused
+
+
+def test_an_output_that_is_the_input_or_a_folder_is_refused_before_any_work(tmp_path):
+    path = write_manifest(tmp_path, one_case_manifest())
+    before = path.read_bytes()
+    pd_input = tmp_path / "pd.json"
+    pd_input.write_text(open(os.path.join(SRC, "examples", "pd", "strip-adr.json")).read())
+    folder = tmp_path / "folder"
+    folder.mkdir()
+    env = {"TOUGHNESS_TEST_FAIL_CASES": "0"}  # a case that ran would leave a part behind
+    for cmd, inp in (("run", path), ("solve", path), ("pd", pd_input)):
+        for out in (inp, folder):
+            p = run(cmd, str(inp), "-o", str(out), env=env, check=2)
+            assert ("is the input file" if out == inp else "is a directory") in p.stderr, (cmd, p.stderr)
+    assert path.read_bytes() == before
+    assert not list(tmp_path.glob("*.parts")) and not list(folder.iterdir())
+    p = run("report", str(path), "-o", str(path), check=2)
+    assert "is not a folder" in p.stderr and path.read_bytes() == before
+
+
+def test_another_campaign_into_an_existing_results_file_needs_force(tmp_path):
+    first = one_case_manifest()
+    second = one_case_manifest()
+    second["campaign"]["name"] = "other"
+    out = tmp_path / "r.h5"
+    run("run", str(write_manifest(tmp_path, first, "a.json")), "-o", str(out), "-q", check=0)
+    b = write_manifest(tmp_path, second, "b.json")
+    p = run("run", str(b), "-o", str(out), "-q", check=2)
+    assert 'holds the results of campaign "small", not "other"' in p.stderr, p.stderr
+    p = run("solve", str(b), "-o", str(out), check=2)
+    run("run", str(b), "-o", str(out), "-q", "--force", check=0)
+    assert json.loads(run("inspect", str(out), "--json", check=0).stdout)["provenance"]["campaign"] == "other"
+    text = tmp_path / "notes.h5"
+    text.write_text("my notes")
+    p = run("run", str(b), "-o", str(text), "-q", check=2)
+    assert "is not a toughness results file" in p.stderr and text.read_text() == "my notes"

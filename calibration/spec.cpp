@@ -137,13 +137,7 @@ std::optional<double> quantity_si(Checker& ck, const json& v, Dimension dim, con
       v, dim, ptr, [&](const std::string& p, const std::string& e, const std::string& f) { ck.error(p, e, f); });
 }
 
-json read_json_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({{path, "", "a readable JSON file", "no such file or no permission"}});
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return studies::parse_json_text(ss.str(), path);
-}
+json read_json_file(const std::string& path) { return studies::parse_json_text(studies::read_input_file(path), path); }
 
 }  // namespace
 
@@ -381,7 +375,7 @@ json csv_rows(const std::string& path, Checker& ck) {
   std::ifstream in(path);
   json rows = json::array();
   if (!in) {
-    ck.error("/reference/file", "a readable CSV or JSON file", "\"" + path + "\": no such file or no permission");
+    ck.error("/reference/file", "a readable CSV or JSON file", "\"" + path + "\": no such file");
     return rows;
   }
   std::string line;

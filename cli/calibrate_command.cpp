@@ -62,12 +62,8 @@ void print_summary(const cal::Model& model, const cal::CalibrationResult& r) {
 }  // namespace
 
 bool is_calibration_file(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return false;
-  std::stringstream ss;
-  ss << in.rdbuf();
   try {
-    return cal::is_calibration(studies::parse_json_text(ss.str(), file));
+    return cal::is_calibration(studies::parse_json_text(studies::read_input_file(file), file));
   } catch (const studies::InputError&) {
     return false;  // the manifest reader reports it
   }

@@ -76,6 +76,31 @@ std::string value_text(const json& v) {
   return v.dump();
 }
 
+/// "i/N" with decimal digits only and 0 <= i < N into index and count; false for anything else
+/// ("0/2/3", "1/x", " 1/2", "-0/2").
+bool parse_shard(const std::string& text, int& index, int& count) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos) return false;
+  auto number = [](const std::string& t, int& out) {
+    if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos) return false;
+    out = std::stoi(t);
+    return true;
+  };
+  int i = 0, n = 0;
+  if (!number(text.substr(0, slash), i) || !number(text.substr(slash + 1), n) || n < 1 || i >= n) return false;
+  index = i;
+  count = n;
+  return true;
+}
+
+/// The message for a results file that is absent or a folder, in the words of the input readers; ""
+/// when it is a file.
+std::string missing_results(const std::string& path) {
+  std::error_code ec;
+  const char* found = !fs::exists(path, ec) ? "no such file" : fs::is_directory(path, ec) ? "a directory" : nullptr;
+  return found ? Diagnostic{path, "", "a results file (HDF5)", found}.message() : "";
+}
+
 int cmd_validate(const std::string& file, bool as_json) {
   if (cli::is_calibration_file(file)) return cli::validate_calibration(file, as_json);
   try {
@@ -182,8 +207,8 @@ int cmd_run(const std::string& file, std::string output, const RunOptions& opt) 
 }
 
 int cmd_report(const std::string& results, std::string outdir) {
-  if (!fs::exists(results)) {
-    std::cerr << "error: " << results << ": no such results file\n";
+  if (const auto why = missing_results(results); !why.empty()) {
+    std::cerr << "error: " << why << "\n";
     return kExitBadInput;
   }
   if (outdir.empty()) outdir = fs::path(results).stem().string() + "-report";
@@ -213,6 +238,10 @@ int cmd_report(const std::string& results, std::string outdir) {
 }
 
 int cmd_inspect(const std::string& results, const std::string& id, bool as_json) {
+  if (const auto why = missing_results(results); !why.empty()) {
+    std::cerr << "error: " << why << "\n";
+    return kExitBadInput;
+  }
   try {
     if (!id.empty()) {
       const json c = read_case(results, id);
@@ -514,7 +543,7 @@ int main(int argc, char** argv) {
   RunOptions ro;
 
   auto* run = app.add_subcommand("run", "Run every case of a campaign manifest (resumes: finished cases are skipped)");
-  run->add_option("manifest", manifest, "Campaign manifest (JSON)")->required()->check(CLI::ExistingFile);
+  run->add_option("manifest", manifest, "Campaign manifest (JSON)")->required();
   run->add_option("-o,--output", output, "Results file (default: <manifest name>.h5 in the current directory)");
   run->add_option("-j,--jobs", ro.jobs, "Cases run at once (default: one per core)")->check(CLI::NonNegativeNumber);
   run->add_flag("--force", ro.force, "Rerun cases already in the results file");
@@ -543,7 +572,7 @@ int main(int argc, char** argv) {
   double angle = 0.0;
   auto* sol = app.add_subcommand("solve",
                                  "Run one case (a manifest that expands to one case, or --case) and print its summary");
-  sol->add_option("case_file", manifest, "Manifest (JSON) describing the case")->required()->check(CLI::ExistingFile);
+  sol->add_option("case_file", manifest, "Manifest (JSON) describing the case")->required();
   sol->add_option("--case", which, "Index or id of the case when the manifest expands to several");
   sol->add_option("-o,--output", output, "Results file (default: <file name>.h5)");
   sol->add_option("-t,--threads", threads, "Threads inside the solver (default: all)")->check(CLI::NonNegativeNumber);
@@ -556,8 +585,7 @@ int main(int argc, char** argv) {
   auto* hom =
       app.add_subcommand("homogenize", "Effective in-plane compliances and moduli of an architecture (periodic cell)");
   hom->add_option("material", manifest, "A material (JSON object as in a manifest's materials) or a manifest")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
   hom->add_option("--angle", angle, "Report in axes turned by this angle [deg] from the brick rows");
   hom->add_flag("--json", as_json, "Machine-readable output");
   hom->footer(
@@ -568,8 +596,7 @@ int main(int argc, char** argv) {
   auto* pdc = app.add_subcommand(
       "pd", "Run one peridynamic simulation (PMB or LPS, 2D or 3D; Verlet or ADR) from a JSON input");
   pdc->add_option("input", manifest, "PD input (JSON): grid, material, regions, precracks, conditions, run, observe")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
   pdc->add_option("-o,--output", output, "Results file (default: <input name>.h5)");
   pdc->add_option("-t,--threads", threads, "Threads (default: all)")->check(CLI::NonNegativeNumber);
   pdc->add_flag("--json", as_json, "Machine-readable summary on stdout");
@@ -586,8 +613,7 @@ int main(int argc, char** argv) {
       "calibrate", "Fit model parameters to reference data (NLopt), with standard errors and identifiability");
   calc->add_option("calibration", manifest,
                    "Calibration file (JSON): base manifest, parameters, reference data, optimizer")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
   calc->add_option("-o,--output", output,
                    "Results file (default: <file name>.h5); its .parts folder keeps every evaluated case");
   calc->add_option("-j,--jobs", cal_jobs, "Cases solved at once (default: one per core)")
@@ -634,19 +660,9 @@ int main(int argc, char** argv) {
 
   auto dispatch = [&]() -> int {
     if (*run) {
-      if (!shard.empty()) {
-        const auto slash = shard.find('/');
-        try {
-          if (slash == std::string::npos) throw std::invalid_argument("no slash");
-          ro.shard_index = std::stoi(shard.substr(0, slash));
-          ro.shard_count = std::stoi(shard.substr(slash + 1));
-        } catch (const std::exception&) {
-          ro.shard_count = 0;
-        }
-        if (ro.shard_count < 1 || ro.shard_index < 0 || ro.shard_index >= ro.shard_count) {
-          std::cerr << "error: --shard: expected i/N with 0 <= i < N, found \"" << shard << "\"\n";
-          return kExitBadInput;
-        }
+      if (!shard.empty() && !parse_shard(shard, ro.shard_index, ro.shard_count)) {
+        std::cerr << "error: --shard: expected i/N with 0 <= i < N, found \"" << shard << "\"\n";
+        return kExitBadInput;
       }
       return cmd_run(manifest, output, ro);
     }

@@ -8,8 +8,8 @@ namespace toughness::studies {
 
 std::string show_json(const nlohmann::json& v) {
   std::string s;
-  if (v.is_string())
-    s = "string \"" + v.get<std::string>() + "\"";
+  if (v.is_string())  // escaped, so that a NUL or a newline stays visible on one line
+    s = "string " + v.dump();
   else if (v.is_object())
     s = "object " + v.dump();
   else if (v.is_array())

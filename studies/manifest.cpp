@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -36,6 +37,7 @@ struct Field {
   bool lo_open = false, hi_open = false;
   std::vector<std::string> choices;
   bool sweepable = true;
+  bool nonempty = false;           ///< a string that must not be ""
   const Schema* schema = nullptr;  ///< object, or the items of an array
 };
 
@@ -78,6 +80,12 @@ Field text(std::string key, bool required, std::vector<std::string> choices = {}
   f.choices = std::move(choices);
   f.default_value = std::move(def);
   f.sweepable = !f.choices.empty();
+  return f;
+}
+/// A required name: a non-empty string (it labels cases, groups and the results file).
+Field name_field() {
+  Field f = text("name", true);
+  f.nonempty = true;
   return f;
 }
 Field object(std::string key, const Schema* s, bool required) {
@@ -150,18 +158,18 @@ const Schema& pd_parameters_schema() {
 }
 /// A homogeneous solid discretised by peridynamics (pd_case.hpp) instead of bricks and mortar.
 const Schema& pd_material_schema() {
-  static const Schema s{"peridynamic material",
-                        {text("name", true), text("model", true, {"peridynamics"}),
-                         object("peridynamics", &pd_parameters_schema(), true)},
-                        {}};
+  static const Schema s{
+      "peridynamic material",
+      {name_field(), text("model", true, {"peridynamics"}), object("peridynamics", &pd_parameters_schema(), true)},
+      {}};
   return s;
 }
 const Schema& material_schema() {
   static const Schema s{
       "material",
-      {text("name", true), text("model", false, {"brick_mortar", "peridynamics"}),
-       object("brick", &brick_schema(), true), object("mortar", &mortar_schema(), true),
-       fraction("overlap", 0.0, 1.0, true, true, false, 0.5), text("plane", false, {"strain", "stress"}, "strain")},
+      {name_field(), text("model", false, {"brick_mortar", "peridynamics"}), object("brick", &brick_schema(), true),
+       object("mortar", &mortar_schema(), true), fraction("overlap", 0.0, 1.0, true, true, false, 0.5),
+       text("plane", false, {"strain", "stress"}, "strain")},
       {}};
   return s;
 }
@@ -177,7 +185,7 @@ Schema standard_schema(const std::string& type) {
   if (!kfield) m.exactly_one_of.push_back({"crack_length", "a_over_w"});
   Field t = text("type", true, specimen_types());
   t.sweepable = false;
-  m.fields.push_back(text("name", true));
+  m.fields.push_back(name_field());
   m.fields.push_back(t);
   m.fields.push_back(positive("width", Dimension::length));
   if (type == "sent" || type == "centre_crack") m.fields.push_back(positive("height", Dimension::length));
@@ -218,7 +226,7 @@ const Schema& dcb_schema() {
     Schema m{"DCB specimen", {}, {{"crack_length", "a_over_h"}}};
     Field type = text("type", true, specimen_types());
     type.sweepable = false;
-    m.fields.push_back(text("name", true));
+    m.fields.push_back(name_field());
     m.fields.push_back(type);
     m.fields.push_back(positive("length", Dimension::length));
     m.fields.push_back(positive("arm_height", Dimension::length));
@@ -271,7 +279,7 @@ const Schema& output_schema() {
   return s;
 }
 const Schema& campaign_schema() {
-  static const Schema s{"campaign", {text("name", true), text("description", false)}, {}};
+  static const Schema s{"campaign", {name_field(), text("description", false)}, {}};
   return s;
 }
 const std::vector<std::string>& top_keys() {
@@ -342,6 +350,9 @@ class Validator {
         return v;
       case Kind::string:
         if (!v.is_string()) return error(ptr, "a string", show(v)), json(nullptr);
+        if (v.get<std::string>().find('\0') != std::string::npos)
+          return error(ptr, "a string without NUL characters", show(v)), json(nullptr);
+        if (f.nonempty && v.get<std::string>().empty()) return error(ptr, "a non-empty string", "\"\""), json(nullptr);
         if (!f.choices.empty() &&
             std::find(f.choices.begin(), f.choices.end(), v.get<std::string>()) == f.choices.end()) {
           std::string list;
@@ -567,13 +578,18 @@ std::string CaseSpec::label() const {
   return s;
 }
 
-Manifest load_manifest(const std::string& path) {
+std::string read_input_file(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError({{path, "", what, "no such file"}});
+  if (std::filesystem::is_directory(path, ec)) throw InputError({{path, "", what, "a directory"}});
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({{path, "", "a readable JSON file", "no such file or no permission"}});
+  if (!in) throw InputError({{path, "", what, "a file that cannot be read (permission)"}});
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_manifest(ss.str(), path);
+  return ss.str();
 }
+
+Manifest load_manifest(const std::string& path) { return parse_manifest(read_input_file(path), path); }
 
 namespace {
 
@@ -648,11 +664,7 @@ json parse_json_text(const std::string& text, const std::string& file) {
 }
 
 std::vector<json> load_materials(const std::string& path, std::vector<std::string>* pointers) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({{path, "", "a readable JSON file", "no such file or no permission"}});
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const json doc = parse_json_text(ss.str(), path);
+  const json doc = parse_json_text(read_input_file(path), path);
   Validator val(path);
   std::vector<std::pair<std::string, json>> inputs;  // (pointer, material object)
   if (doc.is_object() && doc.contains("materials")) {

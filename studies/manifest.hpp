@@ -40,6 +40,10 @@ struct Manifest {
   std::vector<CaseSpec> cases;
 };
 
+/// The text of an input file, or an InputError worded alike for every input: "no such file", "a
+/// directory", "a file that cannot be read (permission)".
+std::string read_input_file(const std::string& path, const std::string& what = "a readable JSON file");
+
 /// Reads and validates `path`; throws InputError listing every problem.
 Manifest load_manifest(const std::string& path);
 /// Same from text; `file` names the source in messages.

@@ -41,8 +41,9 @@ class Reader {
       for (const auto& k : keys) ok = ok || k == it.key();
       if (ok) continue;
       const std::string near = nearest(it.key(), keys);
-      error(ptr + "/" + it.key(), near.empty() ? "one of the keys of " + (ptr.empty() ? std::string("the input") : ptr)
-                                               : "\"" + near + "\" (did you mean it?)",
+      error(ptr + "/" + it.key(),
+            near.empty() ? "one of the keys of " + (ptr.empty() ? std::string("the input") : ptr)
+                         : "\"" + near + "\" (did you mean it?)",
             "unknown key \"" + it.key() + "\"");
     }
   }
@@ -66,13 +67,14 @@ class Reader {
                                double hi = INFINITY) {
     const std::string p = ptr + "/" + key;
     if (!obj.contains(key) || obj[key].is_null()) {
-      if (required) error(p, "a number" + (dim == Dimension::dimensionless ? std::string() : " (" + dimension_phrase(dim) + ")"), "nothing");
+      if (required)
+        error(p, "a number" + (dim == Dimension::dimensionless ? std::string() : " (" + dimension_phrase(dim) + ")"),
+              "nothing");
       return std::nullopt;
     }
     const json& v = obj[key];
-    const auto q = quantity_to_si(v, dim, p, [this](const std::string& pp, const std::string& e, const std::string& f) {
-      error(pp, e, f);
-    });
+    const auto q = quantity_to_si(
+        v, dim, p, [this](const std::string& pp, const std::string& e, const std::string& f) { error(pp, e, f); });
     if (!q) return std::nullopt;
     const double x = *q;
     if (!std::isfinite(x) || (lo_open ? !(x > lo) : !(x >= lo)) || !(x <= hi)) {
@@ -152,7 +154,8 @@ class Reader {
     }
     const json& v = obj[key];
     if (!v.is_array() || static_cast<int>(v.size()) != n) {
-      error(p, "an array of " + std::to_string(n) + " numbers" + (active ? " (null leaves a component free)" : ""), show(v));
+      error(p, "an array of " + std::to_string(n) + " numbers" + (active ? " (null leaves a component free)" : ""),
+            show(v));
       return false;
     }
     for (int k = 0; k < n; ++k) {
@@ -200,16 +203,18 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
   PdInput in;
   in.file = file;
   if (!doc.is_object()) throw InputError({{file, "", "a JSON object with keys grid, material, run", show(doc)}});
-  r.only(doc, "", {"name", "description", "grid", "material", "regions", "no_fail", "precracks", "boundary_conditions",
-                   "body_forces", "initial_velocity", "run", "observe", "output"});
+  r.only(doc, "",
+         {"name", "description", "grid", "material", "regions", "no_fail", "precracks", "boundary_conditions",
+          "body_forces", "initial_velocity", "run", "observe", "output"});
   in.name = doc.value("name", std::string("pd"));
   if (doc.contains("name") && !doc["name"].is_string()) r.error("/name", "a string", show(doc["name"]));
 
   // ------------------------------------------------------------------ grid
   int d = 3;
   if (const json* g = r.object(doc, "", "grid", true)) {
-    r.only(*g, "/grid", {"dimension", "lo", "hi", "dx", "horizon_factor", "thickness", "partial_volume",
-                         "surface_correction", "remove"});
+    r.only(*g, "/grid",
+           {"dimension", "lo", "hi", "dx", "horizon_factor", "thickness", "partial_volume", "surface_correction",
+            "remove"});
     const std::string dim = r.choice(*g, "/grid", "dimension", {"3d", "plane_stress", "plane_strain"}, "3d");
     in.grid.dim = dim == "3d" ? pd::Dimension::three
                               : (dim == "plane_stress" ? pd::Dimension::plane_stress : pd::Dimension::plane_strain);
@@ -225,7 +230,8 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
     if (d == 2) in.grid.hi[2] = 1.0;
     const auto dx = r.number(*g, "/grid", "dx", true, Dimension::length, 0.0, true);
     in.grid.dx = dx.value_or(1.0);
-    in.grid.horizon_factor = r.number(*g, "/grid", "horizon_factor", false, Dimension::dimensionless, 1.0, false).value_or(3.0);
+    in.grid.horizon_factor =
+        r.number(*g, "/grid", "horizon_factor", false, Dimension::dimensionless, 1.0, false).value_or(3.0);
     if (d == 2)
       in.grid.thickness = r.number(*g, "/grid", "thickness", true, Dimension::length, 0.0, true).value_or(1.0);
     else if (g->contains("thickness"))
@@ -246,8 +252,9 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
 
   // ------------------------------------------------------------------ material
   if (const json* m = r.object(doc, "", "material", true)) {
-    r.only(*m, "/material", {"model", "youngs_modulus", "bulk_modulus", "poisson_ratio", "density", "fracture_energy",
-                             "critical_stretch", "influence"});
+    r.only(*m, "/material",
+           {"model", "youngs_modulus", "bulk_modulus", "poisson_ratio", "density", "fracture_energy",
+            "critical_stretch", "influence"});
     in.model = r.choice(*m, "/material", "model", {"pmb", "lps"}, "");
     const auto E = r.number(*m, "/material", "youngs_modulus", false, Dimension::pressure, 0.0, true);
     const auto K = r.number(*m, "/material", "bulk_modulus", false, Dimension::pressure, 0.0, true);
@@ -255,27 +262,35 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
     if (in.model == "pmb") {
       const double nu_pmb = pd::pmb_poisson_ratio(in.grid.dim);
       if (nu && std::abs(*nu - nu_pmb) > 1e-12)
-        r.error("/material/poisson_ratio", "no Poisson's ratio, or " + std::string(nu_pmb > 0.3 ? "1/3" : "1/4") +
-                    ": bond-based PMB in " + pd::dimension_name(in.grid.dim) + " has only that one (use \"lps\")",
+        r.error("/material/poisson_ratio",
+                "no Poisson's ratio, or " + std::string(nu_pmb > 0.3 ? "1/3" : "1/4") + ": bond-based PMB in " +
+                    pd::dimension_name(in.grid.dim) + " has only that one (use \"lps\")",
                 show((*m)["poisson_ratio"]));
       in.poisson_ratio = nu_pmb;
-      if (E && K) r.error("/material/bulk_modulus", "youngs_modulus or bulk_modulus, not both", show((*m)["bulk_modulus"]));
+      if (E && K)
+        r.error("/material/bulk_modulus", "youngs_modulus or bulk_modulus, not both", show((*m)["bulk_modulus"]));
       if (K && d == 2) r.error("/material/bulk_modulus", "youngs_modulus in 2D", "bulk_modulus");
-      if (E) in.youngs_modulus = *E;
-      else if (K) in.youngs_modulus = 3.0 * *K * (1.0 - 2.0 * nu_pmb);
+      if (E)
+        in.youngs_modulus = *E;
+      else if (K)
+        in.youngs_modulus = 3.0 * *K * (1.0 - 2.0 * nu_pmb);
       else if (!(m->contains("youngs_modulus") || m->contains("bulk_modulus")))
         r.error("/material/youngs_modulus", "youngs_modulus (or bulk_modulus in 3D)", "nothing");
     } else if (in.model == "lps") {
       if (!nu) {
-        if (!m->contains("poisson_ratio")) r.error("/material/poisson_ratio", "a Poisson's ratio (LPS takes any)", "nothing");
+        if (!m->contains("poisson_ratio"))
+          r.error("/material/poisson_ratio", "a Poisson's ratio (LPS takes any)", "nothing");
       } else {
         in.poisson_ratio = *nu;
         if (in.grid.dim != pd::Dimension::plane_stress && !(*nu < 0.5))
           r.error("/material/poisson_ratio", "a Poisson's ratio below 1/2", show((*m)["poisson_ratio"]));
       }
-      if (E && K) r.error("/material/bulk_modulus", "youngs_modulus or bulk_modulus, not both", show((*m)["bulk_modulus"]));
-      if (E) in.youngs_modulus = *E;
-      else if (K && nu) in.youngs_modulus = 3.0 * *K * (1.0 - 2.0 * *nu);
+      if (E && K)
+        r.error("/material/bulk_modulus", "youngs_modulus or bulk_modulus, not both", show((*m)["bulk_modulus"]));
+      if (E)
+        in.youngs_modulus = *E;
+      else if (K && nu)
+        in.youngs_modulus = 3.0 * *K * (1.0 - 2.0 * *nu);
       else if (!(m->contains("youngs_modulus") || m->contains("bulk_modulus")))
         r.error("/material/youngs_modulus", "youngs_modulus or bulk_modulus", "nothing");
       const std::string w = r.choice(*m, "/material", "influence", {"constant", "inverse_length"}, "constant");
@@ -285,7 +300,8 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
       r.error("/material/influence", "no influence function for PMB (LPS only)", show((*m)["influence"]));
     in.density = r.number(*m, "/material", "density", true, Dimension::dimensionless, 0.0, true).value_or(1.0);
     if (m->contains("fracture_energy") && m->contains("critical_stretch"))
-      r.error("/material/critical_stretch", "fracture_energy or critical_stretch, not both", show((*m)["critical_stretch"]));
+      r.error("/material/critical_stretch", "fracture_energy or critical_stretch, not both",
+              show((*m)["critical_stretch"]));
     if (const auto G0 = r.number(*m, "/material", "fracture_energy", false, Dimension::energy_per_area, 0.0, true))
       in.fracture_energy = *G0;
     if (const auto s0 = r.number(*m, "/material", "critical_stretch", false, Dimension::dimensionless, 0.0, true))
@@ -323,14 +339,17 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
     r.error(ptr, "the name of a region in /regions" + (near.empty() ? "" : " (did you mean \"" + near + "\"?)"),
             "\"" + name + "\"");
   };
-  for (std::size_t k = 0; k < in.remove.size(); ++k) check_region(in.remove[k], "/grid/remove/" + std::to_string(k), false);
+  for (std::size_t k = 0; k < in.remove.size(); ++k)
+    check_region(in.remove[k], "/grid/remove/" + std::to_string(k), false);
   in.no_fail = string_list(r, doc, "", "no_fail");
-  for (std::size_t k = 0; k < in.no_fail.size(); ++k) check_region(in.no_fail[k], "/no_fail/" + std::to_string(k), false);
+  for (std::size_t k = 0; k < in.no_fail.size(); ++k)
+    check_region(in.no_fail[k], "/no_fail/" + std::to_string(k), false);
 
   // ------------------------------------------------------------------ pre-cracks
   if (doc.contains("precracks")) {
     const json& pcs = doc["precracks"];
-    if (!pcs.is_array()) r.error("/precracks", "an array of pre-cracks", show(pcs));
+    if (!pcs.is_array())
+      r.error("/precracks", "an array of pre-cracks", show(pcs));
     else
       for (std::size_t k = 0; k < pcs.size(); ++k) {
         const std::string p = "/precracks/" + std::to_string(k);
@@ -384,7 +403,8 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
         bc.ramp_time = r.number(c, p, "ramp_time", false, Dimension::dimensionless, 0.0, false).value_or(0.0);
         if (t == "k_field") {
           r.only(c, p, {"region", "type", "KI", "KII", "tip", "crack_angle", "ramp_time"});
-          if (d != 2) r.error(p + "/type", "a 2D grid for a K field (plane stress or plane strain)", "\"k_field\" in 3D");
+          if (d != 2)
+            r.error(p + "/type", "a 2D grid for a K field (plane stress or plane strain)", "\"k_field\" in 3D");
           bc.k_field = true;
           bc.kind = pd::PrescribedMotion::Kind::displacement;
           bc.active = {true, true, false};
@@ -408,7 +428,8 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
 
   if (doc.contains("initial_velocity")) {
     const json& arr = doc["initial_velocity"];
-    if (!arr.is_array()) r.error("/initial_velocity", "an array", show(arr));
+    if (!arr.is_array())
+      r.error("/initial_velocity", "an array", show(arr));
     else
       for (std::size_t k = 0; k < arr.size(); ++k) {
         const std::string p = "/initial_velocity/" + std::to_string(k);
@@ -427,7 +448,8 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
           iv.linear = true;
           const json& gm = c["gradient"];
           if (!gm.is_array() || static_cast<int>(gm.size()) != d)
-            r.error(p + "/gradient", "a " + std::to_string(d) + "x" + std::to_string(d) + " matrix dv_i/dx_j [1/s]", show(gm));
+            r.error(p + "/gradient", "a " + std::to_string(d) + "x" + std::to_string(d) + " matrix dv_i/dx_j [1/s]",
+                    show(gm));
           else
             for (int a = 0; a < d; ++a) {
               json row = {{"row", gm[static_cast<std::size_t>(a)]}};
@@ -443,23 +465,31 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
   if (const json* run = r.object(doc, "", "run", true)) {
     in.integrator = r.choice(*run, "/run", "integrator", {"verlet", "adr"}, "");
     if (in.integrator == "verlet") {
-      r.only(*run, "/run", {"integrator", "steps", "time_step", "safety_factor", "allow_unstable_time_step",
-                            "output_every", "fracture"});
+      r.only(*run, "/run",
+             {"integrator", "steps", "time_step", "safety_factor", "allow_unstable_time_step", "output_every",
+              "fracture"});
       in.verlet.steps = static_cast<std::size_t>(r.integer(*run, "/run", "steps", true, 1).value_or(1));
       in.time_step = r.number(*run, "/run", "time_step", false, Dimension::dimensionless, 0.0, true);
-      in.safety_factor = r.number(*run, "/run", "safety_factor", false, Dimension::dimensionless, 0.0, true, 1.0).value_or(0.8);
+      in.safety_factor =
+          r.number(*run, "/run", "safety_factor", false, Dimension::dimensionless, 0.0, true, 1.0).value_or(0.8);
       in.allow_unstable_time_step = r.flag(*run, "/run", "allow_unstable_time_step", false);
       in.verlet.output_every = static_cast<std::size_t>(
-          r.integer(*run, "/run", "output_every", false, 1).value_or(std::max<long long>(1, static_cast<long long>(in.verlet.steps / 100))));
+          r.integer(*run, "/run", "output_every", false, 1)
+              .value_or(std::max<long long>(1, static_cast<long long>(in.verlet.steps / 100))));
       in.verlet.fracture = r.flag(*run, "/run", "fracture", true);
     } else if (in.integrator == "adr") {
-      r.only(*run, "/run", {"integrator", "load_steps", "max_iterations", "tolerance", "settle_iterations",
-                            "density_scale", "fracture"});
+      r.only(*run, "/run",
+             {"integrator", "load_steps", "max_iterations", "tolerance", "settle_iterations", "density_scale",
+              "fracture"});
       in.adr.load_steps = static_cast<std::size_t>(r.integer(*run, "/run", "load_steps", true, 1).value_or(1));
-      in.adr.max_iterations = static_cast<std::size_t>(r.integer(*run, "/run", "max_iterations", false, 1).value_or(20000));
-      in.adr.tolerance = r.number(*run, "/run", "tolerance", false, Dimension::dimensionless, 0.0, true, 1.0).value_or(1e-6);
-      in.adr.settle_iterations = static_cast<std::size_t>(r.integer(*run, "/run", "settle_iterations", false, 0).value_or(20));
-      in.adr.density_scale = r.number(*run, "/run", "density_scale", false, Dimension::dimensionless, 0.25, false).value_or(0.35);
+      in.adr.max_iterations =
+          static_cast<std::size_t>(r.integer(*run, "/run", "max_iterations", false, 1).value_or(20000));
+      in.adr.tolerance =
+          r.number(*run, "/run", "tolerance", false, Dimension::dimensionless, 0.0, true, 1.0).value_or(1e-6);
+      in.adr.settle_iterations =
+          static_cast<std::size_t>(r.integer(*run, "/run", "settle_iterations", false, 0).value_or(20));
+      in.adr.density_scale =
+          r.number(*run, "/run", "density_scale", false, Dimension::dimensionless, 0.25, false).value_or(0.35);
       in.adr.fracture = r.flag(*run, "/run", "fracture", true);
       for (std::size_t k = 0; k < in.conditions.size(); ++k)
         if (in.conditions[k].kind == pd::PrescribedMotion::Kind::velocity)
@@ -472,17 +502,20 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
   if (const json* ob = r.object(doc, "", "observe", false)) {
     r.only(*ob, "/observe", {"regions", "crack_direction", "crack_damage_threshold"});
     in.observe = string_list(r, *ob, "/observe", "regions");
-    for (std::size_t k = 0; k < in.observe.size(); ++k) check_region(in.observe[k], "/observe/regions/" + std::to_string(k), false);
+    for (std::size_t k = 0; k < in.observe.size(); ++k)
+      check_region(in.observe[k], "/observe/regions/" + std::to_string(k), false);
     std::array<double, 3> dir{1, 0, 0};
     if (r.vec(*ob, "/observe", "crack_direction", d, false, dir)) {
       const double n = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
-      if (!(n > 0)) r.error("/observe/crack_direction", "a non-zero direction", show((*ob)["crack_direction"]));
+      if (!(n > 0))
+        r.error("/observe/crack_direction", "a non-zero direction", show((*ob)["crack_direction"]));
       else
         for (auto& x : dir) x /= n;
     }
     in.crack_direction = dir;
     in.crack_damage_threshold =
-        r.number(*ob, "/observe", "crack_damage_threshold", false, Dimension::dimensionless, 0.0, true, 1.0).value_or(0.35);
+        r.number(*ob, "/observe", "crack_damage_threshold", false, Dimension::dimensionless, 0.0, true, 1.0)
+            .value_or(0.35);
   }
   if (const json* out = r.object(doc, "", "output", false)) {
     r.only(*out, "/output", {"fields"});
@@ -514,11 +547,7 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
 }
 
 PdInput load_pd_input(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw InputError({{path, "", "a readable JSON file", "no such file or no permission"}});
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parse_pd_input(parse_json_text(ss.str(), path), path);
+  return parse_pd_input(parse_json_text(read_input_file(path), path), path);
 }
 
 }  // namespace toughness::studies

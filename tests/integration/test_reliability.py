@@ -223,3 +223,32 @@ def test_another_campaign_into_an_existing_results_file_needs_force(tmp_path):
     text.write_text("my notes")
     p = run("run", str(b), "-o", str(text), "-q", check=2)
     assert "is not a toughness results file" in p.stderr and text.read_text() == "my notes"
+
+
+# ------------------------------------------------------------------------------------------ smaller ones
+
+
+@pytest.mark.parametrize("shard", ["0/2/3", "1/x", " 1/2", "-0/2", "2/2", "0/0"])
+def test_a_malformed_shard_is_refused(tmp_path, manifest, shard):
+    p = run("run", str(manifest), "-o", str(tmp_path / "r.h5"), "--shard", shard, check=2)
+    assert f'--shard: expected i/N with 0 <= i < N, found "{shard}"' in p.stderr
+    assert not (tmp_path / "r.h5.parts").exists()
+
+
+@pytest.mark.parametrize("name", ["", "a\u0000b"], ids=["empty", "nul"])
+def test_an_empty_or_nul_campaign_name_is_refused(tmp_path, name):
+    m = one_case_manifest()
+    m["campaign"]["name"] = name
+    p = run("validate", str(write_manifest(tmp_path, m)), check=2)
+    assert "/campaign/name: expected a " in p.stderr, p.stderr
+    assert "\0" not in p.stderr
+
+
+def test_a_missing_file_or_a_folder_reads_alike_in_every_command(tmp_path):
+    missing, folder = tmp_path / "missing.json", tmp_path / "folder"
+    folder.mkdir()
+    for cmd in ("validate", "cases", "run", "solve", "homogenize", "pd", "calibrate", "report", "inspect"):
+        for path, found in ((missing, "no such file"), (folder, "a directory")):
+            p = run(cmd, str(path), check=2)
+            assert p.stderr.startswith(f"error: {path}: (document): expected a "), (cmd, p.stderr)
+            assert f", found {found}" in p.stderr.splitlines()[0], (cmd, p.stderr)

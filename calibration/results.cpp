@@ -234,13 +234,8 @@ void write_results(Model& model, const CalibrationResult& r) {
   const std::string tmp = path + ".calibrating.tmp";
   // the assembled file of the best evaluation's cases, with /calibration added; without a best, /calibration alone
   const bool assembled = r.best_start >= 0 && fs::exists(path);
-  if (assembled) fs::copy_file(path, tmp, fs::copy_options::overwrite_existing);
-  {
-    h5::Handle f = assembled ? h5::open_file_write(tmp) : h5::create_file(tmp);
-    write_calibration_group(f, model, r);
-  }
-  studies::fsync_path(tmp);
-  fs::rename(tmp, path);
+  studies::write_file_atomically(
+      path, tmp, [&](hid_t f) { write_calibration_group(f, model, r); }, assembled ? path : "");
 }
 
 }  // namespace toughness::calibration

@@ -4,6 +4,13 @@
 
 namespace toughness::studies::h5 {
 
+namespace {
+// At exit HDF5 closes every file still open; a file whose close failed (a full disk) is still listed
+// and crashes that pass (HDF5 1.10). Every file is closed explicitly before exit, so the exit pass is
+// skipped; H5dont_atexit must run before the library's first use, hence a static initialiser.
+const bool kNoCloseAtExit = [] { return H5dont_atexit() >= 0; }();
+}  // namespace
+
 Handle& Handle::operator=(Handle&& o) noexcept {
   if (this != &o) {
     Handle tmp(id_);
@@ -164,6 +171,12 @@ void write_matrix(hid_t parent, const std::string& name, const std::vector<doubl
   if (!row_major.empty())
     check_status(H5Dwrite(dset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, row_major.data()), "writing " + name);
   if (!unit.empty()) write_attr(dset, "unit", unit);
+}
+
+void close_file(Handle& file, const std::string& path) {
+  const herr_t flushed = H5Fflush(file, H5F_SCOPE_GLOBAL);
+  const herr_t closed = H5Fclose(file.release());
+  if (flushed < 0 || closed < 0) throw std::runtime_error("HDF5: writing " + path + " failed");
 }
 
 Handle open_file_write(const std::string& path) {

@@ -21,6 +21,12 @@ class Handle {
   hid_t get() const { return id_; }
   operator hid_t() const { return id_; }
   bool valid() const { return id_ >= 0; }
+  /// Gives up ownership: the caller closes the id.
+  hid_t release() {
+    const hid_t id = id_;
+    id_ = H5I_INVALID_HID;
+    return id;
+  }
 
  private:
   hid_t id_ = H5I_INVALID_HID;
@@ -50,6 +56,9 @@ std::vector<double> read_doubles(hid_t parent, const std::string& name);
 /// 2-D double dataset (rows x cols, row-major data) with a "unit" attribute.
 void write_matrix(hid_t parent, const std::string& name, const std::vector<double>& row_major, std::size_t rows,
                   std::size_t cols, const std::string& unit);
+/// Flushes and closes a file, checking both: HDF5 may write a file's data only here, so a full disk can
+/// first show at the close. Throws std::runtime_error naming `path`. Close every object in it first.
+void close_file(Handle& file, const std::string& path);
 /// Opens an existing file read-write.
 Handle open_file_write(const std::string& path);
 

@@ -1,12 +1,15 @@
 #include "pd_run.hpp"
 
+#include <unistd.h>
+
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 
 #include "diagnostics.hpp"
 #include "h5.hpp"
+#include "result_store.hpp"
 #include "specimens/kfield.hpp"
 #include "toughness/build_info.hpp"
 
@@ -35,7 +38,6 @@ std::string fmt_seconds(double t) {
   return buf;
 }
 
-
 std::string now_iso() {
   const auto t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char buf[32];
@@ -62,7 +64,9 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
     throw InputError({{in.file, "/grid", "a grid with points", e.what()}});
   }
   if (in.surface_correction) {
-    if (in.model != "pmb") throw InputError({{in.file, "/grid/surface_correction", "false for LPS (its weighted volume already is the discrete one)", "true"}});
+    if (in.model != "pmb")
+      throw InputError({{in.file, "/grid/surface_correction",
+                         "false for LPS (its weighted volume already is the discrete one)", "true"}});
     pd::apply_pmb_surface_correction(model);
   }
   for (const auto& name : in.no_fail)
@@ -120,9 +124,10 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
     prescribed.push_back(p);
   }
   std::vector<pd::BodyForce> body;
-  for (const auto& b : in.body_forces) body.push_back({b.region.empty() || b.region == "all" ? std::vector<std::int32_t>{}
-                                                                                               : region_points(in, model, b.region),
-                                                       b.value});
+  for (const auto& b : in.body_forces)
+    body.push_back(
+        {b.region.empty() || b.region == "all" ? std::vector<std::int32_t>{} : region_points(in, model, b.region),
+         b.value});
   pd::Observers obs;
   for (std::size_t k = 0; k < in.observe.size(); ++k) {
     pd::ObservedRegion r{in.observe[k], region_points(in, model, in.observe[k])};
@@ -139,10 +144,10 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
   if (in.integrator == "verlet") {
     dt = in.time_step ? *in.time_step : in.safety_factor * dt_stable;
     if (in.time_step && *in.time_step > dt_stable && !in.allow_unstable_time_step)
-      late.push_back({in.file, "/run/time_step",
-                      "a step at most the stable one, " + fmt_seconds(dt_stable) +
-                          " (or \"allow_unstable_time_step\": true)",
-                      fmt_seconds(*in.time_step)});
+      late.push_back(
+          {in.file, "/run/time_step",
+           "a step at most the stable one, " + fmt_seconds(dt_stable) + " (or \"allow_unstable_time_step\": true)",
+           fmt_seconds(*in.time_step)});
   }
   if (!late.empty()) throw InputError(late);
 
@@ -165,8 +170,9 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
   const std::size_t slots = model.bond_slots();
   if (opt.progress)
     std::cerr << in.name << ": " << model.size() << " points, " << slots / 2 << " bonds (" << precut
-              << " cut by pre-cracks), " << (in.integrator == "verlet" ? "Verlet dt = " + fmt_seconds(dt) : std::string("ADR"))
-              << ", " << core::host_threads(exec) << " thread(s)\n";
+              << " cut by pre-cracks), "
+              << (in.integrator == "verlet" ? "Verlet dt = " + fmt_seconds(dt) : std::string("ADR")) << ", "
+              << core::host_threads(exec) << " thread(s)\n";
   auto last = std::chrono::steady_clock::now();
   pd::Progress progress = [&](std::size_t done, std::size_t total, const std::string& msg) {
     if (!opt.progress) return;
@@ -191,28 +197,28 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
   const double run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
   const std::vector<double> phi = pd::damage(model);
 
-  json summary = {
-      {"name", in.name},
-      {"model", in.model},
-      {"dimension", pd::dimension_name(in.grid.dim)},
-      {"points", model.size()},
-      {"bonds", slots / 2},
-      {"bonds_cut_by_precracks", precut},
-      {"horizon", model.delta},
-      {"critical_stretch", std::isfinite(s0) ? json(s0) : json(nullptr)},
-      {"stable_time_step", dt_stable},
-      {"integrator", in.integrator},
-      {"force_evaluations", force_evaluations},
-      {"broken_bonds", pd::broken_bonds(model)},
-      {"final_kinetic_energy", h.column("kinetic_energy").back()},
-      {"final_strain_energy", h.column("strain_energy").back()},
-      {"max_damage", h.column("max_damage").back()},
-      {"run_seconds", run_seconds},
-      {"ns_per_bond_visit", slots > 0 && force_evaluations > 0
-                                ? 1e9 * run_seconds / (static_cast<double>(slots) * static_cast<double>(force_evaluations))
-                                : 0.0},
-      {"threads", core::host_threads(exec)},
-      {"output", opt.output}};
+  json summary = {{"name", in.name},
+                  {"model", in.model},
+                  {"dimension", pd::dimension_name(in.grid.dim)},
+                  {"points", model.size()},
+                  {"bonds", slots / 2},
+                  {"bonds_cut_by_precracks", precut},
+                  {"horizon", model.delta},
+                  {"critical_stretch", std::isfinite(s0) ? json(s0) : json(nullptr)},
+                  {"stable_time_step", dt_stable},
+                  {"integrator", in.integrator},
+                  {"force_evaluations", force_evaluations},
+                  {"broken_bonds", pd::broken_bonds(model)},
+                  {"final_kinetic_energy", h.column("kinetic_energy").back()},
+                  {"final_strain_energy", h.column("strain_energy").back()},
+                  {"max_damage", h.column("max_damage").back()},
+                  {"run_seconds", run_seconds},
+                  {"ns_per_bond_visit",
+                   slots > 0 && force_evaluations > 0
+                       ? 1e9 * run_seconds / (static_cast<double>(slots) * static_cast<double>(force_evaluations))
+                       : 0.0},
+                  {"threads", core::host_threads(exec)},
+                  {"output", opt.output}};
   if (in.integrator == "verlet") {
     summary["time_step"] = dt;
     summary["steps"] = in.verlet.steps;
@@ -232,47 +238,51 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
     }
 
   // ---------------------------------------------------------------- HDF5
-  auto f = h5::create_file(opt.output);
-  h5::write_attr(f, "toolkit_version", std::string(toolkit_version));
-  h5::write_attr(f, "git_sha", std::string(git_sha()));
-  h5::write_attr(f, "created", now_iso());
-  h5::write_attr(f, "kind", std::string("peridynamics"));
-  h5::write_attr(f, "input", in.resolved.dump(2));
-  {
-    auto s = h5::create_group(f, "summary");
-    h5::write_attr(s, "json", summary.dump());
-    for (const auto& [k, v] : summary.items()) {
-      if (v.is_number()) h5::write_attr(s, k, v.get<double>());
-      else if (v.is_string()) h5::write_attr(s, k, v.get<std::string>());
-    }
-  }
-  {
-    auto g = h5::create_group(f, "history");
-    for (const auto& name : h.names()) {
-      const auto slash = name.find('/');
-      if (slash == std::string::npos) {
-        h5::write_doubles(g, name, h.column(name), h.unit(name));
-        continue;
+  // written beside the output and renamed into place complete: a full disk leaves no partial file
+  write_file_atomically(opt.output, opt.output + ".writing." + std::to_string(::getpid()), [&](hid_t f) {
+    h5::write_attr(f, "toolkit_version", std::string(toolkit_version));
+    h5::write_attr(f, "git_sha", std::string(git_sha()));
+    h5::write_attr(f, "created", now_iso());
+    h5::write_attr(f, "kind", std::string("peridynamics"));
+    h5::write_attr(f, "input", in.resolved.dump(2));
+    {
+      auto s = h5::create_group(f, "summary");
+      h5::write_attr(s, "json", summary.dump());
+      for (const auto& [k, v] : summary.items()) {
+        if (v.is_number())
+          h5::write_attr(s, k, v.get<double>());
+        else if (v.is_string())
+          h5::write_attr(s, k, v.get<std::string>());
       }
-      const std::string grp = name.substr(0, slash);
-      if (!h5::exists(g, grp)) h5::create_group(g, grp);
-      auto sub = h5::open_group(g, grp);
-      h5::write_doubles(sub, name.substr(slash + 1), h.column(name), h.unit(name));
     }
-  }
-  if (in.write_fields) {
-    auto g = h5::create_group(f, "fields");
-    h5::write_doubles(g, "x", model.x, "m");
-    h5::write_doubles(g, "y", model.y, "m");
-    if (model.spatial_dim() == 3) h5::write_doubles(g, "z", model.z, "m");
-    const char* ax[3] = {"x", "y", "z"};
-    for (int c = 0; c < model.spatial_dim(); ++c) {
-      h5::write_doubles(g, std::string("u") + ax[c], sim.u[c], "m");
-      h5::write_doubles(g, std::string("v") + ax[c], sim.v[c], "m/s");
+    {
+      auto g = h5::create_group(f, "history");
+      for (const auto& name : h.names()) {
+        const auto slash = name.find('/');
+        if (slash == std::string::npos) {
+          h5::write_doubles(g, name, h.column(name), h.unit(name));
+          continue;
+        }
+        const std::string grp = name.substr(0, slash);
+        if (!h5::exists(g, grp)) h5::create_group(g, grp);
+        auto sub = h5::open_group(g, grp);
+        h5::write_doubles(sub, name.substr(slash + 1), h.column(name), h.unit(name));
+      }
     }
-    h5::write_doubles(g, "damage", phi, "");
-    h5::write_doubles(g, "energy_density", forces.energy_density(exec, sim.u), "J/m^3");
-  }
+    if (in.write_fields) {
+      auto g = h5::create_group(f, "fields");
+      h5::write_doubles(g, "x", model.x, "m");
+      h5::write_doubles(g, "y", model.y, "m");
+      if (model.spatial_dim() == 3) h5::write_doubles(g, "z", model.z, "m");
+      const char* ax[3] = {"x", "y", "z"};
+      for (int c = 0; c < model.spatial_dim(); ++c) {
+        h5::write_doubles(g, std::string("u") + ax[c], sim.u[c], "m");
+        h5::write_doubles(g, std::string("v") + ax[c], sim.v[c], "m/s");
+      }
+      h5::write_doubles(g, "damage", phi, "");
+      h5::write_doubles(g, "energy_density", forces.energy_density(exec, sim.u), "J/m^3");
+    }
+  });
   summary["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return summary;
 }

@@ -2,12 +2,14 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
@@ -25,10 +27,58 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 void fsync_path(const std::string& p) {
-  const int fd = ::open(p.c_str(), O_RDONLY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
+  const int fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw WriteError(p + ": cannot open to sync: " + std::strerror(errno));
+  const bool synced = ::fsync(fd) == 0;
+  const int err = errno;
+  if (::close(fd) != 0 || !synced) throw WriteError(p + ": cannot sync: " + std::strerror(synced ? errno : err));
+}
+
+namespace {
+
+/// The system's reason for a failed write, when it is one a user can act on; "" otherwise.
+std::string write_reason(int err) {
+  if (err == ENOSPC || err == EFBIG || err == EDQUOT || err == EIO || err == EROFS)
+    return std::string(" (") + std::strerror(err) + ")";
+  return "";
+}
+
+}  // namespace
+
+void check_room(const std::string& path, std::uintmax_t bytes) {
+  const fs::path parent = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
+  std::error_code ec;
+  const auto space = fs::space(parent, ec);
+  rlimit limit{};
+  const bool limited = ::getrlimit(RLIMIT_FSIZE, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY;
+  auto mb = [](double b) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f MB", b / 1e6);
+    return std::string(buf);
+  };
+  if (!ec && space.available < bytes)
+    throw WriteError(path + ": cannot write: needs about " + mb(static_cast<double>(bytes)) + ", " +
+                     mb(static_cast<double>(space.available)) + " free on its file system");
+  if (limited && limit.rlim_cur < bytes)
+    throw WriteError(path + ": cannot write: needs about " + mb(static_cast<double>(bytes)) +
+                     ", more than the file size limit (ulimit -f) of " + mb(static_cast<double>(limit.rlim_cur)));
+}
+
+void write_file_atomically(const std::string& path, const std::string& tmp, const std::function<void(hid_t)>& fill,
+                           const std::string& copy_of) {
+  errno = 0;
+  try {
+    if (!copy_of.empty()) fs::copy_file(copy_of, tmp, fs::copy_options::overwrite_existing);
+    h5::Handle f = copy_of.empty() ? h5::create_file(tmp) : h5::open_file_write(tmp);
+    fill(f);
+    h5::close_file(f, tmp);
+    fsync_path(tmp);
+    fs::rename(tmp, path);
+  } catch (const std::exception& e) {
+    const int err = errno;
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw WriteError(path + ": cannot write: " + e.what() + write_reason(err));
   }
 }
 
@@ -171,36 +221,39 @@ void ResultStore::forget(const std::string& id) {
   fs::remove(fs::path(parts_dir()) / (id + ".h5"));
 }
 
+namespace {
+
+/// One case's attributes and datasets into the /case group of a part file.
+void fill_part(hid_t file, const CaseResult& r) {
+  h5::Handle g = h5::create_group(file, "case");
+  h5::write_attr(g, "id", r.id);
+  h5::write_attr(g, "index", static_cast<long long>(r.index));
+  h5::write_attr(g, "status", r.status);
+  h5::write_attr(g, "message", r.message);
+  h5::write_attr(g, "parameters", r.parameters.dump());
+  h5::write_attr(g, "summary", r.summary.dump());
+  h5::write_attr(g, "units", r.units.dump());
+  h5::write_attr(g, "solver_stats", r.solver_stats.dump());
+  h5::write_attr(g, "wall_time", r.wall_time);
+  h5::write_attr(g, "model_version", std::string(kModelVersion));
+  h5::write_attr(g, "toolkit_version", std::string(toolkit_version));
+  if (r.status == "done") {
+    write_columns(g, "curves", r.curves);
+    write_columns(g, "err", r.err);
+    write_columns(g, "solves", r.solves);
+    if (!r.fields.empty()) write_columns(g, "fields", r.fields);
+    if (!r.events.empty()) write_columns(g, "events", r.events);
+  }
+  h5::write_attr(g, "complete", 1.0);  // last: a part without it is incomplete
+}
+
+}  // namespace
+
 void ResultStore::write(const CaseResult& r) {
   std::lock_guard lock(mutex_);
   h5::QuietErrors quiet;  // a failure is raised with its reason; HDF5's stack dump would only add noise
   const std::string final_path = (fs::path(parts_dir()) / (r.id + ".h5")).string();
-  const std::string tmp = final_path + ".tmp";
-  {
-    h5::Handle f = h5::create_file(tmp);
-    h5::Handle g = h5::create_group(f, "case");
-    h5::write_attr(g, "id", r.id);
-    h5::write_attr(g, "index", static_cast<long long>(r.index));
-    h5::write_attr(g, "status", r.status);
-    h5::write_attr(g, "message", r.message);
-    h5::write_attr(g, "parameters", r.parameters.dump());
-    h5::write_attr(g, "summary", r.summary.dump());
-    h5::write_attr(g, "units", r.units.dump());
-    h5::write_attr(g, "solver_stats", r.solver_stats.dump());
-    h5::write_attr(g, "wall_time", r.wall_time);
-    h5::write_attr(g, "model_version", std::string(kModelVersion));
-    h5::write_attr(g, "toolkit_version", std::string(toolkit_version));
-    if (r.status == "done") {
-      write_columns(g, "curves", r.curves);
-      write_columns(g, "err", r.err);
-      write_columns(g, "solves", r.solves);
-      if (!r.fields.empty()) write_columns(g, "fields", r.fields);
-      if (!r.events.empty()) write_columns(g, "events", r.events);
-    }
-    h5::write_attr(g, "complete", 1.0);  // last: a part without it is incomplete
-  }
-  fsync_path(tmp);
-  fs::rename(tmp, final_path);
+  write_file_atomically(final_path, final_path + ".tmp", [&](hid_t f) { fill_part(f, r); });
 }
 
 namespace {
@@ -352,9 +405,13 @@ AssemblyCounts ResultStore::assemble(const Manifest& m) {
     }
   }
 
+  // HDF5 1.10 can crash in H5Ocopy when the destination cannot grow, so the room for the assembled
+  // file (at most the parts it copies plus the summary table) is checked before it is written
+  std::uintmax_t estimate = (1u << 20) + row_bytes * rows.size();
+  for (const auto& r : rows) estimate += fs::file_size(r.file);
+  check_room(path_, estimate);
   const std::string tmp = path_ + ".assembling." + std::to_string(::getpid());
-  {
-    h5::Handle f = h5::create_file(tmp);
+  write_file_atomically(path_, tmp, [&](hid_t f) {
     h5::write_attr(f, "toolkit_version", std::string(toolkit_version));
     h5::write_attr(f, "model_version", std::string(kModelVersion));
     h5::write_attr(f, "git_sha", std::string(git_sha()));
@@ -405,9 +462,7 @@ AssemblyCounts ResultStore::assemble(const Manifest& m) {
       H5Adelete(g, "index");
       h5::write_attr(g, "index", static_cast<long long>(rows[i].index));
     }
-  }
-  fsync_path(tmp);
-  fs::rename(tmp, path_);
+  });
   return counts;
 }
 

@@ -5,6 +5,9 @@
 // temporary name that is renamed into place once complete: a case is on disk completely or not at all.
 // The results file itself is assembled from those parts into a temporary file and renamed over the old
 // one, so a reader (or a crash) only ever sees a complete, valid results file. Resume reads the parts.
+#include <hdf5.h>
+
+#include <functional>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -75,8 +78,19 @@ class ResultStore {
   mutable std::mutex mutex_;
 };
 
-/// Flushes a written file to disk before it is renamed into place.
+/// Flushes a written file to disk before it is renamed into place. Throws WriteError when it cannot.
 void fsync_path(const std::string& path);
+
+/// Throws WriteError when a file of `bytes` cannot be written at `path`: less free space on its file
+/// system, or a smaller file size limit (RLIMIT_FSIZE, ulimit -f).
+void check_room(const std::string& path, std::uintmax_t bytes);
+
+/// Writes the HDF5 file `path` so that it is complete or absent: `fill` writes into `tmp` (a copy of
+/// `copy_of` when given, else a new file), which is flushed, closed and fsynced with every status
+/// checked and then renamed over `path`. On any failure `tmp` is removed, `path` is left as it was and
+/// WriteError says why (with the system's reason when it is a full disk, a size limit or an I/O error).
+void write_file_atomically(const std::string& path, const std::string& tmp, const std::function<void(hid_t)>& fill,
+                           const std::string& copy_of = "");
 
 /// /summary of a results file as one JSON object per row (column name -> value).
 nlohmann::json read_summary(const std::string& results_path);

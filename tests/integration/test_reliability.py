@@ -3,6 +3,8 @@ paths that would destroy inputs. Each test asserts an exit code of docs/testing.
 
 import json
 import os
+import resource
+import signal
 import subprocess
 import time
 
@@ -192,8 +194,7 @@ def test_a_non_finite_result_is_a_failed_case_and_reruns_still_assemble(tmp_path
 def test_an_output_that_is_the_input_or_a_folder_is_refused_before_any_work(tmp_path):
     path = write_manifest(tmp_path, one_case_manifest())
     before = path.read_bytes()
-    pd_input = tmp_path / "pd.json"
-    pd_input.write_text(open(os.path.join(SRC, "examples", "pd", "strip-adr.json")).read())
+    pd_input = tiny_pd_input(tmp_path)
     folder = tmp_path / "folder"
     folder.mkdir()
     env = {"TOUGHNESS_TEST_FAIL_CASES": "0"}  # a case that ran would leave a part behind
@@ -252,3 +253,71 @@ def test_a_missing_file_or_a_folder_reads_alike_in_every_command(tmp_path):
             p = run(cmd, str(path), check=2)
             assert p.stderr.startswith(f"error: {path}: (document): expected a "), (cmd, p.stderr)
             assert f", found {found}" in p.stderr.splitlines()[0], (cmd, p.stderr)
+
+
+# ------------------------------------------------------------------------------------------------ full disk
+
+
+def under_file_size_limit(limit):
+    """preexec_fn: a file size limit (ulimit -f) with SIGXFSZ ignored, so a write past it fails with EFBIG
+    as on a full disk, without root or a small file system."""
+    def apply():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+    return apply
+
+
+def run_limited(limit, *args):
+    return subprocess.run([BIN, *args], capture_output=True, text=True, timeout=300,
+                          preexec_fn=under_file_size_limit(limit))
+
+
+def leftovers(folder):
+    return [p.name for p in folder.rglob("*") if ".tmp" in p.name or ".assembling." in p.name
+            or ".writing." in p.name or ".partial-" in p.name]
+
+
+def test_a_full_disk_during_a_run_keeps_earlier_results_and_leaves_no_partial_file(tmp_path, manifest):
+    out = tmp_path / "r.h5"
+    run("run", str(manifest), "-o", str(out), "-q", check=0)
+    before = out.read_bytes()
+    # the parts fit, the assembled file does not
+    p = run_limited(300_000, "run", str(manifest), "-o", str(out), "-q", "--force")
+    assert p.returncode == 3, p.stderr
+    assert "cannot write" in p.stderr and "results stored before are intact" in p.stderr, p.stderr
+    no_traceback(p)
+    assert out.read_bytes() == before and not leftovers(tmp_path)
+    # not even a part fits: no part is renamed into place
+    fresh = tmp_path / "fresh.h5"
+    for jobs in ("1", "2"):
+        p = run_limited(40_000, "run", str(manifest), "-o", str(fresh), "-q", "-j", jobs)
+        assert p.returncode == 3, p.stderr
+        assert "File too large" in p.stderr and len(p.stderr.strip().splitlines()) == 1, p.stderr
+        assert not fresh.exists() and not list((tmp_path / "fresh.h5.parts").iterdir()) and not leftovers(tmp_path)
+
+
+def tiny_pd_input(tmp_path):
+    """The ADR strip of the examples on an 80-point grid in two load steps (milliseconds; 25 kB of output)."""
+    with open(os.path.join(SRC, "examples", "pd", "strip-adr.json")) as f:
+        d = json.load(f)
+    d["grid"]["dx"] = {"value": 1, "unit": "mm"}
+    d["regions"] = {"left": {"lo": [-1, -1], "hi": [0.0015, 1]}, "right": {"lo": [0.0185, -1], "hi": [1, 1]},
+                    "corner": {"lo": [-1, -1], "hi": [0.001, 0.001]}}
+    d["run"]["load_steps"] = 2
+    return write_manifest(tmp_path, d, "tiny-pd.json")
+
+
+def test_a_full_disk_in_solve_pd_and_report_exits_3_without_a_partial_output(tmp_path):
+    case = write_manifest(tmp_path, one_case_manifest())
+    p = run_limited(40_000, "solve", str(case), "-o", str(tmp_path / "s.h5"))
+    assert p.returncode == 3 and "cannot write" in p.stderr, p.stderr
+    pd_out = tmp_path / "p.h5"
+    p = run_limited(10_000, "pd", str(tiny_pd_input(tmp_path)), "-o", str(pd_out))
+    assert p.returncode == 3 and "File too large" in p.stderr, p.stderr
+    assert not pd_out.exists()
+    good = tmp_path / "good.h5"
+    run("run", str(case), "-o", str(good), "-q", check=0)
+    p = run_limited(30_000, "report", str(good), "-o", str(tmp_path / "rep"))
+    assert p.returncode == 3 and "cannot write the report" in p.stderr, p.stderr
+    no_traceback(p)
+    assert not (tmp_path / "rep").exists() and not leftovers(tmp_path)

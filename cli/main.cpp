@@ -1,5 +1,6 @@
 // The `toughness` program: run, validate, cases, solve, homogenize, pd, calibrate, report, inspect, version.
-// Exit codes: 0 success, 1 some cases failed, 2 bad input, 130 interrupted.
+// Exit codes: 0 success, 1 some cases failed, 2 bad input or a refused start, 3 a write failed (disk full),
+// 130 interrupted.
 #include <hdf5.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -535,7 +536,9 @@ int main(int argc, char** argv) {
       "  toughness validate examples/campaigns/quickstart.json\n"
       "  toughness run examples/campaigns/quickstart.json -o results/quickstart.h5\n"
       "  toughness report results/quickstart.h5 -o results/quickstart-report\n"
-      "Exit codes: 0 success, 1 some cases failed, 2 bad input, 130 interrupted.\n"
+      "Exit codes: 0 success, 1 some cases failed, 2 bad input or a refused start (results file in use,\n"
+      "-o naming an input, a folder or another campaign's results), 3 a write failed (disk full; earlier\n"
+      "results intact), 130 interrupted.\n"
       "Manifest format: docs/manifest.md; results layout: docs/results.md.");
 
   std::string manifest, output, results, case_id_arg, shard;

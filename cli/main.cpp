@@ -102,10 +102,10 @@ std::string missing_results(const std::string& path) {
   return found ? Diagnostic{path, "", "a results file (HDF5)", found}.message() : "";
 }
 
-int cmd_validate(const std::string& file, bool as_json) {
+int cmd_validate(const std::string& file, bool as_json, std::size_t max_cases) {
   if (cli::is_calibration_file(file)) return cli::validate_calibration(file, as_json);
   try {
-    const Manifest m = load_manifest(file);
+    const Manifest m = load_manifest(file, max_cases);
     std::size_t nmat = m.canonical["materials"].size(), nspec = m.canonical["specimens"].size();
     if (as_json) {
       std::cout << json{{"file", file},
@@ -135,9 +135,9 @@ int cmd_validate(const std::string& file, bool as_json) {
   }
 }
 
-int cmd_cases(const std::string& file, bool as_json) {
+int cmd_cases(const std::string& file, bool as_json, std::size_t max_cases) {
   try {
-    const Manifest m = load_manifest(file);
+    const Manifest m = load_manifest(file, max_cases);
     if (as_json) {
       json out = json::array();
       for (const auto& c : m.cases)
@@ -164,10 +164,10 @@ int cmd_cases(const std::string& file, bool as_json) {
   }
 }
 
-int cmd_run(const std::string& file, std::string output, const RunOptions& opt) {
+int cmd_run(const std::string& file, std::string output, const RunOptions& opt, std::size_t max_cases) {
   Manifest m;
   try {
-    m = load_manifest(file);
+    m = load_manifest(file, max_cases);
   } catch (const InputError& e) {
     print_input_error(e, false, file);
     return kExitBadInput;
@@ -452,10 +452,11 @@ int cmd_homogenize(const std::string& file, double angle_deg, bool as_json) {
   return 0;
 }
 
-int cmd_solve(const std::string& file, const std::string& which, std::string output, int threads, bool as_json) {
+int cmd_solve(const std::string& file, const std::string& which, std::string output, int threads, bool as_json,
+              std::size_t max_cases) {
   Manifest m;
   try {
-    m = load_manifest(file);
+    m = load_manifest(file, max_cases);
   } catch (const InputError& e) {
     print_input_error(e, as_json, file);
     return kExitBadInput;
@@ -542,7 +543,7 @@ int main(int argc, char** argv) {
       "Manifest format: docs/manifest.md; results layout: docs/results.md.");
 
   std::string manifest, output, results, case_id_arg, shard;
-  bool as_json = false;
+  bool as_json = false, allow_large = false;
   RunOptions ro;
 
   auto* run = app.add_subcommand("run", "Run every case of a campaign manifest (resumes: finished cases are skipped)");
@@ -553,6 +554,7 @@ int main(int argc, char** argv) {
   run->add_flag("--retry-failed", ro.retry_failed, "Rerun cases recorded as failed");
   run->add_option("--shard", shard, "Run only shard i of N (i/N, 0-based): cases with index % N == i");
   run->add_flag("-q,--quiet", ro.quiet, "No progress output");
+  run->add_flag("--allow-large", allow_large, "Expand a manifest of more than 100000 cases (refused otherwise)");
   run->footer(
       "Example:\n  toughness run examples/campaigns/quickstart.json -o results/quickstart.h5 -j 2\n"
       "Progress (cases done / total, failures, elapsed, ETA) goes to stderr. Ctrl-C stops after the cases\n"
@@ -561,6 +563,7 @@ int main(int argc, char** argv) {
   auto* val = app.add_subcommand("validate", "Parse and check a manifest, count its cases; runs nothing");
   val->add_option("manifest", manifest, "Campaign manifest or calibration file (JSON)")->required();
   val->add_flag("--json", as_json, "Machine-readable output");
+  val->add_flag("--allow-large", allow_large, "Expand a manifest of more than 100000 cases (refused otherwise)");
   val->footer(
       "Example:\n  toughness validate examples/campaigns/quickstart.json --json\n"
       "Every error names the file, the JSON path, what was expected and what was found.");
@@ -568,6 +571,7 @@ int main(int argc, char** argv) {
   auto* cases = app.add_subcommand("cases", "List the expanded cases of a manifest with their ids");
   cases->add_option("manifest", manifest, "Campaign manifest (JSON)")->required();
   cases->add_flag("--json", as_json, "Machine-readable output (with each case's resolved SI parameters)");
+  cases->add_flag("--allow-large", allow_large, "Expand a manifest of more than 100000 cases (refused otherwise)");
   cases->footer("Example:\n  toughness cases examples/campaigns/quickstart.json");
 
   std::string which;
@@ -580,6 +584,7 @@ int main(int argc, char** argv) {
   sol->add_option("-o,--output", output, "Results file (default: <file name>.h5)");
   sol->add_option("-t,--threads", threads, "Threads inside the solver (default: all)")->check(CLI::NonNegativeNumber);
   sol->add_flag("--json", as_json, "Machine-readable summary on stdout");
+  sol->add_flag("--allow-large", allow_large, "Expand a manifest of more than 100000 cases (refused otherwise)");
   sol->footer(
       "Example:\n  toughness solve examples/cases/sent-cohesive.json\n"
       "Solver \"linear\" computes G by crack extension and compliance; \"newton\", \"fire\" and\n"
@@ -661,19 +666,20 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
 
+  const std::size_t max_cases = allow_large ? SIZE_MAX : kMaxCases;
   auto dispatch = [&]() -> int {
     if (*run) {
       if (!shard.empty() && !parse_shard(shard, ro.shard_index, ro.shard_count)) {
         std::cerr << "error: --shard: expected i/N with 0 <= i < N, found \"" << shard << "\"\n";
         return kExitBadInput;
       }
-      return cmd_run(manifest, output, ro);
+      return cmd_run(manifest, output, ro, max_cases);
     }
-    if (*val) return cmd_validate(manifest, as_json);
-    if (*sol) return cmd_solve(manifest, which, output, threads, as_json);
+    if (*val) return cmd_validate(manifest, as_json, max_cases);
+    if (*sol) return cmd_solve(manifest, which, output, threads, as_json, max_cases);
     if (*hom) return cmd_homogenize(manifest, angle, as_json);
     if (*pdc) return cmd_pd(manifest, output, threads, as_json);
-    if (*cases) return cmd_cases(manifest, as_json);
+    if (*cases) return cmd_cases(manifest, as_json, max_cases);
     if (*calc) return cli::calibrate(manifest, output, cal_jobs, as_json, quiet);
     if (*rep) return cmd_report(results, output);
     if (*ins) return cmd_inspect(results, case_id_arg, as_json);

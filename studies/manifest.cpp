@@ -542,6 +542,33 @@ class Validator {
   std::string file_;
 };
 
+/// a * b, or SIZE_MAX when it overflows.
+std::size_t saturating_product(std::size_t a, std::size_t b) { return a != 0 && b > SIZE_MAX / a ? SIZE_MAX : a * b; }
+
+/// Cases of one material x specimen pair: the product of its sweep dimensions, a zip group counting once.
+std::size_t count_combination(const std::vector<const std::vector<SweepDim>*>& parts) {
+  std::size_t n = 1;
+  std::set<std::string> zips;
+  for (const auto* sweeps : parts)
+    for (const auto& s : *sweeps)
+      if (s.zip.empty() || zips.insert(s.zip).second) n = saturating_product(n, s.values.size());
+  return n;
+}
+
+/// How many cases the expansion will make, counted without making them (saturating at SIZE_MAX).
+std::size_t count_cases(const std::vector<Template>& materials, const std::vector<Template>& specimens,
+                        const std::vector<const Template*>& shared) {
+  std::size_t total = 0;
+  for (const auto& mat : materials)
+    for (const auto& spe : specimens) {
+      std::vector<const std::vector<SweepDim>*> parts{&mat.sweeps, &spe.sweeps};
+      for (const Template* t : shared) parts.push_back(&t->sweeps);
+      const std::size_t n = count_combination(parts);
+      total = total > SIZE_MAX - n ? SIZE_MAX : total + n;
+    }
+  return total;
+}
+
 std::string line_col(const std::string& text, std::size_t byte) {
   std::size_t line = 1, col = 1;
   for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
@@ -589,7 +616,9 @@ std::string read_input_file(const std::string& path, const std::string& what) {
   return ss.str();
 }
 
-Manifest load_manifest(const std::string& path) { return parse_manifest(read_input_file(path), path); }
+Manifest load_manifest(const std::string& path, std::size_t max_cases) {
+  return parse_manifest(read_input_file(path), path, max_cases);
+}
 
 namespace {
 
@@ -690,7 +719,7 @@ std::vector<json> load_materials(const std::string& path, std::vector<std::strin
   return out;
 }
 
-Manifest parse_manifest(const std::string& text, const std::string& file) {
+Manifest parse_manifest(const std::string& text, const std::string& file, std::size_t max_cases) {
   json doc = parse_json_text(text, file);
   Validator val(file);
   if (!doc.is_object())
@@ -783,6 +812,9 @@ Manifest parse_manifest(const std::string& text, const std::string& file) {
   val.object(doc.value("solver", json::object()), solver_schema(), "/solver", "/solver", solver.value, solver);
 
   if (!val.diags.empty()) throw InputError(val.diags);
+  if (const std::size_t n = count_cases(materials, specimens, {&loading, &solver}); n > max_cases)
+    throw InputError({{file, "", "at most " + std::to_string(max_cases) + " cases (--allow-large for more)",
+                       (n == SIZE_MAX ? std::string("more than 10^19") : std::to_string(n)) + " cases"}});
   loading.value = json{{"loading", loading.value}};  // their pointers already start with /loading, /solver
   solver.value = json{{"solver", solver.value}};
 

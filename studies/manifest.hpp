@@ -44,10 +44,15 @@ struct Manifest {
 /// directory", "a file that cannot be read (permission)".
 std::string read_input_file(const std::string& path, const std::string& what = "a readable JSON file");
 
-/// Reads and validates `path`; throws InputError listing every problem.
-Manifest load_manifest(const std::string& path);
+/// Most cases a manifest may expand to unless asked for more (`--allow-large`): each case costs about
+/// 10 kB while it is validated and expanded, so this bounds validation at about 1 GB and a few seconds.
+inline constexpr std::size_t kMaxCases = 100000;
+
+/// Reads and validates `path`; throws InputError listing every problem. A manifest that expands to more
+/// than `max_cases` cases is refused after counting them, before any case is made.
+Manifest load_manifest(const std::string& path, std::size_t max_cases = kMaxCases);
 /// Same from text; `file` names the source in messages.
-Manifest parse_manifest(const std::string& text, const std::string& file);
+Manifest parse_manifest(const std::string& text, const std::string& file, std::size_t max_cases = kMaxCases);
 
 /// Reads the materials of `path` for `homogenize`: either one material object (the schema of a
 /// manifest's materials entry) or any JSON with a "materials" array (a manifest). Validated like a

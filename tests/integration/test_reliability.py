@@ -321,3 +321,21 @@ def test_a_full_disk_in_solve_pd_and_report_exits_3_without_a_partial_output(tmp
     assert p.returncode == 3 and "cannot write the report" in p.stderr, p.stderr
     no_traceback(p)
     assert not (tmp_path / "rep").exists() and not leftovers(tmp_path)
+
+
+# -------------------------------------------------------------------------------------------- huge sweeps
+
+
+@pytest.mark.parametrize("nums,expected", [((100000, 2), "200000 cases"), ((100000, 100000, 100000), "1000000000000000 cases")])
+def test_a_huge_sweep_is_counted_and_refused_before_it_is_expanded(tmp_path, nums, expected):
+    m = one_case_manifest()
+    keys = ["a_over_w", "height", "thickness"]
+    ranges = [(0.2, 0.6), (8e-6, 9e-6), (1.0, 2.0)]
+    for key, num, (lo, hi) in zip(keys, nums, ranges):
+        m["specimens"][0][key] = {"range": {"start": lo, "stop": hi, "num": num}}
+    path = write_manifest(tmp_path, m)
+    t0 = time.time()
+    p = run("validate", str(path), check=2)
+    assert time.time() - t0 < 5
+    assert "expected at most 100000 cases (--allow-large for more), found" in p.stderr and expected in p.stderr, p.stderr
+    p = run("validate", str(write_manifest(tmp_path, one_case_manifest(), "small.json")), "--allow-large", check=0)

@@ -213,3 +213,20 @@ TEST(Manifest, RangeCountsOutsideTheLimitAreRefused) {
     EXPECT_TRUE(has_pointer(errors_of(j), "/specimens/0/a_over_w/range/num")) << num;
   }
 }
+
+TEST(Manifest, TheCaseCountMatchesTheExpansionAndIsCappedBeforeIt) {
+  json j = base();
+  j["materials"].push_back(j["materials"][0]);
+  j["materials"][1]["name"] = "m2";
+  j["specimens"][0]["height"] = json::parse(R"({"sweep": [1e-5, 1.2e-5, 1.4e-5], "zip": "size"})");
+  j["specimens"][0]["width"] = json::parse(R"({"sweep": [6e-5, 7e-5, 8e-5], "zip": "size"})");
+  j["specimens"][0]["a_over_w"] = json::parse(R"({"sweep": [0.3, 0.4]})");
+  EXPECT_EQ(parse_manifest(j.dump(), "t.json", 12).cases.size(), 12u);  // 2 materials x 3 (zip) x 2
+  try {
+    parse_manifest(j.dump(), "t.json", 11);
+    ADD_FAILURE() << "12 cases accepted under a cap of 11";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("at most 11 cases"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("found 12 cases"), std::string::npos) << e.what();
+  }
+}

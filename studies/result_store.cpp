@@ -111,6 +111,35 @@ StoreLock::~StoreLock() {
 
 namespace {
 
+/// The 16-hex-digit FNV-1a digest of everything a part stores in its /case group: the attributes
+/// (but "digest" and "complete") and every dataset's name, unit and values, in a fixed order. Read back
+/// from the file, so writing and verifying share it. Throws when the group cannot be read.
+std::string part_digest(hid_t g) {
+  std::string text;
+  for (const char* k : {"id", "status", "message", "parameters", "summary", "units", "solver_stats", "model_version",
+                        "toolkit_version"})
+    text += std::string(k) + '=' + h5::read_attr_string(g, k).value_or("") + '\n';
+  for (const char* k : {"index", "wall_time"}) {
+    const double v = h5::read_attr_double(g, k).value_or(std::nan(""));
+    text.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  for (const char* grp : {"curves", "err", "solves", "fields", "events"}) {
+    if (!h5::exists(g, grp)) continue;
+    h5::Handle sub = h5::open_group(g, grp);
+    H5G_info_t info;
+    h5::check_status(H5Gget_info(sub, &info), std::string("listing ") + grp);
+    for (hsize_t i = 0; i < info.nlinks; ++i) {
+      char name[256] = {0};
+      H5Lget_name_by_idx(sub, ".", H5_INDEX_NAME, H5_ITER_INC, i, name, sizeof name, H5P_DEFAULT);
+      const std::vector<double> v = h5::read_doubles(sub, name);
+      h5::Handle d(h5::check(H5Dopen2(sub, name, H5P_DEFAULT), std::string("opening ") + name));
+      text += std::string(grp) + '/' + name + '[' + h5::read_attr_string(d, "unit").value_or("") + ']';
+      text.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
+    }
+  }
+  return hash_hex(text);
+}
+
 void write_columns(hid_t parent, const std::string& group, const std::vector<Column>& cols) {
   h5::Handle g = h5::create_group(parent, group);
   for (const auto& c : cols) h5::write_doubles(g, c.name, c.values, c.unit);
@@ -175,13 +204,45 @@ ResultStore::ResultStore(std::string path) : path_(std::move(path)), lock_(path_
   }
 }
 
+namespace {
+
+/// The part at `path` opened for reading when it is complete and its digest matches what it stores (a
+/// part written before digests were kept is taken as it is); an invalid handle with the reason in `why`
+/// otherwise: unreadable, incomplete, not the part of a case, or damaged.
+h5::Handle open_verified_part(const std::string& path, std::string& why) {
+  h5::QuietErrors quiet;
+  h5::Handle f = h5::try_open_file_read(path);
+  if (!f.valid() || !h5::exists(f, "case")) return why = "not a readable part file", h5::Handle();
+  try {
+    h5::Handle g = h5::open_group(f, "case");
+    if (h5::read_attr_double(g, "complete").value_or(0.0) != 1.0) return why = "incomplete", h5::Handle();
+    const auto stored = h5::read_attr_string(g, "digest");
+    if (stored && *stored != part_digest(g)) return why = "its contents do not match their digest", h5::Handle();
+  } catch (const std::exception& e) {
+    return why = e.what(), h5::Handle();
+  }
+  return f;
+}
+
+void warn_damaged(const std::string& id, const std::string& why, const char* action) {
+  std::fprintf(stderr, "warning: case %s: its stored part is damaged (%s); %s\n", id.c_str(), why.c_str(), action);
+}
+
+}  // namespace
+
 std::map<std::string, std::string> ResultStore::recorded() const {
   std::lock_guard lock(mutex_);
   std::map<std::string, std::string> out;
   for (const auto& e : fs::directory_iterator(parts_dir())) {
     if (e.path().extension() != ".h5") continue;
-    h5::Handle f = h5::try_open_file_read(e.path().string());
-    if (!f.valid() || !h5::exists(f, "case")) continue;
+    std::string why;
+    h5::Handle f = open_verified_part(e.path().string(), why);
+    if (!f.valid()) {  // removed, so that the case runs again and its new part can take the name
+      warn_damaged(e.path().stem().string(), why, "it is removed and the case runs again");
+      std::error_code ec;
+      fs::remove_all(e.path(), ec);
+      continue;
+    }
     h5::Handle g = h5::open_group(f, "case");
     const auto id = h5::read_attr_string(g, "id");
     const auto status = h5::read_attr_string(g, "status");
@@ -192,10 +253,15 @@ std::map<std::string, std::string> ResultStore::recorded() const {
 
 std::optional<CaseResult> ResultStore::read_part(const std::string& id) const {
   std::lock_guard lock(mutex_);
-  h5::Handle f = h5::try_open_file_read((fs::path(parts_dir()) / (id + ".h5")).string());
-  if (!f.valid() || !h5::exists(f, "case")) return std::nullopt;
+  const std::string path = (fs::path(parts_dir()) / (id + ".h5")).string();
+  std::string why;
+  h5::Handle f = open_verified_part(path, why);
+  if (!f.valid()) {
+    std::error_code ec;
+    if (fs::exists(path, ec)) warn_damaged(id, why, "the case is solved again");
+    return std::nullopt;
+  }
   h5::Handle g = h5::open_group(f, "case");
-  if (h5::read_attr_double(g, "complete").value_or(0.0) != 1.0) return std::nullopt;
   CaseResult r;
   r.id = h5::read_attr_string(g, "id").value_or("");
   r.status = h5::read_attr_string(g, "status").value_or("failed");
@@ -244,6 +310,7 @@ void fill_part(hid_t file, const CaseResult& r) {
     if (!r.fields.empty()) write_columns(g, "fields", r.fields);
     if (!r.events.empty()) write_columns(g, "events", r.events);
   }
+  h5::write_attr(g, "digest", part_digest(g));
   h5::write_attr(g, "complete", 1.0);  // last: a part without it is incomplete
 }
 
@@ -316,16 +383,15 @@ AssemblyCounts ResultStore::assemble(const Manifest& m) {
   std::vector<Row> rows;
   for (const auto& c : m.cases) {
     const std::string p = (fs::path(parts_dir()) / (c.id + ".h5")).string();
-    h5::Handle f = h5::try_open_file_read(p);
-    if (!f.valid() || !h5::exists(f, "case")) {
+    std::string why;
+    h5::Handle f = open_verified_part(p, why);
+    if (!f.valid()) {
+      std::error_code ec;
+      if (fs::exists(p, ec)) warn_damaged(c.id, why, "left out until the case runs again");
       ++counts.missing;
       continue;
     }
     h5::Handle g = h5::open_group(f, "case");
-    if (h5::read_attr_double(g, "complete").value_or(0.0) != 1.0) {
-      ++counts.missing;
-      continue;
-    }
     json a;
     for (const char* k : {"id", "status", "message"}) a[k] = h5::read_attr_string(g, k).value_or("");
     for (const char* k : {"parameters", "summary", "units"}) a[k] = stored_object(g, k);

@@ -8,6 +8,7 @@ import signal
 import subprocess
 import time
 
+import numpy as np
 import pytest
 
 from conftest import BIN, SRC, run, small_manifest
@@ -339,3 +340,54 @@ def test_a_huge_sweep_is_counted_and_refused_before_it_is_expanded(tmp_path, num
     assert time.time() - t0 < 5
     assert "expected at most 100000 cases (--allow-large for more), found" in p.stderr and expected in p.stderr, p.stderr
     p = run("validate", str(write_manifest(tmp_path, one_case_manifest(), "small.json")), "--allow-large", check=0)
+
+
+# ------------------------------------------------------------------------------------------- damaged parts
+
+
+def damage(part, how):
+    """Damages one part file the way a bad disk, a bad copy or a stray command would."""
+    import h5py
+
+    if how == "header":
+        data = bytearray(part.read_bytes())
+        data[0:8] = b"\x00garbage"
+        part.write_bytes(bytes(data))
+    elif how == "directory":
+        part.unlink()
+        part.mkdir()
+    else:
+        with h5py.File(part, "r+") as f:
+            names = []
+            f["case"].visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) else None)
+            if how == "zeroed":
+                d = f["case"][names[0]]
+                d[...] = np.zeros(d.shape)
+            elif how == "deleted":
+                del f["case"][names[0]]
+            elif how == "json":
+                f["case"].attrs["summary"] = "{not json"
+
+
+def test_damaged_parts_are_detected_and_rerun_with_a_warning(tmp_path):
+    import h5py
+
+    m = small_manifest(n_crack=6, heights=(8e-6,))
+    path = write_manifest(tmp_path, m)
+    ref, out = tmp_path / "ref.h5", tmp_path / "r.h5"
+    run("run", str(path), "-o", str(ref), "-q", check=0)
+    run("run", str(path), "-o", str(out), "-q", check=0)
+    parts = sorted((tmp_path / "r.h5.parts").glob("*.h5"))
+    kinds = ["zeroed", "deleted", "json", "header", "directory"]
+    for part, how in zip(parts, kinds):
+        damage(part, how)
+    p = run("run", str(path), "-o", str(out), check=0)
+    for part in parts[:len(kinds)]:
+        assert f"warning: case {part.stem}: its stored part is damaged" in p.stderr, p.stderr
+    assert f"{len(kinds)} to run" in p.stderr, p.stderr
+
+    def table(f):
+        with h5py.File(f, "r") as h:
+            s = h["summary"][:]
+        return s[[n for n in s.dtype.names if n != "wall_time"]]
+    assert (table(ref) == table(out)).all()

@@ -177,6 +177,11 @@ RunSummary run_campaign(const Manifest& m, const std::string& results_path, cons
       store.assemble(m);
     }
   };
+  auto fail_store = [&](const std::string& why) {
+    std::lock_guard lock(progress_mutex);
+    if (store_error.empty()) store_error = why;
+    stop = true;
+  };
   // No exception leaves a worker: a case's own failure is a failed case (solve_safely), and a failure
   // to store it stops the run and is raised once every worker has returned.
   auto worker = [&] {
@@ -189,9 +194,9 @@ RunSummary run_campaign(const Manifest& m, const std::string& results_path, cons
         store.write(r);
         record(c, r);
       } catch (const std::exception& e) {
-        std::lock_guard lock(progress_mutex);
-        if (store_error.empty()) store_error = e.what();
-        stop = true;
+        fail_store(e.what());
+      } catch (...) {
+        fail_store("unknown exception while storing case " + c.id);
       }
     }
   };

@@ -13,6 +13,8 @@
 #include "commands.hpp"
 #include "core/exec.hpp"
 #include "fracture.hpp"
+#include "manifest.hpp"
+#include "result_store.hpp"
 #include "runner.hpp"
 
 namespace toughness::cli {
@@ -60,14 +62,10 @@ void print_summary(const cal::Model& model, const cal::CalibrationResult& r) {
 }  // namespace
 
 bool is_calibration_file(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return false;
-  std::stringstream ss;
-  ss << in.rdbuf();
   try {
-    return cal::is_calibration(json::parse(ss.str()));
-  } catch (const json::exception&) {
-    return false;
+    return cal::is_calibration(studies::parse_json_text(studies::read_input_file(file), file));
+  } catch (const studies::InputError&) {
+    return false;  // the manifest reader reports it
   }
 }
 
@@ -119,6 +117,10 @@ int calibrate(const std::string& file, std::string output, int jobs, bool as_jso
     return kExitBadInput;
   }
   if (output.empty()) output = fs::path(file).stem().string() + ".h5";
+  if (const auto why = output_conflict(output, file); !why.empty()) {
+    std::cerr << "error: " << why << "\n";
+    return kExitBadInput;
+  }
   if (jobs <= 0) jobs = core::available_threads();
   std::unique_ptr<cal::Model> model;
   try {
@@ -126,6 +128,8 @@ int calibrate(const std::string& file, std::string output, int jobs, bool as_jso
   } catch (const studies::InputError& e) {
     print_input_error(e, false, file);
     return kExitBadInput;
+  } catch (const std::exception& e) {
+    return run_error_exit(e);
   }
   studies::install_interrupt_handler();
   const bool tty = ::isatty(STDERR_FILENO) == 1;
@@ -150,6 +154,9 @@ int calibrate(const std::string& file, std::string output, int jobs, bool as_jso
   try {
     r = cal::calibrate(*model, progress, studies::interrupt_requested);
     cal::write_results(*model, r);
+  } catch (const studies::WriteError& e) {
+    if (tty) std::cerr << "\n";
+    return run_error_exit(e);
   } catch (const std::exception& e) {
     std::cerr << (tty ? "\n" : "") << "error: " << e.what() << "\n";
     return kExitFailedCases;

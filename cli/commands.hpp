@@ -1,5 +1,6 @@
 #pragma once
 // What the subcommands of the `toughness` program share, and the calibration commands.
+#include <exception>
 #include <string>
 
 #include "diagnostics.hpp"
@@ -8,10 +9,21 @@ namespace toughness::cli {
 
 constexpr int kExitFailedCases = 1;
 constexpr int kExitBadInput = 2;
+constexpr int kExitWriteFailed = 3;  ///< disk full or I/O error; what was stored before is intact
 constexpr int kExitInterrupted = 130;
+
+/// Prints "error: <what>" for an exception that ended a run and returns its exit code: kExitWriteFailed
+/// for a failed write, kExitBadInput for the rest (a busy store, a refused output path).
+int run_error_exit(const std::exception& e);
 
 /// Every diagnostic of `e` on stderr (or as JSON on stdout), then "N errors in FILE; nothing was run".
 void print_input_error(const studies::InputError& e, bool as_json, const std::string& file);
+
+/// Why a command reading `input` must not write `output` (a folder, or the input itself); "" when it may.
+std::string output_conflict(const std::string& output, const std::string& input);
+/// Why the results of `campaign` must not replace `output` unless asked (a file that is not a results
+/// file, or another campaign's results); "" when `output` is absent or holds this campaign.
+std::string campaign_conflict(const std::string& output, const std::string& campaign);
 
 /// True when `file` holds a calibration file (a JSON object with "base" and "parameters").
 bool is_calibration_file(const std::string& file);

@@ -1,5 +1,7 @@
 // The `toughness` program: run, validate, cases, solve, homogenize, pd, calibrate, report, inspect, version.
-// Exit codes: 0 success, 1 some cases failed, 2 bad input, 130 interrupted.
+// Exit codes: 0 success, 1 some cases failed, 2 bad input or a refused start, 3 a write failed (disk full),
+// 130 interrupted.
+#include <hdf5.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -51,9 +53,16 @@ void toughness::cli::print_input_error(const InputError& e, bool as_json, const 
             << "; nothing was run\n";
 }
 
+int toughness::cli::run_error_exit(const std::exception& e) {
+  const bool write = dynamic_cast<const WriteError*>(&e) != nullptr;
+  std::cerr << "error: " << e.what() << (write ? " (results stored before are intact)" : "") << "\n";
+  return write ? kExitWriteFailed : kExitBadInput;
+}
+
 namespace {
 
 using toughness::cli::print_input_error;
+using toughness::cli::run_error_exit;
 
 std::string fmt_g(double v, int prec = 4) {
   if (!std::isfinite(v)) return "-";
@@ -68,10 +77,35 @@ std::string value_text(const json& v) {
   return v.dump();
 }
 
-int cmd_validate(const std::string& file, bool as_json) {
+/// "i/N" with decimal digits only and 0 <= i < N into index and count; false for anything else
+/// ("0/2/3", "1/x", " 1/2", "-0/2").
+bool parse_shard(const std::string& text, int& index, int& count) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos) return false;
+  auto number = [](const std::string& t, int& out) {
+    if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos) return false;
+    out = std::stoi(t);
+    return true;
+  };
+  int i = 0, n = 0;
+  if (!number(text.substr(0, slash), i) || !number(text.substr(slash + 1), n) || n < 1 || i >= n) return false;
+  index = i;
+  count = n;
+  return true;
+}
+
+/// The message for a results file that is absent or a folder, in the words of the input readers; ""
+/// when it is a file.
+std::string missing_results(const std::string& path) {
+  std::error_code ec;
+  const char* found = !fs::exists(path, ec) ? "no such file" : fs::is_directory(path, ec) ? "a directory" : nullptr;
+  return found ? Diagnostic{path, "", "a results file (HDF5)", found}.message() : "";
+}
+
+int cmd_validate(const std::string& file, bool as_json, std::size_t max_cases) {
   if (cli::is_calibration_file(file)) return cli::validate_calibration(file, as_json);
   try {
-    const Manifest m = load_manifest(file);
+    const Manifest m = load_manifest(file, max_cases);
     std::size_t nmat = m.canonical["materials"].size(), nspec = m.canonical["specimens"].size();
     if (as_json) {
       std::cout << json{{"file", file},
@@ -101,9 +135,9 @@ int cmd_validate(const std::string& file, bool as_json) {
   }
 }
 
-int cmd_cases(const std::string& file, bool as_json) {
+int cmd_cases(const std::string& file, bool as_json, std::size_t max_cases) {
   try {
-    const Manifest m = load_manifest(file);
+    const Manifest m = load_manifest(file, max_cases);
     if (as_json) {
       json out = json::array();
       for (const auto& c : m.cases)
@@ -130,15 +164,23 @@ int cmd_cases(const std::string& file, bool as_json) {
   }
 }
 
-int cmd_run(const std::string& file, std::string output, const RunOptions& opt) {
+int cmd_run(const std::string& file, std::string output, const RunOptions& opt, std::size_t max_cases) {
   Manifest m;
   try {
-    m = load_manifest(file);
+    m = load_manifest(file, max_cases);
   } catch (const InputError& e) {
     print_input_error(e, false, file);
     return kExitBadInput;
   }
   if (output.empty()) output = fs::path(file).stem().string() + ".h5";
+  if (const auto why = cli::output_conflict(output, file); !why.empty()) {
+    std::cerr << "error: " << why << "\n";
+    return kExitBadInput;
+  }
+  if (const auto why = cli::campaign_conflict(output, m.name); !why.empty() && !opt.force) {
+    std::cerr << "error: " << why << "; --force replaces it (and reruns every case)\n";
+    return kExitBadInput;
+  }
   install_interrupt_handler();
   const bool fields = m.output.store_fields;
   const double window = m.output.field_window;
@@ -150,8 +192,7 @@ int cmd_run(const std::string& file, std::string output, const RunOptions& opt) 
       return r;
     });
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kExitBadInput;
+    return run_error_exit(e);
   }
   if (!opt.quiet) {
     std::fprintf(stderr,
@@ -167,8 +208,8 @@ int cmd_run(const std::string& file, std::string output, const RunOptions& opt) 
 }
 
 int cmd_report(const std::string& results, std::string outdir) {
-  if (!fs::exists(results)) {
-    std::cerr << "error: " << results << ": no such results file\n";
+  if (const auto why = missing_results(results); !why.empty()) {
+    std::cerr << "error: " << why << "\n";
     return kExitBadInput;
   }
   if (outdir.empty()) outdir = fs::path(results).stem().string() + "-report";
@@ -198,6 +239,10 @@ int cmd_report(const std::string& results, std::string outdir) {
 }
 
 int cmd_inspect(const std::string& results, const std::string& id, bool as_json) {
+  if (const auto why = missing_results(results); !why.empty()) {
+    std::cerr << "error: " << why << "\n";
+    return kExitBadInput;
+  }
   try {
     if (!id.empty()) {
       const json c = read_case(results, id);
@@ -240,8 +285,11 @@ int cmd_inspect(const std::string& results, const std::string& id, bool as_json)
     }
     std::cout << "\n(G in J/m^2; details of one case: toughness inspect " << results << " <id>)\n";
     return 0;
-  } catch (const std::exception& e) {
+  } catch (const std::out_of_range& e) {  // no such case
     std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << results << ": cannot read it as a toughness results file (" << e.what() << ")\n";
     return kExitBadInput;
   }
 }
@@ -251,6 +299,10 @@ int cmd_pd(const std::string& file, const std::string& output, int threads, bool
     const PdInput in = load_pd_input(file);
     PdRunOptions opt;
     opt.output = output.empty() ? std::filesystem::path(file).stem().string() + ".h5" : output;
+    if (const auto why = cli::output_conflict(opt.output, file); !why.empty()) {
+      std::cerr << "error: " << why << "\n";
+      return kExitBadInput;
+    }
     opt.threads = threads;
     opt.progress = true;
     const json s = run_pd(in, opt);
@@ -311,51 +363,70 @@ int cmd_version(bool as_json) {
 
 }  // namespace
 
+namespace {
+
+/// The periodic cell of one resolved material as the JSON row `homogenize` prints. Throws
+/// std::runtime_error with the reason when the cell is singular or its moduli are not physical.
+json homogenize_row(const json& m, double angle_deg) {
+  BrickCase c;
+  read_material(m, c);
+  const auto msg = c.arch.check();
+  if (!msg.empty()) throw std::runtime_error(msg);
+  if (c.arch.elastic() && !(c.brick_E > 0.0))
+    throw std::runtime_error("elastic bricks (segments other than 1) need brick.youngs_modulus");
+  namespace bm = toughness::brick_mortar;
+  bm::Homogenized h = bm::homogenize(c.arch, c.bed_elastic(), c.head_elastic(), c.brick_elasticity(), 2);
+  if (angle_deg != 0.0) h = bm::rotate(h, angle_deg * std::acos(-1.0) / 180.0);
+  for (const double v : {h.E1, h.E2, h.G12})
+    if (!std::isfinite(v) || !(v > 0.0))
+      throw std::runtime_error("the periodic cell gives non-physical moduli (E1 " + fmt_g(h.E1) + ", E2 " +
+                               fmt_g(h.E2) + ", G12 " + fmt_g(h.G12) +
+                               " Pa): the moduli and sizes are outside the range the cell can resolve");
+  // the mortar's constrained and shear moduli, as the bed-joint law holds them (k = modulus / h)
+  const double M = c.bed_elastic().k_n * c.arch.bed_thickness, G = c.bed_elastic().k_t * c.arch.bed_thickness;
+  json closed = {{"E22_bed_joints_in_series", M * c.arch.row_pitch() / c.arch.bed_thickness},
+                 {"E11_shear_lag_rigid_bricks", bm::shear_lag_rigid_modulus(c.arch, M, G)}};
+  if (c.brick_E > 0.0)
+    closed["E11_shear_lag"] = bm::shear_lag_modulus(c.arch, M, G, c.brick_elasticity().axial_modulus);
+  return {{"material", m.value("name", "")},
+          {"segments", static_cast<int>(bm::segment_edges(c.arch, false).size()) - 1},
+          {"segments_graded", c.arch.segments == bm::kAutoSegments},
+          {"plane", c.plane_strain ? "strain" : "stress"},
+          {"angle_deg", angle_deg},
+          {"a11", h.a11},
+          {"a22", h.a22},
+          {"a12", h.a12},
+          {"a66", h.a66},
+          {"a16", h.a16},
+          {"a26", h.a26},
+          {"E1", h.E1},
+          {"E2", h.E2},
+          {"G12", h.G12},
+          {"nu12", h.nu12},
+          {"closed_forms_at_0_deg", closed},
+          {"units", {{"a", "1/Pa"}, {"E", "Pa"}}}};
+}
+
+}  // namespace
+
 int cmd_homogenize(const std::string& file, double angle_deg, bool as_json) {
   std::vector<json> materials;
+  std::vector<std::string> pointers;
   try {
-    materials = load_materials(file);
+    materials = load_materials(file, &pointers);
   } catch (const InputError& e) {
     print_input_error(e, as_json, file);
     return kExitBadInput;
   }
   json out = json::array();
-  for (const auto& m : materials) {
-    BrickCase c;
-    read_material(m, c);
-    const auto msg = c.arch.check();
-    if (!msg.empty() || (c.arch.elastic() && !(c.brick_E > 0.0))) {
-      std::cerr << "error: " << file << ": material \"" << m.value("name", "")
-                << "\": " << (msg.empty() ? "elastic bricks (segments other than 1) need brick.youngs_modulus" : msg)
-                << "\n";
+  for (std::size_t i = 0; i < materials.size(); ++i) {
+    try {
+      out.push_back(homogenize_row(materials[i], angle_deg));
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << file << ": " << (pointers[i].empty() ? "(document)" : pointers[i]) << ": material \""
+                << materials[i].value("name", "") << "\": " << e.what() << "\n";
       return kExitBadInput;
     }
-    namespace bm = toughness::brick_mortar;
-    bm::Homogenized h = bm::homogenize(c.arch, c.bed_elastic(), c.head_elastic(), c.brick_elasticity(), 2);
-    if (angle_deg != 0.0) h = bm::rotate(h, angle_deg * std::acos(-1.0) / 180.0);
-    // the mortar's constrained and shear moduli, as the bed-joint law holds them (k = modulus / h)
-    const double M = c.bed_elastic().k_n * c.arch.bed_thickness, G = c.bed_elastic().k_t * c.arch.bed_thickness;
-    json closed = {{"E22_bed_joints_in_series", M * c.arch.row_pitch() / c.arch.bed_thickness},
-                   {"E11_shear_lag_rigid_bricks", bm::shear_lag_rigid_modulus(c.arch, M, G)}};
-    if (c.brick_E > 0.0)
-      closed["E11_shear_lag"] = bm::shear_lag_modulus(c.arch, M, G, c.brick_elasticity().axial_modulus);
-    out.push_back({{"material", m.value("name", "")},
-                   {"segments", static_cast<int>(bm::segment_edges(c.arch, false).size()) - 1},
-                   {"segments_graded", c.arch.segments == bm::kAutoSegments},
-                   {"plane", c.plane_strain ? "strain" : "stress"},
-                   {"angle_deg", angle_deg},
-                   {"a11", h.a11},
-                   {"a22", h.a22},
-                   {"a12", h.a12},
-                   {"a66", h.a66},
-                   {"a16", h.a16},
-                   {"a26", h.a26},
-                   {"E1", h.E1},
-                   {"E2", h.E2},
-                   {"G12", h.G12},
-                   {"nu12", h.nu12},
-                   {"closed_forms_at_0_deg", closed},
-                   {"units", {{"a", "1/Pa"}, {"E", "Pa"}}}});
   }
   if (as_json) {
     std::cout << out.dump(2) << "\n";
@@ -381,10 +452,11 @@ int cmd_homogenize(const std::string& file, double angle_deg, bool as_json) {
   return 0;
 }
 
-int cmd_solve(const std::string& file, const std::string& which, std::string output, int threads, bool as_json) {
+int cmd_solve(const std::string& file, const std::string& which, std::string output, int threads, bool as_json,
+              std::size_t max_cases) {
   Manifest m;
   try {
-    m = load_manifest(file);
+    m = load_manifest(file, max_cases);
   } catch (const InputError& e) {
     print_input_error(e, as_json, file);
     return kExitBadInput;
@@ -404,6 +476,11 @@ int cmd_solve(const std::string& file, const std::string& which, std::string out
   m.cases = {chosen};
   m.cases[0].index = 0;
   if (output.empty()) output = fs::path(file).stem().string() + ".h5";
+  for (const auto& why : {cli::output_conflict(output, file), cli::campaign_conflict(output, m.name)})
+    if (!why.empty()) {
+      std::cerr << "error: " << why << "; choose another -o\n";
+      return kExitBadInput;
+    }
   RunOptions ro;
   ro.jobs = 1;
   ro.force = true;
@@ -420,8 +497,7 @@ int cmd_solve(const std::string& file, const std::string& which, std::string out
       return result;
     });
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kExitBadInput;
+    return run_error_exit(e);
   }
   if (s.interrupted) return kExitInterrupted;
   if (s.failed_total > 0) {
@@ -449,6 +525,9 @@ int cmd_solve(const std::string& file, const std::string& which, std::string out
 }
 
 int main(int argc, char** argv) {
+  // HDF5 failures are reported as one line each by the code that meets them; its own stack dumps are
+  // for debugging only
+  if (!std::getenv("TOUGHNESS_DEBUG_HDF5")) H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   CLI::App app{
       "toughness: fracture toughness of architected materials from particle models.\n"
       "Expand a campaign manifest into cases, run them, store everything in HDF5, report."};
@@ -458,21 +537,24 @@ int main(int argc, char** argv) {
       "  toughness validate examples/campaigns/quickstart.json\n"
       "  toughness run examples/campaigns/quickstart.json -o results/quickstart.h5\n"
       "  toughness report results/quickstart.h5 -o results/quickstart-report\n"
-      "Exit codes: 0 success, 1 some cases failed, 2 bad input, 130 interrupted.\n"
+      "Exit codes: 0 success, 1 some cases failed, 2 bad input or a refused start (results file in use,\n"
+      "-o naming an input, a folder or another campaign's results), 3 a write failed (disk full; earlier\n"
+      "results intact), 130 interrupted.\n"
       "Manifest format: docs/manifest.md; results layout: docs/results.md.");
 
   std::string manifest, output, results, case_id_arg, shard;
-  bool as_json = false;
+  bool as_json = false, allow_large = false;
   RunOptions ro;
 
   auto* run = app.add_subcommand("run", "Run every case of a campaign manifest (resumes: finished cases are skipped)");
-  run->add_option("manifest", manifest, "Campaign manifest (JSON)")->required()->check(CLI::ExistingFile);
+  run->add_option("manifest", manifest, "Campaign manifest (JSON)")->required();
   run->add_option("-o,--output", output, "Results file (default: <manifest name>.h5 in the current directory)");
   run->add_option("-j,--jobs", ro.jobs, "Cases run at once (default: one per core)")->check(CLI::NonNegativeNumber);
   run->add_flag("--force", ro.force, "Rerun cases already in the results file");
   run->add_flag("--retry-failed", ro.retry_failed, "Rerun cases recorded as failed");
   run->add_option("--shard", shard, "Run only shard i of N (i/N, 0-based): cases with index % N == i");
   run->add_flag("-q,--quiet", ro.quiet, "No progress output");
+  run->add_flag("--allow-large", allow_large, "Expand a manifest of more than 100000 cases (refused otherwise)");
   run->footer(
       "Example:\n  toughness run examples/campaigns/quickstart.json -o results/quickstart.h5 -j 2\n"
       "Progress (cases done / total, failures, elapsed, ETA) goes to stderr. Ctrl-C stops after the cases\n"
@@ -481,6 +563,7 @@ int main(int argc, char** argv) {
   auto* val = app.add_subcommand("validate", "Parse and check a manifest, count its cases; runs nothing");
   val->add_option("manifest", manifest, "Campaign manifest or calibration file (JSON)")->required();
   val->add_flag("--json", as_json, "Machine-readable output");
+  val->add_flag("--allow-large", allow_large, "Expand a manifest of more than 100000 cases (refused otherwise)");
   val->footer(
       "Example:\n  toughness validate examples/campaigns/quickstart.json --json\n"
       "Every error names the file, the JSON path, what was expected and what was found.");
@@ -488,6 +571,7 @@ int main(int argc, char** argv) {
   auto* cases = app.add_subcommand("cases", "List the expanded cases of a manifest with their ids");
   cases->add_option("manifest", manifest, "Campaign manifest (JSON)")->required();
   cases->add_flag("--json", as_json, "Machine-readable output (with each case's resolved SI parameters)");
+  cases->add_flag("--allow-large", allow_large, "Expand a manifest of more than 100000 cases (refused otherwise)");
   cases->footer("Example:\n  toughness cases examples/campaigns/quickstart.json");
 
   std::string which;
@@ -495,11 +579,12 @@ int main(int argc, char** argv) {
   double angle = 0.0;
   auto* sol = app.add_subcommand("solve",
                                  "Run one case (a manifest that expands to one case, or --case) and print its summary");
-  sol->add_option("case_file", manifest, "Manifest (JSON) describing the case")->required()->check(CLI::ExistingFile);
+  sol->add_option("case_file", manifest, "Manifest (JSON) describing the case")->required();
   sol->add_option("--case", which, "Index or id of the case when the manifest expands to several");
   sol->add_option("-o,--output", output, "Results file (default: <file name>.h5)");
   sol->add_option("-t,--threads", threads, "Threads inside the solver (default: all)")->check(CLI::NonNegativeNumber);
   sol->add_flag("--json", as_json, "Machine-readable summary on stdout");
+  sol->add_flag("--allow-large", allow_large, "Expand a manifest of more than 100000 cases (refused otherwise)");
   sol->footer(
       "Example:\n  toughness solve examples/cases/sent-cohesive.json\n"
       "Solver \"linear\" computes G by crack extension and compliance; \"newton\", \"fire\" and\n"
@@ -508,8 +593,7 @@ int main(int argc, char** argv) {
   auto* hom =
       app.add_subcommand("homogenize", "Effective in-plane compliances and moduli of an architecture (periodic cell)");
   hom->add_option("material", manifest, "A material (JSON object as in a manifest's materials) or a manifest")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
   hom->add_option("--angle", angle, "Report in axes turned by this angle [deg] from the brick rows");
   hom->add_flag("--json", as_json, "Machine-readable output");
   hom->footer(
@@ -520,8 +604,7 @@ int main(int argc, char** argv) {
   auto* pdc = app.add_subcommand(
       "pd", "Run one peridynamic simulation (PMB or LPS, 2D or 3D; Verlet or ADR) from a JSON input");
   pdc->add_option("input", manifest, "PD input (JSON): grid, material, regions, precracks, conditions, run, observe")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
   pdc->add_option("-o,--output", output, "Results file (default: <input name>.h5)");
   pdc->add_option("-t,--threads", threads, "Threads (default: all)")->check(CLI::NonNegativeNumber);
   pdc->add_flag("--json", as_json, "Machine-readable summary on stdout");
@@ -538,8 +621,7 @@ int main(int argc, char** argv) {
       "calibrate", "Fit model parameters to reference data (NLopt), with standard errors and identifiability");
   calc->add_option("calibration", manifest,
                    "Calibration file (JSON): base manifest, parameters, reference data, optimizer")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
   calc->add_option("-o,--output", output,
                    "Results file (default: <file name>.h5); its .parts folder keeps every evaluated case");
   calc->add_option("-j,--jobs", cal_jobs, "Cases solved at once (default: one per core)")
@@ -584,31 +666,32 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
 
-  if (*run) {
-    if (!shard.empty()) {
-      const auto slash = shard.find('/');
-      try {
-        if (slash == std::string::npos) throw std::invalid_argument("no slash");
-        ro.shard_index = std::stoi(shard.substr(0, slash));
-        ro.shard_count = std::stoi(shard.substr(slash + 1));
-      } catch (const std::exception&) {
-        ro.shard_count = 0;
-      }
-      if (ro.shard_count < 1 || ro.shard_index < 0 || ro.shard_index >= ro.shard_count) {
+  const std::size_t max_cases = allow_large ? SIZE_MAX : kMaxCases;
+  auto dispatch = [&]() -> int {
+    if (*run) {
+      if (!shard.empty() && !parse_shard(shard, ro.shard_index, ro.shard_count)) {
         std::cerr << "error: --shard: expected i/N with 0 <= i < N, found \"" << shard << "\"\n";
         return kExitBadInput;
       }
+      return cmd_run(manifest, output, ro, max_cases);
     }
-    return cmd_run(manifest, output, ro);
+    if (*val) return cmd_validate(manifest, as_json, max_cases);
+    if (*sol) return cmd_solve(manifest, which, output, threads, as_json, max_cases);
+    if (*hom) return cmd_homogenize(manifest, angle, as_json);
+    if (*pdc) return cmd_pd(manifest, output, threads, as_json);
+    if (*cases) return cmd_cases(manifest, as_json, max_cases);
+    if (*calc) return cli::calibrate(manifest, output, cal_jobs, as_json, quiet);
+    if (*rep) return cmd_report(results, output);
+    if (*ins) return cmd_inspect(results, case_id_arg, as_json);
+    if (*ver) return cmd_version(as_json);
+    return kExitBadInput;
+  };
+  try {
+    return dispatch();
+  } catch (const std::exception& e) {  // a last resort: every known failure has its own message above
+    return run_error_exit(e);
+  } catch (...) {
+    std::cerr << "error: unknown exception\n";
+    return kExitBadInput;
   }
-  if (*val) return cmd_validate(manifest, as_json);
-  if (*sol) return cmd_solve(manifest, which, output, threads, as_json);
-  if (*hom) return cmd_homogenize(manifest, angle, as_json);
-  if (*pdc) return cmd_pd(manifest, output, threads, as_json);
-  if (*cases) return cmd_cases(manifest, as_json);
-  if (*calc) return cli::calibrate(manifest, output, cal_jobs, as_json, quiet);
-  if (*rep) return cmd_report(results, output);
-  if (*ins) return cmd_inspect(results, case_id_arg, as_json);
-  if (*ver) return cmd_version(as_json);
-  return kExitBadInput;
 }

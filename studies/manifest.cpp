@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -36,6 +37,7 @@ struct Field {
   bool lo_open = false, hi_open = false;
   std::vector<std::string> choices;
   bool sweepable = true;
+  bool nonempty = false;           ///< a string that must not be ""
   const Schema* schema = nullptr;  ///< object, or the items of an array
 };
 
@@ -78,6 +80,12 @@ Field text(std::string key, bool required, std::vector<std::string> choices = {}
   f.choices = std::move(choices);
   f.default_value = std::move(def);
   f.sweepable = !f.choices.empty();
+  return f;
+}
+/// A required name: a non-empty string (it labels cases, groups and the results file).
+Field name_field() {
+  Field f = text("name", true);
+  f.nonempty = true;
   return f;
 }
 Field object(std::string key, const Schema* s, bool required) {
@@ -150,18 +158,18 @@ const Schema& pd_parameters_schema() {
 }
 /// A homogeneous solid discretised by peridynamics (pd_case.hpp) instead of bricks and mortar.
 const Schema& pd_material_schema() {
-  static const Schema s{"peridynamic material",
-                        {text("name", true), text("model", true, {"peridynamics"}),
-                         object("peridynamics", &pd_parameters_schema(), true)},
-                        {}};
+  static const Schema s{
+      "peridynamic material",
+      {name_field(), text("model", true, {"peridynamics"}), object("peridynamics", &pd_parameters_schema(), true)},
+      {}};
   return s;
 }
 const Schema& material_schema() {
   static const Schema s{
       "material",
-      {text("name", true), text("model", false, {"brick_mortar", "peridynamics"}),
-       object("brick", &brick_schema(), true), object("mortar", &mortar_schema(), true),
-       fraction("overlap", 0.0, 1.0, true, true, false, 0.5), text("plane", false, {"strain", "stress"}, "strain")},
+      {name_field(), text("model", false, {"brick_mortar", "peridynamics"}), object("brick", &brick_schema(), true),
+       object("mortar", &mortar_schema(), true), fraction("overlap", 0.0, 1.0, true, true, false, 0.5),
+       text("plane", false, {"strain", "stress"}, "strain")},
       {}};
   return s;
 }
@@ -177,7 +185,7 @@ Schema standard_schema(const std::string& type) {
   if (!kfield) m.exactly_one_of.push_back({"crack_length", "a_over_w"});
   Field t = text("type", true, specimen_types());
   t.sweepable = false;
-  m.fields.push_back(text("name", true));
+  m.fields.push_back(name_field());
   m.fields.push_back(t);
   m.fields.push_back(positive("width", Dimension::length));
   if (type == "sent" || type == "centre_crack") m.fields.push_back(positive("height", Dimension::length));
@@ -218,7 +226,7 @@ const Schema& dcb_schema() {
     Schema m{"DCB specimen", {}, {{"crack_length", "a_over_h"}}};
     Field type = text("type", true, specimen_types());
     type.sweepable = false;
-    m.fields.push_back(text("name", true));
+    m.fields.push_back(name_field());
     m.fields.push_back(type);
     m.fields.push_back(positive("length", Dimension::length));
     m.fields.push_back(positive("arm_height", Dimension::length));
@@ -271,7 +279,7 @@ const Schema& output_schema() {
   return s;
 }
 const Schema& campaign_schema() {
-  static const Schema s{"campaign", {text("name", true), text("description", false)}, {}};
+  static const Schema s{"campaign", {name_field(), text("description", false)}, {}};
   return s;
 }
 const std::vector<std::string>& top_keys() {
@@ -342,6 +350,9 @@ class Validator {
         return v;
       case Kind::string:
         if (!v.is_string()) return error(ptr, "a string", show(v)), json(nullptr);
+        if (v.get<std::string>().find('\0') != std::string::npos)
+          return error(ptr, "a string without NUL characters", show(v)), json(nullptr);
+        if (f.nonempty && v.get<std::string>().empty()) return error(ptr, "a non-empty string", "\"\""), json(nullptr);
         if (!f.choices.empty() &&
             std::find(f.choices.begin(), f.choices.end(), v.get<std::string>()) == f.choices.end()) {
           std::string list;
@@ -443,7 +454,8 @@ class Validator {
       };
       const auto start = num_field("start"), stop = num_field("stop"), num = num_field("num");
       if (!start || !stop || !num) return;
-      if (*num < 1 || std::floor(*num) != *num) return error(rp + "/num", "a positive integer", show(r["num"]));
+      if (*num < 1 || std::floor(*num) != *num || *num > static_cast<double>(kMaxRangeValues))
+        return error(rp + "/num", "a positive integer of at most " + std::to_string(kMaxRangeValues), show(r["num"]));
       bool log = false;
       if (r.contains("spacing")) {
         if (r["spacing"] == "log")
@@ -530,6 +542,33 @@ class Validator {
   std::string file_;
 };
 
+/// a * b, or SIZE_MAX when it overflows.
+std::size_t saturating_product(std::size_t a, std::size_t b) { return a != 0 && b > SIZE_MAX / a ? SIZE_MAX : a * b; }
+
+/// Cases of one material x specimen pair: the product of its sweep dimensions, a zip group counting once.
+std::size_t count_combination(const std::vector<const std::vector<SweepDim>*>& parts) {
+  std::size_t n = 1;
+  std::set<std::string> zips;
+  for (const auto* sweeps : parts)
+    for (const auto& s : *sweeps)
+      if (s.zip.empty() || zips.insert(s.zip).second) n = saturating_product(n, s.values.size());
+  return n;
+}
+
+/// How many cases the expansion will make, counted without making them (saturating at SIZE_MAX).
+std::size_t count_cases(const std::vector<Template>& materials, const std::vector<Template>& specimens,
+                        const std::vector<const Template*>& shared) {
+  std::size_t total = 0;
+  for (const auto& mat : materials)
+    for (const auto& spe : specimens) {
+      std::vector<const std::vector<SweepDim>*> parts{&mat.sweeps, &spe.sweeps};
+      for (const Template* t : shared) parts.push_back(&t->sweeps);
+      const std::size_t n = count_combination(parts);
+      total = total > SIZE_MAX - n ? SIZE_MAX : total + n;
+    }
+  return total;
+}
+
 std::string line_col(const std::string& text, std::size_t byte) {
   std::size_t line = 1, col = 1;
   for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
@@ -566,18 +605,84 @@ std::string CaseSpec::label() const {
   return s;
 }
 
-Manifest load_manifest(const std::string& path) {
+std::string read_input_file(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError({{path, "", what, "no such file"}});
+  if (std::filesystem::is_directory(path, ec)) throw InputError({{path, "", what, "a directory"}});
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({{path, "", "a readable JSON file", "no such file or no permission"}});
+  if (!in) throw InputError({{path, "", what, "a file that cannot be read (permission)"}});
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_manifest(ss.str(), path);
+  return ss.str();
 }
+
+Manifest load_manifest(const std::string& path, std::size_t max_cases) {
+  return parse_manifest(read_input_file(path), path, max_cases);
+}
+
+namespace {
+
+/// The parser callback's state: where the parser is (a JSON pointer) and the keys seen in each open
+/// object. Refuses nesting deeper than kMaxJsonDepth before the parser descends further, so no later
+/// recursion (dump, validation) meets a deep document.
+class ParseGuard {
+ public:
+  explicit ParseGuard(std::string file) : file_(std::move(file)) {}
+
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    using E = json::parse_event_t;
+    switch (event) {
+      case E::object_start:
+      case E::array_start:
+        if (stack_.size() >= kMaxJsonDepth)
+          fail("at most " + std::to_string(kMaxJsonDepth) + " levels of nested objects and arrays", "deeper nesting");
+        stack_.push_back({event == E::object_start, {}, {}, 0});
+        break;
+      case E::key:
+        stack_.back().key = parsed.get<std::string>();
+        if (!stack_.back().keys.insert(stack_.back().key).second)
+          fail("each key once in an object", "key \"" + stack_.back().key + "\" again");
+        break;
+      case E::object_end:
+      case E::array_end:
+        stack_.pop_back();
+        next_element();
+        break;
+      case E::value:
+        next_element();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;    ///< the current key of an object
+    std::size_t index;  ///< the current element of an array
+  };
+  void next_element() {
+    if (!stack_.empty() && !stack_.back().object) ++stack_.back().index;
+  }
+  std::string pointer() const {
+    std::string p;
+    for (const auto& f : stack_) p += "/" + (f.object ? escape_pointer_key(f.key) : std::to_string(f.index));
+    return p;
+  }
+  [[noreturn]] void fail(std::string expected, std::string found) const {
+    throw InputError({{file_, pointer(), std::move(expected), std::move(found)}});
+  }
+  std::string file_;
+  std::vector<Frame> stack_;
+};
+
+}  // namespace
 
 /// JSON from text, or an InputError naming the file, line and column.
 json parse_json_text(const std::string& text, const std::string& file) {
   try {
-    return json::parse(text);
+    return json::parse(text, ParseGuard(file));
   } catch (const json::parse_error& e) {
     std::string what = e.what();
     if (auto p = what.find("parse error"); p != std::string::npos) what = what.substr(p);
@@ -587,12 +692,8 @@ json parse_json_text(const std::string& text, const std::string& file) {
   }
 }
 
-std::vector<json> load_materials(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({{path, "", "a readable JSON file", "no such file or no permission"}});
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const json doc = parse_json_text(ss.str(), path);
+std::vector<json> load_materials(const std::string& path, std::vector<std::string>* pointers) {
+  const json doc = parse_json_text(read_input_file(path), path);
   Validator val(path);
   std::vector<std::pair<std::string, json>> inputs;  // (pointer, material object)
   if (doc.is_object() && doc.contains("materials")) {
@@ -612,12 +713,13 @@ std::vector<json> load_materials(const std::string& path) {
       val.error(sw.source, "a single value (homogenize takes materials without sweeps)", "a sweep");
     for (const auto& l : t.links) resolved[json::json_pointer(l.target)] = resolved[json::json_pointer(l.source)];
     out.push_back(resolved);
+    if (pointers) pointers->push_back(ptr);
   }
   if (!val.diags.empty()) throw InputError(val.diags);
   return out;
 }
 
-Manifest parse_manifest(const std::string& text, const std::string& file) {
+Manifest parse_manifest(const std::string& text, const std::string& file, std::size_t max_cases) {
   json doc = parse_json_text(text, file);
   Validator val(file);
   if (!doc.is_object())
@@ -647,8 +749,11 @@ Manifest parse_manifest(const std::string& text, const std::string& file) {
   m.description = campaign.contains("description") && campaign["description"].is_string()
                       ? campaign["description"].get<std::string>()
                       : "";
-  m.output.store_fields = output.value("store_fields", true);
-  m.output.field_window = output.value("field_window", 0.0);
+  // a value the validator refused is null here (its error is already collected): keep the default
+  if (output.contains("store_fields") && output["store_fields"].is_boolean())
+    m.output.store_fields = output["store_fields"].get<bool>();
+  if (output.contains("field_window") && output["field_window"].is_number())
+    m.output.field_window = output["field_window"].get<double>();
 
   auto entries = [&](const char* key, const Schema* (*pick)(const json&, const std::string&, Validator&)) {
     std::vector<Template> out;
@@ -707,6 +812,9 @@ Manifest parse_manifest(const std::string& text, const std::string& file) {
   val.object(doc.value("solver", json::object()), solver_schema(), "/solver", "/solver", solver.value, solver);
 
   if (!val.diags.empty()) throw InputError(val.diags);
+  if (const std::size_t n = count_cases(materials, specimens, {&loading, &solver}); n > max_cases)
+    throw InputError({{file, "", "at most " + std::to_string(max_cases) + " cases (--allow-large for more)",
+                       (n == SIZE_MAX ? std::string("more than 10^19") : std::to_string(n)) + " cases"}});
   loading.value = json{{"loading", loading.value}};  // their pointers already start with /loading, /solver
   solver.value = json{{"solver", solver.value}};
 

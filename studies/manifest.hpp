@@ -40,19 +40,37 @@ struct Manifest {
   std::vector<CaseSpec> cases;
 };
 
-/// Reads and validates `path`; throws InputError listing every problem.
-Manifest load_manifest(const std::string& path);
+/// The text of an input file, or an InputError worded alike for every input: "no such file", "a
+/// directory", "a file that cannot be read (permission)".
+std::string read_input_file(const std::string& path, const std::string& what = "a readable JSON file");
+
+/// Most cases a manifest may expand to unless asked for more (`--allow-large`): each case costs about
+/// 10 kB while it is validated and expanded, so this bounds validation at about 1 GB and a few seconds.
+inline constexpr std::size_t kMaxCases = 100000;
+
+/// Reads and validates `path`; throws InputError listing every problem. A manifest that expands to more
+/// than `max_cases` cases is refused after counting them, before any case is made.
+Manifest load_manifest(const std::string& path, std::size_t max_cases = kMaxCases);
 /// Same from text; `file` names the source in messages.
-Manifest parse_manifest(const std::string& text, const std::string& file);
+Manifest parse_manifest(const std::string& text, const std::string& file, std::size_t max_cases = kMaxCases);
 
 /// Reads the materials of `path` for `homogenize`: either one material object (the schema of a
 /// manifest's materials entry) or any JSON with a "materials" array (a manifest). Validated like a
-/// manifest, sweeps refused; returns the resolved materials (SI). Throws InputError.
-std::vector<json> load_materials(const std::string& path);
+/// manifest, sweeps refused; returns the resolved materials (SI), and in `pointers` (when given) the JSON
+/// pointer of each ("" for a lone material). Throws InputError.
+std::vector<json> load_materials(const std::string& path, std::vector<std::string>* pointers = nullptr);
 
 /// 64-bit FNV-1a of `text` as 16 hex digits.
 std::string hash_hex(const std::string& text);
-/// JSON from text, or an InputError naming the file, line and column.
+/// Most values one "range" may generate (docs/manifest.md); more is a typo, not a campaign.
+inline constexpr std::size_t kMaxRangeValues = 100000;
+
+/// Deepest nesting of objects and arrays an input may have (docs/manifest.md).
+inline constexpr std::size_t kMaxJsonDepth = 200;
+
+/// JSON from text, or an InputError naming the file, line and column. Refuses nesting deeper than
+/// kMaxJsonDepth and a key repeated within one object, each with its JSON pointer. Every input file
+/// (manifests, materials, PD inputs, calibration files and their JSON data) is read through it.
 json parse_json_text(const std::string& text, const std::string& file);
 /// Case id: hash of the model version and the canonical resolved parameters.
 std::string case_id(const json& parameters);

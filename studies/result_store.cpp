@@ -1,11 +1,15 @@
 #include "result_store.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
@@ -23,14 +27,118 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 void fsync_path(const std::string& p) {
-  const int fd = ::open(p.c_str(), O_RDONLY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
+  const int fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw WriteError(p + ": cannot open to sync: " + std::strerror(errno));
+  const bool synced = ::fsync(fd) == 0;
+  const int err = errno;
+  if (::close(fd) != 0 || !synced) throw WriteError(p + ": cannot sync: " + std::strerror(synced ? errno : err));
 }
 
 namespace {
+
+/// The system's reason for a failed write, when it is one a user can act on; "" otherwise.
+std::string write_reason(int err) {
+  if (err == ENOSPC || err == EFBIG || err == EDQUOT || err == EIO || err == EROFS)
+    return std::string(" (") + std::strerror(err) + ")";
+  return "";
+}
+
+}  // namespace
+
+void check_room(const std::string& path, std::uintmax_t bytes) {
+  const fs::path parent = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
+  std::error_code ec;
+  const auto space = fs::space(parent, ec);
+  rlimit limit{};
+  const bool limited = ::getrlimit(RLIMIT_FSIZE, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY;
+  auto mb = [](double b) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f MB", b / 1e6);
+    return std::string(buf);
+  };
+  if (!ec && space.available < bytes)
+    throw WriteError(path + ": cannot write: needs about " + mb(static_cast<double>(bytes)) + ", " +
+                     mb(static_cast<double>(space.available)) + " free on its file system");
+  if (limited && limit.rlim_cur < bytes)
+    throw WriteError(path + ": cannot write: needs about " + mb(static_cast<double>(bytes)) +
+                     ", more than the file size limit (ulimit -f) of " + mb(static_cast<double>(limit.rlim_cur)));
+}
+
+void write_file_atomically(const std::string& path, const std::string& tmp, const std::function<void(hid_t)>& fill,
+                           const std::string& copy_of) {
+  errno = 0;
+  try {
+    if (!copy_of.empty()) fs::copy_file(copy_of, tmp, fs::copy_options::overwrite_existing);
+    h5::Handle f = copy_of.empty() ? h5::create_file(tmp) : h5::open_file_write(tmp);
+    fill(f);
+    h5::close_file(f, tmp);
+    fsync_path(tmp);
+    fs::rename(tmp, path);
+  } catch (const std::exception& e) {
+    const int err = errno;
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw WriteError(path + ": cannot write: " + e.what() + write_reason(err));
+  }
+}
+
+StoreLock::StoreLock(const std::string& results_path) {
+  const std::string lock_path = results_path + ".lock";
+  const fs::path parent = fs::path(results_path).parent_path();
+  std::error_code ec;
+  if (!parent.empty()) fs::create_directories(parent, ec);
+  fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw WriteError(lock_path + ": cannot create the lock file: " + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    char pid[32] = {0};
+    const ssize_t n = ::pread(fd_, pid, sizeof pid - 1, 0);
+    ::close(fd_);
+    fd_ = -1;
+    if (err != EWOULDBLOCK) throw WriteError(lock_path + ": cannot lock: " + std::strerror(err));
+    const std::string holder = n > 0 ? " (pid " + std::string(pid, static_cast<std::size_t>(n)) + ")" : "";
+    throw StoreBusy(results_path + ": in use by another toughness process" + holder +
+                    "; wait for it to finish or choose another -o");
+  }
+  const std::string me = std::to_string(::getpid());
+  // the holder's pid is only for the other process's message: failing to record it is harmless
+  if (::ftruncate(fd_, 0) == 0) (void)!::pwrite(fd_, me.data(), me.size(), 0);
+}
+
+StoreLock::~StoreLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing the descriptor releases the flock
+}
+
+namespace {
+
+/// The 16-hex-digit FNV-1a digest of everything a part stores in its /case group: the attributes
+/// (but "digest" and "complete") and every dataset's name, unit and values, in a fixed order. Read back
+/// from the file, so writing and verifying share it. Throws when the group cannot be read.
+std::string part_digest(hid_t g) {
+  std::string text;
+  for (const char* k : {"id", "status", "message", "parameters", "summary", "units", "solver_stats", "model_version",
+                        "toolkit_version"})
+    text += std::string(k) + '=' + h5::read_attr_string(g, k).value_or("") + '\n';
+  for (const char* k : {"index", "wall_time"}) {
+    const double v = h5::read_attr_double(g, k).value_or(std::nan(""));
+    text.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  for (const char* grp : {"curves", "err", "solves", "fields", "events"}) {
+    if (!h5::exists(g, grp)) continue;
+    h5::Handle sub = h5::open_group(g, grp);
+    H5G_info_t info;
+    h5::check_status(H5Gget_info(sub, &info), std::string("listing ") + grp);
+    for (hsize_t i = 0; i < info.nlinks; ++i) {
+      char name[256] = {0};
+      H5Lget_name_by_idx(sub, ".", H5_INDEX_NAME, H5_ITER_INC, i, name, sizeof name, H5P_DEFAULT);
+      const std::vector<double> v = h5::read_doubles(sub, name);
+      h5::Handle d(h5::check(H5Dopen2(sub, name, H5P_DEFAULT), std::string("opening ") + name));
+      text += std::string(grp) + '/' + name + '[' + h5::read_attr_string(d, "unit").value_or("") + ']';
+      text.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
+    }
+  }
+  return hash_hex(text);
+}
 
 void write_columns(hid_t parent, const std::string& group, const std::vector<Column>& cols) {
   h5::Handle g = h5::create_group(parent, group);
@@ -68,6 +176,13 @@ const std::vector<std::string>& preferred_order() {
   return order;
 }
 
+/// A JSON-object attribute of a part; {} when it is absent, not JSON or not an object, so that a
+/// damaged value never stops an assembly.
+json stored_object(hid_t g, const char* name) {
+  json v = json::parse(h5::read_attr_string(g, name).value_or("{}"), nullptr, false);
+  return v.is_object() ? v : json::object();
+}
+
 struct Row {
   json part;  ///< attributes of the part's /case group
   std::size_t index;
@@ -76,7 +191,7 @@ struct Row {
 
 }  // namespace
 
-ResultStore::ResultStore(std::string path) : path_(std::move(path)) {
+ResultStore::ResultStore(std::string path) : path_(std::move(path)), lock_(path_) {
   const fs::path parent = fs::path(path_).parent_path();
   if (!parent.empty()) fs::create_directories(parent);
   fs::create_directories(parts_dir());
@@ -89,13 +204,45 @@ ResultStore::ResultStore(std::string path) : path_(std::move(path)) {
   }
 }
 
+namespace {
+
+/// The part at `path` opened for reading when it is complete and its digest matches what it stores (a
+/// part written before digests were kept is taken as it is); an invalid handle with the reason in `why`
+/// otherwise: unreadable, incomplete, not the part of a case, or damaged.
+h5::Handle open_verified_part(const std::string& path, std::string& why) {
+  h5::QuietErrors quiet;
+  h5::Handle f = h5::try_open_file_read(path);
+  if (!f.valid() || !h5::exists(f, "case")) return why = "not a readable part file", h5::Handle();
+  try {
+    h5::Handle g = h5::open_group(f, "case");
+    if (h5::read_attr_double(g, "complete").value_or(0.0) != 1.0) return why = "incomplete", h5::Handle();
+    const auto stored = h5::read_attr_string(g, "digest");
+    if (stored && *stored != part_digest(g)) return why = "its contents do not match their digest", h5::Handle();
+  } catch (const std::exception& e) {
+    return why = e.what(), h5::Handle();
+  }
+  return f;
+}
+
+void warn_damaged(const std::string& id, const std::string& why, const char* action) {
+  std::fprintf(stderr, "warning: case %s: its stored part is damaged (%s); %s\n", id.c_str(), why.c_str(), action);
+}
+
+}  // namespace
+
 std::map<std::string, std::string> ResultStore::recorded() const {
   std::lock_guard lock(mutex_);
   std::map<std::string, std::string> out;
   for (const auto& e : fs::directory_iterator(parts_dir())) {
     if (e.path().extension() != ".h5") continue;
-    h5::Handle f = h5::try_open_file_read(e.path().string());
-    if (!f.valid() || !h5::exists(f, "case")) continue;
+    std::string why;
+    h5::Handle f = open_verified_part(e.path().string(), why);
+    if (!f.valid()) {  // removed, so that the case runs again and its new part can take the name
+      warn_damaged(e.path().stem().string(), why, "it is removed and the case runs again");
+      std::error_code ec;
+      fs::remove_all(e.path(), ec);
+      continue;
+    }
     h5::Handle g = h5::open_group(f, "case");
     const auto id = h5::read_attr_string(g, "id");
     const auto status = h5::read_attr_string(g, "status");
@@ -106,10 +253,15 @@ std::map<std::string, std::string> ResultStore::recorded() const {
 
 std::optional<CaseResult> ResultStore::read_part(const std::string& id) const {
   std::lock_guard lock(mutex_);
-  h5::Handle f = h5::try_open_file_read((fs::path(parts_dir()) / (id + ".h5")).string());
-  if (!f.valid() || !h5::exists(f, "case")) return std::nullopt;
+  const std::string path = (fs::path(parts_dir()) / (id + ".h5")).string();
+  std::string why;
+  h5::Handle f = open_verified_part(path, why);
+  if (!f.valid()) {
+    std::error_code ec;
+    if (fs::exists(path, ec)) warn_damaged(id, why, "the case is solved again");
+    return std::nullopt;
+  }
   h5::Handle g = h5::open_group(f, "case");
-  if (h5::read_attr_double(g, "complete").value_or(0.0) != 1.0) return std::nullopt;
   CaseResult r;
   r.id = h5::read_attr_string(g, "id").value_or("");
   r.status = h5::read_attr_string(g, "status").value_or("failed");
@@ -135,35 +287,40 @@ void ResultStore::forget(const std::string& id) {
   fs::remove(fs::path(parts_dir()) / (id + ".h5"));
 }
 
+namespace {
+
+/// One case's attributes and datasets into the /case group of a part file.
+void fill_part(hid_t file, const CaseResult& r) {
+  h5::Handle g = h5::create_group(file, "case");
+  h5::write_attr(g, "id", r.id);
+  h5::write_attr(g, "index", static_cast<long long>(r.index));
+  h5::write_attr(g, "status", r.status);
+  h5::write_attr(g, "message", r.message);
+  h5::write_attr(g, "parameters", r.parameters.dump());
+  h5::write_attr(g, "summary", r.summary.dump());
+  h5::write_attr(g, "units", r.units.dump());
+  h5::write_attr(g, "solver_stats", r.solver_stats.dump());
+  h5::write_attr(g, "wall_time", r.wall_time);
+  h5::write_attr(g, "model_version", std::string(kModelVersion));
+  h5::write_attr(g, "toolkit_version", std::string(toolkit_version));
+  if (r.status == "done") {
+    write_columns(g, "curves", r.curves);
+    write_columns(g, "err", r.err);
+    write_columns(g, "solves", r.solves);
+    if (!r.fields.empty()) write_columns(g, "fields", r.fields);
+    if (!r.events.empty()) write_columns(g, "events", r.events);
+  }
+  h5::write_attr(g, "digest", part_digest(g));
+  h5::write_attr(g, "complete", 1.0);  // last: a part without it is incomplete
+}
+
+}  // namespace
+
 void ResultStore::write(const CaseResult& r) {
   std::lock_guard lock(mutex_);
+  h5::QuietErrors quiet;  // a failure is raised with its reason; HDF5's stack dump would only add noise
   const std::string final_path = (fs::path(parts_dir()) / (r.id + ".h5")).string();
-  const std::string tmp = final_path + ".tmp";
-  {
-    h5::Handle f = h5::create_file(tmp);
-    h5::Handle g = h5::create_group(f, "case");
-    h5::write_attr(g, "id", r.id);
-    h5::write_attr(g, "index", static_cast<long long>(r.index));
-    h5::write_attr(g, "status", r.status);
-    h5::write_attr(g, "message", r.message);
-    h5::write_attr(g, "parameters", r.parameters.dump());
-    h5::write_attr(g, "summary", r.summary.dump());
-    h5::write_attr(g, "units", r.units.dump());
-    h5::write_attr(g, "solver_stats", r.solver_stats.dump());
-    h5::write_attr(g, "wall_time", r.wall_time);
-    h5::write_attr(g, "model_version", std::string(kModelVersion));
-    h5::write_attr(g, "toolkit_version", std::string(toolkit_version));
-    if (r.status == "done") {
-      write_columns(g, "curves", r.curves);
-      write_columns(g, "err", r.err);
-      write_columns(g, "solves", r.solves);
-      if (!r.fields.empty()) write_columns(g, "fields", r.fields);
-      if (!r.events.empty()) write_columns(g, "events", r.events);
-    }
-    h5::write_attr(g, "complete", 1.0);  // last: a part without it is incomplete
-  }
-  fsync_path(tmp);
-  fs::rename(tmp, final_path);
+  write_file_atomically(final_path, final_path + ".tmp", [&](hid_t f) { fill_part(f, r); });
 }
 
 namespace {
@@ -220,25 +377,24 @@ json spread_statistics(const std::vector<Row>& rows, TextOf&& text_of, RealOf&& 
 
 AssemblyCounts ResultStore::assemble(const Manifest& m) {
   std::lock_guard lock(mutex_);
+  h5::QuietErrors quiet;
   AssemblyCounts counts;
   // gather rows in manifest order
   std::vector<Row> rows;
   for (const auto& c : m.cases) {
     const std::string p = (fs::path(parts_dir()) / (c.id + ".h5")).string();
-    h5::Handle f = h5::try_open_file_read(p);
-    if (!f.valid() || !h5::exists(f, "case")) {
+    std::string why;
+    h5::Handle f = open_verified_part(p, why);
+    if (!f.valid()) {
+      std::error_code ec;
+      if (fs::exists(p, ec)) warn_damaged(c.id, why, "left out until the case runs again");
       ++counts.missing;
       continue;
     }
     h5::Handle g = h5::open_group(f, "case");
-    if (h5::read_attr_double(g, "complete").value_or(0.0) != 1.0) {
-      ++counts.missing;
-      continue;
-    }
     json a;
     for (const char* k : {"id", "status", "message"}) a[k] = h5::read_attr_string(g, k).value_or("");
-    for (const char* k : {"parameters", "summary", "units"})
-      a[k] = json::parse(h5::read_attr_string(g, k).value_or("{}"));
+    for (const char* k : {"parameters", "summary", "units"}) a[k] = stored_object(g, k);
     a["wall_time"] = h5::read_attr_double(g, "wall_time").value_or(std::nan(""));
     (a["status"] == "done" ? counts.done : counts.failed)++;
     rows.push_back({a, c.index, p});
@@ -278,8 +434,10 @@ AssemblyCounts ResultStore::assemble(const Manifest& m) {
     return "";
   };
   auto real_of = [&](const Row& r, const SummaryColumn& c) -> double {
-    if (c.name == "wall_time") return r.part["wall_time"].get<double>();
-    if (r.part["summary"].contains(c.name)) return r.part["summary"][c.name].get<double>();
+    // anything but a number stored under a column (null for a non-finite value, text) is NaN there
+    const auto number = [](const json& v) { return v.is_number() ? v.get<double>() : std::nan(""); };
+    if (c.name == "wall_time") return number(r.part["wall_time"]);
+    if (r.part["summary"].is_object() && r.part["summary"].contains(c.name)) return number(r.part["summary"][c.name]);
     for (const auto& p : m.swept_parameters)
       if (column_of_pointer(p) == c.name) {
         const json::json_pointer jp(p);
@@ -313,9 +471,13 @@ AssemblyCounts ResultStore::assemble(const Manifest& m) {
     }
   }
 
+  // HDF5 1.10 can crash in H5Ocopy when the destination cannot grow, so the room for the assembled
+  // file (at most the parts it copies plus the summary table) is checked before it is written
+  std::uintmax_t estimate = (1u << 20) + row_bytes * rows.size();
+  for (const auto& r : rows) estimate += fs::file_size(r.file);
+  check_room(path_, estimate);
   const std::string tmp = path_ + ".assembling." + std::to_string(::getpid());
-  {
-    h5::Handle f = h5::create_file(tmp);
+  write_file_atomically(path_, tmp, [&](hid_t f) {
     h5::write_attr(f, "toolkit_version", std::string(toolkit_version));
     h5::write_attr(f, "model_version", std::string(kModelVersion));
     h5::write_attr(f, "git_sha", std::string(git_sha()));
@@ -366,15 +528,14 @@ AssemblyCounts ResultStore::assemble(const Manifest& m) {
       H5Adelete(g, "index");
       h5::write_attr(g, "index", static_cast<long long>(rows[i].index));
     }
-  }
-  fsync_path(tmp);
-  fs::rename(tmp, path_);
+  });
   return counts;
 }
 
 // ------------------------------------------------------------------------------------------- reading
 
 json read_provenance(const std::string& path) {
+  h5::QuietErrors quiet;
   h5::Handle f = h5::open_file_read(path);
   json out;
   for (const char* k : {"toolkit_version", "model_version", "git_sha", "created", "campaign", "description",
@@ -391,6 +552,7 @@ json read_provenance(const std::string& path) {
 }
 
 json read_summary(const std::string& path) {
+  h5::QuietErrors quiet;
   h5::Handle f = h5::open_file_read(path);
   h5::Handle dset(h5::check(H5Dopen2(f, "summary", H5P_DEFAULT), path + ": /summary"));
   h5::Handle ftype(H5Dget_type(dset));
@@ -442,9 +604,10 @@ json read_summary(const std::string& path) {
 }
 
 json read_case(const std::string& path, const std::string& id) {
+  h5::QuietErrors quiet;
   h5::Handle f = h5::open_file_read(path);
   if (!h5::exists(f, "cases") || !h5::exists(h5::open_group(f, "cases"), id))
-    throw std::runtime_error(path + ": no case with id " + id);
+    throw std::out_of_range(path + ": no case with id " + id);
   h5::Handle g = h5::open_group(h5::open_group(f, "cases"), id);
   json out;
   for (const char* k : {"id", "status", "message", "model_version"}) out[k] = h5::read_attr_string(g, k).value_or("");

@@ -5,10 +5,14 @@
 // temporary name that is renamed into place once complete: a case is on disk completely or not at all.
 // The results file itself is assembled from those parts into a temporary file and renamed over the old
 // one, so a reader (or a crash) only ever sees a complete, valid results file. Resume reads the parts.
+#include <hdf5.h>
+
+#include <functional>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -17,13 +21,40 @@
 
 namespace toughness::studies {
 
+/// Another process holds the results store (its lock file is locked).
+class StoreBusy : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A write to the results store failed (disk full, quota, I/O error); what was stored before is intact.
+class WriteError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// An exclusive advisory lock (flock) on <results>.lock, held for the life of the object, so that two
+/// processes never write one store. The lock file records the holder's pid for the message and is left
+/// in place: removing it would let a third process lock a file the second one no longer sees.
+class StoreLock {
+ public:
+  /// Throws StoreBusy when another process holds the lock, WriteError when the lock file cannot be made.
+  explicit StoreLock(const std::string& results_path);
+  ~StoreLock();
+  StoreLock(const StoreLock&) = delete;
+  StoreLock& operator=(const StoreLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 struct AssemblyCounts {
   std::size_t done = 0, failed = 0, missing = 0;
 };
 
 class ResultStore {
  public:
-  /// Prepares <path>.parts/ and removes temporary files a crash may have left.
+  /// Locks the store (StoreLock), prepares <path>.parts/ and removes temporary files a crash may have left.
   explicit ResultStore(std::string path);
 
   const std::string& path() const { return path_; }
@@ -43,11 +74,23 @@ class ResultStore {
 
  private:
   std::string path_;
+  StoreLock lock_;
   mutable std::mutex mutex_;
 };
 
-/// Flushes a written file to disk before it is renamed into place.
+/// Flushes a written file to disk before it is renamed into place. Throws WriteError when it cannot.
 void fsync_path(const std::string& path);
+
+/// Throws WriteError when a file of `bytes` cannot be written at `path`: less free space on its file
+/// system, or a smaller file size limit (RLIMIT_FSIZE, ulimit -f).
+void check_room(const std::string& path, std::uintmax_t bytes);
+
+/// Writes the HDF5 file `path` so that it is complete or absent: `fill` writes into `tmp` (a copy of
+/// `copy_of` when given, else a new file), which is flushed, closed and fsynced with every status
+/// checked and then renamed over `path`. On any failure `tmp` is removed, `path` is left as it was and
+/// WriteError says why (with the system's reason when it is a full disk, a size limit or an I/O error).
+void write_file_atomically(const std::string& path, const std::string& tmp, const std::function<void(hid_t)>& fill,
+                           const std::string& copy_of = "");
 
 /// /summary of a results file as one JSON object per row (column name -> value).
 nlohmann::json read_summary(const std::string& results_path);

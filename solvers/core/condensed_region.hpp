@@ -72,7 +72,7 @@ namespace toughness::core {
 enum class RegionSolver { automatic, dense, sparse };
 
 struct CondensedOptions {
-  double region_fraction = 0.5;  ///< grow(): also the elements within this fraction of the largest failure progress
+  double region_fraction = 0.5;  ///< grow(): also the elements within this fraction of the largest softening
   int margin = 2;                ///< element layers added around the elements R must hold
   double softening_threshold = 0.02;  ///< element_softening above which an element outside R grows R
   int max_outer = 40;
@@ -109,7 +109,7 @@ class CondensedRegion {
   /// True once grow() refused a region larger than max_region.
   bool at_size_limit() const { return at_size_limit_; }
 
-  /// Adds the DOFs of the elements `seed` (and, given x, of the elements closest to failure there) and of
+  /// Adds the DOFs of the elements `seed` (and, given x, of the elements that soften most there) and of
   /// `margin` element layers around them to R (set_region). Returns false when R would exceed max_region.
   template <class Problem>
   bool grow(const Problem& P, const FixedDofs& fx, const std::vector<int>& seed_in, MinimizeStats& st,
@@ -117,9 +117,9 @@ class CondensedRegion {
     build_adjacency(P);
     std::vector<int> seed = seed_in;
     if (x) {
-      // with the elements closest to failure at x (progress within region_fraction of the largest),
-      // which are the next to soften
-      const std::vector<double> p = P.element_failure_progress(x);
+      // with the elements that soften most at x (within region_fraction of the largest softening), the
+      // process zone's core, whose neighbours are the next to soften
+      const std::vector<double> p = P.element_softening(x);
       const double pmax = p.empty() ? 0.0 : *std::max_element(p.begin(), p.end());
       if (pmax > 0.0)
         for (std::size_t k = 0; k < p.size(); ++k)

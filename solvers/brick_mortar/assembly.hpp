@@ -68,7 +68,6 @@ class BrickSystem {
   int brick_a(std::size_t k) const { return a_[k]; }
   int brick_b(std::size_t k) const { return b_[k]; }
   const core::Exec& exec() const { return exec_; }
-  void set_exec(core::Exec exec) { exec_ = exec; }
   const MortarLaws<Law>& laws() const { return laws_; }
 
   InterfaceGeometry geometry(std::size_t k) const {

@@ -35,10 +35,6 @@ namespace toughness::brick_mortar {
 
 enum class Minimizer { newton, fire, monte_carlo };
 
-inline const char* minimizer_name(Minimizer m) {
-  return m == Minimizer::newton ? "newton" : m == Minimizer::fire ? "fire" : "monte_carlo";
-}
-
 enum class StopAt { lambda_max, first_failure, load_drop };
 
 /// Newton's tangent in the ramp. condensed: onto the softening region (core/condensed_region.hpp: one

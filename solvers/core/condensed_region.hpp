@@ -100,7 +100,6 @@ class CondensedRegion {
   }
 
   std::size_t region_size() const { return dofs_.size(); }
-  std::size_t region_elements() const { return elems_.size(); }
   long long factorizations() const { return factorizations_; }
   /// Elements outside R found softening by the last solve (empty when R was large enough).
   const std::vector<int>& outside_softening() const { return outside_; }

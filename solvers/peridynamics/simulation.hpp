@@ -31,8 +31,6 @@ struct PrescribedMotion {
   /// Dynamics: displacement and velocity at time t are value * u_factor(t) and value * v_factor(t).
   double u_factor(double t) const;
   double v_factor(double t) const;
-  double displacement_at(int c, double t) const { return value[c] * u_factor(t); }
-  double velocity_at(int c, double t) const { return value[c] * v_factor(t); }
   const std::array<double, 3>& value_of(std::size_t k) const { return point_values.empty() ? value : point_values[k]; }
 };
 
@@ -103,7 +101,6 @@ class Simulation {
   double time = 0.0;
 
   double kinetic_energy(const core::Exec& exec) const;
-  ForceModel& force_model() { return model_; }
 
  private:
   void apply_prescribed_dynamic(double t);

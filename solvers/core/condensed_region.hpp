@@ -72,8 +72,8 @@ namespace toughness::core {
 enum class RegionSolver { automatic, dense, sparse };
 
 struct CondensedOptions {
-  double region_fraction = 0.5;  ///< grow(): also the elements within this fraction of the largest softening
-  int margin = 2;                ///< element layers added around the elements R must hold
+  double region_fraction = 0.5;       ///< grow(): also the elements within this fraction of the largest softening
+  int margin = 2;                     ///< element layers added around the elements R must hold
   double softening_threshold = 0.02;  ///< element_softening above which an element outside R grows R
   int max_outer = 40;
   int max_inner = 500;

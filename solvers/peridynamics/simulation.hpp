@@ -26,7 +26,7 @@ struct PrescribedMotion {
   std::array<double, 3> value{};  ///< displacement [m] or velocity [m/s]
   /// Optional: one value per point (same order as `points`), replacing `value` (e.g. a K field).
   std::vector<std::array<double, 3>> point_values;
-  double ramp_time = 0.0;         ///< dynamics: linear ramp of the displacement / velocity over this time
+  double ramp_time = 0.0;  ///< dynamics: linear ramp of the displacement / velocity over this time
 
   /// Dynamics: displacement and velocity at time t are value * u_factor(t) and value * v_factor(t).
   double u_factor(double t) const;
@@ -49,7 +49,7 @@ struct ObservedRegion {
 struct Observers {
   std::vector<ObservedRegion> regions;
   std::array<double, 3> crack_direction{1.0, 0.0, 0.0};  ///< crack tip = max of direction . x over damaged points
-  double crack_damage_threshold = 0.35;                   ///< a point counts as cracked from this damage
+  double crack_damage_threshold = 0.35;                  ///< a point counts as cracked from this damage
 };
 
 /// Columns recorded during a run, in insertion order.
@@ -68,18 +68,18 @@ class History {
 };
 
 struct VerletOptions {
-  double dt = 0.0;                ///< time step [s]
+  double dt = 0.0;  ///< time step [s]
   std::size_t steps = 0;
   std::size_t output_every = 100;  ///< record observables every this many steps (and at the last)
   bool fracture = true;
 };
 
 struct AdrOptions {
-  std::size_t load_steps = 10;        ///< the prescribed displacements reach their values at the last step
+  std::size_t load_steps = 10;         ///< the prescribed displacements reach their values at the last step
   std::size_t max_iterations = 20000;  ///< per load step
-  double tolerance = 1e-6;            ///< |residual| <= tolerance * |internal forces incl. reactions|
+  double tolerance = 1e-6;             ///< |residual| <= tolerance * |internal forces incl. reactions|
   std::size_t settle_iterations = 20;  ///< and no bond broke in this many iterations
-  double density_scale = 0.35;        ///< fictitious density Lambda_i = density_scale * stiffness bound_i
+  double density_scale = 0.35;         ///< fictitious density Lambda_i = density_scale * stiffness bound_i
   bool fracture = true;
 };
 

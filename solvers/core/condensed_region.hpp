@@ -530,7 +530,11 @@ class CondensedRegion {
       P.initial_element_hessian(static_cast<std::size_t>(elems_[k]), h);
       add_element_values(k, ne, h, -1.0, base_values_);
     }
-    local_diag0_ = local_reference_diagonal(P);
+    // diag(A_RR - A_R), read from A - A_R
+    local_diag0_.resize(static_cast<Eigen::Index>(dofs_.size()));
+    for (std::size_t j = 0; j < dofs_.size(); ++j)
+      local_diag0_[static_cast<Eigen::Index>(j)] =
+          base_values_[static_cast<std::size_t>(ws_.diag_slots[static_cast<std::size_t>(dofs_[j])])];
     return true;
   }
 

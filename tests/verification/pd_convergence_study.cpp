@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "pd_case_params.hpp"
 #include "pd_sent_ratio.hpp"
 #include "studies/fracture.hpp"
 
@@ -29,26 +30,10 @@ namespace {
 
 constexpr double kLimit = 1.0 / 1.0195;
 
-json pd_params(json specimen, double dx) {
-  specimen["name"] = "s";
-  specimen["thickness"] = 1.0;
-  return {{"material",
-           {{"name", "glass"},
-            {"model", "peridynamics"},
-            {"peridynamics",
-             {{"youngs_modulus", 70e9},
-              {"critical_energy_release_rate", 8.0},
-              {"grid_spacing", dx},
-              {"horizon_factor", 3.0},
-              {"plane", "strain"},
-              {"partial_volume", "linear"}}}}},
-          {"specimen", specimen},
-          {"loading", {{"opening", 50e-9}}},
-          {"solver", {{"type", "linear"}}}};
-}
+using test_support::pd_params;
 
 double ratio(json sp, double dx) {
-  const auto r = studies::run_case(pd_params(sp, dx), core::Exec{}, false);
+  const auto r = studies::run_case(pd_params(sp, 8.0, dx), core::Exec{}, false);
   return r.summary["G_energy"].get<double>() / r.summary["G_anisotropic"].get<double>();
 }
 

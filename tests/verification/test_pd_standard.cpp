@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "brick_mortar/linear_system.hpp"
+#include "pd_case_params.hpp"
 #include "pd_sent_ratio.hpp"
 #include "peridynamics/forces.hpp"
 #include "peridynamics/linear_stiffness.hpp"
@@ -19,23 +20,7 @@ using nlohmann::json;
 
 namespace {
 
-json pd_params(json specimen, double G0 = 8.0, double dx = 1e-6) {
-  specimen["name"] = "s";
-  specimen["thickness"] = 1.0;
-  return {{"material",
-           {{"name", "glass"},
-            {"model", "peridynamics"},
-            {"peridynamics",
-             {{"youngs_modulus", 70e9},
-              {"critical_energy_release_rate", G0},
-              {"grid_spacing", dx},
-              {"horizon_factor", 3.0},
-              {"plane", "strain"},
-              {"partial_volume", "linear"}}}}},
-          {"specimen", specimen},
-          {"loading", {{"opening", 50e-9}}},
-          {"solver", {{"type", "linear"}}}};
-}
+using test_support::pd_params;
 
 }  // namespace
 

@@ -14,7 +14,7 @@ import numpy as np
 from .data import load
 from .calibration_report import is_calibration_results, write_calibration_report
 from .pd_report import is_pd_results, write_pd_report
-from .figures import (compliance_figure, energy_map_figure, energy_release_rate_figure, g_routes_figure,
+from .figures import (write_index, compliance_figure, energy_map_figure, energy_release_rate_figure, g_routes_figure,
                       initiation_load_figure, load_displacement_figure, save_section, toughness_geometry_figure)
 
 
@@ -111,11 +111,7 @@ lengths in m.</p>
 {''.join(rows)}
 </table></body></html>
 """
-    index = os.path.join(outdir, "index.html")
-    with open(index, "w", encoding="utf-8") as fh:
-        fh.write(page)
-    written.append(index)
-    return written
+    return write_index(outdir, page, written)
 
 
 WRITE_ERRNOS = {errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.EIO, errno.EROFS}

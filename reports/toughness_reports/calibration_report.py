@@ -16,7 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .figures import save_section  # noqa: E402
+from .figures import save_section, write_index  # noqa: E402
 
 KIND_NAMES = {0: "optimizer", 1: "gradient", 2: "jacobian", 3: "slice"}
 
@@ -263,8 +263,4 @@ reference {html.escape(cal['reference_source'])} (hash {html.escape(cal['referen
 {cases_link}
 </body></html>
 """
-    index = os.path.join(outdir, "index.html")
-    with open(index, "w", encoding="utf-8") as fh:
-        fh.write(page)
-    written.append(index)
-    return written
+    return write_index(outdir, page, written)

@@ -22,6 +22,16 @@ _LABELS = {
 }
 
 
+def write_index(outdir: str, page: str, written: list) -> list:
+    """Writes the report's index.html into outdir, adds it to written, and returns written."""
+    import os
+    index = os.path.join(outdir, "index.html")
+    with open(index, "w", encoding="utf-8") as fh:
+        fh.write(page)
+    written.append(index)
+    return written
+
+
 def save_section(fig, outdir: str, stem: str, title: str, written: list) -> str:
     """Writes fig as stem.png and stem.pdf into outdir, closes it, and returns its HTML section."""
     import html

@@ -14,7 +14,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .figures import save_section  # noqa: E402
+from .figures import save_section, write_index  # noqa: E402
 
 
 def is_pd_results(path: str) -> bool:
@@ -137,8 +137,4 @@ table{{border-collapse:collapse;font-size:0.85em}}td,th{{border:1px solid #ccc;p
 <h2>Input as run</h2><pre>{html.escape(inp)}</pre>
 </body></html>
 """
-    index = os.path.join(outdir, "index.html")
-    with open(index, "w", encoding="utf-8") as fh:
-        fh.write(page)
-    written.append(index)
-    return written
+    return write_index(outdir, page, written)

@@ -6,6 +6,7 @@
 //                   crack): Newton, FIRE and Monte Carlo from the same start to the same energy (Newton's
 //                   minimum + 1e-6 relative), each capped in time
 //   ramp     N...   a cohesive SENT loaded to first failure ahead of the pre-crack with Newton
+//                   (BENCH_GAMMA for another work of fracture, BENCH_TANGENT for another method)
 //   gamma-sweep N...  that ramp for Gamma = 0.2, 1, 5 J/m^2 (BENCH_GAMMAS to change) with each method
 //                   (BENCH_TANGENTS, default "condensed,dense,sparse,full"; also low_rank), each run in a
 //                   child process stopped at --cap seconds; a table of times and the ratio of condensed
@@ -207,7 +208,8 @@ void ramp(int bricks) {
   const char* t = std::getenv("BENCH_TANGENT");
   double t_build = 0.0;
   std::size_t nb = 0;
-  const auto r = ramp_run(bricks, kGamma, method_of(t ? t : "condensed"), t_build, nb);
+  const char* gs = std::getenv("BENCH_GAMMA");  // J/m^2
+  const auto r = ramp_run(bricks, gs ? std::atof(gs) : kGamma, method_of(t ? t : "condensed"), t_build, nb);
   std::printf(
       "ramp     %8zu bricks  build %6.2f s  ramp %7.2f s  steps %3zu  iterations %5lld  factorisations %5lld "
       "(%.2f s)  first failure at lambda %.4f (P %.4g N; peak %.4g N at lambda %.4f)  completed %d %s\n",

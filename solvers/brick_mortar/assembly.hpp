@@ -144,6 +144,8 @@ class BrickSystem {
   /// Largest failure_progress over the interfaces not failed yet, each taken as the smallest over its
   /// Gauss points (an interface fails when all of them have): reaches 1 when the next interface fails.
   double max_failure_progress(const double* q) const;
+  /// The smallest onset_progress of the mortar laws in use: below it no mortar softens.
+  double onset_progress() const;
   /// 1 where every Gauss point of the interface has failed.
   bool failed(std::size_t k) const;
   /// Energy dissipated per active interface so far.

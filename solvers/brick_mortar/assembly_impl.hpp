@@ -387,6 +387,17 @@ double BrickSystem<Law>::max_failure_progress(const double* q) const {
 }
 
 template <class Law>
+double BrickSystem<Law>::onset_progress() const {
+  std::array<bool, kMaxLaws> used{};
+  for (std::size_t k = 0; k < a_.size(); ++k)
+    if (!is_link(k)) used[law_[k]] = true;
+  double p = 1.0;
+  for (int slot = 0; slot < kMaxLaws; ++slot)
+    if (used[static_cast<std::size_t>(slot)]) p = std::min(p, laws_.of(slot).onset_progress());
+  return p;
+}
+
+template <class Law>
 bool BrickSystem<Law>::failed(std::size_t k) const {
   if (is_link(k)) return false;
   for (int p = 0; p < rule_.n; ++p)

@@ -4,6 +4,11 @@
 // the ramp records load factor, reaction, load-point displacement, stored and dissipated energy, and
 // every interface that failed completely (with the load factor). Step control:
 //  - a step whose minimiser does not converge is retried with half the increment;
+//  - until the first failure, a step may raise the failure progress (1 at failure) by at most
+//    max_progress_increment of the softening range (from the laws' onset of softening to 1), measured
+//    from the larger of the last equilibrium's progress and the onset; the predictor is checked before
+//    the minimiser runs (a step that would soften a long process zone at once is cut before Newton
+//    starts far outside its basin) and the equilibrium after it;
 //  - the step in which the first interface fails is bisected until its increment is below
 //    event_resolution * lambda, so the initiation load is located to that relative accuracy; until the
 //    first failure is accepted, a trial that failed (or did not converge) bounds the next ones: an
@@ -51,11 +56,12 @@ struct RampOptions {
   double lambda_max = 1.0;
   double d_lambda = 0.02, d_lambda_min = 1e-5, d_lambda_max = 0.1;
   StopAt stop = StopAt::lambda_max;
-  double drop_fraction = 0.5;           ///< load_drop: stop once P < drop_fraction * peak after the peak
-  double event_resolution = 1e-3;       ///< relative accuracy of the first failure's load factor
-  double jump_tolerance = 0.2;          ///< relative reaction drop in one step that triggers bisection
-  double max_progress_increment = 0.1;  ///< largest rise of the failure progress (0..1) in one step
-  double progress_free = 0.05;          ///< below this progress (elastic, far from failure) steps are not limited
+  double drop_fraction = 0.5;      ///< load_drop: stop once P < drop_fraction * peak after the peak
+  double event_resolution = 1e-3;  ///< relative accuracy of the first failure's load factor
+  double jump_tolerance = 0.2;     ///< relative reaction drop in one step that triggers bisection
+  /// largest rise of the failure progress in one step, as a fraction of the softening range (from the
+  /// laws' onset of softening to failure); below the onset steps are not limited
+  double max_progress_increment = 0.1;
   int max_steps = 100000;
   Minimizer minimizer = Minimizer::newton;
   core::MinimizeOptions minimize{1e-5, 40};
@@ -69,8 +75,9 @@ struct RampOptions {
 
 struct RampStep {
   double lambda = 0.0, displacement = 0.0, reaction = 0.0, stored = 0.0, dissipated = 0.0;
-  int iterations = 0;    ///< minimiser iterations of this step
-  int failed_total = 0;  ///< interfaces failed completely so far
+  int iterations = 0;     ///< minimiser iterations of this step
+  int failed_total = 0;   ///< interfaces failed completely so far
+  double progress = 0.0;  ///< the largest failure progress of the interfaces not failed (1 at failure)
 };
 
 struct FailureEvent {
@@ -197,6 +204,12 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
   std::vector<double> q_prev = q, g(n);
   double lambda = 0.0, lambda_prev = 0.0, dl = o.d_lambda, peak = 0.0, peak_force = 0.0;
   double p_lo = 0.0;  // failure progress at the last equilibrium
+  const double p_onset = sys.onset_progress();
+  // the largest failure progress a step may reach, and the increment that would reach it from p (> limit)
+  auto progress_limit = [&] { return std::max(p_lo, p_onset) + o.max_progress_increment * (1.0 - p_onset); };
+  auto cut_to_limit = [&](double d, double p, double d_min) {
+    return std::max(d * std::clamp(0.8 * (progress_limit() - p_lo) / (p - p_lo), 0.2, 1.0), d_min);
+  };
   auto reaction_at = [&](const std::vector<double>& x) {
     if (!(cr && cr->cached_gradient(x, g))) sys.gradient(x.data(), g.data());
     double P = 0.0;
@@ -268,9 +281,17 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     }
     for (std::size_t i = 0; i < load.dofs.size(); ++i)
       x[static_cast<std::size_t>(load.dofs[i])] = lt * load.unit_values[i];
+    const bool at_min = dl <= dmin * (1.0 + 1e-9);
+    if (!at_min && R.first_failure_step < 0) {
+      double p_pred = 0.0;
+      timed(t_prog, [&] { p_pred = sys.max_failure_progress(x.data()); });
+      if (p_pred > progress_limit()) {
+        dl = cut_to_limit(dl, p_pred, dmin);
+        continue;
+      }
+    }
     RampOptions ostep = o;
     ostep.minimize.force_scale = std::max(o.minimize.force_scale, peak_force);
-    const bool at_min = dl <= dmin * (1.0 + 1e-9);
     // while the increment can still be cut, a creeping Newton solve is abandoned early
     ostep.minimize.stall_window = at_min ? 0 : 6;
     // Newton alone while the increment can still shrink; at the smallest increment (no equilibrium
@@ -298,14 +319,13 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
       step_iterations += stats.iterations;
       ok = stats.converged;
     }
-    // Resolve the growth of damage: a step may advance the failure progress of any interface by at
-    // most max_progress_increment (history makes the result depend on the step otherwise).
+    // Resolve the growth of damage (history makes the result depend on the step otherwise).
     double p_new = -1.0;  // failure progress at x, once computed
     if (ok && !at_min && R.first_failure_step < 0) {
       timed(t_prog, [&] { p_new = sys.max_failure_progress(x.data()); });
-      if (p_new > o.progress_free && p_new - p_lo > o.max_progress_increment) {
+      if (p_new > progress_limit()) {
         restore();
-        dl = std::max(dl * std::max(0.2, 0.8 * o.max_progress_increment / (p_new - p_lo)), dmin);
+        dl = cut_to_limit(dl, p_new, dmin);
         continue;
       }
     }
@@ -382,6 +402,7 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
     lambda_prev = lambda;
     lambda = lt;
     p_lo = p_new >= 0.0 ? p_new : sys.max_failure_progress(q.data());  // (same state, same history)
+    R.steps.back().progress = p_lo;
 
     if (step_iterations <= 8 && events.empty()) dl = std::min(1.5 * dl, o.d_lambda_max);
     if (o.stop == StopAt::first_failure && R.first_failure_step >= 0) {

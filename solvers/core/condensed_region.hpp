@@ -769,9 +769,15 @@ class CondensedRegion {
         went_unstable_ = true;
         // indefinite: the factorisation of H + mu I (mu from the last one that worked, growing until it is
         // positive definite) gives by inverse iteration a direction of negative curvature, followed by an
-        // expanding line search (both signs: a joint at its threshold is a kink), else a shifted Newton step
+        // expanding line search (both signs: a joint at its threshold is a kink), else a shifted Newton step.
+        // The curvature step is taken only when it gains at least a thousandth of the shifted step's
+        // first-order decrease: next to a kink (a joint just past its threshold, stiff on its unloading
+        // side) the negative curvature reaches only a sliver of the displacement scale, and steps along it
+        // would creep while the gradient stays.
         const double mean_diag = std::max(local_diag_.cwiseAbs().mean(), std::numeric_limits<double>::min());
         if (!bracket_shift(mean_diag)) return false;
+        p = -solve_hessian(grad);
+        const double shifted_gain = -grad.dot(p);
         Eigen::VectorXd z(m);
         for (Eigen::Index i = 0; i < m; ++i) z[i] = std::sin(12.9898 * static_cast<double>(i + 1));
         for (int it = 0; it < 6; ++it) {
@@ -779,14 +785,13 @@ class CondensedRegion {
           z /= z.lpNorm<Eigen::Infinity>();
         }
         const double curv = z.dot(hessian_times(z));
-        if (curv < 0.0 && curvature_step(model, z, curv, d, grad, f, e0)) continue;
+        if (curv < 0.0 && curvature_step(model, z, curv, 1e-3 * shifted_gain, d, grad, f, e0)) continue;
         if (gmax <= 3.0 * tol) {
           // no descent along the negative curvature next to an equilibrium: a joint sits at its damage
           // threshold, a kink of the incremental potential whose unloading side is stiff: a minimum
           stable = true;
           return true;
         }
-        p = -solve_hessian(grad);
       }
       const double slope = grad.dot(p);
       if (!(slope < 0.0)) return gmax <= tol;  // round-off: nothing left to gain
@@ -903,10 +908,10 @@ class CondensedRegion {
   }
 
   /// A step of d along the negative curvature direction z (core::negative_curvature_search on the model);
-  /// true when the model decreased.
+  /// true (and d moved) when the model decreased by at least min_gain.
   template <class Model>
-  bool curvature_step(Model& model, const Eigen::VectorXd& z, double curv, Eigen::VectorXd& d, Eigen::VectorXd& grad,
-                      double& f, double e0) {
+  bool curvature_step(Model& model, const Eigen::VectorXd& z, double curv, double min_gain, Eigen::VectorXd& d,
+                      Eigen::VectorXd& grad, double& f, double e0) {
     const double gz = grad.dot(z);
     Eigen::VectorXd dt;
     const auto step = negative_curvature_search(
@@ -918,7 +923,7 @@ class CondensedRegion {
     if (debug_inner_)
       std::fprintf(stderr, "   curvature step: gz %.3e curv %.3e |z| %.3e t %.3e df %.3e\n", gz, curv, z.norm(), step.t,
                    step.energy - f);
-    if (step.t == 0.0) return false;
+    if (step.t == 0.0 || !(f - step.energy >= min_gain)) return false;
     d += step.t * z;
     f = model(d, &grad) - e0;
     return true;

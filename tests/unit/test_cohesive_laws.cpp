@@ -286,3 +286,49 @@ TEST(Defects, SegmentEdgesAreOrderedAndGraded) {
       EXPECT_LE(e[1], 0.1 * arch.decay_length * (1.0 + 1e-9));
     }
 }
+
+namespace {
+/// The smallest separation on a grid of `n` points up to `d_max` (pure opening, or pure sliding when
+/// `shear`) at which `softened(tangent or traction there)` holds: a brute-force onset of softening.
+template <class Law, class Pred>
+double first_softened(const Law& law, double d_max, bool shear, Pred softened, int n = 200000) {
+  for (int i = 1; i <= n; ++i) {
+    const double d = d_max * i / n;
+    if (softened(law, shear ? 0.0 : d, shear ? d : 0.0)) return d;
+  }
+  return -1.0;
+}
+}  // namespace
+
+// onset_progress() is the failure progress where the law starts to soften: checked against a scan of
+// the tangent (bilinear: the normal stiffness leaves k; EPP: the shear stiffness leaves k_t) or of the
+// traction (exponential: past its peak) to the grid spacing of the scan.
+TEST(CohesiveLaws, OnsetProgressIsWhereTheLawStartsToSoften) {
+  const auto bilinear = make_bilinear(kElastic, kStrength, kGamma);
+  const double df = bilinear.env.failure_separation();
+  const double d_bi = first_softened(bilinear, df, false, [](const auto& l, double dn, double dt) {
+    double cnn, cnt, ctt;
+    l.tangent(dn, dt, LawState{}, cnn, cnt, ctt);
+    return cnn < 0.999 * l.env.k;
+  });
+  EXPECT_NEAR(bilinear.onset_progress(), d_bi / df, 2.0 / 200000);
+
+  const auto expo = make_exponential(kElastic, kStrength, kGamma);
+  const double dfe = expo.env.failure_separation();
+  const double d_ex = first_softened(expo, dfe, false, [](const auto& l, double dn, double) {
+    double tn0, tt0, tn1, tt1;
+    l.traction(dn, 0.0, LawState{}, tn0, tt0);
+    l.traction(dn * (1.0 + 1e-6), 0.0, LawState{}, tn1, tt1);
+    return tn1 < tn0;
+  });
+  EXPECT_NEAR(expo.onset_progress(), d_ex / dfe, 2.0 / 200000);
+
+  const auto epp = make_epp_shear(kElastic, 20e6, 0.5, 50e-9);
+  const double d_ep = first_softened(epp, epp.slip_f, true, [](const auto& l, double dn, double dt) {
+    double cnn, cnt, ctt;
+    l.tangent(dn, dt, LawState{}, cnn, cnt, ctt);
+    return ctt < 0.999 * l.k_t;
+  });
+  EXPECT_NEAR(epp.onset_progress(), d_ep / epp.slip_f, 2.0 / 200000);
+  EXPECT_EQ(kElastic.onset_progress(), 1.0);  // never softens
+}

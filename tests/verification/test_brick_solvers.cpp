@@ -433,6 +433,41 @@ TEST(LoadRamp, SparseAndDenseRegionSolversFollowTheSameRamp) {
   }
 }
 
+// Until the first failure a step may raise the failure progress p to max(p_last, p_onset) + 0.1 (1 -
+// p_onset), p_onset = d0 / df of the bilinear laws. A brittle mortar (Gamma = 0.0244 J/m^2: p_onset = 0.8)
+// takes free steps below its onset, rises of more than 0.1 that a fixed limit from p = 0.05 on forbade;
+// a tough one (Gamma = 5 J/m^2: p_onset = 0.0039) is limited from its onset on, far below p = 0.05.
+TEST(LoadRamp, DamageGrowthIsLimitedFromTheLawsOnsetOfSoftening) {
+  for (const double gamma : {0.0244, 5.0}) {
+    auto sp = small_sent(40e-6, 10e-6, 0.5, gamma > 1.0 ? 400e-9 : 60e-9);
+    auto sys = tip_system(sp, {}, gamma);
+    const auto law = make_bilinear(kBed, kTipStrength, gamma);
+    const double onset = law.env.d0 / law.env.df;
+    // the grip joints' law (10 sigma, 100 Gamma) has the same onset; the head joints' too
+    ASSERT_NEAR(sys.onset_progress(), onset, 1e-12 * onset) << "gamma " << gamma;
+    RampOptions o;
+    o.stop = StopAt::first_failure;
+    const auto r = run_load_ramp(sys, sp.load, o);
+    ASSERT_TRUE(r.completed) << r.message;
+    ASSERT_GT(r.first_failure_step, 1);
+    double largest_rise = 0.0;
+    bool passed_onset = false;
+    for (int i = 1; i < r.first_failure_step; ++i) {
+      const double lo = r.steps[static_cast<std::size_t>(i - 1)].progress,
+                   p = r.steps[static_cast<std::size_t>(i)].progress;
+      EXPECT_LE(p, std::max(lo, onset) + o.max_progress_increment * (1.0 - onset) + 1e-12)
+          << "gamma " << gamma << " step " << i;
+      largest_rise = std::max(largest_rise, p - lo);
+      passed_onset = passed_onset || p > onset;
+    }
+    if (gamma < 1.0) {
+      EXPECT_GT(largest_rise, o.max_progress_increment) << "steps below the onset are free";
+    } else {
+      EXPECT_TRUE(passed_onset) << "the tough joints must soften before the first failure";
+    }
+  }
+}
+
 TEST(LoadRamp, FirstFailureIsAtTheCrackTipAndEnergyBalances) {
   auto sp = small_sent(40e-6, 10e-6, 0.5, 60e-9);
   auto sys = tip_system(sp);

@@ -11,10 +11,10 @@
 namespace toughness::brick_mortar {
 
 struct BilinearEnvelope {
-  double k = 0.0;        ///< initial stiffness k_n [Pa/m]
-  double strength = 0.0; ///< sigma_c [Pa]
-  double d0 = 0.0;       ///< onset separation sigma_c / k
-  double df = 0.0;       ///< failure separation 2 Gamma / sigma_c
+  double k = 0.0;         ///< initial stiffness k_n [Pa/m]
+  double strength = 0.0;  ///< sigma_c [Pa]
+  double d0 = 0.0;        ///< onset separation sigma_c / k
+  double df = 0.0;        ///< failure separation 2 Gamma / sigma_c
 
   TOUGH_HD double sigma(double d) const {
     if (d <= d0) return k * d;
@@ -32,6 +32,7 @@ struct BilinearEnvelope {
     const double soft = strength / (df - d0) * (df * (e - d0) - 0.5 * (e * e - d0 * d0));
     return 0.5 * strength * d0 + soft;
   }
+  TOUGH_HD double onset_separation() const { return d0; }
   TOUGH_HD double failure_separation() const { return df; }
 };
 
@@ -49,7 +50,8 @@ inline std::string check_bilinear(const LinearElasticMortar& elastic, double str
 }
 
 /// Normal and shear stiffness from the elastic mortar; strength sigma_c [Pa]; work of fracture Gamma [J/m^2].
-inline BilinearCohesiveMortar make_bilinear(const LinearElasticMortar& elastic, double strength, double work_of_fracture) {
+inline BilinearCohesiveMortar make_bilinear(const LinearElasticMortar& elastic, double strength,
+                                            double work_of_fracture) {
   BilinearEnvelope e;
   e.k = elastic.k_n;
   e.strength = strength;

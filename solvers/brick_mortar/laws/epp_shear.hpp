@@ -24,8 +24,8 @@ namespace toughness::brick_mortar {
 
 struct EppShearMortar {
   double k_n = 0.0, k_t = 0.0;
-  double tau_y = 0.0;            ///< shear yield stress [Pa]
-  double slip_f = 0.0;           ///< gamma_f h, the sliding at failure [m]
+  double tau_y = 0.0;                                        ///< shear yield stress [Pa]
+  double slip_f = 0.0;                                       ///< gamma_f h, the sliding at failure [m]
   double sigma_t = std::numeric_limits<double>::infinity();  ///< tensile strength [Pa]
 
   static constexpr bool has_history = true;
@@ -87,6 +87,12 @@ struct EppShearMortar {
     if (s.c > 0.0) return 1.0;
     const double a = std::fabs(dt) / slip_f, b = sigma_t < 1e300 ? k_n * dn / sigma_t : 0.0;
     return a > b ? a : b;
+  }
+  /// The failure progress at which the joint yields in shear (the normal mode is brittle: no onset before
+  /// failure).
+  TOUGH_HD double onset_progress() const {
+    const double p = tau_y / k_t / slip_f;
+    return p < 1.0 ? p : 1.0;
   }
   TOUGH_HD double dissipated(const LawState& s) const { return s.b; }
 };

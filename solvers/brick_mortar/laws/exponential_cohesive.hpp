@@ -25,6 +25,8 @@ struct ExponentialEnvelope {
   TOUGH_HD double work(double d) const {
     return 2.718281828459045 * strength * delta * (1.0 - (1.0 + d / delta) * std::exp(-d / delta));
   }
+  /// the traction's peak: its slope turns negative beyond
+  TOUGH_HD double onset_separation() const { return delta; }
   TOUGH_HD double failure_separation() const { return 10.0 * delta; }
 };
 

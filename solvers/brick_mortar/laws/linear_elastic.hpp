@@ -10,6 +10,7 @@
 //   updated     the history after a converged step ending at (dn, dt)
 //   damage      0 intact .. 1 completely failed (a failure event when it reaches 1)
 //   failure_progress  how close a configuration is to failing the point (1 at failure), for step control
+//   onset_progress    the failure progress at which the law starts to soften (steps are not limited below)
 //   dissipated  energy per unit area dissipated up to this history
 #include "brick_mortar/laws/law_state.hpp"
 #include "core/exec.hpp"
@@ -55,6 +56,7 @@ struct LinearElasticMortar {
   TOUGH_HD double damage(const LawState&) const { return 0.0; }
   /// How close (dn, dt) is to failing this Gauss point (1 at failure; never for this law).
   TOUGH_HD double failure_progress(double, double, const LawState&) const { return 0.0; }
+  TOUGH_HD double onset_progress() const { return 1.0; }
   TOUGH_HD double dissipated(const LawState&) const { return 0.0; }
 };
 

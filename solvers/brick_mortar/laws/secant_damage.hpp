@@ -85,6 +85,9 @@ struct SecantDamageLaw {
     return (d > s.a ? d : s.a) / env.failure_separation();
   }
 
+  /// The failure progress at which the envelope starts to soften.
+  TOUGH_HD double onset_progress() const { return env.onset_separation() / env.failure_separation(); }
+
   TOUGH_HD double damage(const LawState& s) const {
     if (s.a >= env.failure_separation()) return 1.0;
     const double D = 1.0 - secant(s.a) / env.k;

@@ -102,10 +102,16 @@ std::string missing_results(const std::string& path) {
   return found ? Diagnostic{path, "", "a results file (HDF5)", found}.message() : "";
 }
 
+/// The manifest's warnings on stderr, one line each.
+void print_warnings(const Manifest& m) {
+  for (const auto& w : m.warnings) std::cerr << "warning: " << m.file << ": " << w << "\n";
+}
+
 int cmd_validate(const std::string& file, bool as_json, std::size_t max_cases) {
   if (cli::is_calibration_file(file)) return cli::validate_calibration(file, as_json);
   try {
     const Manifest m = load_manifest(file, max_cases);
+    print_warnings(m);
     std::size_t nmat = m.canonical["materials"].size(), nspec = m.canonical["specimens"].size();
     if (as_json) {
       std::cout << json{{"file", file},
@@ -116,7 +122,8 @@ int cmd_validate(const std::string& file, bool as_json, std::size_t max_cases) {
                         {"specimens", nspec},
                         {"swept", m.swept_parameters},
                         {"manifest_hash", m.hash},
-                        {"errors", json::array()}}
+                        {"errors", json::array()},
+                        {"warnings", m.warnings}}
                        .dump(2)
                 << "\n";
     } else {
@@ -138,6 +145,7 @@ int cmd_validate(const std::string& file, bool as_json, std::size_t max_cases) {
 int cmd_cases(const std::string& file, bool as_json, std::size_t max_cases) {
   try {
     const Manifest m = load_manifest(file, max_cases);
+    print_warnings(m);
     if (as_json) {
       json out = json::array();
       for (const auto& c : m.cases)
@@ -168,6 +176,7 @@ int cmd_run(const std::string& file, std::string output, const RunOptions& opt, 
   Manifest m;
   try {
     m = load_manifest(file, max_cases);
+    print_warnings(m);
   } catch (const InputError& e) {
     print_input_error(e, false, file);
     return kExitBadInput;
@@ -457,6 +466,7 @@ int cmd_solve(const std::string& file, const std::string& which, std::string out
   Manifest m;
   try {
     m = load_manifest(file, max_cases);
+    print_warnings(m);
   } catch (const InputError& e) {
     print_input_error(e, as_json, file);
     return kExitBadInput;

@@ -82,7 +82,7 @@ BrickCase read_brick_case(const json& p) {
   c.solver.force_tolerance = v.value("force_tolerance", 1e-6);
   c.solver.initial_increment = v.value("initial_increment", 0.02);
   c.solver.max_increment = v.value("max_increment", 0.1);
-  c.solver.max_iterations = v.value("max_iterations", 40);
+  c.solver.max_iterations = v.value("max_iterations", SolverSpec::default_max_iterations(c.solver.type));
   return c;
 }
 

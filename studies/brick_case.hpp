@@ -27,12 +27,15 @@ struct SolverSpec {
   std::string type = "linear";  ///< linear, newton, fire, monte_carlo
   int gauss_points = 2;
   std::string stop = "first_failure";
-  std::string tangent = "condensed";  ///< newton: condensed (onto the softening region), auto (condensed or full by
-                                      ///< cost), low_rank or full
+  std::string tangent = "condensed";         ///< newton: condensed (onto the softening region), low_rank or full
   std::string initiation = "first_failure";  ///< first_failure, peak_load or crack_advance
   double crack_advance = 0.0;  ///< [m] the crack advance that defines initiation (initiation = crack_advance)
   double force_tolerance = 1e-6, initial_increment = 0.02, max_increment = 0.1;
-  int max_iterations = 40;
+  int max_iterations = 40;  ///< per equilibrium solve (Newton) or per load step (fire, monte_carlo)
+  /// Newton converges in tens of iterations; FIRE and Monte Carlo relax in up to a million moves.
+  static int default_max_iterations(const std::string& type) {
+    return type == "fire" || type == "monte_carlo" ? 1000000 : 40;
+  }
 };
 
 struct BrickCase {

@@ -206,6 +206,30 @@ std::vector<CaseProblem> check_case(const json& parameters) {
   return out;
 }
 
+std::vector<IgnoredOption> ignored_options(const json& parameters,
+                                           const std::function<bool(const std::string&)>& given) {
+  std::vector<IgnoredOption> out;
+  const json& solver = parameters.at("solver");
+  const std::string type = solver.value("type", std::string("linear"));
+  const bool pd = is_pd_case(parameters);
+  if (pd && given("/specimen/orientation") && parameters.at("specimen").value("orientation", 0.0) != 0.0)
+    out.push_back({"/specimen/orientation", "a peridynamic solid is isotropic: it has no brick orientation"});
+  if (type == "linear") {
+    for (const char* k : {"stop", "tangent", "initiation", "crack_advance", "force_tolerance", "initial_increment",
+                          "max_increment", "max_iterations"})
+      if (given(std::string("/solver/") + k))
+        out.push_back({std::string("/solver/") + k,
+                       "applies to a load ramp (solver type newton, fire or "
+                       "monte_carlo), not to the linear solver"});
+    return out;
+  }
+  if (type != "newton" && given("/solver/tangent"))
+    out.push_back({"/solver/tangent", "applies to the newton solver only, not to " + type});
+  if (solver.value("initiation", std::string("first_failure")) != "crack_advance" && given("/solver/crack_advance"))
+    out.push_back({"/solver/crack_advance", "applies only with \"initiation\": \"crack_advance\""});
+  return out;
+}
+
 std::vector<Column> lattice_fields(const bm::BrickLattice& lattice, const std::vector<double>& q,
                                    std::vector<Column> extra) {
   const auto& b = lattice.bricks;

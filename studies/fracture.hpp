@@ -2,6 +2,7 @@
 // Fracture analysis of one case: build the specimen, solve, and compute the energy release rate by the
 // crack-extension energy route and the compliance route (docs/physics.md section 4).
 #include <array>
+#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -25,6 +26,19 @@ struct CaseProblem {
 
 /// Cheap consistency checks of resolved case parameters, run at validation for every case.
 std::vector<CaseProblem> check_case(const nlohmann::json& parameters);
+
+/// An option the case sets that its solver or material does not use: `case_pointer` in the resolved
+/// parameters, `why` it is ignored.
+struct IgnoredOption {
+  std::string case_pointer;
+  std::string why;
+};
+
+/// The options among those `given` (case pointers the manifest sets, not defaults) that this case's solver
+/// or material ignores: ramp keys with the linear solver, `tangent` without Newton, `crack_advance` when
+/// initiation is not defined by it, a brick orientation on a peridynamic solid.
+std::vector<IgnoredOption> ignored_options(const nlohmann::json& parameters,
+                                           const std::function<bool(const std::string&)>& given);
 
 /// Runs one case; throws on failure (the runner records the message). Solver "linear": linear solves
 /// at four crack lengths (a - da .. a + 2 da, da one brick period) and the energy release rate routes;

@@ -255,7 +255,8 @@ const Schema& solver_schema() {
     m.fields.push_back(fraction("force_tolerance", 0.0, 1.0, true, true, false, 1e-6));
     m.fields.push_back(fraction("initial_increment", 0.0, 1.0, true, false, false, 0.02));
     m.fields.push_back(fraction("max_increment", 0.0, 1.0, true, false, false, 0.1));
-    Field it = fraction("max_iterations", 1, 1e9, false, false, false, 40);
+    // (no default here: it depends on the solver type, SolverSpec::default_max_iterations)
+    Field it = fraction("max_iterations", 1, 1e9, false, false, false);
     it.kind = Kind::integer;
     m.fields.push_back(it);
     return m;
@@ -830,6 +831,7 @@ Manifest parse_manifest(const std::string& text, const std::string& file, std::s
   };
   std::set<std::string> swept_seen;
   std::map<std::string, std::size_t> first_index;
+  std::set<std::string> warned;  // manifest pointers already warned about
   for (const auto& mat : materials) {
     for (const auto& spe : specimens) {
       Template combo;
@@ -884,6 +886,17 @@ Manifest parse_manifest(const std::string& text, const std::string& file, std::s
           const auto it = c.sources.find(p.case_pointer);
           const std::string src = it != c.sources.end() ? it->second : p.case_pointer;
           val.error(src, p.expected, p.found + " (case " + std::to_string(c.index) + ": " + c.label() + ")");
+        }
+        const auto given = [&](const std::string& cp) {
+          const auto it = c.sources.find(cp);
+          return it != c.sources.end() && it->second.find("(default)") == std::string::npos;
+        };
+        for (const auto& w : ignored_options(c.parameters, given)) {
+          const std::string src = c.sources.at(w.case_pointer);
+          const std::string at = src.substr(0, src.find(" ("));  // (a sweep's item: the sweep's pointer)
+          if (warned.insert(at).second)
+            m.warnings.push_back(at + ": ignored: " + w.why + " (case " + std::to_string(c.index) + ": " + c.label() +
+                                 ")");
         }
         if (auto [it, fresh] = first_index.emplace(c.id, c.index); !fresh)
           val.error(

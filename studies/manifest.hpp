@@ -13,7 +13,7 @@ namespace toughness::studies {
 using json = nlohmann::json;
 
 /// Version of the physics a case id is bound to: bump it when a change alters any result.
-inline constexpr const char* kModelVersion = "brick-mortar/4";
+inline constexpr const char* kModelVersion = "brick-mortar/5";
 
 struct CaseSpec {
   std::size_t index = 0;  ///< position in the expansion order
@@ -38,6 +38,8 @@ struct Manifest {
   OutputOptions output;
   std::vector<std::string> swept_parameters;  ///< case pointers that vary across cases, in first-seen order
   std::vector<CaseSpec> cases;
+  /// Options the manifest sets that some case does not use, each once: "POINTER: why (first case)".
+  std::vector<std::string> warnings;
 };
 
 /// The text of an input file, or an InputError worded alike for every input: "no such file", "a

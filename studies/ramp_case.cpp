@@ -33,7 +33,6 @@ bm::RampOptions ramp_options(const BrickCase& c) {
   o.d_lambda_max = c.solver.max_increment;
   o.minimize.force_tolerance = c.solver.force_tolerance;
   o.minimize.max_iterations = c.solver.max_iterations;
-  if (o.minimizer != bm::Minimizer::newton) o.minimize.max_iterations = std::max(c.solver.max_iterations, 1000000);
   return o;
 }
 

@@ -22,11 +22,18 @@ namespace {
 
 std::atomic<int> g_interrupts{0};
 
+// The first signal is acknowledged at once (write(2) is async-signal-safe; the progress line follows
+// only when the cases in flight end); a second one ends the process by the signal's default action.
 extern "C" void on_signal(int sig) {
   if (g_interrupts.fetch_add(1) >= 1) {
     std::signal(sig, SIG_DFL);
     std::raise(sig);
+    return;
   }
+  static const char msg[] =
+      "\ninterrupted: stopping after the cases in flight (their results are kept; run again to resume). "
+      "Interrupt again to stop at once.\n";
+  [[maybe_unused]] const auto n = ::write(STDERR_FILENO, msg, sizeof msg - 1);
 }
 
 }  // namespace
@@ -111,6 +118,7 @@ CaseResult solve_safely(const CaseSpec& c, const core::Exec& exec, const CaseFun
 void install_interrupt_handler() {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  std::signal(SIGHUP, on_signal);  // a closed terminal or ssh session: stop as cleanly as on Ctrl-C
 }
 bool interrupt_requested() { return g_interrupts.load() > 0; }
 

@@ -46,8 +46,8 @@ std::string clock_text(double seconds);
 /// throws "injected failure" when the index is in TOUGHNESS_TEST_FAIL_CASES.
 void apply_test_hooks(std::size_t index);
 
-/// Installs the SIGINT/SIGTERM handler: the first signal asks the runner to stop after the cases in
-/// flight, a second one exits at once.
+/// Installs the SIGINT/SIGTERM/SIGHUP handler: the first signal is acknowledged on stderr at once and
+/// asks the runner to stop after the cases in flight, a second one exits at once.
 void install_interrupt_handler();
 bool interrupt_requested();
 

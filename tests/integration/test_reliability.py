@@ -391,3 +391,84 @@ def test_damaged_parts_are_detected_and_rerun_with_a_warning(tmp_path):
             s = h["summary"][:]
         return s[[n for n in s.dtype.names if n != "wall_time"]]
     assert (table(ref) == table(out)).all()
+
+
+# ------------------------------------------------------------------------------------ signals and warnings
+
+
+def read_stderr_for(proc, seconds):
+    """What proc writes on stderr within `seconds` (proc keeps running)."""
+    import select
+    fd, got, end = proc.stderr.fileno(), b"", time.time() + seconds
+    while time.time() < end:
+        ready, _, _ = select.select([fd], [], [], max(0.0, end - time.time()))
+        if not ready:
+            break
+        chunk = os.read(fd, 4096)
+        if not chunk:
+            break
+        got += chunk
+    return got.decode()
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGHUP])
+def test_the_first_interrupt_is_acknowledged_at_once_and_the_run_stops_cleanly(tmp_path, manifest, sig):
+    out = tmp_path / "r.h5"
+    # each case takes at least 3 s, so an answer within one second cannot come from the case's end
+    env = dict(os.environ, TOUGHNESS_TEST_CASE_DELAY_MS="3000")
+    proc = subprocess.Popen([BIN, "run", str(manifest), "-o", str(out), "-j", "1", "-q"], env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        deadline = time.time() + 30
+        while not (tmp_path / "r.h5.lock").exists() and time.time() < deadline:
+            time.sleep(0.02)
+        time.sleep(0.3)
+        proc.send_signal(sig)
+        early = read_stderr_for(proc, 1.0)
+        assert "interrupted: stopping after the cases in flight" in early, early
+        assert proc.poll() is None  # still finishing the case in flight
+        rest = proc.communicate(timeout=60)[1].decode()
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 130, rest
+    run("run", str(manifest), "-o", str(out), "-q", check=0)  # resumes
+
+
+def ramp_manifest(solver):
+    m = one_case_manifest()
+    if solver["type"] != "linear":
+        m["materials"][0]["mortar"]["law"] = {"type": "bilinear", "strength": {"value": 50, "unit": "MPa"},
+                                              "work_of_fracture": 0.5}
+    m["solver"] = solver
+    return m
+
+
+@pytest.mark.parametrize("solver,pointer", [
+    ({"type": "linear", "tangent": "full"}, "/solver/tangent"),
+    ({"type": "linear", "max_increment": 0.05}, "/solver/max_increment"),
+    ({"type": "fire", "tangent": "low_rank"}, "/solver/tangent"),
+    ({"type": "newton", "crack_advance": 1e-6}, "/solver/crack_advance"),
+])
+def test_an_option_the_solver_ignores_is_warned_about(tmp_path, solver, pointer):
+    path = write_manifest(tmp_path, ramp_manifest(solver))
+    p = run("validate", str(path), check=0)
+    assert f"warning: {path}: {pointer}: ignored" in p.stderr, p.stderr
+    data = json.loads(run("validate", str(path), "--json", check=0).stdout)
+    assert [w for w in data["warnings"] if w.startswith(pointer + ": ignored")], data
+
+
+def test_options_that_apply_give_no_warning(tmp_path):
+    path = write_manifest(tmp_path, ramp_manifest(
+        {"type": "newton", "tangent": "full", "initiation": "crack_advance", "crack_advance": 1e-6,
+         "stop": "load_drop"}))
+    p = run("validate", str(path), check=0)
+    assert "warning" not in p.stderr, p.stderr
+
+
+def test_max_iterations_is_honoured_by_fire(tmp_path):
+    """FIRE needs thousands of moves per load step: a cap of 5 must leave the ramp unable to converge,
+    while the default (a million) lets it reach initiation."""
+    capped = write_manifest(tmp_path, ramp_manifest({"type": "fire", "max_iterations": 5}), "capped.json")
+    p = run("solve", str(capped), "-o", str(tmp_path / "c.h5"), "--json")
+    assert p.returncode != 0 or not json.loads(p.stdout)["solver"]["completed"], p.stdout[-2000:]

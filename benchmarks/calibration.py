@@ -63,7 +63,6 @@ def main():
     print(f"calibration {args.file}")
     print(f"{'jobs':>4} {'wall [s]':>9} {'evals':>6} {'cases':>6} {'evals/min':>9} {'case time [s]':>13} "
           f"{'layer/eval [ms]':>15} {'overhead':>8}  best")
-    base = rows[0][1]
     for j, wall, r, cases in rows:
         ev = r["evaluations"]
         layer = (wall * j - cases) / ev if j == 1 else float("nan")
@@ -72,7 +71,9 @@ def main():
         print(f"{j:>4} {wall:>9.1f} {ev:>6} {r['cases_solved']:>6} {60 * ev / wall:>9.1f} {cases:>13.1f} "
               f"{1e3 * layer:>15.1f} {100 * over:>7.2f}%  {best}")
     if len(rows) > 1:
-        print(f"speed-up from {rows[0][0]} to {rows[-1][0]} jobs: {base / rows[-1][1]:.2f}x")
+        lo, hi = min(rows, key=lambda row: row[0]), max(rows, key=lambda row: row[0])
+        j_lo, w_lo, j_hi, w_hi = lo[0], lo[1], hi[0], hi[1]
+        print(f"speed-up from {j_lo} to {j_hi} jobs: {w_lo / w_hi:.2f}x")
     ev = replay["evaluations"]
     print(f"replay of the last run: {replay_wall:.2f} s for {ev} evaluations ({replay['cases_solved']} cases solved, "
           f"{replay['cases_reused']} read back): {1e3 * replay_wall / ev:.1f} ms per evaluation")

@@ -102,8 +102,73 @@ std::string missing_results(const std::string& path) {
   return found ? Diagnostic{path, "", "a results file (HDF5)", found}.message() : "";
 }
 
+/// What kind of input `file` holds, judged by its top-level keys: a PD input has "grid", a lone material
+/// has "brick" or "mortar" and no "materials"; anything else (also a file that does not parse) is read
+/// as a manifest, whose reader reports what is wrong with it.
+enum class InputKind { manifest, pd, material };
+
+InputKind input_kind(const std::string& file) {
+  try {
+    const json doc = parse_json_text(read_input_file(file), file);
+    if (!doc.is_object() || doc.contains("materials")) return InputKind::manifest;
+    if (doc.contains("grid")) return InputKind::pd;
+    if (doc.contains("brick") || doc.contains("mortar")) return InputKind::material;
+  } catch (const InputError&) {
+  }
+  return InputKind::manifest;
+}
+
+/// `validate` on a PD input: every check of `toughness pd` before it builds the grid; runs nothing.
+int validate_pd(const std::string& file, bool as_json) {
+  try {
+    const PdInput in = load_pd_input(file);
+    const std::string dim = in.resolved["grid"].value("dimension", "");
+    if (as_json)
+      std::cout << json{{"file", file},
+                        {"valid", true},
+                        {"kind", "pd"},
+                        {"name", in.name},
+                        {"model", in.model},
+                        {"dimension", dim},
+                        {"integrator", in.integrator},
+                        {"errors", json::array()}}
+                       .dump(2)
+                << "\n";
+    else
+      std::cout << file << ": valid. PD input \"" << in.name << "\": " << in.model << " " << dim << ", "
+                << in.integrator << "\n";
+    return 0;
+  } catch (const InputError& e) {
+    print_input_error(e, as_json, file);
+    return kExitBadInput;
+  }
+}
+
+/// `validate` on a lone material (the input of `homogenize`): the checks of a manifest's materials entry.
+int validate_material(const std::string& file, bool as_json) {
+  try {
+    const std::vector<json> materials = load_materials(file);
+    const std::string name = materials.at(0).value("name", "");
+    if (as_json)
+      std::cout
+          << json{{"file", file}, {"valid", true}, {"kind", "material"}, {"material", name}, {"errors", json::array()}}
+                 .dump(2)
+          << "\n";
+    else
+      std::cout << file << ": valid. Material \"" << name << "\"\n";
+    return 0;
+  } catch (const InputError& e) {
+    print_input_error(e, as_json, file);
+    return kExitBadInput;
+  }
+}
+
 int cmd_validate(const std::string& file, bool as_json, std::size_t max_cases) {
   if (cli::is_calibration_file(file)) return cli::validate_calibration(file, as_json);
+  if (const InputKind kind = input_kind(file); kind == InputKind::pd)
+    return validate_pd(file, as_json);
+  else if (kind == InputKind::material)
+    return validate_material(file, as_json);
   try {
     const Manifest m = load_manifest(file, max_cases);
     std::size_t nmat = m.canonical["materials"].size(), nspec = m.canonical["specimens"].size();
@@ -560,8 +625,10 @@ int main(int argc, char** argv) {
       "Progress (cases done / total, failures, elapsed, ETA) goes to stderr. Ctrl-C stops after the cases\n"
       "in flight; every finished case is kept and the next run resumes from there.");
 
-  auto* val = app.add_subcommand("validate", "Parse and check a manifest, count its cases; runs nothing");
-  val->add_option("manifest", manifest, "Campaign manifest or calibration file (JSON)")->required();
+  auto* val = app.add_subcommand(
+      "validate",
+      "Parse and check a manifest (or a calibration file, PD input, material), count its cases; runs nothing");
+  val->add_option("manifest", manifest, "Campaign manifest, calibration file, PD input or material (JSON)")->required();
   val->add_flag("--json", as_json, "Machine-readable output");
   val->add_flag("--allow-large", allow_large, "Expand a manifest of more than 100000 cases (refused otherwise)");
   val->footer(

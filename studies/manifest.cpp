@@ -622,38 +622,33 @@ Manifest load_manifest(const std::string& path, std::size_t max_cases) {
 
 namespace {
 
-/// The parser callback's state: where the parser is (a JSON pointer) and the keys seen in each open
-/// object. Refuses nesting deeper than kMaxJsonDepth before the parser descends further, so no later
-/// recursion (dump, validation) meets a deep document.
+/// A SAX pass over the text before it is parsed into a document: where the parser is (a JSON pointer)
+/// and the keys seen in each open object. Refuses nesting deeper than kMaxJsonDepth before the parser
+/// descends further, so no later recursion (dump, validation) meets a deep document. A SAX pass, not a
+/// parser callback: nlohmann's callback parser scans the enclosing array at the end of every object,
+/// quadratic in the length of an array of objects (a 200000-value sweep took a minute).
 class ParseGuard {
  public:
   explicit ParseGuard(std::string file) : file_(std::move(file)) {}
 
-  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
-    using E = json::parse_event_t;
-    switch (event) {
-      case E::object_start:
-      case E::array_start:
-        if (stack_.size() >= kMaxJsonDepth)
-          fail("at most " + std::to_string(kMaxJsonDepth) + " levels of nested objects and arrays", "deeper nesting");
-        stack_.push_back({event == E::object_start, {}, {}, 0});
-        break;
-      case E::key:
-        stack_.back().key = parsed.get<std::string>();
-        if (!stack_.back().keys.insert(stack_.back().key).second)
-          fail("each key once in an object", "key \"" + stack_.back().key + "\" again");
-        break;
-      case E::object_end:
-      case E::array_end:
-        stack_.pop_back();
-        next_element();
-        break;
-      case E::value:
-        next_element();
-        break;
-    }
+  bool null() { return value(); }
+  bool boolean(bool) { return value(); }
+  bool number_integer(json::number_integer_t) { return value(); }
+  bool number_unsigned(json::number_unsigned_t) { return value(); }
+  bool number_float(json::number_float_t, const json::string_t&) { return value(); }
+  bool string(json::string_t&) { return value(); }
+  bool binary(json::binary_t&) { return value(); }
+  bool start_object(std::size_t) { return open(true); }
+  bool start_array(std::size_t) { return open(false); }
+  bool key(json::string_t& k) {
+    stack_.back().key = k;
+    if (!stack_.back().keys.insert(k).second) fail("each key once in an object", "key \"" + k + "\" again");
     return true;
   }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+  /// Stops the pass; the parse that follows reports the error with its position.
+  bool parse_error(std::size_t, const std::string&, const json::exception&) { return false; }
 
  private:
   struct Frame {
@@ -662,8 +657,19 @@ class ParseGuard {
     std::string key;    ///< the current key of an object
     std::size_t index;  ///< the current element of an array
   };
-  void next_element() {
+  bool open(bool object) {
+    if (stack_.size() >= kMaxJsonDepth)
+      fail("at most " + std::to_string(kMaxJsonDepth) + " levels of nested objects and arrays", "deeper nesting");
+    stack_.push_back({object, {}, {}, 0});
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    return value();
+  }
+  bool value() {
     if (!stack_.empty() && !stack_.back().object) ++stack_.back().index;
+    return true;
   }
   std::string pointer() const {
     std::string p;
@@ -681,8 +687,13 @@ class ParseGuard {
 
 /// JSON from text, or an InputError naming the file, line and column.
 json parse_json_text(const std::string& text, const std::string& file) {
+  // The parser takes a NUL byte for the end of the text: refuse it rather than ignore what follows
+  if (const auto nul = text.find('\0'); nul != std::string::npos)
+    throw InputError({{file, "", "valid JSON", "a NUL byte (" + line_col(text, nul) + ")"}});
   try {
-    return json::parse(text, ParseGuard(file));
+    ParseGuard guard(file);
+    json::sax_parse(text, &guard);
+    return json::parse(text);
   } catch (const json::parse_error& e) {
     std::string what = e.what();
     if (auto p = what.find("parse error"); p != std::string::npos) what = what.substr(p);

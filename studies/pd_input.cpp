@@ -206,8 +206,8 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
   r.only(doc, "",
          {"name", "description", "grid", "material", "regions", "no_fail", "precracks", "boundary_conditions",
           "body_forces", "initial_velocity", "run", "observe", "output"});
-  in.name = doc.value("name", std::string("pd"));
-  if (doc.contains("name") && !doc["name"].is_string()) r.error("/name", "a string", show(doc["name"]));
+  in.name = doc.contains("name") ? r.string(doc, "", "name", false) : "pd";
+  r.string(doc, "", "description", false);
 
   // ------------------------------------------------------------------ grid
   int d = 3;
@@ -393,7 +393,7 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
       PdCondition bc;
       if (body) {
         r.only(c, p, {"region", "value"});
-        bc.region = c.value("region", std::string());
+        bc.region = r.string(c, p, "region", false);
         check_region(bc.region, p + "/region", true);
         r.vec(c, p, "value", d, true, bc.value);
       } else {
@@ -440,7 +440,7 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
         }
         r.only(c, p, {"region", "value", "gradient", "origin"});
         PdInitialVelocity iv;
-        iv.region = c.value("region", std::string());
+        iv.region = r.string(c, p, "region", false);
         check_region(iv.region, p + "/region", true);
         if (!r.vec(c, p, "value", d, false, iv.value) && !c.contains("gradient"))
           r.error(p + "/value", "a velocity (and/or a gradient)", "nothing");

@@ -387,6 +387,9 @@ json csv_rows(const std::string& path, Checker& ck) {
       header = f;
       continue;
     }
+    if (f.size() != header.size())
+      ck.error(path + ": data row " + std::to_string(rows.size() + 1),
+               std::to_string(header.size()) + " fields, as the header has", std::to_string(f.size()) + " fields");
     json row = json::object();
     for (std::size_t i = 0; i < header.size() && i < f.size(); ++i) {
       if (f[i].empty()) continue;
@@ -582,20 +585,29 @@ void report_against_parameter(Checker& ck, const CalibrationSpec& spec, const Di
             d.found + " (the base manifest's " + d.pointer + " with the parameter's " + which + " value written in)");
         return;
       }
-  ck.diags.push_back(d);
+  // A problem of the base itself: named by the file that holds it and the JSON path there (an inline
+  // base lies under /base of the calibration file).
+  Diagnostic out = d;
+  if (spec.base_file.empty()) {
+    out.file = ck.file;
+    out.pointer = "/base" + d.pointer;
+  } else {
+    out.file = spec.base_file;
+  }
+  out.found += (out.found.empty() ? "" : " ") + ("(with the parameters at their " + which + " values)");
+  ck.diags.push_back(out);
 }
 
 /// The base manifest at the parameters' lower bounds, upper bounds and start must each be a valid
 /// manifest; its problems are reported against the parameter that was set.
 void check_manifest_at(Checker& ck, const CalibrationSpec& spec) {
-  const std::string base_name = spec.base_file.empty() ? ck.file + " (inline base)" : spec.base_file;
+  const std::string base_name = spec.base_file.empty() ? ck.file : spec.base_file;
   for (const char* which : {"start", "lower", "upper"}) {
     std::vector<double> v;
     for (const auto& p : spec.parameters)
       v.push_back(std::string(which) == "start" ? p.start : (std::string(which) == "lower" ? p.lower : p.upper));
     try {
-      studies::parse_manifest(manifest_at(spec, v).dump(),
-                              base_name + " with the parameters at their " + which + " values");
+      studies::parse_manifest(manifest_at(spec, v).dump(), base_name);
     } catch (const InputError& e) {
       for (const auto& d : e.diagnostics()) report_against_parameter(ck, spec, d, which);
       return;

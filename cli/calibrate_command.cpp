@@ -59,6 +59,23 @@ void print_summary(const cal::Model& model, const cal::CalibrationResult& r) {
     std::fprintf(stderr, "no uncertainty: %s\n", r.uncertainty.note.c_str());
 }
 
+/// The cases per evaluation of `spec`, from a model on a scratch store in the temporary folder that is
+/// removed again (lock file included) however this ends. Throws InputError for observations that do not
+/// select exactly one case: run before a model opens the real store, a refused start leaves nothing.
+std::size_t check_model(const cal::CalibrationSpec& spec) {
+  struct Scratch {
+    fs::path path;
+    ~Scratch() {
+      std::error_code ec;
+      fs::remove_all(path.string() + ".parts", ec);
+      fs::remove(path.string() + ".lock", ec);
+      fs::remove(path, ec);
+    }
+  } scratch{fs::temp_directory_path() / ("toughness-validate-" + std::to_string(::getpid()) + ".h5")};
+  const cal::Model model(spec, scratch.path.string(), 1, solve_case);
+  return model.cases_per_evaluation();
+}
+
 }  // namespace
 
 bool is_calibration_file(const std::string& file) {
@@ -72,13 +89,7 @@ bool is_calibration_file(const std::string& file) {
 int validate_calibration(const std::string& file, bool as_json) {
   try {
     const auto spec = cal::load_calibration(file);
-    const fs::path scratch = fs::temp_directory_path() / ("toughness-validate-" + std::to_string(::getpid()) + ".h5");
-    std::size_t cases = 0;
-    {
-      cal::Model model(spec, scratch.string(), 1, solve_case);
-      cases = model.cases_per_evaluation();
-    }
-    fs::remove_all(scratch.string() + ".parts");
+    const std::size_t cases = check_model(spec);
     if (as_json) {
       json params = json::array();
       for (const auto& p : spec.parameters) params.push_back(p.name);
@@ -124,6 +135,7 @@ int calibrate(const std::string& file, std::string output, int jobs, bool as_jso
   if (jobs <= 0) jobs = core::available_threads();
   std::unique_ptr<cal::Model> model;
   try {
+    check_model(spec);
     model = std::make_unique<cal::Model>(spec, output, jobs, solve_case);
   } catch (const studies::InputError& e) {
     print_input_error(e, false, file);

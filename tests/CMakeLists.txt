@@ -51,6 +51,13 @@ add_test(NAME python.reports
 set_tests_properties(python.reports PROPERTIES LABELS python
   ENVIRONMENT "TOUGHNESS_BIN=$<TARGET_FILE:toughness>;TOUGHNESS_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/reports")
 
+# The mutation suite: seeded mutants of every example input and damaged results files through the CLI
+# (tests/mutation; a few minutes on two cores).
+add_test(NAME mutation.inputs
+         COMMAND ${TOUGHNESS_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/mutation)
+set_tests_properties(mutation.inputs PROPERTIES LABELS mutation TIMEOUT 900
+  ENVIRONMENT "TOUGHNESS_BIN=$<TARGET_FILE:toughness>;TOUGHNESS_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/reports")
+
 if(TOUGHNESS_ENABLE_CUDA)
   add_executable(cuda_tests unit/test_cuda_kernels.cpp)
   target_link_libraries(cuda_tests PRIVATE toughness::cuda GTest::gtest_main)

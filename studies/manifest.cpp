@@ -611,9 +611,16 @@ std::string read_input_file(const std::string& path, const std::string& what) {
   if (std::filesystem::is_directory(path, ec)) throw InputError({{path, "", what, "a directory"}});
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({{path, "", what, "a file that cannot be read (permission)"}});
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  // read in blocks up to a cap: a name of a device (/dev/zero) or a runaway file is refused, not read
+  // until memory runs out
+  std::string text;
+  char block[1 << 16];
+  while (in.read(block, sizeof block) || in.gcount() > 0) {
+    text.append(block, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxInputBytes)
+      throw InputError({{path, "", what, "more than " + std::to_string(kMaxInputBytes >> 20) + " MiB"}});
+  }
+  return text;
 }
 
 Manifest load_manifest(const std::string& path, std::size_t max_cases) {

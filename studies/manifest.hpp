@@ -40,8 +40,11 @@ struct Manifest {
   std::vector<CaseSpec> cases;
 };
 
+/// Largest input file read (64 MiB; a 200000-value sweep is about 5 MB).
+inline constexpr std::size_t kMaxInputBytes = std::size_t{64} << 20;
+
 /// The text of an input file, or an InputError worded alike for every input: "no such file", "a
-/// directory", "a file that cannot be read (permission)".
+/// directory", "a file that cannot be read (permission)", more than kMaxInputBytes.
 std::string read_input_file(const std::string& path, const std::string& what = "a readable JSON file");
 
 /// Most cases a manifest may expand to unless asked for more (`--allow-large`): each case costs about

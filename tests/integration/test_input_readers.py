@@ -110,3 +110,15 @@ def test_a_refused_calibration_leaves_no_store_and_validate_no_scratch(tmp_path)
     run("validate", str(path), env=env, check=2)
     run("validate", str(tmp_path / "mortar-modulus.json"), env=env, check=0)
     assert os.listdir(scratch) == []
+
+
+def test_a_calibration_base_naming_a_device_is_refused_not_read_without_end(tmp_path):
+    doc = json.load(open(os.path.join(EXAMPLES, "calibration", "mortar-modulus.json")))
+    doc["base"] = "/dev/zero"
+    path = tmp_path / "cal.json"
+    path.write_text(json.dumps(doc))
+    t0 = time.monotonic()
+    p = run("validate", str(path), check=2)
+    assert time.monotonic() - t0 < 20
+    assert f"{path}: /base: expected a readable campaign manifest, found /dev/zero: " in p.stderr, p.stderr
+    assert "/dev/zero: more than 64 MiB" in p.stderr and "bad_alloc" not in p.stderr, p.stderr

@@ -5,6 +5,9 @@ project(toughness VERSION 0.1.0 LANGUAGES C CXX
 option(TOUGHNESS_ENABLE_CUDA "Compile the CUDA instantiations in solvers/cuda" OFF)
 option(TOUGHNESS_BUILD_TESTS "Build the test suite" ON)
 option(TOUGHNESS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# The libFuzzer target for the input readers (tests/fuzz, ctest label `fuzz`): clang only; every library
+# is then built with AddressSanitizer and UndefinedBehaviorSanitizer. scripts/test.sh builds it in build-fuzz.
+option(TOUGHNESS_FUZZ "Build the libFuzzer target for the input readers (clang only)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -26,6 +29,15 @@ find_package(NLopt CONFIG QUIET PATHS ${CMAKE_SYSTEM_PREFIX_PATH}
              PATH_SUFFIXES lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx lib/cmake/nlopt_cxx NO_DEFAULT_PATH)
 if(NOT TARGET NLopt::nlopt_cxx)
   message(FATAL_ERROR "NLopt C++ library not found (Debian: libnlopt-cxx-dev; run scripts/setup.sh)")
+endif()
+
+if(TOUGHNESS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TOUGHNESS_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  # before the libraries, so that all of them are instrumented for coverage and checked by the sanitizers
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 if(TOUGHNESS_ENABLE_CUDA)
@@ -60,6 +72,11 @@ if(TOUGHNESS_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(TOUGHNESS_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 
 find_program(CLANG_FORMAT_EXE NAMES clang-format clang-format-14)

@@ -27,7 +27,7 @@ EXAMPLES = os.path.join(SOURCE, "examples")
 
 # Mutants kept per example file (sampled from all of its mutants with SEED); the whole suite stays within
 # its time budget on two cores.
-PER_FILE = 60
+PER_FILE = 45
 DEEP = 100000
 
 

@@ -1,7 +1,11 @@
 #include "pd_input.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "diagnostics.hpp"
@@ -20,6 +24,35 @@ const PdRegion* PdInput::region(const std::string& n) const {
 }
 
 namespace {
+
+/// The machine's physical memory in bytes (0 when unknown).
+double physical_memory() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+}
+
+/// Refuses a grid whose points do not fit the solver's 32-bit point indices, or whose estimated memory
+/// (about 256 bytes per point for positions, volumes and the state vectors, and 16 per bond slot for the
+/// neighbour lists and per-bond state) exceeds the machine's: such a grid would die of bad_alloc, or
+/// swap for hours, inside the run instead of being refused here.
+template <class R>
+void check_grid_size(R& r, const pd::GridSpec& grid, int d, const std::string& found_dx) {
+  double points = 1.0;
+  for (int k = 0; k < d; ++k) points *= std::round((grid.hi[k] - grid.lo[k]) / grid.dx);
+  const double m = grid.horizon_factor, pi = 3.141592653589793;
+  const double family = d == 2 ? pi * m * m : 4.0 / 3.0 * pi * m * m * m;  // bonds per point
+  const double bytes = points * (256.0 + 16.0 * family), gib = 1024.0 * 1024.0 * 1024.0;
+  char what[160];
+  std::snprintf(what, sizeof what, "%.3g points with about %.0f bonds each (about %.3g GiB)", points, family,
+                bytes / gib);
+  if (points > static_cast<double>(std::numeric_limits<std::int32_t>::max()))
+    r.error("/grid/dx", "a grid of at most 2^31 - 1 points (a coarser dx or a smaller box)", found_dx + ": " + what);
+  else if (const double mem = physical_memory(); mem > 0.0 && bytes > mem) {
+    char fits[96];
+    std::snprintf(fits, sizeof fits, "a grid that fits in this machine's memory (%.3g GiB)", mem / gib);
+    r.error("/grid/dx", fits, found_dx + ": " + what);
+  }
+}
 
 std::string show(const json& v) { return show_json(v); }
 
@@ -249,6 +282,9 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
                   json(hi[k] - lo[k]).dump() + " m = " + json(cells).dump() + " dx");
       }
   }
+
+  if (const json* g = doc.contains("grid") ? &doc["grid"] : nullptr; g && r.diagnostics().empty())
+    check_grid_size(r, in.grid, d, show((*g)["dx"]));
 
   // ------------------------------------------------------------------ material
   if (const json* m = r.object(doc, "", "material", true)) {

@@ -472,3 +472,18 @@ def test_max_iterations_is_honoured_by_fire(tmp_path):
     capped = write_manifest(tmp_path, ramp_manifest({"type": "fire", "max_iterations": 5}), "capped.json")
     p = run("solve", str(capped), "-o", str(tmp_path / "c.h5"), "--json")
     assert p.returncode != 0 or not json.loads(p.stdout)["solver"]["completed"], p.stdout[-2000:]
+
+
+@pytest.mark.parametrize("dx,expected", [("1 nm", "a grid of at most 2^31 - 1 points"),
+                                         ("1 um", "a grid that fits in this machine's memory")])
+def test_a_pd_grid_too_fine_for_the_machine_is_refused_before_it_is_built(tmp_path, dx, expected):
+    doc = json.loads(open(os.path.join(SRC, "examples", "pd", "plate-tension.json")).read())
+    value, unit = dx.split()
+    doc["grid"]["dx"] = {"value": float(value), "unit": unit}
+    path = write_manifest(tmp_path, doc, "pd.json")
+    for args in (["validate", str(path)], ["pd", str(path), "-o", str(tmp_path / "o.h5")]):
+        t0 = time.time()
+        p = run(*args, check=2)
+        assert time.time() - t0 < 10, args
+        assert f"{path}: /grid/dx: expected {expected}" in p.stderr, p.stderr
+    assert not (tmp_path / "o.h5").exists()

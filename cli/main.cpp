@@ -632,8 +632,9 @@ int main(int argc, char** argv) {
   run->add_flag("--allow-large", allow_large, "Expand a manifest of more than 100000 cases (refused otherwise)");
   run->footer(
       "Example:\n  toughness run examples/campaigns/quickstart.json -o results/quickstart.h5 -j 2\n"
-      "Progress (cases done / total, failures, elapsed, ETA) goes to stderr. Ctrl-C stops after the cases\n"
-      "in flight; every finished case is kept and the next run resumes from there.");
+      "Progress (cases done / total, failures, elapsed, ETA) goes to stderr. Ctrl-C (also SIGTERM, SIGHUP)\n"
+      "is acknowledged at once and stops after the cases in flight; a second one stops at once. Every\n"
+      "finished case is kept and the next run resumes from there.");
 
   auto* val = app.add_subcommand(
       "validate",
@@ -643,7 +644,9 @@ int main(int argc, char** argv) {
   val->add_flag("--allow-large", allow_large, "Expand a manifest of more than 100000 cases (refused otherwise)");
   val->footer(
       "Example:\n  toughness validate examples/campaigns/quickstart.json --json\n"
-      "Every error names the file, the JSON path, what was expected and what was found.");
+      "Every error names the file, the JSON path, what was expected and what was found (exit 2). An option\n"
+      "a case's solver or material does not use (tangent with FIRE, ramp keys with the linear solver, ...)\n"
+      "is accepted with a warning on stderr naming its path (docs/manifest.md, Validation).");
 
   auto* cases = app.add_subcommand("cases", "List the expanded cases of a manifest with their ids");
   cases->add_option("manifest", manifest, "Campaign manifest (JSON)")->required();

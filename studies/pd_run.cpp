@@ -140,6 +140,11 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
   obs.crack_damage_threshold = in.crack_damage_threshold;
 
   const double dt_stable = forces.stable_time_step(in.density);
+  // a modulus near the largest double (or a density near the smallest) overflows the bond stiffness:
+  // no stable step exists, and the energies would be NaN
+  if (!(dt_stable > 0.0 && std::isfinite(dt_stable)))
+    late.push_back({in.file, "/material", "moduli and density with a positive, finite stable time step",
+                    "a stable time step of " + fmt_seconds(dt_stable) + " (the bond stiffness overflows)"});
   double dt = 0.0;
   if (in.integrator == "verlet") {
     dt = in.time_step ? *in.time_step : in.safety_factor * dt_stable;

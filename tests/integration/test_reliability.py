@@ -487,3 +487,16 @@ def test_a_pd_grid_too_fine_for_the_machine_is_refused_before_it_is_built(tmp_pa
         assert time.time() - t0 < 10, args
         assert f"{path}: /grid/dx: expected {expected}" in p.stderr, p.stderr
     assert not (tmp_path / "o.h5").exists()
+
+
+@pytest.mark.parametrize("key,value", [("youngs_modulus", 1e308), ("density", 1e-300)])
+def test_a_pd_material_without_a_stable_time_step_is_an_input_error(tmp_path, key, value):
+    doc = json.loads(open(os.path.join(SRC, "examples", "pd", "plate-tension.json")).read())
+    doc["grid"]["dx"] = {"value": 1, "unit": "mm"}
+    doc["material"][key] = value
+    doc["run"]["steps"] = 20
+    path = write_manifest(tmp_path, doc, "pd.json")
+    p = run("pd", str(path), "-o", str(tmp_path / "o.h5"), check=2)
+    assert f"{path}: /material: expected moduli and density with a positive, finite stable time step" in p.stderr, \
+        p.stderr
+    assert not (tmp_path / "o.h5").exists()

@@ -175,14 +175,14 @@ int cmd_validate(const std::string& file, bool as_json, std::size_t max_cases) {
   else if (kind == InputKind::material)
     return validate_material(file, as_json);
   try {
-    const Manifest m = load_manifest(file, max_cases);
+    const Manifest m = load_manifest(file, max_cases, CaseList::count);
     print_warnings(m);
     std::size_t nmat = m.canonical["materials"].size(), nspec = m.canonical["specimens"].size();
     if (as_json) {
       std::cout << json{{"file", file},
                         {"valid", true},
                         {"campaign", m.name},
-                        {"cases", m.cases.size()},
+                        {"cases", m.case_count},
                         {"materials", nmat},
                         {"specimens", nspec},
                         {"swept", m.swept_parameters},
@@ -192,7 +192,7 @@ int cmd_validate(const std::string& file, bool as_json, std::size_t max_cases) {
                        .dump(2)
                 << "\n";
     } else {
-      std::cout << file << ": valid. Campaign \"" << m.name << "\": " << m.cases.size() << " cases (" << nmat
+      std::cout << file << ": valid. Campaign \"" << m.name << "\": " << m.case_count << " cases (" << nmat
                 << " material" << (nmat == 1 ? "" : "s") << " x " << nspec << " specimen" << (nspec == 1 ? "" : "s");
       if (!m.swept_parameters.empty()) {
         std::cout << "; swept:";

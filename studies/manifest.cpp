@@ -7,8 +7,12 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
+#include <string_view>
+#include <unordered_map>
+#include <unordered_set>
 
 #include "fracture.hpp"
 #include "json_values.hpp"
@@ -300,6 +304,42 @@ std::string number_text(double v, int digits = 12) {
   return buf;
 }
 
+/// 64-bit FNV-1a of `text`, continuing from `h`.
+std::uint64_t fnv1a(std::string_view text, std::uint64_t h = 14695981039346656037ull) {
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;  // FNV prime
+  }
+  return h;
+}
+
+/// h as 16 hex digits.
+std::string hex(std::uint64_t h) {
+  static const char* digits = "0123456789abcdef";
+  std::string out(16, '0');
+  for (int i = 15; i >= 0; --i, h >>= 4) out[static_cast<std::size_t>(i)] = digits[h & 15u];
+  return out;
+}
+
+/// The hash of the model version line that every case hash starts from.
+std::uint64_t case_hash_seed() {
+  static const std::uint64_t version = fnv1a(std::string(kModelVersion) + "\n");
+  return version;
+}
+
+/// Hash of the model version and the canonical resolved parameters: the case id's 64 bits.
+std::uint64_t case_hash(const json& parameters) { return fnv1a(parameters.dump(), case_hash_seed()); }
+
+/// "material / specimen  key=value ...", the swept values in key order.
+std::string case_label(const json& parameters, const json& swept) {
+  std::string s = parameters["material"].value("name", "?") + " / " + parameters["specimen"].value("name", "?");
+  for (const auto& [k, v] : swept.items()) {
+    auto key = k.substr(k.rfind('/') + 1);
+    s += "  " + key + "=" + (v.is_number_float() ? number_text(v.get<double>()) : v.dump());
+  }
+  return s;
+}
+
 struct SweepDim {
   std::string case_pointer;
   std::string source;  ///< manifest pointer of the sweep object
@@ -324,11 +364,24 @@ class Validator {
   Validator(std::string file) : file_(std::move(file)) {}
   std::vector<Diagnostic> diags;
 
+  /// Collects a problem once; past kMaxListed distinct problems only counts them, so that a sweep whose
+  /// every case fails neither floods the terminal nor costs quadratic time.
   void error(const std::string& ptr, std::string expected, std::string found) {
-    for (const auto& d : diags)
-      if (d.pointer == ptr && d.expected == expected && d.found == found) return;
-    diags.push_back({file_, ptr, std::move(expected), std::move(found)});
+    if (!seen_.insert(fnv1a(found, fnv1a(expected + '\0', fnv1a(ptr + '\0')))).second) return;
+    if (diags.size() < kMaxListed)
+      diags.push_back({file_, ptr, std::move(expected), std::move(found)});
+    else
+      ++unlisted_;
   }
+  /// The problems, with one last line counting those not listed.
+  std::vector<Diagnostic> all() const {
+    auto out = diags;
+    if (unlisted_ > 0)
+      out.push_back({file_, "", "at most " + std::to_string(kMaxListed) + " problems listed",
+                     std::to_string(unlisted_) + " more"});
+    return out;
+  }
+  static constexpr std::size_t kMaxListed = 100;
 
   std::string bounds_phrase(const Field& f) const {
     const std::string unit = f.dim == Dimension::dimensionless ? "" : " " + si_unit(f.dim);
@@ -541,6 +594,8 @@ class Validator {
 
  private:
   std::string file_;
+  std::unordered_set<std::uint64_t> seen_;  // hashes of the problems collected (a set of strings would grow)
+  std::size_t unlisted_ = 0;
 };
 
 /// a * b, or SIZE_MAX when it overflows.
@@ -581,30 +636,208 @@ std::string line_col(const std::string& text, std::size_t byte) {
   return "line " + std::to_string(line) + ", column " + std::to_string(col);
 }
 
-}  // namespace
+/// `t` with every pointer under `root` ("/material", "/specimen").
+Template prefix(Template t, const std::string& root) {
+  Template o;
+  o.value = json::object();
+  o.value[root.substr(1)] = t.value;
+  for (auto& s : t.sweeps) s.case_pointer = root + s.case_pointer, o.sweeps.push_back(s);
+  for (auto& l : t.links) o.links.push_back({root + l.target, root + l.source});
+  for (auto& [k, v] : t.sources) o.sources[root + k] = v;
+  return o;
+}
 
-std::string hash_hex(const std::string& text) {
-  std::uint64_t h = 14695981039346656037ull;  // FNV-1a offset basis
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;  // FNV prime
+/// One material x specimen pair being expanded. The parameters are one working tree whose swept and
+/// linked values are overwritten for each case, so counting and checking a case copies no tree.
+class Combo {
+ public:
+  Combo(const std::vector<Template>& parts, Validator& val, Manifest& m);
+
+  json params;  ///< the current case's parameters
+
+  void apply();  ///< writes the current position's values into params
+  bool next();   ///< advances to the next case; false after the last
+  /// case_hash(params), from the dump's fixed pieces and the current values' dumps.
+  std::uint64_t hash() const;
+  /// Manifest pointer of case pointer `cp` in the current case ("" when it has none).
+  std::string source(const std::string& cp) const;
+  json swept() const;  ///< {case pointer: value} of the parameters that vary
+
+ private:
+  std::vector<SweepDim> sweeps_;
+  std::vector<json::json_pointer> sweep_ptr_;   // parallel to sweeps_
+  std::vector<std::size_t> sweep_dim_;          // parallel to sweeps_: its dimension
+  std::vector<std::vector<std::size_t>> dims_;  // sweeps of each dimension (a zip group is one)
+  std::vector<std::size_t> idx_;                // current position in each dimension
+  std::vector<Link> links_;
+  std::vector<std::pair<json::json_pointer, json::json_pointer>> link_ptr_;
+  std::map<std::string, std::string> sources_;  // fixed values
+  // params.dump() is pieces_[0] + dump(slot 0) + pieces_[1] + ... : slot_ptr_ in dump order, each a swept
+  // or linked value; hash_head_ is the hash up to the first slot. Empty pieces_: hash the whole dump.
+  std::vector<std::string> pieces_;
+  std::vector<json::json_pointer> slot_ptr_;
+  std::uint64_t hash_head_ = 0;
+  void split_dump();
+};
+
+Combo::Combo(const std::vector<Template>& parts, Validator& val, Manifest& m) {
+  params = json::object();
+  for (const Template& part : parts) {
+    for (auto& [k, v] : part.value.items()) params[k] = v;
+    for (auto& s : part.sweeps) sweeps_.push_back(s);
+    for (auto& l : part.links) links_.push_back(l);
+    for (auto& [k, v] : part.sources) sources_[k] = v;
   }
-  static const char* digits = "0123456789abcdef";
-  std::string out(16, '0');
-  for (int i = 15; i >= 0; --i, h >>= 4) out[static_cast<std::size_t>(i)] = digits[h & 15u];
+  std::map<std::string, std::size_t> zip_dim;
+  for (std::size_t i = 0; i < sweeps_.size(); ++i) {
+    const SweepDim& s = sweeps_[i];
+    sweep_ptr_.emplace_back(s.case_pointer);
+    if (!s.zip.empty() && zip_dim.count(s.zip)) {
+      auto& d = dims_[zip_dim[s.zip]];
+      const SweepDim& first = sweeps_[d.front()];
+      if (first.values.size() != s.values.size())
+        val.error(s.source,
+                  "as many values as the other sweeps of zip group \"" + s.zip + "\" (" +
+                      std::to_string(first.values.size()) + ", as " + first.source + ")",
+                  std::to_string(s.values.size()) + " values");
+      d.push_back(i);
+    } else {
+      if (!s.zip.empty()) zip_dim[s.zip] = dims_.size();
+      dims_.push_back({i});
+    }
+    sweep_dim_.push_back(zip_dim.count(s.zip) ? zip_dim[s.zip] : dims_.size() - 1);
+    if (s.values.size() > 1 &&
+        std::find(m.swept_parameters.begin(), m.swept_parameters.end(), s.case_pointer) == m.swept_parameters.end())
+      m.swept_parameters.push_back(s.case_pointer);
+  }
+  for (const auto& l : links_) link_ptr_.emplace_back(json::json_pointer(l.target), json::json_pointer(l.source));
+  idx_.assign(dims_.size(), 0);
+  split_dump();
+}
+
+void Combo::split_dump() {
+  // mark each slot with a string that the dump escapes to a text no other value can produce alone
+  std::vector<json::json_pointer> slots = sweep_ptr_;
+  for (const auto& l : link_ptr_) slots.push_back(l.first);
+  json marked = params;
+  const auto mark = [](std::size_t k) { return "\x01slot " + std::to_string(k) + "\x01"; };
+  for (std::size_t k = 0; k < slots.size(); ++k) marked[slots[k]] = mark(k);
+  const std::string text = marked.dump();
+  std::vector<std::pair<std::size_t, std::size_t>> at;  // (position, slot)
+  for (std::size_t k = 0; k < slots.size(); ++k) {
+    const std::string m = json(mark(k)).dump();
+    const std::size_t p = text.find(m);
+    if (p == std::string::npos || text.find(m, p + 1) != std::string::npos) return;  // a name holds a marker
+    at.emplace_back(p, k);
+  }
+  std::sort(at.begin(), at.end());
+  std::size_t from = 0;
+  for (const auto& [p, k] : at) {
+    pieces_.push_back(text.substr(from, p - from));
+    slot_ptr_.push_back(slots[k]);
+    from = p + json(mark(k)).dump().size();
+  }
+  pieces_.push_back(text.substr(from));
+  hash_head_ = fnv1a(pieces_[0], case_hash_seed());
+}
+
+std::uint64_t Combo::hash() const {
+  if (pieces_.empty()) return case_hash(params);
+  std::uint64_t h = hash_head_;
+  for (std::size_t j = 0; j < slot_ptr_.size(); ++j) {
+    h = fnv1a(params[slot_ptr_[j]].dump(), h);
+    h = fnv1a(pieces_[j + 1], h);
+  }
+  return h;
+}
+
+void Combo::apply() {
+  for (std::size_t i = 0; i < sweeps_.size(); ++i) params[sweep_ptr_[i]] = sweeps_[i].values[idx_[sweep_dim_[i]]];
+  for (const auto& [target, from] : link_ptr_) params[target] = params[from];
+}
+
+bool Combo::next() {  // odometer: the last dimension varies fastest
+  for (std::size_t d = dims_.size(); d-- > 0;) {
+    if (++idx_[d] < sweeps_[dims_[d].front()].values.size()) return true;
+    idx_[d] = 0;
+  }
+  return false;
+}
+
+std::string Combo::source(const std::string& cp) const {
+  for (std::size_t i = 0; i < sweeps_.size(); ++i)
+    if (sweeps_[i].case_pointer == cp) return sweeps_[i].item_sources[idx_[sweep_dim_[i]]];
+  for (const auto& l : links_)
+    if (l.target == cp) {
+      const std::string from = source(l.source);
+      return from.empty() ? l.source : from + " (default)";
+    }
+  const auto it = sources_.find(cp);
+  return it != sources_.end() ? it->second : "";
+}
+
+json Combo::swept() const {
+  json out = json::object();
+  for (std::size_t i = 0; i < sweeps_.size(); ++i)
+    if (sweeps_[i].values.size() > 1) out[sweeps_[i].case_pointer] = sweeps_[i].values[idx_[sweep_dim_[i]]];
   return out;
 }
 
-std::string case_id(const json& parameters) { return hash_hex(std::string(kModelVersion) + "\n" + parameters.dump()); }
+/// Expands combinations into cases: checks each, collects warnings, refuses repeated cases, and keeps
+/// the cases when asked (validation only counts them).
+class Expansion {
+ public:
+  Expansion(Manifest& m, Validator& val, bool keep) : m_(m), val_(val), keep_(keep) {}
+  void expand(Combo c);
 
-std::string CaseSpec::label() const {
-  std::string s = parameters["material"].value("name", "?") + " / " + parameters["specimen"].value("name", "?");
-  for (const auto& [k, v] : swept.items()) {
-    auto key = k.substr(k.rfind('/') + 1);
-    s += "  " + key + "=" + (v.is_number_float() ? number_text(v.get<double>()) : v.dump());
-  }
-  return s;
+ private:
+  void check(const Combo& c, std::size_t index);
+  Manifest& m_;
+  Validator& val_;
+  bool keep_;
+  std::unordered_map<std::uint64_t, std::size_t> first_index_;  // case hash -> first case
+  std::set<std::string> warned_;                                // manifest pointers warned about
+};
+
+void Expansion::expand(Combo c) {
+  if (!val_.diags.empty()) return;
+  do {
+    c.apply();
+    const std::size_t index = m_.case_count++;
+    const std::uint64_t h = c.hash();
+    check(c, index);
+    if (auto [it, fresh] = first_index_.emplace(h, index); !fresh)
+      val_.error("/specimens", "distinct cases",
+                 "case " + std::to_string(index) + " (" + case_label(c.params, c.swept()) + ") repeats case " +
+                     std::to_string(it->second));
+    if (keep_) m_.cases.push_back({index, hex(h), c.params, c.swept()});
+  } while (c.next());
 }
+
+void Expansion::check(const Combo& c, std::size_t index) {
+  const auto where = [&] { return " (case " + std::to_string(index) + ": " + case_label(c.params, c.swept()) + ")"; };
+  for (const auto& p : check_case(c.params)) {
+    const std::string src = c.source(p.case_pointer);
+    val_.error(src.empty() ? p.case_pointer : src, p.expected, p.found + where());
+  }
+  const auto given = [&](const std::string& cp) {
+    const std::string src = c.source(cp);
+    return !src.empty() && src.find("(default)") == std::string::npos;
+  };
+  for (const auto& w : ignored_options(c.params, given)) {
+    const std::string src = c.source(w.case_pointer);
+    const std::string at = src.substr(0, src.find(" ("));  // (a sweep's item: the sweep's pointer)
+    if (warned_.insert(at).second) m_.warnings.push_back(at + ": ignored: " + w.why + where());
+  }
+}
+
+}  // namespace
+
+std::string hash_hex(const std::string& text) { return hex(fnv1a(text)); }
+
+std::string case_id(const json& parameters) { return hex(case_hash(parameters)); }
+
+std::string CaseSpec::label() const { return case_label(parameters, swept); }
 
 std::string read_input_file(const std::string& path, const std::string& what) {
   std::error_code ec;
@@ -624,8 +857,8 @@ std::string read_input_file(const std::string& path, const std::string& what) {
   return text;
 }
 
-Manifest load_manifest(const std::string& path, std::size_t max_cases) {
-  return parse_manifest(read_input_file(path), path, max_cases);
+Manifest load_manifest(const std::string& path, std::size_t max_cases, CaseList list) {
+  return parse_manifest(read_input_file(path), path, max_cases, list);
 }
 
 namespace {
@@ -734,11 +967,11 @@ std::vector<json> load_materials(const std::string& path, std::vector<std::strin
     out.push_back(resolved);
     if (pointers) pointers->push_back(ptr);
   }
-  if (!val.diags.empty()) throw InputError(val.diags);
+  if (!val.diags.empty()) throw InputError(val.all());
   return out;
 }
 
-Manifest parse_manifest(const std::string& text, const std::string& file, std::size_t max_cases) {
+Manifest parse_manifest(const std::string& text, const std::string& file, std::size_t max_cases, CaseList list) {
   json doc = parse_json_text(text, file);
   Validator val(file);
   if (!doc.is_object())
@@ -830,7 +1063,7 @@ Manifest parse_manifest(const std::string& text, const std::string& file, std::s
     val.object(doc["loading"], loading_schema(), "/loading", "/loading", loading.value, loading);
   val.object(doc.value("solver", json::object()), solver_schema(), "/solver", "/solver", solver.value, solver);
 
-  if (!val.diags.empty()) throw InputError(val.diags);
+  if (!val.diags.empty()) throw InputError(val.all());
   if (const std::size_t n = count_cases(materials, specimens, {&loading, &solver}); n > max_cases)
     throw InputError({{file, "", "at most " + std::to_string(max_cases) + " cases (--allow-large for more)",
                        (n == SIZE_MAX ? std::string("more than 10^19") : std::to_string(n)) + " cases"}});
@@ -838,101 +1071,11 @@ Manifest parse_manifest(const std::string& text, const std::string& file, std::s
   solver.value = json{{"solver", solver.value}};
 
   // ---- expansion: materials x specimens x (sweep dimensions, zip groups advancing together)
-  auto prefix = [](Template t, const std::string& root) {
-    Template o;
-    o.value = json::object();
-    o.value[root.substr(1)] = t.value;
-    for (auto& s : t.sweeps) s.case_pointer = root + s.case_pointer, o.sweeps.push_back(s);
-    for (auto& l : t.links) o.links.push_back({root + l.target, root + l.source});
-    for (auto& [k, v] : t.sources) o.sources[root + k] = v;
-    return o;
-  };
-  std::set<std::string> swept_seen;
-  std::map<std::string, std::size_t> first_index;
-  std::set<std::string> warned;  // manifest pointers already warned about
-  for (const auto& mat : materials) {
-    for (const auto& spe : specimens) {
-      Template combo;
-      combo.value = json::object();
-      std::vector<SweepDim> sweeps;
-      for (Template part : {prefix(mat, "/material"), prefix(spe, "/specimen"), loading, solver}) {
-        for (auto& [k, v] : part.value.items()) combo.value[k] = v;
-        for (auto& s : part.sweeps) sweeps.push_back(s);
-        for (auto& l : part.links) combo.links.push_back(l);
-        for (auto& [k, v] : part.sources) combo.sources[k] = v;
-      }
-      // group into dimensions
-      std::vector<std::vector<const SweepDim*>> dims;
-      std::map<std::string, std::size_t> zip_dim;
-      for (const auto& s : sweeps) {
-        if (!s.zip.empty() && zip_dim.count(s.zip)) {
-          auto& d = dims[zip_dim[s.zip]];
-          if (d.front()->values.size() != s.values.size())
-            val.error(s.source,
-                      "as many values as the other sweeps of zip group \"" + s.zip + "\" (" +
-                          std::to_string(d.front()->values.size()) + ", as " + d.front()->source + ")",
-                      std::to_string(s.values.size()) + " values");
-          d.push_back(&s);
-        } else {
-          if (!s.zip.empty()) zip_dim[s.zip] = dims.size();
-          dims.push_back({&s});
-        }
-        if (s.values.size() > 1 && swept_seen.insert(s.case_pointer).second)
-          m.swept_parameters.push_back(s.case_pointer);
-      }
-      if (!val.diags.empty()) continue;
-      std::vector<std::size_t> idx(dims.size(), 0);
-      for (bool more = true; more;) {
-        CaseSpec c;
-        c.parameters = combo.value;
-        c.sources = combo.sources;
-        c.swept = json::object();
-        for (std::size_t d = 0; d < dims.size(); ++d) {
-          for (const SweepDim* s : dims[d]) {
-            c.parameters[json::json_pointer(s->case_pointer)] = s->values[idx[d]];
-            c.sources[s->case_pointer] = s->item_sources[idx[d]];
-            if (s->values.size() > 1) c.swept[s->case_pointer] = s->values[idx[d]];
-          }
-        }
-        for (const auto& l : combo.links) {
-          c.parameters[json::json_pointer(l.target)] = c.parameters[json::json_pointer(l.source)];
-          c.sources[l.target] = c.sources.count(l.source) ? c.sources[l.source] + " (default)" : l.source;
-        }
-        c.index = m.cases.size();
-        c.id = case_id(c.parameters);
-        for (const auto& p : check_case(c.parameters)) {
-          const auto it = c.sources.find(p.case_pointer);
-          const std::string src = it != c.sources.end() ? it->second : p.case_pointer;
-          val.error(src, p.expected, p.found + " (case " + std::to_string(c.index) + ": " + c.label() + ")");
-        }
-        const auto given = [&](const std::string& cp) {
-          const auto it = c.sources.find(cp);
-          return it != c.sources.end() && it->second.find("(default)") == std::string::npos;
-        };
-        for (const auto& w : ignored_options(c.parameters, given)) {
-          const std::string src = c.sources.at(w.case_pointer);
-          const std::string at = src.substr(0, src.find(" ("));  // (a sweep's item: the sweep's pointer)
-          if (warned.insert(at).second)
-            m.warnings.push_back(at + ": ignored: " + w.why + " (case " + std::to_string(c.index) + ": " + c.label() +
-                                 ")");
-        }
-        if (auto [it, fresh] = first_index.emplace(c.id, c.index); !fresh)
-          val.error(
-              "/specimens", "distinct cases",
-              "case " + std::to_string(c.index) + " (" + c.label() + ") repeats case " + std::to_string(it->second));
-        m.cases.push_back(std::move(c));
-        more = false;  // odometer: the last dimension varies fastest
-        for (std::size_t d = dims.size(); d-- > 0;) {
-          if (++idx[d] < dims[d].front()->values.size()) {
-            more = true;
-            break;
-          }
-          idx[d] = 0;
-        }
-      }
-    }
-  }
-  if (!val.diags.empty()) throw InputError(val.diags);
+  Expansion ex(m, val, list == CaseList::keep);
+  for (const auto& mat : materials)
+    for (const auto& spe : specimens)
+      ex.expand(Combo({prefix(mat, "/material"), prefix(spe, "/specimen"), loading, solver}, val, m));
+  if (!val.diags.empty()) throw InputError(val.all());
   return m;
 }
 

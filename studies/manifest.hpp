@@ -1,7 +1,6 @@
 #pragma once
 // Campaign manifests: parse, validate (every error at once, before any work), expand sweeps into cases.
 // The format is documented in docs/manifest.md.
-#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -16,12 +15,11 @@ using json = nlohmann::json;
 inline constexpr const char* kModelVersion = "brick-mortar/5";
 
 struct CaseSpec {
-  std::size_t index = 0;  ///< position in the expansion order
-  std::string id;         ///< case_id(parameters)
-  json parameters;        ///< resolved, SI: {"material": .., "specimen": .., "loading": .., "solver": ..}
-  json swept;             ///< {case pointer: value} of the swept parameters of this case
-  std::map<std::string, std::string> sources;  ///< case pointer -> manifest pointer it came from
-  std::string label() const;                   ///< "material / specimen  key=value ..."
+  std::size_t index = 0;      ///< position in the expansion order
+  std::string id;             ///< case_id(parameters)
+  json parameters;            ///< resolved, SI: {"material": .., "specimen": .., "loading": .., "solver": ..}
+  json swept;                 ///< {case pointer: value} of the swept parameters of this case
+  std::string label() const;  ///< "material / specimen  key=value ..."
 };
 
 struct OutputOptions {
@@ -37,7 +35,8 @@ struct Manifest {
   std::string hash;  ///< hash of canonical.dump()
   OutputOptions output;
   std::vector<std::string> swept_parameters;  ///< case pointers that vary across cases, in first-seen order
-  std::vector<CaseSpec> cases;
+  std::size_t case_count = 0;                 ///< cases the manifest expands to
+  std::vector<CaseSpec> cases;                ///< the cases (empty when only counted)
   /// Options the manifest sets that some case does not use, each once: "POINTER: why (first case)".
   std::vector<std::string> warnings;
 };
@@ -49,15 +48,21 @@ inline constexpr std::size_t kMaxInputBytes = std::size_t{64} << 20;
 /// directory", "a file that cannot be read (permission)", more than kMaxInputBytes.
 std::string read_input_file(const std::string& path, const std::string& what = "a readable JSON file");
 
-/// Most cases a manifest may expand to unless asked for more (`--allow-large`): each case costs about
-/// 10 kB while it is validated and expanded, so this bounds validation at about 1 GB and a few seconds.
+/// Most cases a manifest may expand to unless asked for more (`--allow-large`): a kept case costs about
+/// 5 kB, so this bounds an expansion at about 500 MB (validation, which keeps none, at a fraction of it).
 inline constexpr std::size_t kMaxCases = 100000;
 
-/// Reads and validates `path`; throws InputError listing every problem. A manifest that expands to more
-/// than `max_cases` cases is refused after counting them, before any case is made.
-Manifest load_manifest(const std::string& path, std::size_t max_cases = kMaxCases);
+/// Whether the expansion keeps the cases or only checks and counts them (`validate`: a million cases in
+/// a few seconds and a few tens of MB).
+enum class CaseList { keep, count };
+
+/// Reads and validates `path`; throws InputError listing every problem (at most 100, then a count). A
+/// manifest that expands to more than `max_cases` cases is refused after counting them, before any case
+/// is made.
+Manifest load_manifest(const std::string& path, std::size_t max_cases = kMaxCases, CaseList list = CaseList::keep);
 /// Same from text; `file` names the source in messages.
-Manifest parse_manifest(const std::string& text, const std::string& file, std::size_t max_cases = kMaxCases);
+Manifest parse_manifest(const std::string& text, const std::string& file, std::size_t max_cases = kMaxCases,
+                        CaseList list = CaseList::keep);
 
 /// Reads the materials of `path` for `homogenize`: either one material object (the schema of a
 /// manifest's materials entry) or any JSON with a "materials" array (a manifest). Validated like a

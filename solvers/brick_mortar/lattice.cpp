@@ -2,27 +2,34 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <cstdio>
 #include <stdexcept>
+#include <string>
 
 namespace toughness::brick_mortar {
 
 std::string Architecture::check() const {
-  std::ostringstream os;
-  auto bad = [&](const char* what, double v) { os << what << " must be positive and finite, got " << v << "; "; };
-  if (!(brick_length > 0.0) || !std::isfinite(brick_length)) bad("brick length L", brick_length);
-  if (!(brick_thickness > 0.0) || !std::isfinite(brick_thickness)) bad("brick thickness t", brick_thickness);
-  if (!(bed_thickness > 0.0) || !std::isfinite(bed_thickness)) bad("bed-joint thickness h", bed_thickness);
-  if (!(head_thickness > 0.0) || !std::isfinite(head_thickness)) bad("head-joint thickness t1", head_thickness);
-  if (!(overlap > 0.0 && overlap < 1.0)) os << "overlap s must lie in (0, 1), got " << overlap << "; ";
+  // a std::string, not a stream: a campaign of a million cases checks each one
+  std::string out;
+  auto number = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return std::string(buf);
+  };
+  auto add = [&](const std::string& msg) { out += (out.empty() ? "" : "; ") + msg; };
+  auto positive = [&](const char* what, double v) {
+    if (!(v > 0.0) || !std::isfinite(v)) add(std::string(what) + " must be positive and finite, got " + number(v));
+  };
+  positive("brick length L", brick_length);
+  positive("brick thickness t", brick_thickness);
+  positive("bed-joint thickness h", bed_thickness);
+  positive("head-joint thickness t1", head_thickness);
+  if (!(overlap > 0.0 && overlap < 1.0)) add("overlap s must lie in (0, 1), got " + number(overlap));
   if (!(segments == 1 || segments == kAutoSegments || (segments >= 3 && segments <= kMaxSegments)))
-    os << "segments per brick n_s must be 1 (rigid bricks), 3.." << kMaxSegments << " or auto, got " << segments
-       << "; ";
-  if (segments == kAutoSegments && (!(decay_length > 0.0) || !std::isfinite(decay_length)))
-    bad("shear-lag decay length L/k2 (graded segments)", decay_length);
-  std::string s = os.str();
-  if (s.size() >= 2) s.resize(s.size() - 2);
-  return s;
+    add("segments per brick n_s must be 1 (rigid bricks), 3.." + std::to_string(kMaxSegments) + " or auto, got " +
+        std::to_string(segments));
+  if (segments == kAutoSegments) positive("shear-lag decay length L/k2 (graded segments)", decay_length);
+  return out;
 }
 
 std::size_t Interfaces::count_intact() const {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "manifest.hpp"
 
@@ -229,4 +230,83 @@ TEST(Manifest, TheCaseCountMatchesTheExpansionAndIsCappedBeforeIt) {
     EXPECT_NE(std::string(e.what()).find("at most 11 cases"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("found 12 cases"), std::string::npos) << e.what();
   }
+}
+
+namespace {
+
+/// A manifest with a swept bed thickness that head_thickness follows by default, a zip group, two
+/// materials and a swept opening: every kind of slot the expansion overwrites.
+json slotted() {
+  json j = base();
+  j["materials"][0]["mortar"]["bed_thickness"] = json::parse(R"({"sweep": [20e-9, 25e-9, 30e-9]})");
+  j["materials"].push_back(j["materials"][0]);
+  j["materials"][1]["name"] = "m2";
+  j["materials"][1]["overlap"] = 0.4;
+  j["specimens"][0]["height"] = json::parse(R"({"sweep": [10e-6, 12e-6], "zip": "z"})");
+  j["specimens"][0]["a_over_w"] = json::parse(R"({"sweep": [0.3, 0.35], "zip": "z"})");
+  j["loading"]["opening"] = json::parse(R"({"sweep": [1e-8, 2e-8]})");
+  return j;
+}
+
+}  // namespace
+
+TEST(Manifest, CaseIdsFromTheDumpPiecesEqualTheFullDumpHash) {
+  // the expansion hashes fixed pieces of the dump and the swept values; case_id dumps the whole tree
+  json j = slotted();
+  const Manifest m = parse_manifest(j.dump(), "t.json");
+  ASSERT_EQ(m.cases.size(), 2u * 3u * 2u * 2u);
+  std::set<std::string> ids;
+  for (const auto& c : m.cases) {
+    EXPECT_EQ(c.id, case_id(c.parameters)) << c.label();
+    EXPECT_EQ(c.parameters["material"]["mortar"]["head_thickness"],
+              c.parameters["material"]["mortar"]["bed_thickness"]);
+    ids.insert(c.id);
+  }
+  EXPECT_EQ(ids.size(), m.cases.size());
+  // a name that holds the expansion's slot marker takes the whole-dump path, with the same ids
+  j["materials"][0]["name"] = "\u0001slot 0\u0001";
+  const Manifest odd = parse_manifest(j.dump(), "t.json");
+  for (const auto& c : odd.cases) EXPECT_EQ(c.id, case_id(c.parameters)) << c.label();
+}
+
+TEST(Manifest, CountingChecksLikeKeepingWithoutKeepingTheCases) {
+  const json j = slotted();
+  const Manifest kept = parse_manifest(j.dump(), "t.json");
+  const Manifest counted = parse_manifest(j.dump(), "t.json", kMaxCases, CaseList::count);
+  EXPECT_EQ(counted.case_count, kept.cases.size());
+  EXPECT_EQ(kept.case_count, kept.cases.size());
+  EXPECT_TRUE(counted.cases.empty());
+  EXPECT_EQ(counted.swept_parameters, kept.swept_parameters);
+  json bad = j;
+  bad["specimens"][0]["a_over_w"] = json::parse(R"({"sweep": [0.3, 1.2], "zip": "z"})");
+  std::string keep_msg, count_msg;
+  try {
+    parse_manifest(bad.dump(), "t.json");
+  } catch (const InputError& e) {
+    keep_msg = e.what();
+  }
+  try {
+    parse_manifest(bad.dump(), "t.json", kMaxCases, CaseList::count);
+  } catch (const InputError& e) {
+    count_msg = e.what();
+  }
+  EXPECT_FALSE(keep_msg.empty());
+  EXPECT_EQ(count_msg, keep_msg);
+}
+
+TEST(Manifest, ProblemsAreListedUpToACapThenCounted) {
+  // 2000 cases, each with its own crack length beyond the width: one distinct problem per case
+  json j = base();
+  j["specimens"][0]["crack_length"] = json::parse(R"({"range": {"start": 61, "stop": 80, "num": 2000, "unit": "um"}})");
+  j["specimens"][0].erase("a_over_w");
+  std::vector<Diagnostic> d;
+  try {
+    parse_manifest(j.dump(), "t.json", kMaxCases, CaseList::count);
+  } catch (const InputError& e) {
+    d = e.diagnostics();
+  }
+  ASSERT_EQ(d.size(), 101u);
+  EXPECT_NE(d.front().found.find("case 0:"), std::string::npos) << d.front().message();
+  EXPECT_EQ(d.back().expected, "at most 100 problems listed");
+  EXPECT_EQ(d.back().found, "1900 more");
 }

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -372,10 +371,13 @@ std::vector<std::string> csv_fields(const std::string& line) {
 /// Rows of a CSV file as observation objects: columns specimen, material, quantity, value, unit, sigma,
 /// sigma_rel, at (SI metres); a column named by a case pointer ("/specimen/width", SI) selects on it.
 json csv_rows(const std::string& path, Checker& ck) {
-  std::ifstream in(path);
   json rows = json::array();
-  if (!in) {
-    ck.error("/reference/file", "a readable CSV or JSON file", "\"" + path + "\": no such file");
+  std::istringstream in;
+  try {  // the 64 MiB cap and the wording of every reader
+    in.str(studies::read_input_file(path, "a readable CSV file"));
+  } catch (const studies::InputError& e) {
+    const auto& d = e.diagnostics().front();
+    ck.error("/reference/file", d.expected, "\"" + path + "\": " + d.found);
     return rows;
   }
   std::string line;

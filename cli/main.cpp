@@ -127,6 +127,7 @@ InputKind input_kind(const std::string& file) {
 int validate_pd(const std::string& file, bool as_json) {
   try {
     const PdInput in = load_pd_input(file);
+    for (const auto& w : in.warnings) std::cerr << "warning: " << file << ": " << w << "\n";
     const std::string dim = in.resolved["grid"].value("dimension", "");
     if (as_json)
       std::cout << json{{"file", file},
@@ -136,7 +137,8 @@ int validate_pd(const std::string& file, bool as_json) {
                         {"model", in.model},
                         {"dimension", dim},
                         {"integrator", in.integrator},
-                        {"errors", json::array()}}
+                        {"errors", json::array()},
+                        {"warnings", in.warnings}}
                        .dump(2)
                 << "\n";
     else
@@ -168,6 +170,12 @@ int validate_material(const std::string& file, bool as_json) {
   }
 }
 
+/// The largest case for validate --json: index, label, particles, unit, estimated bytes (null if none).
+json largest_case_json(const LargestCase& l) {
+  if (!(l.bytes > 0.0)) return nullptr;
+  return {{"index", l.index}, {"label", l.label}, {"particles", l.particles}, {"unit", l.unit}, {"bytes", l.bytes}};
+}
+
 int cmd_validate(const std::string& file, bool as_json, std::size_t max_cases) {
   if (cli::is_calibration_file(file)) return cli::validate_calibration(file, as_json);
   if (const InputKind kind = input_kind(file); kind == InputKind::pd)
@@ -187,6 +195,7 @@ int cmd_validate(const std::string& file, bool as_json, std::size_t max_cases) {
                         {"specimens", nspec},
                         {"swept", m.swept_parameters},
                         {"manifest_hash", m.hash},
+                        {"largest_case", largest_case_json(m.largest)},
                         {"errors", json::array()},
                         {"warnings", m.warnings}}
                        .dump(2)
@@ -199,6 +208,9 @@ int cmd_validate(const std::string& file, bool as_json, std::size_t max_cases) {
         for (const auto& p : m.swept_parameters) std::cout << " " << p;
       }
       std::cout << ")\n";
+      if (m.largest.bytes > 0.0)
+        std::cout << "Largest case: " << describe({m.largest.particles, m.largest.bytes, m.largest.unit}) << " (case "
+                  << m.largest.index << ": " << m.largest.label << ")\n";
     }
     return 0;
   } catch (const InputError& e) {
@@ -304,7 +316,7 @@ int cmd_report(const std::string& results, std::string outdir) {
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     execv(python.c_str(), argv.data());
-    std::perror(("toughness report: cannot run " + python).c_str());
+    std::perror(("error: toughness report cannot run " + python).c_str());
     _exit(127);
   }
   int status = 0;
@@ -371,6 +383,7 @@ int cmd_inspect(const std::string& results, const std::string& id, bool as_json)
 int cmd_pd(const std::string& file, const std::string& output, int threads, bool as_json) {
   try {
     const PdInput in = load_pd_input(file);
+    for (const auto& w : in.warnings) std::cerr << "warning: " << file << ": " << w << "\n";
     PdRunOptions opt;
     opt.output = output.empty() ? std::filesystem::path(file).stem().string() + ".h5" : output;
     if (const auto why = cli::output_conflict(opt.output, file); !why.empty()) {

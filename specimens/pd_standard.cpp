@@ -17,36 +17,18 @@ struct PdOutline {
 
 double cells(double len, double dx) { return std::max(1.0, std::round(len / dx)); }
 
+/// The outline of standard_outline on the grid: width and height rounded to whole cells, the crack line
+/// to a cell boundary, a centre crack centred on the rounded width; a crack from the left edge starts at 0.
 PdOutline pd_outline(const StandardParameters& p, double dx) {
+  const Outline s = standard_outline(p);
   PdOutline o;
-  const double W = p.width, a = p.crack_length;
-  double w = W, h = p.height, from = 0.0, to = a;
-  switch (p.type) {
-    case StandardType::sent:
-      break;
-    case StandardType::senb:
-      o.span = p.span > 0.0 ? p.span : 4.0 * W;
-      h = o.length = p.height > 0.0 ? p.height : o.span + 0.5 * W;
-      break;
-    case StandardType::ct:
-      w = 1.25 * W;
-      h = 1.2 * W;
-      to = 0.25 * W + a;
-      break;
-    case StandardType::centre_crack:  // centred on the outline, whose width is rounded to whole cells
-      from = 0.5 * (cells(W, dx) * dx - a);
-      to = from + a;
-      break;
-    case StandardType::kfield:
-      h = W;
-      to = a > 0.0 ? a : 0.5 * W;
-      break;
-  }
-  o.width = cells(w, dx) * dx;
-  o.height = cells(h, dx) * dx;
+  o.span = s.span;
+  o.length = s.length;
+  o.width = cells(s.width, dx) * dx;
+  o.height = cells(s.height, dx) * dx;
   o.crack_y = std::round(0.5 * o.height / dx) * dx;
-  o.from = from;
-  o.to = to;
+  o.from = p.type == StandardType::centre_crack ? 0.5 * (o.width - p.crack_length) : 0.0;
+  o.to = p.type == StandardType::centre_crack ? o.from + p.crack_length : s.cut_to;
   return o;
 }
 

@@ -26,36 +26,6 @@ Extent edge_band(const bm::Architecture& arch, double angle) {
   return {0.5 * (L * c + t * s) + h, 0.5 * (L * s + t * c) + h};
 }
 
-/// The specimen's outline from its parameters.
-struct Outline {
-  double width = 0.0, height = 0.0, crack_y = 0.0, cut_from = 0.0, cut_to = 0.0, span = 0.0, length = 0.0;
-};
-Outline outline_of(const StandardParameters& p) {
-  Outline o;
-  const double W = p.width, a = p.crack_length;
-  switch (p.type) {
-    case StandardType::sent:
-      o = {W, p.height, 0.5 * p.height, -1e300, a, 0.0, 0.0};
-      break;
-    case StandardType::senb: {
-      const double S = p.span > 0.0 ? p.span : 4.0 * W;
-      const double L = p.height > 0.0 ? p.height : S + 0.5 * W;
-      o = {W, L, 0.5 * L, -1e300, a, S, L};
-      break;
-    }
-    case StandardType::ct:
-      o = {1.25 * W, 1.2 * W, 0.6 * W, -1e300, 0.25 * W + a, 0.0, 0.0};
-      break;
-    case StandardType::centre_crack:
-      o = {W, p.height, 0.5 * p.height, 0.5 * (W - a), 0.5 * (W + a), 0.0, 0.0};
-      break;
-    case StandardType::kfield:
-      o = {W, W, 0.5 * W, -1e300, a > 0.0 ? a : 0.5 * W, 0.0, 0.0};
-      break;
-  }
-  return o;
-}
-
 int nearest(const bm::BrickLattice& lat, double x, double y) {
   int best = -1;
   double d2 = 1e300;
@@ -71,20 +41,45 @@ int nearest(const bm::BrickLattice& lat, double x, double y) {
 
 }  // namespace
 
+Outline standard_outline(const StandardParameters& p) {
+  const double W = p.width, a = p.crack_length;
+  switch (p.type) {
+    case StandardType::sent:
+      return {W, p.height, 0.5 * p.height, -1e300, a, 0.0, 0.0};
+    case StandardType::senb: {
+      const double S = p.span > 0.0 ? p.span : 4.0 * W;
+      const double L = p.height > 0.0 ? p.height : S + 0.5 * W;
+      return {W, L, 0.5 * L, -1e300, a, S, L};
+    }
+    case StandardType::ct:
+      return {1.25 * W, 1.2 * W, 0.6 * W, -1e300, 0.25 * W + a, 0.0, 0.0};
+    case StandardType::centre_crack:
+      return {W, p.height, 0.5 * p.height, 0.5 * (W - a), 0.5 * (W + a), 0.0, 0.0};
+    case StandardType::kfield:
+      return {W, W, 0.5 * W, -1e300, a > 0.0 ? a : 0.5 * W, 0.0, 0.0};
+  }
+  return {};
+}
+
 const char* standard_type_name(StandardType t) {
   switch (t) {
-    case StandardType::sent: return "sent";
-    case StandardType::senb: return "senb";
-    case StandardType::ct: return "ct";
-    case StandardType::centre_crack: return "centre_crack";
-    case StandardType::kfield: return "kfield";
+    case StandardType::sent:
+      return "sent";
+    case StandardType::senb:
+      return "senb";
+    case StandardType::ct:
+      return "ct";
+    case StandardType::centre_crack:
+      return "centre_crack";
+    case StandardType::kfield:
+      return "kfield";
   }
   return "?";
 }
 
 bool parse_standard_type(const std::string& name, StandardType& t) {
-  for (StandardType c : {StandardType::sent, StandardType::senb, StandardType::ct, StandardType::centre_crack,
-                         StandardType::kfield})
+  for (StandardType c :
+       {StandardType::sent, StandardType::senb, StandardType::ct, StandardType::centre_crack, StandardType::kfield})
     if (name == standard_type_name(c)) {
       t = c;
       return true;
@@ -109,17 +104,19 @@ std::vector<SpecimenProblem> check_standard(const bm::Architecture& arch, const 
   const bool needs_height = p.type == StandardType::sent || p.type == StandardType::centre_crack;
   if (needs_height && !(p.height > 0.0)) out.push_back({"height", "height must be positive, got " + fmt(p.height)});
   if (!out.empty()) return out;
-  const Outline o = outline_of(p);
+  const Outline o = standard_outline(p);
   const Extent band = edge_band(arch, p.orientation);
   // at least four particles across each side of the outline
   const double across_x = o.width / (2.0 * band.x), across_y = o.height / (2.0 * band.y);
   if (across_x < 4.0)
-    out.push_back({"width", std::string(name) + " width " + fmt(p.width) + " m is less than 4 bricks across (a brick at this orientation spans " +
+    out.push_back({"width", std::string(name) + " width " + fmt(p.width) +
+                                " m is less than 4 bricks across (a brick at this orientation spans " +
                                 fmt(2.0 * band.x) + " m in x)"});
   if (across_y < 4.0)
     out.push_back({needs_height || p.type == StandardType::senb ? "height" : "width",
-                   std::string(name) + " outline height " + fmt(o.height) + " m is less than 4 bricks across (a brick at this orientation spans " +
-                       fmt(2.0 * band.y) + " m in y)"});
+                   std::string(name) + " outline height " + fmt(o.height) +
+                       " m is less than 4 bricks across (a brick at this orientation spans " + fmt(2.0 * band.y) +
+                       " m in y)"});
   const double period = arch.period();
   const double a = p.crack_length;
   if (p.type != StandardType::kfield && !(a > 0.0))
@@ -134,7 +131,8 @@ std::vector<SpecimenProblem> check_standard(const bm::Architecture& arch, const 
                                          " m of ligament, less than two brick periods (" + fmt(2.0 * period) + " m)"});
   }
   if (p.type == StandardType::senb) {
-    if (p.span < 0.0) out.push_back({"span", "support span must be positive, got " + fmt(p.span)});
+    if (p.span < 0.0)
+      out.push_back({"span", "support span must be positive, got " + fmt(p.span)});
     else if (o.span > o.length - 2.0 * band.y)
       out.push_back({"span", "support span " + fmt(o.span) + " m does not fit in the beam of length " + fmt(o.length) +
                                  " m (the rollers need " + fmt(band.y) + " m of beam outside them)"});
@@ -146,7 +144,7 @@ StandardSpecimen build_standard(const bm::Architecture& arch, const StandardPara
   // parameters
   const std::string what = std::string(standard_type_name(p.type)) + " specimen";
   throw_if_problems(what, check_standard(arch, p));
-  const Outline o = outline_of(p);
+  const Outline o = standard_outline(p);
   // outline and lattice
   StandardSpecimen s;
   s.type = p.type;
@@ -164,9 +162,15 @@ StandardSpecimen build_standard(const bm::Architecture& arch, const StandardPara
   bm::keep_largest_connected_part(s.base.lattice);
   s.tip_x = cut.x_max;
   switch (p.type) {
-    case StandardType::ct: s.base.crack_length = cut.x_max - 0.25 * p.width; break;
-    case StandardType::centre_crack: s.base.crack_length = cut.x_max - cut.x_min; break;
-    default: s.base.crack_length = cut.x_max; break;
+    case StandardType::ct:
+      s.base.crack_length = cut.x_max - 0.25 * p.width;
+      break;
+    case StandardType::centre_crack:
+      s.base.crack_length = cut.x_max - cut.x_min;
+      break;
+    default:
+      s.base.crack_length = cut.x_max;
+      break;
   }
   // boundary sets
   const Extent band = edge_band(arch, p.orientation);
@@ -175,7 +179,8 @@ StandardSpecimen build_standard(const bm::Architecture& arch, const StandardPara
     NamedSet set{name, {}};
     for (std::size_t i = 0; i < B.size(); ++i)
       if (inside(B.cx[i], B.cy[i])) set.particles.push_back(static_cast<int>(i));
-    if (set.particles.empty()) throw std::invalid_argument(what + ": boundary set '" + set.name + "' holds no particle");
+    if (set.particles.empty())
+      throw std::invalid_argument(what + ": boundary set '" + set.name + "' holds no particle");
     s.sets.push_back(std::move(set));
   };
   auto point = [&](const char* name, double x, double y) { s.sets.push_back({name, {nearest(lat, x, y)}}); };
@@ -208,7 +213,8 @@ StandardSpecimen build_standard(const bm::Architecture& arch, const StandardPara
   return s;
 }
 
-bm::LoadPattern standard_load_pattern(const StandardSpecimen& s, const StandardParameters& p, const StandardLoad& load) {
+bm::LoadPattern standard_load_pattern(const StandardSpecimen& s, const StandardParameters& p,
+                                      const StandardLoad& load) {
   bm::LoadPattern L;
   auto prescribe = [&](int particle, int component, double value) {
     L.dofs.push_back(3 * particle + component);
@@ -244,7 +250,8 @@ bm::LoadPattern standard_load_pattern(const StandardSpecimen& s, const StandardP
       break;
     case StandardType::kfield: {
       const double tip_x = p.crack_length > 0.0 ? p.crack_length : 0.5 * p.width;
-      const double KI = load.stress_intensity * std::cos(p.phase_angle), KII = load.stress_intensity * std::sin(p.phase_angle);
+      const double KI = load.stress_intensity * std::cos(p.phase_angle),
+                   KII = load.stress_intensity * std::sin(p.phase_angle);
       const auto& B = s.base.lattice.bricks;
       double largest = 0.0;
       for (int b : s.set("ring")) {
@@ -284,7 +291,8 @@ double handbook_k_per_load(const StandardSpecimen& s, const StandardParameters& 
         // bending the one-sided crack causes: the pinned G is 1.5x to 3x the clamped one at H = 4 W)
         if (!p.pinned || !(p.height >= 3.0 * W)) return kNaN;
         return std::sqrt(M_PI * a) * sent_F(a / W) / (W * B);
-      default: return kNaN;
+      default:
+        return kNaN;
     }
   } catch (const std::invalid_argument&) {
     return kNaN;

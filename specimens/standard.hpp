@@ -57,6 +57,15 @@ struct StandardParameters {
   bool pinned = false;
 };
 
+/// The outline of a specimen, written once for every discretisation (the table above): the rectangle
+/// [0, width] x [0, height] and the crack on the line y = crack_y from x = cut_from (-1e300: from the
+/// left edge) to cut_to. SE(B): the support span and the beam length along y.
+struct Outline {
+  double width = 0.0, height = 0.0, crack_y = 0.0, cut_from = 0.0, cut_to = 0.0, span = 0.0, length = 0.0;
+  double area() const { return width * height; }
+};
+Outline standard_outline(const StandardParameters& p);
+
 struct NamedSet {
   std::string name;
   std::vector<int> particles;

@@ -186,8 +186,8 @@ double fitted_slope(const std::vector<double>& a, const std::vector<double>& C, 
 
 }  // namespace
 
-std::vector<CaseProblem> check_case(const json& parameters) {
-  if (is_pd_case(parameters)) return check_pd_case(parameters);
+std::vector<CaseProblem> check_case(const json& parameters, CaseSize* size) {
+  if (is_pd_case(parameters)) return check_pd_case(parameters, size);
   std::vector<CaseProblem> out;
   const BrickCase c = read_brick_case(parameters);
   if (const auto msg = c.arch.check(); !msg.empty()) out.push_back({"/material", "a valid architecture", msg});
@@ -196,6 +196,12 @@ std::vector<CaseProblem> check_case(const json& parameters) {
   const double a = requested_crack_length(c);
   for (const auto& p : check_specimen(c, a))
     out.push_back({pointer_of(c, p.field), "a specimen that fits the architecture", p.message});
+  if (!out.empty()) return out;
+  const CaseSize sz = brick_case_size(c);
+  if (size) *size = sz;
+  if (const auto why = size_problem(sz); !why.empty())
+    out.push_back({c.specimen_type == "dcb" ? "/specimen/length" : "/specimen/width",
+                   "a specimen whose lattice fits in this machine's memory (check the unit)", why});
   if (!out.empty() || c.solver.type != "linear") return out;
   // the crack-extension route cuts one more brick period beyond the crack as cut, which the lattice may
   // put up to half a brick beyond the requested tip

@@ -11,6 +11,7 @@
 #include "brick_case.hpp"
 #include "brick_mortar/load_pattern.hpp"
 #include "case_result.hpp"
+#include "case_size.hpp"
 #include "core/exec.hpp"
 #include "specimens/kfield.hpp"
 
@@ -24,8 +25,10 @@ struct CaseProblem {
   std::string found;
 };
 
-/// Cheap consistency checks of resolved case parameters, run at validation for every case.
-std::vector<CaseProblem> check_case(const nlohmann::json& parameters);
+/// Cheap consistency checks of resolved case parameters, run at validation for every case, including
+/// that the case fits in the machine's memory; `size` (when given and the specimen is valid) gets its
+/// estimated size.
+std::vector<CaseProblem> check_case(const nlohmann::json& parameters, CaseSize* size = nullptr);
 
 /// An option the case sets that its solver or material does not use: `case_pointer` in the resolved
 /// parameters, `why` it is ignored.

@@ -37,6 +37,15 @@ std::string escape_pointer_key(const std::string& k) {
   return o;
 }
 
+std::string implausible_bare_value(const nlohmann::json& v, Dimension dim) {
+  if (!v.is_number() || dim != Dimension::pressure) return "";
+  const double x = v.get<double>();
+  if (!(x > 0.0 && x < kMinPlausibleBarePressure)) return "";
+  return "a bare number is in Pa: " + show_json(v) +
+         " Pa is implausibly small for a modulus or strength; give a unit ({\"value\": " + show_json(v) +
+         ", \"unit\": \"MPa\"}) if Pa is not meant";
+}
+
 std::optional<double> quantity_to_si(const nlohmann::json& v, Dimension dim, const std::string& ptr,
                                      const ErrorSink& error, bool integer) {
   if (v.is_number()) {

@@ -26,6 +26,14 @@ inline constexpr double kMaxBareAngle = 2.0 * 3.14159265358979323846;
 /// "unit": "..."}, rounded to 15 significant digits so that one quantity written in different units
 /// (60 um, 0.06 mm) gives one double. Reports every problem to `error` and returns nullopt. Range checks
 /// are the caller's, except that a bare angle must lie in [-kMaxBareAngle, kMaxBareAngle].
+/// Smallest bare (unit-less, so SI) pressure that is not suspicious: moduli and strengths of solids are
+/// MPa to TPa, and 4000 written for 4000 MPa reads as 4 kPa.
+inline constexpr double kMinPlausibleBarePressure = 1e5;
+
+/// A warning for a bare number of dimension `dim` whose SI magnitude is implausible ("" when none):
+/// a positive pressure below kMinPlausibleBarePressure.
+std::string implausible_bare_value(const nlohmann::json& v, Dimension dim);
+
 std::optional<double> quantity_to_si(const nlohmann::json& v, Dimension dim, const std::string& ptr,
                                      const ErrorSink& error, bool integer = false);
 

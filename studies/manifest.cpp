@@ -373,6 +373,12 @@ class Validator {
     else
       ++unlisted_;
   }
+  /// Collects a warning once (a sweep's items share their sweep's).
+  void warn(const std::string& w) {
+    if (std::find(warnings.begin(), warnings.end(), w) == warnings.end()) warnings.push_back(w);
+  }
+  std::vector<std::string> warnings;
+
   /// The problems, with one last line counting those not listed.
   std::vector<Diagnostic> all() const {
     auto out = diags;
@@ -429,6 +435,7 @@ class Validator {
         v, f.dim, ptr, [this](const std::string& p, const std::string& e, const std::string& fd) { error(p, e, fd); },
         f.kind == Kind::integer);
     if (!q) return nullptr;
+    if (const auto w = implausible_bare_value(v, f.dim); !w.empty()) warn(ptr.substr(0, ptr.find(" (")) + ": " + w);
     const double x = *q;
     if (!std::isfinite(x)) return error(ptr, "a finite number", show(v)), json(nullptr);
     if (f.kind == Kind::integer && std::floor(x) != x) return error(ptr, "an integer", show(v)), json(nullptr);
@@ -816,7 +823,8 @@ void Expansion::expand(Combo c) {
 
 void Expansion::check(const Combo& c, std::size_t index) {
   const auto where = [&] { return " (case " + std::to_string(index) + ": " + case_label(c.params, c.swept()) + ")"; };
-  for (const auto& p : check_case(c.params)) {
+  CaseSize size;
+  for (const auto& p : check_case(c.params, &size)) {
     const std::string src = c.source(p.case_pointer);
     val_.error(src.empty() ? p.case_pointer : src, p.expected, p.found + where());
   }
@@ -824,6 +832,8 @@ void Expansion::check(const Combo& c, std::size_t index) {
     const std::string src = c.source(cp);
     return !src.empty() && src.find("(default)") == std::string::npos;
   };
+  if (size.bytes > m_.largest.bytes)
+    m_.largest = {index, case_label(c.params, c.swept()), size.particles, size.bytes, size.unit};
   for (const auto& w : ignored_options(c.params, given)) {
     const std::string src = c.source(w.case_pointer);
     const std::string at = src.substr(0, src.find(" ("));  // (a sweep's item: the sweep's pointer)
@@ -1070,6 +1080,7 @@ Manifest parse_manifest(const std::string& text, const std::string& file, std::s
   loading.value = json{{"loading", loading.value}};  // their pointers already start with /loading, /solver
   solver.value = json{{"solver", solver.value}};
 
+  m.warnings = val.warnings;
   // ---- expansion: materials x specimens x (sweep dimensions, zip groups advancing together)
   Expansion ex(m, val, list == CaseList::keep);
   for (const auto& mat : materials)

@@ -27,6 +27,14 @@ struct OutputOptions {
   double field_window = 0.0;  ///< > 0: fields keep only what lies within this distance of a crack tip
 };
 
+/// The case with the largest estimated memory (case_size.hpp).
+struct LargestCase {
+  std::size_t index = 0;
+  std::string label;
+  double particles = 0.0, bytes = 0.0;
+  std::string unit;  ///< "bricks", "segments" or "points"
+};
+
 struct Manifest {
   std::string file;
   std::string name;
@@ -37,6 +45,7 @@ struct Manifest {
   std::vector<std::string> swept_parameters;  ///< case pointers that vary across cases, in first-seen order
   std::size_t case_count = 0;                 ///< cases the manifest expands to
   std::vector<CaseSpec> cases;                ///< the cases (empty when only counted)
+  LargestCase largest;                        ///< by estimated memory; bytes 0 when no case could be sized
   /// Options the manifest sets that some case does not use, each once: "POINTER: why (first case)".
   std::vector<std::string> warnings;
 };

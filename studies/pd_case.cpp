@@ -114,7 +114,7 @@ bool is_pd_case(const json& parameters) {
   return m.is_object() && m.value("model", std::string()) == "peridynamics";
 }
 
-std::vector<CaseProblem> check_pd_case(const json& parameters) {
+std::vector<CaseProblem> check_pd_case(const json& parameters, CaseSize* size) {
   std::vector<CaseProblem> out;
   const PdCase c = read_pd_case(parameters);
   if (c.type == "dcb") {
@@ -143,6 +143,12 @@ std::vector<CaseProblem> check_pd_case(const json& parameters) {
                      e.message});
     if (!out.empty()) break;
   }
+  if (!out.empty()) return out;
+  const CaseSize sz = pd_case_size(c.specimen, c.grid);
+  if (size) *size = sz;
+  if (const auto why = size_problem(sz); !why.empty())
+    out.push_back(
+        {"/material/peridynamics/grid_spacing", "a grid that fits in this machine's memory (check the unit)", why});
   return out;
 }
 

@@ -17,8 +17,9 @@ namespace toughness::studies {
 /// True when the resolved parameters' material is peridynamic.
 bool is_pd_case(const nlohmann::json& parameters);
 
-/// Consistency checks of a peridynamic case (specimen fits the grid, solver linear, no DCB).
-std::vector<CaseProblem> check_pd_case(const nlohmann::json& parameters);
+/// Consistency checks of a peridynamic case (specimen fits the grid and the grid the memory, solver
+/// linear, no DCB); `size` gets the grid's estimated size.
+std::vector<CaseProblem> check_pd_case(const nlohmann::json& parameters, CaseSize* size = nullptr);
 
 CaseResult run_pd_case(const nlohmann::json& parameters, const core::Exec& exec, bool store_fields);
 

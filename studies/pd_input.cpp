@@ -1,13 +1,12 @@
 #include "pd_input.hpp"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
+#include "case_size.hpp"
 #include "diagnostics.hpp"
 #include "json_values.hpp"
 #include "manifest.hpp"
@@ -24,12 +23,6 @@ const PdRegion* PdInput::region(const std::string& n) const {
 }
 
 namespace {
-
-/// The machine's physical memory in bytes (0 when unknown).
-double physical_memory() {
-  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
-  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
-}
 
 /// Refuses a grid whose points do not fit the solver's 32-bit point indices, or whose estimated memory
 /// (about 256 bytes per point for positions, volumes and the state vectors, and 16 per bond slot for the
@@ -65,6 +58,7 @@ class Reader {
     diags_.push_back({file_, ptr, expected, found});
   }
   const std::vector<Diagnostic>& diagnostics() const { return diags_; }
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
   /// Unknown keys are errors, with a suggestion when one is a plausible typo.
   void only(const json& obj, const std::string& ptr, const std::vector<std::string>& keys) {
@@ -109,6 +103,7 @@ class Reader {
     const auto q = quantity_to_si(
         v, dim, p, [this](const std::string& pp, const std::string& e, const std::string& f) { error(pp, e, f); });
     if (!q) return std::nullopt;
+    if (const auto w = implausible_bare_value(v, dim); !w.empty()) warnings_.push_back(p + ": " + w);
     const double x = *q;
     if (!std::isfinite(x) || (lo_open ? !(x > lo) : !(x >= lo)) || !(x <= hi)) {
       std::ostringstream e;
@@ -210,6 +205,7 @@ class Reader {
  private:
   std::string file_;
   std::vector<Diagnostic> diags_;
+  std::vector<std::string> warnings_;
 };
 
 std::vector<std::string> string_list(Reader& r, const json& obj, const std::string& ptr, const std::string& key) {
@@ -559,6 +555,7 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
   }
 
   if (!r.diagnostics().empty()) throw InputError(r.diagnostics());
+  in.warnings = r.warnings();
 
   // The resolved input: what ran, with defaults filled in.
   json res = doc;

@@ -2,9 +2,8 @@
 // `toughness pd` input: a JSON description of one peridynamic simulation (grid, law, regions, pre-cracks,
 // boundary conditions, initial velocities, integrator, observables), read and checked in full before any
 // work, each problem reported with its JSON path. docs/pd-input.md documents every key.
-#include <nlohmann/json.hpp>
-
 #include <array>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,7 +23,7 @@ struct PdRegion {
 };
 
 struct PdPrecrack {
-  bool plane = false;  ///< 3D parallelogram; else a 2D segment
+  bool plane = false;                   ///< 3D parallelogram; else a 2D segment
   std::array<double, 3> a{}, b{}, c{};  ///< segment: a -> b; plane: origin a, edges b and c
 };
 
@@ -42,7 +41,7 @@ struct PdCondition {
 };
 
 struct PdInitialVelocity {
-  std::string region;  ///< "" = all points
+  std::string region;   ///< "" = all points
   bool linear = false;  ///< v = value + gradient (x - origin); uniform: v = value
   std::array<double, 3> value{};
   std::array<std::array<double, 3>, 3> gradient{};
@@ -51,6 +50,7 @@ struct PdInitialVelocity {
 
 struct PdInput {
   std::string file;
+  std::vector<std::string> warnings;  ///< "POINTER: why" for accepted but suspicious values
   std::string name;
   json resolved;  ///< the input with every default filled in, written next to the results
 
@@ -60,8 +60,8 @@ struct PdInput {
 
   std::string model;  ///< "pmb" | "lps"
   double youngs_modulus = 0.0, poisson_ratio = 0.25, density = 0.0;
-  double fracture_energy = 0.0;                 ///< G0; 0 = no failure
-  std::optional<double> critical_stretch;       ///< overrides the one from G0
+  double fracture_energy = 0.0;            ///< G0; 0 = no failure
+  std::optional<double> critical_stretch;  ///< overrides the one from G0
   peridynamics::Influence influence = peridynamics::Influence::constant;
 
   std::vector<PdRegion> regions;

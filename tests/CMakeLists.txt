@@ -2,6 +2,7 @@ include(GoogleTest)
 
 add_executable(unit_tests
   unit/test_manifest.cpp
+  unit/test_case_size.cpp
   unit/test_result_store.cpp
   unit/test_interface_kernel.cpp
   unit/test_exec.cpp
@@ -50,6 +51,15 @@ add_test(NAME python.reports
          COMMAND ${TOUGHNESS_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set_tests_properties(python.reports PROPERTIES LABELS python
   ENVIRONMENT "TOUGHNESS_BIN=$<TARGET_FILE:toughness>;TOUGHNESS_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/reports")
+
+# Every example input (manifests, calibration files, cases, materials, PD inputs) validates: an example
+# that a later change makes invalid fails here, not in a user's first command.
+file(GLOB_RECURSE toughness_examples CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*.json)
+foreach(example ${toughness_examples})
+  file(RELATIVE_PATH name ${PROJECT_SOURCE_DIR}/examples ${example})
+  add_test(NAME examples.validate.${name} COMMAND $<TARGET_FILE:toughness> validate ${example})
+  set_tests_properties(examples.validate.${name} PROPERTIES LABELS examples)
+endforeach()
 
 # The mutation suite: seeded mutants of every example input and damaged results files through the CLI
 # (tests/mutation; a few minutes on two cores).

@@ -136,7 +136,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     out = os.path.abspath(args.output)
     if os.path.exists(out) and not os.path.isdir(out):
-        print(f"toughness report: {args.output}: exists and is not a folder (-o names the report folder)",
+        print(f"error: {args.output}: exists and is not a folder (-o names the report folder)",
               file=sys.stderr)
         return 2
     # the report is written beside its destination and moved there complete: a failure (a damaged results
@@ -156,7 +156,7 @@ def main(argv=None) -> int:
         write_failed = isinstance(e, OSError) and e.errno in WRITE_ERRNOS
         what = "cannot write the report" if write_failed else "cannot read it as a toughness results file"
         detail = " ".join(str(e).split()) or type(e).__name__
-        print(f"toughness report: {args.results}: {what} ({detail})", file=sys.stderr)
+        print(f"error: {args.results}: {what} ({detail})", file=sys.stderr)
         return 3 if write_failed else 2
     print(f"report: {len(written)} files in {args.output}; open {os.path.join(args.output, 'index.html')}")
     return 0

@@ -138,3 +138,19 @@ def test_shipped_calibration_examples_validate():
         f = os.path.join(SRC, "examples", "calibration", f"{name}.json")
         v = json.loads(run("validate", f, "--json", check=0).stdout)
         assert v["valid"] and v["kind"] == "calibration"
+
+
+@pytest.mark.parametrize("kind", ["missing", "huge", "folder"])
+def test_a_reference_csv_that_cannot_be_read_is_refused_like_every_input(tmp_path, kind):
+    path, doc = calibration(tmp_path)
+    csv = tmp_path / "data.csv"
+    if kind == "huge":  # past the 64 MiB cap of every reader; sparse, so nothing is written
+        with open(csv, "wb") as f:
+            f.truncate(65 << 20)
+    elif kind == "folder":
+        csv.mkdir()
+    doc["reference"] = {"file": "data.csv"}
+    path.write_text(json.dumps(doc))
+    p = run("validate", str(path), check=2)
+    expected = {"missing": "no such file", "huge": "more than 64 MiB", "folder": "a directory"}[kind]
+    assert "/reference/file" in p.stderr and expected in p.stderr, p.stderr

@@ -500,3 +500,70 @@ def test_a_pd_material_without_a_stable_time_step_is_an_input_error(tmp_path, ke
     assert f"{path}: /material: expected moduli and density with a positive, finite stable time step" in p.stderr, \
         p.stderr
     assert not (tmp_path / "o.h5").exists()
+
+
+# ----------------------------------------------------------------------- case sizes and implausible values
+
+
+def pd_campaign(dx_um):
+    m = json.loads(open(os.path.join(SRC, "examples", "campaigns", "pd-reference.json")).read())
+    m["materials"][0]["peridynamics"]["grid_spacing"] = {"value": dx_um, "unit": "um"}
+    m["specimens"] = [m["specimens"][0]]
+    return m
+
+
+@pytest.mark.parametrize("kind", ["brick", "pd"])
+def test_a_case_too_large_for_the_machine_is_refused_by_validate_and_run(tmp_path, kind):
+    if kind == "brick":  # 200 mm meant as 200 um: billions of bricks
+        m = one_case_manifest()
+        m["specimens"][0]["width"] = {"value": 200, "unit": "mm"}
+        m["specimens"][0]["height"] = {"value": 100, "unit": "mm"}
+        where = "/specimens/0/width: expected a specimen whose lattice fits in this machine's memory"
+    else:  # a 1 nm grid on a 60 um SE(B) inside a campaign
+        m = pd_campaign(0.001)
+        where = "/materials/0/peridynamics/grid_spacing: expected a grid that fits in this machine's memory"
+    path = write_manifest(tmp_path, m)
+    for args in (["validate", str(path)], ["run", str(path), "-o", str(tmp_path / "o.h5"), "-q"]):
+        t0 = time.time()
+        p = run(*args, check=2)
+        assert time.time() - t0 < 10, args
+        assert where in p.stderr, p.stderr
+        assert "GiB" in p.stderr, p.stderr
+    assert not (tmp_path / "o.h5").exists()
+
+
+def test_validate_reports_the_largest_case_with_its_particles_and_memory(tmp_path):
+    m = one_case_manifest()
+    m["specimens"][0]["width"] = {"sweep": [{"value": 40, "unit": "um"}, {"value": 80, "unit": "um"}]}
+    path = write_manifest(tmp_path, m)
+    p = run("validate", str(path), "--json", check=0)
+    largest = json.loads(p.stdout)["largest_case"]
+    assert largest["index"] == 1 and largest["unit"] == "bricks", largest
+    # 80 um x 8 um over one brick period (5.025 um x 0.525 um): 243 bricks
+    assert 230 < largest["particles"] < 260, largest
+    assert largest["bytes"] == pytest.approx(12e3 * largest["particles"])
+    p = run("validate", str(path), check=0)
+    assert "Largest case: 243 bricks, about 3 MB (case 1:" in p.stdout, p.stdout
+    p = run("validate", str(write_manifest(tmp_path, pd_campaign(2), "pd.json")), "--json", check=0)
+    assert json.loads(p.stdout)["largest_case"]["unit"] == "points"
+
+
+@pytest.mark.parametrize("kind", ["manifest", "pd"])
+def test_a_bare_modulus_of_kilopascals_is_warned_about(tmp_path, kind):
+    if kind == "manifest":
+        m = one_case_manifest()
+        m["materials"][0]["mortar"]["youngs_modulus"] = 4000
+        pointer = "/materials/0/mortar/youngs_modulus"
+    else:
+        m = json.loads(open(os.path.join(SRC, "examples", "pd", "plate-tension.json")).read())
+        m["material"]["youngs_modulus"] = 72000
+        pointer = "/material/youngs_modulus"
+    path = write_manifest(tmp_path, m)
+    p = run("validate", str(path), check=0)
+    assert f"warning: {path}: {pointer}: a bare number is in Pa: " in p.stderr, p.stderr
+    # with its unit, or a plausible bare value, nothing is said
+    if kind == "manifest":
+        m["materials"][0]["mortar"]["youngs_modulus"] = 4e9
+    else:
+        m["material"]["youngs_modulus"] = {"value": 72, "unit": "GPa"}
+    assert "warning" not in run("validate", str(write_manifest(tmp_path, m, "ok.json")), check=0).stderr

@@ -381,7 +381,7 @@ def check_damaged(campaign, k, damage, tmp):
         probs = crash_problems(rc, err, {0, 2})
         if rc == 2:
             lines = [ln for ln in err.splitlines() if ln.strip()]
-            if not any(ln.startswith(("error: ", "toughness report: ")) and "tiny.h5" in ln for ln in lines):
+            if not any(ln.startswith("error: ") and "tiny.h5" in ln for ln in lines):
                 probs.append("no 'error: ... tiny.h5 ...' line")
             if len(lines) > 3:
                 probs.append(f"{len(lines)} lines on stderr, expected one error line")

@@ -297,6 +297,45 @@ def test_a_full_disk_during_a_run_keeps_earlier_results_and_leaves_no_partial_fi
         assert not fresh.exists() and not list((tmp_path / "fresh.h5.parts").iterdir()) and not leftovers(tmp_path)
 
 
+@pytest.fixture
+def small_tmpfs(tmp_path):
+    """A 4 MB tmpfs (a real full disk: ENOSPC, not EFBIG), mounted where the test runs as root and the
+    kernel allows it (CI's fresh Debian machine); skipped elsewhere, the ulimit test above covers the rest."""
+    mnt = tmp_path / "small-disk"
+    mnt.mkdir()
+    if os.geteuid() != 0 or subprocess.run(["mount", "-t", "tmpfs", "-o", "size=4m", "tmpfs", str(mnt)],
+                                           capture_output=True).returncode != 0:
+        pytest.skip("mounting a tmpfs needs root and a kernel that allows it here")
+    try:
+        yield mnt
+    finally:
+        subprocess.run(["umount", "-l", str(mnt)], capture_output=True)
+
+
+def test_a_full_tmpfs_ends_run_and_pd_with_exit_3_keeping_earlier_results(small_tmpfs, tmp_path, manifest):
+    out = small_tmpfs / "r.h5"
+    small = write_manifest(tmp_path, one_case_manifest(), "one.json")
+    run("run", str(small), "-o", str(out), "-q", check=0)
+    before = out.read_bytes()
+    # fill the rest of the disk, then run the larger campaign into it
+    fd = os.open(small_tmpfs / "filler", os.O_WRONLY | os.O_CREAT)
+    try:
+        while os.write(fd, b"\0" * 4096) > 0:
+            pass
+    except OSError:
+        pass
+    os.close(fd)
+    p = run("run", str(manifest), "-o", str(small_tmpfs / "big.h5"), "-q")
+    # refused by the free-space estimate before the first case, or by a failed write: exit 3 either way
+    assert p.returncode == 3, p.stderr
+    assert "cannot write" in p.stderr or "No space left on device" in p.stderr, p.stderr
+    no_traceback(p)
+    assert out.read_bytes() == before and not (small_tmpfs / "big.h5").exists() and not leftovers(small_tmpfs)
+    p = run("pd", str(tiny_pd_input(tmp_path)), "-o", str(small_tmpfs / "p.h5"))
+    assert p.returncode == 3 and ("No space left on device" in p.stderr or "cannot write" in p.stderr), p.stderr
+    assert not (small_tmpfs / "p.h5").exists() and not leftovers(small_tmpfs)
+
+
 def tiny_pd_input(tmp_path):
     """The ADR strip of the examples on an 80-point grid in two load steps (milliseconds; 25 kB of output)."""
     with open(os.path.join(SRC, "examples", "pd", "strip-adr.json")) as f:

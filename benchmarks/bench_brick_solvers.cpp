@@ -30,6 +30,7 @@
 #include "brick_mortar/load_ramp.hpp"
 #include "brick_mortar/monte_carlo.hpp"
 #include "core/minimize.hpp"
+#include "core/trace.hpp"
 #include "specimens/sent.hpp"
 
 using namespace toughness;
@@ -193,7 +194,7 @@ RampResult ramp_run(int bricks, double gamma, Method method, double& t_build, st
     o.minimizer = Minimizer::fire;
     o.minimize.max_iterations = 2000000;
   }
-  if (const char* it = std::getenv("BENCH_INVERSE_ITERATIONS")) core::kInverseIterations = std::atoi(it);
+  if (const char* it = std::getenv("BENCH_INVERSE_ITERATIONS")) o.minimize.inverse_iterations = std::atoi(it);
   const auto load = load_of(s, 3.0 * law.env.df * std::sqrt(static_cast<double>(s.lattice.rows)));
   return run_load_ramp(sys, load, o);
 }
@@ -332,6 +333,8 @@ void gamma_sweep(const std::vector<int>& sizes, double cap) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (const char* topics = std::getenv("TOUGHNESS_TRACE"))  // the solvers' trace, as for the CLI
+    toughness::core::set_trace(toughness::core::parse_trace_topics(topics));
   if (argc < 3) {
     std::fprintf(stderr, "usage: %s elastic|compare|ramp|gamma-sweep N... [--cap seconds]\n", argv[0]);
     return 2;

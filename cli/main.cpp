@@ -19,6 +19,7 @@
 #include "brick_mortar/homogenize.hpp"
 #include "commands.hpp"
 #include "core/exec.hpp"
+#include "core/trace.hpp"
 #include "fracture.hpp"
 #include "manifest.hpp"
 #include "pd_input.hpp"
@@ -616,6 +617,15 @@ int main(int argc, char** argv) {
   // HDF5 failures are reported as one line each by the code that meets them; its own stack dumps are
   // for debugging only
   if (!std::getenv("TOUGHNESS_DEBUG_HDF5")) H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  // the solvers' trace (core/trace.hpp): TOUGHNESS_TRACE=ramp,newton,region,inner,cholmod,low_rank or all
+  if (const char* topics = std::getenv("TOUGHNESS_TRACE")) {
+    try {
+      core::set_trace(core::parse_trace_topics(topics));
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "error: TOUGHNESS_TRACE: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
   CLI::App app{
       "toughness: fracture toughness of architected materials from particle models.\n"
       "Expand a campaign manifest into cases, run them, store everything in HDF5, report."};

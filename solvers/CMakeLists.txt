@@ -1,4 +1,4 @@
-add_library(toughness_core STATIC core/exec.cpp core/sparse_cholesky.cpp core/block_cholesky.cpp)
+add_library(toughness_core STATIC core/exec.cpp core/sparse_cholesky.cpp core/block_cholesky.cpp core/trace.cpp)
 add_library(toughness::core ALIAS toughness_core)
 target_include_directories(toughness_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(toughness_core PUBLIC cxx_std_20)

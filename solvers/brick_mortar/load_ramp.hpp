@@ -35,6 +35,7 @@
 #include "core/condensed_region.hpp"
 #include "core/low_rank_tangent.hpp"
 #include "core/minimize.hpp"
+#include "core/trace.hpp"
 
 namespace toughness::brick_mortar {
 
@@ -192,7 +193,7 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
   RampResult R;
   const std::size_t n = sys.num_dofs();
   const core::FixedDofs fx = core::FixedDofs::from_list(n, load.dofs);
-  const bool debug = std::getenv("TOUGHNESS_DEBUG_RAMP") != nullptr;
+  const bool debug = core::tracing(core::TraceTopic::ramp);
   core::NewtonWorkspace workspace(o.minimize.cholesky);
   std::vector<double> q = start.empty() ? std::vector<double>(n, 0.0) : std::move(start);
   const bool newton = o.minimizer == Minimizer::newton;
@@ -230,7 +231,7 @@ RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const R
   }
   std::vector<double> g_q = g;     // gradient at the last equilibrium q (the history's commit leaves it)
   auto saved_state = sys.state();  // (one buffer for the whole ramp)
-  // time split for TOUGHNESS_DEBUG_RAMP: predictor, minimiser, commits, failure progress, energies, states
+  // time split for the ramp trace: predictor, minimiser, commits, failure progress, energies, states
   double t_pred = 0.0, t_min = 0.0, t_commit = 0.0, t_prog = 0.0, t_energy = 0.0, t_state = 0.0;
   auto timed = [](double& acc, auto&& f) {
     const auto ts = std::chrono::steady_clock::now();

@@ -9,6 +9,8 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "core/trace.hpp"
+
 #if defined(TOUGHNESS_HAVE_CHOLMOD)
 #include <cholmod.h>
 #endif
@@ -182,7 +184,7 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
       if (!cholmod_metis(&Cs, nullptr, 0, 1, node_perm.data(), &m.c) &&
           !cholmod_amd(&Cs, nullptr, 0, node_perm.data(), &m.c))
         throw std::runtime_error("BlockCholesky: no fill-reducing ordering (METIS and AMD failed)");
-      if (std::getenv("TOUGHNESS_DEBUG_CHOLMOD"))
+      if (tracing(TraceTopic::cholmod))
         std::fprintf(stderr, "BlockCholesky: node graph %ld nodes %.2f s, METIS %.2f s\n", static_cast<long>(nb),
                      t_graph, std::chrono::duration<double>(std::chrono::steady_clock::now() - to).count() - t_graph);
       for (Eigen::Index k = 0; k < nb; ++k)
@@ -216,7 +218,7 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
     const auto tn = std::chrono::steady_clock::now();
     cholmod_factorize(&A, m.L, &m.c);
     m.numeric_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tn).count();
-    if (std::getenv("TOUGHNESS_DEBUG_CHOLMOD"))
+    if (tracing(TraceTopic::cholmod))
       std::fprintf(
           stderr,
           "BlockCholesky: n %ld, flops %.3g, lnz %.3g, nsuper %zu, ordering %.2f s, analysis %.2f s, numeric %.2f s\n",

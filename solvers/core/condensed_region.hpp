@@ -58,6 +58,7 @@
 
 #include "core/block_cholesky.hpp"
 #include "core/minimize.hpp"
+#include "core/trace.hpp"
 
 namespace toughness::core {
 
@@ -90,7 +91,7 @@ class CondensedRegion {
   explicit CondensedRegion(CholeskyBackend backend = CholeskyBackend::automatic, CondensedOptions o = {})
       : o_(o), chol_(backend), ws_(backend), oo_chol_(backend), hess_chol_(backend) {}
   ~CondensedRegion() {
-    if (std::getenv("TOUGHNESS_DEBUG_CONDENSED"))
+    if (tracing(TraceTopic::region))
       std::fprintf(
           stderr,
           "condensed region: %lld factorisations (%.2f s), region %zu DOFs (%s), outer %lld, inner %lld "
@@ -169,7 +170,7 @@ class CondensedRegion {
   bool set_region(const Problem& P, const FixedDofs& fx, const std::vector<int>& region_in, MinimizeStats& st) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::size_t n = P.size();
-    const bool debug = std::getenv("TOUGHNESS_DEBUG_CONDENSED") != nullptr;
+    const bool debug = tracing(TraceTopic::region);
     std::vector<int> region = region_in;
     std::sort(region.begin(), region.end());
     // the reference does not depend on the state: assembled once per set of fixed DOFs, with the fixed
@@ -310,7 +311,7 @@ class CondensedRegion {
     const auto N = static_cast<Eigen::Index>(n);
     const auto m = static_cast<Eigen::Index>(dofs_.size());
     constexpr int ne = Problem::element_size;
-    const bool debug = std::getenv("TOUGHNESS_DEBUG_NEWTON") != nullptr;
+    const bool debug = tracing(TraceTopic::newton);
     std::vector<double> g(n), trial(n);
     Eigen::VectorXd r(N);
     int dofs[ne];
@@ -966,14 +967,14 @@ class CondensedRegion {
   bool pending_ = false;  ///< the next solve starts from the predictor's linearised gradient
   Eigen::MatrixXd Hs_;
   double last_mu_ = 0.0;
-  bool debug_inner_ = std::getenv("TOUGHNESS_DEBUG_INNER") != nullptr;
+  bool debug_inner_ = tracing(TraceTopic::inner);
   bool stop_at_failure_ = false, went_unstable_ = false, failed_in_jump_ = false;
   std::vector<int> outside_;
   std::vector<int> dof_elem_offset_, dof_elem_;
   long long factorizations_ = 0, outer_ = 0, inner_ = 0;
   double t_factor_ = 0.0, t_dense_ = 0.0, t_subst_ = 0.0, t_check_ = 0.0;
   double reference_flops_ = 0.0;  ///< operations of the reference's factorisation without a trailing block
-  // the region's factorisations (TOUGHNESS_DEBUG_CONDENSED)
+  // the region's factorisations (the region trace)
   double t_llt_ = 0.0, t_sparse_factor_ = 0.0;
   long long dense_factorizations_ = 0, sparse_factorizations_ = 0;
   bool sparse_ = false;

@@ -45,6 +45,7 @@
 
 #include "core/minimize.hpp"
 #include "core/sparse_cholesky.hpp"
+#include "core/trace.hpp"
 
 namespace toughness::core {
 
@@ -59,7 +60,7 @@ struct LowRankOptions {
 /// num_elements(), element_dofs(k, int*), element_hessians(x, double* h, bool secant) (row-major
 /// blocks; secant: the positive semi-definite stand-in of a softening element, as in hessian_values).
 class LowRankTangent {
-  /// Adds the seconds of its scope to acc (the TOUGHNESS_DEBUG_LOWRANK profile).
+  /// Adds the seconds of its scope to acc (the low_rank trace).
   struct ScopedTimer {
     double& acc;
     std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
@@ -69,7 +70,7 @@ class LowRankTangent {
  public:
   LowRankTangent(NewtonWorkspace& ws, LowRankOptions o = {}) : ws_(ws), o_(o), chol_(ws.backend) {}
   ~LowRankTangent() {
-    if (std::getenv("TOUGHNESS_DEBUG_LOWRANK"))
+    if (tracing(TraceTopic::low_rank))
       std::fprintf(
           stderr,
           "low-rank tangent: %lld references, %lld columns (%.2f s), dense %.2f s, elements %.2f s, solves %.2f s\n",

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "core/sparse_cholesky.hpp"
+#include "core/trace.hpp"
 
 namespace toughness::core {
 
@@ -39,6 +40,9 @@ struct MinimizeOptions {
   /// Newton: a state that meets the force test is accepted only where the tangent is positive definite
   /// (LowRankTangent knows its inertia; FullTangent pays one factorisation of the unshifted tangent).
   bool require_stable = false;
+  /// Newton with the full tangent: inverse iterations with the shifted factor per search for a
+  /// direction of negative curvature.
+  int inverse_iterations = 3;
 };
 
 struct MinimizeStats {
@@ -124,9 +128,6 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 /// Factorisation and matrix storage that Newton keeps between calls on one problem (a load ramp calls
 /// it at every step): the fill-reducing analysis runs once.
-/// Inverse iterations with the shifted factor to find a direction of negative curvature.
-inline int kInverseIterations = 3;
-
 struct NewtonWorkspace {
   SparseCholesky chol;
   Eigen::SparseMatrix<double> K;
@@ -268,7 +269,9 @@ struct TangentReport {
 /// proves it positive definite, and a failure runs the inverse iteration until the curvature settles.
 class FullTangent {
  public:
-  explicit FullTangent(NewtonWorkspace& ws) : ws_(ws) {}
+  /// `inverse_iterations`: with the shifted factor, per search for a direction of negative curvature.
+  explicit FullTangent(NewtonWorkspace& ws, int inverse_iterations = 3)
+      : ws_(ws), inverse_iterations_(inverse_iterations) {}
   /// The next prepare() is a stability check of an accepted state (see the class comment).
   void check_next() { check_ = true; }
   template <class Problem>
@@ -308,7 +311,7 @@ class FullTangent {
       for (Eigen::Index i = 0; i < N; ++i)
         z[i] = fx.fixed[static_cast<std::size_t>(i)] ? 0.0 : std::sin(12.9898 * static_cast<double>(i + 1));
       // (a check: until the Rayleigh quotient settles, since a missed negative curvature accepts a saddle)
-      const int iterations = check ? 40 : kInverseIterations;
+      const int iterations = check ? 40 : inverse_iterations_;
       double curvature = 0.0;
       for (int it = 0; it < iterations; ++it) {
         z = ws_.chol.solve(z);
@@ -337,6 +340,7 @@ class FullTangent {
 
  private:
   NewtonWorkspace& ws_;
+  int inverse_iterations_;
   bool check_ = false;
 };
 
@@ -360,7 +364,7 @@ MinimizeStats newton_with(const Problem& P, const FixedDofs& fx, std::vector<dou
   double E_history[3] = {E, E, E};
   std::vector<double> residual_history;
   double E_three_ago = E;
-  const bool debug = std::getenv("TOUGHNESS_DEBUG_NEWTON") != nullptr;
+  const bool debug = tracing(TraceTopic::newton);
   bool refreshed = false;  ///< the tangent's reference was renewed once in this solve
   // leaves an unstable state along z (negative_curvature_search); true when it lowered the energy
   auto negative_curvature_step = [&](const Eigen::VectorXd& z, double curvature) {
@@ -518,7 +522,7 @@ MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>&
   NewtonWorkspace local(opt.cholesky);
   NewtonWorkspace& ws = workspace ? *workspace : local;
   prepare(ws, P, fx, x);
-  FullTangent tangent(ws);
+  FullTangent tangent(ws, opt.inverse_iterations);
   return newton_with(P, fx, x, opt, tangent);
 }
 

@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include "core/exec.hpp"
+#include "core/trace.hpp"
 
 using namespace toughness::core;
 
@@ -24,4 +26,19 @@ TEST(Exec, ForallVisitsEveryIndexOnce) {
   std::vector<int> hits(5000, 0);
   forall(Exec{Backend::host, 2}, hits.size(), [&](std::size_t i) { hits[i] += 1; });
   for (int h : hits) EXPECT_EQ(h, 1);
+}
+
+TEST(Trace, TopicsAreParsedByNameAndSwitchedByTheProgram) {
+  using toughness::core::TraceTopic;
+  const unsigned two = toughness::core::parse_trace_topics("ramp,newton");
+  EXPECT_EQ(two, static_cast<unsigned>(TraceTopic::ramp) | static_cast<unsigned>(TraceTopic::newton));
+  EXPECT_EQ(toughness::core::parse_trace_topics(""), 0u);
+  EXPECT_THROW(toughness::core::parse_trace_topics("ramp,rmp"), std::invalid_argument);
+  EXPECT_FALSE(toughness::core::tracing(TraceTopic::ramp));  // off unless switched on
+  toughness::core::set_trace(two);
+  EXPECT_TRUE(toughness::core::tracing(TraceTopic::newton));
+  EXPECT_FALSE(toughness::core::tracing(TraceTopic::cholmod));
+  toughness::core::set_trace(toughness::core::parse_trace_topics("all"));
+  EXPECT_TRUE(toughness::core::tracing(TraceTopic::low_rank));
+  toughness::core::set_trace(0);
 }

@@ -38,7 +38,6 @@ Field3 displacement(const PdModel& m) {
   return u;
 }
 
-
 void BM_gather(benchmark::State& st) {
   const bool lps = st.range(0) != 0;
   const int threads = static_cast<int>(st.range(1));
@@ -58,8 +57,9 @@ void BM_gather(benchmark::State& st) {
   }
   st.counters["points"] = static_cast<double>(m.size());
   st.counters["fast_points"] = static_cast<double>(fm.fast_tiles());
-  st.counters["ns_per_visit"] = benchmark::Counter(1e-9 * static_cast<double>(m.bond_slots()),
-                                                   benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  st.counters["ns_per_visit"] =
+      benchmark::Counter(1e-9 * static_cast<double>(m.bond_slots()),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_gather)
     ->ArgNames({"lps", "threads", "fracture", "fast", "n"})
@@ -132,8 +132,9 @@ void BM_per_bond(benchmark::State& st) {
     });
     benchmark::DoNotOptimize(f.x.data());
   }
-  st.counters["ns_per_visit"] = benchmark::Counter(1e-9 * static_cast<double>(m.bond_slots()),
-                                                   benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  st.counters["ns_per_visit"] =
+      benchmark::Counter(1e-9 * static_cast<double>(m.bond_slots()),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_per_bond)->ArgNames({"threads"})->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 

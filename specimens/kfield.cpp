@@ -121,11 +121,13 @@ double energy_release_rate_anisotropic(const PlaneCompliance& a_in, double KI, d
 }
 
 double energy_release_rate_orthotropic_I(const PlaneCompliance& a, double KI) {
-  return KI * KI * std::sqrt(a.a11 * a.a22 / 2.0) * std::sqrt(std::sqrt(a.a22 / a.a11) + (2.0 * a.a12 + a.a66) / (2.0 * a.a11));
+  return KI * KI * std::sqrt(a.a11 * a.a22 / 2.0) *
+         std::sqrt(std::sqrt(a.a22 / a.a11) + (2.0 * a.a12 + a.a66) / (2.0 * a.a11));
 }
 
 double energy_release_rate_orthotropic_II(const PlaneCompliance& a, double KII) {
-  return KII * KII * a.a11 / std::sqrt(2.0) * std::sqrt(std::sqrt(a.a22 / a.a11) + (2.0 * a.a12 + a.a66) / (2.0 * a.a11));
+  return KII * KII * a.a11 / std::sqrt(2.0) *
+         std::sqrt(std::sqrt(a.a22 / a.a11) + (2.0 * a.a12 + a.a66) / (2.0 * a.a11));
 }
 
 }  // namespace toughness::specimens

@@ -1,11 +1,11 @@
 #include "sent.hpp"
 
-#include "specimens/format.hpp"
-
 #include <cmath>
 #include <cstdint>
 #include <sstream>
 #include <stdexcept>
+
+#include "specimens/format.hpp"
 
 namespace toughness::specimens {
 
@@ -24,8 +24,8 @@ std::vector<SpecimenProblem> check_sent(const brick_mortar::Architecture& arch, 
                                  " brick rows; at least 4 are needed (row pitch t + h = " + fmt(arch.row_pitch()) +
                                  " m)"});
   if (p.width < 4.0 * period)
-    out.push_back({"width", "width " + fmt(p.width) + " m is less than 4 brick periods (L + t1 = " + fmt(period) +
-                                " m)"});
+    out.push_back(
+        {"width", "width " + fmt(p.width) + " m is less than 4 brick periods (L + t1 = " + fmt(period) + " m)"});
   if (!(p.crack_length > 0.0))
     out.push_back({"crack_length", "crack length must be positive, got " + fmt(p.crack_length)});
   else if (p.crack_length + 2.0 * period > p.width)

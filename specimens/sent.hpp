@@ -26,9 +26,9 @@ struct SentParameters {
 struct BrickSpecimen {
   brick_mortar::BrickLattice lattice;
   double thickness = 1.0;
-  double crack_length = 0.0;   ///< as cut: right end of the last removed bed-joint interface
-  int crack_line_row = 0;      ///< the crack runs along the bed joint above this row
-  std::vector<int> top_grip;   ///< bricks of the top row
+  double crack_length = 0.0;  ///< as cut: right end of the last removed bed-joint interface
+  int crack_line_row = 0;     ///< the crack runs along the bed joint above this row
+  std::vector<int> top_grip;  ///< bricks of the top row
   std::vector<int> bottom_grip;
 };
 

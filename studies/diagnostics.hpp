@@ -7,7 +7,7 @@ namespace toughness::studies {
 
 struct Diagnostic {
   std::string file;
-  std::string pointer;   ///< JSON pointer into the input ("/specimens/1/crack_length/sweep/2"); "" = whole file
+  std::string pointer;  ///< JSON pointer into the input ("/specimens/1/crack_length/sweep/2"); "" = whole file
   std::string expected;
   std::string found;
   std::string message() const;  ///< "file: /pointer: expected ..., found ..."

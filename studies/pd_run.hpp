@@ -9,8 +9,8 @@
 namespace toughness::studies {
 
 struct PdRunOptions {
-  std::string output;  ///< results file
-  int threads = 0;     ///< 0 = all
+  std::string output;    ///< results file
+  int threads = 0;       ///< 0 = all
   bool progress = true;  ///< progress lines on stderr
 };
 

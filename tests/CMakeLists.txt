@@ -52,6 +52,20 @@ add_test(NAME python.reports
 set_tests_properties(python.reports PROPERTIES LABELS python
   ENVIRONMENT "TOUGHNESS_BIN=$<TARGET_FILE:toughness>;TOUGHNESS_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/reports")
 
+# The project's clang-format style (.clang-format) holds for every C++ and CUDA source.
+find_program(TOUGHNESS_CLANG_FORMAT clang-format)
+if(TOUGHNESS_CLANG_FORMAT)
+  file(GLOB_RECURSE toughness_sources CONFIGURE_DEPENDS
+    ${PROJECT_SOURCE_DIR}/solvers/*.[ch]pp ${PROJECT_SOURCE_DIR}/solvers/*.cu ${PROJECT_SOURCE_DIR}/solvers/*.cuh
+    ${PROJECT_SOURCE_DIR}/specimens/*.[ch]pp ${PROJECT_SOURCE_DIR}/studies/*.[ch]pp
+    ${PROJECT_SOURCE_DIR}/calibration/*.[ch]pp ${PROJECT_SOURCE_DIR}/cli/*.[ch]pp
+    ${PROJECT_SOURCE_DIR}/tests/*.[ch]pp ${PROJECT_SOURCE_DIR}/benchmarks/*.[ch]pp)
+  add_test(NAME format.clang_format COMMAND ${TOUGHNESS_CLANG_FORMAT} --dry-run --Werror ${toughness_sources})
+  set_tests_properties(format.clang_format PROPERTIES LABELS format)
+else()
+  message(STATUS "clang-format not found: no format check (scripts/setup.sh installs it)")
+endif()
+
 # Every example input (manifests, calibration files, cases, materials, PD inputs) validates: an example
 # that a later change makes invalid fails here, not in a user's first command.
 file(GLOB_RECURSE toughness_examples CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*.json)

@@ -26,25 +26,23 @@ using core::Vec2;
 
 /// Geometry of one interface as a kernel sees it.
 struct InterfaceGeometry {
-  Vec2 d0;         ///< c_b - c_a, reference centre difference
-  Vec2 ra0, ra1;   ///< arms on brick a at xi = -1, +1
-  Vec2 rb0, rb1;   ///< arms on brick b at xi = -1, +1
-  Vec2 n;          ///< reference unit normal a -> b
-  double scale;    ///< out-of-plane thickness B times half the interface length: Gauss weight factor
+  Vec2 d0;        ///< c_b - c_a, reference centre difference
+  Vec2 ra0, ra1;  ///< arms on brick a at xi = -1, +1
+  Vec2 rb0, rb1;  ///< arms on brick b at xi = -1, +1
+  Vec2 n;         ///< reference unit normal a -> b
+  double scale;   ///< out-of-plane thickness B times half the interface length: Gauss weight factor
 };
 
 /// Gap at one Gauss point with everything its first and second derivatives need.
 struct GapJet {
-  Vec2 g;        ///< gap in the co-rotated frame
-  Vec2 dg[6];    ///< dg/dq
-  Vec2 D;        ///< deformed vector across the joint
-  Vec2 Rra, Rrb; ///< rotated arms R(th_a) r_a, R(th_b) r_b
-  Rot2 R;        ///< R(phi), phi = -(th_a + th_b)/2
+  Vec2 g;         ///< gap in the co-rotated frame
+  Vec2 dg[6];     ///< dg/dq
+  Vec2 D;         ///< deformed vector across the joint
+  Vec2 Rra, Rrb;  ///< rotated arms R(th_a) r_a, R(th_b) r_b
+  Rot2 R;         ///< R(phi), phi = -(th_a + th_b)/2
 };
 
-TOUGH_HD inline Vec2 lerp_arm(Vec2 r0, Vec2 r1, double xi) {
-  return 0.5 * (1.0 - xi) * r0 + 0.5 * (1.0 + xi) * r1;
-}
+TOUGH_HD inline Vec2 lerp_arm(Vec2 r0, Vec2 r1, double xi) { return 0.5 * (1.0 - xi) * r0 + 0.5 * (1.0 + xi) * r1; }
 
 /// The rotations of one interface: of brick a, of brick b and the mean -(th_a + th_b)/2. They do not
 /// depend on the Gauss point, so a kernel computes them once per interface.
@@ -83,12 +81,18 @@ TOUGH_HD inline GapJet gap_jet(const InterfaceGeometry& ig, double xi, const dou
 /// dD/dq_i (constant for translations, arm-dependent for rotations).
 TOUGH_HD inline Vec2 dD(const GapJet& k, int i) {
   switch (i) {
-    case 0: return {-1.0, 0.0};
-    case 1: return {0.0, -1.0};
-    case 2: return -1.0 * core::perp(k.Rra);
-    case 3: return {1.0, 0.0};
-    case 4: return {0.0, 1.0};
-    default: return core::perp(k.Rrb);
+    case 0:
+      return {-1.0, 0.0};
+    case 1:
+      return {0.0, -1.0};
+    case 2:
+      return -1.0 * core::perp(k.Rra);
+    case 3:
+      return {1.0, 0.0};
+    case 4:
+      return {0.0, 1.0};
+    default:
+      return core::perp(k.Rrb);
   }
 }
 
@@ -111,8 +115,7 @@ TOUGH_HD double interface_energy(const Law& law, const InterfaceGeometry& ig, co
 /// Energy and its gradient with respect to (q_a, q_b), written to grad[6].
 template <class Law>
 TOUGH_HD double interface_gradient(const Law& law, const InterfaceGeometry& ig, const core::GaussRule& rule,
-                                   const double* qa, const double* qb, double* grad,
-                                   const LawState* st = nullptr) {
+                                   const double* qa, const double* qb, double* grad, const LawState* st = nullptr) {
   const Vec2 t{ig.n.y, -ig.n.x};
   double e = 0.0;
   for (int i = 0; i < 6; ++i) grad[i] = 0.0;
@@ -136,8 +139,8 @@ TOUGH_HD double interface_gradient(const Law& law, const InterfaceGeometry& ig, 
 /// secant_tangent replaces its tangent (a positive semi-definite approximation for softening points).
 template <class Law>
 TOUGH_HD void interface_hessian(const Law& law, const InterfaceGeometry& ig, const core::GaussRule& rule,
-                                const double* qa, const double* qb, double* H,
-                                const LawState* st = nullptr, bool secant = false) {
+                                const double* qa, const double* qb, double* H, const LawState* st = nullptr,
+                                bool secant = false) {
   const Vec2 t{ig.n.y, -ig.n.x};
   for (int i = 0; i < 36; ++i) H[i] = 0.0;
   const JointRotations jr = JointRotations::of(qa, qb);

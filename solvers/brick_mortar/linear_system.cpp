@@ -1,10 +1,10 @@
 #include "brick_mortar/linear_system.hpp"
 
-#include "core/sparse_cholesky.hpp"
-
 #include <Eigen/SparseCholesky>
 #include <stdexcept>
 #include <string>
+
+#include "core/sparse_cholesky.hpp"
 
 namespace toughness::brick_mortar {
 
@@ -15,7 +15,8 @@ LinearSolution solve_linear(const Eigen::SparseMatrix<double>& K, const Constrai
   for (std::size_t c = 0; c < bc.dofs.size(); ++c) {
     const int d = bc.dofs[c];
     if (d < 0 || d >= n) throw std::runtime_error("constraints: DOF " + std::to_string(d) + " out of range");
-    if (map[static_cast<std::size_t>(d)] < 0) throw std::runtime_error("constraints: DOF " + std::to_string(d) + " twice");
+    if (map[static_cast<std::size_t>(d)] < 0)
+      throw std::runtime_error("constraints: DOF " + std::to_string(d) + " twice");
     map[static_cast<std::size_t>(d)] = -static_cast<int>(c) - 1;
   }
   int nf = 0;
@@ -43,8 +44,9 @@ LinearSolution solve_linear(const Eigen::SparseMatrix<double>& K, const Constrai
   // Eigen's simplicial LLT below 30,000 free DOFs, CHOLMOD's supernodal one above (core/sparse_cholesky)
   core::SparseCholesky llt(core::CholeskyBackend::automatic);
   if (!llt.factorize(Kff))
-    throw std::runtime_error("stiffness matrix is not positive definite: part of the lattice is not held by the "
-                             "boundary conditions (a mechanism)");
+    throw std::runtime_error(
+        "stiffness matrix is not positive definite: part of the lattice is not held by the "
+        "boundary conditions (a mechanism)");
   const Eigen::VectorXd qf = llt.solve(rhs);
 
   LinearSolution sol;

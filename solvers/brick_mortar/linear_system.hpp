@@ -7,14 +7,14 @@
 namespace toughness::brick_mortar {
 
 struct Constraints {
-  std::vector<int> dofs;        ///< prescribed degrees of freedom (each at most once)
-  std::vector<double> values;   ///< their values
+  std::vector<int> dofs;       ///< prescribed degrees of freedom (each at most once)
+  std::vector<double> values;  ///< their values
 };
 
 struct LinearSolution {
-  std::vector<double> q;           ///< all degrees of freedom
-  std::vector<double> reactions;   ///< generalised reaction at each constrained DOF, in Constraints order
-  double energy = 0.0;             ///< q^T K q / 2
+  std::vector<double> q;          ///< all degrees of freedom
+  std::vector<double> reactions;  ///< generalised reaction at each constrained DOF, in Constraints order
+  double energy = 0.0;            ///< q^T K q / 2
   int free_dofs = 0;
 };
 

@@ -21,10 +21,10 @@
 namespace toughness::brick_mortar {
 
 struct MonteCarloOptions {
-  double initial_step = 0.0;     ///< translation step [m]; 0: 1e-3 of the mean particle length
-  double temperature = 0.0;      ///< starting annealing temperature [J]; 0: pure descent
-  int anneal_sweeps = 0;         ///< sweeps over which T falls to 0
-  int check_every = 20;          ///< sweeps between convergence tests
+  double initial_step = 0.0;  ///< translation step [m]; 0: 1e-3 of the mean particle length
+  double temperature = 0.0;   ///< starting annealing temperature [J]; 0: pure descent
+  int anneal_sweeps = 0;      ///< sweeps over which T falls to 0
+  int check_every = 20;       ///< sweeps between convergence tests
   std::uint64_t seed = 12345;
 };
 

@@ -2,8 +2,6 @@
 // (interface_kernel.hpp) that the host loops call, run as one CUDA thread per interface.
 #include <cuda_runtime.h>
 
-#include "cuda/cuda_util.hpp"
-
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -11,6 +9,7 @@
 #include "brick_mortar/interface_kernel.hpp"
 #include "brick_mortar/laws/linear_elastic.hpp"
 #include "cuda/brick_mortar_energy.hpp"
+#include "cuda/cuda_util.hpp"
 
 namespace toughness::brick_mortar::cuda {
 
@@ -24,8 +23,6 @@ __global__ void energies_kernel(int n, const InterfaceGeometry* geometry, const 
   const int k = blockIdx.x * blockDim.x + threadIdx.x;
   if (k < n) e[k] = interface_energy(law[k], geometry[k], rule, q + 3 * a[k], q + 3 * b[k]);
 }
-
-
 
 }  // namespace
 
@@ -53,7 +50,9 @@ std::vector<double> interface_energies(const RigidBrickSystem<LinearElasticMorta
   double* de = nullptr;
   check(cudaMalloc(&de, sizeof(double) * (n ? n : 1)), "cudaMalloc");
   const int threads = 128, blocks = static_cast<int>((n + threads - 1) / threads);
-  if (n) energies_kernel<<<blocks, threads>>>(static_cast<int>(n), dg, da, db, dl, core::gauss_legendre(gauss_points), dq, de);
+  if (n)
+    energies_kernel<<<blocks, threads>>>(static_cast<int>(n), dg, da, db, dl, core::gauss_legendre(gauss_points), dq,
+                                         de);
   check(cudaGetLastError(), "kernel launch");
   std::vector<double> e(n);
   if (n) check(cudaMemcpy(e.data(), de, sizeof(double) * n, cudaMemcpyDeviceToHost), "cudaMemcpy");

@@ -2,12 +2,11 @@
 // lps_point_force from kernels.hpp, one CUDA thread per point. The bodies are the host's.
 #include <cuda_runtime.h>
 
-#include "cuda/cuda_util.hpp"
-
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "cuda/cuda_util.hpp"
 #include "cuda/pd_forces.hpp"
 #include "peridynamics/kernels.hpp"
 
@@ -16,11 +15,8 @@ namespace toughness::peridynamics::cuda {
 namespace {
 
 using cuda_util::check;
-using cuda_util::upload;
 using cuda_util::download;
-
-
-
+using cuda_util::upload;
 
 template <int D>
 __global__ void pmb_kernel(int n, PmbLaw law, FamilyView fam, DisplacementView u, const double* lim2, double* fx,
@@ -56,7 +52,8 @@ Field3 forces(const PdModel& m, const PdLaw& law, const Field3& u) {
     return d;
   };
   std::vector<std::uint8_t> broken = m.broken;
-  FamilyView fam{up(m.row), up(m.neighbor), up(m.bond), up(broken), up(m.stencil), up(m.volume), up(m.scale), up(m.no_fail)};
+  FamilyView fam{up(m.row),     up(m.neighbor), up(m.bond),  up(broken),
+                 up(m.stencil), up(m.volume),   up(m.scale), up(m.no_fail)};
   DisplacementView uv{up(u.x), up(u.y), up(u.z)};
   std::vector<double> zero(m.size(), 0.0);
   double* fx = up(zero);
@@ -75,7 +72,8 @@ Field3 forces(const PdModel& m, const PdLaw& law, const Field3& u) {
     std::vector<double> mm(m.size()), bm(m.size());
     for (int i = 0; i < n; ++i) {
       mm[static_cast<std::size_t>(i)] = lps_weighted_volume(lps, view_of(const_cast<PdModel&>(m)), i, false);
-      bm[static_cast<std::size_t>(i)] = mm[static_cast<std::size_t>(i)] > 0.0 ? lps.B / mm[static_cast<std::size_t>(i)] : 0.0;
+      bm[static_cast<std::size_t>(i)] =
+          mm[static_cast<std::size_t>(i)] > 0.0 ? lps.B / mm[static_cast<std::size_t>(i)] : 0.0;
     }
     LpsPointView p{up(mm), up(bm), up(zero), up(zero)};
     const double* lim2 = up(stretch_limits(m.stencil, lps.s0));

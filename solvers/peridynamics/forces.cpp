@@ -277,9 +277,10 @@ void ForceModel::refresh() {
     const bool fast = pattern_of[i] >= 0 && e - i >= static_cast<std::size_t>(W);
     for (std::size_t b = i; b < e;) {
       std::size_t size = std::min<std::size_t>(fast ? static_cast<std::size_t>(T) : static_cast<std::size_t>(T), e - b);
-      if (fast && e - (b + size) > 0 && e - (b + size) < static_cast<std::size_t>(W)) size -= static_cast<std::size_t>(W);
-      chunks_.push_back({static_cast<std::uint32_t>(b), static_cast<std::uint16_t>(size), static_cast<std::uint8_t>(fast),
-                         fast ? static_cast<std::uint32_t>(pattern_of[i]) : 0u});
+      if (fast && e - (b + size) > 0 && e - (b + size) < static_cast<std::size_t>(W))
+        size -= static_cast<std::size_t>(W);
+      chunks_.push_back({static_cast<std::uint32_t>(b), static_cast<std::uint16_t>(size),
+                         static_cast<std::uint8_t>(fast), fast ? static_cast<std::uint32_t>(pattern_of[i]) : 0u});
       b += size;
     }
     i = e;
@@ -321,8 +322,8 @@ std::size_t ForceModel::forces_d(const core::Exec& exec, const Field3& u, Field3
       for (std::size_t i = i0; i < i1; ++i) newly[i] = 0;
       if (use_fast && ch.fast) {
         const auto K = static_cast<int>(pbegin[ch.pattern + 1] - pbegin[ch.pattern]);
-        if (pmb_tile<D>(law, fam, uv, lim2, pd + pbegin[ch.pattern], pk + pbegin[ch.pattern], K, i0, ch.size, fracture, fx, fy, fz,
-                        newly) > 0)
+        if (pmb_tile<D>(law, fam, uv, lim2, pd + pbegin[ch.pattern], pk + pbegin[ch.pattern], K, i0, ch.size, fracture,
+                        fx, fy, fz, newly) > 0)
           ch.fast = 0;
         return;
       }
@@ -344,8 +345,8 @@ std::size_t ForceModel::forces_d(const core::Exec& exec, const Field3& u, Field3
       for (std::size_t i = i0; i < i1; ++i) newly[i] = 0;
       if (use_fast && ch.fast) {
         const auto K = static_cast<int>(pbegin[ch.pattern + 1] - pbegin[ch.pattern]);
-        if (lps_tile_dilatation<D>(law, fam, uv, pv, lim2, pd + pbegin[ch.pattern], pk + pbegin[ch.pattern], K, i0, ch.size, fracture,
-                                   newly) > 0)
+        if (lps_tile_dilatation<D>(law, fam, uv, pv, lim2, pd + pbegin[ch.pattern], pk + pbegin[ch.pattern], K, i0,
+                                   ch.size, fracture, newly) > 0)
           ch.fast = 0;
         return;
       }
@@ -359,7 +360,8 @@ std::size_t ForceModel::forces_d(const core::Exec& exec, const Field3& u, Field3
       const std::size_t i0 = ch.begin, i1 = i0 + ch.size;
       if (use_fast && ch.fast) {
         const auto K = static_cast<int>(pbegin[ch.pattern + 1] - pbegin[ch.pattern]);
-        lps_tile_force<D>(law, fam, uv, pv, pd + pbegin[ch.pattern], pk + pbegin[ch.pattern], K, i0, ch.size, fx, fy, fz);
+        lps_tile_force<D>(law, fam, uv, pv, pd + pbegin[ch.pattern], pk + pbegin[ch.pattern], K, i0, ch.size, fx, fy,
+                          fz);
         return;
       }
       for (std::size_t i = i0; i < i1; ++i) {
@@ -396,9 +398,8 @@ void ForceModel::energy_d(const core::Exec& exec, const Field3& u, std::vector<d
     const LpsPointView pv{m_.data(), bm_.data(), theta_.data(), q_.data()};
     const double* lim2 = lim2_.data();
     // Dilatation without breaking: the energy of the current bond states.
-    core::forall(exec, n, [=](std::size_t i) {
-      lps_point_dilatation<D>(law, fam, uv, pv, lim2, static_cast<int>(i), false);
-    });
+    core::forall(exec, n,
+                 [=](std::size_t i) { lps_point_dilatation<D>(law, fam, uv, pv, lim2, static_cast<int>(i), false); });
     core::forall(exec, n, [=](std::size_t i) { w[i] = lps_point_energy<D>(law, fam, uv, pv, static_cast<int>(i)); });
   }
 }

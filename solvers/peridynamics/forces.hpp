@@ -77,12 +77,12 @@ class ForceModel {
   struct Chunk {
     std::uint32_t begin = 0;
     std::uint16_t size = 0;
-    std::uint8_t fast = 0;   ///< 1: a run of regular points on the fast path
+    std::uint8_t fast = 0;      ///< 1: a run of regular points on the fast path
     std::uint32_t pattern = 0;  ///< their common family: stencil entries pattern_k_[pattern_begin_[p] ...]
   };
   std::vector<std::uint32_t> pattern_begin_;
-  std::vector<std::uint16_t> pattern_k_;   ///< stencil entry of each slot of a pattern
-  std::vector<std::int64_t> pattern_d_;    ///< its neighbour's index offset
+  std::vector<std::uint16_t> pattern_k_;  ///< stencil entry of each slot of a pattern
+  std::vector<std::int64_t> pattern_d_;   ///< its neighbour's index offset
   std::vector<Chunk> chunks_;
   bool fast_path_ = true;
 };

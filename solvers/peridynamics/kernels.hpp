@@ -31,8 +31,8 @@ struct FamilyView {
 };
 
 inline FamilyView view_of(PdModel& m) {
-  return {m.row.data(), m.neighbor.data(), m.bond.data(), m.broken.data(), m.stencil.data(),
-          m.volume.data(), m.scale.data(), m.no_fail.data()};
+  return {m.row.data(),     m.neighbor.data(), m.bond.data(),  m.broken.data(),
+          m.stencil.data(), m.volume.data(),   m.scale.data(), m.no_fail.data()};
 }
 
 struct DisplacementView {

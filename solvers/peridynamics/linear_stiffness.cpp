@@ -16,7 +16,8 @@ Eigen::SparseMatrix<double> pmb_stiffness(const PdModel& m, const PmbLaw& law) {
       // slot i -> j adds the i rows; the slot j -> i adds the j rows
       for (int a = 0; a < d; ++a)
         for (int b = 0; b < d; ++b) {
-          const double v = kb * sb.xi[static_cast<std::size_t>(a)] * sb.xi[static_cast<std::size_t>(b)] * sb.inv_length * sb.inv_length;
+          const double v = kb * sb.xi[static_cast<std::size_t>(a)] * sb.xi[static_cast<std::size_t>(b)] *
+                           sb.inv_length * sb.inv_length;
           const auto r = static_cast<Eigen::Index>(i) * d + a;
           t.emplace_back(r, static_cast<Eigen::Index>(i) * d + b, v);
           t.emplace_back(r, static_cast<Eigen::Index>(j) * d + b, -v);

@@ -45,7 +45,10 @@ std::string History::unit(const std::string& n) const {
 
 Simulation::Simulation(ForceModel& model, double density, std::vector<PrescribedMotion> prescribed,
                        std::vector<BodyForce> body_forces, Observers observers)
-    : model_(model), rho_(density), prescribed_(std::move(prescribed)), body_(std::move(body_forces)),
+    : model_(model),
+      rho_(density),
+      prescribed_(std::move(prescribed)),
+      body_(std::move(body_forces)),
       obs_(std::move(observers)) {
   if (!(density > 0.0)) throw std::invalid_argument("simulation: density must be positive");
   const std::size_t n = model_.model().size();
@@ -121,8 +124,7 @@ void Simulation::record(const core::Exec& exec, History& h, double t, double lf)
   for (std::size_t i = 0; i < phi.size(); ++i) {
     if (phi[i] > 0.0) ++damaged;
     max_phi = std::max(max_phi, phi[i]);
-    if (phi[i] >= obs_.crack_damage_threshold)
-      tip = std::max(tip, dir[0] * m.x[i] + dir[1] * m.y[i] + dir[2] * m.z[i]);
+    if (phi[i] >= obs_.crack_damage_threshold) tip = std::max(tip, dir[0] * m.x[i] + dir[1] * m.y[i] + dir[2] * m.z[i]);
   }
   h.add("broken_bonds", static_cast<double>(broken_bonds(m)));
   h.add("damaged_points", static_cast<double>(damaged));
@@ -203,7 +205,8 @@ History Simulation::run_verlet(const core::Exec& exec, const VerletOptions& opt,
 History Simulation::run_adr(const core::Exec& exec, const AdrOptions& opt, const Progress& progress) {
   for (const auto& p : prescribed_)
     if (p.kind != PrescribedMotion::Kind::displacement)
-      throw std::invalid_argument("ADR: prescribed motion '" + p.name + "' is a velocity; a quasi-static ramp needs displacements");
+      throw std::invalid_argument("ADR: prescribed motion '" + p.name +
+                                  "' is a velocity; a quasi-static ramp needs displacements");
   if (opt.load_steps == 0) throw std::invalid_argument("ADR: load_steps must be at least 1");
   const std::size_t n = model_.model().size();
   std::vector<double> lambda(n);
@@ -284,8 +287,7 @@ History Simulation::run_adr(const core::Exec& exec, const AdrOptions& opt, const
     h.add("relative_residual", scale > 0.0 ? residual / scale : 0.0);
     h.add("converged", converged ? 1.0 : 0.0);
     if (progress)
-      progress(step, opt.load_steps,
-               std::to_string(it) + " iterations" + (converged ? "" : " (not converged)"));
+      progress(step, opt.load_steps, std::to_string(it) + " iterations" + (converged ? "" : " (not converged)"));
   }
   return h;
 }

@@ -65,11 +65,14 @@ void check_backend(core::CholeskyBackend backend) {
   const auto nt = static_cast<Eigen::Index>(T.size()), ne = static_cast<Eigen::Index>(first.size());
   Eigen::MatrixXd Kee(ne, ne), Ket(ne, nt), Ktt(nt, nt);
   for (Eigen::Index a = 0; a < ne; ++a) {
-    for (Eigen::Index b = 0; b < ne; ++b) Kee(a, b) = Kd(first[static_cast<std::size_t>(a)], first[static_cast<std::size_t>(b)]);
-    for (Eigen::Index b = 0; b < nt; ++b) Ket(a, b) = Kd(first[static_cast<std::size_t>(a)], T[static_cast<std::size_t>(b)]);
+    for (Eigen::Index b = 0; b < ne; ++b)
+      Kee(a, b) = Kd(first[static_cast<std::size_t>(a)], first[static_cast<std::size_t>(b)]);
+    for (Eigen::Index b = 0; b < nt; ++b)
+      Ket(a, b) = Kd(first[static_cast<std::size_t>(a)], T[static_cast<std::size_t>(b)]);
   }
   for (Eigen::Index a = 0; a < nt; ++a)
-    for (Eigen::Index b = 0; b < nt; ++b) Ktt(a, b) = Kd(T[static_cast<std::size_t>(a)], T[static_cast<std::size_t>(b)]);
+    for (Eigen::Index b = 0; b < nt; ++b)
+      Ktt(a, b) = Kd(T[static_cast<std::size_t>(a)], T[static_cast<std::size_t>(b)]);
   const Eigen::MatrixXd S = Ktt - Ket.transpose() * Kee.ldlt().solve(Ket);
   const Eigen::MatrixXd& Ltt = chol.trailing_factor();
   const Eigen::MatrixXd LLt = Ltt * Ltt.transpose();
@@ -120,8 +123,10 @@ void check_columns(core::CholeskyBackend backend) {
     double outside = 0.0, diff = 0.0;
     for (Eigen::Index k = 0; k < n; ++k) {
       const int l = local[static_cast<std::size_t>(k)];
-      if (l < 0) outside = std::max(outside, std::fabs(y[k]));
-      else diff = std::max(diff, std::fabs(y[k] - W.values(l, static_cast<Eigen::Index>(j))));
+      if (l < 0)
+        outside = std::max(outside, std::fabs(y[k]));
+      else
+        diff = std::max(diff, std::fabs(y[k] - W.values(l, static_cast<Eigen::Index>(j))));
     }
     EXPECT_EQ(outside, 0.0) << "column " << j << " is nonzero outside its reach";
     EXPECT_LT(diff, 1e-12 * y.lpNorm<Eigen::Infinity>()) << "column " << j;

@@ -36,8 +36,9 @@ TEST(CudaKernels, PeridynamicForcesMatchHost) {
     s.hi = {24e-3, 20e-3, 16e-3};
     pd::PdModel m = pd::build_grid(s);
     pd::cut_parallelogram(m, {-1e-3, 10.5e-3, -1e-3}, {9e-3, 0, 0}, {0, 0, 20e-3});
-    const pd::PdLaw law = lps ? pd::PdLaw{pd::LpsLaw::from_moduli(pd::Dimension::three, 70e9, 0.3, m.delta, 0, pd::Influence::constant)}
-                              : pd::PdLaw{pd::PmbLaw::from_moduli(pd::Dimension::three, 70e9, m.delta, 1, 0)};
+    const pd::PdLaw law =
+        lps ? pd::PdLaw{pd::LpsLaw::from_moduli(pd::Dimension::three, 70e9, 0.3, m.delta, 0, pd::Influence::constant)}
+            : pd::PdLaw{pd::PmbLaw::from_moduli(pd::Dimension::three, 70e9, m.delta, 1, 0)};
     pd::ForceModel host(m, law);
     std::mt19937_64 rng(2);
     std::uniform_real_distribution<double> U(-1e-7, 1e-7);

@@ -11,7 +11,9 @@ using namespace toughness::core;
 
 TEST(Exec, ReduceSumIsIndependentOfThreadCount) {
   const std::size_t n = 100003;
-  auto term = [](std::size_t i) { return std::sin(0.001 * static_cast<double>(i)) * 1e-3 + 1.0 / (1.0 + static_cast<double>(i)); };
+  auto term = [](std::size_t i) {
+    return std::sin(0.001 * static_cast<double>(i)) * 1e-3 + 1.0 / (1.0 + static_cast<double>(i));
+  };
   const double one = reduce_sum(Exec{Backend::host, 1}, n, term);
   const double two = reduce_sum(Exec{Backend::host, 2}, n, term);
   const double four = reduce_sum(Exec{Backend::host, 4}, n, term);

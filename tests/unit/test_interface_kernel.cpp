@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "brick_mortar/assembly.hpp"
-#include "brick_mortar/laws/linear_elastic.hpp"
 #include "brick_mortar/lattice.hpp"
+#include "brick_mortar/laws/linear_elastic.hpp"
 
 using namespace toughness;
 using namespace toughness::brick_mortar;
@@ -27,7 +27,8 @@ MortarLaws<LinearElasticMortar> laws() {
   return {LinearElasticMortar::from_moduli(4e9, 0.3, 50e-9), LinearElasticMortar::from_moduli(4e9, 0.3, 40e-9)};
 }
 
-std::vector<double> random_state(std::size_t n_bricks, unsigned seed, double scale_u, double scale_theta, double theta0) {
+std::vector<double> random_state(std::size_t n_bricks, unsigned seed, double scale_u, double scale_theta,
+                                 double theta0) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   std::vector<double> q(3 * n_bricks);
@@ -78,7 +79,8 @@ TEST(InterfaceKernel, RigidMotionsGiveZeroEnergyAndForce) {
   const double Ed = sys.gradient(qd.data(), gd.data());
   const double E = sys.gradient(q.data(), g.data());
   double gmax = 0.0, gdmax = 0.0;
-  for (std::size_t i = 0; i < g.size(); ++i) gmax = std::max(gmax, std::abs(g[i])), gdmax = std::max(gdmax, std::abs(gd[i]));
+  for (std::size_t i = 0; i < g.size(); ++i)
+    gmax = std::max(gmax, std::abs(g[i])), gdmax = std::max(gdmax, std::abs(gd[i]));
   EXPECT_LT(std::abs(E), 1e-12 * Ed);
   EXPECT_LT(gmax, 1e-9 * gdmax);
 }

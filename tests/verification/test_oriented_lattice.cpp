@@ -8,8 +8,8 @@
 
 #include "brick_mortar/assembly.hpp"
 #include "brick_mortar/homogenize.hpp"
-#include "brick_mortar/laws/linear_elastic.hpp"
 #include "brick_mortar/lattice.hpp"
+#include "brick_mortar/laws/linear_elastic.hpp"
 
 using namespace toughness;
 using namespace toughness::brick_mortar;
@@ -36,7 +36,9 @@ TEST(OrientedLattice, JointsSitBetweenTheirBricksAtEveryAngle) {
       const auto A = static_cast<std::size_t>(F.a[k]), B = static_cast<std::size_t>(F.b[k]);
       const double gx = lat.bricks.cx[B] + F.rb0x[k] - lat.bricks.cx[A] - F.ra0x[k];
       const double gy = lat.bricks.cy[B] + F.rb0y[k] - lat.bricks.cy[A] - F.ra0y[k];
-      const double thick = F.kind[k] == JointKind::bed ? kArch.bed_thickness : F.kind[k] == JointKind::head ? kArch.head_thickness : 0.0;
+      const double thick = F.kind[k] == JointKind::bed    ? kArch.bed_thickness
+                           : F.kind[k] == JointKind::head ? kArch.head_thickness
+                                                          : 0.0;
       EXPECT_NEAR(gx * F.nx[k] + gy * F.ny[k], thick, 1e-15) << deg << " deg, interface " << k;
       EXPECT_NEAR(gx * F.ny[k] - gy * F.nx[k], 0.0, 1e-15);
       EXPECT_NEAR(std::hypot(F.nx[k], F.ny[k]), 1.0, 1e-15);
@@ -83,7 +85,8 @@ TEST(OrientedLattice, AffineStrainAlongTheRowsStoresTheCellEnergy) {
       q[3 * i + 1] = e * xi * s;
     }
     const double density = sys.energy(q.data()) / (W * W);
-    std::printf("%4.0f deg: affine energy / cell energy along the rows = %.4f\n", deg, density / (0.5 * cell.stiffness(0, 0) * e * e));
+    std::printf("%4.0f deg: affine energy / cell energy along the rows = %.4f\n", deg,
+                density / (0.5 * cell.stiffness(0, 0) * e * e));
     const double ratio = density / (0.5 * cell.stiffness(0, 0) * e * e);
     EXPECT_NEAR(ratio, 1.0, 0.05) << deg << " deg";
     if (deg == 0.0) ratio0 = ratio;

@@ -1,7 +1,8 @@
 #pragma once
-// One loop body for CPU and GPU. A kernel is written once as a lambda or functor whose call operator is
-// TOUGH_HD; `forall` runs it with OpenMP on the host (the reference path, which carries every test) or
-// as a CUDA grid when compiled by nvcc for a device policy.
+// One loop body for CPU and GPU. A kernel is written once as a TOUGH_HD function (host and device);
+// `forall` runs a loop over it with OpenMP on the host, the reference path that carries every test. The
+// CUDA translation units (solvers/cuda/) call the same TOUGH_HD bodies from their own __global__ kernels;
+// `forall` itself runs on the host whatever Exec::backend says; the device is entered through solvers/cuda.
 //
 // Reductions are blocked: the index range is cut into fixed chunks of kReduceChunk, each chunk is summed
 // serially, and the chunk sums are added in chunk order. The result therefore depends on neither the

@@ -28,20 +28,20 @@ const MortarLaws<LinearElasticMortar> kLaws{LinearElasticMortar::from_moduli(4e9
 
 void BM_Assemble(benchmark::State& st) {
   const auto s = specimen(static_cast<int>(st.range(0)));
-  const RigidBrickSystem<LinearElasticMortar> sys(s.lattice, kLaws, 2, 1.0, core::Exec{core::Backend::host, 1});
+  const BrickSystem<LinearElasticMortar> sys(s.lattice, kLaws, 2, 1.0, core::Exec{core::Backend::host, 1});
   const std::vector<double> q(sys.num_dofs(), 0.0);
   for (auto _ : st) benchmark::DoNotOptimize(sys.hessian(q.data()));
-  st.counters["bricks"] = static_cast<double>(s.lattice.bricks.size());
+  st.counters["bricks"] = static_cast<double>(s.lattice.particles.size());
 }
 
 void BM_LinearSolve(benchmark::State& st) {
   const auto s = specimen(static_cast<int>(st.range(0)));
-  const RigidBrickSystem<LinearElasticMortar> sys(s.lattice, kLaws, 2, 1.0, core::Exec{core::Backend::host, 1});
+  const BrickSystem<LinearElasticMortar> sys(s.lattice, kLaws, 2, 1.0, core::Exec{core::Backend::host, 1});
   const std::vector<double> q(sys.num_dofs(), 0.0);
   const auto K = sys.hessian(q.data());
   const auto bc = specimens::sent_grip_constraints(s, 1e-8);
   for (auto _ : st) benchmark::DoNotOptimize(solve_linear(K, bc));
-  st.counters["bricks"] = static_cast<double>(s.lattice.bricks.size());
+  st.counters["bricks"] = static_cast<double>(s.lattice.particles.size());
 }
 }  // namespace
 

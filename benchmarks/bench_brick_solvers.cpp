@@ -98,8 +98,9 @@ void damage_ahead(Sys& sys, const specimens::BrickSpecimen& s, const BilinearCoh
   for (std::size_t k = 0; k < sys.num_interfaces(); ++k) {
     const auto li = static_cast<std::size_t>(sys.lattice_interface(k));
     const double xm = 0.5 * (F.x0[li] + F.x1[li]);
-    if (F.kind[li] == JointKind::bed && s.lattice.bricks.row[static_cast<std::size_t>(F.a[li])] == s.crack_line_row &&
-        xm > s.crack_length && xm < s.crack_length + 5 * kArch.period())
+    if (F.kind[li] == JointKind::bed &&
+        s.lattice.particles.row[static_cast<std::size_t>(F.a[li])] == s.crack_line_row && xm > s.crack_length &&
+        xm < s.crack_length + 5 * kArch.period())
       for (int p = 0; p < sys.gauss_points(); ++p)
         st[static_cast<std::size_t>(sys.gauss_points()) * k + static_cast<std::size_t>(p)].a = 0.2 * law.env.df;
   }

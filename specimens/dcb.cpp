@@ -33,7 +33,7 @@ namespace {
 /// The pin of one arm: the particle of a whole brick (a partial brick at the outline may be a sliver) in
 /// rows first_row .. last_row nearest (x, y); with `same_x` only particles centred at x are candidates.
 int pin_particle(const brick_mortar::BrickLattice& lat, int first_row, int last_row, double x, double y, bool same_x) {
-  const auto& b = lat.bricks;
+  const auto& b = lat.particles;
   const double L = lat.arch.brick_length;
   int best = -1;
   double d2 = 1e300;
@@ -69,12 +69,12 @@ DcbSpecimen build_dcb(const brick_mortar::Architecture& arch, const DcbParameter
   const double y_mid = 0.5 * ((arm_rows - 1) * arch.row_pitch() + arch.brick_thickness);
   // the upper pin on the lower pin's vertical line (rows of one parity share their brick positions)
   const int bottom = pin_particle(lat, 0, arm_rows - 1, 0.0, y_mid, false);
-  const double x_pin = lat.bricks.cx[static_cast<std::size_t>(bottom)];
+  const double x_pin = lat.particles.cx[static_cast<std::size_t>(bottom)];
   const int top = pin_particle(lat, arm_rows, 2 * arm_rows - 1, x_pin, lat.height - y_mid, true);
   s.base.bottom_grip = {bottom};
   s.base.top_grip = {top};
   s.load_line = x_pin;
-  const auto& b = lat.bricks;
+  const auto& b = lat.particles;
   double best = -1.0;
   for (std::size_t i = 0; i < b.size(); ++i)
     if (b.row[i] == arm_rows && b.cx[i] > best) {

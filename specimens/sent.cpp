@@ -46,7 +46,7 @@ BrickSpecimen build_sent(const brick_mortar::Architecture& arch, const SentParam
   s.crack_length = brick_mortar::cut_bed_joint_crack(s.lattice, s.crack_line_row, p.crack_length);
   if (s.crack_length <= 0.0) throw std::invalid_argument("SENT specimen: the crack cuts no interface");
   // boundary sets
-  const auto& rows = s.lattice.bricks.row;
+  const auto& rows = s.lattice.particles.row;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     if (rows[i] == 0) s.bottom_grip.push_back(static_cast<int>(i));
     if (rows[i] == s.lattice.rows - 1) s.top_grip.push_back(static_cast<int>(i));
@@ -82,7 +82,7 @@ brick_mortar::LoadPattern sent_load_pattern(const BrickSpecimen& s, double delta
   load.unit_values = bc.values;
   load.unit_displacement = delta;
   load.reaction_weights.assign(bc.dofs.size(), 0.0);
-  std::vector<std::uint8_t> top(s.lattice.bricks.size(), 0);
+  std::vector<std::uint8_t> top(s.lattice.particles.size(), 0);
   for (int b : s.top_grip) top[static_cast<std::size_t>(b)] = 1;
   for (std::size_t i = 0; i < bc.dofs.size(); ++i)
     if (bc.dofs[i] % 3 == 1 && top[static_cast<std::size_t>(bc.dofs[i] / 3)]) load.reaction_weights[i] = 1.0;

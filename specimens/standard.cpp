@@ -29,8 +29,8 @@ Extent edge_band(const bm::Architecture& arch, double angle) {
 int nearest(const bm::BrickLattice& lat, double x, double y) {
   int best = -1;
   double d2 = 1e300;
-  for (std::size_t i = 0; i < lat.bricks.size(); ++i) {
-    const double dx = lat.bricks.cx[i] - x, dy = lat.bricks.cy[i] - y;
+  for (std::size_t i = 0; i < lat.particles.size(); ++i) {
+    const double dx = lat.particles.cx[i] - x, dy = lat.particles.cy[i] - y;
     if (dx * dx + dy * dy < d2) {
       d2 = dx * dx + dy * dy;
       best = static_cast<int>(i);
@@ -174,7 +174,7 @@ StandardSpecimen build_standard(const bm::Architecture& arch, const StandardPara
   }
   // boundary sets
   const Extent band = edge_band(arch, p.orientation);
-  const auto& B = lat.bricks;
+  const auto& B = lat.particles;
   auto collect = [&](const char* name, auto inside) {
     NamedSet set{name, {}};
     for (std::size_t i = 0; i < B.size(); ++i)
@@ -252,7 +252,7 @@ bm::LoadPattern standard_load_pattern(const StandardSpecimen& s, const StandardP
       const double tip_x = p.crack_length > 0.0 ? p.crack_length : 0.5 * p.width;
       const double KI = load.stress_intensity * std::cos(p.phase_angle),
                    KII = load.stress_intensity * std::sin(p.phase_angle);
-      const auto& B = s.base.lattice.bricks;
+      const auto& B = s.base.lattice.particles;
       double largest = 0.0;
       for (int b : s.set("ring")) {
         const double dx = B.cx[static_cast<std::size_t>(b)] - tip_x, dy = B.cy[static_cast<std::size_t>(b)] - s.crack_y;

@@ -49,7 +49,7 @@ struct Solve {
 /// that a real test spreads over a contact, and initiation is asked for ahead of the pre-crack.
 void brittle_onset(const BrickCase& c, const bm::BrickSystem<bm::LinearElasticMortar>& sys, Solve& s) {
   const auto& lattice = s.specimen.base.lattice;
-  const auto& B = lattice.bricks;
+  const auto& B = lattice.particles;
   const auto& F = lattice.interfaces;
   double near = 1e300;
   for (int dof : s.specimen.load.dofs) {
@@ -238,7 +238,7 @@ std::vector<IgnoredOption> ignored_options(const json& parameters,
 
 std::vector<Column> lattice_fields(const bm::BrickLattice& lattice, const std::vector<double>& q,
                                    std::vector<Column> extra) {
-  const auto& b = lattice.bricks;
+  const auto& b = lattice.particles;
   const auto& f = lattice.interfaces;
   Column u{"brick_u", "m", {}}, v{"brick_v", "m", {}}, th{"brick_theta", "rad", {}};
   for (std::size_t i = 0; i < b.size(); ++i) {
@@ -480,7 +480,7 @@ CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_f
   r.set("G_energy", G_energy, "J/m^2");
   r.set("G_compliance", G_compliance, "J/m^2");
   if (fitted) r.set("G_compliance_fit", G_fit, "J/m^2");
-  r.set("n_bricks", static_cast<double>(lattice.bricks.size()), "1");
+  r.set("n_bricks", static_cast<double>(lattice.particles.size()), "1");
   r.set("n_interfaces", static_cast<double>(lattice.interfaces.count_intact()), "1");
   r.err = {
       {"crack_length", "m", {a_mid}}, {"G_energy", "J/m^2", {G_energy}}, {"G_compliance", "J/m^2", {G_compliance}}};

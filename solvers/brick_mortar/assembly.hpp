@@ -203,8 +203,4 @@ class BrickSystem {
   std::vector<int> row_block_offset_;  // per particle: offset of its block row within each of its 3 rows
 };
 
-/// The name the linear solve used before elastic bricks existed.
-template <class Law>
-using RigidBrickSystem = BrickSystem<Law>;
-
 }  // namespace toughness::brick_mortar

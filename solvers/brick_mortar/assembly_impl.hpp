@@ -11,7 +11,7 @@ namespace toughness::brick_mortar {
 template <class Law>
 BrickSystem<Law>::BrickSystem(const BrickLattice& lattice, MortarLaws<Law> laws, int gauss_points, double thickness,
                               core::Exec exec, BrickElasticity brick)
-    : num_bricks_(lattice.bricks.size()),
+    : num_bricks_(lattice.particles.size()),
       laws_(laws),
       rule_(core::gauss_legendre(gauss_points)),
       link_rule_(core::gauss_legendre(2)),
@@ -20,7 +20,7 @@ BrickSystem<Law>::BrickSystem(const BrickLattice& lattice, MortarLaws<Law> laws,
   if (!(thickness > 0.0)) throw std::invalid_argument("out-of-plane thickness must be positive");
   link_law_ = {brick.axial_modulus, brick.shear_modulus};
   const Interfaces& F = lattice.interfaces;
-  const Bricks& B = lattice.bricks;
+  const Particles& B = lattice.particles;
   for (std::size_t k = 0; k < F.size(); ++k) {
     if (!F.intact[k]) continue;
     const int a = F.a[k], b = F.b[k];

@@ -158,7 +158,7 @@ BrickLattice build_running_bond(const Architecture& arch, double width, double h
   const double min_len = kMinPartialBrickFraction * L;
   const double tol = 1e-9 * L;
   std::vector<std::vector<int>> row_bricks(static_cast<std::size_t>(lat.rows));
-  Bricks& B = lat.bricks;
+  Particles& B = lat.particles;
   const std::vector<double> edges[2] = {segment_edges(arch, false), segment_edges(arch, true)};
   for (int j = 0; j < lat.rows; ++j) {
     const double shift = arch.overlap * p * (j % 2);
@@ -238,7 +238,7 @@ double cut_bed_joint_crack(BrickLattice& lattice, int line_row, double tip_x) {
   Interfaces& F = lattice.interfaces;
   double cut = 0.0;
   for (std::size_t k = 0; k < F.size(); ++k) {
-    if (F.kind[k] != JointKind::bed || lattice.bricks.row[static_cast<std::size_t>(F.a[k])] != line_row) continue;
+    if (F.kind[k] != JointKind::bed || lattice.particles.row[static_cast<std::size_t>(F.a[k])] != line_row) continue;
     if (0.5 * (F.x0[k] + F.x1[k]) < tip_x) {
       F.intact[k] = 0;
       cut = std::max(cut, F.x1[k]);
@@ -249,7 +249,7 @@ double cut_bed_joint_crack(BrickLattice& lattice, int line_row, double tip_x) {
 
 CutExtent cut_line_crack(BrickLattice& lattice, double line_y, double x_from, double x_to) {
   Interfaces& F = lattice.interfaces;
-  const Bricks& B = lattice.bricks;
+  const Particles& B = lattice.particles;
   CutExtent e{1e300, -1e300, 0};
   for (std::size_t k = 0; k < F.size(); ++k) {
     if (!F.intact[k]) continue;
@@ -339,7 +339,7 @@ BrickLattice build_oriented_running_bond(const Architecture& arch, double width,
   lat.arch = arch;
   lat.width = width;
   lat.height = height;
-  Bricks& B = lat.bricks;
+  Particles& B = lat.particles;
   struct Seg {
     int particle;  // -1 when dropped
     double xi0;    // lattice-frame left end
@@ -461,9 +461,9 @@ void remove_bricks(BrickLattice& lat, const std::vector<int>& bricks) {
     if (b < 0 || b >= lat.num_bricks) throw std::invalid_argument("brick index out of range in remove_bricks");
     gone[static_cast<std::size_t>(b)] = 1;
   }
-  Bricks& B = lat.bricks;
+  Particles& B = lat.particles;
   std::vector<int> new_index(B.size(), -1), new_parent(static_cast<std::size_t>(lat.num_bricks), -1);
-  Bricks kept;
+  Particles kept;
   int parents = 0;
   for (std::size_t i = 0; i < B.size(); ++i) {
     const auto p = static_cast<std::size_t>(B.parent[i]);
@@ -487,13 +487,13 @@ void remove_bricks(BrickLattice& lat, const std::vector<int>& bricks) {
     G.intact.back() = F.intact[k];
     G.law.back() = F.law[k];
   }
-  lat.bricks = std::move(kept);
+  lat.particles = std::move(kept);
   lat.interfaces = std::move(G);
   lat.num_bricks = parents;
 }
 
 int keep_largest_connected_part(BrickLattice& lat) {
-  const std::size_t n = lat.bricks.size();
+  const std::size_t n = lat.particles.size();
   std::vector<int> root(n);
   for (std::size_t i = 0; i < n; ++i) root[i] = static_cast<int>(i);
   auto find = [&](int i) {
@@ -509,7 +509,7 @@ int keep_largest_connected_part(BrickLattice& lat) {
   const auto largest = static_cast<int>(std::max_element(count.begin(), count.end()) - count.begin());
   std::vector<std::uint8_t> keep(static_cast<std::size_t>(lat.num_bricks), 0);
   for (std::size_t i = 0; i < n; ++i)
-    if (find(static_cast<int>(i)) == largest) keep[static_cast<std::size_t>(lat.bricks.parent[i])] = 1;
+    if (find(static_cast<int>(i)) == largest) keep[static_cast<std::size_t>(lat.particles.parent[i])] = 1;
   std::vector<int> gone;
   for (int b = 0; b < lat.num_bricks; ++b)
     if (!keep[static_cast<std::size_t>(b)]) gone.push_back(b);

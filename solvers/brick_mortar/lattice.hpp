@@ -33,8 +33,7 @@ struct Architecture {
 
 /// The particles of the lattice, reference configuration: rigid bricks, or the n_s rigid segments of
 /// each elastic brick. Degrees of freedom (u, v, theta) per particle are numbered 3 i + {0, 1, 2}.
-/// (The arrays keep the name "bricks": with n_s = 1 a particle is a brick.)
-struct Bricks {
+struct Particles {
   std::vector<double> cx, cy;  ///< reference centre
   std::vector<double>
       length;  ///< along the row (partial bricks are shorter than L; a segment its share, segment_edges)
@@ -99,7 +98,7 @@ struct BrickLattice {
   double height = 0.0;  ///< actual extent in y: rows t + (rows - 1) h
   int rows = 0;
   int num_bricks = 0;  ///< whole or partial bricks (particles / n_s)
-  Bricks bricks;
+  Particles particles;
   Interfaces interfaces;
 };
 

@@ -28,7 +28,7 @@ __global__ void energies_kernel(int n, const InterfaceGeometry* geometry, const 
 
 bool device_available() { return cuda_util::device_available(); }
 
-std::vector<double> interface_energies(const RigidBrickSystem<LinearElasticMortar>& system,
+std::vector<double> interface_energies(const BrickSystem<LinearElasticMortar>& system,
                                        const MortarLaws<LinearElasticMortar>& laws, int gauss_points,
                                        const BrickLattice& lattice, const std::vector<double>& q) {
   const std::size_t n = system.num_interfaces();

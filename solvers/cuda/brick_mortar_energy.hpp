@@ -11,7 +11,7 @@ namespace toughness::brick_mortar::cuda {
 bool device_available();
 
 /// Energy of each active interface of `system`, computed on the GPU by the shared kernel.
-std::vector<double> interface_energies(const RigidBrickSystem<LinearElasticMortar>& system,
+std::vector<double> interface_energies(const BrickSystem<LinearElasticMortar>& system,
                                        const MortarLaws<LinearElasticMortar>& laws, int gauss_points,
                                        const BrickLattice& lattice, const std::vector<double>& q);
 

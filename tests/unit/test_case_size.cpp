@@ -29,8 +29,8 @@ bm::Architecture nacre(int segments = 1) {
 
 /// Particles the builder makes for case c.
 double built(const BrickCase& c) {
-  if (c.specimen_type == "dcb") return static_cast<double>(sp::build_dcb(c.arch, c.dcb).base.lattice.bricks.size());
-  return static_cast<double>(sp::build_standard(c.arch, c.standard).base.lattice.bricks.size());
+  if (c.specimen_type == "dcb") return static_cast<double>(sp::build_dcb(c.arch, c.dcb).base.lattice.particles.size());
+  return static_cast<double>(sp::build_standard(c.arch, c.standard).base.lattice.particles.size());
 }
 
 }  // namespace

@@ -185,21 +185,21 @@ TEST(Defects, RemoveBricksAndWeakenInterfaces) {
   for (std::size_t k = 0; k < interfaces; ++k)
     touching += (lat.interfaces.a[k] == 7 || lat.interfaces.b[k] == 7) ? 1 : 0;
   ASSERT_GT(touching, 0u);
-  const double cx8 = lat.bricks.cx[8], cy8 = lat.bricks.cy[8];
+  const double cx8 = lat.particles.cx[8], cy8 = lat.particles.cy[8];
   remove_bricks(lat, {7});
   EXPECT_EQ(lat.num_bricks, bricks - 1);
-  EXPECT_EQ(lat.bricks.size(), static_cast<std::size_t>(bricks - 1));
+  EXPECT_EQ(lat.particles.size(), static_cast<std::size_t>(bricks - 1));
   EXPECT_EQ(lat.interfaces.size(), interfaces - touching);
-  EXPECT_EQ(lat.bricks.cx[7], cx8);  // old brick 8 is now brick 7
-  EXPECT_EQ(lat.bricks.cy[7], cy8);
+  EXPECT_EQ(lat.particles.cx[7], cx8);  // old brick 8 is now brick 7
+  EXPECT_EQ(lat.particles.cy[7], cy8);
   for (std::size_t k = 0; k < lat.interfaces.size(); ++k) {
     ASSERT_LT(lat.interfaces.a[k], lat.num_bricks);
     ASSERT_LT(lat.interfaces.b[k], lat.num_bricks);
     // arms still end where the two bricks face each other: reference gap equals the joint thickness
-    const double ax = lat.bricks.cx[static_cast<std::size_t>(lat.interfaces.a[k])] + lat.interfaces.ra0x[k];
-    const double bx = lat.bricks.cx[static_cast<std::size_t>(lat.interfaces.b[k])] + lat.interfaces.rb0x[k];
-    const double ay = lat.bricks.cy[static_cast<std::size_t>(lat.interfaces.a[k])] + lat.interfaces.ra0y[k];
-    const double by = lat.bricks.cy[static_cast<std::size_t>(lat.interfaces.b[k])] + lat.interfaces.rb0y[k];
+    const double ax = lat.particles.cx[static_cast<std::size_t>(lat.interfaces.a[k])] + lat.interfaces.ra0x[k];
+    const double bx = lat.particles.cx[static_cast<std::size_t>(lat.interfaces.b[k])] + lat.interfaces.rb0x[k];
+    const double ay = lat.particles.cy[static_cast<std::size_t>(lat.interfaces.a[k])] + lat.interfaces.ra0y[k];
+    const double by = lat.particles.cy[static_cast<std::size_t>(lat.interfaces.b[k])] + lat.interfaces.rb0y[k];
     const double gap = std::hypot(bx - ax, by - ay);
     EXPECT_NEAR(gap, lat.interfaces.kind[k] == JointKind::bed ? arch.bed_thickness : arch.head_thickness, 1e-15);
   }
@@ -225,7 +225,7 @@ TEST(Defects, ElasticBrickSegmentsAndLinks) {
     arch.segments = segments;
     const double width = 6.1 * arch.period(), L = arch.brick_length, tol = 1e-9 * L;
     const BrickLattice lat = build_running_bond(arch, width, 4 * arch.row_pitch());
-    const auto& B = lat.bricks;
+    const auto& B = lat.particles;
     const auto& F = lat.interfaces;
     std::vector<double> length(static_cast<std::size_t>(lat.num_bricks), 0.0), span(length);
     std::vector<int> count(length.size(), 0);

@@ -15,7 +15,7 @@ TEST(CudaKernels, InterfaceEnergiesMatchHost) {
   const BrickLattice lat = build_running_bond(arch, 40 * arch.period(), 40 * arch.row_pitch());
   const MortarLaws<LinearElasticMortar> laws{LinearElasticMortar::from_moduli(4e9, 0.35, 25e-9),
                                              LinearElasticMortar::from_moduli(4e9, 0.35, 25e-9)};
-  const RigidBrickSystem<LinearElasticMortar> sys(lat, laws, 2, 1.0);
+  const BrickSystem<LinearElasticMortar> sys(lat, laws, 2, 1.0);
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   std::vector<double> q(sys.num_dofs());

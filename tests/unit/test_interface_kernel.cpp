@@ -46,12 +46,12 @@ TEST(InterfaceKernel, LatticeHasExpectedConnectivity) {
   const BrickLattice lat = build_running_bond(arch(), 6.1 * arch().period(), 4 * arch().row_pitch());
   EXPECT_EQ(lat.rows, 4);
   // every interior brick of a running bond has 2 head joints and 4 bed joints
-  std::vector<int> degree(lat.bricks.size(), 0);
+  std::vector<int> degree(lat.particles.size(), 0);
   for (std::size_t k = 0; k < lat.interfaces.size(); ++k) ++degree[lat.interfaces.a[k]], ++degree[lat.interfaces.b[k]];
   int six = 0;
-  for (std::size_t i = 0; i < lat.bricks.size(); ++i) {
-    const bool interior_row = lat.bricks.row[i] > 0 && lat.bricks.row[i] < lat.rows - 1;
-    const bool interior_x = lat.bricks.cx[i] > arch().period() && lat.bricks.cx[i] < 5 * arch().period();
+  for (std::size_t i = 0; i < lat.particles.size(); ++i) {
+    const bool interior_row = lat.particles.row[i] > 0 && lat.particles.row[i] < lat.rows - 1;
+    const bool interior_x = lat.particles.cx[i] > arch().period() && lat.particles.cx[i] < 5 * arch().period();
     if (interior_row && interior_x) {
       EXPECT_EQ(degree[i], 6) << "brick " << i;
       ++six;
@@ -62,8 +62,8 @@ TEST(InterfaceKernel, LatticeHasExpectedConnectivity) {
 
 TEST(InterfaceKernel, RigidMotionsGiveZeroEnergyAndForce) {
   const BrickLattice lat = small_lattice();
-  const RigidBrickSystem<LinearElasticMortar> sys(lat, laws(), 2, 1.0);
-  const auto& b = lat.bricks;
+  const BrickSystem<LinearElasticMortar> sys(lat, laws(), 2, 1.0);
+  const auto& b = lat.particles;
   // a finite rotation of 0.3 rad about an arbitrary point plus a translation
   const double th = 0.3, c = std::cos(th), s = std::sin(th), x0 = 7e-6, y0 = -3e-6, tx = 2e-6, ty = -1e-6;
   std::vector<double> q(sys.num_dofs());
@@ -87,9 +87,9 @@ TEST(InterfaceKernel, RigidMotionsGiveZeroEnergyAndForce) {
 
 TEST(InterfaceKernel, GradientMatchesFiniteDifferenceOfEnergy) {
   const BrickLattice lat = small_lattice();
-  const RigidBrickSystem<LinearElasticMortar> sys(lat, laws(), 3, 1.0);
+  const BrickSystem<LinearElasticMortar> sys(lat, laws(), 3, 1.0);
   // finite rotations so the nonlinear kinematics is exercised
-  auto q = random_state(lat.bricks.size(), 11, 2e-8, 5e-3, 0.2);
+  auto q = random_state(lat.particles.size(), 11, 2e-8, 5e-3, 0.2);
   std::vector<double> g(sys.num_dofs());
   sys.gradient(q.data(), g.data());
   for (std::size_t d = 0; d < sys.num_dofs(); d += 5) {
@@ -104,8 +104,8 @@ TEST(InterfaceKernel, GradientMatchesFiniteDifferenceOfEnergy) {
 
 TEST(InterfaceKernel, HessianMatchesFiniteDifferenceOfGradient) {
   const BrickLattice lat = small_lattice();
-  const RigidBrickSystem<LinearElasticMortar> sys(lat, laws(), 2, 1.0);
-  auto q = random_state(lat.bricks.size(), 3, 2e-8, 5e-3, -0.4);
+  const BrickSystem<LinearElasticMortar> sys(lat, laws(), 2, 1.0);
+  auto q = random_state(lat.particles.size(), 3, 2e-8, 5e-3, -0.4);
   const Eigen::SparseMatrix<double> H = sys.hessian(q.data());
   const Eigen::MatrixXd Hd(H);
   EXPECT_LT((Hd - Hd.transpose()).norm(), 1e-12 * Hd.norm());
@@ -128,14 +128,14 @@ TEST(InterfaceKernel, HessianMatchesFiniteDifferenceOfGradient) {
 
 TEST(InterfaceKernel, TwoGaussPointsIntegrateTheLinearLawExactly) {
   const BrickLattice lat = small_lattice();
-  const auto q = random_state(lat.bricks.size(), 5, 2e-8, 5e-3, 0.1);
-  const double e2 = RigidBrickSystem<LinearElasticMortar>(lat, laws(), 2, 1.0).energy(q.data());
-  const double e5 = RigidBrickSystem<LinearElasticMortar>(lat, laws(), 5, 1.0).energy(q.data());
-  const double e1 = RigidBrickSystem<LinearElasticMortar>(lat, laws(), 1, 1.0).energy(q.data());
+  const auto q = random_state(lat.particles.size(), 5, 2e-8, 5e-3, 0.1);
+  const double e2 = BrickSystem<LinearElasticMortar>(lat, laws(), 2, 1.0).energy(q.data());
+  const double e5 = BrickSystem<LinearElasticMortar>(lat, laws(), 5, 1.0).energy(q.data());
+  const double e1 = BrickSystem<LinearElasticMortar>(lat, laws(), 1, 1.0).energy(q.data());
   EXPECT_NEAR(e2, e5, 1e-12 * e5);
   EXPECT_GT(std::abs(e1 - e5), 1e-6 * e5);  // one point misses the relative rotation term
 }
 
 TEST(InterfaceKernel, UnsupportedGaussOrderIsAnError) {
-  EXPECT_THROW(RigidBrickSystem<LinearElasticMortar>(small_lattice(), laws(), 6, 1.0), std::invalid_argument);
+  EXPECT_THROW(BrickSystem<LinearElasticMortar>(small_lattice(), laws(), 6, 1.0), std::invalid_argument);
 }

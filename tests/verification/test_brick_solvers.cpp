@@ -35,12 +35,12 @@ BrickLattice two_bricks(double L, double t, double h, double l) {
   lat.arch = {L, t, h, h, 0.5};
   lat.rows = 2;
   lat.num_bricks = 2;
-  lat.bricks.cx = {0.5 * L, 0.5 * L};
-  lat.bricks.cy = {0.5 * t, 1.5 * t + h};
-  lat.bricks.length = {L, L};
-  lat.bricks.thickness = {t, t};
-  lat.bricks.row = {0, 1};
-  lat.bricks.parent = {0, 1};
+  lat.particles.cx = {0.5 * L, 0.5 * L};
+  lat.particles.cy = {0.5 * t, 1.5 * t + h};
+  lat.particles.length = {L, L};
+  lat.particles.thickness = {t, t};
+  lat.particles.row = {0, 1};
+  lat.particles.parent = {0, 1};
   auto& F = lat.interfaces;
   const double x0 = 0.5 * (L - l), x1 = 0.5 * (L + l);
   F.a = {0};

@@ -23,19 +23,19 @@ TEST(OrientedLattice, JointsSitBetweenTheirBricksAtEveryAngle) {
   for (double deg : {0.0, 17.0, 45.0, 90.0, 135.0}) {
     const double a = deg * std::acos(-1.0) / 180.0;
     const BrickLattice lat = build_oriented_running_bond(kArch, 40e-6, 25e-6, a);
-    ASSERT_GT(lat.bricks.size(), 100u);
-    for (std::size_t i = 0; i < lat.bricks.size(); ++i) {
-      EXPECT_GE(lat.bricks.cx[i], 0.0);
-      EXPECT_LE(lat.bricks.cx[i], 40e-6);
-      EXPECT_GE(lat.bricks.cy[i], 0.0);
-      EXPECT_LE(lat.bricks.cy[i], 25e-6);
+    ASSERT_GT(lat.particles.size(), 100u);
+    for (std::size_t i = 0; i < lat.particles.size(); ++i) {
+      EXPECT_GE(lat.particles.cx[i], 0.0);
+      EXPECT_LE(lat.particles.cx[i], 40e-6);
+      EXPECT_GE(lat.particles.cy[i], 0.0);
+      EXPECT_LE(lat.particles.cy[i], 25e-6);
     }
     const auto& F = lat.interfaces;
     for (std::size_t k = 0; k < F.size(); ++k) {
       // reference gap vector D0 = (c_b + r_b) - (c_a + r_a): the joint thickness along the normal
       const auto A = static_cast<std::size_t>(F.a[k]), B = static_cast<std::size_t>(F.b[k]);
-      const double gx = lat.bricks.cx[B] + F.rb0x[k] - lat.bricks.cx[A] - F.ra0x[k];
-      const double gy = lat.bricks.cy[B] + F.rb0y[k] - lat.bricks.cy[A] - F.ra0y[k];
+      const double gx = lat.particles.cx[B] + F.rb0x[k] - lat.particles.cx[A] - F.ra0x[k];
+      const double gy = lat.particles.cy[B] + F.rb0y[k] - lat.particles.cy[A] - F.ra0y[k];
       const double thick = F.kind[k] == JointKind::bed    ? kArch.bed_thickness
                            : F.kind[k] == JointKind::head ? kArch.head_thickness
                                                           : 0.0;
@@ -53,7 +53,7 @@ TEST(OrientedLattice, RigidMotionCostsNoEnergy) {
   const double th = 0.2;
   std::vector<double> q(sys.num_dofs()), d(sys.num_dofs(), 0.0);
   for (std::size_t i = 0; i < sys.num_bricks(); ++i) {
-    const double x = lat.bricks.cx[i], y = lat.bricks.cy[i];
+    const double x = lat.particles.cx[i], y = lat.particles.cy[i];
     q[3 * i] = std::cos(th) * x - std::sin(th) * y - x + 1e-6;
     q[3 * i + 1] = std::sin(th) * x + std::cos(th) * y - y - 2e-6;
     q[3 * i + 2] = th;
@@ -79,7 +79,7 @@ TEST(OrientedLattice, AffineStrainAlongTheRowsStoresTheCellEnergy) {
     const BrickSystem<LinearElasticMortar> sys(lat, {kLaw, kLaw}, 2, 1.0);
     std::vector<double> q(sys.num_dofs(), 0.0);
     for (std::size_t i = 0; i < sys.num_bricks(); ++i) {
-      const double x = lat.bricks.cx[i] - 0.5 * W, y = lat.bricks.cy[i] - 0.5 * W;
+      const double x = lat.particles.cx[i] - 0.5 * W, y = lat.particles.cy[i] - 0.5 * W;
       const double xi = c * x + s * y;  // coordinate along the rows
       q[3 * i] = e * xi * c;
       q[3 * i + 1] = e * xi * s;
@@ -93,7 +93,7 @@ TEST(OrientedLattice, AffineStrainAlongTheRowsStoresTheCellEnergy) {
     EXPECT_NEAR(ratio / ratio0, 1.0, 0.01) << deg << " deg";
     // control: the same strain across the rows meets the far softer bed joints in series
     for (std::size_t i = 0; i < sys.num_bricks(); ++i) {
-      const double x = lat.bricks.cx[i] - 0.5 * W, y = lat.bricks.cy[i] - 0.5 * W;
+      const double x = lat.particles.cx[i] - 0.5 * W, y = lat.particles.cy[i] - 0.5 * W;
       const double eta = -s * x + c * y;
       q[3 * i] = -e * eta * s;
       q[3 * i + 1] = e * eta * c;

@@ -1,5 +1,5 @@
 add_library(toughness_studies STATIC
-  diagnostics.cpp units.cpp manifest.cpp brick_case.cpp case_size.cpp fracture.cpp ramp_case.cpp pd_case.cpp h5.cpp result_store.cpp runner.cpp
+  diagnostics.cpp units.cpp manifest.cpp brick_case.cpp case_size.cpp linear_fracture.cpp fracture.cpp ramp_case.cpp pd_case.cpp h5.cpp result_store.cpp runner.cpp
   pd_input.cpp pd_run.cpp json_values.cpp
   ${PROJECT_BINARY_DIR}/generated/git_sha.cpp)
 add_library(toughness::studies ALIAS toughness_studies)

@@ -17,6 +17,7 @@
 #include "brick_mortar/laws/linear_elastic.hpp"
 #include "brick_mortar/linear_system.hpp"
 #include "brick_mortar/load_ramp.hpp"
+#include "linear_fracture.hpp"
 #include "pd_case.hpp"
 #include "specimens/handbook.hpp"
 #include "specimens/kfield.hpp"
@@ -402,15 +403,7 @@ CaseSpecimen build_case_specimen(const BrickCase& c, double crack_length) {
   return s;
 }
 
-void set_tips(CaseResult& r, const CaseSpecimen& s) {
-  if (s.tips.empty()) return;
-  r.set("crack_tip_x", s.tips.back()[0], "m");
-  r.set("crack_tip_y", s.tips.back()[1], "m");
-  if (s.tips.size() > 1) {
-    r.set("crack_tip_left_x", s.tips.front()[0], "m");
-    r.set("crack_tip_left_y", s.tips.front()[1], "m");
-  }
-}
+void set_tips(CaseResult& r, const CaseSpecimen& s) { record_tips(r, s.tips); }
 
 ElasticComplianceSlope elastic_compliance_slope(const BrickCase& c, const core::Exec& exec, double a) {
   const Solve s1 = solve(c, a >= 0.0 ? a : requested_crack_length(c), exec, false);
@@ -441,141 +434,101 @@ double anisotropic_g_per_k2(const BrickCase& c) {
   return specimens::energy_release_rate_anisotropic(specimen_compliance(c), 1.0, 0.0);
 }
 
+namespace {
+
+/// Beam theory for the DCB with the architecture's homogenised moduli: the arms are cantilevers from the
+/// pins' load line, built in at the crack tip plus the root-rotation length chi h of an orthotropic DCB
+/// (specimens/handbook.hpp).
+void record_dcb_beam(CaseResult& r, const BrickCase& c, const CaseSpecimen& s, const LinearRoutes& g) {
+  const bm::Homogenized hom = bm::homogenize(c.arch, c.bed_elastic(), c.head_elastic(), c.brick_elasticity(), 2);
+  const double h = s.arm_height, chi = specimens::dcb_root_rotation_chi(hom.E1, hom.E2, hom.G12);
+  const double G_beam = specimens::dcb_beam_G(g.P_mid, g.a_mid - s.load_line + chi * h, hom.E1, g.B, h);
+  r.set("G_beam", G_beam, "J/m^2");
+  r.set("E1_effective", hom.E1, "Pa");
+  r.set("root_rotation_chi", chi, "1");
+  r.set("load_line_x", s.load_line, "m");
+  r.err.push_back({"G_beam", "J/m^2", {G_beam}});
+}
+
+/// The lattice's elastic-brittle onset: the most loaded mortar Gauss point near the tip (Solve::onset).
+LinearOnset brick_onset(const Solve& s1) {
+  if (!(s1.onset > 0.0))
+    throw std::runtime_error("no mortar interface near the crack tip is loaded (elastic-brittle onset)");
+  const auto li = static_cast<std::size_t>(s1.onset_interface);
+  const auto& F = s1.specimen.base.lattice.interfaces;
+  double elsewhere = 0.0;  // the most loaded mortar anywhere
+  for (double v : s1.onset_ratio) elsewhere = std::max(elsewhere, v);
+  return {1.0 / s1.onset, 0.5 * (F.x0[li] + F.x1[li]), 0.5 * (F.y0[li] + F.y1[li]), s1.onset_radius,
+          elsewhere / s1.onset};
+}
+
+/// The lattice fields with each interface's energy; with a brittle mortar also its energy at initiation
+/// (the seed's energy distribution) and its onset ratio.
+std::vector<Column> brick_linear_fields(const BrickCase& c, const Solve& s1) {
+  std::vector<Column> extra{{"interface_energy", "J", s1.interface_energy}};
+  if (c.law.brittle()) {
+    const double l2 = 1.0 / (s1.onset * s1.onset);
+    std::vector<double> e = s1.interface_energy;
+    for (double& v : e) v *= l2;
+    extra.push_back({"interface_energy_init", "J", e});
+    extra.push_back({"interface_onset_ratio", "1", s1.onset_ratio});
+  }
+  return lattice_fields(s1.specimen.base.lattice, s1.solution.q, extra);
+}
+
+}  // namespace
+
 CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_fields) {
   if (is_pd_case(parameters)) return run_pd_case(parameters, exec, store_fields);
   const BrickCase c = read_brick_case(parameters);
   if (c.solver.type != "linear") return run_ramp_case(c, exec, store_fields);
   const Solve s1 = solve(c, requested_crack_length(c), exec, store_fields);
   const Solve s2 = solve(c, s1.specimen.base.crack_length + c.arch.period(), exec, false);
-
   // the load-point displacement at lambda = 1 (the opening; for the K-field the largest ring displacement)
-  const double B = s1.specimen.thickness, delta = s1.specimen.load.unit_displacement;
-  const double a1 = s1.specimen.base.crack_length, a2 = s2.specimen.base.crack_length, da = a2 - a1;
-  if (!(da > 0.0)) throw std::runtime_error("crack extension cut no further interface");
-  const double P1 = s1.reaction, P2 = s2.reaction;
-  const double C1 = delta / P1, C2 = delta / P2;
-  const double U1 = s1.solution.energy, U2 = s2.solution.energy;
-  // Both routes estimate G at the midpoint a1 + da/2 and load-point displacement delta.
-  const double G_energy = -(U2 - U1) / (B * da);
-  const double P_mid = delta / (0.5 * (C1 + C2));
-  const double G_compliance = P_mid * P_mid / (2.0 * B) * (C2 - C1) / da;
-  const double a_mid = a1 + 0.5 * da;
+  const LinearRoutes g = linear_routes(s1.specimen.thickness, s1.specimen.load.unit_displacement,
+                                       {s1.specimen.base.crack_length, s1.reaction, s1.solution.energy},
+                                       {s2.specimen.base.crack_length, s2.reaction, s2.solution.energy});
   const ComplianceFit fit = compliance_fit(c, exec, s1, s2);
   const bool fitted = fit.a.size() == 4;
-  const double G_fit = fitted ? P_mid * P_mid / (2.0 * B) * fitted_slope(fit.a, fit.C, a_mid, da) : 0.0;
+  const double G_fit = fitted ? g.P_mid * g.P_mid / (2.0 * g.B) * fitted_slope(fit.a, fit.C, g.a_mid, g.da) : 0.0;
   const auto& lattice = s1.specimen.base.lattice;
 
   CaseResult r;
-  r.set("crack_length", a1, "m");
+  record_routes(r, g);
   for (const auto& [name, value] : s1.specimen.geometry) r.set(name, value, name.rfind("a_over_", 0) == 0 ? "1" : "m");
-  r.set("crack_length_G", a_mid, "m");
   set_tips(r, s1.specimen);
-  r.set("crack_advance", da, "m");
-  r.set("thickness", B, "m");
   r.set("overlap", c.arch.overlap, "1");
-  r.set("opening", delta, "m");
-  r.set("reaction", P1, "N");
-  r.set("compliance", C1, "m/N");
-  r.set("strain_energy", U1, "J");
-  r.set("G_energy", G_energy, "J/m^2");
-  r.set("G_compliance", G_compliance, "J/m^2");
-  if (fitted) r.set("G_compliance_fit", G_fit, "J/m^2");
   r.set("n_bricks", static_cast<double>(lattice.particles.size()), "1");
   r.set("n_interfaces", static_cast<double>(lattice.interfaces.count_intact()), "1");
-  r.err = {
-      {"crack_length", "m", {a_mid}}, {"G_energy", "J/m^2", {G_energy}}, {"G_compliance", "J/m^2", {G_compliance}}};
-  if (fitted) r.err.push_back({"G_compliance_fit", "J/m^2", {G_fit}});
-  if (c.specimen_type == "dcb") {
-    // Beam theory for the DCB with the architecture's homogenised moduli: the arms are cantilevers from
-    // the pins' load line, built in at the crack tip plus the root-rotation length chi h of an
-    // orthotropic DCB (specimens/handbook.hpp).
-    const bm::Homogenized hom = bm::homogenize(c.arch, c.bed_elastic(), c.head_elastic(), c.brick_elasticity(), 2);
-    const double h = s1.specimen.arm_height, chi = specimens::dcb_root_rotation_chi(hom.E1, hom.E2, hom.G12);
-    const double G_beam = specimens::dcb_beam_G(P_mid, a_mid - s1.specimen.load_line + chi * h, hom.E1, B, h);
-    r.set("G_beam", G_beam, "J/m^2");
-    r.set("E1_effective", hom.E1, "Pa");
-    r.set("root_rotation_chi", chi, "1");
-    r.set("load_line_x", s1.specimen.load_line, "m");
-    r.err.push_back({"G_beam", "J/m^2", {G_beam}});
+  r.set("orientation", c.specimen_type == "dcb" ? 0.0 : c.standard.orientation * 180.0 / M_PI, "deg");
+  if (fitted) {
+    r.set("G_compliance_fit", G_fit, "J/m^2");
+    r.err.push_back({"G_compliance_fit", "J/m^2", {G_fit}});
   }
-  // The macroscopic anisotropic solid: the handbook K of the specimen at (a_mid, P_mid), or the imposed K
-  // of the K-field, and Sih-Paris-Irwin with the homogenised compliance in the specimen axes.
+  if (c.specimen_type == "dcb") record_dcb_beam(r, c, s1.specimen, g);
+  // the macroscopic anisotropic solid: the handbook K of the specimen at (a_mid, P_mid), or the imposed K
+  // of the K-field, with the homogenised compliance in the specimen axes
   const specimens::PlaneCompliance S = specimen_compliance(c);
   const bool kfield = c.specimen_type == "kfield";
-  double KI = std::numeric_limits<double>::quiet_NaN(), KII = 0.0;
-  if (kfield) {
-    KI = s1.specimen.applied_k * std::cos(c.standard.phase_angle);
-    KII = s1.specimen.applied_k * std::sin(c.standard.phase_angle);
-  } else if (c.uses_standard_builder() || c.specimen_type == "sent") {
-    auto p = c.standard;
-    p.crack_length = a_mid;
-    specimens::StandardSpecimen shape;
-    shape.type = p.type;
-    shape.span = p.type == specimens::StandardType::senb ? (p.span > 0.0 ? p.span : 4.0 * p.width) : 0.0;
-    KI = P_mid * specimens::handbook_k_per_load(shape, p, a_mid);
-  }
-  if (std::isfinite(KI)) {
-    const double G_aniso = specimens::energy_release_rate_anisotropic(S, KI, KII);
-    r.set("K_applied", KI, "Pa m^0.5");
-    r.set("G_anisotropic", G_aniso, "J/m^2");
-    r.err.push_back({"G_anisotropic", "J/m^2", {G_aniso}});
-  }
-  r.set("orientation", c.specimen_type == "dcb" ? 0.0 : c.standard.orientation * 180.0 / M_PI, "deg");
-  if (c.law.brittle()) {
-    if (!(s1.onset > 0.0))
-      throw std::runtime_error("no mortar interface near the crack tip is loaded (elastic-brittle onset)");
-    // every separation, P and sqrt(G) scale with the load factor
-    const double lambda = 1.0 / s1.onset;
-    const double G_init = lambda * lambda * G_energy;
-    const auto li = static_cast<std::size_t>(s1.onset_interface);
-    const auto& F = lattice.interfaces;
-    r.set("lambda_init", lambda, "1");
-    r.set("P_init", lambda * P1, "N");
-    r.set("displacement_init", lambda * delta, "m");
-    r.set("G_init", G_init, "J/m^2");
-    r.set("K_init",
-          kfield ? lambda * s1.specimen.applied_k
-                 : std::sqrt(G_init / specimens::energy_release_rate_anisotropic(S, 1.0, 0.0)),
-          "Pa m^0.5");
-    r.set("first_failure_x", 0.5 * (F.x0[li] + F.x1[li]), "m");
-    r.set("first_failure_y", 0.5 * (F.y0[li] + F.y1[li]), "m");
-    r.set("onset_radius", s1.onset_radius, "m");
-    double elsewhere = 0.0;  // the most loaded mortar anywhere, relative to the tip's
-    for (double v : s1.onset_ratio) elsewhere = std::max(elsewhere, v);
-    r.set("onset_ratio_elsewhere", elsewhere / s1.onset, "1");
-  }
-  // Clapeyron: for a linear solve 2U = P delta; its residual checks reactions against energy.
-  r.solver_stats = {{"type", "linear"},
-                    {"free_dofs", s1.solution.free_dofs},
-                    {"solve_seconds", fit.seconds},
-                    {"clapeyron_residual", std::abs(2.0 * U1 - P1 * delta) / (2.0 * U1)}};
+  const double psi = c.standard.phase_angle, K = s1.specimen.applied_k;
+  if (kfield)
+    record_k_route(r, S, K * std::cos(psi), K * std::sin(psi));
+  else if (c.specimen_type != "dcb")
+    record_k_route(r, S, handbook_ki(c.standard, g.a_mid, g.P_mid), 0.0);
+  if (c.law.brittle()) record_onset(r, g, brick_onset(s1), S, kfield ? K : std::numeric_limits<double>::quiet_NaN());
+  r.solver_stats = linear_stats(g);
+  r.solver_stats["free_dofs"] = s1.solution.free_dofs;
+  r.solver_stats["solve_seconds"] = fit.seconds;
   if (c.law.brittle())
     r.solver_stats["G_init_route"] =
         "elastic-brittle onset: G_energy scaled by the squared load factor at which the most loaded mortar "
         "Gauss point near the tip reaches the strength";
-
-  r.curves = {{"load_factor", "1", {0.0, 1.0}},
-              {"load_point_displacement", "m", {0.0, delta}},
-              {"reaction", "N", {0.0, P1}},
-              {"strain_energy", "J", {0.0, U1}},
-              {"crack_length", "m", {a1, a1}}};
   r.solves = {{"crack_length", "m", fit.a},
               {"reaction", "N", fit.P},
               {"compliance", "m/N", fit.C},
               {"strain_energy", "J", fit.U}};
-  if (fit.a.size() != 4) r.solver_stats["compliance_fit"] = fit.why;
-  if (store_fields) {
-    std::vector<Column> extra{{"interface_energy", "J", s1.interface_energy}};
-    if (c.law.brittle()) {
-      // the energy per interface at initiation (the seed's energy distribution) and the onset ratio
-      const double l2 = 1.0 / (s1.onset * s1.onset);
-      std::vector<double> e = s1.interface_energy;
-      for (double& v : e) v *= l2;
-      extra.push_back({"interface_energy_init", "J", e});
-      extra.push_back({"interface_onset_ratio", "1", s1.onset_ratio});
-    }
-    r.fields = lattice_fields(lattice, s1.solution.q, extra);
-  }
+  if (!fitted) r.solver_stats["compliance_fit"] = fit.why;
+  if (store_fields) r.fields = brick_linear_fields(c, s1);
   return r;
 }
 

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "brick_mortar/linear_system.hpp"
+#include "linear_fracture.hpp"
 #include "peridynamics/laws/pmb.hpp"
 #include "peridynamics/linear_stiffness.hpp"
 #include "specimens/handbook.hpp"
@@ -152,157 +153,127 @@ std::vector<CaseProblem> check_pd_case(const json& parameters, CaseSize* size) {
   return out;
 }
 
+namespace {
+
+/// The grid's brittle onset: the most stretched bond whose midpoint lies within half the distance from
+/// the tip to the nearest loaded point, against the critical stretch s0. `stretch` gets every bond's
+/// stretch at the unit load.
+LinearOnset pd_onset(const PdSolve& s1, std::vector<double>& stretch) {
+  const auto& model = s1.specimen.model;
+  const auto tips = s1.specimen.tips();
+  stretch = pd::linear_bond_stretch(model, s1.solution.q);
+  double near = 1e300;
+  for (int dof : s1.load.dofs) {
+    const auto i = static_cast<std::size_t>(dof / 2);
+    for (const auto& t : tips) near = std::min(near, std::hypot(model.x[i] - t[0], model.y[i] - t[1]));
+  }
+  const double radius = 0.5 * near;
+  double s_tip = 0.0, s_all = 0.0;
+  std::size_t where = 0;
+  for (std::size_t i = 0; i < model.size(); ++i)
+    for (auto k = model.row[i]; k < model.row[i + 1]; ++k) {
+      const double sk = stretch[static_cast<std::size_t>(k)];
+      s_all = std::max(s_all, sk);
+      const auto j = static_cast<std::size_t>(model.neighbor[static_cast<std::size_t>(k)]);
+      const double xm = 0.5 * (model.x[i] + model.x[j]), ym = 0.5 * (model.y[i] + model.y[j]);
+      bool candidate = false;
+      for (const auto& t : tips) candidate = candidate || std::hypot(xm - t[0], ym - t[1]) <= radius;
+      if (candidate && sk > s_tip) {
+        s_tip = sk;
+        where = static_cast<std::size_t>(k);
+      }
+    }
+  if (!(s_tip > 0.0)) throw std::runtime_error("no bond near the crack tip is stretched (brittle onset)");
+  std::size_t wi = 0;
+  while (model.row[wi + 1] <= static_cast<std::int64_t>(where)) ++wi;
+  const auto wj = static_cast<std::size_t>(model.neighbor[where]);
+  return {s1.law.s0 / s_tip, 0.5 * (model.x[wi] + model.x[wj]), 0.5 * (model.y[wi] + model.y[wj]), radius,
+          s_all / s_tip};
+}
+
+/// Each point's share of its bonds' energy (1/2) k (s L)^2 at the onset load factor lambda.
+Column point_energy_at_onset(const PdSolve& s1, const std::vector<double>& stretch, double lambda) {
+  const auto& model = s1.specimen.model;
+  Column e{"point_energy_init", "J", std::vector<double>(model.size(), 0.0)};
+  for (std::size_t i = 0; i < model.size(); ++i)
+    for (auto k = model.row[i]; k < model.row[i + 1]; ++k) {
+      const auto slot = static_cast<std::size_t>(k);
+      if (model.broken[slot]) continue;
+      const auto j = static_cast<std::size_t>(model.neighbor[slot]);
+      const auto& sb = model.stencil[model.bond[slot]];
+      const double kb = s1.law.c * sb.beta * 0.5 * (model.scale[i] + model.scale[j]) * model.volume[i] *
+                        model.volume[j] * sb.inv_length;
+      const double ext = lambda * stretch[slot] * sb.length;
+      e.values[i] += 0.25 * kb * ext * ext;  // half of the bond's energy; its slot j -> i adds the other half
+    }
+  return e;
+}
+
+/// Point positions and displacements.
+std::vector<Column> point_fields(const PdSolve& s1) {
+  const auto& model = s1.specimen.model;
+  Column x{"point_x", "m", model.x}, y{"point_y", "m", model.y}, u{"point_u", "m", {}}, v{"point_v", "m", {}};
+  for (std::size_t i = 0; i < model.size(); ++i) {
+    u.values.push_back(s1.solution.q[2 * i]);
+    v.values.push_back(s1.solution.q[2 * i + 1]);
+  }
+  return {x, y, u, v};
+}
+
+}  // namespace
+
 CaseResult run_pd_case(const json& parameters, const core::Exec&, bool store_fields) {
   const PdCase c = read_pd_case(parameters);
   if (c.type == "dcb") throw std::invalid_argument("a DCB has no peridynamic specimen");
   const PdSolve s1 = solve(c, c.specimen.crack_length);
   const PdSolve s2 = solve(c, c.specimen.crack_length + crack_advance(c));
-  const double B = c.specimen.thickness, delta = s1.load.unit_displacement;
-  const double a1 = s1.specimen.crack_length, a2 = s2.specimen.crack_length, da = a2 - a1;
-  const double P1 = s1.reaction, P2 = s2.reaction, C1 = delta / P1, C2 = delta / P2;
-  const double U1 = s1.solution.energy, U2 = s2.solution.energy;
-  const double G_energy = -(U2 - U1) / (B * da);
-  const double P_mid = delta / (0.5 * (C1 + C2));
-  const double G_compliance = P_mid * P_mid / (2.0 * B) * (C2 - C1) / da;
-  const double a_mid = a1 + 0.5 * da;
+  const LinearRoutes g = linear_routes(c.specimen.thickness, s1.load.unit_displacement,
+                                       {s1.specimen.crack_length, s1.reaction, s1.solution.energy},
+                                       {s2.specimen.crack_length, s2.reaction, s2.solution.energy});
   const auto& model = s1.specimen.model;
   const bool kfield = c.specimen.type == sp::StandardType::kfield;
 
   CaseResult r;
-  r.set("crack_length", a1, "m");
-  r.set("a_over_w", a1 / c.specimen.width, "1");
+  record_routes(r, g);
+  r.set("a_over_w", g.a1 / c.specimen.width, "1");
   r.set("width", c.specimen.width, "m");
   r.set("height", s1.specimen.outline_height, "m");
   if (c.specimen.type == sp::StandardType::senb) r.set("span", s1.specimen.span, "m");
-  r.set("crack_length_G", a_mid, "m");
-  r.set("crack_advance", da, "m");
-  r.set("thickness", B, "m");
-  r.set("opening", delta, "m");
-  r.set("reaction", P1, "N");
-  r.set("compliance", C1, "m/N");
-  r.set("strain_energy", U1, "J");
-  r.set("G_energy", G_energy, "J/m^2");
-  r.set("G_compliance", G_compliance, "J/m^2");
   r.set("orientation", 0.0, "deg");
   r.set("n_points", static_cast<double>(model.size()), "1");
   r.set("grid_spacing", c.grid.dx, "m");
   r.set("horizon", model.delta, "m");
-  const auto tips = s1.specimen.tips();
-  r.set("crack_tip_x", tips.back()[0], "m");
-  r.set("crack_tip_y", tips.back()[1], "m");
-  if (tips.size() > 1) {
-    r.set("crack_tip_left_x", tips.front()[0], "m");
-    r.set("crack_tip_left_y", tips.front()[1], "m");
-  }
-  r.err = {
-      {"crack_length", "m", {a_mid}}, {"G_energy", "J/m^2", {G_energy}}, {"G_compliance", "J/m^2", {G_compliance}}};
+  record_tips(r, s1.specimen.tips());
   // the isotropic solid with the specimen's K (handbook, or the imposed K)
   const sp::PlaneCompliance S = isotropic(c);
-  double KI = std::numeric_limits<double>::quiet_NaN(), KII = 0.0;
-  if (kfield) {
-    KI = c.stress_intensity * std::cos(c.specimen.phase_angle);
-    KII = c.stress_intensity * std::sin(c.specimen.phase_angle);
-  } else {
-    sp::StandardSpecimen shape;
-    shape.type = c.specimen.type;
-    shape.span = s1.specimen.span;
-    auto p = c.specimen;
-    p.crack_length = a_mid;
-    KI = P_mid * sp::handbook_k_per_load(shape, p, a_mid);
-  }
-  if (std::isfinite(KI)) {
-    const double G_aniso = sp::energy_release_rate_anisotropic(S, KI, KII);
-    r.set("K_applied", KI, "Pa m^0.5");
-    r.set("G_anisotropic", G_aniso, "J/m^2");
-    r.err.push_back({"G_anisotropic", "J/m^2", {G_aniso}});
-  }
-  // brittle onset: the first bond near the tip to reach the critical stretch
+  const double psi = c.specimen.phase_angle, K = c.stress_intensity;
+  if (kfield)
+    record_k_route(r, S, K * std::cos(psi), K * std::sin(psi));
+  else
+    record_k_route(r, S, handbook_ki(c.specimen, g.a_mid, g.P_mid), 0.0);
   std::vector<double> stretch;
-  double lambda = 0.0;
+  LinearOnset onset;
   if (c.G0 > 0.0) {
-    stretch = pd::linear_bond_stretch(model, s1.solution.q);
-    double near = 1e300;
-    for (int dof : s1.load.dofs) {
-      const auto i = static_cast<std::size_t>(dof / 2);
-      for (const auto& t : tips) near = std::min(near, std::hypot(model.x[i] - t[0], model.y[i] - t[1]));
-    }
-    const double radius = 0.5 * near;
-    double s_tip = 0.0, s_all = 0.0;
-    std::size_t where = 0;
-    for (std::size_t i = 0; i < model.size(); ++i)
-      for (auto k = model.row[i]; k < model.row[i + 1]; ++k) {
-        const double sk = stretch[static_cast<std::size_t>(k)];
-        s_all = std::max(s_all, sk);
-        const auto j = static_cast<std::size_t>(model.neighbor[static_cast<std::size_t>(k)]);
-        const double xm = 0.5 * (model.x[i] + model.x[j]), ym = 0.5 * (model.y[i] + model.y[j]);
-        bool candidate = false;
-        for (const auto& t : tips) candidate = candidate || std::hypot(xm - t[0], ym - t[1]) <= radius;
-        if (candidate && sk > s_tip) {
-          s_tip = sk;
-          where = static_cast<std::size_t>(k);
-        }
-      }
-    if (!(s_tip > 0.0)) throw std::runtime_error("no bond near the crack tip is stretched (brittle onset)");
-    lambda = s1.law.s0 / s_tip;
-    std::size_t wi = 0;
-    while (model.row[wi + 1] <= static_cast<std::int64_t>(where)) ++wi;
-    const auto wj = static_cast<std::size_t>(model.neighbor[where]);
-    const double G_init = lambda * lambda * G_energy;
+    onset = pd_onset(s1, stretch);
+    record_onset(r, g, onset, S, kfield ? K : std::numeric_limits<double>::quiet_NaN());
     r.set("critical_stretch", s1.law.s0, "1");
-    r.set("lambda_init", lambda, "1");
-    r.set("P_init", lambda * P1, "N");
-    r.set("displacement_init", lambda * delta, "m");
-    r.set("G_init", G_init, "J/m^2");
-    r.set("G_init_over_G0", G_init / c.G0, "1");
-    r.set("K_init",
-          kfield ? lambda * c.stress_intensity : std::sqrt(G_init / sp::energy_release_rate_anisotropic(S, 1.0, 0.0)),
-          "Pa m^0.5");
-    r.set("first_failure_x", 0.5 * (model.x[wi] + model.x[wj]), "m");
-    r.set("first_failure_y", 0.5 * (model.y[wi] + model.y[wj]), "m");
-    r.set("onset_radius", radius, "m");
-    r.set("onset_ratio_elsewhere", s_all / s_tip, "1");
+    r.set("G_init_over_G0", onset.lambda * onset.lambda * g.G_energy / c.G0, "1");
   }
-  r.solver_stats = {{"type", "linear"},
-                    {"model", "peridynamics (PMB, small-displacement stiffness)"},
-                    {"free_dofs", s1.solution.free_dofs},
-                    {"solve_seconds", {s1.seconds, s2.seconds}},
-                    {"clapeyron_residual", std::abs(2.0 * U1 - P1 * delta) / (2.0 * U1)}};
+  r.solver_stats = linear_stats(g);
+  r.solver_stats["model"] = "peridynamics (PMB, small-displacement stiffness)";
+  r.solver_stats["free_dofs"] = s1.solution.free_dofs;
+  r.solver_stats["solve_seconds"] = {s1.seconds, s2.seconds};
   if (c.G0 > 0.0)
     r.solver_stats["G_init_route"] =
         "brittle onset: G_energy scaled by the squared load factor at which the most stretched bond near the tip "
         "reaches s0";
-  r.curves = {{"load_factor", "1", {0.0, 1.0}},
-              {"load_point_displacement", "m", {0.0, delta}},
-              {"reaction", "N", {0.0, P1}},
-              {"strain_energy", "J", {0.0, U1}},
-              {"crack_length", "m", {a1, a1}}};
-  r.solves = {{"crack_length", "m", {a1, a2}},
-              {"reaction", "N", {P1, P2}},
-              {"compliance", "m/N", {C1, C2}},
-              {"strain_energy", "J", {U1, U2}}};
+  r.solves = {{"crack_length", "m", {g.a1, g.a2}},
+              {"reaction", "N", {g.P1, g.P2}},
+              {"compliance", "m/N", {g.C1, g.C2}},
+              {"strain_energy", "J", {g.U1, g.U2}}};
   if (store_fields) {
-    Column x{"point_x", "m", model.x}, y{"point_y", "m", model.y}, u{"point_u", "m", {}}, v{"point_v", "m", {}};
-    for (std::size_t i = 0; i < model.size(); ++i) {
-      u.values.push_back(s1.solution.q[2 * i]);
-      v.values.push_back(s1.solution.q[2 * i + 1]);
-    }
-    r.fields = {x, y, u, v};
-    if (c.G0 > 0.0) {
-      // each bond's energy (1/2) k (s L)^2 split between its ends, at the onset load
-      Column e{"point_energy_init", "J", std::vector<double>(model.size(), 0.0)};
-      for (std::size_t i = 0; i < model.size(); ++i)
-        for (auto k = model.row[i]; k < model.row[i + 1]; ++k) {
-          const auto slot = static_cast<std::size_t>(k);
-          if (model.broken[slot]) continue;
-          const auto j = static_cast<std::size_t>(model.neighbor[slot]);
-          const auto& sb = model.stencil[model.bond[slot]];
-          const double kb = s1.law.c * sb.beta * 0.5 * (model.scale[i] + model.scale[j]) * model.volume[i] *
-                            model.volume[j] * sb.inv_length;
-          const double ext = lambda * stretch[slot] * sb.length;
-          e.values[i] += 0.25 * kb * ext * ext;  // half of the bond's energy; its slot j -> i adds the other half
-        }
-      r.fields.push_back(std::move(e));
-    }
+    r.fields = point_fields(s1);
+    if (c.G0 > 0.0) r.fields.push_back(point_energy_at_onset(s1, stretch, onset.lambda));
   }
   return r;
 }

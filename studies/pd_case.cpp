@@ -191,24 +191,6 @@ LinearOnset pd_onset(const PdSolve& s1, std::vector<double>& stretch) {
           s_all / s_tip};
 }
 
-/// Each point's share of its bonds' energy (1/2) k (s L)^2 at the onset load factor lambda.
-Column point_energy_at_onset(const PdSolve& s1, const std::vector<double>& stretch, double lambda) {
-  const auto& model = s1.specimen.model;
-  Column e{"point_energy_init", "J", std::vector<double>(model.size(), 0.0)};
-  for (std::size_t i = 0; i < model.size(); ++i)
-    for (auto k = model.row[i]; k < model.row[i + 1]; ++k) {
-      const auto slot = static_cast<std::size_t>(k);
-      if (model.broken[slot]) continue;
-      const auto j = static_cast<std::size_t>(model.neighbor[slot]);
-      const auto& sb = model.stencil[model.bond[slot]];
-      const double kb = s1.law.c * sb.beta * 0.5 * (model.scale[i] + model.scale[j]) * model.volume[i] *
-                        model.volume[j] * sb.inv_length;
-      const double ext = lambda * stretch[slot] * sb.length;
-      e.values[i] += 0.25 * kb * ext * ext;  // half of the bond's energy; its slot j -> i adds the other half
-    }
-  return e;
-}
-
 /// Point positions and displacements.
 std::vector<Column> point_fields(const PdSolve& s1) {
   const auto& model = s1.specimen.model;
@@ -273,7 +255,9 @@ CaseResult run_pd_case(const json& parameters, const core::Exec&, bool store_fie
               {"strain_energy", "J", {g.U1, g.U2}}};
   if (store_fields) {
     r.fields = point_fields(s1);
-    if (c.G0 > 0.0) r.fields.push_back(point_energy_at_onset(s1, stretch, onset.lambda));
+    if (c.G0 > 0.0)  // each point's share of its bonds' energy at the onset load
+      r.fields.push_back(
+          {"point_energy_init", "J", pd::pmb_point_energy(s1.specimen.model, s1.law, stretch, onset.lambda)});
   }
   return r;
 }

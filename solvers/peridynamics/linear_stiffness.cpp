@@ -12,7 +12,7 @@ Eigen::SparseMatrix<double> pmb_stiffness(const PdModel& m, const PmbLaw& law) {
       if (m.broken[static_cast<std::size_t>(k)]) continue;
       const auto j = static_cast<std::size_t>(m.neighbor[static_cast<std::size_t>(k)]);
       const StencilBond& sb = m.stencil[m.bond[static_cast<std::size_t>(k)]];
-      const double kb = law.c * sb.beta * 0.5 * (m.scale[i] + m.scale[j]) * m.volume[i] * m.volume[j] * sb.inv_length;
+      const double kb = pmb_bond_stiffness(m, law, i, static_cast<std::size_t>(k));
       // slot i -> j adds the i rows; the slot j -> i adds the j rows
       for (int a = 0; a < d; ++a)
         for (int b = 0; b < d; ++b) {
@@ -45,6 +45,19 @@ std::vector<double> linear_bond_stretch(const PdModel& m, const std::vector<doub
       s[slot] = e * sb.inv_length * sb.inv_length;
     }
   return s;
+}
+
+std::vector<double> pmb_point_energy(const PdModel& m, const PmbLaw& law, const std::vector<double>& stretch,
+                                     double factor) {
+  std::vector<double> e(m.size(), 0.0);
+  for (std::size_t i = 0; i < m.size(); ++i)
+    for (auto k = m.row[i]; k < m.row[i + 1]; ++k) {
+      const auto slot = static_cast<std::size_t>(k);
+      if (m.broken[slot]) continue;
+      const double ext = factor * stretch[slot] * m.stencil[m.bond[slot]].length;
+      e[i] += 0.25 * pmb_bond_stiffness(m, law, i, slot) * ext * ext;  // the slot j -> i adds the other half
+    }
+  return e;
 }
 
 }  // namespace toughness::peridynamics

@@ -13,6 +13,18 @@
 
 namespace toughness::peridynamics {
 
+/// The stiffness k = c beta lambda_ij V_i V_j / |xi| of the bond in `slot` of point i (file comment).
+inline double pmb_bond_stiffness(const PdModel& m, const PmbLaw& law, std::size_t i, std::size_t slot) {
+  const auto j = static_cast<std::size_t>(m.neighbor[slot]);
+  const StencilBond& sb = m.stencil[m.bond[slot]];
+  return law.c * sb.beta * 0.5 * (m.scale[i] + m.scale[j]) * m.volume[i] * m.volume[j] * sb.inv_length;
+}
+
+/// Each point's share of the linearised bond energies (1/2) k (s |xi|)^2 for the bond stretches `stretch`
+/// (linear_bond_stretch) scaled by `factor`: half of each intact bond's energy to each end.
+std::vector<double> pmb_point_energy(const PdModel& m, const PmbLaw& law, const std::vector<double>& stretch,
+                                     double factor);
+
 /// Sparse symmetric stiffness in the DOF order point-major, spatial_dim() components per point.
 Eigen::SparseMatrix<double> pmb_stiffness(const PdModel& m, const PmbLaw& law);
 

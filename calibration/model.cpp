@@ -6,10 +6,10 @@
 #include <future>
 #include <thread>
 
-#include "brick_case.hpp"
+#include "analysis/brick_case.hpp"
 #include "brick_mortar/homogenize.hpp"
-#include "diagnostics.hpp"
-#include "runner.hpp"
+#include "campaign/runner.hpp"
+#include "input/diagnostics.hpp"
 
 namespace toughness::calibration {
 

@@ -16,11 +16,11 @@
 #include <string>
 #include <vector>
 
+#include "analysis/case_result.hpp"
 #include "calibration/parameter_space.hpp"
 #include "calibration/spec.hpp"
-#include "case_result.hpp"
+#include "campaign/result_store.hpp"
 #include "core/exec.hpp"
-#include "result_store.hpp"
 
 namespace toughness::calibration {
 

@@ -4,7 +4,7 @@
 #include <ctime>
 #include <filesystem>
 
-#include "h5.hpp"
+#include "campaign/h5.hpp"
 #include "toughness/build_info.hpp"
 
 namespace toughness::calibration {

@@ -8,9 +8,9 @@
 #include <set>
 #include <sstream>
 
-#include "diagnostics.hpp"
-#include "json_values.hpp"
-#include "units.hpp"
+#include "input/diagnostics.hpp"
+#include "input/json_values.hpp"
+#include "input/units.hpp"
 
 namespace toughness::calibration {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "manifest.hpp"
+#include "campaign/manifest.hpp"
 
 namespace toughness::calibration {
 

@@ -8,14 +8,14 @@
 #include <iostream>
 #include <sstream>
 
+#include "analysis/fracture.hpp"
 #include "calibration/calibrate.hpp"
 #include "calibration/results.hpp"
+#include "campaign/manifest.hpp"
+#include "campaign/result_store.hpp"
+#include "campaign/runner.hpp"
 #include "commands.hpp"
 #include "core/exec.hpp"
-#include "fracture.hpp"
-#include "manifest.hpp"
-#include "result_store.hpp"
-#include "runner.hpp"
 
 namespace toughness::cli {
 

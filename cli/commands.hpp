@@ -3,7 +3,7 @@
 #include <exception>
 #include <string>
 
-#include "diagnostics.hpp"
+#include "input/diagnostics.hpp"
 
 namespace toughness::cli {
 

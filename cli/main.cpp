@@ -16,16 +16,16 @@
 #include <string>
 #include <vector>
 
+#include "analysis/fracture.hpp"
 #include "brick_mortar/homogenize.hpp"
+#include "campaign/manifest.hpp"
+#include "campaign/result_store.hpp"
+#include "campaign/runner.hpp"
 #include "commands.hpp"
 #include "core/exec.hpp"
 #include "core/trace.hpp"
-#include "fracture.hpp"
-#include "manifest.hpp"
-#include "pd_input.hpp"
-#include "pd_run.hpp"
-#include "result_store.hpp"
-#include "runner.hpp"
+#include "pd/pd_input.hpp"
+#include "pd/pd_run.hpp"
 #include "toughness/build_info.hpp"
 
 namespace fs = std::filesystem;

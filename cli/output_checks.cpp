@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <string>
 
+#include "campaign/h5.hpp"
 #include "commands.hpp"
-#include "h5.hpp"
 
 namespace toughness::cli {
 

@@ -1,10 +1,17 @@
+# The studies layer, one folder per part (ARCHITECTURE.md):
+#   input/     errors with JSON pointers, quantities and units: what every input reader shares
+#   analysis/  one case: its specimen built and solved, and the fracture routes (brick and PD adapters)
+#   campaign/  manifests expanded into cases, the crash-safe result store and the case runner
+#   pd/        the standalone peridynamic run (`toughness pd`): its input file and its results
 add_library(toughness_studies STATIC
-  diagnostics.cpp units.cpp manifest.cpp brick_case.cpp case_size.cpp linear_fracture.cpp fracture.cpp ramp_case.cpp pd_case.cpp h5.cpp result_store.cpp runner.cpp
-  pd_input.cpp pd_run.cpp json_values.cpp
+  input/diagnostics.cpp input/json_values.cpp input/units.cpp
+  analysis/brick_case.cpp analysis/case_size.cpp analysis/linear_fracture.cpp analysis/fracture.cpp
+  analysis/ramp_case.cpp analysis/pd_case.cpp
+  campaign/manifest.cpp campaign/h5.cpp campaign/result_store.cpp campaign/runner.cpp
+  pd/pd_input.cpp pd/pd_run.cpp
   ${PROJECT_BINARY_DIR}/generated/git_sha.cpp)
 add_library(toughness::studies ALIAS toughness_studies)
 add_dependencies(toughness_studies toughness_git_sha)
 target_include_directories(toughness_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(toughness_studies PUBLIC toughness::specimens toughness::peridynamics nlohmann_json::nlohmann_json hdf5::hdf5)
 toughness_warnings(toughness_studies)
-

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "studies/fracture.hpp"
+#include "analysis/fracture.hpp"
 
 using nlohmann::json;
 

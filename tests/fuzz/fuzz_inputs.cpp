@@ -9,8 +9,8 @@
 #include <string>
 
 #include "calibration/spec.hpp"
-#include "manifest.hpp"
-#include "pd_input.hpp"
+#include "campaign/manifest.hpp"
+#include "pd/pd_input.hpp"
 
 namespace {
 

@@ -9,10 +9,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "brick_case.hpp"
+#include "analysis/brick_case.hpp"
+#include "analysis/fracture.hpp"
 #include "brick_mortar/homogenize.hpp"
 #include "calibration/calibrate.hpp"
-#include "fracture.hpp"
 
 namespace cal = toughness::calibration;
 namespace st = toughness::studies;

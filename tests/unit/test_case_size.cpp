@@ -1,11 +1,11 @@
-// The case-size estimate of validation (studies/case_size.hpp) against the particles of the lattices and
+// The case-size estimate of validation (studies/analysis/case_size.hpp) against the particles of the lattices and
 // grids the builders make, and the refusal of a case that cannot fit in memory.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "case_size.hpp"
-#include "fracture.hpp"
+#include "analysis/case_size.hpp"
+#include "analysis/fracture.hpp"
 #include "specimens/dcb.hpp"
 #include "specimens/pd_standard.hpp"
 #include "specimens/standard.hpp"

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <set>
 
-#include "manifest.hpp"
+#include "campaign/manifest.hpp"
 
 using namespace toughness::studies;
 

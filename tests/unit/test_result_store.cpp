@@ -6,9 +6,9 @@
 #include <fstream>
 #include <limits>
 
-#include "manifest.hpp"
-#include "result_store.hpp"
-#include "runner.hpp"
+#include "campaign/manifest.hpp"
+#include "campaign/result_store.hpp"
+#include "campaign/runner.hpp"
 
 using namespace toughness::studies;
 namespace fs = std::filesystem;

@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
+#include "analysis/fracture.hpp"
 #include "pd_case_params.hpp"
 #include "pd_sent_ratio.hpp"
-#include "studies/fracture.hpp"
 
 using namespace toughness;
 using nlohmann::json;

@@ -11,7 +11,7 @@
 namespace toughness::test_support {
 
 /// G_energy / G_handbook of the pinned SENT of height H, crack length a, grid spacing dx: the energy route
-/// of studies/pd_case.cpp (each tip three cells further, fixed opening, K at the mean load and a + da/2).
+/// of studies/analysis/pd_case.cpp (each tip three cells further, fixed opening, K at the mean load and a + da/2).
 inline double pd_sent_ratio(double H, double a, double dx, bool surface_correction) {
   const double W = 60e-6, opening = 50e-9, da = 3 * dx, E = 70e9, nu = 0.25;
   specimens::StandardParameters p;

@@ -7,10 +7,10 @@
 
 #include <cmath>
 
+#include "analysis/fracture.hpp"
 #include "brick_mortar/assembly.hpp"
 #include "brick_mortar/homogenize.hpp"
 #include "brick_mortar/laws/linear_elastic.hpp"
-#include "fracture.hpp"
 #include "specimens/dcb.hpp"
 #include "specimens/handbook.hpp"
 

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "fracture.hpp"
+#include "analysis/fracture.hpp"
 
 using namespace toughness;
 using nlohmann::json;

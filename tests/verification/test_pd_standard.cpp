@@ -1,4 +1,4 @@
-// The standard specimens on a peridynamic PMB grid (specimens/pd_standard.hpp, studies/pd_case.cpp), an
+// The standard specimens on a peridynamic PMB grid (specimens/pd_standard.hpp, studies/analysis/pd_case.cpp), an
 // isotropic elastic solid: the energy release rate by crack extension against the handbook K of SE(B),
 // C(T) and the centre crack (docs/physics.md section 3) at two crack lengths, and against the imposed K of a
 // K-field ring; the brittle onset against G0.
@@ -8,12 +8,12 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "analysis/fracture.hpp"
 #include "brick_mortar/linear_system.hpp"
 #include "pd_case_params.hpp"
 #include "pd_sent_ratio.hpp"
 #include "peridynamics/forces.hpp"
 #include "peridynamics/linear_stiffness.hpp"
-#include "studies/fracture.hpp"
 
 using namespace toughness;
 using nlohmann::json;

@@ -1,5 +1,5 @@
 // The standard specimens as brick lattices (specimens/standard.hpp) through the linear fracture route
-// (studies/fracture.cpp): the energy release rate by crack extension at fixed load-point displacement, by
+// (studies/analysis/fracture.cpp): the energy release rate by crack extension at fixed load-point displacement, by
 // the compliance derivative, and (K-field) by Sih-Paris-Irwin from the imposed K; the elastic-brittle
 // initiation; the crack cut at any orientation; bad sizes; bitwise repeatability.
 #include <gtest/gtest.h>
@@ -7,11 +7,11 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "analysis/fracture.hpp"
 #include "brick_mortar/assembly.hpp"
 #include "brick_mortar/laws/linear_elastic.hpp"
 #include "brick_mortar/linear_system.hpp"
 #include "specimens/standard.hpp"
-#include "studies/fracture.hpp"
 
 using namespace toughness;
 namespace bm = toughness::brick_mortar;

@@ -1,4 +1,4 @@
-#include "brick_case.hpp"
+#include "analysis/brick_case.hpp"
 
 #include <sstream>
 #include <stdexcept>

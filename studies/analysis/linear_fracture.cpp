@@ -1,4 +1,4 @@
-#include "linear_fracture.hpp"
+#include "analysis/linear_fracture.hpp"
 
 #include <cmath>
 #include <stdexcept>

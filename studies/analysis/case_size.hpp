@@ -4,7 +4,7 @@
 // as 200 um), which would otherwise die of bad_alloc or swap inside the run.
 #include <string>
 
-#include "brick_case.hpp"
+#include "analysis/brick_case.hpp"
 #include "specimens/pd_standard.hpp"
 
 namespace toughness::studies {

@@ -1,4 +1,4 @@
-#include "manifest.hpp"
+#include "campaign/manifest.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -14,9 +14,9 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include "fracture.hpp"
-#include "json_values.hpp"
-#include "units.hpp"
+#include "analysis/fracture.hpp"
+#include "input/json_values.hpp"
+#include "input/units.hpp"
 
 namespace toughness::studies {
 

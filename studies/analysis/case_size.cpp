@@ -1,4 +1,4 @@
-#include "case_size.hpp"
+#include "analysis/case_size.hpp"
 
 #include <unistd.h>
 

@@ -1,4 +1,4 @@
-#include "fracture.hpp"
+#include "analysis/fracture.hpp"
 
 #include <Eigen/Dense>
 #include <array>
@@ -8,7 +8,9 @@
 #include <optional>
 #include <stdexcept>
 
-#include "brick_case.hpp"
+#include "analysis/brick_case.hpp"
+#include "analysis/linear_fracture.hpp"
+#include "analysis/pd_case.hpp"
 #include "brick_mortar/assembly.hpp"
 #include "brick_mortar/homogenize.hpp"
 #include "brick_mortar/laws/bilinear_cohesive.hpp"
@@ -17,8 +19,6 @@
 #include "brick_mortar/laws/linear_elastic.hpp"
 #include "brick_mortar/linear_system.hpp"
 #include "brick_mortar/load_ramp.hpp"
-#include "linear_fracture.hpp"
-#include "pd_case.hpp"
 #include "specimens/handbook.hpp"
 #include "specimens/kfield.hpp"
 #include "specimens/sent.hpp"

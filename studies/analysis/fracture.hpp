@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "brick_case.hpp"
+#include "analysis/brick_case.hpp"
+#include "analysis/case_result.hpp"
+#include "analysis/case_size.hpp"
 #include "brick_mortar/load_pattern.hpp"
-#include "case_result.hpp"
-#include "case_size.hpp"
 #include "core/exec.hpp"
 #include "specimens/kfield.hpp"
 

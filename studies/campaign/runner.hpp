@@ -4,9 +4,9 @@
 #include <functional>
 #include <string>
 
-#include "case_result.hpp"
+#include "analysis/case_result.hpp"
+#include "campaign/manifest.hpp"
 #include "core/exec.hpp"
-#include "manifest.hpp"
 
 namespace toughness::studies {
 

@@ -1,4 +1,4 @@
-#include "pd_input.hpp"
+#include "pd/pd_input.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -6,11 +6,11 @@
 #include <limits>
 #include <sstream>
 
-#include "case_size.hpp"
-#include "diagnostics.hpp"
-#include "json_values.hpp"
-#include "manifest.hpp"
-#include "units.hpp"
+#include "analysis/case_size.hpp"
+#include "campaign/manifest.hpp"
+#include "input/diagnostics.hpp"
+#include "input/json_values.hpp"
+#include "input/units.hpp"
 
 namespace toughness::studies {
 

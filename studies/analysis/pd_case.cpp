@@ -1,12 +1,12 @@
-#include "pd_case.hpp"
+#include "analysis/pd_case.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
+#include "analysis/linear_fracture.hpp"
 #include "brick_mortar/linear_system.hpp"
-#include "linear_fracture.hpp"
 #include "peridynamics/laws/pmb.hpp"
 #include "peridynamics/linear_stiffness.hpp"
 #include "specimens/handbook.hpp"

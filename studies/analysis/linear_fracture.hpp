@@ -9,7 +9,7 @@
 #include <array>
 #include <vector>
 
-#include "case_result.hpp"
+#include "analysis/case_result.hpp"
 #include "specimens/kfield.hpp"
 #include "specimens/standard.hpp"
 

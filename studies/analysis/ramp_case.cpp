@@ -4,11 +4,11 @@
 #include <limits>
 #include <stdexcept>
 
+#include "analysis/fracture.hpp"
 #include "brick_mortar/laws/bilinear_cohesive.hpp"
 #include "brick_mortar/laws/epp_shear.hpp"
 #include "brick_mortar/laws/exponential_cohesive.hpp"
 #include "brick_mortar/load_ramp.hpp"
-#include "fracture.hpp"
 #include "specimens/dcb.hpp"
 #include "specimens/sent.hpp"
 

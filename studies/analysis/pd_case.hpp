@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "case_result.hpp"
+#include "analysis/case_result.hpp"
+#include "analysis/fracture.hpp"
 #include "core/exec.hpp"
-#include "fracture.hpp"
 
 namespace toughness::studies {
 

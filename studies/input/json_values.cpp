@@ -1,4 +1,4 @@
-#include "json_values.hpp"
+#include "input/json_values.hpp"
 
 #include <cmath>
 #include <cstdio>

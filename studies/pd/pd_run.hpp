@@ -4,7 +4,7 @@
 #include <functional>
 #include <string>
 
-#include "pd_input.hpp"
+#include "pd/pd_input.hpp"
 
 namespace toughness::studies {
 

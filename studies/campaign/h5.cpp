@@ -1,4 +1,4 @@
-#include "h5.hpp"
+#include "campaign/h5.hpp"
 
 #include <stdexcept>
 

@@ -1,4 +1,4 @@
-#include "result_store.hpp"
+#include "campaign/result_store.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -18,7 +18,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "h5.hpp"
+#include "campaign/h5.hpp"
 #include "toughness/build_info.hpp"
 
 namespace toughness::studies {

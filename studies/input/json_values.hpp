@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "units.hpp"
+#include "input/units.hpp"
 
 namespace toughness::studies {
 

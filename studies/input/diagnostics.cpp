@@ -1,4 +1,4 @@
-#include "diagnostics.hpp"
+#include "input/diagnostics.hpp"
 
 #include <algorithm>
 

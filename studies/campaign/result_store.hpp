@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "case_result.hpp"
-#include "manifest.hpp"
+#include "analysis/case_result.hpp"
+#include "campaign/manifest.hpp"
 
 namespace toughness::studies {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "diagnostics.hpp"
+#include "input/diagnostics.hpp"
 
 namespace toughness::studies {
 

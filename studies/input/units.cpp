@@ -1,4 +1,4 @@
-#include "units.hpp"
+#include "input/units.hpp"
 
 #include <numbers>
 #include <utility>

@@ -1,4 +1,4 @@
-#include "runner.hpp"
+#include "campaign/runner.hpp"
 
 #include <unistd.h>
 
@@ -14,7 +14,7 @@
 #include <sstream>
 #include <thread>
 
-#include "result_store.hpp"
+#include "campaign/result_store.hpp"
 
 namespace toughness::studies {
 

@@ -1,4 +1,4 @@
-#include "pd_run.hpp"
+#include "pd/pd_run.hpp"
 
 #include <unistd.h>
 
@@ -7,9 +7,9 @@
 #include <cstdio>
 #include <iostream>
 
-#include "diagnostics.hpp"
-#include "h5.hpp"
-#include "result_store.hpp"
+#include "campaign/h5.hpp"
+#include "campaign/result_store.hpp"
+#include "input/diagnostics.hpp"
 #include "specimens/kfield.hpp"
 #include "toughness/build_info.hpp"
 

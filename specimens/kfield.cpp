@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/voigt.hpp"
+
 namespace toughness::specimens {
 
 namespace {
@@ -24,11 +26,9 @@ PlaneCompliance PlaneCompliance::isotropic(double E, double nu, bool plane_strai
 PlaneCompliance PlaneCompliance::rotated(double angle) const {
   // Transform the compliance as a 4th-order tensor in Voigt form with engineering shear: S' = T^-T S T^-1,
   // with T the stress transformation; equivalently S' = R S R^T for the strain transformation R.
-  const double c = std::cos(angle), s = std::sin(angle);
   Eigen::Matrix3d S;
   S << a11, a12, a16, a12, a22, a26, a16, a26, a66;
-  Eigen::Matrix3d R;  // strain (engineering shear) in the new axes = R * strain in the old ones
-  R << c * c, s * s, c * s, s * s, c * c, -c * s, -2 * c * s, 2 * c * s, c * c - s * s;
+  const Eigen::Matrix3d R = core::strain_rotation(angle);  // strain in the new axes = R * strain in the old
   const Eigen::Matrix3d Sp = R * S * R.transpose();
   PlaneCompliance o;
   o.a11 = Sp(0, 0);

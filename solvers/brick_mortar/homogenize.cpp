@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/voigt.hpp"
+
 namespace toughness::brick_mortar {
 
 namespace {
@@ -143,12 +145,8 @@ Homogenized homogenize(const Architecture& arch, const LinearElasticMortar& bed,
 }
 
 Homogenized rotate(const Homogenized& h, double angle) {
-  // strain transformation (engineering shear) for axes rotated by angle: e' = Te e
-  const double c = std::cos(angle), s = std::sin(angle);
-  Eigen::Matrix3d Te;
-  Te << c * c, s * s, c * s, s * s, c * c, -c * s, -2 * c * s, 2 * c * s, c * c - s * s;
-  // energy invariance: C' = Te^-T C Te^-1
-  const Eigen::Matrix3d Ti = Te.inverse();
+  // energy invariance: C' = T^-T C T^-1 with the strain transformation T
+  const Eigen::Matrix3d Ti = core::strain_rotation(angle).inverse();
   Homogenized r = h;
   r.stiffness = Ti.transpose() * h.stiffness * Ti;
   fill_from_stiffness(r);

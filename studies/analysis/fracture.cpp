@@ -43,11 +43,11 @@ struct Solve {
 };
 
 /// Elastic-brittle onset (docs/physics.md section 4, initiation): with the strength sigma_c a mortar Gauss point
-/// starts to fail when its effective separation sqrt(<dn>^2 + (k_t / k_n) dt^2) reaches d_0 = sigma_c / k_n
-/// (the onset of the bilinear law). In a linear solve every separation scales with the load, so the
-/// onset load factor is 1 / (largest d_eff / d_0). Candidates are the mortar interfaces within half the
-/// distance from a crack tip to the nearest loaded particle: rollers, pins and grips concentrate stress
-/// that a real test spreads over a contact, and initiation is asked for ahead of the pre-crack.
+/// starts to fail when its onset ratio reaches 1 (LinearElasticMortar::onset_ratio, the bilinear law's onset). In a
+/// linear solve every separation scales with the load, so the onset load factor is 1 / (largest d_eff / d_0).
+/// Candidates are the mortar interfaces within half the distance from a crack tip to the nearest loaded particle:
+/// rollers, pins and grips concentrate stress that a real test spreads over a contact, and initiation is asked for
+/// ahead of the pre-crack.
 void brittle_onset(const BrickCase& c, const bm::BrickSystem<bm::LinearElasticMortar>& sys, Solve& s) {
   const auto& lattice = s.specimen.base.lattice;
   const auto& B = lattice.particles;
@@ -65,14 +65,10 @@ void brittle_onset(const BrickCase& c, const bm::BrickSystem<bm::LinearElasticMo
     if (sys.kind(k) == bm::JointKind::link) continue;
     const auto li = static_cast<std::size_t>(sys.lattice_interface(k));
     const auto& law = sys.laws().of(F.law[li]);
-    const double d0 = c.law.strength / law.k_n, beta2 = law.k_t / law.k_n;
     double dn[core::kMaxGaussPoints], dt[core::kMaxGaussPoints];
     bm::interface_gaps(sys.geometry(k), rule, q + 3 * sys.brick_a(k), q + 3 * sys.brick_b(k), dn, dt);
     double r = 0.0;
-    for (int g = 0; g < rule.n; ++g) {
-      const double p = dn[g] > 0.0 ? dn[g] : 0.0;
-      r = std::max(r, std::sqrt(p * p + beta2 * dt[g] * dt[g]) / d0);
-    }
+    for (int g = 0; g < rule.n; ++g) r = std::max(r, law.onset_ratio(dn[g], dt[g], c.law.strength));
     s.onset_ratio[li] = r;
     const double xm = 0.5 * (F.x0[li] + F.x1[li]), ym = 0.5 * (F.y0[li] + F.y1[li]);
     bool candidate = false;

@@ -12,6 +12,8 @@
 //   failure_progress  how close a configuration is to failing the point (1 at failure), for step control
 //   onset_progress    the failure progress at which the law starts to soften (steps are not limited below)
 //   dissipated  energy per unit area dissipated up to this history
+#include <cmath>
+
 #include "brick_mortar/laws/law_state.hpp"
 #include "core/exec.hpp"
 
@@ -34,6 +36,14 @@ struct LinearElasticMortar {
 
   TOUGH_HD double energy(double dn, double dt, const LawState& = {}) const {
     return 0.5 * (k_n * dn * dn + k_t * dt * dt);
+  }
+
+  /// How close the joint is to failing with strength sigma_c (the elastic-brittle mortar): its effective
+  /// separation sqrt(<dn>^2 + (k_t / k_n) dt^2) over the onset separation d0 = sigma_c / k_n, the measure
+  /// and the onset of the bilinear law built from this one (make_bilinear); 1 at onset.
+  TOUGH_HD double onset_ratio(double dn, double dt, double strength) const {
+    const double d0 = strength / k_n, beta2 = k_t / k_n, p = dn > 0.0 ? dn : 0.0;
+    return std::sqrt(p * p + beta2 * dt * dt) / d0;
   }
 
   TOUGH_HD void traction(double dn, double dt, const LawState&, double& tn, double& tt) const {

@@ -221,7 +221,7 @@ brick_mortar::LoadPattern pd_standard_load_pattern(const PdStandardSpecimen& s, 
       L.unit_displacement = d;
       break;
     case StandardType::kfield: {
-      const double tip_x = p.crack_length > 0.0 ? p.crack_length : 0.5 * p.width;
+      const double tip_x = kfield_crack_length(p);
       const double KI = load.stress_intensity * std::cos(p.phase_angle),
                    KII = load.stress_intensity * std::sin(p.phase_angle);
       double largest = 0.0;

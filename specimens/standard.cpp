@@ -56,7 +56,7 @@ Outline standard_outline(const StandardParameters& p) {
     case StandardType::centre_crack:
       return {W, p.height, 0.5 * p.height, 0.5 * (W - a), 0.5 * (W + a), 0.0, 0.0};
     case StandardType::kfield:
-      return {W, W, 0.5 * W, -1e300, a > 0.0 ? a : 0.5 * W, 0.0, 0.0};
+      return {W, W, 0.5 * W, -1e300, kfield_crack_length(p), 0.0, 0.0};
   }
   return {};
 }
@@ -249,7 +249,7 @@ bm::LoadPattern standard_load_pattern(const StandardSpecimen& s, const StandardP
       L.unit_displacement = d;
       break;
     case StandardType::kfield: {
-      const double tip_x = p.crack_length > 0.0 ? p.crack_length : 0.5 * p.width;
+      const double tip_x = kfield_crack_length(p);
       const double KI = load.stress_intensity * std::cos(p.phase_angle),
                    KII = load.stress_intensity * std::sin(p.phase_angle);
       const auto& B = s.base.lattice.particles;

@@ -57,6 +57,11 @@ struct StandardParameters {
   bool pinned = false;
 };
 
+/// The crack length of a K-field: as given, or to the centre of the square when none is given (0).
+inline double kfield_crack_length(const StandardParameters& p) {
+  return p.crack_length > 0.0 ? p.crack_length : 0.5 * p.width;
+}
+
 /// The outline of a specimen, written once for every discretisation (the table above): the rectangle
 /// [0, width] x [0, height] and the crack on the line y = crack_y from x = cut_from (-1e300: from the
 /// left edge) to cut_to. SE(B): the support span and the beam length along y.

@@ -3,6 +3,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "analysis/standard_spec.hpp"
 #include "brick_mortar/homogenize.hpp"
 #include "brick_mortar/laws/bilinear_cohesive.hpp"
 #include "brick_mortar/laws/epp_shear.hpp"
@@ -55,33 +56,25 @@ BrickCase read_brick_case(const json& p) {
         c.crack_from_ratio ? s.at("a_over_h").get<double>() * c.dcb.arm_height : s.at("crack_length").get<double>();
     c.sent.thickness = c.dcb.thickness;
   } else {
+    const StandardSpec spec = read_standard_spec(s);
     auto& st = c.standard;
-    if (!specimens::parse_standard_type(c.specimen_type, st.type))
-      throw std::invalid_argument("unknown specimen type " + c.specimen_type);
-    st.width = s.at("width").get<double>();
-    st.height = st.type == specimens::StandardType::senb ? s.value("length", 0.0) : s.value("height", 0.0);
-    st.span = s.value("span", 0.0);
-    st.thickness = s.value("thickness", 1.0);
-    st.orientation = s.value("orientation", 0.0);
-    st.phase_angle = s.value("phase_angle", 0.0);
-    st.pinned = s.value("grips", std::string("clamped")) == "pinned";
-    c.stress_intensity = s.value("stress_intensity", 1e6);
-    c.crack_from_ratio = s.contains("a_over_w");
-    st.crack_length = c.crack_from_ratio ? s.at("a_over_w").get<double>() * st.width : s.value("crack_length", 0.0);
-    if (st.type == specimens::StandardType::kfield && !(st.crack_length > 0.0)) st.crack_length = 0.5 * st.width;
+    st = spec.parameters;
+    c.stress_intensity = spec.stress_intensity;
+    c.crack_from_ratio = spec.crack_from_ratio;
     c.sent = {st.width, st.height, st.thickness, st.crack_length};
   }
   c.opening = p.at("loading").at("opening").get<double>();
   const json& v = p.at("solver");
-  c.solver.type = v.value("type", std::string("linear"));
-  c.solver.gauss_points = v.value("gauss_points", 2);
-  c.solver.stop = v.value("stop", std::string("first_failure"));
-  c.solver.tangent = v.value("tangent", std::string("condensed"));
-  c.solver.initiation = v.value("initiation", std::string("first_failure"));
-  c.solver.crack_advance = v.value("crack_advance", 0.0);
-  c.solver.force_tolerance = v.value("force_tolerance", 1e-6);
-  c.solver.initial_increment = v.value("initial_increment", 0.02);
-  c.solver.max_increment = v.value("max_increment", 0.1);
+  const SolverSpec d;  // the one home of the solver defaults (the schema takes them from here too)
+  c.solver.type = v.value("type", d.type);
+  c.solver.gauss_points = v.value("gauss_points", d.gauss_points);
+  c.solver.stop = v.value("stop", d.stop);
+  c.solver.tangent = v.value("tangent", d.tangent);
+  c.solver.initiation = v.value("initiation", d.initiation);
+  c.solver.crack_advance = v.value("crack_advance", d.crack_advance);
+  c.solver.force_tolerance = v.value("force_tolerance", d.force_tolerance);
+  c.solver.initial_increment = v.value("initial_increment", d.initial_increment);
+  c.solver.max_increment = v.value("max_increment", d.max_increment);
   c.solver.max_iterations = v.value("max_iterations", SolverSpec::default_max_iterations(c.solver.type));
   return c;
 }

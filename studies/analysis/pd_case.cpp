@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "analysis/linear_fracture.hpp"
+#include "analysis/standard_spec.hpp"
 #include "brick_mortar/linear_system.hpp"
 #include "peridynamics/laws/pmb.hpp"
 #include "peridynamics/linear_stiffness.hpp"
@@ -45,22 +46,13 @@ PdCase read_pd_case(const json& p) {
                                            : pd::PartialVolume::linear;
   const json& s = p.at("specimen");
   c.type = s.value("type", std::string("sent"));
-  auto& st = c.specimen;
-  if (c.type != "dcb" && !sp::parse_standard_type(c.type, st.type))
-    throw std::invalid_argument("unknown specimen type " + c.type);
   if (c.type != "dcb") {
-    st.width = s.at("width").get<double>();
-    st.height = st.type == sp::StandardType::senb ? s.value("length", 0.0) : s.value("height", 0.0);
-    st.span = s.value("span", 0.0);
-    st.thickness = s.value("thickness", 1.0);
-    st.orientation = 0.0;  // an isotropic solid has none
-    st.phase_angle = s.value("phase_angle", 0.0);
-    st.pinned = s.value("grips", std::string("clamped")) == "pinned";
-    c.crack_from_ratio = s.contains("a_over_w");
-    st.crack_length = c.crack_from_ratio ? s.at("a_over_w").get<double>() * st.width : s.value("crack_length", 0.0);
-    if (st.type == sp::StandardType::kfield && !(st.crack_length > 0.0)) st.crack_length = 0.5 * st.width;
+    const StandardSpec spec = read_standard_spec(s);
+    c.specimen = spec.parameters;
+    c.specimen.orientation = 0.0;  // an isotropic solid has none
+    c.crack_from_ratio = spec.crack_from_ratio;
+    c.stress_intensity = spec.stress_intensity;
   }
-  c.stress_intensity = s.value("stress_intensity", 1e6);
   c.opening = p.at("loading").at("opening").get<double>();
   c.solver = p.at("solver").value("type", std::string("linear"));
   return c;

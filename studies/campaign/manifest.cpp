@@ -14,7 +14,9 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "analysis/brick_case.hpp"
 #include "analysis/fracture.hpp"
+#include "analysis/standard_spec.hpp"
 #include "input/json_values.hpp"
 #include "input/units.hpp"
 
@@ -208,7 +210,7 @@ Schema standard_schema(const std::string& type) {
   m.fields.push_back(quantity("orientation", Dimension::angle, false, -kInf, false, 0.0));
   if (kfield) {
     m.fields.push_back(quantity("phase_angle", Dimension::angle, false, -kInf, false, 0.0));
-    m.fields.push_back(positive("stress_intensity", Dimension::stress_intensity, false, 1e6));
+    m.fields.push_back(positive("stress_intensity", Dimension::stress_intensity, false, kDefaultStressIntensity));
   }
   return m;
 }
@@ -248,17 +250,18 @@ const Schema& loading_schema() {
 const Schema& solver_schema() {
   static const Schema s = [] {
     Schema m{"solver", {}, {}};
-    m.fields.push_back(text("type", false, {"linear", "newton", "fire", "monte_carlo"}, "linear"));
-    Field gp = fraction("gauss_points", 1, 5, false, false, false, 2);
+    const SolverSpec d;  // the defaults' one home (analysis/brick_case.hpp)
+    m.fields.push_back(text("type", false, {"linear", "newton", "fire", "monte_carlo"}, d.type));
+    Field gp = fraction("gauss_points", 1, 5, false, false, false, d.gauss_points);
     gp.kind = Kind::integer;
     m.fields.push_back(gp);
-    m.fields.push_back(text("stop", false, {"first_failure", "full_opening", "load_drop"}, "first_failure"));
-    m.fields.push_back(text("tangent", false, {"condensed", "low_rank", "full"}, "condensed"));
-    m.fields.push_back(text("initiation", false, {"first_failure", "peak_load", "crack_advance"}, "first_failure"));
+    m.fields.push_back(text("stop", false, {"first_failure", "full_opening", "load_drop"}, d.stop));
+    m.fields.push_back(text("tangent", false, {"condensed", "low_rank", "full"}, d.tangent));
+    m.fields.push_back(text("initiation", false, {"first_failure", "peak_load", "crack_advance"}, d.initiation));
     m.fields.push_back(positive("crack_advance", Dimension::length, false));
-    m.fields.push_back(fraction("force_tolerance", 0.0, 1.0, true, true, false, 1e-6));
-    m.fields.push_back(fraction("initial_increment", 0.0, 1.0, true, false, false, 0.02));
-    m.fields.push_back(fraction("max_increment", 0.0, 1.0, true, false, false, 0.1));
+    m.fields.push_back(fraction("force_tolerance", 0.0, 1.0, true, true, false, d.force_tolerance));
+    m.fields.push_back(fraction("initial_increment", 0.0, 1.0, true, false, false, d.initial_increment));
+    m.fields.push_back(fraction("max_increment", 0.0, 1.0, true, false, false, d.max_increment));
     // (no default here: it depends on the solver type, SolverSpec::default_max_iterations)
     Field it = fraction("max_iterations", 1, 1e9, false, false, false);
     it.kind = Kind::integer;

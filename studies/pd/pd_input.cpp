@@ -225,21 +225,55 @@ std::vector<std::string> string_list(Reader& r, const json& obj, const std::stri
   return out;
 }
 
-}  // namespace
+/// Reads a PD input section by section into a PdInput, collecting every problem with its JSON pointer.
+class PdInputReader {
+ public:
+  PdInputReader(const json& doc, const std::string& file) : r(file), doc(doc) { in.file = file; }
+  PdInput read();
 
-PdInput parse_pd_input(const json& doc, const std::string& file) {
-  Reader r(file);
+ private:
+  Reader r;
+  const json& doc;
   PdInput in;
-  in.file = file;
-  if (!doc.is_object()) throw InputError({{file, "", "a JSON object with keys grid, material, run", show(doc)}});
+  int d = 3;  ///< spatial dimension of the grid
+
+  void grid();
+  void material();
+  void pmb_moduli(const json& m, std::optional<double> E, std::optional<double> K, std::optional<double> nu);
+  void lps_moduli(const json& m, std::optional<double> E, std::optional<double> K, std::optional<double> nu);
+  void regions();
+  void check_region(const std::string& name, const std::string& ptr, bool allow_all);
+  void precracks();
+  std::vector<PdCondition> conditions(const std::string& key, bool body);
+  void initial_velocities();
+  void run();
+  void observe_and_output();
+  json resolved() const;
+};
+
+PdInput PdInputReader::read() {
+  if (!doc.is_object()) throw InputError({{in.file, "", "a JSON object with keys grid, material, run", show(doc)}});
   r.only(doc, "",
          {"name", "description", "grid", "material", "regions", "no_fail", "precracks", "boundary_conditions",
           "body_forces", "initial_velocity", "run", "observe", "output"});
   in.name = doc.contains("name") ? r.string(doc, "", "name", false) : "pd";
   r.string(doc, "", "description", false);
+  grid();
+  material();
+  regions();
+  precracks();
+  in.conditions = conditions("boundary_conditions", false);
+  in.body_forces = conditions("body_forces", true);
+  initial_velocities();
+  run();
+  observe_and_output();
+  if (!r.diagnostics().empty()) throw InputError(r.diagnostics());
+  in.warnings = r.warnings();
+  in.resolved = resolved();
+  return in;
+}
 
-  // ------------------------------------------------------------------ grid
-  int d = 3;
+void PdInputReader::grid() {
   if (const json* g = r.object(doc, "", "grid", true)) {
     r.only(*g, "/grid",
            {"dimension", "lo", "hi", "dx", "horizon_factor", "thickness", "partial_volume", "surface_correction",
@@ -281,66 +315,77 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
 
   if (const json* g = doc.contains("grid") ? &doc["grid"] : nullptr; g && r.diagnostics().empty())
     check_grid_size(r, in.grid, d, show((*g)["dx"]));
+}
 
-  // ------------------------------------------------------------------ material
-  if (const json* m = r.object(doc, "", "material", true)) {
-    r.only(*m, "/material",
-           {"model", "youngs_modulus", "bulk_modulus", "poisson_ratio", "density", "fracture_energy",
-            "critical_stretch", "influence"});
-    in.model = r.choice(*m, "/material", "model", {"pmb", "lps"}, "");
-    const auto E = r.number(*m, "/material", "youngs_modulus", false, Dimension::pressure, 0.0, true);
-    const auto K = r.number(*m, "/material", "bulk_modulus", false, Dimension::pressure, 0.0, true);
-    const auto nu = r.number(*m, "/material", "poisson_ratio", false, Dimension::dimensionless, -1.0, true, 0.5);
-    if (in.model == "pmb") {
-      const double nu_pmb = pd::pmb_poisson_ratio(in.grid.dim);
-      if (nu && std::abs(*nu - nu_pmb) > 1e-12)
-        r.error("/material/poisson_ratio",
-                "no Poisson's ratio, or " + std::string(nu_pmb > 0.3 ? "1/3" : "1/4") + ": bond-based PMB in " +
-                    pd::dimension_name(in.grid.dim) + " has only that one (use \"lps\")",
-                show((*m)["poisson_ratio"]));
-      in.poisson_ratio = nu_pmb;
-      if (E && K)
-        r.error("/material/bulk_modulus", "youngs_modulus or bulk_modulus, not both", show((*m)["bulk_modulus"]));
-      if (K && d == 2) r.error("/material/bulk_modulus", "youngs_modulus in 2D", "bulk_modulus");
-      if (E)
-        in.youngs_modulus = *E;
-      else if (K)
-        in.youngs_modulus = 3.0 * *K * (1.0 - 2.0 * nu_pmb);
-      else if (!(m->contains("youngs_modulus") || m->contains("bulk_modulus")))
-        r.error("/material/youngs_modulus", "youngs_modulus (or bulk_modulus in 3D)", "nothing");
-    } else if (in.model == "lps") {
-      if (!nu) {
-        if (!m->contains("poisson_ratio"))
-          r.error("/material/poisson_ratio", "a Poisson's ratio (LPS takes any)", "nothing");
-      } else {
-        in.poisson_ratio = *nu;
-        if (in.grid.dim != pd::Dimension::plane_stress && !(*nu < 0.5))
-          r.error("/material/poisson_ratio", "a Poisson's ratio below 1/2", show((*m)["poisson_ratio"]));
-      }
-      if (E && K)
-        r.error("/material/bulk_modulus", "youngs_modulus or bulk_modulus, not both", show((*m)["bulk_modulus"]));
-      if (E)
-        in.youngs_modulus = *E;
-      else if (K && nu)
-        in.youngs_modulus = 3.0 * *K * (1.0 - 2.0 * *nu);
-      else if (!(m->contains("youngs_modulus") || m->contains("bulk_modulus")))
-        r.error("/material/youngs_modulus", "youngs_modulus or bulk_modulus", "nothing");
-      const std::string w = r.choice(*m, "/material", "influence", {"constant", "inverse_length"}, "constant");
-      in.influence = w == "constant" ? pd::Influence::constant : pd::Influence::inverse_length;
-    }
-    if (in.model == "pmb" && m->contains("influence"))
-      r.error("/material/influence", "no influence function for PMB (LPS only)", show((*m)["influence"]));
-    in.density = r.number(*m, "/material", "density", true, Dimension::dimensionless, 0.0, true).value_or(1.0);
-    if (m->contains("fracture_energy") && m->contains("critical_stretch"))
-      r.error("/material/critical_stretch", "fracture_energy or critical_stretch, not both",
-              show((*m)["critical_stretch"]));
-    if (const auto G0 = r.number(*m, "/material", "fracture_energy", false, Dimension::energy_per_area, 0.0, true))
-      in.fracture_energy = *G0;
-    if (const auto s0 = r.number(*m, "/material", "critical_stretch", false, Dimension::dimensionless, 0.0, true))
-      in.critical_stretch = *s0;
+void PdInputReader::material() {
+  const json* m = r.object(doc, "", "material", true);
+  if (!m) return;
+  r.only(*m, "/material",
+         {"model", "youngs_modulus", "bulk_modulus", "poisson_ratio", "density", "fracture_energy", "critical_stretch",
+          "influence"});
+  in.model = r.choice(*m, "/material", "model", {"pmb", "lps"}, "");
+  const auto E = r.number(*m, "/material", "youngs_modulus", false, Dimension::pressure, 0.0, true);
+  const auto K = r.number(*m, "/material", "bulk_modulus", false, Dimension::pressure, 0.0, true);
+  const auto nu = r.number(*m, "/material", "poisson_ratio", false, Dimension::dimensionless, -1.0, true, 0.5);
+  if (in.model == "pmb")
+    pmb_moduli(*m, E, K, nu);
+  else if (in.model == "lps")
+    lps_moduli(*m, E, K, nu);
+  if (in.model == "pmb" && m->contains("influence"))
+    r.error("/material/influence", "no influence function for PMB (LPS only)", show((*m)["influence"]));
+  in.density = r.number(*m, "/material", "density", true, Dimension::dimensionless, 0.0, true).value_or(1.0);
+  if (m->contains("fracture_energy") && m->contains("critical_stretch"))
+    r.error("/material/critical_stretch", "fracture_energy or critical_stretch, not both",
+            show((*m)["critical_stretch"]));
+  if (const auto G0 = r.number(*m, "/material", "fracture_energy", false, Dimension::energy_per_area, 0.0, true))
+    in.fracture_energy = *G0;
+  if (const auto s0 = r.number(*m, "/material", "critical_stretch", false, Dimension::dimensionless, 0.0, true))
+    in.critical_stretch = *s0;
+}
+
+/// Bond-based PMB has one Poisson's ratio per dimension; the modulus is E, or K in 3D.
+void PdInputReader::pmb_moduli(const json& m, std::optional<double> E, std::optional<double> K,
+                               std::optional<double> nu) {
+  const double nu_pmb = pd::pmb_poisson_ratio(in.grid.dim);
+  if (nu && std::abs(*nu - nu_pmb) > 1e-12)
+    r.error("/material/poisson_ratio",
+            "no Poisson's ratio, or " + std::string(nu_pmb > 0.3 ? "1/3" : "1/4") + ": bond-based PMB in " +
+                pd::dimension_name(in.grid.dim) + " has only that one (use \"lps\")",
+            show(m["poisson_ratio"]));
+  in.poisson_ratio = nu_pmb;
+  if (E && K) r.error("/material/bulk_modulus", "youngs_modulus or bulk_modulus, not both", show(m["bulk_modulus"]));
+  if (K && d == 2) r.error("/material/bulk_modulus", "youngs_modulus in 2D", "bulk_modulus");
+  if (E)
+    in.youngs_modulus = *E;
+  else if (K)
+    in.youngs_modulus = 3.0 * *K * (1.0 - 2.0 * nu_pmb);
+  else if (!(m.contains("youngs_modulus") || m.contains("bulk_modulus")))
+    r.error("/material/youngs_modulus", "youngs_modulus (or bulk_modulus in 3D)", "nothing");
+}
+
+/// State-based LPS takes any Poisson's ratio (below 1/2 outside plane stress) and E or K.
+void PdInputReader::lps_moduli(const json& m, std::optional<double> E, std::optional<double> K,
+                               std::optional<double> nu) {
+  if (!nu) {
+    if (!m.contains("poisson_ratio"))
+      r.error("/material/poisson_ratio", "a Poisson's ratio (LPS takes any)", "nothing");
+  } else {
+    in.poisson_ratio = *nu;
+    if (in.grid.dim != pd::Dimension::plane_stress && !(*nu < 0.5))
+      r.error("/material/poisson_ratio", "a Poisson's ratio below 1/2", show(m["poisson_ratio"]));
   }
+  if (E && K) r.error("/material/bulk_modulus", "youngs_modulus or bulk_modulus, not both", show(m["bulk_modulus"]));
+  if (E)
+    in.youngs_modulus = *E;
+  else if (K && nu)
+    in.youngs_modulus = 3.0 * *K * (1.0 - 2.0 * *nu);
+  else if (!(m.contains("youngs_modulus") || m.contains("bulk_modulus")))
+    r.error("/material/youngs_modulus", "youngs_modulus or bulk_modulus", "nothing");
+  const std::string w = r.choice(m, "/material", "influence", {"constant", "inverse_length"}, "constant");
+  in.influence = w == "constant" ? pd::Influence::constant : pd::Influence::inverse_length;
+}
 
-  // ------------------------------------------------------------------ regions
+void PdInputReader::regions() {
   if (const json* regs = r.object(doc, "", "regions", false))
     for (auto it = regs->begin(); it != regs->end(); ++it) {
       const std::string p = "/regions/" + it.key();
@@ -362,22 +407,24 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
       reg.outside = r.flag(*it, p, "outside", false);
       in.regions.push_back(reg);
     }
-  auto check_region = [&](const std::string& name, const std::string& ptr, bool allow_all) {
-    if (allow_all && (name.empty() || name == "all")) return;
-    if (in.region(name)) return;
-    std::vector<std::string> names;
-    for (const auto& g : in.regions) names.push_back(g.name);
-    const std::string near = nearest(name, names);
-    r.error(ptr, "the name of a region in /regions" + (near.empty() ? "" : " (did you mean \"" + near + "\"?)"),
-            "\"" + name + "\"");
-  };
   for (std::size_t k = 0; k < in.remove.size(); ++k)
     check_region(in.remove[k], "/grid/remove/" + std::to_string(k), false);
   in.no_fail = string_list(r, doc, "", "no_fail");
   for (std::size_t k = 0; k < in.no_fail.size(); ++k)
     check_region(in.no_fail[k], "/no_fail/" + std::to_string(k), false);
+}
 
-  // ------------------------------------------------------------------ pre-cracks
+void PdInputReader::check_region(const std::string& name, const std::string& ptr, bool allow_all) {
+  if (allow_all && (name.empty() || name == "all")) return;
+  if (in.region(name)) return;
+  std::vector<std::string> names;
+  for (const auto& g : in.regions) names.push_back(g.name);
+  const std::string near = nearest(name, names);
+  r.error(ptr, "the name of a region in /regions" + (near.empty() ? "" : " (did you mean \"" + near + "\"?)"),
+          "\"" + name + "\"");
+}
+
+void PdInputReader::precracks() {
   if (doc.contains("precracks")) {
     const json& pcs = doc["precracks"];
     if (!pcs.is_array())
@@ -405,59 +452,57 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
         in.precracks.push_back(pc);
       }
   }
+}
 
-  // ------------------------------------------------------------------ conditions
-  auto conditions = [&](const std::string& key, bool body) {
-    std::vector<PdCondition> out;
-    if (!doc.contains(key)) return out;
-    const json& arr = doc[key];
-    if (!arr.is_array()) {
-      r.error("/" + key, "an array", show(arr));
-      return out;
-    }
-    for (std::size_t k = 0; k < arr.size(); ++k) {
-      const std::string p = "/" + key + "/" + std::to_string(k);
-      const json& c = arr[k];
-      if (!c.is_object()) {
-        r.error(p, "an object", show(c));
-        continue;
-      }
-      PdCondition bc;
-      if (body) {
-        r.only(c, p, {"region", "value"});
-        bc.region = r.string(c, p, "region", false);
-        check_region(bc.region, p + "/region", true);
-        r.vec(c, p, "value", d, true, bc.value);
-      } else {
-        const std::string t = r.choice(c, p, "type", {"displacement", "velocity", "k_field"}, "displacement");
-        bc.region = r.string(c, p, "region", true);
-        if (!bc.region.empty()) check_region(bc.region, p + "/region", false);
-        bc.ramp_time = r.number(c, p, "ramp_time", false, Dimension::dimensionless, 0.0, false).value_or(0.0);
-        if (t == "k_field") {
-          r.only(c, p, {"region", "type", "KI", "KII", "tip", "crack_angle", "ramp_time"});
-          if (d != 2)
-            r.error(p + "/type", "a 2D grid for a K field (plane stress or plane strain)", "\"k_field\" in 3D");
-          bc.k_field = true;
-          bc.kind = pd::PrescribedMotion::Kind::displacement;
-          bc.active = {true, true, false};
-          bc.KI = r.number(c, p, "KI", false).value_or(0.0);
-          bc.KII = r.number(c, p, "KII", false).value_or(0.0);
-          if (!c.contains("KI") && !c.contains("KII")) r.error(p + "/KI", "KI and/or KII [Pa sqrt(m)]", "neither");
-          r.vec(c, p, "tip", 2, true, bc.tip);
-          bc.crack_angle = r.number(c, p, "crack_angle", false, Dimension::angle).value_or(0.0);
-        } else {
-          r.only(c, p, {"region", "type", "value", "ramp_time"});
-          bc.kind = t == "velocity" ? pd::PrescribedMotion::Kind::velocity : pd::PrescribedMotion::Kind::displacement;
-          r.vec(c, p, "value", d, true, bc.value, &bc.active);
-        }
-      }
-      out.push_back(bc);
-    }
+std::vector<PdCondition> PdInputReader::conditions(const std::string& key, bool body) {
+  std::vector<PdCondition> out;
+  if (!doc.contains(key)) return out;
+  const json& arr = doc[key];
+  if (!arr.is_array()) {
+    r.error("/" + key, "an array", show(arr));
     return out;
-  };
-  in.conditions = conditions("boundary_conditions", false);
-  in.body_forces = conditions("body_forces", true);
+  }
+  for (std::size_t k = 0; k < arr.size(); ++k) {
+    const std::string p = "/" + key + "/" + std::to_string(k);
+    const json& c = arr[k];
+    if (!c.is_object()) {
+      r.error(p, "an object", show(c));
+      continue;
+    }
+    PdCondition bc;
+    if (body) {
+      r.only(c, p, {"region", "value"});
+      bc.region = r.string(c, p, "region", false);
+      check_region(bc.region, p + "/region", true);
+      r.vec(c, p, "value", d, true, bc.value);
+    } else {
+      const std::string t = r.choice(c, p, "type", {"displacement", "velocity", "k_field"}, "displacement");
+      bc.region = r.string(c, p, "region", true);
+      if (!bc.region.empty()) check_region(bc.region, p + "/region", false);
+      bc.ramp_time = r.number(c, p, "ramp_time", false, Dimension::dimensionless, 0.0, false).value_or(0.0);
+      if (t == "k_field") {
+        r.only(c, p, {"region", "type", "KI", "KII", "tip", "crack_angle", "ramp_time"});
+        if (d != 2) r.error(p + "/type", "a 2D grid for a K field (plane stress or plane strain)", "\"k_field\" in 3D");
+        bc.k_field = true;
+        bc.kind = pd::PrescribedMotion::Kind::displacement;
+        bc.active = {true, true, false};
+        bc.KI = r.number(c, p, "KI", false).value_or(0.0);
+        bc.KII = r.number(c, p, "KII", false).value_or(0.0);
+        if (!c.contains("KI") && !c.contains("KII")) r.error(p + "/KI", "KI and/or KII [Pa sqrt(m)]", "neither");
+        r.vec(c, p, "tip", 2, true, bc.tip);
+        bc.crack_angle = r.number(c, p, "crack_angle", false, Dimension::angle).value_or(0.0);
+      } else {
+        r.only(c, p, {"region", "type", "value", "ramp_time"});
+        bc.kind = t == "velocity" ? pd::PrescribedMotion::Kind::velocity : pd::PrescribedMotion::Kind::displacement;
+        r.vec(c, p, "value", d, true, bc.value, &bc.active);
+      }
+    }
+    out.push_back(bc);
+  }
+  return out;
+}
 
+void PdInputReader::initial_velocities() {
   if (doc.contains("initial_velocity")) {
     const json& arr = doc["initial_velocity"];
     if (!arr.is_array())
@@ -492,8 +537,9 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
         in.initial_velocities.push_back(iv);
       }
   }
+}
 
-  // ------------------------------------------------------------------ run
+void PdInputReader::run() {
   if (const json* run = r.object(doc, "", "run", true)) {
     in.integrator = r.choice(*run, "/run", "integrator", {"verlet", "adr"}, "");
     if (in.integrator == "verlet") {
@@ -529,8 +575,9 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
                   "\"displacement\" (ADR ramps displacements to their values over the load steps)", "\"velocity\"");
     }
   }
+}
 
-  // ------------------------------------------------------------------ observe, output
+void PdInputReader::observe_and_output() {
   if (const json* ob = r.object(doc, "", "observe", false)) {
     r.only(*ob, "/observe", {"regions", "crack_direction", "crack_damage_threshold"});
     in.observe = string_list(r, *ob, "/observe", "regions");
@@ -553,11 +600,10 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
     r.only(*out, "/output", {"fields"});
     in.write_fields = r.flag(*out, "/output", "fields", true);
   }
+}
 
-  if (!r.diagnostics().empty()) throw InputError(r.diagnostics());
-  in.warnings = r.warnings();
-
-  // The resolved input: what ran, with defaults filled in.
+/// The input as it ran, with the defaults filled in.
+json PdInputReader::resolved() const {
   json res = doc;
   res["grid"]["horizon_factor"] = in.grid.horizon_factor;
   res["grid"]["partial_volume"] = pd::partial_volume_name(in.grid.partial_volume);
@@ -575,9 +621,12 @@ PdInput parse_pd_input(const json& doc, const std::string& file) {
     res["run"]["density_scale"] = in.adr.density_scale;
     res["run"]["fracture"] = in.adr.fracture;
   }
-  in.resolved = res;
-  return in;
+  return res;
 }
+
+}  // namespace
+
+PdInput parse_pd_input(const json& doc, const std::string& file) { return PdInputReader(doc, file).read(); }
 
 PdInput load_pd_input(const std::string& path) {
   return parse_pd_input(parse_json_text(read_input_file(path), path), path);

@@ -45,12 +45,18 @@ std::string now_iso() {
   return buf;
 }
 
-}  // namespace
+/// What run_pd measures on the way, for the summary.
+struct PdRunStats {
+  std::size_t precut = 0;            ///< bonds cut by the pre-cracks
+  double s0 = 0.0;                   ///< critical stretch
+  double dt_stable = 0.0, dt = 0.0;  ///< stable and used time step (0: ADR)
+  std::size_t force_evaluations = 0;
+  double run_seconds = 0.0;
+  int threads = 1;
+};
 
-json run_pd(const PdInput& in, const PdRunOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
-  std::vector<Diagnostic> late;  // problems only the built model reveals
-  // ---------------------------------------------------------------- grid
+/// The grid with its holes, no-fail regions and pre-cracks; `precut` gets the bonds the pre-cracks cut.
+pd::PdModel build_model(const PdInput& in, std::size_t& precut) {
   std::vector<const PdRegion*> holes;
   for (const auto& name : in.remove) holes.push_back(in.region(name));
   pd::PdModel model;
@@ -71,14 +77,17 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
   }
   for (const auto& name : in.no_fail)
     for (auto i : region_points(in, model, name)) model.no_fail[static_cast<std::size_t>(i)] = 1;
-  std::size_t precut = 0;
+  precut = 0;
   for (const auto& c : in.precracks)
     precut += c.plane ? pd::cut_parallelogram(model, c.a, c.b, c.c)
                       : pd::cut_segment(model, {c.a[0], c.a[1]}, {c.b[0], c.b[1]});
 
-  // ---------------------------------------------------------------- law
+  return model;
+}
+
+/// The material law of the input, and its critical stretch s0.
+pd::PdLaw make_law(const PdInput& in, const pd::PdModel& model, double& s0) {
   pd::PdLaw law;
-  double s0 = 0.0;
   if (in.model == "pmb") {
     auto p = pd::PmbLaw::from_moduli(in.grid.dim, in.youngs_modulus, model.delta, model.thickness, in.fracture_energy);
     if (in.critical_stretch) p.s0 = *in.critical_stretch;
@@ -91,9 +100,12 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
     s0 = l.s0;
     law = l;
   }
-  pd::ForceModel forces(model, law);
+  return law;
+}
 
-  // ---------------------------------------------------------------- conditions
+/// The boundary conditions on the grid; a region that holds no point is a problem in `late`.
+std::vector<pd::PrescribedMotion> prescribed_motions(const PdInput& in, const pd::PdModel& model,
+                                                     std::vector<Diagnostic>& late) {
   std::vector<pd::PrescribedMotion> prescribed;
   for (std::size_t k = 0; k < in.conditions.size(); ++k) {
     const auto& c = in.conditions[k];
@@ -123,11 +135,11 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
     }
     prescribed.push_back(p);
   }
-  std::vector<pd::BodyForce> body;
-  for (const auto& b : in.body_forces)
-    body.push_back(
-        {b.region.empty() || b.region == "all" ? std::vector<std::int32_t>{} : region_points(in, model, b.region),
-         b.value});
+  return prescribed;
+}
+
+/// The observed regions and the crack observer; a region that holds no point is a problem in `late`.
+pd::Observers observers(const PdInput& in, const pd::PdModel& model, std::vector<Diagnostic>& late) {
   pd::Observers obs;
   for (std::size_t k = 0; k < in.observe.size(); ++k) {
     pd::ObservedRegion r{in.observe[k], region_points(in, model, in.observe[k])};
@@ -139,7 +151,11 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
   obs.crack_direction = in.crack_direction;
   obs.crack_damage_threshold = in.crack_damage_threshold;
 
-  const double dt_stable = forces.stable_time_step(in.density);
+  return obs;
+}
+
+/// The Verlet time step (0 for ADR), after the stable step's checks (problems to `late`).
+double time_step(const PdInput& in, double dt_stable, std::vector<Diagnostic>& late) {
   // a modulus near the largest double (or a density near the smallest) overflows the bond stiffness:
   // no stable step exists, and the energies would be NaN
   if (!(dt_stable > 0.0 && std::isfinite(dt_stable)))
@@ -154,9 +170,12 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
            "a step at most the stable one, " + fmt_seconds(dt_stable) + " (or \"allow_unstable_time_step\": true)",
            fmt_seconds(*in.time_step)});
   }
-  if (!late.empty()) throw InputError(late);
 
-  pd::Simulation sim(forces, in.density, prescribed, body, obs);
+  return dt;
+}
+
+/// The initial velocities: uniform, or linear in the position about an origin.
+void set_initial_velocities(const PdInput& in, const pd::PdModel& model, pd::Simulation& sim) {
   for (const auto& iv : in.initial_velocities) {
     const auto pts = region_points(in, model, iv.region);
     for (auto i32 : pts) {
@@ -170,62 +189,36 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
       }
     }
   }
+}
 
-  const core::Exec exec{core::Backend::host, opt.threads};
+/// The run's summary: model and grid, the integrator's work, the final energies, damage and peak reactions.
+json pd_summary(const PdInput& in, const PdRunOptions& opt, const pd::PdModel& model, const pd::History& h,
+                const pd::Observers& obs, const PdRunStats& st) {
   const std::size_t slots = model.bond_slots();
-  if (opt.progress)
-    std::cerr << in.name << ": " << model.size() << " points, " << slots / 2 << " bonds (" << precut
-              << " cut by pre-cracks), "
-              << (in.integrator == "verlet" ? "Verlet dt = " + fmt_seconds(dt) : std::string("ADR")) << ", "
-              << core::host_threads(exec) << " thread(s)\n";
-  auto last = std::chrono::steady_clock::now();
-  pd::Progress progress = [&](std::size_t done, std::size_t total, const std::string& msg) {
-    if (!opt.progress) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (done != total && std::chrono::duration<double>(now - last).count() < 2.0 && in.integrator == "verlet") return;
-    last = now;
-    std::cerr << "  " << (in.integrator == "verlet" ? "step " : "load step ") << done << "/" << total
-              << (msg.empty() ? "" : ": " + msg) << ", broken bonds " << pd::broken_bonds(model) << "\n";
-  };
-  const auto t_run = std::chrono::steady_clock::now();
-  pd::History h;
-  std::size_t force_evaluations = 0;
-  if (in.integrator == "verlet") {
-    pd::VerletOptions vo = in.verlet;
-    vo.dt = dt;
-    h = sim.run_verlet(exec, vo, progress);
-    force_evaluations = vo.steps + 1;
-  } else {
-    h = sim.run_adr(exec, in.adr, progress);
-    for (double it : h.column("iterations")) force_evaluations += static_cast<std::size_t>(it) + 1;
-  }
-  const double run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
-  const std::vector<double> phi = pd::damage(model);
-
   json summary = {{"name", in.name},
                   {"model", in.model},
                   {"dimension", pd::dimension_name(in.grid.dim)},
                   {"points", model.size()},
-                  {"bonds", slots / 2},
-                  {"bonds_cut_by_precracks", precut},
+                  {"bonds", model.bond_slots() / 2},
+                  {"bonds_cut_by_precracks", st.precut},
                   {"horizon", model.delta},
-                  {"critical_stretch", std::isfinite(s0) ? json(s0) : json(nullptr)},
-                  {"stable_time_step", dt_stable},
+                  {"critical_stretch", std::isfinite(st.s0) ? json(st.s0) : json(nullptr)},
+                  {"stable_time_step", st.dt_stable},
                   {"integrator", in.integrator},
-                  {"force_evaluations", force_evaluations},
+                  {"force_evaluations", st.force_evaluations},
                   {"broken_bonds", pd::broken_bonds(model)},
                   {"final_kinetic_energy", h.column("kinetic_energy").back()},
                   {"final_strain_energy", h.column("strain_energy").back()},
                   {"max_damage", h.column("max_damage").back()},
-                  {"run_seconds", run_seconds},
+                  {"run_seconds", st.run_seconds},
                   {"ns_per_bond_visit",
-                   slots > 0 && force_evaluations > 0
-                       ? 1e9 * run_seconds / (static_cast<double>(slots) * static_cast<double>(force_evaluations))
+                   slots > 0 && st.force_evaluations > 0
+                       ? 1e9 * st.run_seconds / (static_cast<double>(slots) * static_cast<double>(st.force_evaluations))
                        : 0.0},
-                  {"threads", core::host_threads(exec)},
+                  {"threads", st.threads},
                   {"output", opt.output}};
   if (in.integrator == "verlet") {
-    summary["time_step"] = dt;
+    summary["time_step"] = st.dt;
     summary["steps"] = in.verlet.steps;
     summary["end_time"] = h.column("time").back();
   } else {
@@ -242,8 +235,14 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
       summary["peak_reaction"][r.name][ax] = peak;
     }
 
-  // ---------------------------------------------------------------- HDF5
-  // written beside the output and renamed into place complete: a full disk leaves no partial file
+  return summary;
+}
+
+/// The results file, written beside the output and renamed into place complete.
+void write_pd_results(const PdInput& in, const PdRunOptions& opt, const json& summary, const pd::History& h,
+                      const pd::PdModel& model, const pd::Simulation& sim, pd::ForceModel& forces,
+                      const core::Exec& exec) {
+  const std::vector<double> phi = pd::damage(model);
   write_file_atomically(opt.output, opt.output + ".writing." + std::to_string(::getpid()), [&](hid_t f) {
     h5::write_attr(f, "toolkit_version", std::string(toolkit_version));
     h5::write_attr(f, "git_sha", std::string(git_sha()));
@@ -288,6 +287,60 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
       h5::write_doubles(g, "energy_density", forces.energy_density(exec, sim.u), "J/m^3");
     }
   });
+}
+
+}  // namespace
+
+json run_pd(const PdInput& in, const PdRunOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<Diagnostic> late;  // problems only the built model reveals
+  PdRunStats st;
+  pd::PdModel model = build_model(in, st.precut);
+  const pd::PdLaw law = make_law(in, model, st.s0);
+  pd::ForceModel forces(model, law);
+  const std::vector<pd::PrescribedMotion> prescribed = prescribed_motions(in, model, late);
+  std::vector<pd::BodyForce> body;
+  for (const auto& b : in.body_forces)
+    body.push_back(
+        {b.region.empty() || b.region == "all" ? std::vector<std::int32_t>{} : region_points(in, model, b.region),
+         b.value});
+  const pd::Observers obs = observers(in, model, late);
+  st.dt_stable = forces.stable_time_step(in.density);
+  st.dt = time_step(in, st.dt_stable, late);
+  if (!late.empty()) throw InputError(late);
+
+  pd::Simulation sim(forces, in.density, prescribed, body, obs);
+  set_initial_velocities(in, model, sim);
+  const core::Exec exec{core::Backend::host, opt.threads};
+  st.threads = core::host_threads(exec);
+  if (opt.progress)
+    std::cerr << in.name << ": " << model.size() << " points, " << model.bond_slots() / 2 << " bonds (" << st.precut
+              << " cut by pre-cracks), "
+              << (in.integrator == "verlet" ? "Verlet dt = " + fmt_seconds(st.dt) : std::string("ADR")) << ", "
+              << st.threads << " thread(s)\n";
+  auto last = std::chrono::steady_clock::now();
+  pd::Progress progress = [&](std::size_t done, std::size_t total, const std::string& msg) {
+    if (!opt.progress) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (done != total && std::chrono::duration<double>(now - last).count() < 2.0 && in.integrator == "verlet") return;
+    last = now;
+    std::cerr << "  " << (in.integrator == "verlet" ? "step " : "load step ") << done << "/" << total
+              << (msg.empty() ? "" : ": " + msg) << ", broken bonds " << pd::broken_bonds(model) << "\n";
+  };
+  const auto t_run = std::chrono::steady_clock::now();
+  pd::History h;
+  if (in.integrator == "verlet") {
+    pd::VerletOptions vo = in.verlet;
+    vo.dt = st.dt;
+    h = sim.run_verlet(exec, vo, progress);
+    st.force_evaluations = vo.steps + 1;
+  } else {
+    h = sim.run_adr(exec, in.adr, progress);
+    for (double it : h.column("iterations")) st.force_evaluations += static_cast<std::size_t>(it) + 1;
+  }
+  st.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
+  json summary = pd_summary(in, opt, model, h, obs, st);
+  write_pd_results(in, opt, summary, h, model, sim, forces, exec);
   summary["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return summary;
 }

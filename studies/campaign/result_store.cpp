@@ -373,16 +373,137 @@ json spread_statistics(const std::vector<Row>& rows, TextOf&& text_of, RealOf&& 
   return out;
 }
 
-}  // namespace
+/// The text of a label column of a row.
+std::string text_of(const Row& r, const std::string& name) {
+  const json& p = r.part["parameters"];
+  if (name == "id") return r.part["id"];
+  if (name == "status") return r.part["status"];
+  if (name == "message") return r.part["message"];
+  if (name == "material") return p.contains("material") ? p["material"].value("name", "") : "";
+  if (name == "specimen") return p.contains("specimen") ? p["specimen"].value("name", "") : "";
+  if (name == "specimen_type") return p.contains("specimen") ? p["specimen"].value("type", "") : "";
+  return "";
+}
 
-AssemblyCounts ResultStore::assemble(const Manifest& m) {
-  std::lock_guard lock(mutex_);
-  h5::QuietErrors quiet;
-  AssemblyCounts counts;
-  // gather rows in manifest order
+/// The value of a numeric column of a row: a result, a swept parameter or the wall time; anything but a
+/// number stored under a column (null for a non-finite value, text) is NaN there.
+double real_of(const Row& r, const SummaryColumn& c, const std::vector<std::string>& swept) {
+  const auto number = [](const json& v) { return v.is_number() ? v.get<double>() : std::nan(""); };
+  if (c.name == "wall_time") return number(r.part["wall_time"]);
+  if (r.part["summary"].is_object() && r.part["summary"].contains(c.name)) return number(r.part["summary"][c.name]);
+  for (const auto& p : swept)
+    if (column_of_pointer(p) == c.name) {
+      const json::json_pointer jp(p);
+      const json& params = r.part["parameters"];
+      if (params.contains(jp) && params[jp].is_number()) return params[jp].get<double>();
+    }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+/// The summary's columns: fixed labels, then results (preferred order first), then swept parameters,
+/// then timing; text columns as wide as their longest entry, offsets packed.
+std::vector<SummaryColumn> summary_columns(const std::vector<Row>& rows, const Manifest& m) {
+  std::vector<SummaryColumn> cols{
+      {"index", SummaryColumn::integer, "", 8}, {"id", SummaryColumn::text, "", 17},
+      {"status", SummaryColumn::text, "", 7},   {"material", SummaryColumn::text, "", 1},
+      {"specimen", SummaryColumn::text, "", 1}, {"specimen_type", SummaryColumn::text, "", 1}};
+  std::set<std::string> result_keys;
+  json units = json::object();
+  for (const auto& r : rows)
+    for (const auto& [k, v] : r.part["summary"].items()) {
+      result_keys.insert(k);
+      if (r.part["units"].contains(k)) units[k] = r.part["units"][k];
+    }
+  for (const auto& k : preferred_order())
+    if (result_keys.erase(k)) cols.push_back({k, SummaryColumn::real, units.value(k, ""), 8});
+  for (const auto& k : result_keys) cols.push_back({k, SummaryColumn::real, units.value(k, ""), 8});
+  for (const auto& p : m.swept_parameters) cols.push_back({column_of_pointer(p), SummaryColumn::real, "", 8});
+  cols.push_back({"wall_time", SummaryColumn::real, "s", 8});
+  cols.push_back({"message", SummaryColumn::text, "", 1});
+
+  std::size_t offset = 0;
+  for (auto& c : cols) {
+    if (c.type == SummaryColumn::text)
+      for (const auto& r : rows) c.width = std::max(c.width, text_of(r, c.name).size() + 1);
+    c.offset = offset;
+    offset += c.width;
+  }
+  return cols;
+}
+
+/// The rows packed as the summary's compound records.
+std::vector<char> pack_rows(const std::vector<Row>& rows, const std::vector<SummaryColumn>& cols, const Manifest& m,
+                            std::size_t row_bytes) {
+  std::vector<char> buffer(row_bytes * rows.size(), '\0');
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    char* base = buffer.data() + i * row_bytes;
+    for (const auto& c : cols) {
+      if (c.type == SummaryColumn::integer) {
+        const long long v = static_cast<long long>(rows[i].index);
+        std::memcpy(base + c.offset, &v, 8);
+      } else if (c.type == SummaryColumn::real) {
+        const double v = real_of(rows[i], c, m.swept_parameters);
+        std::memcpy(base + c.offset, &v, 8);
+      } else {
+        const std::string s = text_of(rows[i], c.name);
+        std::memcpy(base + c.offset, s.data(), std::min(s.size(), c.width - 1));
+      }
+    }
+  }
+  return buffer;
+}
+
+/// The /summary dataset: one compound record per case, with the columns' units and the spread statistics.
+void write_summary(hid_t f, const std::vector<Row>& rows, const std::vector<SummaryColumn>& cols, const Manifest& m,
+                   std::size_t row_bytes, const std::vector<char>& buffer) {
+  h5::Handle mtype(h5::check(H5Tcreate(H5T_COMPOUND, row_bytes), "compound type"));
+  std::vector<h5::Handle> string_types;
+  for (const auto& c : cols) {
+    hid_t t = H5T_NATIVE_DOUBLE;
+    if (c.type == SummaryColumn::integer) t = H5T_NATIVE_LLONG;
+    if (c.type == SummaryColumn::text) {
+      string_types.emplace_back(H5Tcopy(H5T_C_S1));
+      H5Tset_size(string_types.back(), c.width);
+      H5Tset_strpad(string_types.back(), H5T_STR_NULLTERM);
+      H5Tset_cset(string_types.back(), H5T_CSET_UTF8);
+      t = string_types.back();
+    }
+    h5::check_status(H5Tinsert(mtype, c.name.c_str(), c.offset, t), "summary column " + c.name);
+  }
+  const hsize_t dims[1] = {rows.size()};
+  h5::Handle space(h5::check(H5Screate_simple(1, dims, nullptr), "summary space"));
+  h5::Handle dset(h5::check(H5Dcreate2(f, "summary", mtype, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "summary"));
+  if (!rows.empty())
+    h5::check_status(H5Dwrite(dset, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()), "summary rows");
+  json col_units = json::object();
+  for (const auto& c : cols) col_units[c.name] = c.unit;
+  h5::write_attr(dset, "units", col_units.dump());
+  h5::write_attr(
+      dset, "spread",
+      spread_statistics(
+          rows, text_of, [&](const Row& r, const SummaryColumn& c) { return real_of(r, c, m.swept_parameters); }, cols)
+          .dump());
+}
+
+/// /cases/<id>: each case copied whole from its part, with its index in this manifest.
+void copy_cases(hid_t f, const std::vector<Row>& rows) {
+  h5::Handle cases = h5::create_group(f, "cases");
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::string id = rows[i].part["id"];
+    h5::Handle part = h5::open_file_read(rows[i].file);
+    h5::check_status(H5Ocopy(part, "case", cases, id.c_str(), H5P_DEFAULT, H5P_DEFAULT), "copying case " + id);
+    h5::Handle g = h5::open_group(cases, id);
+    H5Adelete(g, "index");
+    h5::write_attr(g, "index", static_cast<long long>(rows[i].index));
+  }
+}
+
+/// The rows of `m`'s cases whose parts verify, in manifest order; a damaged part is warned about and
+/// left out until its case runs again.
+std::vector<Row> gather_rows(const std::string& parts_dir, const Manifest& m, AssemblyCounts& counts) {
   std::vector<Row> rows;
   for (const auto& c : m.cases) {
-    const std::string p = (fs::path(parts_dir()) / (c.id + ".h5")).string();
+    const std::string p = (fs::path(parts_dir) / (c.id + ".h5")).string();
     std::string why;
     h5::Handle f = open_verified_part(p, why);
     if (!f.valid()) {
@@ -400,77 +521,21 @@ AssemblyCounts ResultStore::assemble(const Manifest& m) {
     rows.push_back({a, c.index, p});
   }
 
-  // columns: fixed labels, then results (preferred order first), then swept parameters, then timing
-  std::vector<SummaryColumn> cols{
-      {"index", SummaryColumn::integer, "", 8}, {"id", SummaryColumn::text, "", 17},
-      {"status", SummaryColumn::text, "", 7},   {"material", SummaryColumn::text, "", 1},
-      {"specimen", SummaryColumn::text, "", 1}, {"specimen_type", SummaryColumn::text, "", 1}};
-  std::set<std::string> result_keys;
-  json units = json::object();
-  for (const auto& r : rows)
-    for (const auto& [k, v] : r.part["summary"].items()) {
-      result_keys.insert(k);
-      if (r.part["units"].contains(k)) units[k] = r.part["units"][k];
-    }
-  for (const auto& k : preferred_order())
-    if (result_keys.erase(k)) cols.push_back({k, SummaryColumn::real, units.value(k, ""), 8});
-  for (const auto& k : result_keys) cols.push_back({k, SummaryColumn::real, units.value(k, ""), 8});
+  return rows;
+}
+
+}  // namespace
+
+AssemblyCounts ResultStore::assemble(const Manifest& m) {
+  std::lock_guard lock(mutex_);
+  h5::QuietErrors quiet;
+  AssemblyCounts counts;
+  const std::vector<Row> rows = gather_rows(parts_dir(), m, counts);
+  const std::vector<SummaryColumn> cols = summary_columns(rows, m);
+  const std::size_t row_bytes = cols.back().offset + cols.back().width;
+  const std::vector<char> buffer = pack_rows(rows, cols, m, row_bytes);
   json swept_columns = json::array();
-  for (const auto& p : m.swept_parameters) {
-    cols.push_back({column_of_pointer(p), SummaryColumn::real, "", 8});
-    swept_columns.push_back(column_of_pointer(p));
-  }
-  cols.push_back({"wall_time", SummaryColumn::real, "s", 8});
-  cols.push_back({"message", SummaryColumn::text, "", 1});
-
-  auto text_of = [&](const Row& r, const std::string& name) -> std::string {
-    const json& p = r.part["parameters"];
-    if (name == "id") return r.part["id"];
-    if (name == "status") return r.part["status"];
-    if (name == "message") return r.part["message"];
-    if (name == "material") return p.contains("material") ? p["material"].value("name", "") : "";
-    if (name == "specimen") return p.contains("specimen") ? p["specimen"].value("name", "") : "";
-    if (name == "specimen_type") return p.contains("specimen") ? p["specimen"].value("type", "") : "";
-    return "";
-  };
-  auto real_of = [&](const Row& r, const SummaryColumn& c) -> double {
-    // anything but a number stored under a column (null for a non-finite value, text) is NaN there
-    const auto number = [](const json& v) { return v.is_number() ? v.get<double>() : std::nan(""); };
-    if (c.name == "wall_time") return number(r.part["wall_time"]);
-    if (r.part["summary"].is_object() && r.part["summary"].contains(c.name)) return number(r.part["summary"][c.name]);
-    for (const auto& p : m.swept_parameters)
-      if (column_of_pointer(p) == c.name) {
-        const json::json_pointer jp(p);
-        const json& params = r.part["parameters"];
-        if (params.contains(jp) && params[jp].is_number()) return params[jp].get<double>();
-      }
-    return std::numeric_limits<double>::quiet_NaN();
-  };
-  std::size_t offset = 0;
-  for (auto& c : cols) {
-    if (c.type == SummaryColumn::text)
-      for (const auto& r : rows) c.width = std::max(c.width, text_of(r, c.name).size() + 1);
-    c.offset = offset;
-    offset += c.width;
-  }
-  const std::size_t row_bytes = offset;
-  std::vector<char> buffer(row_bytes * rows.size(), '\0');
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    char* base = buffer.data() + i * row_bytes;
-    for (const auto& c : cols) {
-      if (c.type == SummaryColumn::integer) {
-        const long long v = static_cast<long long>(rows[i].index);
-        std::memcpy(base + c.offset, &v, 8);
-      } else if (c.type == SummaryColumn::real) {
-        const double v = real_of(rows[i], c);
-        std::memcpy(base + c.offset, &v, 8);
-      } else {
-        const std::string s = text_of(rows[i], c.name);
-        std::memcpy(base + c.offset, s.data(), std::min(s.size(), c.width - 1));
-      }
-    }
-  }
-
+  for (const auto& p : m.swept_parameters) swept_columns.push_back(column_of_pointer(p));
   // HDF5 1.10 can crash in H5Ocopy when the destination cannot grow, so the room for the assembled
   // file (at most the parts it copies plus the summary table) is checked before it is written
   std::uintmax_t estimate = (1u << 20) + row_bytes * rows.size();
@@ -492,42 +557,8 @@ AssemblyCounts ResultStore::assemble(const Manifest& m) {
     h5::write_attr(f, "n_done", static_cast<long long>(counts.done));
     h5::write_attr(f, "n_failed", static_cast<long long>(counts.failed));
 
-    // /summary
-    h5::Handle mtype(h5::check(H5Tcreate(H5T_COMPOUND, row_bytes), "compound type"));
-    std::vector<h5::Handle> string_types;
-    for (const auto& c : cols) {
-      hid_t t = H5T_NATIVE_DOUBLE;
-      if (c.type == SummaryColumn::integer) t = H5T_NATIVE_LLONG;
-      if (c.type == SummaryColumn::text) {
-        string_types.emplace_back(H5Tcopy(H5T_C_S1));
-        H5Tset_size(string_types.back(), c.width);
-        H5Tset_strpad(string_types.back(), H5T_STR_NULLTERM);
-        H5Tset_cset(string_types.back(), H5T_CSET_UTF8);
-        t = string_types.back();
-      }
-      h5::check_status(H5Tinsert(mtype, c.name.c_str(), c.offset, t), "summary column " + c.name);
-    }
-    const hsize_t dims[1] = {rows.size()};
-    h5::Handle space(h5::check(H5Screate_simple(1, dims, nullptr), "summary space"));
-    h5::Handle dset(
-        h5::check(H5Dcreate2(f, "summary", mtype, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "summary"));
-    if (!rows.empty())
-      h5::check_status(H5Dwrite(dset, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()), "summary rows");
-    json col_units = json::object();
-    for (const auto& c : cols) col_units[c.name] = c.unit;
-    h5::write_attr(dset, "units", col_units.dump());
-    h5::write_attr(dset, "spread", spread_statistics(rows, text_of, real_of, cols).dump());
-
-    // /cases/<id>: copied whole from the parts
-    h5::Handle cases = h5::create_group(f, "cases");
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      const std::string id = rows[i].part["id"];
-      h5::Handle part = h5::open_file_read(rows[i].file);
-      h5::check_status(H5Ocopy(part, "case", cases, id.c_str(), H5P_DEFAULT, H5P_DEFAULT), "copying case " + id);
-      h5::Handle g = h5::open_group(cases, id);
-      H5Adelete(g, "index");
-      h5::write_attr(g, "index", static_cast<long long>(rows[i].index));
-    }
+    write_summary(f, rows, cols, m, row_bytes, buffer);
+    copy_cases(f, rows);
   });
   return counts;
 }

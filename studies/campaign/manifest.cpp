@@ -844,6 +844,92 @@ void Expansion::check(const Combo& c, std::size_t index) {
   }
 }
 
+/// Unknown top-level keys, each with the nearest known one suggested.
+void check_top_keys(const json& doc, Validator& val) {
+  for (const auto& [k, _] : doc.items()) {
+    if (std::find(top_keys().begin(), top_keys().end(), k) != top_keys().end()) continue;
+    std::string found = "unknown key \"" + k + "\"";
+    if (const auto n = nearest(k, top_keys()); !n.empty()) found += " (did you mean \"" + n + "\"?)";
+    val.error("/" + escape_key(k), "a top-level key (campaign, materials, specimens, loading, solver, output)", found);
+  }
+}
+
+/// The campaign's name and description, and the output options (plain objects, no sweeps). A value the
+/// validator refused is null here (its error is already collected): the default is kept.
+void read_campaign_and_output(const json& doc, Validator& val, Manifest& m) {
+  Template scratch;
+  json campaign = json::object(), output = json::object();
+  if (!doc.contains("campaign"))
+    val.error("/campaign", "an object {\"name\": ...}", "nothing");
+  else
+    val.object(doc["campaign"], campaign_schema(), "/campaign", "/campaign", campaign, scratch);
+  val.object(doc.value("output", json::object()), output_schema(), "/output", "/output", output, scratch);
+  m.name = campaign.value("name", json("")).is_string() ? campaign.value("name", "") : "";
+  m.description = campaign.contains("description") && campaign["description"].is_string()
+                      ? campaign["description"].get<std::string>()
+                      : "";
+  // a value the validator refused is null here (its error is already collected): keep the default
+  if (output.contains("store_fields") && output["store_fields"].is_boolean())
+    m.output.store_fields = output["store_fields"].get<bool>();
+  if (output.contains("field_window") && output["field_window"].is_number())
+    m.output.field_window = output["field_window"].get<double>();
+}
+
+/// The entries of the array `key` (materials, specimens), each validated against the schema `pick`
+/// chooses for it, with names unique within the array.
+std::vector<Template> entries(const json& doc, Validator& val, const char* key,
+                              const Schema* (*pick)(const json&, const std::string&, Validator&)) {
+  std::vector<Template> out;
+  const std::string ptr = std::string("/") + key;
+  if (!doc.contains(key)) {
+    val.error(ptr, std::string("an array of ") + key, "nothing");
+    return out;
+  }
+  const json& arr = doc[key];
+  if (!arr.is_array()) {
+    val.error(ptr, std::string("an array of ") + key, show(arr));
+    return out;
+  }
+  if (arr.empty()) val.error(ptr, std::string("at least one entry in ") + key, "an empty array");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < arr.size(); ++i) {
+    const std::string ip = ptr + "/" + std::to_string(i);
+    const Schema* s = pick(arr[i], ip, val);
+    Template t;
+    if (s) val.object(arr[i], *s, ip, "", t.value, t);
+    if (arr[i].is_object() && arr[i].contains("name") && arr[i]["name"].is_string()) {
+      const auto n = arr[i]["name"].get<std::string>();
+      if (!names.insert(n).second)
+        val.error(ip + "/name", "a name unique within " + std::string(key), "\"" + n + "\" again");
+    }
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+/// The schema of a material entry: peridynamic or brick-and-mortar.
+const Schema* material_entry_schema(const json& e, const std::string&, Validator&) {
+  return e.is_object() && e.value("model", json()) == json("peridynamics") ? &pd_material_schema() : &material_schema();
+}
+
+/// The schema of a specimen entry by its type, or null (with the error collected) for a missing or unknown type.
+const Schema* specimen_entry_schema(const json& e, const std::string& ptr, Validator& v) {
+  if (!e.is_object()) return &sent_schema();  // object() reports the type error
+  if (!e.contains("type")) {
+    v.error(ptr + "/type", "a specimen type (sent, senb, ct, centre_crack, kfield, dcb)", "nothing");
+    return nullptr;
+  }
+  if (e["type"] == "dcb") return &dcb_schema();
+  if (e["type"].is_string())
+    if (const Schema* sc = schema_of_type(e["type"].get<std::string>())) return sc;
+  std::string found = show(e["type"]);
+  if (e["type"].is_string())
+    if (const auto n = nearest(e["type"].get<std::string>(), specimen_types()); !n.empty())
+      found += " (did you mean \"" + n + "\"?)";
+  v.error(ptr + "/type", "a specimen type (sent, senb, ct, centre_crack, kfield, dcb)", found);
+  return nullptr;
+}
+
 }  // namespace
 
 std::string hash_hex(const std::string& text) { return hex(fnv1a(text)); }
@@ -989,86 +1075,14 @@ Manifest parse_manifest(const std::string& text, const std::string& file, std::s
   Validator val(file);
   if (!doc.is_object())
     throw InputError({{file, "", "a JSON object with keys campaign, materials, specimens, loading", show(doc)}});
-
   Manifest m;
   m.file = file;
   m.canonical = doc;
   m.hash = hash_hex(doc.dump());
-
-  for (const auto& [k, _] : doc.items()) {
-    if (std::find(top_keys().begin(), top_keys().end(), k) != top_keys().end()) continue;
-    std::string found = "unknown key \"" + k + "\"";
-    if (const auto n = nearest(k, top_keys()); !n.empty()) found += " (did you mean \"" + n + "\"?)";
-    val.error("/" + escape_key(k), "a top-level key (campaign, materials, specimens, loading, solver, output)", found);
-  }
-
-  // campaign and output: plain objects, no sweeps
-  Template scratch;
-  json campaign = json::object(), output = json::object();
-  if (!doc.contains("campaign"))
-    val.error("/campaign", "an object {\"name\": ...}", "nothing");
-  else
-    val.object(doc["campaign"], campaign_schema(), "/campaign", "/campaign", campaign, scratch);
-  val.object(doc.value("output", json::object()), output_schema(), "/output", "/output", output, scratch);
-  m.name = campaign.value("name", json("")).is_string() ? campaign.value("name", "") : "";
-  m.description = campaign.contains("description") && campaign["description"].is_string()
-                      ? campaign["description"].get<std::string>()
-                      : "";
-  // a value the validator refused is null here (its error is already collected): keep the default
-  if (output.contains("store_fields") && output["store_fields"].is_boolean())
-    m.output.store_fields = output["store_fields"].get<bool>();
-  if (output.contains("field_window") && output["field_window"].is_number())
-    m.output.field_window = output["field_window"].get<double>();
-
-  auto entries = [&](const char* key, const Schema* (*pick)(const json&, const std::string&, Validator&)) {
-    std::vector<Template> out;
-    const std::string ptr = std::string("/") + key;
-    if (!doc.contains(key)) {
-      val.error(ptr, std::string("an array of ") + key, "nothing");
-      return out;
-    }
-    const json& arr = doc[key];
-    if (!arr.is_array()) {
-      val.error(ptr, std::string("an array of ") + key, show(arr));
-      return out;
-    }
-    if (arr.empty()) val.error(ptr, std::string("at least one entry in ") + key, "an empty array");
-    std::set<std::string> names;
-    for (std::size_t i = 0; i < arr.size(); ++i) {
-      const std::string ip = ptr + "/" + std::to_string(i);
-      const Schema* s = pick(arr[i], ip, val);
-      Template t;
-      if (s) val.object(arr[i], *s, ip, "", t.value, t);
-      if (arr[i].is_object() && arr[i].contains("name") && arr[i]["name"].is_string()) {
-        const auto n = arr[i]["name"].get<std::string>();
-        if (!names.insert(n).second)
-          val.error(ip + "/name", "a name unique within " + std::string(key), "\"" + n + "\" again");
-      }
-      out.push_back(std::move(t));
-    }
-    return out;
-  };
-  auto materials = entries("materials", [](const json& e, const std::string&, Validator&) {
-    return e.is_object() && e.value("model", json()) == json("peridynamics") ? &pd_material_schema()
-                                                                             : &material_schema();
-  });
-  auto specimens = entries("specimens", [](const json& e, const std::string& ptr, Validator& v) -> const Schema* {
-    if (!e.is_object()) return &sent_schema();  // object() reports the type error
-    if (!e.contains("type")) {
-      v.error(ptr + "/type", "a specimen type (sent, senb, ct, centre_crack, kfield, dcb)", "nothing");
-      return nullptr;
-    }
-    if (e["type"] == "dcb") return &dcb_schema();
-    if (e["type"].is_string())
-      if (const Schema* sc = schema_of_type(e["type"].get<std::string>())) return sc;
-    std::string found = show(e["type"]);
-    if (e["type"].is_string())
-      if (const auto n = nearest(e["type"].get<std::string>(), specimen_types()); !n.empty())
-        found += " (did you mean \"" + n + "\"?)";
-    v.error(ptr + "/type", "a specimen type (sent, senb, ct, centre_crack, kfield, dcb)", found);
-    return nullptr;
-  });
-
+  check_top_keys(doc, val);
+  read_campaign_and_output(doc, val, m);
+  const auto materials = entries(doc, val, "materials", material_entry_schema);
+  const auto specimens = entries(doc, val, "specimens", specimen_entry_schema);
   Template loading, solver;
   if (!doc.contains("loading"))
     val.error("/loading", "an object {\"opening\": ...}", "nothing");
@@ -1084,7 +1098,7 @@ Manifest parse_manifest(const std::string& text, const std::string& file, std::s
   solver.value = json{{"solver", solver.value}};
 
   m.warnings = val.warnings;
-  // ---- expansion: materials x specimens x (sweep dimensions, zip groups advancing together)
+  // expansion: materials x specimens x (sweep dimensions, zip groups advancing together)
   Expansion ex(m, val, list == CaseList::keep);
   for (const auto& mat : materials)
     for (const auto& spe : specimens)

@@ -475,71 +475,84 @@ class Validator {
       else
         dim.zip = v["zip"].get<std::string>();
     }
-    if (v.contains("sweep")) {
-      const json& items = v["sweep"];
-      if (!items.is_array()) return error(ptr + "/sweep", "an array of values", show(items));
-      if (items.empty()) return error(ptr + "/sweep", "at least one value", "an empty array");
-      for (std::size_t i = 0; i < items.size(); ++i) {
-        const std::string ip = ptr + "/sweep/" + std::to_string(i);
-        if (is_sweep(items[i])) {
-          error(ip, "a value (sweeps do not nest)", show(items[i]));
-          ok = false;
-          continue;
-        }
-        json x = scalar(items[i], f, ip);
-        if (x.is_null()) ok = false;
-        dim.values.push_back(x);
-        dim.item_sources.push_back(ip);
-      }
-    } else {
-      const std::string rp = ptr + "/range";
-      const json& r = v["range"];
-      if (!r.is_object()) return error(rp, "an object {\"start\", \"stop\", \"num\"}", show(r));
-      if (f.kind != Kind::number) return error(rp, "a \"sweep\" list (a range needs a real-valued parameter)", show(r));
-      for (const auto& [k, _] : r.items())
-        if (k != "start" && k != "stop" && k != "num" && k != "unit" && k != "spacing") {
-          std::string found = "key \"" + k + "\"";
-          if (const auto n = nearest(k, {"start", "stop", "num", "unit", "spacing"}); !n.empty())
-            found += " (did you mean \"" + n + "\"?)";
-          error(rp + "/" + escape_key(k), "only \"start\", \"stop\", \"num\", \"unit\", \"spacing\"", found);
-          ok = false;
-        }
-      double factor = 1.0;
-      if (r.contains("unit")) {
-        const auto u = r["unit"].is_string() ? unit_factor(f.dim, r["unit"].get<std::string>()) : std::nullopt;
-        if (!u) return error(rp + "/unit", "a unit of " + dimension_phrase(f.dim).substr(2), show(r["unit"]));
-        factor = *u;
-      }
-      auto num_field = [&](const char* k) -> std::optional<double> {
-        if (!r.contains(k)) return error(rp + "/" + k, "a number", "nothing"), std::nullopt;
-        if (!r[k].is_number() || !std::isfinite(r[k].get<double>()))
-          return error(rp + "/" + k, "a finite number", show(r[k])), std::nullopt;
-        return r[k].get<double>();
-      };
-      const auto start = num_field("start"), stop = num_field("stop"), num = num_field("num");
-      if (!start || !stop || !num) return;
-      if (*num < 1 || std::floor(*num) != *num || *num > static_cast<double>(kMaxRangeValues))
-        return error(rp + "/num", "a positive integer of at most " + std::to_string(kMaxRangeValues), show(r["num"]));
-      bool log = false;
-      if (r.contains("spacing")) {
-        if (r["spacing"] == "log")
-          log = true;
-        else if (r["spacing"] != "linear")
-          return error(rp + "/spacing", "\"linear\" or \"log\"", show(r["spacing"]));
-      }
-      if (log && (*start <= 0.0 || *stop <= 0.0)) return error(rp, "positive start and stop for log spacing", show(r));
-      const auto n = static_cast<std::size_t>(*num);
-      for (std::size_t i = 0; i < n; ++i) {
-        const double u = n == 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(n - 1);
-        const double x =
-            log ? std::exp(std::log(*start) + u * (std::log(*stop) - std::log(*start))) : *start + u * (*stop - *start);
-        json val = scalar(json(x * factor), f, rp + " (value " + std::to_string(i) + ")");
-        if (val.is_null()) ok = false;
-        dim.values.push_back(val);
-        dim.item_sources.push_back(rp + "/" + std::to_string(i));
-      }
-    }
+    if (v.contains("sweep"))
+      ok = sweep_list(v["sweep"], f, ptr, dim) && ok;
+    else
+      ok = sweep_range(v["range"], f, ptr + "/range", dim) && ok;
     if (ok) t.sweeps.push_back(std::move(dim));
+  }
+
+  /// The values of a "sweep" list into dim; false when one is refused.
+  bool sweep_list(const json& items, const Field& f, const std::string& ptr, SweepDim& dim) {
+    bool ok = true;
+    if (!items.is_array()) return error(ptr + "/sweep", "an array of values", show(items)), false;
+    if (items.empty()) return error(ptr + "/sweep", "at least one value", "an empty array"), false;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string ip = ptr + "/sweep/" + std::to_string(i);
+      if (is_sweep(items[i])) {
+        error(ip, "a value (sweeps do not nest)", show(items[i]));
+        ok = false;
+        continue;
+      }
+      json x = scalar(items[i], f, ip);
+      if (x.is_null()) ok = false;
+      dim.values.push_back(x);
+      dim.item_sources.push_back(ip);
+    }
+    return ok;
+  }
+
+  /// The values of a "range" {start, stop, num, unit, spacing} into dim; false when it is refused.
+  bool sweep_range(const json& r, const Field& f, const std::string& rp, SweepDim& dim) {
+    bool ok = true;
+    if (!r.is_object()) return error(rp, "an object {\"start\", \"stop\", \"num\"}", show(r)), false;
+    if (f.kind != Kind::number)
+      return error(rp, "a \"sweep\" list (a range needs a real-valued parameter)", show(r)), false;
+    for (const auto& [k, _] : r.items())
+      if (k != "start" && k != "stop" && k != "num" && k != "unit" && k != "spacing") {
+        std::string found = "key \"" + k + "\"";
+        if (const auto n = nearest(k, {"start", "stop", "num", "unit", "spacing"}); !n.empty())
+          found += " (did you mean \"" + n + "\"?)";
+        error(rp + "/" + escape_key(k), "only \"start\", \"stop\", \"num\", \"unit\", \"spacing\"", found);
+        ok = false;
+      }
+    double factor = 1.0;
+    if (r.contains("unit")) {
+      const auto u = r["unit"].is_string() ? unit_factor(f.dim, r["unit"].get<std::string>()) : std::nullopt;
+      if (!u) return error(rp + "/unit", "a unit of " + dimension_phrase(f.dim).substr(2), show(r["unit"])), false;
+      factor = *u;
+    }
+    auto num_field = [&](const char* k) -> std::optional<double> {
+      if (!r.contains(k)) return error(rp + "/" + k, "a number", "nothing"), std::nullopt;
+      if (!r[k].is_number() || !std::isfinite(r[k].get<double>()))
+        return error(rp + "/" + k, "a finite number", show(r[k])), std::nullopt;
+      return r[k].get<double>();
+    };
+    const auto start = num_field("start"), stop = num_field("stop"), num = num_field("num");
+    if (!start || !stop || !num) return false;
+    if (*num < 1 || std::floor(*num) != *num || *num > static_cast<double>(kMaxRangeValues))
+      return error(rp + "/num", "a positive integer of at most " + std::to_string(kMaxRangeValues), show(r["num"])),
+             false;
+    bool log = false;
+    if (r.contains("spacing")) {
+      if (r["spacing"] == "log")
+        log = true;
+      else if (r["spacing"] != "linear")
+        return error(rp + "/spacing", "\"linear\" or \"log\"", show(r["spacing"])), false;
+    }
+    if (log && (*start <= 0.0 || *stop <= 0.0))
+      return error(rp, "positive start and stop for log spacing", show(r)), false;
+    const auto n = static_cast<std::size_t>(*num);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double u = n == 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(n - 1);
+      const double x =
+          log ? std::exp(std::log(*start) + u * (std::log(*stop) - std::log(*start))) : *start + u * (*stop - *start);
+      json val = scalar(json(x * factor), f, rp + " (value " + std::to_string(i) + ")");
+      if (val.is_null()) ok = false;
+      dim.values.push_back(val);
+      dim.item_sources.push_back(rp + "/" + std::to_string(i));
+    }
+    return ok;
   }
 
   void object(const json& in, const Schema& s, const std::string& ptr, const std::string& case_ptr, json& out,

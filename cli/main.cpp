@@ -669,7 +669,9 @@ int main(int argc, char** argv) {
       "Example:\n  toughness validate examples/campaigns/quickstart.json --json\n"
       "Every error names the file, the JSON path, what was expected and what was found (exit 2). An option\n"
       "a case's solver or material does not use (tangent with FIRE, ramp keys with the linear solver, ...)\n"
-      "is accepted with a warning on stderr naming its path (docs/manifest.md, Validation).");
+      "is accepted with a warning on stderr naming its path (docs/manifest.md, Validation). Every case is\n"
+      "sized before anything is built: the largest is printed (particles, memory), and a case beyond this\n"
+      "machine's memory is an error naming the width or the grid spacing (a unit typo, e.g. mm for um).");
 
   auto* cases = app.add_subcommand("cases", "List the expanded cases of a manifest with their ids");
   cases->add_option("manifest", manifest, "Campaign manifest (JSON)")->required();

@@ -39,10 +39,10 @@
 // The reference is refactorised (with R last, where W is L_tt^-1 on R's rows alone) only for new fixed
 // DOFs or when W would be too large (CondensedOptions::max_columns).
 //
-// Problem: that of core/minimize.hpp plus hessian_pattern(), dofs_per_particle, elements (element_size, num_elements,
-// element_dofs, element_gradient(k, x, g), element_hessian(k, x, h)), initial_hessian_values(K),
-// initial_element_hessian(k, h), element_softening(x), element_failure_progress(x) and element_progress(k, x)
-// (brick_mortar::BrickSystem).
+// Problem: a RegionProblem (core/problem.hpp): that of core/minimize.hpp plus hessian_pattern(), dofs_per_particle,
+// elements (element_size, num_elements, element_dofs, element_gradient(k, x, g), element_hessian(k, x, h)),
+// initial_hessian_values(K), initial_element_hessian(k, h), element_softening(x), element_failure_progress(x) and
+// element_progress(k, x) (brick_mortar::BrickSystem).
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -58,6 +58,7 @@
 
 #include "core/block_cholesky.hpp"
 #include "core/minimize.hpp"
+#include "core/problem.hpp"
 #include "core/trace.hpp"
 
 namespace toughness::core {
@@ -111,7 +112,7 @@ class CondensedRegion {
 
   /// Adds the DOFs of the elements `seed` (and, given x, of the elements that soften most there) and of
   /// `margin` element layers around them to R (set_region). Returns false when R would exceed max_region.
-  template <class Problem>
+  template <RegionProblem Problem>
   bool grow(const Problem& P, const FixedDofs& fx, const std::vector<int>& seed_in, MinimizeStats& st,
             const double* x = nullptr) {
     build_adjacency(P);
@@ -166,7 +167,7 @@ class CondensedRegion {
   /// for these fixed DOFs, or when R reaches too much of the factor; otherwise the condensed stiffness on
   /// R comes from the factor at hand: S = ((A^-1)_RR)^-1 = (W^T W)^-1 with W = L^-1 P U_R, whose columns
   /// are sparse (BlockCholesky::forward_columns).
-  template <class Problem>
+  template <RegionProblem Problem>
   bool set_region(const Problem& P, const FixedDofs& fx, const std::vector<int>& region_in, MinimizeStats& st) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::size_t n = P.size();
@@ -247,7 +248,7 @@ class CondensedRegion {
   /// that at x, where the whole increment sits in the joints next to the fixed DOFs, far outside the
   /// linear range the condensation assumes. Where R's elements touch a moved DOF (their energy at x is
   /// then not that at q), x = q + dc - A_ff^-1 A_fc dc instead (one substitution).
-  template <class Problem>
+  template <RegionProblem Problem>
   bool predict(const Problem& P, const FixedDofs& fx, const std::vector<double>& q, const std::vector<double>& dc,
                std::vector<double>& x, MinimizeStats& st, const std::vector<double>* g_at_q = nullptr) {
     if (!ready_ || ws_.fixed != fx.fixed) {
@@ -292,7 +293,7 @@ class CondensedRegion {
   /// Minimises from x. With stop_at_failure, a solve that has met negative curvature (an unstable jump)
   /// stops as soon as an element of R fails completely: the stats' stopped_at_failure is then true, x is
   /// that state (not an equilibrium) and the stats say not converged.
-  template <class Problem>
+  template <RegionProblem Problem>
   MinimizeStats solve(const Problem& P, const FixedDofs& fx, std::vector<double>& x, const MinimizeOptions& opt,
                       bool stop_at_failure = false) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -432,7 +433,7 @@ class CondensedRegion {
 
  private:
   /// R's elements (every DOF in R or fixed, at least one in R) and the mask of the elements inside R.
-  template <class Problem>
+  template <RegionProblem Problem>
   void find_region_elements(const Problem& P, const FixedDofs& fx) {
     constexpr int ne = Problem::element_size;
     elems_.clear();
@@ -464,7 +465,7 @@ class CondensedRegion {
   }
 
   /// The dense region: S = (W^T W)^-1 and M0 = S - A_R as |R| x |R| matrices.
-  template <class Problem>
+  template <RegionProblem Problem>
   bool set_dense_region(const Problem& P) {
     sparse_ = false;
     const auto m = static_cast<Eigen::Index>(dofs_.size());
@@ -493,7 +494,7 @@ class CondensedRegion {
   /// The sparse region: the reference with R's rows and columns replaced by the identity (A_OO, O: the
   /// free DOFs outside R) factorised, and the reference less R's element blocks (A - A_R) whose R rows
   /// take R's exact elements in each Hessian.
-  template <class Problem>
+  template <RegionProblem Problem>
   bool set_sparse_region(const Problem& P) {
     sparse_ = true;
     W_ = {};
@@ -563,7 +564,7 @@ class CondensedRegion {
 
   /// diag(A_RR - A_R): the diagonal of the region's own stiffness without its elements, the scale of the
   /// shifts (the same in both region solvers, so that they take the same steps).
-  template <class Problem>
+  template <RegionProblem Problem>
   Eigen::VectorXd local_reference_diagonal(const Problem& P) const {
     Eigen::VectorXd diag(static_cast<Eigen::Index>(dofs_.size()));
     for (std::size_t j = 0; j < dofs_.size(); ++j)
@@ -616,7 +617,7 @@ class CondensedRegion {
   }
 
   /// Assembles the Hessian of the region's model at xw (with R's exact elements at xw).
-  template <class Problem>
+  template <RegionProblem Problem>
   void assemble_hessian(const Problem& P, const std::vector<double>& xw) {
     constexpr int ne = Problem::element_size;
     double he[ne * ne];
@@ -714,7 +715,7 @@ class CondensedRegion {
 
   /// Dense Newton on m(d) (file comment) with R's exact elements; d starts at 0. `stable`: the Hessian at
   /// the final d is positive definite. False when it does not converge.
-  template <class Problem>
+  template <RegionProblem Problem>
   bool minimize_inner(const Problem& P, const std::vector<double>& x, const Eigen::VectorXd& ghat, double tol,
                       Eigen::VectorXd& d, bool& stable, int& iterations) {
     constexpr int ne = Problem::element_size;
@@ -860,7 +861,7 @@ class CondensedRegion {
   }
 
   /// M += sign * the element block h (row-major) of element e, on R's DOFs.
-  template <class Problem>
+  template <RegionProblem Problem>
   void scatter_to_region(const Problem& P, int e, const double* h, double sign, Eigen::MatrixXd& M) const {
     constexpr int ne = Problem::element_size;
     int dofs[ne];
@@ -876,7 +877,7 @@ class CondensedRegion {
   }
 
   /// True when the condensed tangent S - A_R + K_R(x) is positive definite.
-  template <class Problem>
+  template <RegionProblem Problem>
   bool region_stable(const Problem& P, const std::vector<double>& x) {
     if (dofs_.empty()) return true;
     assemble_hessian(P, x);
@@ -884,7 +885,7 @@ class CondensedRegion {
   }
 
   /// Fills outside_ with the elements outside R that soften at x; true when there are any.
-  template <class Problem>
+  template <RegionProblem Problem>
   bool find_outside_softening(const Problem& P, const std::vector<double>& x) {
     const auto tc = std::chrono::steady_clock::now();
     const std::vector<double> soft = P.element_softening(x.data());
@@ -896,7 +897,7 @@ class CondensedRegion {
   }
 
   /// True when an element of R fails completely at x + d.
-  template <class Problem>
+  template <RegionProblem Problem>
   bool region_failed(const Problem& P, const Eigen::VectorXd& d) {
     const auto m = static_cast<Eigen::Index>(dofs_.size());
     for (Eigen::Index j = 0; j < m; ++j) {
@@ -930,7 +931,7 @@ class CondensedRegion {
     return true;
   }
 
-  template <class Problem>
+  template <RegionProblem Problem>
   void build_adjacency(const Problem& P) {
     if (!dof_elem_offset_.empty()) return;
     constexpr int ne = Problem::element_size;

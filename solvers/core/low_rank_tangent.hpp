@@ -44,6 +44,7 @@
 #include <vector>
 
 #include "core/minimize.hpp"
+#include "core/problem.hpp"
 #include "core/sparse_cholesky.hpp"
 #include "core/trace.hpp"
 
@@ -83,7 +84,7 @@ class LowRankTangent {
   int rank() const { return static_cast<int>(S_.size()); }
   long long reference_factorizations() const { return reference_factorizations_; }
 
-  template <class Problem>
+  template <ElementProblem Problem>
   TangentReport prepare(const Problem& P, const FixedDofs& fx, const double* x, MinimizeStats& st) {
     TangentReport rep;
     constexpr int ne = Problem::element_size;
@@ -214,7 +215,7 @@ class LowRankTangent {
     return y;
   }
   /// K v with the current tangent's element blocks from the last prepare() (no assembly).
-  template <class Problem>
+  template <ElementProblem Problem>
   Eigen::VectorXd multiply_current(const Problem& P, const Eigen::VectorXd& v) const {
     constexpr int ne = Problem::element_size;
     Eigen::VectorXd y = Eigen::VectorXd::Zero(v.size());
@@ -243,7 +244,7 @@ class LowRankTangent {
   /// Assembles and factorises the secant stiffness at x as the new reference (with a growing shift of
   /// the free diagonal where it is not positive definite: a mechanism of failed joints; the shift is the
   /// one part of A the model does not correct) and keeps its element blocks.
-  template <class Problem>
+  template <ElementProblem Problem>
   bool refactorize(const Problem& P, const FixedDofs& fx, const double* x, MinimizeStats& st, TangentReport& rep) {
     constexpr int ne = Problem::element_size;
     const std::size_t n = P.size();
@@ -282,7 +283,7 @@ class LowRankTangent {
 
   /// Adds to F every element whose Hessian changed by more than the threshold and its free DOFs to S,
   /// solves the new columns of W and refreshes G's Cholesky factor. False when S would exceed max_rank.
-  template <class Problem>
+  template <ElementProblem Problem>
   bool collect(const Problem& P, const FixedDofs& fx) {
     constexpr int ne = Problem::element_size;
     const std::size_t n = P.size();

@@ -34,6 +34,11 @@ PdOutline pd_outline(const StandardParameters& p, double dx) {
 
 }  // namespace
 
+double pd_standard_points(const StandardParameters& p, double dx) {
+  const PdOutline o = pd_outline(p, dx);
+  return std::round(o.width / dx) * std::round(o.height / dx);
+}
+
 const std::vector<int>& PdStandardSpecimen::set(const std::string& name) const {
   for (const auto& s : sets)
     if (s.name == name) return s.points;

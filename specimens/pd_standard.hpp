@@ -56,6 +56,10 @@ std::vector<SpecimenProblem> check_pd_standard(const StandardParameters& p, cons
 /// Throws std::invalid_argument with the problems of check_pd_standard.
 PdStandardSpecimen build_pd_standard(const StandardParameters& p, const PdGridOptions& g);
 
+/// The grid points build_pd_standard makes for p on spacing dx (the outline rounded to whole cells),
+/// without building anything.
+double pd_standard_points(const StandardParameters& p, double dx);
+
 /// The prescribed DOFs at opening Delta (the K-field: at K with compliance S, centred on p's crack tip).
 brick_mortar::LoadPattern pd_standard_load_pattern(const PdStandardSpecimen& s, const StandardParameters& p,
                                                    const StandardLoad& load);

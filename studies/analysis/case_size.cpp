@@ -46,11 +46,10 @@ CaseSize brick_case_size(const BrickCase& c) {
 }
 
 CaseSize pd_case_size(const sp::StandardParameters& p, const sp::PdGridOptions& grid) {
-  const sp::Outline o = sp::standard_outline(p);
   const double m = grid.horizon_factor / 3.0;
   CaseSize s;
   s.unit = "points";
-  s.particles = std::max(1.0, std::round(o.width / grid.dx)) * std::max(1.0, std::round(o.height / grid.dx));
+  s.particles = sp::pd_standard_points(p, grid.dx);
   s.bytes = s.particles * kBytesPerPdPoint * m * m;
   return s;
 }

@@ -26,6 +26,14 @@ Extent edge_band(const bm::Architecture& arch, double angle) {
   return {0.5 * (L * c + t * s) + h, 0.5 * (L * s + t * c) + h};
 }
 
+/// The depth of the SENT's and the centre-cracked panel's grips: the particles whose centroid lies this
+/// close to the bottom or top edge. The outermost brick's half extent and a mortar layer (edge_band), plus
+/// 0.4 of a row pitch: at small orientations the bricks of a row have nearly one centroid height, and a band
+/// ending at the outermost row's centroid (where it lies when the height is a whole number of rows) would
+/// grip that row in part; with 0.4 pitch the outermost row is gripped whole and none of the next, and no
+/// whole or half number of rows puts a centroid on the band's edge.
+double grip_band(const bm::Architecture& arch, const Extent& band) { return band.y + 0.4 * arch.row_pitch(); }
+
 int nearest(const bm::BrickLattice& lat, double x, double y) {
   int best = -1;
   double d2 = 1e300;
@@ -187,8 +195,8 @@ StandardSpecimen build_standard(const bm::Architecture& arch, const StandardPara
   switch (p.type) {
     case StandardType::sent:
     case StandardType::centre_crack:
-      collect("bottom_grip", [&](double, double y) { return y < band.y; });
-      collect("top_grip", [&](double, double y) { return y > o.height - band.y; });
+      collect("bottom_grip", [&](double, double y) { return y < grip_band(arch, band); });
+      collect("top_grip", [&](double, double y) { return y > o.height - grip_band(arch, band); });
       break;
     case StandardType::senb:
       point("lower_roller", 0.0, 0.5 * (o.length - o.span));

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "analysis/fracture.hpp"
 
@@ -79,6 +80,32 @@ TEST(LatticeFracture, LongStripReachesSteadyStateEnergyRelease) {
   EXPECT_NEAR(r.summary["G_energy"].get<double>() / G_ss, 1.0, 2e-3);
   EXPECT_NEAR(r.summary["G_compliance"].get<double>() / G_ss, 1.0, 2e-3);
   EXPECT_NEAR(r.summary["G_compliance_fit"].get<double>() / G_ss, 1.0, 2e-3);
+}
+
+// The oriented lattice (every standard specimen but the SENT at orientation exactly 0) within round-off of
+// orientation 0, against the same steady state. Its rows are laid from the outline's centre, so the
+// height's phase against the rows varies: whole rows and no top joint, a top joint cut by the edge, both
+// outer rows clipped. At every phase and tilt the grips must take the outer rows whole (a grip that takes
+// a row in part leaves the strip free over part of its width: G came out 10^-5 of G_ss at 1e-9 rad, and the
+// centre-cracked panel 17 % low at orientation 0). The rigid grips make the clipped rows' thickness
+// irrelevant: 15 bed lines lie between them in every case. Within 2e-3 as above; the tilt itself changes
+// G by O(angle^2).
+TEST(LatticeFracture, OrientedLatticeGripsWholeRowsAtEveryHeightPhase) {
+  const int rows = 16;
+  const double M = E * (1 - nu) / ((1 + nu) * (1 - 2 * nu));
+  const double delta = 20e-9;
+  const double G_ss = (M / h) * delta * delta * (L - t1) / (2.0 * (rows - 1) * (L + t1));
+  for (const char* type : {"sent", "centre_crack"})
+    for (const double H : {rows * t + (rows - 1) * h, rows * (t + h), (rows - 0.5) * (t + h)})
+      for (const double angle : {0.0, 1e-12, 1e-9, 1e-7, 1e-5}) {
+        if (std::string(type) == "sent" && angle == 0.0) continue;  // the row-aligned builder, tested above
+        SCOPED_TRACE(std::string(type) + " H = " + std::to_string(H) + " angle = " + std::to_string(angle));
+        json p = case_params(80 * (L + t1), H, 0.5);
+        p["specimen"]["type"] = type;
+        p["specimen"]["orientation"] = angle;
+        const auto r = studies::run_case(p, core::Exec{}, false);
+        EXPECT_NEAR(r.summary["G_energy"].get<double>() / G_ss, 1.0, 2e-3);
+      }
 }
 
 TEST(LatticeFracture, SameResultForAnyThreadCount) {

@@ -47,7 +47,9 @@ bool selects(const Selector& s, const CaseSpec& c) {
 /// Which quantities a case of this solver reports.
 std::string unavailable(Quantity q, const CaseSpec& c) {
   const json& solver = c.parameters.contains("solver") ? c.parameters["solver"] : json::object();
-  const bool ramp = solver.value("type", std::string("linear")) != "linear";
+  studies::SolverType type = studies::SolverSpec{}.type;
+  studies::parse_enum(solver.value("type", studies::name_of(type)), type);
+  const bool ramp = type != studies::SolverType::linear;
   const bool linear_only = q == Quantity::compliance || q == Quantity::G_energy;
   const bool ramp_only = q == Quantity::peak_load || is_curve(q);
   if (ramp && linear_only)

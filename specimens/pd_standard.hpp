@@ -27,8 +27,8 @@ namespace toughness::specimens {
 struct PdGridOptions {
   peridynamics::Dimension dim = peridynamics::Dimension::plane_strain;
   double dx = 0.0;
-  double horizon_factor = 3.0;
-  peridynamics::PartialVolume partial_volume = peridynamics::PartialVolume::linear;
+  double horizon_factor = peridynamics::GridSpec{}.horizon_factor;
+  peridynamics::PartialVolume partial_volume = peridynamics::GridSpec{}.partial_volume;
 };
 
 struct PointSet {

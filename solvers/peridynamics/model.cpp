@@ -8,18 +8,6 @@
 
 namespace toughness::peridynamics {
 
-const char* partial_volume_name(PartialVolume pv) {
-  switch (pv) {
-    case PartialVolume::none:
-      return "none";
-    case PartialVolume::linear:
-      return "linear";
-    case PartialVolume::lammps:
-      return "lammps";
-  }
-  return "?";
-}
-
 namespace {
 
 std::vector<StencilBond> make_stencil(const GridSpec& s, int d) {

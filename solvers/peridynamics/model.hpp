@@ -26,8 +26,6 @@ enum class PartialVolume {
   lammps,  ///< LAMMPS PERI: the same ramp, but only neighbours with |xi| <= delta (beta = 1/2 at delta)
 };
 
-const char* partial_volume_name(PartialVolume pv);
-
 struct StencilBond {
   std::array<double, 3> xi{};  ///< reference bond vector x_j - x_i [m]
   double length = 0.0;         ///< |xi|

@@ -30,7 +30,7 @@ void read_material(const json& m, BrickCase& c) {
   c.nu = mortar.at("poisson_ratio").get<double>();
   if (mortar.contains("law")) {
     const json& l = mortar["law"];
-    c.law.type = l.value("type", std::string("linear"));
+    c.law.type = enum_from<LawType>(l.value("type", name_of(LawType::linear)));
     c.law.strength = l.value("strength", 0.0);
     c.law.work_of_fracture = l.value("work_of_fracture", 0.0);
     c.law.shear_yield_stress = l.value("shear_yield_stress", 0.0);
@@ -66,11 +66,11 @@ BrickCase read_brick_case(const json& p) {
   c.opening = p.at("loading").at("opening").get<double>();
   const json& v = p.at("solver");
   const SolverSpec d;  // the one home of the solver defaults (the schema takes them from here too)
-  c.solver.type = v.value("type", d.type);
+  c.solver.type = enum_from<SolverType>(v.value("type", name_of(d.type)));
   c.solver.gauss_points = v.value("gauss_points", d.gauss_points);
-  c.solver.stop = v.value("stop", d.stop);
-  c.solver.tangent = v.value("tangent", d.tangent);
-  c.solver.initiation = v.value("initiation", d.initiation);
+  c.solver.stop = enum_from<StopRule>(v.value("stop", name_of(d.stop)));
+  c.solver.tangent = enum_from<brick_mortar::Tangent>(v.value("tangent", name_of(d.tangent)));
+  c.solver.initiation = enum_from<Initiation>(v.value("initiation", name_of(d.initiation)));
   c.solver.crack_advance = v.value("crack_advance", d.crack_advance);
   c.solver.force_tolerance = v.value("force_tolerance", d.force_tolerance);
   c.solver.initial_increment = v.value("initial_increment", d.initial_increment);
@@ -84,30 +84,31 @@ std::vector<FieldProblem> check_material_and_solver(const BrickCase& c) {
   const std::string law = "/material/mortar/law";
   auto need = [&](double v, const char* key, const char* what) {
     if (!(v > 0.0))
-      out.push_back({law + "/" + key, std::string("a ") + what + " for the " + c.law.type + " law", "nothing"});
+      out.push_back(
+          {law + "/" + key, std::string("a ") + what + " for the " + name_of(c.law.type) + " law", "nothing"});
   };
-  if (c.law.type == "bilinear" || c.law.type == "exponential") {
+  if (c.law.type == LawType::bilinear || c.law.type == LawType::exponential) {
     need(c.law.strength, "strength", "strength");
     need(c.law.work_of_fracture, "work_of_fracture", "work of fracture");
-    if (out.empty() && c.law.type == "bilinear") {
+    if (out.empty() && c.law.type == LawType::bilinear) {
       for (const auto& [el, name] : {std::pair{c.bed_elastic(), "bed"}, std::pair{c.head_elastic(), "head"}}) {
         const auto msg = brick_mortar::check_bilinear(el, c.law.strength, c.law.work_of_fracture);
         if (!msg.empty())
           out.push_back({law + "/work_of_fracture", std::string("a bilinear law for the ") + name + " joints", msg});
       }
     }
-  } else if (c.law.type == "epp_shear") {
+  } else if (c.law.type == LawType::epp_shear) {
     need(c.law.shear_yield_stress, "shear_yield_stress", "shear yield stress");
     need(c.law.failure_strain, "failure_strain", "failure strain");
   }
-  if (c.law.brittle() && c.solver.type != "linear")
+  if (c.law.brittle() && c.solver.type != SolverType::linear)
     out.push_back({"/solver/type",
                    "\"linear\" for a linear mortar with a strength (elastic-brittle onset); use a bilinear or "
                    "exponential law for a load ramp",
-                   "\"" + c.solver.type + "\""});
-  if (c.law.type != "linear" && c.solver.type == "linear")
+                   "\"" + name_of(c.solver.type) + "\""});
+  if (c.law.type != LawType::linear && c.solver.type == SolverType::linear)
     out.push_back({"/solver/type",
-                   "newton, fire or monte_carlo for a " + c.law.type + " mortar (a failing law is nonlinear)",
+                   "newton, fire or monte_carlo for a " + name_of(c.law.type) + " mortar (a failing law is nonlinear)",
                    "\"linear\""});
   if (c.arch.elastic() && !(c.brick_E > 0.0))
     out.push_back({"/material/brick/youngs_modulus",
@@ -117,16 +118,17 @@ std::vector<FieldProblem> check_material_and_solver(const BrickCase& c) {
                    "1 (rigid bricks), 3 to 64 or \"auto\" (elastic bricks: a brick is split at the head joints of the "
                    "rows above and below, which takes at least 3 segments)",
                    "2"});
-  if (c.solver.initiation == "crack_advance" && !(c.solver.crack_advance > 0.0))
+  if (c.solver.initiation == Initiation::crack_advance && !(c.solver.crack_advance > 0.0))
     out.push_back({"/solver/crack_advance", "a positive crack advance for initiation \"crack_advance\"", "nothing"});
-  if (c.solver.initiation != "first_failure" && c.solver.type != "linear" && c.solver.stop == "first_failure")
+  if (c.solver.initiation != Initiation::first_failure && c.solver.type != SolverType::linear &&
+      c.solver.stop == StopRule::first_failure)
     out.push_back({"/solver/stop",
-                   "\"load_drop\" or \"full_opening\" for initiation \"" + c.solver.initiation +
+                   "\"load_drop\" or \"full_opening\" for initiation \"" + name_of(c.solver.initiation) +
                        "\" (the ramp must go on past the first failure)",
                    "\"first_failure\""});
-  if (c.solver.initiation != "first_failure" && c.solver.type == "linear")
+  if (c.solver.initiation != Initiation::first_failure && c.solver.type == SolverType::linear)
     out.push_back({"/solver/initiation", "\"first_failure\" for the linear solver (the elastic-brittle onset)",
-                   "\"" + c.solver.initiation + "\""});
+                   "\"" + name_of(c.solver.initiation) + "\""});
   if (c.specimen_type == "sent" && c.standard.pinned)
     out.push_back({"/specimen/grips",
                    "\"clamped\" for a brick-lattice SENT (pinned ends are available on peridynamic specimens)",

@@ -5,39 +5,34 @@
 #include <string>
 #include <vector>
 
+#include "analysis/solver_spec.hpp"
 #include "brick_mortar/assembly.hpp"
 #include "brick_mortar/lattice.hpp"
 #include "brick_mortar/laws/linear_elastic.hpp"
+#include "input/solver_names.hpp"
 #include "specimens/dcb.hpp"
 #include "specimens/sent.hpp"
 #include "specimens/standard.hpp"
 
 namespace toughness::studies {
 
+enum class LawType { linear, bilinear, exponential, epp_shear };
 struct LawSpec {
-  std::string type = "linear";  ///< linear, bilinear, exponential, epp_shear
+  LawType type = LawType::linear;
   double strength = 0.0, work_of_fracture = 0.0, shear_yield_stress = 0.0, failure_strain = 0.0;
   double tensile_strength = 0.0;  ///< 0: none
   /// The linear law's strength [Pa], 0: none. With it the linear route finds the elastic-brittle onset:
   /// the load at which the effective separation of a mortar Gauss point near the tip reaches sigma_c / k_n.
-  bool brittle() const { return type == "linear" && strength > 0.0; }
+  bool brittle() const { return type == LawType::linear && strength > 0.0; }
 };
 
-struct SolverSpec {
-  std::string type = "linear";  ///< linear, newton, fire, monte_carlo
-  int gauss_points = 2;
-  std::string stop = "first_failure";
-  std::string tangent = "condensed";         ///< newton: condensed (onto the softening region), low_rank or full
-  std::string initiation = "first_failure";  ///< first_failure, peak_load or crack_advance
-  double crack_advance = 0.0;  ///< [m] the crack advance that defines initiation (initiation = crack_advance)
-  double force_tolerance = 1e-6, initial_increment = 0.02, max_increment = 0.1;
-  int max_iterations = 40;  ///< per equilibrium solve (Newton) or per load step (fire, monte_carlo)
-  /// Newton converges in tens of iterations; FIRE and Monte Carlo relax in up to a million moves.
-  static int default_max_iterations(const std::string& type) {
-    return type == "fire" || type == "monte_carlo" ? 1000000 : 40;
-  }
+template <>
+struct EnumTable<LawType> {
+  static constexpr std::array<EnumName<LawType>, 4> values{{{LawType::linear, "linear"},
+                                                            {LawType::bilinear, "bilinear"},
+                                                            {LawType::exponential, "exponential"},
+                                                            {LawType::epp_shear, "epp_shear"}}};
 };
-
 struct BrickCase {
   brick_mortar::Architecture arch;
   double E = 0.0, nu = 0.0;  ///< mortar

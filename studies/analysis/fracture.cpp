@@ -199,7 +199,7 @@ std::vector<CaseProblem> check_case(const json& parameters, CaseSize* size) {
   if (const auto why = size_problem(sz); !why.empty())
     out.push_back({c.specimen_type == "dcb" ? "/specimen/length" : "/specimen/width",
                    "a specimen whose lattice fits in this machine's memory (check the unit)", why});
-  if (!out.empty() || c.solver.type != "linear") return out;
+  if (!out.empty() || c.solver.type != SolverType::linear) return out;
   // the crack-extension route cuts one more brick period beyond the crack as cut, which the lattice may
   // put up to half a brick beyond the requested tip
   for (const auto& p : check_specimen(c, a + c.arch.period() + 0.5 * c.arch.brick_length))
@@ -213,11 +213,15 @@ std::vector<IgnoredOption> ignored_options(const json& parameters,
                                            const std::function<bool(const std::string&)>& given) {
   std::vector<IgnoredOption> out;
   const json& solver = parameters.at("solver");
-  const std::string type = solver.value("type", std::string("linear"));
+  const SolverSpec d;
+  SolverType type = d.type;
+  Initiation initiation = d.initiation;
+  parse_enum(solver.value("type", name_of(d.type)), type);
+  parse_enum(solver.value("initiation", name_of(d.initiation)), initiation);
   const bool pd = is_pd_case(parameters);
   if (pd && given("/specimen/orientation") && parameters.at("specimen").value("orientation", 0.0) != 0.0)
     out.push_back({"/specimen/orientation", "a peridynamic solid is isotropic: it has no brick orientation"});
-  if (type == "linear") {
+  if (type == SolverType::linear) {
     for (const char* k : {"stop", "tangent", "initiation", "crack_advance", "force_tolerance", "initial_increment",
                           "max_increment", "max_iterations"})
       if (given(std::string("/solver/") + k))
@@ -226,9 +230,9 @@ std::vector<IgnoredOption> ignored_options(const json& parameters,
                        "monte_carlo), not to the linear solver"});
     return out;
   }
-  if (type != "newton" && given("/solver/tangent"))
-    out.push_back({"/solver/tangent", "applies to the newton solver only, not to " + type});
-  if (solver.value("initiation", std::string("first_failure")) != "crack_advance" && given("/solver/crack_advance"))
+  if (type != SolverType::newton && given("/solver/tangent"))
+    out.push_back({"/solver/tangent", "applies to the newton solver only, not to " + name_of(type)});
+  if (initiation != Initiation::crack_advance && given("/solver/crack_advance"))
     out.push_back({"/solver/crack_advance", "applies only with \"initiation\": \"crack_advance\""});
   return out;
 }
@@ -477,7 +481,7 @@ std::vector<Column> brick_linear_fields(const BrickCase& c, const Solve& s1) {
 CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_fields) {
   if (is_pd_case(parameters)) return run_pd_case(parameters, exec, store_fields);
   const BrickCase c = read_brick_case(parameters);
-  if (c.solver.type != "linear") return run_ramp_case(c, exec, store_fields);
+  if (c.solver.type != SolverType::linear) return run_ramp_case(c, exec, store_fields);
   const Solve s1 = solve(c, requested_crack_length(c), exec, store_fields);
   const Solve s2 = solve(c, s1.specimen.base.crack_length + c.arch.period(), exec, false);
   // the load-point displacement at lambda = 1 (the opening; for the K-field the largest ring displacement)

@@ -6,8 +6,10 @@
 #include <stdexcept>
 
 #include "analysis/linear_fracture.hpp"
+#include "analysis/solver_spec.hpp"
 #include "analysis/standard_spec.hpp"
 #include "brick_mortar/linear_system.hpp"
+#include "input/solver_names.hpp"
 #include "peridynamics/laws/pmb.hpp"
 #include "peridynamics/linear_stiffness.hpp"
 #include "specimens/handbook.hpp"
@@ -28,7 +30,8 @@ struct PdCase {
   std::string type;
   double E = 0.0, G0 = 0.0, opening = 0.0, stress_intensity = 0.0;
   bool crack_from_ratio = false;
-  std::string solver = "linear";
+  SolverType solver = SolverSpec{}.type;
+  std::string solver_name;  ///< a solver type that is none of SolverType's (refused)
 };
 
 PdCase read_pd_case(const json& p) {
@@ -37,13 +40,10 @@ PdCase read_pd_case(const json& p) {
   c.E = m.at("youngs_modulus").get<double>();
   c.G0 = m.value("critical_energy_release_rate", 0.0);
   c.grid.dx = m.at("grid_spacing").get<double>();
-  c.grid.horizon_factor = m.value("horizon_factor", 3.0);
+  c.grid.horizon_factor = m.value("horizon_factor", c.grid.horizon_factor);
   c.grid.dim =
       m.value("plane", std::string("strain")) == "stress" ? pd::Dimension::plane_stress : pd::Dimension::plane_strain;
-  const std::string pv = m.value("partial_volume", std::string("linear"));
-  c.grid.partial_volume = pv == "none"     ? pd::PartialVolume::none
-                          : pv == "lammps" ? pd::PartialVolume::lammps
-                                           : pd::PartialVolume::linear;
+  c.grid.partial_volume = enum_from<pd::PartialVolume>(m.value("partial_volume", name_of(c.grid.partial_volume)));
   const json& s = p.at("specimen");
   c.type = s.value("type", std::string("sent"));
   if (c.type != "dcb") {
@@ -54,7 +54,8 @@ PdCase read_pd_case(const json& p) {
     c.stress_intensity = spec.stress_intensity;
   }
   c.opening = p.at("loading").at("opening").get<double>();
-  c.solver = p.at("solver").value("type", std::string("linear"));
+  const std::string solver = p.at("solver").value("type", name_of(c.solver));
+  if (!parse_enum(solver, c.solver)) c.solver_name = solver;  // (the schema reports it)
   return c;
 }
 
@@ -116,9 +117,9 @@ std::vector<CaseProblem> check_pd_case(const json& parameters, CaseSize* size) {
                    "\"dcb\""});
     return out;
   }
-  if (c.solver != "linear")
+  if (c.solver != SolverType::linear || !c.solver_name.empty())
     out.push_back({"/solver/type", "\"linear\" for a peridynamic material (dynamic fracture runs through toughness pd)",
-                   "\"" + c.solver + "\""});
+                   "\"" + (c.solver_name.empty() ? name_of(c.solver) : c.solver_name) + "\""});
   auto pointer = [&](const std::string& field) -> std::string {
     if (field == "crack_length") return c.crack_from_ratio ? "/specimen/a_over_w" : "/specimen/crack_length";
     if (field == "grid_spacing" || field == "horizon_factor") return "/material/peridynamics/" + field;

@@ -20,15 +20,13 @@ namespace {
 
 bm::RampOptions ramp_options(const BrickCase& c) {
   bm::RampOptions o;
-  o.minimizer = c.solver.type == "fire"          ? bm::Minimizer::fire
-                : c.solver.type == "monte_carlo" ? bm::Minimizer::monte_carlo
-                                                 : bm::Minimizer::newton;
-  o.stop = c.solver.stop == "first_failure" ? bm::StopAt::first_failure
-           : c.solver.stop == "load_drop"   ? bm::StopAt::load_drop
-                                            : bm::StopAt::lambda_max;
-  o.tangent = c.solver.tangent == "low_rank" ? bm::Tangent::low_rank
-              : c.solver.tangent == "full"   ? bm::Tangent::full
-                                             : bm::Tangent::condensed;
+  o.minimizer = c.solver.type == SolverType::fire          ? bm::Minimizer::fire
+                : c.solver.type == SolverType::monte_carlo ? bm::Minimizer::monte_carlo
+                                                           : bm::Minimizer::newton;
+  o.stop = c.solver.stop == StopRule::first_failure ? bm::StopAt::first_failure
+           : c.solver.stop == StopRule::load_drop   ? bm::StopAt::load_drop
+                                                    : bm::StopAt::lambda_max;
+  o.tangent = c.solver.tangent;
   o.d_lambda = c.solver.initial_increment;
   o.d_lambda_max = c.solver.max_increment;
   o.minimize.force_tolerance = c.solver.force_tolerance;
@@ -53,8 +51,8 @@ std::vector<double> crack_advance_per_step(const bm::RampResult& R, const bm::In
 /// complete failure (the step control puts it within the event resolution of the failure's load factor),
 /// the peak load, or the last equilibrium before the crack has advanced by solver.crack_advance; -1: none.
 int initiation_step(const BrickCase& c, const bm::RampResult& R, const std::vector<double>& advance) {
-  if (c.solver.initiation == "peak_load") return R.peak_step;
-  if (c.solver.initiation == "crack_advance") {
+  if (c.solver.initiation == Initiation::peak_load) return R.peak_step;
+  if (c.solver.initiation == Initiation::crack_advance) {
     for (std::size_t s = 1; s < advance.size(); ++s)
       if (advance[s] >= c.solver.crack_advance * (1.0 - 1e-9)) return static_cast<int>(s) - 1;
     return -1;
@@ -83,7 +81,7 @@ std::string record_initiation_toughness(CaseResult& r, const BrickCase& c, const
     r.set("K_init", std::sqrt(G_init / anisotropic_g_per_k2(c)), "Pa m^0.5");
     return "compliance: P_init^2/(2B) dC/da of the elastic specimen (a, a + one brick period; a includes the "
            "crack advance at initiation); initiation: " +
-           c.solver.initiation;
+           name_of(c.solver.initiation);
   } catch (const std::exception& ex) {
     return std::string("none: ") + ex.what();
   }
@@ -91,7 +89,7 @@ std::string record_initiation_toughness(CaseResult& r, const BrickCase& c, const
 
 /// The solver's statistics of the ramp.
 nlohmann::json ramp_stats(const BrickCase& c, const bm::RampResult& R) {
-  nlohmann::json st = {{"type", c.solver.type},
+  nlohmann::json st = {{"type", name_of(c.solver.type)},
                        {"completed", R.completed},
                        {"message", R.message},
                        {"iterations", R.iterations},
@@ -230,19 +228,19 @@ CaseResult ramp_with(const BrickCase& c, const bm::MortarLaws<Law>& laws, const 
 CaseResult run_ramp_case(const BrickCase& c, const core::Exec& exec, bool store_fields) {
   const auto bed = c.bed_elastic(), head = c.head_elastic();
   const auto& L = c.law;
-  if (L.type == "bilinear")
+  if (L.type == LawType::bilinear)
     return ramp_with(
         c,
         bm::MortarLaws<bm::BilinearCohesiveMortar>{bm::make_bilinear(bed, L.strength, L.work_of_fracture),
                                                    bm::make_bilinear(head, L.strength, L.work_of_fracture)},
         exec, store_fields);
-  if (L.type == "exponential")
+  if (L.type == LawType::exponential)
     return ramp_with(
         c,
         bm::MortarLaws<bm::ExponentialCohesiveMortar>{bm::make_exponential(bed, L.strength, L.work_of_fracture),
                                                       bm::make_exponential(head, L.strength, L.work_of_fracture)},
         exec, store_fields);
-  if (L.type == "epp_shear") {
+  if (L.type == LawType::epp_shear) {
     const double st = L.tensile_strength > 0.0 ? L.tensile_strength : std::numeric_limits<double>::infinity();
     return ramp_with(c,
                      bm::MortarLaws<bm::EppShearMortar>{

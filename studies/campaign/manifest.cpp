@@ -122,7 +122,7 @@ const Schema& brick_schema() {
 const Schema& law_schema() {
   static const Schema s = [] {
     Schema m{"mortar law", {}, {}};
-    Field type = text("type", false, {"linear", "bilinear", "exponential", "epp_shear"}, "linear");
+    Field type = text("type", false, enum_names<LawType>(), name_of(LawSpec{}.type));
     m.fields.push_back(type);
     m.fields.push_back(positive("strength", Dimension::pressure, false));
     m.fields.push_back(positive("work_of_fracture", Dimension::energy_per_area, false));
@@ -155,9 +155,11 @@ const Schema& pd_parameters_schema() {
     m.fields.push_back(positive("youngs_modulus", Dimension::pressure));
     m.fields.push_back(positive("critical_energy_release_rate", Dimension::energy_per_area, false));
     m.fields.push_back(positive("grid_spacing", Dimension::length));
-    m.fields.push_back(fraction("horizon_factor", 1.0, 20.0, false, false, false, 3.0));
+    const specimens::PdGridOptions d;  // the defaults' one home (peridynamics::GridSpec)
+    m.fields.push_back(fraction("horizon_factor", 1.0, 20.0, false, false, false, d.horizon_factor));
     m.fields.push_back(text("plane", false, {"strain", "stress"}, "strain"));
-    m.fields.push_back(text("partial_volume", false, {"linear", "none", "lammps"}, "linear"));
+    m.fields.push_back(
+        text("partial_volume", false, enum_names<peridynamics::PartialVolume>(), name_of(d.partial_volume)));
     return m;
   }();
   return s;
@@ -251,13 +253,13 @@ const Schema& solver_schema() {
   static const Schema s = [] {
     Schema m{"solver", {}, {}};
     const SolverSpec d;  // the defaults' one home (analysis/brick_case.hpp)
-    m.fields.push_back(text("type", false, {"linear", "newton", "fire", "monte_carlo"}, d.type));
+    m.fields.push_back(text("type", false, enum_names<SolverType>(), name_of(d.type)));
     Field gp = fraction("gauss_points", 1, 5, false, false, false, d.gauss_points);
     gp.kind = Kind::integer;
     m.fields.push_back(gp);
-    m.fields.push_back(text("stop", false, {"first_failure", "full_opening", "load_drop"}, d.stop));
-    m.fields.push_back(text("tangent", false, {"condensed", "low_rank", "full"}, d.tangent));
-    m.fields.push_back(text("initiation", false, {"first_failure", "peak_load", "crack_advance"}, d.initiation));
+    m.fields.push_back(text("stop", false, enum_names<StopRule>(), name_of(d.stop)));
+    m.fields.push_back(text("tangent", false, enum_names<brick_mortar::Tangent>(), name_of(d.tangent)));
+    m.fields.push_back(text("initiation", false, enum_names<Initiation>(), name_of(d.initiation)));
     m.fields.push_back(positive("crack_advance", Dimension::length, false));
     m.fields.push_back(fraction("force_tolerance", 0.0, 1.0, true, true, false, d.force_tolerance));
     m.fields.push_back(fraction("initial_increment", 0.0, 1.0, true, false, false, d.initial_increment));

@@ -10,6 +10,7 @@
 #include "campaign/manifest.hpp"
 #include "input/diagnostics.hpp"
 #include "input/json_values.hpp"
+#include "input/solver_names.hpp"
 #include "input/units.hpp"
 
 namespace toughness::studies {
@@ -293,15 +294,15 @@ void PdInputReader::grid() {
     if (d == 2) in.grid.hi[2] = 1.0;
     const auto dx = r.number(*g, "/grid", "dx", true, Dimension::length, 0.0, true);
     in.grid.dx = dx.value_or(1.0);
-    in.grid.horizon_factor =
-        r.number(*g, "/grid", "horizon_factor", false, Dimension::dimensionless, 1.0, false).value_or(3.0);
+    in.grid.horizon_factor = r.number(*g, "/grid", "horizon_factor", false, Dimension::dimensionless, 1.0, false)
+                                 .value_or(pd::GridSpec{}.horizon_factor);
     if (d == 2)
       in.grid.thickness = r.number(*g, "/grid", "thickness", true, Dimension::length, 0.0, true).value_or(1.0);
     else if (g->contains("thickness"))
       r.error("/grid/thickness", "no thickness in 3D (the grid has its own z extent)", show((*g)["thickness"]));
-    const std::string pv = r.choice(*g, "/grid", "partial_volume", {"linear", "none", "lammps"}, "linear");
-    in.grid.partial_volume = pv == "linear" ? pd::PartialVolume::linear
-                                            : (pv == "none" ? pd::PartialVolume::none : pd::PartialVolume::lammps);
+    const pd::GridSpec defaults;
+    in.grid.partial_volume = enum_from<pd::PartialVolume>(
+        r.choice(*g, "/grid", "partial_volume", enum_names<pd::PartialVolume>(), name_of(defaults.partial_volume)));
     in.surface_correction = r.flag(*g, "/grid", "surface_correction", false);
     in.remove = string_list(r, *g, "/grid", "remove");
     if (lo_ok && hi_ok && dx)  // a bad dx is reported once, not again as every side's misfit
@@ -606,7 +607,7 @@ void PdInputReader::observe_and_output() {
 json PdInputReader::resolved() const {
   json res = doc;
   res["grid"]["horizon_factor"] = in.grid.horizon_factor;
-  res["grid"]["partial_volume"] = pd::partial_volume_name(in.grid.partial_volume);
+  res["grid"]["partial_volume"] = name_of(in.grid.partial_volume);
   res["grid"]["surface_correction"] = in.surface_correction;
   res["material"]["youngs_modulus"] = in.youngs_modulus;
   res["material"]["poisson_ratio"] = in.poisson_ratio;

@@ -51,7 +51,7 @@ TEST(PdGrid, FamiliesMatchBruteForceAndAreSymmetric) {
         const double r = std::hypot(m.x[j] - m.x[i], m.y[j] - m.y[i], m.z[j] - m.z[i]);
         if (r <= reach * (1 + 1e-12)) ++count;
       }
-      ASSERT_EQ(static_cast<std::size_t>(m.row[i + 1] - m.row[i]), count) << partial_volume_name(pv) << " point " << i;
+      ASSERT_EQ(static_cast<std::size_t>(m.row[i + 1] - m.row[i]), count) << static_cast<int>(pv) << " point " << i;
       for (auto k = m.row[i]; k < m.row[i + 1]; ++k) {
         const auto back = reverse_slot(m, i, k);
         EXPECT_EQ(static_cast<std::size_t>(m.neighbor[static_cast<std::size_t>(back)]), i);

@@ -1,4 +1,4 @@
-// `toughness calibrate` and `toughness validate` on calibration files.
+// `toughness calibrate`: fits model parameters to reference data (NLopt); also validates calibration files.
 #include <unistd.h>
 
 #include <cmath>
@@ -6,7 +6,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "analysis/fracture.hpp"
 #include "calibration/calibrate.hpp"
@@ -15,6 +18,7 @@
 #include "campaign/result_store.hpp"
 #include "campaign/runner.hpp"
 #include "commands.hpp"
+#include "common.hpp"
 #include "core/exec.hpp"
 
 namespace toughness::cli {
@@ -119,6 +123,20 @@ int validate_calibration(const std::string& file, bool as_json) {
   }
 }
 
+namespace {
+
+/// The end of a calibration on stderr: evaluations, cases solved and reused, why each start stopped,
+/// and the best parameters with their standard errors.
+void print_finished(const cal::Model& model, const cal::CalibrationResult& r, const std::string& output, bool tty) {
+  std::fprintf(stderr, "%s%s: %zu evaluations (%zu cases solved, %zu read from the store) in %.1f s -> %s\n",
+               tty ? "\n" : "", r.interrupted ? "interrupted" : "finished", r.records.size(), r.cases_solved,
+               r.cases_reused, r.elapsed, output.c_str());
+  for (std::size_t s = 0; s < r.starts.size(); ++s)
+    std::fprintf(stderr, "  start %zu: %s after %d evaluations\n", s, r.starts[s].stop_reason.c_str(),
+                 r.starts[s].evaluations);
+  print_summary(model, r);
+}
+
 int calibrate(const std::string& file, std::string output, int jobs, bool as_json, bool quiet) {
   cal::CalibrationSpec spec;
   try {
@@ -173,15 +191,7 @@ int calibrate(const std::string& file, std::string output, int jobs, bool as_jso
     std::cerr << (tty ? "\n" : "") << "error: " << e.what() << "\n";
     return kExitFailedCases;
   }
-  if (!quiet) {
-    std::fprintf(stderr, "%s%s: %zu evaluations (%zu cases solved, %zu read from the store) in %.1f s -> %s\n",
-                 tty ? "\n" : "", r.interrupted ? "interrupted" : "finished", r.records.size(), r.cases_solved,
-                 r.cases_reused, r.elapsed, output.c_str());
-    for (std::size_t s = 0; s < r.starts.size(); ++s)
-      std::fprintf(stderr, "  start %zu: %s after %d evaluations\n", s, r.starts[s].stop_reason.c_str(),
-                   r.starts[s].evaluations);
-    print_summary(*model, r);
-  }
+  if (!quiet) print_finished(*model, r, output, tty);
   if (as_json) std::cout << cal::result_json(*model, r).dump(2) << "\n";
   if (r.interrupted) return kExitInterrupted;
   if (r.best_start < 0) {
@@ -189,6 +199,39 @@ int calibrate(const std::string& file, std::string output, int jobs, bool as_jso
     return kExitFailedCases;
   }
   return 0;
+}
+
+struct CalibrateArgs {
+  std::string file, output;
+  int jobs = 0;
+  bool as_json = false, quiet = false;
+};
+
+}  // namespace
+
+void add_calibrate_command(CLI::App& app, Action& action) {
+  auto args = std::make_shared<CalibrateArgs>();
+  auto* sub = app.add_subcommand(
+      "calibrate", "Fit model parameters to reference data (NLopt), with standard errors and identifiability");
+  sub->add_option("calibration", args->file,
+                  "Calibration file (JSON): base manifest, parameters, reference data, optimizer")
+      ->required();
+  sub->add_option("-o,--output", args->output,
+                  "Results file (default: <file name>.h5); its .parts folder keeps every evaluated case");
+  sub->add_option("-j,--jobs", args->jobs, "Cases solved at once (default: one per core)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_flag("--json", args->as_json,
+                "Print the result (parameters, standard errors, objective, stopping reason) as JSON");
+  sub->add_flag("-q,--quiet", args->quiet, "No progress output");
+  sub->footer(
+      "Example:\n  toughness validate examples/calibration/mortar-modulus.json\n"
+      "  toughness calibrate examples/calibration/mortar-modulus.json -o results/calib.h5\n"
+      "  toughness report results/calib.h5 -o results/calib-report\n"
+      "Every evaluation is a set of ordinary cases stored in <output>.parts: a rerun after Ctrl-C or a crash\n"
+      "replays what is stored and continues, with the same result. Progress (evaluations, best objective,\n"
+      "parameters, elapsed, ETA) goes to stderr. The file format: docs/calibration.md.");
+  set_action_when_given(sub, action,
+                        [args] { return calibrate(args->file, args->output, args->jobs, args->as_json, args->quiet); });
 }
 
 }  // namespace toughness::cli

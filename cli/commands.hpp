@@ -1,36 +1,34 @@
 #pragma once
-// What the subcommands of the `toughness` program share, and the calibration commands.
-#include <exception>
-#include <string>
-
-#include "input/diagnostics.hpp"
+// The subcommands of the `toughness` program, one file each (<name>_command.cpp). Each add_*_command
+// declares its subcommand on the app (arguments, options, help text) and a callback that, when the
+// subcommand is the one given, sets the action main runs once the command line is parsed.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <utility>
 
 namespace toughness::cli {
 
-constexpr int kExitFailedCases = 1;
-constexpr int kExitBadInput = 2;
-constexpr int kExitWriteFailed = 3;  ///< disk full or I/O error; what was stored before is intact
-constexpr int kExitInterrupted = 130;
+/// The work of the subcommand given on the command line; returns the exit code. It runs after parsing,
+/// so help, parse errors and missing arguments are reported before any work starts, and main's last-resort
+/// handler sees what it throws.
+using Action = std::function<int()>;
 
-/// Prints "error: <what>" for an exception that ended a run and returns its exit code: kExitWriteFailed
-/// for a failed write, kExitBadInput for the rest (a busy store, a refused output path).
-int run_error_exit(const std::exception& e);
+/// When `sub` is the subcommand given, `work` becomes the action (set by `sub`'s callback, which CLI11
+/// runs at the end of a successful parse).
+inline void set_action_when_given(CLI::App* sub, Action& action, Action work) {
+  sub->callback([&action, work = std::move(work)] { action = work; });
+}
 
-/// Every diagnostic of `e` on stderr (or as JSON on stdout), then "N errors in FILE; nothing was run".
-void print_input_error(const studies::InputError& e, bool as_json, const std::string& file);
-
-/// Why a command reading `input` must not write `output` (a folder, or the input itself); "" when it may.
-std::string output_conflict(const std::string& output, const std::string& input);
-/// Why the results of `campaign` must not replace `output` unless asked (a file that is not a results
-/// file, or another campaign's results); "" when `output` is absent or holds this campaign.
-std::string campaign_conflict(const std::string& output, const std::string& campaign);
-
-/// True when `file` holds a calibration file (a JSON object with "base" and "parameters").
-bool is_calibration_file(const std::string& file);
-/// `toughness validate` on a calibration file: the file, its base manifest and the matching of every
-/// observation to a case, before any case runs.
-int validate_calibration(const std::string& file, bool as_json);
-/// `toughness calibrate`.
-int calibrate(const std::string& file, std::string output, int jobs, bool as_json, bool quiet);
+// One per subcommand, in the order main adds them (the order of `toughness --help`).
+void add_run_command(CLI::App& app, Action& action);
+void add_validate_command(CLI::App& app, Action& action);
+void add_cases_command(CLI::App& app, Action& action);
+void add_solve_command(CLI::App& app, Action& action);
+void add_homogenize_command(CLI::App& app, Action& action);
+void add_pd_command(CLI::App& app, Action& action);
+void add_calibrate_command(CLI::App& app, Action& action);
+void add_report_command(CLI::App& app, Action& action);
+void add_inspect_command(CLI::App& app, Action& action);
+void add_version_command(CLI::App& app, Action& action);
 
 }  // namespace toughness::cli

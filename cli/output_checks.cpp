@@ -4,7 +4,7 @@
 #include <string>
 
 #include "campaign/h5.hpp"
-#include "commands.hpp"
+#include "common.hpp"
 
 namespace toughness::cli {
 

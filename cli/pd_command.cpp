@@ -1,0 +1,94 @@
+// `toughness pd`: runs one peridynamic simulation (PMB or LPS, 2D or 3D; Verlet or ADR) and prints its summary.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "commands.hpp"
+#include "common.hpp"
+#include "pd/pd_input.hpp"
+#include "pd/pd_run.hpp"
+
+namespace toughness::cli {
+
+using nlohmann::json;
+
+namespace {
+
+int pd(const std::string& file, const std::string& output, int threads, bool as_json) {
+  try {
+    const studies::PdInput in = studies::load_pd_input(file);
+    for (const auto& w : in.warnings) std::cerr << "warning: " << file << ": " << w << "\n";
+    studies::PdRunOptions opt;
+    opt.output = output.empty() ? std::filesystem::path(file).stem().string() + ".h5" : output;
+    if (const auto why = output_conflict(opt.output, file); !why.empty()) {
+      std::cerr << "error: " << why << "\n";
+      return kExitBadInput;
+    }
+    opt.threads = threads;
+    opt.progress = true;
+    const json s = studies::run_pd(in, opt);
+    if (as_json) {
+      std::cout << s.dump(2) << "\n";
+      return 0;
+    }
+    std::cout << s["name"].get<std::string>() << ": " << s["model"].get<std::string>() << " "
+              << s["dimension"].get<std::string>() << ", " << s["points"] << " points, " << s["bonds"]
+              << " bonds, horizon " << fmt_g(s["horizon"].get<double>()) << " m\n";
+    if (in.integrator == "verlet")
+      std::cout << "  Verlet: " << s["steps"] << " steps of " << fmt_g(s["time_step"].get<double>()) << " s (stable "
+                << fmt_g(s["stable_time_step"].get<double>()) << " s), end time " << fmt_g(s["end_time"].get<double>())
+                << " s\n";
+    else
+      std::cout << "  ADR: " << s["force_evaluations"] << " force evaluations, "
+                << (s["all_steps_converged"].get<bool>() ? "every load step converged"
+                                                         : "NOT every load step converged")
+                << "\n";
+    std::cout << "  broken bonds " << s["broken_bonds"] << " (" << s["bonds_cut_by_precracks"]
+              << " by pre-cracks), max damage " << fmt_g(s["max_damage"].get<double>())
+              << ", final kinetic / strain energy " << fmt_g(s["final_kinetic_energy"].get<double>()) << " / "
+              << fmt_g(s["final_strain_energy"].get<double>()) << " J\n";
+    if (s.contains("peak_reaction"))
+      for (const auto& [reg, comps] : s["peak_reaction"].items()) {
+        std::cout << "  peak reaction on " << reg << ":";
+        for (const auto& [ax, v] : comps.items()) std::cout << " " << ax << " " << fmt_g(v.get<double>()) << " N";
+        std::cout << "\n";
+      }
+    std::cout << "  " << fmt_g(s["run_seconds"].get<double>()) << " s on " << s["threads"] << " thread(s), "
+              << fmt_g(s["ns_per_bond_visit"].get<double>(), 3) << " ns per bond visit; results in " << opt.output
+              << "\n";
+    return 0;
+  } catch (const studies::InputError& e) {
+    print_input_error(e, as_json, file);
+    return kExitBadInput;
+  }
+}
+
+struct PdArgs {
+  std::string input, output;
+  int threads = 0;
+  bool as_json = false;
+};
+
+}  // namespace
+
+void add_pd_command(CLI::App& app, Action& action) {
+  auto args = std::make_shared<PdArgs>();
+  auto* sub = app.add_subcommand(
+      "pd", "Run one peridynamic simulation (PMB or LPS, 2D or 3D; Verlet or ADR) from a JSON input");
+  sub->add_option("input", args->input, "PD input (JSON): grid, material, regions, precracks, conditions, run, observe")
+      ->required();
+  sub->add_option("-o,--output", args->output, "Results file (default: <input name>.h5)");
+  sub->add_option("-t,--threads", args->threads, "Threads (default: all)")->check(CLI::NonNegativeNumber);
+  sub->add_flag("--json", args->as_json, "Machine-readable summary on stdout");
+  sub->footer(
+      "Examples:\n  toughness pd examples/pd/plate-tension.json\n  toughness pd examples/pd/bar-adr.json --json\n"
+      "Material by E (or K), Poisson's ratio (LPS) and fracture energy G0: c and s0 follow from\n"
+      "docs/physics.md section 2. The time step defaults to 0.8 of the stable one. docs/pd-input.md lists every key.\n"
+      "Writes /history (energies, reactions, damage, crack tip), /fields (u, v, damage, energy density),\n"
+      "the resolved input and /summary.");
+  set_action_when_given(sub, action, [args] { return pd(args->input, args->output, args->threads, args->as_json); });
+}
+
+}  // namespace toughness::cli

@@ -1,0 +1,121 @@
+// `toughness run`: runs every case of a campaign manifest into one results file, resuming an earlier run.
+#include <cstddef>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "analysis/fracture.hpp"
+#include "campaign/manifest.hpp"
+#include "campaign/result_store.hpp"
+#include "campaign/runner.hpp"
+#include "commands.hpp"
+#include "common.hpp"
+#include "core/exec.hpp"
+
+namespace toughness::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// "i/N" with decimal digits only and 0 <= i < N into index and count; false for anything else
+/// ("0/2/3", "1/x", " 1/2", "-0/2").
+bool parse_shard(const std::string& text, int& index, int& count) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos) return false;
+  auto number = [](const std::string& t, int& out) {
+    if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos) return false;
+    out = std::stoi(t);
+    return true;
+  };
+  int i = 0, n = 0;
+  if (!number(text.substr(0, slash), i) || !number(text.substr(slash + 1), n) || n < 1 || i >= n) return false;
+  index = i;
+  count = n;
+  return true;
+}
+
+int run(const std::string& file, std::string output, const studies::RunOptions& opt, std::size_t max_cases) {
+  studies::Manifest m;
+  try {
+    m = studies::load_manifest(file, max_cases);
+    print_warnings(m);
+  } catch (const studies::InputError& e) {
+    print_input_error(e, false, file);
+    return kExitBadInput;
+  }
+  if (output.empty()) output = fs::path(file).stem().string() + ".h5";
+  if (const auto why = output_conflict(output, file); !why.empty()) {
+    std::cerr << "error: " << why << "\n";
+    return kExitBadInput;
+  }
+  if (const auto why = campaign_conflict(output, m.name); !why.empty() && !opt.force) {
+    std::cerr << "error: " << why << "; --force replaces it (and reruns every case)\n";
+    return kExitBadInput;
+  }
+  studies::install_interrupt_handler();
+  const bool fields = m.output.store_fields;
+  const double window = m.output.field_window;
+  studies::RunSummary s;
+  try {
+    s = studies::run_campaign(m, output, opt, [&](const studies::CaseSpec& c, const core::Exec& exec) {
+      auto r = studies::run_case(c.parameters, exec, fields);
+      if (window > 0.0) studies::window_fields(r, window);
+      return r;
+    });
+  } catch (const std::exception& e) {
+    return run_error_exit(e);
+  }
+  if (!opt.quiet) {
+    std::fprintf(stderr,
+                 "%s: %zu of %zu cases done, %zu failed (%zu run now, %zu failed now, %zu skipped) in %.1f s -> %s\n",
+                 s.interrupted ? "interrupted" : "finished", s.done_total, m.cases.size(), s.failed_total, s.ran,
+                 s.failed_now, s.skipped, s.elapsed, output.c_str());
+    if (s.failed_total > 0)
+      std::fprintf(stderr, "see the messages with: toughness inspect %s; rerun failed cases with --retry-failed\n",
+                   output.c_str());
+  }
+  if (s.interrupted) return kExitInterrupted;
+  return s.failed_total > 0 ? kExitFailedCases : 0;
+}
+
+struct RunArgs {
+  std::string file, output, shard;
+  studies::RunOptions options;
+  bool allow_large = false;
+};
+
+/// `run` once the command line is parsed: --shard is checked here, before the manifest is read.
+int run_parsed(RunArgs& a) {
+  if (!a.shard.empty() && !parse_shard(a.shard, a.options.shard_index, a.options.shard_count)) {
+    std::cerr << "error: --shard: expected i/N with 0 <= i < N, found \"" << a.shard << "\"\n";
+    return kExitBadInput;
+  }
+  return run(a.file, a.output, a.options, max_cases(a.allow_large));
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, Action& action) {
+  auto args = std::make_shared<RunArgs>();
+  auto* sub = app.add_subcommand("run", "Run every case of a campaign manifest (resumes: finished cases are skipped)");
+  sub->add_option("manifest", args->file, "Campaign manifest (JSON)")->required();
+  sub->add_option("-o,--output", args->output, "Results file (default: <manifest name>.h5 in the current directory)");
+  sub->add_option("-j,--jobs", args->options.jobs, "Cases run at once (default: one per core)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_flag("--force", args->options.force, "Rerun cases already in the results file");
+  sub->add_flag("--retry-failed", args->options.retry_failed, "Rerun cases recorded as failed");
+  sub->add_option("--shard", args->shard, "Run only shard i of N (i/N, 0-based): cases with index % N == i");
+  sub->add_flag("-q,--quiet", args->options.quiet, "No progress output");
+  add_allow_large_flag(sub, args->allow_large);
+  sub->footer(
+      "Example:\n  toughness run examples/campaigns/quickstart.json -o results/quickstart.h5 -j 2\n"
+      "Progress (cases done / total, failures, elapsed, ETA) goes to stderr. Ctrl-C (also SIGTERM, SIGHUP)\n"
+      "is acknowledged at once and stops after the cases in flight; a second one stops at once. Every\n"
+      "finished case is kept and the next run resumes from there.");
+  set_action_when_given(sub, action, [args] { return run_parsed(*args); });
+}
+
+}  // namespace toughness::cli

@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libnlopt-cxx-dev libnlopt-dev libhdf5-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libomp-dev libsuitesparse-dev libopenblas0-pthread
   libopenmpi-dev openmpi-bin
+  slurm-wlm munge
   python3 python3-matplotlib python3-numpy python3-h5py python3-pytest
   clang libclang-rt-14-dev clang-format
 )

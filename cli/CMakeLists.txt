@@ -12,6 +12,7 @@ add_executable(toughness
   homogenize_command.cpp
   pd_command.cpp
   calibrate_command.cpp
+  merge_command.cpp
   report_command.cpp
   inspect_command.cpp
   version_command.cpp)

@@ -111,15 +111,19 @@ StoreLock::~StoreLock() {
 
 namespace {
 
-/// The 16-hex-digit FNV-1a digest of everything a part stores in its /case group: the attributes
-/// (but "digest" and "complete") and every dataset's name, unit and values, in a fixed order. Read back
-/// from the file, so writing and verifying share it. Throws when the group cannot be read.
-std::string part_digest(hid_t g) {
+/// The 16-hex-digit FNV-1a digest of what a part stores in its /case group: the attributes (but "digest"
+/// and "complete") and every dataset's name, unit and values, in a fixed order. Read back from the file,
+/// so writing and verifying share it. Without `with_run`, what differs between two runs of one case is
+/// left out (wall time, solver statistics with their timings, toolkit version): the digest of its
+/// results. Throws when the group cannot be read.
+std::string digest_of(hid_t g, bool with_run) {
   std::string text;
   for (const char* k : {"id", "status", "message", "parameters", "summary", "units", "solver_stats", "model_version",
                         "toolkit_version"})
-    text += std::string(k) + '=' + h5::read_attr_string(g, k).value_or("") + '\n';
+    if (with_run || (std::string_view(k) != "solver_stats" && std::string_view(k) != "toolkit_version"))
+      text += std::string(k) + '=' + h5::read_attr_string(g, k).value_or("") + '\n';
   for (const char* k : {"index", "wall_time"}) {
+    if (!with_run && std::string_view(k) == "wall_time") continue;
     const double v = h5::read_attr_double(g, k).value_or(std::nan(""));
     text.append(reinterpret_cast<const char*>(&v), sizeof v);
   }
@@ -139,6 +143,8 @@ std::string part_digest(hid_t g) {
   }
   return hash_hex(text);
 }
+
+std::string part_digest(hid_t g) { return digest_of(g, true); }
 
 void write_columns(hid_t parent, const std::string& group, const std::vector<Column>& cols) {
   h5::Handle g = h5::create_group(parent, group);
@@ -285,6 +291,36 @@ std::optional<CaseResult> ResultStore::read_part(const std::string& id) const {
 void ResultStore::forget(const std::string& id) {
   std::lock_guard lock(mutex_);
   fs::remove(fs::path(parts_dir()) / (id + ".h5"));
+}
+
+ImportOutcome ResultStore::import_case(const std::string& results_file, const std::string& id) {
+  std::lock_guard lock(mutex_);
+  h5::QuietErrors quiet;
+  h5::Handle src = h5::open_file_read(results_file);
+  h5::Handle cases = h5::open_group(src, "cases");
+  h5::Handle g = h5::open_group(cases, id);
+  const std::string final_path = (fs::path(parts_dir()) / (id + ".h5")).string();
+  std::string why;
+  if (h5::Handle have = open_verified_part(final_path, why); have.valid()) {
+    h5::Handle hg = h5::open_group(have, "case");
+    return digest_of(hg, false) == digest_of(g, false) ? ImportOutcome::identical : ImportOutcome::different;
+  }
+  write_file_atomically(final_path, final_path + ".tmp", [&](hid_t f) {
+    h5::check_status(H5Ocopy(cases, id.c_str(), f, "case", H5P_DEFAULT, H5P_DEFAULT), "copying case " + id);
+  });
+  if (!open_verified_part(final_path, why).valid()) {
+    fs::remove(final_path);
+    throw std::runtime_error(results_file + ": case " + id + " does not verify (" + why + ")");
+  }
+  return ImportOutcome::added;
+}
+
+std::string results_digest(const std::string& results_file, const std::string& id) {
+  h5::QuietErrors quiet;
+  h5::Handle src = h5::open_file_read(results_file);
+  h5::Handle cases = h5::open_group(src, "cases");
+  h5::Handle g = h5::open_group(cases, id);
+  return digest_of(g, false);
 }
 
 namespace {

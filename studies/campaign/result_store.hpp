@@ -48,6 +48,10 @@ class StoreLock {
   int fd_ = -1;
 };
 
+/// What importing a case from another results file did: added its part, or found one already there with
+/// the same results (identical) or other results (different).
+enum class ImportOutcome { added, identical, different };
+
 struct AssemblyCounts {
   std::size_t done = 0, failed = 0, missing = 0;
 };
@@ -69,6 +73,10 @@ class ResultStore {
   std::optional<CaseResult> read_part(const std::string& id) const;
   /// Removes a case's part (for --force and retries).
   void forget(const std::string& id);
+  /// Copies case `id` of the results file `results_file` (its /cases/<id> group, which holds the case's
+  /// part whole) into this store as its part, unless a part is already there; then compares the two by
+  /// their results (results_digest). Throws when the copy does not verify. Thread-safe.
+  ImportOutcome import_case(const std::string& results_file, const std::string& id);
   /// Rebuilds the results file from the parts of `manifest`'s cases, in manifest order. Thread-safe.
   AssemblyCounts assemble(const Manifest& manifest);
 
@@ -91,6 +99,10 @@ void check_room(const std::string& path, std::uintmax_t bytes);
 /// WriteError says why (with the system's reason when it is a full disk, a size limit or an I/O error).
 void write_file_atomically(const std::string& path, const std::string& tmp, const std::function<void(hid_t)>& fill,
                            const std::string& copy_of = "");
+
+/// The digest of case `id`'s results in a results file: everything it stores but what differs between two
+/// runs of the case (wall time, solver statistics, toolkit version).
+std::string results_digest(const std::string& results_file, const std::string& id);
 
 /// /summary of a results file as one JSON object per row (column name -> value).
 nlohmann::json read_summary(const std::string& results_path);

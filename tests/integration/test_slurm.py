@@ -135,9 +135,8 @@ def summary_by_index(path):
     return s[names][np.argsort(s["index"])]
 
 
-# For the main engineer: this is the real check of submit-campaign.sh; drop the skip once `toughness merge`
-# exists. It must fail, not pass, while anything of the sharded path is wrong.
-@pytest.mark.skip(reason="needs toughness merge")
+# The real check of submit-campaign.sh: the array's shards and the dependent merge job on the local Slurm
+# give the results of one run.
 def test_sharded_campaign_merges_into_the_results_of_one_run(cluster, tmp_path):
     folder = tmp_path / "a campaign"
     folder.mkdir()

@@ -84,7 +84,7 @@ int run(const std::string& file, std::string output, const studies::RunOptions& 
 struct RunArgs {
   std::string file, output, shard;
   studies::RunOptions options;
-  bool allow_large = false;
+  bool allow_large = false, manifest_order = false;
 };
 
 /// `run` once the command line is parsed: --shard is checked here, before the manifest is read.
@@ -93,6 +93,7 @@ int run_parsed(RunArgs& a) {
     std::cerr << "error: --shard: expected i/N with 0 <= i < N, found \"" << a.shard << "\"\n";
     return kExitBadInput;
   }
+  a.options.longest_first = !a.manifest_order;
   return run(a.file, a.output, a.options, max_cases(a.allow_large));
 }
 
@@ -109,9 +110,13 @@ void add_run_command(CLI::App& app, Action& action) {
   sub->add_flag("--retry-failed", args->options.retry_failed, "Rerun cases recorded as failed");
   sub->add_option("--shard", args->shard, "Run only shard i of N (i/N, 0-based): cases with index % N == i");
   sub->add_flag("-q,--quiet", args->options.quiet, "No progress output");
+  sub->add_flag("--manifest-order", args->manifest_order,
+                "Run cases in manifest order instead of the largest expected cost first (for comparing the two)");
   add_allow_large_flag(sub, args->allow_large);
   sub->footer(
       "Example:\n  toughness run examples/campaigns/quickstart.json -o results/quickstart.h5 -j 2\n"
+      "Cases run largest first (bricks or grid points, and load ramps before linear solves), so the last\n"
+      "minutes are not one big case on one core; the results file keeps manifest order either way.\n"
       "Progress (cases done / total, failures, elapsed, ETA) goes to stderr. Ctrl-C (also SIGTERM, SIGHUP)\n"
       "is acknowledged at once and stops after the cases in flight; a second one stops at once. Every\n"
       "finished case is kept and the next run resumes from there.");

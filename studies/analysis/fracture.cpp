@@ -209,6 +209,18 @@ std::vector<CaseProblem> check_case(const json& parameters, CaseSize* size) {
   return out;
 }
 
+double expected_cost(const json& parameters) {
+  try {
+    CaseSize size;
+    if (!check_case(parameters, &size).empty()) return 0.0;
+    SolverType type = SolverSpec{}.type;
+    parse_enum(parameters.at("solver").value("type", name_of(type)), type);
+    return std::pow(size.particles, 1.25) * (type == SolverType::linear ? 1.0 : 30.0);
+  } catch (const std::exception&) {
+    return 0.0;
+  }
+}
+
 std::vector<IgnoredOption> ignored_options(const json& parameters,
                                            const std::function<bool(const std::string&)>& given) {
   std::vector<IgnoredOption> out;

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "analysis/fracture.hpp"
 #include "campaign/result_store.hpp"
 
 namespace toughness::studies {
@@ -143,6 +144,25 @@ RunSummary run_campaign(const Manifest& m, const std::string& results_path, cons
       ++sum.skipped;
   }
 
+  // expected costs: the order of the cases (longest first) and the progress's ETA
+  std::vector<double> cost(todo.size());
+  for (std::size_t k = 0; k < todo.size(); ++k) cost[k] = std::max(expected_cost(todo[k]->parameters), 1.0);
+  if (opt.longest_first) {
+    std::vector<std::size_t> order(todo.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+    std::vector<const CaseSpec*> sorted_todo;
+    std::vector<double> sorted_cost;
+    for (std::size_t k : order) {
+      sorted_todo.push_back(todo[k]);
+      sorted_cost.push_back(cost[k]);
+    }
+    todo.swap(sorted_todo);
+    cost.swap(sorted_cost);
+  }
+  double cost_total = 0.0, cost_done = 0.0;
+  for (double c : cost) cost_total += c;
+
   const int avail = core::available_threads();
   int jobs = opt.jobs > 0 ? opt.jobs : avail;
   jobs = std::max(1, std::min<int>(jobs, static_cast<int>(todo.size())));
@@ -160,9 +180,10 @@ RunSummary run_campaign(const Manifest& m, const std::string& results_path, cons
   double last_print = -1.0, last_checkpoint = 0.0;
   std::string store_error;  // the first failure to write the store; it ends the run
 
-  auto record = [&](const CaseSpec& c, const CaseResult& r) {
+  auto record = [&](const CaseSpec& c, const CaseResult& r, double case_cost) {
     std::lock_guard lock(progress_mutex);
     ++finished;
+    cost_done += case_cost;
     if (r.status != "done") {
       ++failed;
       if (!opt.quiet)
@@ -172,8 +193,8 @@ RunSummary run_campaign(const Manifest& m, const std::string& results_path, cons
     const double now = elapsed();
     if (!opt.quiet && (now - last_print >= 0.5 || finished == todo.size())) {
       last_print = now;
-      const double eta =
-          finished ? now / static_cast<double>(finished) * static_cast<double>(todo.size() - finished) : -1.0;
+      // by expected cost: with the longest cases first, the count of cases would overstate what is left
+      const double eta = finished ? now / cost_done * std::max(cost_total - cost_done, 0.0) : -1.0;
       std::fprintf(stderr, "%s[%*zu/%zu] %3.0f%%  failed %zu  elapsed %s  ETA %s  %s%s", tty ? "\r\033[K" : "",
                    static_cast<int>(std::to_string(todo.size()).size()), finished, todo.size(),
                    100.0 * static_cast<double>(finished) / static_cast<double>(todo.size()), failed,
@@ -200,7 +221,7 @@ RunSummary run_campaign(const Manifest& m, const std::string& results_path, cons
       const CaseResult r = solve_safely(c, case_exec, run_one);
       try {
         store.write(r);
-        record(c, r);
+        record(c, r, cost[k]);
       } catch (const std::exception& e) {
         fail_store(e.what());
       } catch (...) {

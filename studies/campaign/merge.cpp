@@ -96,6 +96,18 @@ std::string conflict_message(const std::vector<MergeConflict>& c) {
   return s;
 }
 
+/// An existing output must be a results file of the same campaign: it is merged into, never replaced.
+void check_output(const std::string& output, const Provenance& first) {
+  std::error_code ec;
+  if (!fs::exists(output, ec)) return;
+  if (fs::is_directory(output, ec)) throw MergeRefused(output + ": is a folder; -o names the merged results file");
+  try {
+    check_same_campaign(first, read_input(output));
+  } catch (const MergeRefused& e) {
+    throw MergeRefused(std::string(e.what()) + " (the output exists: merge into another -o, or remove it)");
+  }
+}
+
 }  // namespace
 
 MergeSummary merge_results(const std::vector<std::string>& inputs, const std::string& output) {
@@ -107,6 +119,7 @@ MergeSummary merge_results(const std::vector<std::string>& inputs, const std::st
     check_same_campaign(in.front(), in.back());
   }
   if (const auto c = conflicts_among(in); !c.empty()) throw MergeRefused(conflict_message(c));
+  check_output(output, in.front());
   const Manifest m =
       parse_manifest(in.front().manifest, in.front().manifest_file, std::numeric_limits<std::size_t>::max());
   if (m.hash != in.front().manifest_hash)

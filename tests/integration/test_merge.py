@@ -115,6 +115,19 @@ def test_a_case_with_other_results_is_refused(tmp_path, shards):
     assert not out.exists()
 
 
+def test_an_output_of_another_campaign_is_not_replaced(tmp_path, shards):
+    single, parts = shards
+    other = tmp_path / "other.json"
+    other.write_text(json.dumps(small_manifest(n_crack=3)))
+    run("run", str(other), "-o", str(tmp_path / "other.h5"), check=0)
+    before = (tmp_path / "other.h5").read_bytes()
+    p = run("merge", *map(str, parts), "-o", str(tmp_path / "other.h5"), check=2)
+    assert "the output exists" in p.stderr
+    assert (tmp_path / "other.h5").read_bytes() == before
+    p = run("merge", *map(str, parts), "-o", str(tmp_path), check=2)
+    assert "is a folder" in p.stderr
+
+
 def test_not_a_results_file_is_refused(tmp_path, shards):
     single, parts = shards
     junk = tmp_path / "junk.h5"

@@ -1,9 +1,11 @@
 // `toughness run`: runs every case of a campaign manifest into one results file, resuming an earlier run.
+#include <algorithm>
 #include <cstddef>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "analysis/fracture.hpp"
@@ -17,6 +19,7 @@
 namespace toughness::cli {
 
 namespace fs = std::filesystem;
+using nlohmann::json;
 
 namespace {
 
@@ -37,13 +40,48 @@ bool parse_shard(const std::string& text, int& index, int& count) {
   return true;
 }
 
-int run(const std::string& file, std::string output, const studies::RunOptions& opt, std::size_t max_cases) {
+int exit_code(const studies::RunSummary& s) {
+  if (s.interrupted) return kExitInterrupted;
+  return s.failed_total > 0 ? kExitFailedCases : 0;
+}
+
+/// The final summary of `run --json`: counts, every failed case with its message, wall time, output.
+void print_json_summary(const studies::Manifest& m, const std::string& output, const studies::RunOptions& opt,
+                        const studies::RunSummary& s) {
+  json failures = json::array();
+  for (const auto& row : studies::read_summary(output))
+    if (row.value("status", "") != "done")
+      failures.push_back(
+          {{"index", row.value("index", json())}, {"id", row.value("id", "")}, {"message", row.value("message", "")}});
+  const std::size_t recorded = s.done_total + s.failed_total;
+  std::cout << json{{"campaign", m.name},
+                    {"manifest", m.file},
+                    {"output", output},
+                    {"cases", m.cases.size()},
+                    {"shard", std::to_string(opt.shard_index) + "/" + std::to_string(opt.shard_count)},
+                    {"shard_cases", s.total},
+                    {"done", s.done_total},
+                    {"failed", s.failed_total},
+                    {"missing", m.cases.size() - std::min(recorded, m.cases.size())},
+                    {"ran_now", s.ran},
+                    {"failed_now", s.failed_now},
+                    {"skipped", s.skipped},
+                    {"interrupted", s.interrupted},
+                    {"wall_time", s.elapsed},
+                    {"exit_code", exit_code(s)},
+                    {"failures", failures}}
+                   .dump(2)
+            << "\n";
+}
+
+int run(const std::string& file, std::string output, const studies::RunOptions& opt, std::size_t max_cases,
+        bool as_json) {
   studies::Manifest m;
   try {
     m = studies::load_manifest(file, max_cases);
     print_warnings(m);
   } catch (const studies::InputError& e) {
-    print_input_error(e, false, file);
+    print_input_error(e, as_json, file);
     return kExitBadInput;
   }
   if (output.empty()) output = fs::path(file).stem().string() + ".h5";
@@ -77,14 +115,14 @@ int run(const std::string& file, std::string output, const studies::RunOptions& 
       std::fprintf(stderr, "see the messages with: toughness inspect %s; rerun failed cases with --retry-failed\n",
                    output.c_str());
   }
-  if (s.interrupted) return kExitInterrupted;
-  return s.failed_total > 0 ? kExitFailedCases : 0;
+  if (as_json) print_json_summary(m, output, opt, s);
+  return exit_code(s);
 }
 
 struct RunArgs {
   std::string file, output, shard;
   studies::RunOptions options;
-  bool allow_large = false, manifest_order = false;
+  bool allow_large = false, manifest_order = false, as_json = false;
 };
 
 /// `run` once the command line is parsed: --shard is checked here, before the manifest is read.
@@ -94,7 +132,7 @@ int run_parsed(RunArgs& a) {
     return kExitBadInput;
   }
   a.options.longest_first = !a.manifest_order;
-  return run(a.file, a.output, a.options, max_cases(a.allow_large));
+  return run(a.file, a.output, a.options, max_cases(a.allow_large), a.as_json);
 }
 
 }  // namespace
@@ -110,6 +148,8 @@ void add_run_command(CLI::App& app, Action& action) {
   sub->add_flag("--retry-failed", args->options.retry_failed, "Rerun cases recorded as failed");
   sub->add_option("--shard", args->shard, "Run only shard i of N (i/N, 0-based): cases with index % N == i");
   sub->add_flag("-q,--quiet", args->options.quiet, "No progress output");
+  sub->add_flag("--json", args->as_json,
+                "A final JSON summary on stdout (counts, failed cases with their messages, wall time, output)");
   sub->add_flag("--manifest-order", args->manifest_order,
                 "Run cases in manifest order instead of the largest expected cost first (for comparing the two)");
   add_allow_large_flag(sub, args->allow_large);

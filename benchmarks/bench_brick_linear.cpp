@@ -6,7 +6,7 @@
 
 #include "brick_mortar/assembly.hpp"
 #include "brick_mortar/laws/linear_elastic.hpp"
-#include "brick_mortar/linear_system.hpp"
+#include "core/linear_solve.hpp"
 #include "specimens/sent.hpp"
 
 using namespace toughness;
@@ -40,7 +40,7 @@ void BM_LinearSolve(benchmark::State& st) {
   const std::vector<double> q(sys.num_dofs(), 0.0);
   const auto K = sys.hessian(q.data());
   const auto bc = specimens::sent_grip_constraints(s, 1e-8);
-  for (auto _ : st) benchmark::DoNotOptimize(solve_linear(K, bc));
+  for (auto _ : st) benchmark::DoNotOptimize(core::solve_linear(K, bc));
   st.counters["bricks"] = static_cast<double>(s.lattice.particles.size());
 }
 }  // namespace

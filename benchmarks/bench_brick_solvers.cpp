@@ -51,7 +51,7 @@ specimens::BrickSpecimen specimen(int bricks) {
   return specimens::build_sent(kArch, {2.5 * H, H, 1e-6, 0.3 * 2.5 * H});
 }
 
-LoadPattern load_of(const specimens::BrickSpecimen& s, double opening) {
+core::LoadPattern load_of(const specimens::BrickSpecimen& s, double opening) {
   return specimens::sent_load_pattern(s, opening);
 }
 

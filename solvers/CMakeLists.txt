@@ -1,4 +1,4 @@
-add_library(toughness_core STATIC core/exec.cpp core/sparse_cholesky.cpp core/block_cholesky.cpp core/trace.cpp)
+add_library(toughness_core STATIC core/exec.cpp core/linear_solve.cpp core/sparse_cholesky.cpp core/block_cholesky.cpp core/trace.cpp)
 add_library(toughness::core ALIAS toughness_core)
 target_include_directories(toughness_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(toughness_core PUBLIC cxx_std_20)
@@ -19,7 +19,6 @@ toughness_warnings(toughness_core)
 add_library(toughness_brick_mortar STATIC
   brick_mortar/lattice.cpp
   brick_mortar/assembly.cpp
-  brick_mortar/linear_system.cpp
   brick_mortar/homogenize.cpp)
 add_library(toughness::brick_mortar ALIAS toughness_brick_mortar)
 target_include_directories(toughness_brick_mortar PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

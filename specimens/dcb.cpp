@@ -84,14 +84,14 @@ DcbSpecimen build_dcb(const brick_mortar::Architecture& arch, const DcbParameter
   return s;
 }
 
-brick_mortar::Constraints dcb_constraints(const DcbSpecimen& s, double delta) {
+core::Constraints dcb_constraints(const DcbSpecimen& s, double delta) {
   const int bottom = s.base.bottom_grip.at(0), top = s.base.top_grip.at(0);
   return {{3 * bottom + 1, 3 * top + 1, 3 * s.anchor, 3 * s.anchor + 1}, {-0.5 * delta, 0.5 * delta, 0.0, 0.0}};
 }
 
-brick_mortar::LoadPattern dcb_load_pattern(const DcbSpecimen& s, double delta) {
+core::LoadPattern dcb_load_pattern(const DcbSpecimen& s, double delta) {
   const auto bc = dcb_constraints(s, delta);
-  brick_mortar::LoadPattern load;
+  core::LoadPattern load;
   load.dofs = bc.dofs;
   load.unit_values = bc.values;
   load.unit_displacement = delta;

@@ -31,10 +31,10 @@ struct DcbSpecimen {
 
 std::vector<SpecimenProblem> check_dcb(const brick_mortar::Architecture& arch, const DcbParameters& p);
 DcbSpecimen build_dcb(const brick_mortar::Architecture& arch, const DcbParameters& p);
-brick_mortar::Constraints dcb_constraints(const DcbSpecimen& s, double delta);
+core::Constraints dcb_constraints(const DcbSpecimen& s, double delta);
 /// The pins as a load ramp sees them: dcb_constraints at lambda = 1, P read as the work conjugate of the
 /// opening Delta (the pins' vertical reactions R_top / 2 - R_bottom / 2).
-brick_mortar::LoadPattern dcb_load_pattern(const DcbSpecimen& s, double delta);
+core::LoadPattern dcb_load_pattern(const DcbSpecimen& s, double delta);
 /// P of a solution of dcb_constraints from its reactions (in constraint order).
 double dcb_reaction(const DcbSpecimen& s, const std::vector<double>& reactions);
 

@@ -164,9 +164,9 @@ PdStandardSpecimen build_pd_standard(const StandardParameters& p, const PdGridOp
   return s;
 }
 
-brick_mortar::LoadPattern pd_standard_load_pattern(const PdStandardSpecimen& s, const StandardParameters& p,
-                                                   const StandardLoad& load) {
-  brick_mortar::LoadPattern L;
+core::LoadPattern pd_standard_load_pattern(const PdStandardSpecimen& s, const StandardParameters& p,
+                                           const StandardLoad& load) {
+  core::LoadPattern L;
   auto prescribe = [&](int point, int component, double value) {
     L.dofs.push_back(2 * point + component);
     L.unit_values.push_back(value);

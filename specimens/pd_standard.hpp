@@ -18,7 +18,7 @@
 // reads P as the work conjugate of Delta.
 #include <vector>
 
-#include "brick_mortar/load_pattern.hpp"
+#include "core/load_pattern.hpp"
 #include "peridynamics/model.hpp"
 #include "specimens/standard.hpp"
 
@@ -61,7 +61,7 @@ PdStandardSpecimen build_pd_standard(const StandardParameters& p, const PdGridOp
 double pd_standard_points(const StandardParameters& p, double dx);
 
 /// The prescribed DOFs at opening Delta (the K-field: at K with compliance S, centred on p's crack tip).
-brick_mortar::LoadPattern pd_standard_load_pattern(const PdStandardSpecimen& s, const StandardParameters& p,
-                                                   const StandardLoad& load);
+core::LoadPattern pd_standard_load_pattern(const PdStandardSpecimen& s, const StandardParameters& p,
+                                           const StandardLoad& load);
 
 }  // namespace toughness::specimens

@@ -54,8 +54,8 @@ BrickSpecimen build_sent(const brick_mortar::Architecture& arch, const SentParam
   return s;
 }
 
-brick_mortar::Constraints sent_grip_constraints(const BrickSpecimen& s, double delta) {
-  brick_mortar::Constraints c;
+core::Constraints sent_grip_constraints(const BrickSpecimen& s, double delta) {
+  core::Constraints c;
   auto grip = [&](const std::vector<int>& bricks, double v) {
     for (int b : bricks) {
       c.dofs.insert(c.dofs.end(), {3 * b, 3 * b + 1, 3 * b + 2});
@@ -75,9 +75,9 @@ double sent_reaction(const BrickSpecimen& s, const std::vector<double>& reaction
   return P;
 }
 
-brick_mortar::LoadPattern sent_load_pattern(const BrickSpecimen& s, double delta) {
+core::LoadPattern sent_load_pattern(const BrickSpecimen& s, double delta) {
   const auto bc = sent_grip_constraints(s, delta);
-  brick_mortar::LoadPattern load;
+  core::LoadPattern load;
   load.dofs = bc.dofs;
   load.unit_values = bc.values;
   load.unit_displacement = delta;

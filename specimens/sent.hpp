@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "brick_mortar/lattice.hpp"
-#include "brick_mortar/linear_system.hpp"
-#include "brick_mortar/load_pattern.hpp"
+#include "core/linear_solve.hpp"
+#include "core/load_pattern.hpp"
 
 namespace toughness::specimens {
 
@@ -46,11 +46,11 @@ std::vector<SpecimenProblem> check_sent(const brick_mortar::Architecture& arch, 
 BrickSpecimen build_sent(const brick_mortar::Architecture& arch, const SentParameters& p);
 
 /// The grips' prescribed DOFs for opening `delta`: u = theta = 0 on both grips, v = +-delta/2.
-brick_mortar::Constraints sent_grip_constraints(const BrickSpecimen& s, double delta);
+core::Constraints sent_grip_constraints(const BrickSpecimen& s, double delta);
 
 /// The grips as a load ramp sees them: the constraints of sent_grip_constraints at lambda = 1, the load P
 /// read as the top grip's vertical force, the load-point displacement = delta.
-brick_mortar::LoadPattern sent_load_pattern(const BrickSpecimen& s, double delta);
+core::LoadPattern sent_load_pattern(const BrickSpecimen& s, double delta);
 
 /// Reaction P: the sum of the vertical reactions of the top grip (a solution of sent_grip_constraints).
 double sent_reaction(const BrickSpecimen& s, const std::vector<double>& reactions);

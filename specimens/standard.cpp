@@ -221,9 +221,9 @@ StandardSpecimen build_standard(const bm::Architecture& arch, const StandardPara
   return s;
 }
 
-bm::LoadPattern standard_load_pattern(const StandardSpecimen& s, const StandardParameters& p,
-                                      const StandardLoad& load) {
-  bm::LoadPattern L;
+core::LoadPattern standard_load_pattern(const StandardSpecimen& s, const StandardParameters& p,
+                                        const StandardLoad& load) {
+  core::LoadPattern L;
   auto prescribe = [&](int particle, int component, double value) {
     L.dofs.push_back(3 * particle + component);
     L.unit_values.push_back(value);

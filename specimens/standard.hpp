@@ -30,7 +30,7 @@
 #include <vector>
 
 #include "brick_mortar/lattice.hpp"
-#include "brick_mortar/load_pattern.hpp"
+#include "core/load_pattern.hpp"
 #include "specimens/kfield.hpp"
 #include "specimens/sent.hpp"
 
@@ -103,8 +103,8 @@ struct StandardLoad {
   PlaneCompliance compliance{};
 };
 
-brick_mortar::LoadPattern standard_load_pattern(const StandardSpecimen& s, const StandardParameters& p,
-                                                const StandardLoad& load);
+core::LoadPattern standard_load_pattern(const StandardSpecimen& s, const StandardParameters& p,
+                                        const StandardLoad& load);
 
 /// The handbook mode-I stress intensity per unit load, K / P [1/m^1.5], of the specimen with crack length
 /// a (as the parameter measures it): SE(B) with S = 4 W, C(T) with a/W >= 0.2 and the centre crack under

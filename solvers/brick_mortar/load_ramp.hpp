@@ -30,9 +30,9 @@
 #include <vector>
 
 #include "brick_mortar/assembly.hpp"
-#include "brick_mortar/load_pattern.hpp"
 #include "brick_mortar/monte_carlo.hpp"
 #include "core/condensed_region.hpp"
+#include "core/load_pattern.hpp"
 #include "core/low_rank_tangent.hpp"
 #include "core/minimize.hpp"
 #include "core/trace.hpp"
@@ -196,7 +196,7 @@ struct RampTimes {
 template <class Law>
 class LoadRamp {
  public:
-  LoadRamp(BrickSystem<Law>& sys, const LoadPattern& load, const RampOptions& o, std::vector<double> start)
+  LoadRamp(BrickSystem<Law>& sys, const core::LoadPattern& load, const RampOptions& o, std::vector<double> start)
       : sys_(sys),
         load_(load),
         o_(o),
@@ -513,7 +513,7 @@ class LoadRamp {
   }
 
   BrickSystem<Law>& sys_;
-  const LoadPattern& load_;
+  const core::LoadPattern& load_;
   const RampOptions& o_;
   const std::size_t n_;
   const core::FixedDofs fx_;
@@ -540,7 +540,7 @@ class LoadRamp {
 
 /// Runs the ramp on sys (whose history it advances). `start` is the initial configuration (zeros if empty).
 template <class Law>
-RampResult run_load_ramp(BrickSystem<Law>& sys, const LoadPattern& load, const RampOptions& o,
+RampResult run_load_ramp(BrickSystem<Law>& sys, const core::LoadPattern& load, const RampOptions& o,
                          std::vector<double> start = {}) {
   return LoadRamp<Law>(sys, load, o, std::move(start)).run();
 }

@@ -17,8 +17,8 @@
 #include "brick_mortar/laws/epp_shear.hpp"
 #include "brick_mortar/laws/exponential_cohesive.hpp"
 #include "brick_mortar/laws/linear_elastic.hpp"
-#include "brick_mortar/linear_system.hpp"
 #include "brick_mortar/load_ramp.hpp"
+#include "core/linear_solve.hpp"
 #include "specimens/handbook.hpp"
 #include "specimens/kfield.hpp"
 #include "specimens/sent.hpp"
@@ -32,7 +32,7 @@ namespace {
 
 struct Solve {
   CaseSpecimen specimen;
-  bm::LinearSolution solution;
+  core::LinearSolution solution;
   std::vector<double> interface_energy;  ///< per lattice interface (0 where cut)
   std::vector<double> onset_ratio;       ///< per lattice interface: largest d_eff / d_0 over its Gauss points
   double onset = 0.0;                    ///< largest onset ratio of the mortar near the tip(s)
@@ -89,7 +89,7 @@ Solve solve(const BrickCase& c, double crack_length, const core::Exec& exec, boo
   const bm::BrickSystem<bm::LinearElasticMortar> system(lattice, laws, c.solver.gauss_points, s.specimen.thickness,
                                                         exec, c.brick_elasticity());
   const std::vector<double> reference(system.num_dofs(), 0.0);
-  s.solution = bm::solve_linear(system.hessian(reference.data()), s.specimen.constraints());
+  s.solution = core::solve_linear(system.hessian(reference.data()), s.specimen.constraints());
   s.reaction = s.specimen.reaction(s.solution.reactions);
   if (keep_fields) {
     const auto e = system.linearized_interface_energies(s.solution.q.data());

@@ -11,8 +11,8 @@
 #include "analysis/brick_case.hpp"
 #include "analysis/case_result.hpp"
 #include "analysis/case_size.hpp"
-#include "brick_mortar/load_pattern.hpp"
 #include "core/exec.hpp"
+#include "core/load_pattern.hpp"
 #include "specimens/kfield.hpp"
 
 namespace toughness::studies {
@@ -84,7 +84,7 @@ double anisotropic_g_per_k2(const BrickCase& c);
 /// geometry columns of the summary. Adding a specimen type means adding it here.
 struct CaseSpecimen {
   specimens::BrickSpecimen base;
-  brick_mortar::LoadPattern load;
+  core::LoadPattern load;
   double thickness = 1.0;
   double arm_height = 0.0;                  ///< DCB only
   double load_line = 0.0;                   ///< DCB only: x of the pins
@@ -93,7 +93,7 @@ struct CaseSpecimen {
   double applied_k = 0.0;                                                 ///< K-field: the imposed K at lambda = 1
   std::vector<std::pair<std::string, double>> geometry;  ///< summary columns (SI), e.g. a_over_w, width, height
 
-  brick_mortar::Constraints constraints() const { return {load.dofs, load.unit_values}; }
+  core::Constraints constraints() const { return {load.dofs, load.unit_values}; }
   /// P from the reactions of a solution of constraints(), in the same order.
   double reaction(const std::vector<double>& reactions) const;
 };

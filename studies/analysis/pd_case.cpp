@@ -8,7 +8,7 @@
 #include "analysis/linear_fracture.hpp"
 #include "analysis/solver_spec.hpp"
 #include "analysis/standard_spec.hpp"
-#include "brick_mortar/linear_system.hpp"
+#include "core/linear_solve.hpp"
 #include "input/solver_names.hpp"
 #include "peridynamics/laws/pmb.hpp"
 #include "peridynamics/linear_stiffness.hpp"
@@ -76,9 +76,9 @@ double crack_advance(const PdCase& c) {
 
 struct PdSolve {
   sp::PdStandardSpecimen specimen;
-  bm::LoadPattern load;
+  core::LoadPattern load;
   pd::PmbLaw law;
-  bm::LinearSolution solution;
+  core::LinearSolution solution;
   double reaction = 0.0, seconds = 0.0;
 };
 
@@ -94,7 +94,7 @@ PdSolve solve(const PdCase& c, double crack_length) {
   load.compliance = isotropic(c);
   s.load = sp::pd_standard_load_pattern(s.specimen, c.specimen, load);  // the K field stays on the requested tip
   s.law = pd::PmbLaw::from_moduli(c.grid.dim, c.E, s.specimen.model.delta, s.specimen.model.thickness, c.G0);
-  s.solution = bm::solve_linear(pd::pmb_stiffness(s.specimen.model, s.law), {s.load.dofs, s.load.unit_values});
+  s.solution = core::solve_linear(pd::pmb_stiffness(s.specimen.model, s.law), {s.load.dofs, s.load.unit_values});
   for (std::size_t i = 0; i < s.load.dofs.size(); ++i)
     s.reaction += s.load.reaction_weights[i] * s.solution.reactions[i];
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

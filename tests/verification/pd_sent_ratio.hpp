@@ -3,7 +3,7 @@
 // on (the campaign cases have none), for test_pd_standard.cpp and the convergence study.
 #include <cmath>
 
-#include "brick_mortar/linear_system.hpp"
+#include "core/linear_solve.hpp"
 #include "peridynamics/linear_stiffness.hpp"
 #include "specimens/handbook.hpp"
 #include "specimens/pd_standard.hpp"
@@ -31,7 +31,7 @@ inline double pd_sent_ratio(double H, double a, double dx, bool surface_correcti
     load.opening = opening;
     const auto L = specimens::pd_standard_load_pattern(s, p, load);
     const auto law = peridynamics::PmbLaw::from_moduli(g.dim, E, s.model.delta, 1.0, 0.0);
-    const auto sol = brick_mortar::solve_linear(peridynamics::pmb_stiffness(s.model, law), {L.dofs, L.unit_values});
+    const auto sol = core::solve_linear(peridynamics::pmb_stiffness(s.model, law), {L.dofs, L.unit_values});
     U[k] = sol.energy;
     P[k] = 0.0;
     for (std::size_t i = 0; i < L.dofs.size(); ++i) P[k] += L.reaction_weights[i] * sol.reactions[i];

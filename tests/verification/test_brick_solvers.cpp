@@ -12,10 +12,10 @@
 #include "brick_mortar/laws/bilinear_cohesive.hpp"
 #include "brick_mortar/laws/exponential_cohesive.hpp"
 #include "brick_mortar/laws/linear_elastic.hpp"
-#include "brick_mortar/linear_system.hpp"
 #include "brick_mortar/load_ramp.hpp"
 #include "brick_mortar/monte_carlo.hpp"
 #include "core/condensed_region.hpp"
+#include "core/linear_solve.hpp"
 #include "core/low_rank_tangent.hpp"
 #include "core/minimize.hpp"
 #include "specimens/sent.hpp"
@@ -73,7 +73,7 @@ void pull_apart(const Law& law, double du, double dv, double final_separation, d
   const BrickLattice lat = two_bricks(L, 0.5e-6, 25e-9, l);
   BrickSystem<Law> sys(lat, MortarLaws<Law>{law, law}, 2, B);
   const double norm = std::hypot(du, dv);
-  LoadPattern load;
+  core::LoadPattern load;
   load.dofs = {0, 1, 2, 3, 4, 5};
   load.unit_values = {0, 0, 0, final_separation * du / norm, final_separation * dv / norm, 0};
   load.reaction_weights = {0, 0, 0, du / norm, dv / norm, 0};
@@ -133,7 +133,7 @@ namespace {
 
 struct SmallSpecimen {
   specimens::BrickSpecimen s;
-  LoadPattern load;
+  core::LoadPattern load;
 };
 
 SmallSpecimen small_sent(double width, double height, double a_over_w, double opening) {
@@ -341,7 +341,7 @@ TEST(LoadRamp, LinearMortarStepsMatchDirectSolves) {
   }
   // linear solve
   const std::vector<double> zero(n, 0.0);
-  const auto lin = solve_linear(sys.hessian(zero.data()), Constraints{sp.load.dofs, sp.load.unit_values});
+  const auto lin = core::solve_linear(sys.hessian(zero.data()), core::Constraints{sp.load.dofs, sp.load.unit_values});
   const double P_lin = specimens::sent_reaction(sp.s, lin.reactions);
   EXPECT_NEAR(r.steps[1].reaction / (r.steps[1].lambda * P_lin), 1.0, 1e-4);
 }

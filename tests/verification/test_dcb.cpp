@@ -41,7 +41,7 @@ DcbSolve solve_dcb(const bm::Architecture& arch, double L, double h, double a, b
   const bm::MortarLaws<bm::LinearElasticMortar> laws{mortar, mortar};
   const bm::BrickSystem<bm::LinearElasticMortar> sys(s.base.lattice, laws, 2, p.thickness, core::Exec{}, brick);
   const std::vector<double> q0(sys.num_dofs(), 0.0);
-  const auto sol = bm::solve_linear(sys.hessian(q0.data()), specimens::dcb_constraints(s, kDelta));
+  const auto sol = core::solve_linear(sys.hessian(q0.data()), specimens::dcb_constraints(s, kDelta));
   const auto& b = s.base.lattice.particles;
   const auto bot = static_cast<std::size_t>(s.base.bottom_grip[0]), top = static_cast<std::size_t>(s.base.top_grip[0]);
   return {s.base.crack_length,

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/fracture.hpp"
-#include "brick_mortar/linear_system.hpp"
+#include "core/linear_solve.hpp"
 #include "pd_case_params.hpp"
 #include "pd_sent_ratio.hpp"
 #include "peridynamics/forces.hpp"

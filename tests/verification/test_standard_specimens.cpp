@@ -10,7 +10,7 @@
 #include "analysis/fracture.hpp"
 #include "brick_mortar/assembly.hpp"
 #include "brick_mortar/laws/linear_elastic.hpp"
-#include "brick_mortar/linear_system.hpp"
+#include "core/linear_solve.hpp"
 #include "specimens/standard.hpp"
 
 using namespace toughness;

@@ -1,8 +1,10 @@
 #pragma once
-// What a displacement-controlled load ramp prescribes and reads (load_ramp.hpp); specimens build it.
+// What a displacement-controlled load prescribes and reads: the prescribed DOFs and their values at
+// lambda = 1, and the reaction as a weighted sum over them. Specimens build it for any particle model;
+// the brick ramp (brick_mortar/load_ramp.hpp) and the linear solves (linear_solve.hpp) use it.
 #include <vector>
 
-namespace toughness::brick_mortar {
+namespace toughness::core {
 
 struct LoadPattern {
   std::vector<int> dofs;                 ///< prescribed DOFs
@@ -11,4 +13,4 @@ struct LoadPattern {
   double unit_displacement = 1.0;        ///< load-point displacement at lambda = 1
 };
 
-}  // namespace toughness::brick_mortar
+}  // namespace toughness::core

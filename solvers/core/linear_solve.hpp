@@ -4,7 +4,7 @@
 #include <Eigen/SparseCore>
 #include <vector>
 
-namespace toughness::brick_mortar {
+namespace toughness::core {
 
 struct Constraints {
   std::vector<int> dofs;       ///< prescribed degrees of freedom (each at most once)
@@ -22,4 +22,4 @@ struct LinearSolution {
 /// held by the constraints) or the constraints name a DOF twice or out of range.
 LinearSolution solve_linear(const Eigen::SparseMatrix<double>& K, const Constraints& constraints);
 
-}  // namespace toughness::brick_mortar
+}  // namespace toughness::core

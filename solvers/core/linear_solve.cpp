@@ -1,4 +1,4 @@
-#include "brick_mortar/linear_system.hpp"
+#include "core/linear_solve.hpp"
 
 #include <Eigen/SparseCholesky>
 #include <stdexcept>
@@ -6,7 +6,7 @@
 
 #include "core/sparse_cholesky.hpp"
 
-namespace toughness::brick_mortar {
+namespace toughness::core {
 
 LinearSolution solve_linear(const Eigen::SparseMatrix<double>& K, const Constraints& bc) {
   const int n = static_cast<int>(K.rows());
@@ -64,4 +64,4 @@ LinearSolution solve_linear(const Eigen::SparseMatrix<double>& K, const Constrai
   return sol;
 }
 
-}  // namespace toughness::brick_mortar
+}  // namespace toughness::core

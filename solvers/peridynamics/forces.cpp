@@ -7,14 +7,14 @@
 
 namespace toughness::peridynamics {
 
-// The structured fast path. On a regular grid, a point whose family is the complete stencil finds its
-// k-th neighbour at index i + delta_k, the same for all such points. A tile of kPdTile consecutive such
-// points is then evaluated stencil entry by stencil entry, with the points as the inner loop: the loads
-// are contiguous and the square roots and divisions vectorise. Each point still sums its bonds in
-// stencil order with the same expressions (pmb_bond_weight, lps_bond_weight) as the per-point gather,
-// and the library is compiled without floating-point contraction, so the two paths give bitwise the
-// same forces (tested). Tiles touching a broken bond, a removed point or a no-fail point take the
-// per-point gather. The per-point kernels remain the reference and the body a GPU runs.
+// The structured fast path. On a regular grid, a point whose family is the complete stencil finds its k-th
+// neighbour at index i + delta_k, the same for all such points. A tile of kPdTile consecutive such points
+// is then evaluated stencil entry by stencil entry, with the points as the inner loop: the loads are
+// contiguous and the square roots and divisions vectorise. Each point still sums its bonds in stencil
+// order, through the per-bond kernels of the per-point gather (pmb_bond_weight, lps_dilatation_bond,
+// lps_bond_weight, break_limit), and the library is compiled without floating-point contraction, so the two
+// paths give bitwise the same forces (tested). Tiles touching a broken bond, a removed point or a no-fail
+// point take the per-point gather. The per-point kernels remain the reference and the body a GPU runs.
 
 namespace {
 
@@ -52,6 +52,23 @@ int blocked(int nt, const Lane lane) {
   return count;
 }
 
+/// After the lanes of a slot found bonds over l2: marks that slot broken in each point of the tile whose
+/// bond there is over l2 (the lanes' own test, redone per point) and counts it in newly; returns the count.
+template <int D>
+int mark_tile_breaks(const FamilyView& fam, const StencilBond& sb, const double* __restrict ux,
+                     const double* __restrict uy, const double* __restrict uz, std::int64_t d, double l2,
+                     std::size_t i0, int nt, int slot, int* newly) {
+  int total = 0;
+  for (int t = 0; t < nt; ++t) {
+    double ex, ey, ez;
+    if (!over_stretched(tile_bond<D>(sb, ux, uy, uz, t, d, ex, ey, ez), l2)) continue;
+    fam.broken[fam.row[i0 + static_cast<std::size_t>(t)] + slot] = 1;
+    ++newly[i0 + static_cast<std::size_t>(t)];
+    ++total;
+  }
+  return total;
+}
+
 template <int D>
 int pmb_tile(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u, const double* lim2,
              const std::int64_t* deltas, const std::uint16_t* pattern, int K, std::size_t i0, int nt, bool fracture,
@@ -67,7 +84,7 @@ int pmb_tile(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u
     const int k = pattern[slot];  // this slot of every point of the tile is stencil entry k ...
     const StencilBond sb = fam.stencil[k];
     const std::int64_t d = deltas[slot];  // ... with its neighbour d points further on
-    const double l2 = fracture ? lim2[k] : INFINITY;
+    const double l2 = break_limit(fracture, lim2, k);
     int over_count = 0;
     // Adding 0.0 for a broken or masked lane leaves the sum bitwise as skipping it does.
     double* __restrict axp = ax;
@@ -85,14 +102,7 @@ int pmb_tile(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u
       return over && on ? 1 : 0;
     };
     over_count = blocked(nt, lane);
-    if (over_count == 0) continue;
-    for (int q = 0; q < nt; ++q) {
-      double ex, ey, ez;
-      if (!over_stretched(tile_bond<D>(sb, ux, uy, uz, q, d, ex, ey, ez), l2)) continue;
-      fam.broken[fam.row[i0 + static_cast<std::size_t>(q)] + slot] = 1;
-      ++newly[i0 + static_cast<std::size_t>(q)];
-      ++total;
-    }
+    if (over_count > 0) total += mark_tile_breaks<D>(fam, sb, ux, uy, uz, d, l2, i0, nt, slot, newly);
   }
   for (int t = 0; t < nt; ++t) {
     fx[i0 + static_cast<std::size_t>(t)] = ax[t];
@@ -116,28 +126,17 @@ int lps_tile_dilatation(const LpsLaw& law, const FamilyView& fam, const Displace
     const int k = pattern[slot];  // this slot of every point of the tile is stencil entry k ...
     const StencilBond sb = fam.stencil[k];
     const std::int64_t d = deltas[slot];  // ... with its neighbour d points further on
-    const double l2 = fracture ? lim2[k] : INFINITY;
+    const double l2 = break_limit(fracture, lim2, k);
     const double om = law.omega(sb.length);
     double* __restrict sp = sum;
     double* __restrict mp = mi;
     const int over_count = blocked(nt, [=](int t, bool on) {
       double ex, ey, ez;
       const double r2 = tile_bond<D>(sb, ux, uy, uz, t, d, ex, ey, ez);
-      const bool over = over_stretched(r2, l2);
-      const double e = std::sqrt(r2) - sb.length;
-      const double wv = om * sb.length * sb.beta * V[t + d];
-      sp[t] += (over || !on) ? 0.0 : wv * e;
-      mp[t] += (over || !on) ? 0.0 : wv * sb.length;
+      const bool over = lps_dilatation_bond(sb, om, V[t + d], r2, l2, on, sp[t], mp[t]);
       return over && on ? 1 : 0;
     });
-    if (over_count == 0) continue;
-    for (int t = 0; t < nt; ++t) {
-      double ex, ey, ez;
-      if (!over_stretched(tile_bond<D>(sb, ux, uy, uz, t, d, ex, ey, ez), l2)) continue;
-      fam.broken[fam.row[i0 + static_cast<std::size_t>(t)] + slot] = 1;
-      ++newly[i0 + static_cast<std::size_t>(t)];
-      ++total;
-    }
+    if (over_count > 0) total += mark_tile_breaks<D>(fam, sb, ux, uy, uz, d, l2, i0, nt, slot, newly);
   }
   for (int t = 0; t < nt; ++t) lps_finish_point<D>(law, p, static_cast<int>(i0) + t, sum[t], mi[t]);
   return total;

@@ -55,6 +55,10 @@ TOUGH_HD inline double bond_vector(const StencilBond& sb, const DisplacementView
 /// Both ends of a bond compute the same r^2 bitwise, so they agree.
 TOUGH_HD inline bool over_stretched(double r2, double lim2) { return r2 > lim2; }
 
+/// The limit a bond with stencil entry k is tested against: lim2[k] where the bond may break (fracture on,
+/// neither end a no-fail point), else +infinity, which no r^2 exceeds. lim2 is read only where used.
+TOUGH_HD inline double break_limit(bool may_break, const double* lim2, int k) { return may_break ? lim2[k] : INFINITY; }
+
 /// ((1 + s0) L)^2 per stencil entry (+infinity when s0 is).
 inline std::vector<double> stretch_limits(const std::vector<StencilBond>& st, double s0) {
   std::vector<double> out(st.size());
@@ -91,7 +95,7 @@ TOUGH_HD inline int pmb_point_force(const PmbLaw& law, const FamilyView& fam, co
     double ex, ey, ez;
     const double r2 = bond_vector<D>(sb, u, i, j, ex, ey, ez);
     const double r = std::sqrt(r2);
-    if (fail_i && over_stretched(r2, lim2[fam.bond[k]]) && !fam.no_fail[j]) {
+    if (over_stretched(r2, break_limit(fail_i && !fam.no_fail[j], lim2, fam.bond[k]))) {
       fam.broken[k] = 1;
       ++newly;
       continue;
@@ -168,6 +172,22 @@ TOUGH_HD inline void lps_finish_point(const LpsLaw& law, const LpsPointView& p, 
   p.q[i] = m > 0.0 ? (D * law.kappa * theta - law.B * S / m) / m : 0.0;
 }
 
+/// One bond of point i in pass 1, for the per-point gather and the structured tile path alike: r2 is its
+/// current squared length, om = omega(L) (the caller hoists it), Vj the neighbour's volume and lim2 the
+/// limit of break_limit. Returns whether the bond breaks now; otherwise adds its weighted extension
+/// omega L beta V_j e to sum and omega L beta V_j L to m_intact, beta being the partial-volume factor.
+/// A bond that breaks, or a tile lane that is off (`on` false), adds 0.0: the sums start at +0.0 and so
+/// stay bitwise as skipping it leaves them, and the tile's lanes need no branch.
+TOUGH_HD inline bool lps_dilatation_bond(const StencilBond& sb, double om, double Vj, double r2, double lim2, bool on,
+                                         double& sum, double& m_intact) {
+  const bool over = over_stretched(r2, lim2);
+  const double wv = om * sb.length * sb.beta * Vj;
+  const double e = std::sqrt(r2) - sb.length;
+  sum += (over || !on) ? 0.0 : wv * e;
+  m_intact += (over || !on) ? 0.0 : wv * sb.length;
+  return over;
+}
+
 /// Pass 1: breaks over-stretched bonds of i, then its dilatation and force-state coefficient.
 template <int D>
 TOUGH_HD inline int lps_point_dilatation(const LpsLaw& law, const FamilyView& fam, const DisplacementView& u,
@@ -181,15 +201,11 @@ TOUGH_HD inline int lps_point_dilatation(const LpsLaw& law, const FamilyView& fa
     const StencilBond& sb = fam.stencil[fam.bond[k]];
     double ex, ey, ez;
     const double r2 = bond_vector<D>(sb, u, i, j, ex, ey, ez);
-    if (fail_i && over_stretched(r2, lim2[fam.bond[k]]) && !fam.no_fail[j]) {
+    const double l2 = break_limit(fail_i && !fam.no_fail[j], lim2, fam.bond[k]);
+    if (lps_dilatation_bond(sb, law.omega(sb.length), fam.volume[j], r2, l2, true, sum, m_intact)) {
       fam.broken[k] = 1;
       ++newly;
-      continue;
     }
-    const double e = std::sqrt(r2) - sb.length;
-    const double wv = law.omega(sb.length) * sb.length * sb.beta * fam.volume[j];
-    sum += wv * e;
-    m_intact += wv * sb.length;
   }
   lps_finish_point<D>(law, p, i, sum, m_intact);
   return newly;

@@ -19,6 +19,11 @@ double senb_f(double x) {
          (2.0 * (1.0 + 2.0 * x) * std::pow(1.0 - x, 1.5));
 }
 
+double sen4pb_F(double x) {
+  require(x > 0.0 && x <= 0.6, "pure bending: a/W must lie in (0, 0.6] for Brown and Srawley's polynomial", x);
+  return 1.122 + x * (-1.40 + x * (7.33 + x * (-13.08 + x * 14.0)));
+}
+
 double ct_f(double x) {
   require(x >= 0.2 && x < 1.0, "C(T): a/W must lie in [0.2, 1) for the ASTM E399 polynomial", x);
   return (2.0 + x) * (0.886 + 4.64 * x - 13.32 * x * x + 14.72 * x * x * x - 5.6 * x * x * x * x) /

@@ -5,6 +5,11 @@ namespace toughness::specimens {
 
 /// SE(B) three-point bend, S/W = 4: K = P S / (B W^1.5) f(x) (ASTM E399), 0 < x < 1.
 double senb_f(double x);
+/// Single edge crack in pure bending, moment M: K = sigma sqrt(pi a) F(x) with sigma = 6 M / (B W^2),
+/// 0 < x <= 0.6. Tada, Paris and Irwin, The Stress Analysis of Cracks Handbook (single edge crack, pure
+/// bending): Brown and Srawley's polynomial, accurate to 0.2 % for x <= 0.6. The SEN(4PB) between its load
+/// points.
+double sen4pb_F(double x);
 /// C(T) compact tension: K = P / (B sqrt(W)) f(x) (ASTM E399), 0.2 <= x < 1.
 double ct_f(double x);
 /// SENT under uniform remote tension (Tada): K = sigma sqrt(pi a) F(x), 0 < x < 1.

@@ -13,6 +13,7 @@ namespace {
 
 struct PdOutline {
   double width = 0.0, height = 0.0, crack_y = 0.0, from = 0.0, to = 0.0, span = 0.0, length = 0.0;
+  double inner_span = 0.0;
 };
 
 double cells(double len, double dx) { return std::max(1.0, std::round(len / dx)); }
@@ -24,6 +25,7 @@ PdOutline pd_outline(const StandardParameters& p, double dx) {
   PdOutline o;
   o.span = s.span;
   o.length = s.length;
+  o.inner_span = s.inner_span;
   o.width = cells(s.width, dx) * dx;
   o.height = cells(s.height, dx) * dx;
   o.crack_y = std::round(0.5 * o.height / dx) * dx;
@@ -52,13 +54,14 @@ std::vector<std::array<double, 2>> PdStandardSpecimen::tips() const {
 
 std::vector<SpecimenProblem> check_pd_standard(const StandardParameters& p, const PdGridOptions& g) {
   std::vector<SpecimenProblem> out;
-  const char* name = standard_type_name(p.type);
+  const StandardTypeInfo& info = standard_type_info(p.type);
+  const char* name = info.name;
   if (!(g.dx > 0.0)) out.push_back({"grid_spacing", "grid spacing must be positive, got " + fmt(g.dx)});
   if (!(g.horizon_factor >= 1.0))
     out.push_back({"horizon_factor", "horizon factor must be at least 1, got " + fmt(g.horizon_factor)});
   if (!(p.width > 0.0)) out.push_back({"width", "width must be positive, got " + fmt(p.width)});
   if (!(p.thickness > 0.0)) out.push_back({"thickness", "thickness must be positive, got " + fmt(p.thickness)});
-  const bool needs_height = p.type == StandardType::sent || p.type == StandardType::centre_crack;
+  const bool needs_height = info.height_required;
   if (needs_height && !(p.height > 0.0)) out.push_back({"height", "height must be positive, got " + fmt(p.height)});
   if (!out.empty()) return out;
   const PdOutline o = pd_outline(p, g.dx);
@@ -68,9 +71,8 @@ std::vector<SpecimenProblem> check_pd_standard(const StandardParameters& p, cons
                                 " m is less than 8 grid cells or 4 horizons (dx = " + fmt(g.dx) +
                                 " m, delta = " + fmt(delta) + " m)"});
   if (o.height < 8.0 * g.dx * (1 - 1e-9) || o.height < 4.0 * delta)
-    out.push_back(
-        {needs_height ? "height" : (p.type == StandardType::senb ? "height" : "width"),
-         std::string(name) + " outline height " + fmt(o.height) + " m is less than 8 grid cells or 4 horizons"});
+    out.push_back({*info.height_key ? "height" : "width", std::string(name) + " outline height " + fmt(o.height) +
+                                                              " m is less than 8 grid cells or 4 horizons"});
   const double a = p.crack_length;
   if (p.type != StandardType::kfield && !(a > 0.0))
     out.push_back({"crack_length", "crack length must be positive, got " + fmt(a)});
@@ -82,9 +84,11 @@ std::vector<SpecimenProblem> check_pd_standard(const StandardParameters& p, cons
     if (a > 0.0 && a < delta && p.type != StandardType::kfield)
       out.push_back({"crack_length", "crack length " + fmt(a) + " m is shorter than the horizon " + fmt(delta) + " m"});
   }
-  if (p.type == StandardType::senb && o.span > o.length - 2.0 * delta)
+  if (info.bend_beam && o.span > o.length - 2.0 * delta)
     out.push_back({"span", "support span " + fmt(o.span) + " m does not fit in the beam of length " + fmt(o.length) +
                                " m (the rollers need one horizon of beam outside them)"});
+  if (info.inner_span)
+    for (const auto& e : check_inner_span(p, standard_outline(p), delta, "a horizon")) out.push_back(e);
   return out;
 }
 
@@ -101,6 +105,7 @@ PdStandardSpecimen build_pd_standard(const StandardParameters& p, const PdGridOp
   s.crack_to = o.to;
   s.span = o.span;
   s.length = o.length;
+  s.inner_span = o.inner_span;
   s.crack_length = p.type == StandardType::ct ? o.to - 0.25 * p.width : o.to - o.from;
   pd::GridSpec spec;
   spec.dim = g.dim;
@@ -149,9 +154,21 @@ PdStandardSpecimen build_pd_standard(const StandardParameters& p, const PdGridOp
       collect("top_grip", [&](double, double y) { return y > o.height - delta; });
       break;
     case StandardType::senb:
-      row_line("lower_roller", 0.5 * (o.length - o.span), 0.0, delta);
-      row_line("upper_roller", 0.5 * (o.length + o.span), 0.0, delta);
-      row_line("load_point", 0.5 * o.length, o.width - delta, o.width);
+    case StandardType::sen4pb:
+      // SE(B): the row through each ideal point. SEN(4PB): rows that mirror each other about the crack
+      // line (an ideal point on a cell boundary would otherwise take the cell above it on both sides), so
+      // that the grid, the supports and the load points are symmetric and the equal load-point
+      // displacements share the load equally.
+      for (const auto& c : bend_contacts(standard_outline(p))) {
+        const double y =
+            p.type == StandardType::senb
+                ? c.y
+                : o.crack_y + std::copysign((std::floor(std::fabs(c.from_mid) / g.dx) + 0.5) * g.dx, c.from_mid);
+        if (c.x == 0.0)
+          row_line(c.name, y, 0.0, delta);
+        else
+          row_line(c.name, y, o.width - delta, o.width);
+      }
       break;
     case StandardType::ct:
       column_line("lower_pin", 0.25 * p.width, o.crack_y - 0.275 * p.width);
@@ -204,21 +221,21 @@ brick_mortar::LoadPattern pd_standard_load_pattern(const PdStandardSpecimen& s, 
         }
       L.unit_displacement = d;
       break;
-    case StandardType::senb: {
-      // v = 0 at the lower roller's point on the face, against the rigid slide along y
-      const auto& lower = s.set("lower_roller");
-      int leftmost = lower.front();
-      for (int i : lower)
-        if (m.x[static_cast<std::size_t>(i)] < m.x[static_cast<std::size_t>(leftmost)]) leftmost = i;
-      for (int i : lower) {
-        prescribe(i, 0, 0.0);
-        if (i == leftmost) prescribe(i, 1, 0.0);
+    case StandardType::senb:
+    case StandardType::sen4pb:
+      for (const auto& c : bend_contacts(standard_outline(p))) {
+        // v = 0 at the lower roller's point on the face, against the rigid slide along y
+        const auto& pts = s.set(c.name);
+        int leftmost = pts.front();
+        for (int i : pts)
+          if (m.x[static_cast<std::size_t>(i)] < m.x[static_cast<std::size_t>(leftmost)]) leftmost = i;
+        for (int i : pts) {
+          prescribe(i, 0, c.pushed ? -d : 0.0);
+          if (c.hold_v && i == leftmost) prescribe(i, 1, 0.0);
+        }
       }
-      for (int i : s.set("upper_roller")) prescribe(i, 0, 0.0);
-      for (int i : s.set("load_point")) prescribe(i, 0, -d);
       L.unit_displacement = d;
       break;
-    }
     case StandardType::ct:
       // each pin's middle point also has u = 0 (the load line), which removes the rigid rotation
       pin("lower_pin", s.crack_y - 0.275 * p.width, -0.5 * d);

@@ -9,6 +9,8 @@
 //   senb                rollers: the row of points through (0, L/2 -+ S/2) reaching one horizon into the
 //                       face, u = 0 (and v = 0 at the lower roller's face point); load: the row through
 //                       (W, L/2), u = -Delta; each row may turn about its point (a hinge, no moment);
+//   sen4pb              the senb rollers and two load rows through (W, L/2 -+ S_i/2), each u = -Delta, all
+//                       four rows mirror-symmetric about the crack line;
 //   ct                  pins: the column of points within one horizon above and below (W/4, 0.6 W -+
 //                       0.275 W), v = -+Delta/2, the middle point also u = 0 (the load line);
 //   kfield              ring: the points within one horizon of the outline get the isotropic (or any
@@ -42,7 +44,8 @@ struct PdStandardSpecimen {
   double outline_width = 0.0, outline_height = 0.0, crack_y = 0.0;
   double crack_from = 0.0, crack_to = 0.0;  ///< the cut segment's ends in x
   double crack_length = 0.0;                ///< as the parameter measures it
-  double span = 0.0, length = 0.0;          ///< SE(B)
+  double span = 0.0, length = 0.0;          ///< bend beams
+  double inner_span = 0.0;                  ///< SEN(4PB)
   std::vector<PointSet> sets;
   const std::vector<int>& set(const std::string& name) const;
   /// The crack tip(s): (crack_to, crack_y), and (crack_from, crack_y) for the centre crack.

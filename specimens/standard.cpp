@@ -49,6 +49,23 @@ int nearest(const bm::BrickLattice& lat, double x, double y) {
 
 }  // namespace
 
+std::vector<SpecimenProblem> check_inner_span(const StandardParameters& p, const Outline& o, double gap,
+                                              const char* what) {
+  std::vector<SpecimenProblem> out;
+  if (p.inner_span < 0.0)
+    out.push_back({"inner_span", "inner span must be positive, got " + fmt(p.inner_span)});
+  else if (!(o.inner_span < o.span))
+    out.push_back({"inner_span", "inner span " + fmt(o.inner_span) + " m must be less than the support span " +
+                                     fmt(o.span) + " m (the load points lie between the rollers)"});
+  else if (o.inner_span < gap)
+    out.push_back({"inner_span", "inner span " + fmt(o.inner_span) + " m puts the load points less than " + what +
+                                     " (" + fmt(gap) + " m) apart"});
+  else if (o.span - o.inner_span < 2.0 * gap)
+    out.push_back({"inner_span", "inner span " + fmt(o.inner_span) + " m leaves less than " + what + " (" + fmt(gap) +
+                                     " m) between a load point and a roller (support span " + fmt(o.span) + " m)"});
+  return out;
+}
+
 Outline standard_outline(const StandardParameters& p) {
   const double W = p.width, a = p.crack_length;
   switch (p.type) {
@@ -58,6 +75,13 @@ Outline standard_outline(const StandardParameters& p) {
       const double S = p.span > 0.0 ? p.span : 4.0 * W;
       const double L = p.height > 0.0 ? p.height : S + 0.5 * W;
       return {W, L, 0.5 * L, -1e300, a, S, L};
+    }
+    case StandardType::sen4pb: {
+      // the quarter-point fixture of the ASTM flexure standards (C1161, C1421): S_i = S / 2, which with
+      // S = 4 W puts the load points W from the crack plane, where the pure-bending handbook K applies
+      const double S = p.span > 0.0 ? p.span : 4.0 * W;
+      const double L = p.height > 0.0 ? p.height : S + 0.5 * W;
+      return {W, L, 0.5 * L, -1e300, a, S, L, p.inner_span > 0.0 ? p.inner_span : 0.5 * S};
     }
     case StandardType::ct:
       return {1.25 * W, 1.2 * W, 0.6 * W, -1e300, 0.25 * W + a, 0.0, 0.0};
@@ -69,27 +93,45 @@ Outline standard_outline(const StandardParameters& p) {
   return {};
 }
 
-const char* standard_type_name(StandardType t) {
-  switch (t) {
-    case StandardType::sent:
-      return "sent";
-    case StandardType::senb:
-      return "senb";
-    case StandardType::ct:
-      return "ct";
-    case StandardType::centre_crack:
-      return "centre_crack";
-    case StandardType::kfield:
-      return "kfield";
+std::vector<BendContact> bend_contacts(const Outline& o) {
+  const double mid = 0.5 * o.length;
+  const double s = 0.5 * o.span, si = 0.5 * o.inner_span;
+  std::vector<BendContact> c{{"lower_roller", 0.0, mid - s, -s, true, false},
+                             {"upper_roller", 0.0, mid + s, s, false, false}};
+  if (o.inner_span > 0.0) {
+    c.push_back({"lower_load_point", o.width, mid - si, -si, false, true});
+    c.push_back({"upper_load_point", o.width, mid + si, si, false, true});
+  } else {
+    c.push_back({"load_point", o.width, mid, 0.0, false, true});
   }
-  return "?";
+  return c;
 }
 
+const std::vector<StandardTypeInfo>& standard_types() {
+  // {type, name, height key, height required, bend beam, inner span}
+  static const std::vector<StandardTypeInfo> all{
+      {StandardType::sent, "sent", "height", true, false, false},
+      {StandardType::senb, "senb", "length", false, true, false},
+      {StandardType::sen4pb, "sen4pb", "length", false, true, true},
+      {StandardType::ct, "ct", "", false, false, false},
+      {StandardType::centre_crack, "centre_crack", "height", true, false, false},
+      {StandardType::kfield, "kfield", "", false, false, false},
+  };
+  return all;
+}
+
+const StandardTypeInfo& standard_type_info(StandardType t) {
+  for (const auto& i : standard_types())
+    if (i.type == t) return i;
+  throw std::logic_error("standard type without an entry in standard_types()");
+}
+
+const char* standard_type_name(StandardType t) { return standard_type_info(t).name; }
+
 bool parse_standard_type(const std::string& name, StandardType& t) {
-  for (StandardType c :
-       {StandardType::sent, StandardType::senb, StandardType::ct, StandardType::centre_crack, StandardType::kfield})
-    if (name == standard_type_name(c)) {
-      t = c;
+  for (const auto& i : standard_types())
+    if (name == i.name) {
+      t = i.type;
       return true;
     }
   return false;
@@ -105,11 +147,12 @@ std::vector<SpecimenProblem> check_standard(const bm::Architecture& arch, const 
   std::vector<SpecimenProblem> out;
   if (const auto m = arch.check(); !m.empty()) out.push_back({"architecture", m});
   if (!out.empty()) return out;
-  const char* name = standard_type_name(p.type);
+  const StandardTypeInfo& info = standard_type_info(p.type);
+  const char* name = info.name;
   if (!(p.width > 0.0)) out.push_back({"width", "width must be positive, got " + fmt(p.width)});
   if (!(p.thickness > 0.0)) out.push_back({"thickness", "thickness must be positive, got " + fmt(p.thickness)});
   if (!std::isfinite(p.orientation)) out.push_back({"orientation", "orientation must be finite"});
-  const bool needs_height = p.type == StandardType::sent || p.type == StandardType::centre_crack;
+  const bool needs_height = info.height_required;
   if (needs_height && !(p.height > 0.0)) out.push_back({"height", "height must be positive, got " + fmt(p.height)});
   if (!out.empty()) return out;
   const Outline o = standard_outline(p);
@@ -121,7 +164,7 @@ std::vector<SpecimenProblem> check_standard(const bm::Architecture& arch, const 
                                 " m is less than 4 bricks across (a brick at this orientation spans " +
                                 fmt(2.0 * band.x) + " m in x)"});
   if (across_y < 4.0)
-    out.push_back({needs_height || p.type == StandardType::senb ? "height" : "width",
+    out.push_back({*info.height_key ? "height" : "width",
                    std::string(name) + " outline height " + fmt(o.height) +
                        " m is less than 4 bricks across (a brick at this orientation spans " + fmt(2.0 * band.y) +
                        " m in y)"});
@@ -138,13 +181,15 @@ std::vector<SpecimenProblem> check_standard(const bm::Architecture& arch, const 
       out.push_back({"crack_length", "crack length " + fmt(a) + " m leaves " + fmt(std::max(ligament, 0.0)) +
                                          " m of ligament, less than two brick periods (" + fmt(2.0 * period) + " m)"});
   }
-  if (p.type == StandardType::senb) {
+  if (info.bend_beam) {
     if (p.span < 0.0)
       out.push_back({"span", "support span must be positive, got " + fmt(p.span)});
     else if (o.span > o.length - 2.0 * band.y)
       out.push_back({"span", "support span " + fmt(o.span) + " m does not fit in the beam of length " + fmt(o.length) +
                                  " m (the rollers need " + fmt(band.y) + " m of beam outside them)"});
   }
+  if (info.inner_span)
+    for (const auto& e : check_inner_span(p, o, 2.0 * band.y, "a brick")) out.push_back(e);
   return out;
 }
 
@@ -161,6 +206,7 @@ StandardSpecimen build_standard(const bm::Architecture& arch, const StandardPara
   s.crack_y = o.crack_y;
   s.span = o.span;
   s.length = o.length;
+  s.inner_span = o.inner_span;
   s.base.thickness = p.thickness;
   s.base.lattice = bm::build_oriented_running_bond(arch, o.width, o.height, p.orientation);
   const auto& lat = s.base.lattice;
@@ -199,9 +245,8 @@ StandardSpecimen build_standard(const bm::Architecture& arch, const StandardPara
       collect("top_grip", [&](double, double y) { return y > o.height - grip_band(arch, band); });
       break;
     case StandardType::senb:
-      point("lower_roller", 0.0, 0.5 * (o.length - o.span));
-      point("upper_roller", 0.0, 0.5 * (o.length + o.span));
-      point("load_point", o.width, 0.5 * o.length);
+    case StandardType::sen4pb:
+      for (const auto& c : bend_contacts(o)) point(c.name, c.x, c.y);
       break;
     case StandardType::ct:
       point("lower_pin", 0.25 * p.width, 0.6 * p.width - 0.275 * p.width);
@@ -241,10 +286,11 @@ bm::LoadPattern standard_load_pattern(const StandardSpecimen& s, const StandardP
       L.unit_displacement = d;
       break;
     case StandardType::senb:
-      prescribe(s.set("lower_roller")[0], 0, 0.0);
-      prescribe(s.set("lower_roller")[0], 1, 0.0);
-      prescribe(s.set("upper_roller")[0], 0, 0.0);
-      prescribe(s.set("load_point")[0], 0, -d);
+    case StandardType::sen4pb:
+      for (const auto& c : bend_contacts(standard_outline(p))) {
+        prescribe(s.set(c.name)[0], 0, c.pushed ? -d : 0.0);
+        if (c.hold_v) prescribe(s.set(c.name)[0], 1, 0.0);
+      }
       L.unit_displacement = d;
       break;
     case StandardType::ct:
@@ -289,6 +335,11 @@ double handbook_k_per_load(const StandardSpecimen& s, const StandardParameters& 
       case StandardType::senb:
         if (std::fabs(s.span / W - 4.0) > 1e-9) return kNaN;
         return s.span / (B * std::pow(W, 1.5)) * senb_f(a / W);
+      case StandardType::sen4pb:
+        // pure bending between the load points once they lie a beam depth from the crack plane:
+        // sigma = 6 M / (B W^2) with M = P (S - S_i) / 4
+        if (!(s.inner_span >= 2.0 * W * (1.0 - 1e-9))) return kNaN;
+        return 1.5 * (s.span - s.inner_span) / (B * W * W) * std::sqrt(M_PI * a) * sen4pb_F(a / W);
       case StandardType::ct:
         if (a / W < 0.2) return kNaN;
         return ct_f(a / W) / (B * std::sqrt(W));

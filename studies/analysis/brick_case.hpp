@@ -39,7 +39,7 @@ struct BrickCase {
   double brick_E = 0.0, brick_nu = 0.25;
   bool plane_strain = true;
   LawSpec law;
-  std::string specimen_type = "sent";      ///< sent, senb, ct, centre_crack, kfield or dcb
+  std::string specimen_type = "sent";      ///< a standard type (specimens::standard_types()) or dcb
   specimens::SentParameters sent;          ///< SENT along a bed joint (orientation 0): the classic row-aligned builder
   specimens::StandardParameters standard;  ///< every type but dcb (specimens/standard.hpp)
   specimens::DcbParameters dcb;

@@ -107,8 +107,10 @@ std::string pointer_of(const BrickCase& c, const std::string& field) {
     return !c.crack_from_ratio ? "/specimen/crack_length"
                                : (c.specimen_type == "dcb" ? "/specimen/a_over_h" : "/specimen/a_over_w");
   if (field == "architecture") return "/material";
-  if (field == "height" && c.specimen_type == "senb") return "/specimen/length";
-  if (field == "height" && c.specimen_type == "kfield") return "/specimen/width";
+  if (field == "height" && c.specimen_type != "dcb") {
+    const char* key = specimens::standard_type_info(c.standard.type).height_key;
+    return std::string("/specimen/") + (*key ? key : "width");
+  }
   return "/specimen/" + field;
 }
 
@@ -402,7 +404,8 @@ CaseSpecimen build_case_specimen(const BrickCase& c, double crack_length) {
     s.thickness = p.thickness;
     s.handbook_k_per_load = specimens::handbook_k_per_load(st, p, s.base.crack_length);
     s.geometry = {{"a_over_w", s.base.crack_length / p.width}, {"width", p.width}, {"height", st.outline_height}};
-    if (p.type == specimens::StandardType::senb) s.geometry.push_back({"span", st.span});
+    if (specimens::standard_type_info(p.type).bend_beam) s.geometry.push_back({"span", st.span});
+    if (specimens::standard_type_info(p.type).inner_span) s.geometry.push_back({"inner_span", st.inner_span});
   } else {
     auto p = c.sent;
     p.crack_length = crack_length;

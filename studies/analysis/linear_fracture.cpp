@@ -56,7 +56,9 @@ double handbook_ki(const sp::StandardParameters& p, double a, double P) {
   at.crack_length = a;
   sp::StandardSpecimen shape;
   shape.type = p.type;
-  shape.span = sp::standard_outline(p).span;
+  const sp::Outline o = sp::standard_outline(p);
+  shape.span = o.span;
+  shape.inner_span = o.inner_span;
   return P * sp::handbook_k_per_load(shape, at, a);
 }
 

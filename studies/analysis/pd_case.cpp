@@ -112,9 +112,9 @@ std::vector<CaseProblem> check_pd_case(const json& parameters, CaseSize* size) {
   std::vector<CaseProblem> out;
   const PdCase c = read_pd_case(parameters);
   if (c.type == "dcb") {
-    out.push_back({"/specimen/type",
-                   "a standard specimen type for a peridynamic material (sent, senb, ct, centre_crack, kfield)",
-                   "\"dcb\""});
+    std::string types;
+    for (const auto& i : sp::standard_types()) types += (types.empty() ? "" : ", ") + std::string(i.name);
+    out.push_back({"/specimen/type", "a standard specimen type for a peridynamic material (" + types + ")", "\"dcb\""});
     return out;
   }
   if (c.solver != SolverType::linear || !c.solver_name.empty())
@@ -123,7 +123,10 @@ std::vector<CaseProblem> check_pd_case(const json& parameters, CaseSize* size) {
   auto pointer = [&](const std::string& field) -> std::string {
     if (field == "crack_length") return c.crack_from_ratio ? "/specimen/a_over_w" : "/specimen/crack_length";
     if (field == "grid_spacing" || field == "horizon_factor") return "/material/peridynamics/" + field;
-    if (field == "height" && c.type == "senb") return "/specimen/length";
+    if (field == "height") {
+      const char* key = sp::standard_type_info(c.specimen.type).height_key;
+      return std::string("/specimen/") + (*key ? key : "width");
+    }
     return "/specimen/" + field;
   };
   for (double a : {c.specimen.crack_length, c.specimen.crack_length + crack_advance(c)}) {
@@ -213,7 +216,8 @@ CaseResult run_pd_case(const json& parameters, const core::Exec&, bool store_fie
   r.set("a_over_w", g.a1 / c.specimen.width, "1");
   r.set("width", c.specimen.width, "m");
   r.set("height", s1.specimen.outline_height, "m");
-  if (c.specimen.type == sp::StandardType::senb) r.set("span", s1.specimen.span, "m");
+  if (sp::standard_type_info(c.specimen.type).bend_beam) r.set("span", s1.specimen.span, "m");
+  if (sp::standard_type_info(c.specimen.type).inner_span) r.set("inner_span", s1.specimen.inner_span, "m");
   r.set("orientation", 0.0, "deg");
   r.set("n_points", static_cast<double>(model.size()), "1");
   r.set("grid_spacing", c.grid.dx, "m");

@@ -12,8 +12,10 @@ StandardSpec read_standard_spec(const nlohmann::json& s) {
   const std::string type = s.value("type", std::string("sent"));
   if (!specimens::parse_standard_type(type, st.type)) throw std::invalid_argument("unknown specimen type " + type);
   st.width = s.at("width").get<double>();
-  st.height = st.type == specimens::StandardType::senb ? s.value("length", d.height) : s.value("height", d.height);
+  const char* height_key = specimens::standard_type_info(st.type).height_key;
+  st.height = *height_key ? s.value(height_key, d.height) : d.height;
   st.span = s.value("span", d.span);
+  st.inner_span = s.value("inner_span", d.inner_span);
   st.thickness = s.value("thickness", d.thickness);
   st.orientation = s.value("orientation", d.orientation);
   st.phase_angle = s.value("phase_angle", d.phase_angle);

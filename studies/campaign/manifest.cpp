@@ -181,14 +181,27 @@ const Schema& material_schema() {
       {}};
   return s;
 }
+/// The standard types (specimens::standard_types()), then dcb.
 const std::vector<std::string>& specimen_types() {
-  static const std::vector<std::string> t{"sent", "senb", "ct", "centre_crack", "kfield", "dcb"};
+  static const std::vector<std::string> t = [] {
+    std::vector<std::string> names;
+    for (const auto& i : specimens::standard_types()) names.push_back(i.name);
+    names.push_back("dcb");
+    return names;
+  }();
   return t;
 }
-/// SENT, SE(B), C(T), centre crack and K-field (specimens/standard.hpp): width, the crack as a length or
-/// a fraction of the width, the brick orientation, and each type's own dimensions.
-Schema standard_schema(const std::string& type) {
-  const bool kfield = type == "kfield";
+/// "a specimen type (sent, senb, ..., dcb)"
+std::string specimen_type_choices() {
+  std::string s = "a specimen type (";
+  for (const auto& t : specimen_types()) s += (t == specimen_types().front() ? "" : ", ") + t;
+  return s + ")";
+}
+/// A standard specimen (specimens/standard.hpp): width, the crack as a length or a fraction of the width,
+/// the brick orientation, and the type's own dimensions as its StandardTypeInfo names them.
+Schema standard_schema(const specimens::StandardTypeInfo& info) {
+  const std::string type = info.name;
+  const bool kfield = info.type == specimens::StandardType::kfield;
   Schema m{type + " specimen", {}, {}};
   if (!kfield) m.exactly_one_of.push_back({"crack_length", "a_over_w"});
   Field t = text("type", true, specimen_types());
@@ -196,15 +209,16 @@ Schema standard_schema(const std::string& type) {
   m.fields.push_back(name_field());
   m.fields.push_back(t);
   m.fields.push_back(positive("width", Dimension::length));
-  if (type == "sent" || type == "centre_crack") m.fields.push_back(positive("height", Dimension::length));
-  if (type == "sent") {
+  if (info.height_required) m.fields.push_back(positive(info.height_key, Dimension::length));
+  if (info.type == specimens::StandardType::sent) {
     Field g = text("grips", false, {"clamped", "pinned"}, "clamped");
     g.sweepable = false;
     m.fields.push_back(g);
   }
-  if (type == "senb") {
+  if (info.bend_beam) {
     m.fields.push_back(positive("span", Dimension::length, false));
-    m.fields.push_back(positive("length", Dimension::length, false));
+    if (info.inner_span) m.fields.push_back(positive("inner_span", Dimension::length, false));
+    m.fields.push_back(positive(info.height_key, Dimension::length, false));
   }
   m.fields.push_back(positive("thickness", Dimension::length, false, 1.0));
   m.fields.push_back(positive("crack_length", Dimension::length, false));
@@ -217,13 +231,13 @@ Schema standard_schema(const std::string& type) {
   return m;
 }
 const Schema& sent_schema() {
-  static const Schema s = standard_schema("sent");
+  static const Schema s = standard_schema(specimens::standard_type_info(specimens::StandardType::sent));
   return s;
 }
 const Schema* schema_of_type(const std::string& type) {
   static const std::map<std::string, Schema> all = [] {
     std::map<std::string, Schema> m;
-    for (const char* t : {"sent", "senb", "ct", "centre_crack", "kfield"}) m.emplace(t, standard_schema(t));
+    for (const auto& i : specimens::standard_types()) m.emplace(i.name, standard_schema(i));
     return m;
   }();
   const auto it = all.find(type);
@@ -931,7 +945,7 @@ const Schema* material_entry_schema(const json& e, const std::string&, Validator
 const Schema* specimen_entry_schema(const json& e, const std::string& ptr, Validator& v) {
   if (!e.is_object()) return &sent_schema();  // object() reports the type error
   if (!e.contains("type")) {
-    v.error(ptr + "/type", "a specimen type (sent, senb, ct, centre_crack, kfield, dcb)", "nothing");
+    v.error(ptr + "/type", specimen_type_choices(), "nothing");
     return nullptr;
   }
   if (e["type"] == "dcb") return &dcb_schema();
@@ -941,7 +955,7 @@ const Schema* specimen_entry_schema(const json& e, const std::string& ptr, Valid
   if (e["type"].is_string())
     if (const auto n = nearest(e["type"].get<std::string>(), specimen_types()); !n.empty())
       found += " (did you mean \"" + n + "\"?)";
-  v.error(ptr + "/type", "a specimen type (sent, senb, ct, centre_crack, kfield, dcb)", found);
+  v.error(ptr + "/type", specimen_type_choices(), found);
   return nullptr;
 }
 

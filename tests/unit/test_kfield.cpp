@@ -9,6 +9,7 @@
 
 #include "specimens/handbook.hpp"
 #include "specimens/kfield.hpp"
+#include "specimens/standard.hpp"
 
 using namespace toughness::specimens;
 
@@ -130,6 +131,34 @@ TEST(Handbook, ReferenceValuesAndLimits) {
   EXPECT_THROW(ct_f(0.1), std::invalid_argument);
   EXPECT_THROW(sent_F(1.2), std::invalid_argument);
   EXPECT_THROW(centre_crack_F(-0.1), std::invalid_argument);
+}
+
+// The pure-bending edge crack (SEN(4PB)): the edge-crack limit 1.122; by hand at x = 0.5,
+// 1.122 - 0.70 + 1.8325 - 1.635 + 0.875 = 1.4945; against Tada's closed form for the same case,
+// sqrt((2 / (pi x)) tan(pi x / 2)) [0.923 + 0.199 (1 - sin(pi x / 2))^4] / cos(pi x / 2), quoted at 0.5 %,
+// within the 2.2 % the two fits differ by (largest near x = 0.3); the range ends at 0.6.
+TEST(Handbook, PureBendingEdgeCrack) {
+  EXPECT_NEAR(sen4pb_F(1e-9), 1.122, 1e-8);
+  EXPECT_NEAR(sen4pb_F(0.5), 1.4945, 1e-12);
+  for (double x = 0.05; x <= 0.6; x += 0.05) {
+    const double t = M_PI * x / 2, s = 1.0 - std::sin(t);
+    const double tada = std::sqrt(2.0 / (M_PI * x) * std::tan(t)) * (0.923 + 0.199 * s * s * s * s) / std::cos(t);
+    EXPECT_NEAR(sen4pb_F(x) / tada, 1.0, 0.025) << x;
+  }
+  // the beam's K / P = 6 M / (P B W^2) sqrt(pi a) F with M = P (S - S_i) / 4: at W = B = 1, S = 4, S_i = 2,
+  // a = 0.5 by hand 3 sqrt(pi / 2) 1.4945 = 5.6195; load points nearer the crack than W: none
+  StandardSpecimen beam;
+  beam.type = StandardType::sen4pb;
+  beam.span = 4.0;
+  beam.inner_span = 2.0;
+  StandardParameters p;
+  p.type = StandardType::sen4pb;
+  p.width = 1.0;
+  EXPECT_NEAR(handbook_k_per_load(beam, p, 0.5), 3.0 * std::sqrt(M_PI / 2) * 1.4945, 1e-12);
+  beam.inner_span = 1.9;
+  EXPECT_TRUE(std::isnan(handbook_k_per_load(beam, p, 0.5)));
+  EXPECT_THROW(sen4pb_F(0.0), std::invalid_argument);
+  EXPECT_THROW(sen4pb_F(0.61), std::invalid_argument);
 }
 
 // Williams's root-rotation length of an orthotropic DCB. Isotropic, nu = 0.3 (G = E / 2.6): by hand

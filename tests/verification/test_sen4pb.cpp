@@ -53,10 +53,10 @@ std::array<double, 2> load_point_reactions(const sp::StandardParameters& p, doub
 
 // Isotropic PMB (plane strain, nu = 1/4, m = 3), S = 4 W, S_i = S / 2 = 2 W: the load points lie W from
 // the crack plane, where the beam is in pure bending (Tada's K, sigma = 6 M / (B W^2), M = P (S - S_i) / 4,
-// P the measured total load). Measured G_energy / G_handbook at W = 60 dx, a/W = 0.3 and 0.5: see the
-// constants below; at W = 30 dx both lie further from 1. The tolerance mirrors the SE(B) test
-// (test_pd_standard.cpp): the grid's own 2 % excess stiffness plus the horizon against the specimen, which
-// shrinks with refinement (asserted here); 10 %.
+// P the measured total load). Measured G_energy / G_handbook at a/W = 0.3 and 0.5: 1.146, 1.241 at
+// W = 30 dx; 1.056, 1.077 at W = 60 dx (SE(B) at 60 dx: 1.043, 1.070, test_pd_standard.cpp). The excess is
+// the grid's own 2 % stiffness plus the horizon against the specimen, and it shrinks with refinement
+// (asserted); the tolerance is SE(B)'s, 10 % at W = 60 dx.
 TEST(Sen4pb, EnergyReleaseRateAgreesWithThePureBendingHandbook) {
   for (double aw : {0.3, 0.5}) {
     const double coarse = energy_over_handbook(aw, 2e-6), fine = energy_over_handbook(aw, 1e-6);
@@ -67,16 +67,18 @@ TEST(Sen4pb, EnergyReleaseRateAgreesWithThePureBendingHandbook) {
 }
 
 // Equal load-point displacements share the load equally only by symmetry about the crack plane: the
-// grid (an even number of cells along the beam), the crack line between the middle rows, and the rollers'
-// and load points' rows mirrored about it. The two reactions agree to round-off. A beam one cell longer
-// (an odd number of cells: the crack line, on a cell boundary, is half a cell off the middle) breaks the
-// symmetry, and the same check fails by orders of magnitude.
+// grid (an even number of cells along the beam, so that the crack line is its middle cell boundary) and
+// the rollers' and load points' rows, which the builder mirrors about the crack line. Then the two
+// reactions agree to round-off (measured 7e-13). The default beam on this grid, L = 4.5 W = 135 cells, has
+// an odd number: the crack line is half a cell off the middle, which breaks the symmetry, and the same
+// check fails (measured 1.6e-3: the shares differ by that much, the total load P is what the routes use).
 TEST(Sen4pb, TheTwoLoadPointsShareTheLoadEqually) {
   const double dx = 2e-6;
   sp::StandardParameters p;
   p.type = sp::StandardType::sen4pb;
   p.width = 60e-6;
   p.crack_length = 18e-6;
+  p.height = 4.5 * p.width + dx;        // 136 cells
   for (double inner : {0.0, 100e-6}) {  // the default S / 2, whose load points lie on cell boundaries, and another
     p.inner_span = inner;
     const auto R = load_point_reactions(p, dx);
@@ -85,10 +87,10 @@ TEST(Sen4pb, TheTwoLoadPointsShareTheLoadEqually) {
     EXPECT_NEAR(R[0] / R[1], 1.0, 1e-9) << "S_i = " << inner;
   }
   p.inner_span = 0.0;
-  p.height = 4.5 * p.width + dx;  // 136 cells: the outline is no longer symmetric about the crack line
+  p.height = 0.0;  // the default 4.5 W: 135 cells
   const auto R = load_point_reactions(p, dx);
   std::printf("sen4pb, odd beam: load-point reactions %.17g, %.17g\n", R[0], R[1]);
-  EXPECT_GT(std::fabs(R[0] / R[1] - 1.0), 1e-6);
+  EXPECT_GT(std::fabs(R[0] / R[1] - 1.0), 1e-4);
 }
 
 // The inner span is validated against the outer span and the discretisation, by field, before any work;

@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/fracture.hpp"
-#include "brick_mortar/linear_system.hpp"
 #include "campaign/manifest.hpp"
+#include "core/linear_solve.hpp"
 #include "pd_case_params.hpp"
 #include "peridynamics/laws/pmb.hpp"
 #include "peridynamics/linear_stiffness.hpp"
@@ -40,7 +40,7 @@ std::array<double, 2> load_point_reactions(const sp::StandardParameters& p, doub
   load.opening = 50e-9;
   const auto L = sp::pd_standard_load_pattern(s, p, load);
   const auto law = peridynamics::PmbLaw::from_moduli(g.dim, 70e9, s.model.delta, s.model.thickness, 0.0);
-  const auto sol = brick_mortar::solve_linear(peridynamics::pmb_stiffness(s.model, law), {L.dofs, L.unit_values});
+  const auto sol = core::solve_linear(peridynamics::pmb_stiffness(s.model, law), {L.dofs, L.unit_values});
   std::array<double, 2> R{0.0, 0.0};
   for (int k = 0; k < 2; ++k)
     for (int i : s.set(k == 0 ? "lower_load_point" : "upper_load_point"))

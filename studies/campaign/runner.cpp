@@ -9,10 +9,13 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <mutex>
 #include <set>
 #include <sstream>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "analysis/fracture.hpp"
 #include "campaign/result_store.hpp"
@@ -123,105 +126,122 @@ void install_interrupt_handler() {
 }
 bool interrupt_requested() { return g_interrupts.load() > 0; }
 
-RunSummary run_campaign(const Manifest& m, const std::string& results_path, const RunOptions& opt,
-                        const CaseFunction& run_one) {
-  const auto t0 = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  ResultStore store(results_path);
-  const auto recorded = store.recorded();
+namespace {
 
-  RunSummary sum;
-  std::vector<const CaseSpec*> todo;
+/// The cases of this run: those of the shard that are not recorded (or are to be rerun), each with its
+/// expected cost, largest first unless asked for manifest order.
+struct Work {
+  std::vector<const CaseSpec*> cases;
+  std::vector<double> cost;
+  double total_cost = 0.0;
+};
+
+Work select_cases(const Manifest& m, const std::map<std::string, std::string>& recorded, const RunOptions& opt,
+                  RunSummary& sum) {
+  Work w;
   for (const auto& c : m.cases) {
     if (static_cast<int>(c.index % static_cast<std::size_t>(opt.shard_count)) != opt.shard_index) continue;
     ++sum.total;
     const auto it = recorded.find(c.id);
     const bool have = it != recorded.end();
-    const bool rerun = !have || opt.force || (opt.retry_failed && it->second == "failed");
-    if (rerun)
-      todo.push_back(&c);
+    if (!have || opt.force || (opt.retry_failed && it->second == "failed"))
+      w.cases.push_back(&c);
     else
       ++sum.skipped;
   }
-
-  // expected costs: the order of the cases (longest first) and the progress's ETA
-  std::vector<double> cost(todo.size());
-  for (std::size_t k = 0; k < todo.size(); ++k) cost[k] = std::max(expected_cost(todo[k]->parameters), 1.0);
+  for (const CaseSpec* c : w.cases) w.cost.push_back(std::max(expected_cost(c->parameters), 1.0));
   if (opt.longest_first) {
-    std::vector<std::size_t> order(todo.size());
+    std::vector<std::size_t> order(w.cases.size());
     for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
-    std::vector<const CaseSpec*> sorted_todo;
-    std::vector<double> sorted_cost;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return w.cost[a] > w.cost[b]; });
+    Work sorted;
     for (std::size_t k : order) {
-      sorted_todo.push_back(todo[k]);
-      sorted_cost.push_back(cost[k]);
+      sorted.cases.push_back(w.cases[k]);
+      sorted.cost.push_back(w.cost[k]);
     }
-    todo.swap(sorted_todo);
-    cost.swap(sorted_cost);
+    w.cases.swap(sorted.cases);
+    w.cost.swap(sorted.cost);
   }
-  double cost_total = 0.0, cost_done = 0.0;
-  for (double c : cost) cost_total += c;
+  for (double c : w.cost) w.total_cost += c;
+  return w;
+}
 
-  const int avail = core::available_threads();
-  int jobs = opt.jobs > 0 ? opt.jobs : avail;
-  jobs = std::max(1, std::min<int>(jobs, static_cast<int>(todo.size())));
-  const core::Exec case_exec{core::Backend::host, std::max(1, avail / jobs)};
-  const bool tty = ::isatty(STDERR_FILENO) == 1;
-  if (!opt.quiet) {
-    std::fprintf(stderr, "toughness run: %s: %zu cases, %zu already recorded, %zu to run on %d worker%s -> %s\n",
-                 m.name.c_str(), sum.total, sum.skipped, todo.size(), jobs, jobs == 1 ? "" : "s", results_path.c_str());
-  }
+/// Progress of a run on stderr (cases done, failures, elapsed, ETA by expected cost) and the periodic
+/// reassembly of the results file; called under one lock by every worker.
+class Progress {
+ public:
+  Progress(const Manifest& m, ResultStore& store, const RunOptions& opt, const Work& w,
+           std::chrono::steady_clock::time_point t0)
+      : m_(m), store_(store), opt_(opt), work_(w), tty_(::isatty(STDERR_FILENO) == 1), t0_(t0) {}
 
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> stop{false};
-  std::mutex progress_mutex;
-  std::size_t finished = 0, failed = 0;
-  double last_print = -1.0, last_checkpoint = 0.0;
-  std::string store_error;  // the first failure to write the store; it ends the run
+  double elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+  bool tty() const { return tty_; }
+  std::size_t finished() const { return finished_; }
+  std::size_t failed() const { return failed_; }
 
-  auto record = [&](const CaseSpec& c, const CaseResult& r, double case_cost) {
-    std::lock_guard lock(progress_mutex);
-    ++finished;
-    cost_done += case_cost;
+  void record(const CaseSpec& c, const CaseResult& r, double case_cost) {
+    std::lock_guard lock(mutex_);
+    ++finished_;
+    cost_done_ += case_cost;
     if (r.status != "done") {
-      ++failed;
-      if (!opt.quiet)
-        std::fprintf(stderr, "%scase %zu (%s) failed: %s\n", tty ? "\r\033[K" : "", c.index, c.id.c_str(),
+      ++failed_;
+      if (!opt_.quiet)
+        std::fprintf(stderr, "%scase %zu (%s) failed: %s\n", tty_ ? "\r\033[K" : "", c.index, c.id.c_str(),
                      r.message.c_str());
     }
     const double now = elapsed();
-    if (!opt.quiet && (now - last_print >= 0.5 || finished == todo.size())) {
-      last_print = now;
-      // by expected cost: with the longest cases first, the count of cases would overstate what is left
-      const double eta = finished ? now / cost_done * std::max(cost_total - cost_done, 0.0) : -1.0;
-      std::fprintf(stderr, "%s[%*zu/%zu] %3.0f%%  failed %zu  elapsed %s  ETA %s  %s%s", tty ? "\r\033[K" : "",
-                   static_cast<int>(std::to_string(todo.size()).size()), finished, todo.size(),
-                   100.0 * static_cast<double>(finished) / static_cast<double>(todo.size()), failed,
-                   clock_text(now).c_str(), clock_text(eta).c_str(), c.label().c_str(), tty ? "" : "\n");
+    const std::size_t n = work_.cases.size();
+    if (!opt_.quiet && (now - last_print_ >= 0.5 || finished_ == n)) {
+      last_print_ = now;
+      // by expected cost: with the largest cases first, the count of cases would overstate what is left
+      const double eta = now / cost_done_ * std::max(work_.total_cost - cost_done_, 0.0);
+      std::fprintf(stderr, "%s[%*zu/%zu] %3.0f%%  failed %zu  elapsed %s  ETA %s  %s%s", tty_ ? "\r\033[K" : "",
+                   static_cast<int>(std::to_string(n).size()), finished_, n,
+                   100.0 * static_cast<double>(finished_) / static_cast<double>(n), failed_, clock_text(now).c_str(),
+                   clock_text(eta).c_str(), c.label().c_str(), tty_ ? "" : "\n");
       std::fflush(stderr);
     }
-    if (now - last_checkpoint >= opt.checkpoint_seconds && finished < todo.size()) {
-      last_checkpoint = now;
-      store.assemble(m);
+    if (now - last_checkpoint_ >= opt_.checkpoint_seconds && finished_ < n) {
+      last_checkpoint_ = now;
+      store_.assemble(m_);
     }
-  };
+  }
+
+ private:
+  const Manifest& m_;
+  ResultStore& store_;
+  const RunOptions& opt_;
+  const Work& work_;
+  const bool tty_;
+  const std::chrono::steady_clock::time_point t0_;  ///< the start of the run
+  std::mutex mutex_;
+  std::size_t finished_ = 0, failed_ = 0;
+  double cost_done_ = 0.0, last_print_ = -1.0, last_checkpoint_ = 0.0;
+};
+
+/// Runs the work on `jobs` workers (this thread one of them). No exception leaves a worker: a case's own
+/// failure is a failed case (solve_safely), and a failure to store it stops the run and is raised once
+/// every worker has returned.
+void run_workers(const Work& w, int jobs, const core::Exec& exec, ResultStore& store, Progress& progress,
+                 const CaseFunction& run_one) {
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  std::mutex error_mutex;
+  std::string store_error;  // the first failure to write the store; it ends the run
   auto fail_store = [&](const std::string& why) {
-    std::lock_guard lock(progress_mutex);
+    std::lock_guard lock(error_mutex);
     if (store_error.empty()) store_error = why;
     stop = true;
   };
-  // No exception leaves a worker: a case's own failure is a failed case (solve_safely), and a failure
-  // to store it stops the run and is raised once every worker has returned.
   auto worker = [&] {
     while (!interrupt_requested() && !stop.load()) {
       const std::size_t k = next.fetch_add(1);
-      if (k >= todo.size()) break;
-      const CaseSpec& c = *todo[k];
-      const CaseResult r = solve_safely(c, case_exec, run_one);
+      if (k >= w.cases.size()) break;
+      const CaseSpec& c = *w.cases[k];
+      const CaseResult r = solve_safely(c, exec, run_one);
       try {
         store.write(r);
-        record(c, r, cost[k]);
+        progress.record(c, r, w.cost[k]);
       } catch (const std::exception& e) {
         fail_store(e.what());
       } catch (...) {
@@ -231,18 +251,42 @@ RunSummary run_campaign(const Manifest& m, const std::string& results_path, cons
   };
   std::vector<std::thread> pool;
   for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
-  if (!todo.empty()) worker();
+  if (!w.cases.empty()) worker();
   for (auto& t : pool) t.join();
-  if (!opt.quiet && tty && !todo.empty()) std::fprintf(stderr, "\n");
   if (!store_error.empty()) throw WriteError(store_error);
+}
 
+}  // namespace
+
+RunSummary run_campaign(const Manifest& m, const std::string& results_path, const RunOptions& opt,
+                        const CaseFunction& run_one) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ResultStore store(results_path);
+  RunSummary sum;
+  const Work work = select_cases(m, store.recorded(), opt, sum);
+  const int avail = core::available_threads();
+  int jobs = opt.jobs > 0 ? opt.jobs : avail;
+  jobs = std::max(1, std::min<int>(jobs, static_cast<int>(work.cases.size())));
+  const core::Exec case_exec{core::Backend::host, std::max(1, avail / jobs)};
+  if (!opt.quiet)
+    std::fprintf(stderr, "toughness run: %s: %zu cases, %zu already recorded, %zu to run on %d worker%s -> %s\n",
+                 m.name.c_str(), sum.total, sum.skipped, work.cases.size(), jobs, jobs == 1 ? "" : "s",
+                 results_path.c_str());
+  Progress progress(m, store, opt, work, t0);
+  try {
+    run_workers(work, jobs, case_exec, store, progress, run_one);
+  } catch (...) {
+    if (!opt.quiet && progress.tty() && !work.cases.empty()) std::fprintf(stderr, "\n");
+    throw;
+  }
+  if (!opt.quiet && progress.tty() && !work.cases.empty()) std::fprintf(stderr, "\n");
   const AssemblyCounts counts = store.assemble(m);
-  sum.ran = finished;
-  sum.failed_now = failed;
+  sum.ran = progress.finished();
+  sum.failed_now = progress.failed();
   sum.failed_total = counts.failed;
   sum.done_total = counts.done;
   sum.interrupted = interrupt_requested();
-  sum.elapsed = elapsed();
+  sum.elapsed = progress.elapsed();
   return sum;
 }
 

@@ -117,9 +117,12 @@ std::vector<CaseProblem> check_pd_case(const json& parameters, CaseSize* size) {
     out.push_back({"/specimen/type", "a standard specimen type for a peridynamic material (" + types + ")", "\"dcb\""});
     return out;
   }
-  if (c.solver != SolverType::linear || !c.solver_name.empty())
-    out.push_back({"/solver/type", "\"linear\" for a peridynamic material (dynamic fracture runs through toughness pd)",
-                   "\"" + (c.solver_name.empty() ? name_of(c.solver) : c.solver_name) + "\""});
+  if (c.solver != SolverType::linear || !c.solver_name.empty()) {
+    std::string found = "\"";
+    found.append(c.solver_name.empty() ? name_of(c.solver) : c.solver_name).append("\"");
+    out.push_back(
+        {"/solver/type", "\"linear\" for a peridynamic material (dynamic fracture runs through toughness pd)", found});
+  }
   auto pointer = [&](const std::string& field) -> std::string {
     if (field == "crack_length") return c.crack_from_ratio ? "/specimen/a_over_w" : "/specimen/crack_length";
     if (field == "grid_spacing" || field == "horizon_factor") return "/material/peridynamics/" + field;

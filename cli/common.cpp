@@ -42,6 +42,17 @@ void print_warnings(const studies::Manifest& m) {
   for (const auto& w : m.warnings) std::cerr << "warning: " << m.file << ": " << w << "\n";
 }
 
+std::optional<studies::Manifest> read_manifest(const std::string& file, std::size_t max_cases, bool as_json) {
+  try {
+    studies::Manifest m = studies::load_manifest(file, max_cases);
+    print_warnings(m);
+    return m;
+  } catch (const studies::InputError& e) {
+    print_input_error(e, as_json, file);
+    return std::nullopt;
+  }
+}
+
 std::string missing_results(const std::string& path) {
   std::error_code ec;
   const char* found = !fs::exists(path, ec) ? "no such file" : fs::is_directory(path, ec) ? "a directory" : nullptr;

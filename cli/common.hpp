@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <cstddef>
 #include <exception>
+#include <optional>
 #include <string>
 
 #include "campaign/manifest.hpp"
@@ -25,6 +26,10 @@ void print_input_error(const studies::InputError& e, bool as_json, const std::st
 
 /// The manifest's warnings on stderr, one line each.
 void print_warnings(const studies::Manifest& m);
+
+/// The manifest `file` with its warnings printed, or nothing when it is invalid, its diagnostics printed
+/// (as JSON on stdout with `as_json`).
+std::optional<studies::Manifest> read_manifest(const std::string& file, std::size_t max_cases, bool as_json);
 
 /// Why a command reading `input` must not write `output` (a folder, or the input itself); "" when it may.
 std::string output_conflict(const std::string& output, const std::string& input);

@@ -76,14 +76,9 @@ void print_json_summary(const studies::Manifest& m, const std::string& output, c
 
 int run(const std::string& file, std::string output, const studies::RunOptions& opt, std::size_t max_cases,
         bool as_json) {
-  studies::Manifest m;
-  try {
-    m = studies::load_manifest(file, max_cases);
-    print_warnings(m);
-  } catch (const studies::InputError& e) {
-    print_input_error(e, as_json, file);
-    return kExitBadInput;
-  }
+  const auto read = read_manifest(file, max_cases, as_json);
+  if (!read) return kExitBadInput;
+  const studies::Manifest& m = *read;
   if (output.empty()) output = fs::path(file).stem().string() + ".h5";
   if (const auto why = output_conflict(output, file); !why.empty()) {
     std::cerr << "error: " << why << "\n";

@@ -47,14 +47,9 @@ void print_result(const std::string& file, const studies::CaseSpec& chosen, cons
 
 int solve(const std::string& file, const std::string& which, std::string output, int threads, bool as_json,
           std::size_t max_cases) {
-  studies::Manifest m;
-  try {
-    m = studies::load_manifest(file, max_cases);
-    print_warnings(m);
-  } catch (const studies::InputError& e) {
-    print_input_error(e, as_json, file);
-    return kExitBadInput;
-  }
+  auto read = read_manifest(file, max_cases, as_json);
+  if (!read) return kExitBadInput;
+  studies::Manifest& m = *read;
   std::size_t pick = 0;
   if (m.cases.size() > 1 || !which.empty()) {
     bool found = false;

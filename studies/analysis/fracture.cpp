@@ -211,16 +211,10 @@ std::vector<CaseProblem> check_case(const json& parameters, CaseSize* size) {
   return out;
 }
 
-double expected_cost(const json& parameters) {
-  try {
-    CaseSize size;
-    if (!check_case(parameters, &size).empty()) return 0.0;
-    SolverType type = SolverSpec{}.type;
-    parse_enum(parameters.at("solver").value("type", name_of(type)), type);
-    return std::pow(size.particles, 1.25) * (type == SolverType::linear ? 1.0 : 30.0);
-  } catch (const std::exception&) {
-    return 0.0;
-  }
+double expected_cost(const json& parameters, const CaseSize& size) {
+  SolverType type = SolverSpec{}.type;
+  if (parameters.contains("solver")) parse_enum(parameters["solver"].value("type", name_of(type)), type);
+  return std::pow(size.particles, 1.25) * (type == SolverType::linear ? 1.0 : 30.0);
 }
 
 std::vector<IgnoredOption> ignored_options(const json& parameters,

@@ -32,8 +32,9 @@ std::vector<CaseProblem> check_case(const nlohmann::json& parameters, CaseSize* 
 
 /// A case's expected cost relative to other cases, for scheduling the longest first: particles^1.25 (a
 /// sparse factorisation of a 2D lattice grows about so), times 30 for a load ramp (tens of solves of the
-/// tangent before the first failure); 0 when the case cannot be sized (it fails at once).
-double expected_cost(const nlohmann::json& parameters);
+/// tangent before the first failure), from the size check_case gave; 0 for a case it could not size (it
+/// fails at once).
+double expected_cost(const nlohmann::json& parameters, const CaseSize& size);
 
 /// An option the case sets that its solver or material does not use: `case_pointer` in the resolved
 /// parameters, `why` it is ignored.

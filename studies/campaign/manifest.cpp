@@ -830,7 +830,7 @@ class Expansion {
   void expand(Combo c);
 
  private:
-  void check(const Combo& c, std::size_t index);
+  CaseSize check(const Combo& c, std::size_t index);
   Manifest& m_;
   Validator& val_;
   bool keep_;
@@ -844,16 +844,17 @@ void Expansion::expand(Combo c) {
     c.apply();
     const std::size_t index = m_.case_count++;
     const std::uint64_t h = c.hash();
-    check(c, index);
+    const CaseSize size = check(c, index);
     if (auto [it, fresh] = first_index_.emplace(h, index); !fresh)
       val_.error("/specimens", "distinct cases",
                  "case " + std::to_string(index) + " (" + case_label(c.params, c.swept()) + ") repeats case " +
                      std::to_string(it->second));
-    if (keep_) m_.cases.push_back({index, hex(h), c.params, c.swept()});
+    if (keep_) m_.cases.push_back({index, hex(h), c.params, c.swept(), expected_cost(c.params, size)});
   } while (c.next());
 }
 
-void Expansion::check(const Combo& c, std::size_t index) {
+/// Reports the case's problems and warnings; returns its size (zero when it could not be sized).
+CaseSize Expansion::check(const Combo& c, std::size_t index) {
   const auto where = [&] { return " (case " + std::to_string(index) + ": " + case_label(c.params, c.swept()) + ")"; };
   CaseSize size;
   for (const auto& p : check_case(c.params, &size)) {
@@ -871,6 +872,7 @@ void Expansion::check(const Combo& c, std::size_t index) {
     const std::string at = src.substr(0, src.find(" ("));  // (a sweep's item: the sweep's pointer)
     if (warned_.insert(at).second) m_.warnings.push_back(at + ": ignored: " + w.why + where());
   }
+  return size;
 }
 
 /// Unknown top-level keys, each with the nearest known one suggested.

@@ -15,11 +15,12 @@ using json = nlohmann::json;
 inline constexpr const char* kModelVersion = "brick-mortar/6";
 
 struct CaseSpec {
-  std::size_t index = 0;      ///< position in the expansion order
-  std::string id;             ///< case_id(parameters)
-  json parameters;            ///< resolved, SI: {"material": .., "specimen": .., "loading": .., "solver": ..}
-  json swept;                 ///< {case pointer: value} of the swept parameters of this case
-  std::string label() const;  ///< "material / specimen  key=value ..."
+  std::size_t index = 0;       ///< position in the expansion order
+  std::string id;              ///< case_id(parameters)
+  json parameters;             ///< resolved, SI: {"material": .., "specimen": .., "loading": .., "solver": ..}
+  json swept;                  ///< {case pointer: value} of the swept parameters of this case
+  double expected_cost = 0.0;  ///< for scheduling (analysis/fracture.hpp), from the validation's sizing
+  std::string label() const;   ///< "material / specimen  key=value ..."
 };
 
 struct OutputOptions {

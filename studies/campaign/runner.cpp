@@ -17,7 +17,6 @@
 #include <thread>
 #include <vector>
 
-#include "analysis/fracture.hpp"
 #include "campaign/result_store.hpp"
 
 namespace toughness::studies {
@@ -149,7 +148,7 @@ Work select_cases(const Manifest& m, const std::map<std::string, std::string>& r
     else
       ++sum.skipped;
   }
-  for (const CaseSpec* c : w.cases) w.cost.push_back(std::max(expected_cost(c->parameters), 1.0));
+  for (const CaseSpec* c : w.cases) w.cost.push_back(std::max(c->expected_cost, 1.0));
   if (opt.longest_first) {
     std::vector<std::size_t> order(w.cases.size());
     for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;

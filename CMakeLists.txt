@@ -8,6 +8,9 @@ option(TOUGHNESS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 # The libFuzzer target for the input readers (tests/fuzz, ctest label `fuzz`): clang only; every library
 # is then built with AddressSanitizer and UndefinedBehaviorSanitizer. scripts/test.sh builds it in build-fuzz.
 option(TOUGHNESS_FUZZ "Build the libFuzzer target for the input readers (clang only)" OFF)
+# The MPI task farm (`mpirun -np N toughness run`, studies/campaign/farm.hpp): on when an MPI library is
+# found (Debian: libopenmpi-dev); without it the program runs on the threads of one process.
+option(TOUGHNESS_ENABLE_MPI "Build the MPI task farm when an MPI library is found" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -29,6 +32,16 @@ find_package(NLopt CONFIG QUIET PATHS ${CMAKE_SYSTEM_PREFIX_PATH}
              PATH_SUFFIXES lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx lib/cmake/nlopt_cxx NO_DEFAULT_PATH)
 if(NOT TARGET NLopt::nlopt_cxx)
   message(FATAL_ERROR "NLopt C++ library not found (Debian: libnlopt-cxx-dev; run scripts/setup.sh)")
+endif()
+
+set(TOUGHNESS_HAVE_MPI 0)
+if(TOUGHNESS_ENABLE_MPI)
+  find_package(MPI COMPONENTS C)
+  if(MPI_C_FOUND)
+    set(TOUGHNESS_HAVE_MPI 1)
+  else()
+    message(STATUS "MPI not found: the task farm is not built (Debian: libopenmpi-dev)")
+  endif()
 endif()
 
 if(TOUGHNESS_FUZZ)

@@ -8,6 +8,7 @@
 
 #include "analysis/brick_case.hpp"
 #include "brick_mortar/homogenize.hpp"
+#include "campaign/case_memory.hpp"
 #include "campaign/runner.hpp"
 #include "input/diagnostics.hpp"
 
@@ -169,6 +170,7 @@ std::shared_ptr<Model::Pending> Model::case_result(const CaseSpec& c, bool& solv
   }
   slots_.acquire();
   const auto t0 = std::chrono::steady_clock::now();
+  const studies::CaseMemory memory;
   CaseResult r;
   try {
     const int threads = std::max(1, core::available_threads() / jobs_);
@@ -181,6 +183,7 @@ std::shared_ptr<Model::Pending> Model::case_result(const CaseSpec& c, bool& solv
   }
   slots_.release();
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!(r.peak_memory > 0.0)) r.peak_memory = memory.peak_bytes();  // a case solved on another rank brings its own
   r.id = c.id;
   r.index = c.index;
   r.parameters = c.parameters;

@@ -14,6 +14,7 @@
 #include "analysis/fracture.hpp"
 #include "calibration/calibrate.hpp"
 #include "calibration/results.hpp"
+#include "campaign/farm.hpp"
 #include "campaign/manifest.hpp"
 #include "campaign/result_store.hpp"
 #include "campaign/runner.hpp"
@@ -137,7 +138,9 @@ void print_finished(const cal::Model& model, const cal::CalibrationResult& r, co
   print_summary(model, r);
 }
 
-int calibrate(const std::string& file, std::string output, int jobs, bool as_json, bool quiet) {
+/// Fits the calibration; with `farm`, rank 0's side of the task farm: the other ranks solve cases too.
+int calibrate(const std::string& file, std::string output, int jobs, bool as_json, bool quiet,
+              studies::farm::Dispatcher* farm = nullptr) {
   cal::CalibrationSpec spec;
   try {
     spec = cal::load_calibration(file);
@@ -151,10 +154,16 @@ int calibrate(const std::string& file, std::string output, int jobs, bool as_jso
     return kExitBadInput;
   }
   if (jobs <= 0) jobs = core::available_threads();
+  studies::CaseFunction solve = solve_case;
+  if (farm) {
+    farm->start(json::object());
+    jobs = farm->slots();
+    solve = farm->solver(std::move(solve));
+  }
   std::unique_ptr<cal::Model> model;
   try {
     check_model(spec);
-    model = std::make_unique<cal::Model>(spec, output, jobs, solve_case);
+    model = std::make_unique<cal::Model>(spec, output, jobs, solve);
   } catch (const studies::InputError& e) {
     print_input_error(e, false, file);
     return kExitBadInput;
@@ -207,6 +216,31 @@ struct CalibrateArgs {
   bool as_json = false, quiet = false;
 };
 
+/// `calibrate`, under an MPI launcher as a task farm: rank 0 runs the optimiser and the store, every
+/// rank solves the evaluations' cases.
+int calibrate_parsed(const CalibrateArgs& a) {
+  if (studies::farm::launched_size() <= 1) return calibrate(a.file, a.output, a.jobs, a.as_json, a.quiet);
+#if TOUGHNESS_HAVE_MPI
+  studies::farm::Session session;
+  if (session.rank() != 0)
+    return studies::farm::serve(session, a.jobs, [](const json&) { return studies::CaseFunction(solve_case); });
+  studies::farm::Dispatcher farm(session, a.jobs > 0 ? a.jobs : core::available_threads());
+  int code = kExitBadInput;
+  try {
+    code = calibrate(a.file, a.output, a.jobs, a.as_json, a.quiet, &farm);
+  } catch (const std::exception& e) {
+    code = run_error_exit(e);
+  }
+  farm.finish(code);
+  return code;
+#else
+  std::cerr << "error: started as one of " << studies::farm::launched_size()
+            << " MPI ranks, but this toughness was built without MPI (TOUGHNESS_ENABLE_MPI needs an MPI library, "
+               "Debian: libopenmpi-dev)\n";
+  return kExitBadInput;
+#endif
+}
+
 }  // namespace
 
 void add_calibrate_command(CLI::App& app, Action& action) {
@@ -229,9 +263,10 @@ void add_calibrate_command(CLI::App& app, Action& action) {
       "  toughness report results/calib.h5 -o results/calib-report\n"
       "Every evaluation is a set of ordinary cases stored in <output>.parts: a rerun after Ctrl-C or a crash\n"
       "replays what is stored and continues, with the same result. Progress (evaluations, best objective,\n"
-      "parameters, elapsed, ETA) goes to stderr. The file format: docs/calibration.md.");
-  set_action_when_given(sub, action,
-                        [args] { return calibrate(args->file, args->output, args->jobs, args->as_json, args->quiet); });
+      "parameters, elapsed, ETA) goes to stderr. The file format: docs/calibration.md.\n"
+      "On a cluster: mpirun -np N toughness calibrate file.json runs the optimiser on rank 0 and spreads the\n"
+      "cases of each evaluation (and of concurrent evaluations) over every rank (-j per rank).");
+  set_action_when_given(sub, action, [args] { return calibrate_parsed(*args); });
 }
 
 }  // namespace toughness::cli

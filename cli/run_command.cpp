@@ -9,6 +9,7 @@
 #include <string>
 
 #include "analysis/fracture.hpp"
+#include "campaign/farm.hpp"
 #include "campaign/manifest.hpp"
 #include "campaign/result_store.hpp"
 #include "campaign/runner.hpp"
@@ -47,7 +48,7 @@ int exit_code(const studies::RunSummary& s) {
 
 /// The final summary of `run --json`: counts, every failed case with its message, wall time, output.
 void print_json_summary(const studies::Manifest& m, const std::string& output, const studies::RunOptions& opt,
-                        const studies::RunSummary& s) {
+                        const studies::RunSummary& s, const json& farm) {
   json failures = json::array();
   for (const auto& row : studies::read_summary(output))
     if (row.value("status", "") != "done")
@@ -69,13 +70,32 @@ void print_json_summary(const studies::Manifest& m, const std::string& output, c
                     {"interrupted", s.interrupted},
                     {"wall_time", s.elapsed},
                     {"exit_code", exit_code(s)},
-                    {"failures", failures}}
+                    {"failures", failures},
+                    {"farm", farm}}
                    .dump(2)
             << "\n";
 }
 
-int run(const std::string& file, std::string output, const studies::RunOptions& opt, std::size_t max_cases,
-        bool as_json) {
+/// A case of `run`: the study's case with the manifest's output options (the same on every rank).
+studies::CaseFunction case_function(bool fields, double window) {
+  return [fields, window](const studies::CaseSpec& c, const core::Exec& exec) {
+    auto r = studies::run_case(c.parameters, exec, fields);
+    if (window > 0.0) studies::window_fields(r, window);
+    return r;
+  };
+}
+
+json farm_json(const studies::farm::FarmStats& f) {
+  return {{"ranks", f.ranks},
+          {"slots", f.slots},
+          {"remote_slots", f.remote_slots},
+          {"remote_cases", f.remote_cases},
+          {"overhead_per_case", f.remote_cases ? f.overhead_seconds / static_cast<double>(f.remote_cases) : 0.0}};
+}
+
+/// Runs the manifest; with `farm`, rank 0's side of the task farm: the other ranks solve cases too.
+int run(const std::string& file, std::string output, studies::RunOptions opt, std::size_t max_cases, bool as_json,
+        studies::farm::Dispatcher* farm = nullptr) {
   const auto read = read_manifest(file, max_cases, as_json);
   if (!read) return kExitBadInput;
   const studies::Manifest& m = *read;
@@ -89,15 +109,15 @@ int run(const std::string& file, std::string output, const studies::RunOptions& 
     return kExitBadInput;
   }
   studies::install_interrupt_handler();
-  const bool fields = m.output.store_fields;
-  const double window = m.output.field_window;
+  studies::CaseFunction solve = case_function(m.output.store_fields, m.output.field_window);
+  if (farm) {
+    farm->start({{"store_fields", m.output.store_fields}, {"field_window", m.output.field_window}});
+    opt.jobs = farm->slots();
+    solve = farm->solver(std::move(solve));
+  }
   studies::RunSummary s;
   try {
-    s = studies::run_campaign(m, output, opt, [&](const studies::CaseSpec& c, const core::Exec& exec) {
-      auto r = studies::run_case(c.parameters, exec, fields);
-      if (window > 0.0) studies::window_fields(r, window);
-      return r;
-    });
+    s = studies::run_campaign(m, output, opt, solve);
   } catch (const std::exception& e) {
     return run_error_exit(e);
   }
@@ -109,8 +129,16 @@ int run(const std::string& file, std::string output, const studies::RunOptions& 
     if (s.failed_total > 0)
       std::fprintf(stderr, "see the messages with: toughness inspect %s; rerun failed cases with --retry-failed\n",
                    output.c_str());
+    if (farm) {
+      const auto f = farm->stats();
+      std::fprintf(stderr,
+                   "task farm: %d ranks, %d slots (%d on other ranks); %zu cases solved there, %.2f ms each "
+                   "outside the solve\n",
+                   f.ranks, f.slots, f.remote_slots, f.remote_cases,
+                   f.remote_cases ? 1e3 * f.overhead_seconds / static_cast<double>(f.remote_cases) : 0.0);
+    }
   }
-  if (as_json) print_json_summary(m, output, opt, s);
+  if (as_json) print_json_summary(m, output, opt, s, farm ? farm_json(farm->stats()) : json());
   return exit_code(s);
 }
 
@@ -120,6 +148,33 @@ struct RunArgs {
   bool allow_large = false, manifest_order = false, as_json = false;
 };
 
+/// `run` under an MPI launcher: rank 0 reads, schedules and stores; every other rank solves cases.
+int run_farm(const RunArgs& a) {
+#if TOUGHNESS_HAVE_MPI
+  studies::farm::Session session;
+  if (session.rank() != 0)
+    return studies::farm::serve(session, a.options.jobs, [](const json& context) {
+      return case_function(context.at("store_fields").get<bool>(), context.at("field_window").get<double>());
+    });
+  studies::farm::Dispatcher farm(session, a.options.jobs > 0 ? a.options.jobs : core::available_threads());
+  int code = kExitBadInput;
+  try {
+    code = run(a.file, a.output, a.options, max_cases(a.allow_large), a.as_json, &farm);
+  } catch (const std::exception& e) {
+    code = run_error_exit(e);
+  }
+  farm.finish(code);
+  return code;
+#else
+  std::cerr << "error: started as one of " << studies::farm::launched_size()
+            << " MPI ranks, but this toughness was built without MPI (TOUGHNESS_ENABLE_MPI needs an MPI library, "
+               "Debian: libopenmpi-dev): every rank would run the whole campaign. Rebuild with MPI, or run "
+               "separate processes with --shard i/N and combine them with toughness merge\n";
+  (void)a;
+  return kExitBadInput;
+#endif
+}
+
 /// `run` once the command line is parsed: --shard is checked here, before the manifest is read.
 int run_parsed(RunArgs& a) {
   if (!a.shard.empty() && !parse_shard(a.shard, a.options.shard_index, a.options.shard_count)) {
@@ -127,6 +182,7 @@ int run_parsed(RunArgs& a) {
     return kExitBadInput;
   }
   a.options.longest_first = !a.manifest_order;
+  if (studies::farm::launched_size() > 1) return run_farm(a);
   return run(a.file, a.output, a.options, max_cases(a.allow_large), a.as_json);
 }
 
@@ -154,7 +210,10 @@ void add_run_command(CLI::App& app, Action& action) {
       "minutes are not one big case on one core; the results file keeps manifest order either way.\n"
       "Progress (cases done / total, failures, elapsed, ETA) goes to stderr. Ctrl-C (also SIGTERM, SIGHUP)\n"
       "is acknowledged at once and stops after the cases in flight; a second one stops at once. Every\n"
-      "finished case is kept and the next run resumes from there.");
+      "finished case is kept and the next run resumes from there.\n"
+      "On a cluster: mpirun -np N toughness run manifest.json -o results.h5 runs one task farm: rank 0 reads\n"
+      "the manifest, schedules the cases (largest first) and alone writes the results file; every rank solves\n"
+      "cases (-j per rank, default one per core it may use). A rank that dies ends the job; rerun to resume.");
   set_action_when_given(sub, action, [args] { return run_parsed(*args); });
 }
 

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "campaign/farm.hpp"
 #include "campaign/manifest.hpp"
 #include "commands.hpp"
 #include "core/exec.hpp"
@@ -25,13 +26,15 @@ int version(bool as_json) {
                              std::to_string(EIGEN_MINOR_VERSION)},
                {"hdf5", hdf5_version},
                {"threads", core::available_threads()},
+               {"mpi", studies::farm::available()},
                {"python", python_executable}};
   if (as_json)
     std::cout << v.dump(2) << "\n";
   else
     std::cout << "toughness " << toolkit_version << " (" << git_sha() << ", " << build_type << ")\nmodel "
               << studies::kModelVersion << "\nEigen " << v["eigen"].get<std::string>() << ", HDF5 " << hdf5_version
-              << ", " << core::available_threads() << " threads\nreports: " << python_executable << "\n";
+              << ", " << core::available_threads() << " threads, MPI task farm "
+              << (studies::farm::available() ? "on" : "off") << "\nreports: " << python_executable << "\n";
   return 0;
 }
 

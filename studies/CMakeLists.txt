@@ -7,7 +7,7 @@ add_library(toughness_studies STATIC
   input/diagnostics.cpp input/json_values.cpp input/units.cpp
   analysis/brick_case.cpp analysis/standard_spec.cpp analysis/case_size.cpp analysis/linear_fracture.cpp analysis/fracture.cpp
   analysis/ramp_case.cpp analysis/pd_case.cpp
-  campaign/manifest.cpp campaign/h5.cpp campaign/result_store.cpp campaign/runner.cpp campaign/merge.cpp
+  campaign/manifest.cpp campaign/h5.cpp campaign/result_store.cpp campaign/runner.cpp campaign/merge.cpp campaign/case_wire.cpp campaign/case_memory.cpp campaign/farm_launch.cpp
   pd/pd_input.cpp pd/pd_run.cpp
   ${PROJECT_BINARY_DIR}/generated/git_sha.cpp)
 add_library(toughness::studies ALIAS toughness_studies)
@@ -15,3 +15,9 @@ add_dependencies(toughness_studies toughness_git_sha)
 target_include_directories(toughness_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(toughness_studies PUBLIC toughness::specimens toughness::peridynamics nlohmann_json::nlohmann_json hdf5::hdf5)
 toughness_warnings(toughness_studies)
+# The MPI task farm (campaign/farm.hpp) when the build has MPI; TOUGHNESS_HAVE_MPI tells the CLI.
+target_compile_definitions(toughness_studies PUBLIC TOUGHNESS_HAVE_MPI=${TOUGHNESS_HAVE_MPI})
+if(TOUGHNESS_HAVE_MPI)
+  target_sources(toughness_studies PRIVATE campaign/farm.cpp)
+  target_link_libraries(toughness_studies PUBLIC MPI::MPI_C)
+endif()

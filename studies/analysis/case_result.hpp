@@ -19,7 +19,8 @@ struct CaseResult {
   std::string status = "done";  ///< "done" or "failed"
   std::string message;          ///< why it failed
   nlohmann::json parameters;
-  double wall_time = 0.0;                             ///< seconds
+  double wall_time = 0.0;    ///< seconds
+  double peak_memory = 0.0;  ///< peak resident memory while the case ran [bytes] (campaign/case_memory.hpp)
   nlohmann::json summary = nlohmann::json::object();  ///< name -> number (SI), one summary row
   nlohmann::json units = nlohmann::json::object();    ///< name -> unit of the summary entries
   nlohmann::json solver_stats = nlohmann::json::object();

@@ -122,9 +122,11 @@ std::string digest_of(hid_t g, bool with_run) {
                         "toolkit_version"})
     if (with_run || (std::string_view(k) != "solver_stats" && std::string_view(k) != "toolkit_version"))
       text += std::string(k) + '=' + h5::read_attr_string(g, k).value_or("") + '\n';
-  for (const char* k : {"index", "wall_time"}) {
-    if (!with_run && std::string_view(k) == "wall_time") continue;
-    const double v = h5::read_attr_double(g, k).value_or(std::nan(""));
+  for (const char* k : {"index", "wall_time", "peak_memory"}) {
+    if (!with_run && std::string_view(k) != "index") continue;
+    const auto read = h5::read_attr_double(g, k);
+    if (!read && std::string_view(k) == "peak_memory") continue;  // parts written before it was measured
+    const double v = read.value_or(std::nan(""));
     text.append(reinterpret_cast<const char*>(&v), sizeof v);
   }
   for (const char* grp : {"curves", "err", "solves", "fields", "events"}) {
@@ -276,6 +278,7 @@ std::optional<CaseResult> ResultStore::read_part(const std::string& id) const {
   r.summary = json::parse(h5::read_attr_string(g, "summary").value_or("{}"));
   r.units = json::parse(h5::read_attr_string(g, "units").value_or("{}"));
   r.wall_time = h5::read_attr_double(g, "wall_time").value_or(0.0);
+  r.peak_memory = h5::read_attr_double(g, "peak_memory").value_or(0.0);
   if (!h5::exists(g, "curves")) return r;
   h5::Handle curves = h5::open_group(g, "curves");
   H5G_info_t info;
@@ -337,6 +340,7 @@ void fill_part(hid_t file, const CaseResult& r) {
   h5::write_attr(g, "units", r.units.dump());
   h5::write_attr(g, "solver_stats", r.solver_stats.dump());
   h5::write_attr(g, "wall_time", r.wall_time);
+  h5::write_attr(g, "peak_memory", r.peak_memory);
   h5::write_attr(g, "model_version", std::string(kModelVersion));
   h5::write_attr(g, "toolkit_version", std::string(toolkit_version));
   if (r.status == "done") {
@@ -425,7 +429,7 @@ std::string text_of(const Row& r, const std::string& name) {
 /// number stored under a column (null for a non-finite value, text) is NaN there.
 double real_of(const Row& r, const SummaryColumn& c, const std::vector<std::string>& swept) {
   const auto number = [](const json& v) { return v.is_number() ? v.get<double>() : std::nan(""); };
-  if (c.name == "wall_time") return number(r.part["wall_time"]);
+  if (c.name == "wall_time" || c.name == "peak_memory") return number(r.part[c.name]);
   if (r.part["summary"].is_object() && r.part["summary"].contains(c.name)) return number(r.part["summary"][c.name]);
   for (const auto& p : swept)
     if (column_of_pointer(p) == c.name) {
@@ -455,6 +459,7 @@ std::vector<SummaryColumn> summary_columns(const std::vector<Row>& rows, const M
   for (const auto& k : result_keys) cols.push_back({k, SummaryColumn::real, units.value(k, ""), 8});
   for (const auto& p : m.swept_parameters) cols.push_back({column_of_pointer(p), SummaryColumn::real, "", 8});
   cols.push_back({"wall_time", SummaryColumn::real, "s", 8});
+  cols.push_back({"peak_memory", SummaryColumn::real, "B", 8});
   cols.push_back({"message", SummaryColumn::text, "", 1});
 
   std::size_t offset = 0;
@@ -553,6 +558,7 @@ std::vector<Row> gather_rows(const std::string& parts_dir, const Manifest& m, As
     for (const char* k : {"id", "status", "message"}) a[k] = h5::read_attr_string(g, k).value_or("");
     for (const char* k : {"parameters", "summary", "units"}) a[k] = stored_object(g, k);
     a["wall_time"] = h5::read_attr_double(g, "wall_time").value_or(std::nan(""));
+    a["peak_memory"] = h5::read_attr_double(g, "peak_memory").value_or(std::nan(""));
     (a["status"] == "done" ? counts.done : counts.failed)++;
     rows.push_back({a, c.index, p});
   }
@@ -681,6 +687,7 @@ json read_case(const std::string& path, const std::string& id) {
   for (const char* k : {"parameters", "summary", "units", "solver_stats"})
     out[k] = json::parse(h5::read_attr_string(g, k).value_or("{}"));
   out["wall_time"] = h5::read_attr_double(g, "wall_time").value_or(0.0);
+  out["peak_memory"] = h5::read_attr_double(g, "peak_memory").value_or(std::nan(""));
   for (const char* grp : {"curves", "err", "solves", "fields", "events"}) {
     if (!h5::exists(g, grp)) continue;
     h5::Handle sub = h5::open_group(g, grp);

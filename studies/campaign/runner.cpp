@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "campaign/case_memory.hpp"
 #include "campaign/result_store.hpp"
 
 namespace toughness::studies {
@@ -97,6 +98,7 @@ void apply_test_hooks(std::size_t index) {
 
 CaseResult solve_safely(const CaseSpec& c, const core::Exec& exec, const CaseFunction& run_one) {
   const auto c0 = std::chrono::steady_clock::now();
+  const CaseMemory memory;
   CaseResult r;
   try {
     apply_test_hooks(c.index);
@@ -115,6 +117,7 @@ CaseResult solve_safely(const CaseSpec& c, const core::Exec& exec, const CaseFun
   r.index = c.index;
   r.parameters = c.parameters;
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+  if (!(r.peak_memory > 0.0)) r.peak_memory = memory.peak_bytes();  // a case solved on another rank brings its own
   return r;
 }
 

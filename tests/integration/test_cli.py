@@ -16,7 +16,7 @@ from conftest import BIN, SRC, run, small_manifest
 def summary_without_timing(path):
     with h5py.File(path, "r") as f:
         s = f["summary"][:]
-    names = [n for n in s.dtype.names if n != "wall_time"]
+    names = [n for n in s.dtype.names if n not in ("wall_time", "peak_memory")]
     return names, s[names]
 
 

@@ -39,7 +39,7 @@ def assert_same_as_single(merged, single):
     b, pb = summary_columns(merged)
     assert a.keys() == b.keys()
     for name in a:
-        if name != "wall_time":  # the shards' own timings
+        if name not in ("wall_time", "peak_memory"):  # the shards' own timings and memory
             assert np.array_equal(a[name], b[name]), name
     for k in ("manifest_hash", "model_version", "campaign", "manifest", "n_cases", "n_done", "n_failed"):
         assert pa[k] == pb[k], k

@@ -428,7 +428,7 @@ def test_damaged_parts_are_detected_and_rerun_with_a_warning(tmp_path):
     def table(f):
         with h5py.File(f, "r") as h:
             s = h["summary"][:]
-        return s[[n for n in s.dtype.names if n != "wall_time"]]
+        return s[[n for n in s.dtype.names if n not in ("wall_time", "peak_memory")]]
     assert (table(ref) == table(out)).all()
 
 

@@ -131,7 +131,7 @@ def test_a_failed_array_task_cancels_the_dependent_job(cluster, tmp_path):
 def summary_by_index(path):
     with h5py.File(path, "r") as f:
         s = f["summary"][:]
-    names = [n for n in s.dtype.names if n != "wall_time"]
+    names = [n for n in s.dtype.names if n not in ("wall_time", "peak_memory")]
     return s[names][np.argsort(s["index"])]
 
 
@@ -158,4 +158,27 @@ def test_sharded_campaign_merges_into_the_results_of_one_run(cluster, tmp_path):
     run("run", str(manifest), "-o", str(reference), "-q", check=0)
     with h5py.File(output, "r") as f:
         assert f.attrs["n_cases"] == 6 and f.attrs["n_done"] == 6 and f.attrs["n_failed"] == 0
+    assert np.array_equal(summary_by_index(output), summary_by_index(reference))
+
+
+# campaign-mpi.sh on the local Slurm: one allocation of two tasks runs the MPI task farm, whose results
+# are those of one process.
+def test_mpi_job_runs_the_task_farm(cluster, tmp_path):
+    version = json.loads(run("version", "--json", check=0).stdout)
+    if not version.get("mpi") or shutil.which("mpirun") is None:
+        pytest.skip("this build has no MPI task farm")
+    manifest = tmp_path / "small.json"
+    manifest.write_text(json.dumps(small_manifest(n_crack=3)))  # 6 cases
+    output = tmp_path / "farm.h5"
+    env = {"MANIFEST": str(manifest), "OUTPUT": str(output), "TOUGHNESS_BIN": shutil.which(BIN) or BIN,
+           "OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1"}
+    job = cluster.sbatch("--ntasks=2", f"--output={tmp_path}/mpi-%j.out",
+                         os.path.join(SLURM_SCRIPTS, "campaign-mpi.sh"), "--json", env=env)
+    states = cluster.wait(job, timeout=300)
+    log = "".join(f.read_text() for f in tmp_path.glob("mpi-*.out"))
+    assert states[job] == ["COMPLETED"], f"{states}\n{log}"
+    summary = json.loads(log[log.index("{"):log.rindex("}") + 1])
+    assert summary["farm"]["ranks"] == 2 and summary["done"] == 6, log
+    reference = tmp_path / "reference.h5"
+    run("run", str(manifest), "-o", str(reference), "-q", check=0)
     assert np.array_equal(summary_by_index(output), summary_by_index(reference))

@@ -5,6 +5,7 @@ add_executable(unit_tests
   unit/test_case_size.cpp
   unit/test_result_store.cpp
   unit/test_case_wire.cpp
+  unit/test_case_memory.cpp
   unit/test_interface_kernel.cpp
   unit/test_exec.cpp
   unit/test_parameter_space.cpp

@@ -7,6 +7,7 @@ import signal
 import subprocess
 import time
 
+import h5py
 import pytest
 
 from conftest import BIN, run, small_manifest
@@ -56,6 +57,9 @@ def test_farm_equals_threads(tmp_path, manifest, single, ranks):
     assert s["farm"]["remote_cases"] >= 1, "no case was solved on another rank"
     assert "task farm:" in p.stderr
     assert_same_as_single(out, single)
+    for path in (out, single):  # measured where each case ran: more than the program's own megabytes
+        with h5py.File(path, "r") as f:
+            assert (f["summary"]["peak_memory"] > 5e6).all(), path
 
 
 def test_farm_failures_resume_and_exit_codes(tmp_path, manifest, single):

@@ -393,6 +393,8 @@ class Solvers {
 
 int serve(Session& session, int slots, const CaseFunctionFactory& make) {
   (void)session;
+  // the launcher passes Ctrl-C on to every rank: a solver finishes its case, and rank 0 sends no more
+  install_interrupt_handler(false);
   int mine = slots > 0 ? slots : core::available_threads();
   MPI_Gather(&mine, 1, MPI_INT, nullptr, 0, MPI_INT, 0, MPI_COMM_WORLD);
   std::mutex mutex;

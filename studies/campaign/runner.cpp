@@ -25,6 +25,7 @@ namespace toughness::studies {
 namespace {
 
 std::atomic<int> g_interrupts{0};
+std::atomic<bool> g_announce{true};
 
 // The first signal is acknowledged at once (write(2) is async-signal-safe; the progress line follows
 // only when the cases in flight end); a second one ends the process by the signal's default action.
@@ -37,7 +38,9 @@ extern "C" void on_signal(int sig) {
   static const char msg[] =
       "\ninterrupted: stopping after the cases in flight (their results are kept; run again to resume). "
       "Interrupt again to stop at once.\n";
-  [[maybe_unused]] const auto n = ::write(STDERR_FILENO, msg, sizeof msg - 1);
+  if (g_announce.load()) {
+    [[maybe_unused]] const auto n = ::write(STDERR_FILENO, msg, sizeof msg - 1);
+  }
 }
 
 }  // namespace
@@ -121,7 +124,8 @@ CaseResult solve_safely(const CaseSpec& c, const core::Exec& exec, const CaseFun
   return r;
 }
 
-void install_interrupt_handler() {
+void install_interrupt_handler(bool announce) {
+  g_announce = announce;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   std::signal(SIGHUP, on_signal);  // a closed terminal or ssh session: stop as cleanly as on Ctrl-C

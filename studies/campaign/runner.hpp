@@ -49,9 +49,10 @@ std::string clock_text(double seconds);
 /// throws "injected failure" when the index is in TOUGHNESS_TEST_FAIL_CASES.
 void apply_test_hooks(std::size_t index);
 
-/// Installs the SIGINT/SIGTERM/SIGHUP handler: the first signal is acknowledged on stderr at once and
-/// asks the runner to stop after the cases in flight, a second one exits at once.
-void install_interrupt_handler();
+/// Installs the SIGINT/SIGTERM/SIGHUP handler: the first signal is acknowledged on stderr at once (unless
+/// `announce` is false: a task farm's solver ranks leave that to rank 0) and asks the runner to stop after
+/// the cases in flight, a second one exits at once.
+void install_interrupt_handler(bool announce = true);
 bool interrupt_requested();
 
 }  // namespace toughness::studies

@@ -142,3 +142,26 @@ def test_calibration_over_ranks_equals_one_process(tmp_path):
     a, b = json.loads(one.stdout), json.loads(farm.stdout)
     for key in ("parameters", "objective", "chi2", "evaluations", "cases_solved"):
         assert a[key] == b[key], key
+
+
+def test_ctrl_c_stops_after_the_cases_in_flight(tmp_path, manifest, single):
+    out = tmp_path / "farm.h5"
+    e = dict(os.environ)
+    e.update(MPI_ENV)
+    e["TOUGHNESS_TEST_CASE_DELAY_MS"] = "700"
+    job = subprocess.Popen([MPIRUN, "-np", "2", "--oversubscribe", BIN, "run", str(manifest), "-o", str(out), "-j", "1"],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=e, text=True)
+    parts = tmp_path / "farm.h5.parts"
+    deadline = time.time() + 60
+    while time.time() < deadline and len(list(parts.glob("*.h5")) if parts.exists() else []) < 2:
+        time.sleep(0.05)
+    job.send_signal(signal.SIGINT)  # what Ctrl-C does to mpirun, which passes it on to every rank
+    _, err = job.communicate(timeout=60)
+    assert "interrupted: stopping after the cases in flight" in err
+    assert err.count("interrupted: stopping") == 1, "only rank 0 acknowledges"
+    assert "cases done" in err, f"rank 0 did not finish cleanly:\n{err}"
+    done = len(list(parts.glob("*.h5")))
+    assert 2 <= done < 12
+    p = mpirun(2, "run", str(manifest), "-o", str(out), "--json", check=0)
+    assert json.loads(p.stdout)["skipped"] == done
+    assert_same_as_single(out, single)

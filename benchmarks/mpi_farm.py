@@ -70,14 +70,16 @@ with tempfile.TemporaryDirectory() as tmp:
     t0 = time.monotonic()
     subprocess.run([a.bin, "run", a.manifest, "-o", threads_out, "-q"], capture_output=True)
     assembly = time.monotonic() - t0
-print(f"| run | wall time (s) | / threads | cases done | remote cases | overhead per remote case (ms) | / median case |")
-print("|---|---|---|---|---|---|---|")
+print("| run | wall time (s) | / threads | cases done | remote cases | overhead per remote case (ms) | / median case "
+      "| result message (kB) |")
+print("|---|---|---|---|---|---|---|---|")
 for name, wall, done, farm, median in rows:
     if farm:
         o = farm["overhead_per_case"]
-        extra = f"{farm['remote_cases']} | {1e3 * o:.2f} | {o / median * 100:.3f} % (median {median:.2f} s)"
+        extra = (f"{farm['remote_cases']} | {1e3 * o:.2f} | {o / median * 100:.3f} % (median {median:.2f} s) | "
+                 f"{farm['bytes_per_case'] / 1e3:.0f}")
     else:
-        extra = "- | - | -"
+        extra = "- | - | - | -"
     print(f"| {name} | {wall:.1f} | {wall / rows[0][1]:.3f} | {done} | {extra} |")
 
 # The projection: slots = nodes x cores (one case per core, as measured); each case takes the measured

@@ -90,7 +90,8 @@ json farm_json(const studies::farm::FarmStats& f) {
           {"slots", f.slots},
           {"remote_slots", f.remote_slots},
           {"remote_cases", f.remote_cases},
-          {"overhead_per_case", f.remote_cases ? f.overhead_seconds / static_cast<double>(f.remote_cases) : 0.0}};
+          {"overhead_per_case", f.remote_cases ? f.overhead_seconds / static_cast<double>(f.remote_cases) : 0.0},
+          {"bytes_per_case", f.remote_cases ? f.result_bytes / static_cast<double>(f.remote_cases) : 0.0}};
 }
 
 /// Runs the manifest; with `farm`, rank 0's side of the task farm: the other ranks solve cases too.

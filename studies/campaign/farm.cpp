@@ -195,6 +195,7 @@ class PostOffice {
 struct Reply {
   CaseResult result;
   double solve_seconds = 0.0;
+  std::size_t bytes = 0;  ///< of the message
 };
 
 }  // namespace
@@ -216,6 +217,7 @@ struct Dispatcher::State {
   void on_result(Message&& m) {
     std::uint64_t tag = 0;
     Reply reply;
+    reply.bytes = m.bytes.size();
     try {
       reply.result = decode_result(m.bytes, tag, reply.solve_seconds);
     } catch (const WireError& e) {
@@ -290,6 +292,7 @@ CaseFunction Dispatcher::solver(CaseFunction local) {
     s->free_remote.push_back(slot);
     ++s->stats.remote_cases;
     s->stats.overhead_seconds += std::max(0.0, round_trip - r.solve_seconds);
+    s->stats.result_bytes += static_cast<double>(r.bytes);
     s->freed.notify_one();
     return std::move(r.result);
   };

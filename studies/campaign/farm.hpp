@@ -50,6 +50,7 @@ struct FarmStats {
   int ranks = 1, slots = 0, remote_slots = 0;
   std::size_t remote_cases = 0;
   double overhead_seconds = 0.0;  ///< summed over the remote cases
+  double result_bytes = 0.0;      ///< the results' messages, summed
 };
 
 /// Rank 0's side. Construction collects every other rank's slot count; start() sends them the context

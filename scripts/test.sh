@@ -15,7 +15,8 @@ if [ $# -eq 0 ] || [[ " $* " == *fuzz* ]]; then
   launcher=()
   if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache); fi
   cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
-    -DTOUGHNESS_FUZZ=ON -DTOUGHNESS_BUILD_TESTS=OFF -DTOUGHNESS_BUILD_BENCHMARKS=OFF "${launcher[@]}"
+    -DTOUGHNESS_FUZZ=ON -DTOUGHNESS_BUILD_TESTS=OFF -DTOUGHNESS_BUILD_BENCHMARKS=OFF -DTOUGHNESS_ENABLE_MPI=OFF \
+    "${launcher[@]}"
   cmake --build build-fuzz -j "$jobs" --target fuzz_inputs
   ctest --test-dir build-fuzz --output-on-failure -L fuzz
 fi

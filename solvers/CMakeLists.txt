@@ -19,6 +19,7 @@ toughness_warnings(toughness_core)
 add_library(toughness_brick_mortar STATIC
   brick_mortar/lattice.cpp
   brick_mortar/assembly.cpp
+  brick_mortar/load_ramp.cpp
   brick_mortar/homogenize.cpp)
 add_library(toughness::brick_mortar ALIAS toughness_brick_mortar)
 target_include_directories(toughness_brick_mortar PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -5,7 +5,7 @@
 #   pd/        the standalone peridynamic run (`toughness pd`): its input file and its results
 add_library(toughness_studies STATIC
   input/diagnostics.cpp input/json_values.cpp input/units.cpp
-  analysis/brick_case.cpp analysis/standard_spec.cpp analysis/case_size.cpp analysis/linear_fracture.cpp analysis/fracture.cpp
+  analysis/brick_case.cpp analysis/standard_spec.cpp analysis/specimen_spec.cpp analysis/case_size.cpp analysis/linear_fracture.cpp analysis/fracture.cpp
   analysis/ramp_case.cpp analysis/pd_case.cpp
   campaign/manifest.cpp campaign/h5.cpp campaign/result_store.cpp campaign/runner.cpp campaign/merge.cpp
   pd/pd_input.cpp pd/pd_run.cpp

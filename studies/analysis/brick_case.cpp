@@ -3,7 +3,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "analysis/standard_spec.hpp"
 #include "brick_mortar/homogenize.hpp"
 #include "brick_mortar/laws/bilinear_cohesive.hpp"
 #include "brick_mortar/laws/epp_shear.hpp"
@@ -45,24 +44,7 @@ void read_material(const json& m, BrickCase& c) {
 BrickCase read_brick_case(const json& p) {
   BrickCase c;
   read_material(p.at("material"), c);
-  const json& s = p.at("specimen");
-  c.specimen_type = s.value("type", std::string("sent"));
-  if (c.specimen_type == "dcb") {
-    c.dcb.length = s.at("length").get<double>();
-    c.dcb.arm_height = s.at("arm_height").get<double>();
-    c.dcb.thickness = s.value("thickness", 1.0);
-    c.crack_from_ratio = s.contains("a_over_h");
-    c.dcb.crack_length =
-        c.crack_from_ratio ? s.at("a_over_h").get<double>() * c.dcb.arm_height : s.at("crack_length").get<double>();
-    c.sent.thickness = c.dcb.thickness;
-  } else {
-    const StandardSpec spec = read_standard_spec(s);
-    auto& st = c.standard;
-    st = spec.parameters;
-    c.stress_intensity = spec.stress_intensity;
-    c.crack_from_ratio = spec.crack_from_ratio;
-    c.sent = {st.width, st.height, st.thickness, st.crack_length};
-  }
+  c.specimen = read_specimen_spec(p.at("specimen"));
   c.opening = p.at("loading").at("opening").get<double>();
   const json& v = p.at("solver");
   const SolverSpec d;  // the one home of the solver defaults (the schema takes them from here too)
@@ -129,7 +111,7 @@ std::vector<FieldProblem> check_material_and_solver(const BrickCase& c) {
   if (c.solver.initiation != Initiation::first_failure && c.solver.type == SolverType::linear)
     out.push_back({"/solver/initiation", "\"first_failure\" for the linear solver (the elastic-brittle onset)",
                    "\"" + name_of(c.solver.initiation) + "\""});
-  if (c.specimen_type == "sent" && c.standard.pinned)
+  if (c.is(specimens::StandardType::sent) && c.standard()->parameters.pinned)
     out.push_back({"/specimen/grips",
                    "\"clamped\" for a brick-lattice SENT (pinned ends are available on peridynamic specimens)",
                    "\"pinned\""});

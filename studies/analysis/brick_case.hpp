@@ -3,16 +3,15 @@
 // into solver-level objects, the cross-field checks, and the mortar law chosen at run time.
 #include <nlohmann/json.hpp>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "analysis/solver_spec.hpp"
+#include "analysis/specimen_spec.hpp"
 #include "brick_mortar/assembly.hpp"
 #include "brick_mortar/lattice.hpp"
 #include "brick_mortar/laws/linear_elastic.hpp"
 #include "input/solver_names.hpp"
-#include "specimens/dcb.hpp"
-#include "specimens/sent.hpp"
-#include "specimens/standard.hpp"
 
 namespace toughness::studies {
 
@@ -39,19 +38,23 @@ struct BrickCase {
   double brick_E = 0.0, brick_nu = 0.25;
   bool plane_strain = true;
   LawSpec law;
-  std::string specimen_type = "sent";      ///< a standard type (specimens::standard_types()) or dcb
-  specimens::SentParameters sent;          ///< SENT along a bed joint (orientation 0): the classic row-aligned builder
-  specimens::StandardParameters standard;  ///< every type but dcb (specimens/standard.hpp)
-  specimens::DcbParameters dcb;
-  bool crack_from_ratio = false;  ///< the crack was given as a_over_w or a_over_h (DCB)
+  SpecimenSpec specimen;  ///< a standard specimen or a DCB (analysis/specimen_spec.hpp)
   double opening = 0.0;
-  double stress_intensity = 0.0;  ///< K-field: the imposed K [Pa sqrt(m)]
 
+  /// The standard specimen, or null for a DCB.
+  const StandardSpec* standard() const { return std::get_if<StandardSpec>(&specimen); }
+  /// The DCB, or null for a standard specimen.
+  const DcbSpec* dcb() const { return std::get_if<DcbSpec>(&specimen); }
+  /// A standard specimen of type t.
+  bool is(specimens::StandardType t) const { return standard() && standard()->parameters.type == t; }
+  /// The angle between the crack plane and the brick rows [rad]; a DCB's crack runs along a bed joint.
+  double orientation() const { return standard() ? standard()->parameters.orientation : 0.0; }
   /// SENT at orientation 0 keeps whole brick rows with the crack on the middle bed joint (sent.hpp);
   /// the other standard specimens and oriented SENTs use the oriented lattice (standard.hpp).
   bool uses_standard_builder() const {
-    return specimen_type != "dcb" && !(specimen_type == "sent" && standard.orientation == 0.0);
+    return standard() && !(is(specimens::StandardType::sent) && orientation() == 0.0);
   }
+
   SolverSpec solver;
 
   brick_mortar::LinearElasticMortar bed_elastic() const {

@@ -15,8 +15,8 @@ namespace {
 
 /// The outline's area: the standard outline, or the DCB's L x 2h.
 double outline_area(const BrickCase& c) {
-  if (c.specimen_type == "dcb") return c.dcb.length * 2.0 * c.dcb.arm_height;
-  return sp::standard_outline(c.standard).area();
+  if (const DcbSpec* d = c.dcb()) return d->parameters.length * 2.0 * d->parameters.arm_height;
+  return sp::standard_outline(c.standard()->parameters).area();
 }
 
 std::string bytes_text(double b) {

@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <variant>
 
 #include "analysis/brick_case.hpp"
 #include "analysis/linear_fracture.hpp"
@@ -103,32 +104,34 @@ Solve solve(const BrickCase& c, double crack_length, const core::Exec& exec, boo
 }
 
 std::string pointer_of(const BrickCase& c, const std::string& field) {
-  if (field == "crack_length")
-    return !c.crack_from_ratio ? "/specimen/crack_length"
-                               : (c.specimen_type == "dcb" ? "/specimen/a_over_h" : "/specimen/a_over_w");
   if (field == "architecture") return "/material";
-  if (field == "height" && c.specimen_type != "dcb") {
-    const char* key = specimens::standard_type_info(c.standard.type).height_key;
+  if (const DcbSpec* d = c.dcb())
+    return field == "crack_length" && d->crack_from_ratio ? "/specimen/a_over_h" : "/specimen/" + field;
+  const StandardSpec& st = *c.standard();
+  if (field == "crack_length") return st.crack_from_ratio ? "/specimen/a_over_w" : "/specimen/crack_length";
+  if (field == "height") {
+    const char* key = specimens::standard_type_info(st.parameters.type).height_key;
     return std::string("/specimen/") + (*key ? key : "width");
   }
   return "/specimen/" + field;
 }
 
+/// The classic SENT builder's parameters (sent.hpp) of a standard SENT.
+specimens::SentParameters sent_parameters(const specimens::StandardParameters& p) {
+  return {p.width, p.height, p.thickness, p.crack_length};
+}
+
 /// The specimen checks of the case's type with its crack at `crack_length`; builds nothing.
 std::vector<specimens::SpecimenProblem> check_specimen(const BrickCase& c, double crack_length) {
-  if (c.specimen_type == "dcb") {
-    auto p = c.dcb;
+  if (const DcbSpec* d = c.dcb()) {
+    auto p = d->parameters;
     p.crack_length = crack_length;
     return specimens::check_dcb(c.arch, p);
   }
-  if (c.uses_standard_builder()) {
-    auto p = c.standard;
-    p.crack_length = crack_length;
-    return specimens::check_standard(c.arch, p);
-  }
-  auto p = c.sent;
+  auto p = c.standard()->parameters;
   p.crack_length = crack_length;
-  return specimens::check_sent(c.arch, p);
+  if (c.uses_standard_builder()) return specimens::check_standard(c.arch, p);
+  return specimens::check_sent(c.arch, sent_parameters(p));
 }
 
 /// The solves behind the compliance fit, in increasing crack length: a1 - da, a1, a2 = a1 + da and
@@ -199,7 +202,7 @@ std::vector<CaseProblem> check_case(const json& parameters, CaseSize* size) {
   const CaseSize sz = brick_case_size(c);
   if (size) *size = sz;
   if (const auto why = size_problem(sz); !why.empty())
-    out.push_back({c.specimen_type == "dcb" ? "/specimen/length" : "/specimen/width",
+    out.push_back({c.dcb() ? "/specimen/length" : "/specimen/width",
                    "a specimen whose lattice fits in this machine's memory (check the unit)", why});
   if (!out.empty() || c.solver.type != SolverType::linear) return out;
   // the crack-extension route cuts one more brick period beyond the crack as cut, which the lattice may
@@ -345,7 +348,7 @@ double CaseSpecimen::reaction(const std::vector<double>& reactions) const {
 }
 
 double requested_crack_length(const BrickCase& c) {
-  return c.specimen_type == "dcb" ? c.dcb.crack_length : c.standard.crack_length;
+  return std::visit([](const auto& s) { return s.parameters.crack_length; }, c.specimen);
 }
 
 namespace {
@@ -367,48 +370,64 @@ std::vector<std::array<double, 2>> crack_tips(const bm::BrickLattice& lattice, b
   return {hi};
 }
 
+/// A DCB (specimens::build_dcb).
+CaseSpecimen dcb_case_specimen(const BrickCase& c, const DcbSpec& spec, double crack_length) {
+  CaseSpecimen s;
+  auto p = spec.parameters;
+  p.crack_length = crack_length;
+  const auto d = specimens::build_dcb(c.arch, p);
+  s.base = d.base;
+  s.load = specimens::dcb_load_pattern(d, c.opening);
+  s.thickness = p.thickness;
+  s.arm_height = d.arm_height;
+  s.load_line = d.load_line;
+  s.geometry = {{"a_over_h", d.base.crack_length / d.arm_height}, {"length", p.length}, {"arm_height", d.arm_height}};
+  return s;
+}
+
+/// A standard specimen on the oriented lattice (specimens::build_standard).
+CaseSpecimen standard_case_specimen(const BrickCase& c, const StandardSpec& spec, double crack_length) {
+  CaseSpecimen s;
+  auto p = spec.parameters;
+  p.crack_length = crack_length;
+  const auto st = specimens::build_standard(c.arch, p);
+  s.base = st.base;
+  specimens::StandardLoad load;
+  load.opening = c.opening;
+  if (p.type == specimens::StandardType::kfield) {
+    load.stress_intensity = spec.stress_intensity;
+    load.compliance = specimen_compliance(c);
+    s.applied_k = spec.stress_intensity;
+  }
+  // the K field stays centred on the requested tip when the crack is extended for the energy route
+  s.load = specimens::standard_load_pattern(st, spec.parameters, load);
+  s.thickness = p.thickness;
+  s.handbook_k_per_load = specimens::handbook_k_per_load(st, p, s.base.crack_length);
+  s.geometry = {{"a_over_w", s.base.crack_length / p.width}, {"width", p.width}, {"height", st.outline_height}};
+  if (specimens::standard_type_info(p.type).bend_beam) s.geometry.push_back({"span", st.span});
+  if (specimens::standard_type_info(p.type).inner_span) s.geometry.push_back({"inner_span", st.inner_span});
+  return s;
+}
+
+/// A SENT at orientation 0 on whole brick rows (specimens::build_sent).
+CaseSpecimen sent_case_specimen(const BrickCase& c, const StandardSpec& spec, double crack_length) {
+  CaseSpecimen s;
+  auto p = sent_parameters(spec.parameters);
+  p.crack_length = crack_length;
+  s.base = specimens::build_sent(c.arch, p);
+  s.load = specimens::sent_load_pattern(s.base, c.opening);
+  s.thickness = p.thickness;
+  s.geometry = {{"a_over_w", s.base.crack_length / p.width}, {"width", p.width}, {"height", s.base.lattice.height}};
+  return s;
+}
+
 }  // namespace
 
 CaseSpecimen build_case_specimen(const BrickCase& c, double crack_length) {
-  CaseSpecimen s;
-  if (c.specimen_type == "dcb") {
-    auto p = c.dcb;
-    p.crack_length = crack_length;
-    const auto d = specimens::build_dcb(c.arch, p);
-    s.base = d.base;
-    s.load = specimens::dcb_load_pattern(d, c.opening);
-    s.thickness = p.thickness;
-    s.arm_height = d.arm_height;
-    s.load_line = d.load_line;
-    s.geometry = {{"a_over_h", d.base.crack_length / d.arm_height}, {"length", p.length}, {"arm_height", d.arm_height}};
-  } else if (c.uses_standard_builder()) {
-    auto p = c.standard;
-    p.crack_length = crack_length;
-    const auto st = specimens::build_standard(c.arch, p);
-    s.base = st.base;
-    specimens::StandardLoad load;
-    load.opening = c.opening;
-    if (p.type == specimens::StandardType::kfield) {
-      load.stress_intensity = c.stress_intensity;
-      load.compliance = specimen_compliance(c);
-      s.applied_k = c.stress_intensity;
-    }
-    // the K field stays centred on the requested tip when the crack is extended for the energy route
-    s.load = specimens::standard_load_pattern(st, c.standard, load);
-    s.thickness = p.thickness;
-    s.handbook_k_per_load = specimens::handbook_k_per_load(st, p, s.base.crack_length);
-    s.geometry = {{"a_over_w", s.base.crack_length / p.width}, {"width", p.width}, {"height", st.outline_height}};
-    if (specimens::standard_type_info(p.type).bend_beam) s.geometry.push_back({"span", st.span});
-    if (specimens::standard_type_info(p.type).inner_span) s.geometry.push_back({"inner_span", st.inner_span});
-  } else {
-    auto p = c.sent;
-    p.crack_length = crack_length;
-    s.base = specimens::build_sent(c.arch, p);
-    s.load = specimens::sent_load_pattern(s.base, c.opening);
-    s.thickness = p.thickness;
-    s.geometry = {{"a_over_w", s.base.crack_length / p.width}, {"width", p.width}, {"height", s.base.lattice.height}};
-  }
-  s.tips = crack_tips(s.base.lattice, c.specimen_type == "centre_crack");
+  CaseSpecimen s = c.dcb()                     ? dcb_case_specimen(c, *c.dcb(), crack_length)
+                   : c.uses_standard_builder() ? standard_case_specimen(c, *c.standard(), crack_length)
+                                               : sent_case_specimen(c, *c.standard(), crack_length);
+  s.tips = crack_tips(s.base.lattice, c.is(specimens::StandardType::centre_crack));
   return s;
 }
 
@@ -435,7 +454,7 @@ specimens::PlaneCompliance specimen_compliance(const BrickCase& c) {
   S.a26 = h.a26;
   // the lattice axes are the specimen axes turned by +orientation: the specimen axes are the lattice
   // axes turned by -orientation
-  const double angle = c.specimen_type == "dcb" ? 0.0 : c.standard.orientation;
+  const double angle = c.orientation();
   return angle == 0.0 ? S : S.rotated(-angle);
 }
 
@@ -457,6 +476,20 @@ void record_dcb_beam(CaseResult& r, const BrickCase& c, const CaseSpecimen& s, c
   r.set("root_rotation_chi", chi, "1");
   r.set("load_line_x", s.load_line, "m");
   r.err.push_back({"G_beam", "J/m^2", {G_beam}});
+}
+
+/// The routes of the specimen's own theory: the DCB's beam theory; for a standard specimen the
+/// macroscopic anisotropic solid's K route with the homogenised compliance S in the specimen axes, at the
+/// handbook K of the specimen at (a_mid, P_mid) or the imposed K of the K-field.
+void record_specimen_routes(CaseResult& r, const BrickCase& c, const Solve& s1, const LinearRoutes& g,
+                            const specimens::PlaneCompliance& S) {
+  if (c.dcb()) return record_dcb_beam(r, c, s1.specimen, g);
+  const specimens::StandardParameters& p = c.standard()->parameters;
+  const double psi = p.phase_angle, K = s1.specimen.applied_k;
+  if (p.type == specimens::StandardType::kfield)
+    record_k_route(r, S, K * std::cos(psi), K * std::sin(psi));
+  else
+    record_k_route(r, S, handbook_ki(p, g.a_mid, g.P_mid), 0.0);
 }
 
 /// The lattice's elastic-brittle onset: the most loaded mortar Gauss point near the tip (Solve::onset).
@@ -509,22 +542,17 @@ CaseResult run_case(const json& parameters, const core::Exec& exec, bool store_f
   r.set("overlap", c.arch.overlap, "1");
   r.set("n_bricks", static_cast<double>(lattice.particles.size()), "1");
   r.set("n_interfaces", static_cast<double>(lattice.interfaces.count_intact()), "1");
-  r.set("orientation", c.specimen_type == "dcb" ? 0.0 : c.standard.orientation * 180.0 / M_PI, "deg");
+  r.set("orientation", c.orientation() * 180.0 / M_PI, "deg");
   if (fitted) {
     r.set("G_compliance_fit", G_fit, "J/m^2");
     r.err.push_back({"G_compliance_fit", "J/m^2", {G_fit}});
   }
-  if (c.specimen_type == "dcb") record_dcb_beam(r, c, s1.specimen, g);
-  // the macroscopic anisotropic solid: the handbook K of the specimen at (a_mid, P_mid), or the imposed K
-  // of the K-field, with the homogenised compliance in the specimen axes
   const specimens::PlaneCompliance S = specimen_compliance(c);
-  const bool kfield = c.specimen_type == "kfield";
-  const double psi = c.standard.phase_angle, K = s1.specimen.applied_k;
-  if (kfield)
-    record_k_route(r, S, K * std::cos(psi), K * std::sin(psi));
-  else if (c.specimen_type != "dcb")
-    record_k_route(r, S, handbook_ki(c.standard, g.a_mid, g.P_mid), 0.0);
-  if (c.law.brittle()) record_onset(r, g, brick_onset(s1), S, kfield ? K : std::numeric_limits<double>::quiet_NaN());
+  record_specimen_routes(r, c, s1, g, S);
+  if (c.law.brittle())
+    record_onset(
+        r, g, brick_onset(s1), S,
+        c.is(specimens::StandardType::kfield) ? s1.specimen.applied_k : std::numeric_limits<double>::quiet_NaN());
   r.solver_stats = linear_stats(g);
   r.solver_stats["free_dofs"] = s1.solution.free_dofs;
   r.solver_stats["solve_seconds"] = fit.seconds;

@@ -29,8 +29,9 @@ bm::Architecture nacre(int segments = 1) {
 
 /// Particles the builder makes for case c.
 double built(const BrickCase& c) {
-  if (c.specimen_type == "dcb") return static_cast<double>(sp::build_dcb(c.arch, c.dcb).base.lattice.particles.size());
-  return static_cast<double>(sp::build_standard(c.arch, c.standard).base.lattice.particles.size());
+  if (const DcbSpec* d = c.dcb())
+    return static_cast<double>(sp::build_dcb(c.arch, d->parameters).base.lattice.particles.size());
+  return static_cast<double>(sp::build_standard(c.arch, c.standard()->parameters).base.lattice.particles.size());
 }
 
 }  // namespace
@@ -44,13 +45,17 @@ TEST(CaseSize, BrickEstimateIsTheBuiltLatticeWithinItsEdgeBricks) {
         if (std::string(type) == "dcb" && (angle != 0.0 || segments != 1)) continue;  // pins need whole bricks
         BrickCase c;
         c.arch = nacre(segments);
-        c.specimen_type = type;
-        sp::parse_standard_type(type == std::string("dcb") ? "sent" : type, c.standard.type);
-        c.standard.width = 100e-6;
-        c.standard.height = std::string(type) == "senb" ? 0.0 : 60e-6;  // SE(B): the default S + W / 2
-        c.standard.crack_length = 30e-6;
-        c.standard.orientation = angle;
-        c.dcb = {400e-6, 10e-6, 1.0, 100e-6};
+        if (std::string(type) == "dcb") {
+          c.specimen = DcbSpec{{400e-6, 10e-6, 1.0, 100e-6}};
+        } else {
+          StandardSpec st;
+          sp::parse_standard_type(type, st.parameters.type);
+          st.parameters.width = 100e-6;
+          st.parameters.height = std::string(type) == "senb" ? 0.0 : 60e-6;  // SE(B): the default S + W / 2
+          st.parameters.crack_length = 30e-6;
+          st.parameters.orientation = angle;
+          c.specimen = st;
+        }
         const CaseSize s = brick_case_size(c);
         const double n = built(c);
         EXPECT_NEAR(s.particles / n, 1.0, 0.08) << type << " angle " << angle << " segments " << segments;

@@ -4,10 +4,11 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <variant>
 
 #include "analysis/linear_fracture.hpp"
 #include "analysis/solver_spec.hpp"
-#include "analysis/standard_spec.hpp"
+#include "analysis/specimen_spec.hpp"
 #include "core/linear_solve.hpp"
 #include "input/solver_names.hpp"
 #include "peridynamics/laws/pmb.hpp"
@@ -27,7 +28,7 @@ namespace {
 struct PdCase {
   sp::StandardParameters specimen;
   sp::PdGridOptions grid;
-  std::string type;
+  bool dcb = false;  ///< a DCB, which has no peridynamic specimen (refused)
   double E = 0.0, G0 = 0.0, opening = 0.0, stress_intensity = 0.0;
   bool crack_from_ratio = false;
   SolverType solver = SolverSpec{}.type;
@@ -44,14 +45,13 @@ PdCase read_pd_case(const json& p) {
   c.grid.dim =
       m.value("plane", std::string("strain")) == "stress" ? pd::Dimension::plane_stress : pd::Dimension::plane_strain;
   c.grid.partial_volume = enum_from<pd::PartialVolume>(m.value("partial_volume", name_of(c.grid.partial_volume)));
-  const json& s = p.at("specimen");
-  c.type = s.value("type", std::string("sent"));
-  if (c.type != "dcb") {
-    const StandardSpec spec = read_standard_spec(s);
-    c.specimen = spec.parameters;
+  const SpecimenSpec spec = read_specimen_spec(p.at("specimen"));
+  c.dcb = std::holds_alternative<DcbSpec>(spec);
+  if (const auto* st = std::get_if<StandardSpec>(&spec)) {
+    c.specimen = st->parameters;
     c.specimen.orientation = 0.0;  // an isotropic solid has none
-    c.crack_from_ratio = spec.crack_from_ratio;
-    c.stress_intensity = spec.stress_intensity;
+    c.crack_from_ratio = st->crack_from_ratio;
+    c.stress_intensity = st->stress_intensity;
   }
   c.opening = p.at("loading").at("opening").get<double>();
   const std::string solver = p.at("solver").value("type", name_of(c.solver));
@@ -111,10 +111,11 @@ bool is_pd_case(const json& parameters) {
 std::vector<CaseProblem> check_pd_case(const json& parameters, CaseSize* size) {
   std::vector<CaseProblem> out;
   const PdCase c = read_pd_case(parameters);
-  if (c.type == "dcb") {
+  if (c.dcb) {
     std::string types;
     for (const auto& i : sp::standard_types()) types += (types.empty() ? "" : ", ") + std::string(i.name);
-    out.push_back({"/specimen/type", "a standard specimen type for a peridynamic material (" + types + ")", "\"dcb\""});
+    out.push_back({"/specimen/type", "a standard specimen type for a peridynamic material (" + types + ")",
+                   std::string("\"") + kDcbType + "\""});
     return out;
   }
   if (c.solver != SolverType::linear || !c.solver_name.empty()) {
@@ -205,7 +206,7 @@ std::vector<Column> point_fields(const PdSolve& s1) {
 
 CaseResult run_pd_case(const json& parameters, const core::Exec&, bool store_fields) {
   const PdCase c = read_pd_case(parameters);
-  if (c.type == "dcb") throw std::invalid_argument("a DCB has no peridynamic specimen");
+  if (c.dcb) throw std::invalid_argument("a DCB has no peridynamic specimen");
   const PdSolve s1 = solve(c, c.specimen.crack_length);
   const PdSolve s2 = solve(c, c.specimen.crack_length + crack_advance(c));
   const LinearRoutes g = linear_routes(c.specimen.thickness, s1.load.unit_displacement,

@@ -9,7 +9,7 @@ StandardSpec read_standard_spec(const nlohmann::json& s) {
   StandardSpec out;
   auto& st = out.parameters;
   const specimens::StandardParameters d;
-  const std::string type = s.value("type", std::string("sent"));
+  const std::string type = s.value("type", std::string(specimens::standard_type_name(d.type)));
   if (!specimens::parse_standard_type(type, st.type)) throw std::invalid_argument("unknown specimen type " + type);
   st.width = s.at("width").get<double>();
   const char* height_key = specimens::standard_type_info(st.type).height_key;

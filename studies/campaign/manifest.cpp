@@ -16,6 +16,7 @@
 
 #include "analysis/brick_case.hpp"
 #include "analysis/fracture.hpp"
+#include "analysis/specimen_spec.hpp"
 #include "analysis/standard_spec.hpp"
 #include "input/json_values.hpp"
 #include "input/units.hpp"
@@ -186,7 +187,7 @@ const std::vector<std::string>& specimen_types() {
   static const std::vector<std::string> t = [] {
     std::vector<std::string> names;
     for (const auto& i : specimens::standard_types()) names.push_back(i.name);
-    names.push_back("dcb");
+    names.push_back(kDcbType);
     return names;
   }();
   return t;
@@ -220,7 +221,7 @@ Schema standard_schema(const specimens::StandardTypeInfo& info) {
     if (info.inner_span) m.fields.push_back(positive("inner_span", Dimension::length, false));
     m.fields.push_back(positive(info.height_key, Dimension::length, false));
   }
-  m.fields.push_back(positive("thickness", Dimension::length, false, 1.0));
+  m.fields.push_back(positive("thickness", Dimension::length, false, specimens::StandardParameters{}.thickness));
   m.fields.push_back(positive("crack_length", Dimension::length, false));
   m.fields.push_back(fraction("a_over_w", 0.0, 1.0, true, true, false));
   m.fields.push_back(quantity("orientation", Dimension::angle, false, -kInf, false, 0.0));
@@ -252,7 +253,7 @@ const Schema& dcb_schema() {
     m.fields.push_back(type);
     m.fields.push_back(positive("length", Dimension::length));
     m.fields.push_back(positive("arm_height", Dimension::length));
-    m.fields.push_back(positive("thickness", Dimension::length, false, 1.0));
+    m.fields.push_back(positive("thickness", Dimension::length, false, specimens::DcbParameters{}.thickness));
     m.fields.push_back(positive("crack_length", Dimension::length, false));
     m.fields.push_back(positive("a_over_h", Dimension::dimensionless, false));
     return m;
@@ -950,7 +951,7 @@ const Schema* specimen_entry_schema(const json& e, const std::string& ptr, Valid
     v.error(ptr + "/type", specimen_type_choices(), "nothing");
     return nullptr;
   }
-  if (e["type"] == "dcb") return &dcb_schema();
+  if (e["type"] == kDcbType) return &dcb_schema();
   if (e["type"].is_string())
     if (const Schema* sc = schema_of_type(e["type"].get<std::string>())) return sc;
   std::string found = show(e["type"]);

@@ -4,7 +4,7 @@
 #   campaign/  manifests expanded into cases, the crash-safe result store and the case runner
 #   pd/        the standalone peridynamic run (`toughness pd`): its input file and its results
 add_library(toughness_studies STATIC
-  input/diagnostics.cpp input/json_values.cpp input/units.cpp
+  input/diagnostics.cpp input/json_values.cpp input/schema.cpp input/units.cpp
   analysis/brick_case.cpp analysis/standard_spec.cpp analysis/case_size.cpp analysis/linear_fracture.cpp analysis/fracture.cpp
   analysis/ramp_case.cpp analysis/pd_case.cpp
   campaign/manifest.cpp campaign/h5.cpp campaign/result_store.cpp campaign/runner.cpp campaign/merge.cpp campaign/case_wire.cpp campaign/case_memory.cpp campaign/farm_launch.cpp

@@ -18,91 +18,16 @@
 #include "analysis/fracture.hpp"
 #include "analysis/standard_spec.hpp"
 #include "input/json_values.hpp"
+#include "input/schema.hpp"
 #include "input/units.hpp"
 
 namespace toughness::studies {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using namespace fields;
 
 // ---------------------------------------------------------------------------------------------- schema
-
-enum class Kind { number, integer, boolean, string, object, array };
-
-struct Schema;
-
-struct Field {
-  std::string key;
-  Kind kind = Kind::number;
-  Dimension dim = Dimension::dimensionless;
-  bool required = false;
-  json default_value = nullptr;  ///< SI value used when absent; null: no default
-  std::string default_from;      ///< sibling key whose value is the default
-  double lo = -kInf, hi = kInf;
-  bool lo_open = false, hi_open = false;
-  std::vector<std::string> choices;
-  bool sweepable = true;
-  bool nonempty = false;           ///< a string that must not be ""
-  const Schema* schema = nullptr;  ///< object, or the items of an array
-};
-
-struct Schema {
-  std::string what;
-  std::vector<Field> fields;
-  std::vector<std::vector<std::string>> exactly_one_of;
-  std::vector<std::string> keys() const {
-    std::vector<std::string> k;
-    for (const auto& f : fields) k.push_back(f.key);
-    return k;
-  }
-};
-
-Field quantity(std::string key, Dimension d, bool required, double lo, bool lo_open, json def = nullptr) {
-  Field f;
-  f.key = std::move(key);
-  f.kind = Kind::number;
-  f.dim = d;
-  f.required = required;
-  f.lo = lo;
-  f.lo_open = lo_open;
-  f.default_value = std::move(def);
-  return f;
-}
-Field positive(std::string key, Dimension d, bool required = true, json def = nullptr) {
-  return quantity(std::move(key), d, required, 0.0, true, std::move(def));
-}
-Field fraction(std::string key, double lo, double hi, bool lo_open, bool hi_open, bool required, json def = nullptr) {
-  Field f = quantity(std::move(key), Dimension::dimensionless, required, lo, lo_open, std::move(def));
-  f.hi = hi;
-  f.hi_open = hi_open;
-  return f;
-}
-Field text(std::string key, bool required, std::vector<std::string> choices = {}, json def = nullptr) {
-  Field f;
-  f.key = std::move(key);
-  f.kind = Kind::string;
-  f.required = required;
-  f.choices = std::move(choices);
-  f.default_value = std::move(def);
-  f.sweepable = !f.choices.empty();
-  return f;
-}
-/// A required name: a non-empty string (it labels cases, groups and the results file).
-Field name_field() {
-  Field f = text("name", true);
-  f.nonempty = true;
-  return f;
-}
-Field object(std::string key, const Schema* s, bool required) {
-  Field f;
-  f.key = std::move(key);
-  f.kind = Kind::object;
-  f.schema = s;
-  f.required = required;
-  f.sweepable = false;
-  return f;
-}
 
 const Schema& brick_schema() {
   static const Schema s = [] {
@@ -316,13 +241,6 @@ const std::vector<std::string>& top_keys() {
 std::string escape_key(const std::string& k) { return escape_pointer_key(k); }
 std::string show(const json& v) { return show_json(v); }
 
-/// v with `digits` significant digits (%g style): 12 for messages and labels, 15 to canonicalise units.
-std::string number_text(double v, int digits = 12) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
-
 /// 64-bit FNV-1a of `text`, continuing from `h`.
 std::uint64_t fnv1a(std::string_view text, std::uint64_t h = 14695981039346656037ull) {
   for (unsigned char c : text) {
@@ -378,91 +296,20 @@ struct Template {
   std::map<std::string, std::string> sources;
 };
 
-class Validator {
+/// The schema validator with the manifest's own values: sweeps and ranges (one value per case), and
+/// default_from links resolved after the sweeps are substituted. `t` collects them with the manifest
+/// pointer of every case value; case pointers are the manifest pointers below `ptr`, under `case_ptr`.
+class Validator : public SchemaValidator {
  public:
-  Validator(std::string file) : file_(std::move(file)) {}
-  std::vector<Diagnostic> diags;
+  using SchemaValidator::SchemaValidator;
 
-  /// Collects a problem once; past kMaxListed distinct problems only counts them, so that a sweep whose
-  /// every case fails neither floods the terminal nor costs quadratic time.
-  void error(const std::string& ptr, std::string expected, std::string found) {
-    if (!seen_.insert(fnv1a(found, fnv1a(expected + '\0', fnv1a(ptr + '\0')))).second) return;
-    if (diags.size() < kMaxListed)
-      diags.push_back({file_, ptr, std::move(expected), std::move(found)});
-    else
-      ++unlisted_;
-  }
-  /// Collects a warning once (a sweep's items share their sweep's).
-  void warn(const std::string& w) {
-    if (std::find(warnings.begin(), warnings.end(), w) == warnings.end()) warnings.push_back(w);
-  }
-  std::vector<std::string> warnings;
-
-  /// The problems, with one last line counting those not listed.
-  std::vector<Diagnostic> all() const {
-    auto out = diags;
-    if (unlisted_ > 0)
-      out.push_back({file_, "", "at most " + std::to_string(kMaxListed) + " problems listed",
-                     std::to_string(unlisted_) + " more"});
-    return out;
-  }
-  static constexpr std::size_t kMaxListed = 100;
-
-  std::string bounds_phrase(const Field& f) const {
-    const std::string unit = f.dim == Dimension::dimensionless ? "" : " " + si_unit(f.dim);
-    std::string kind = f.kind == Kind::integer ? "an integer" : dimension_phrase(f.dim);
-    if (f.lo == 0.0 && f.lo_open && f.hi == kInf)
-      return std::string(f.kind == Kind::integer ? "a positive integer" : "a positive ") +
-             (f.kind == Kind::integer ? "" : dimension_phrase(f.dim).substr(2));
-    if (f.lo > -kInf || f.hi < kInf) {
-      kind += " in " + std::string(f.lo_open ? "(" : "[") + (f.lo > -kInf ? number_text(f.lo) : "-inf") + ", " +
-              (f.hi < kInf ? number_text(f.hi) : "inf") + (f.hi_open ? ")" : "]") + unit;
-    }
-    return kind;
-  }
-
-  /// One value (not a sweep) against its field; returns the SI json value or null on error.
-  json scalar(const json& v, const Field& f, const std::string& ptr) {
-    switch (f.kind) {
-      case Kind::boolean:
-        if (!v.is_boolean()) return error(ptr, "true or false", show(v)), json(nullptr);
-        return v;
-      case Kind::string:
-        if (!v.is_string()) return error(ptr, "a string", show(v)), json(nullptr);
-        if (v.get<std::string>().find('\0') != std::string::npos)
-          return error(ptr, "a string without NUL characters", show(v)), json(nullptr);
-        if (f.nonempty && v.get<std::string>().empty()) return error(ptr, "a non-empty string", "\"\""), json(nullptr);
-        if (!f.choices.empty() &&
-            std::find(f.choices.begin(), f.choices.end(), v.get<std::string>()) == f.choices.end()) {
-          std::string list;
-          for (const auto& c : f.choices) list += (list.empty() ? "" : ", ") + ("\"" + c + "\"");
-          std::string found = show(v);
-          if (const auto n = nearest(v.get<std::string>(), f.choices); !n.empty())
-            found += " (did you mean \"" + n + "\"?)";
-          return error(ptr, "one of " + list, found), json(nullptr);
-        }
-        return v;
-      default:
-        break;
-    }
-    // an integer field may also take one of its named choices (segments: "auto")
-    if (f.kind == Kind::integer && v.is_string() && !f.choices.empty()) {
-      if (std::find(f.choices.begin(), f.choices.end(), v.get<std::string>()) != f.choices.end()) return v;
-      return error(ptr, bounds_phrase(f) + " or \"" + f.choices.front() + "\"", show(v)), json(nullptr);
-    }
-    const auto q = quantity_to_si(
-        v, f.dim, ptr, [this](const std::string& p, const std::string& e, const std::string& fd) { error(p, e, fd); },
-        f.kind == Kind::integer);
-    if (!q) return nullptr;
-    if (const auto w = implausible_bare_value(v, f.dim); !w.empty()) warn(ptr.substr(0, ptr.find(" (")) + ": " + w);
-    const double x = *q;
-    if (!std::isfinite(x)) return error(ptr, "a finite number", show(v)), json(nullptr);
-    if (f.kind == Kind::integer && std::floor(x) != x) return error(ptr, "an integer", show(v)), json(nullptr);
-    const bool below = f.lo_open ? !(x > f.lo) : !(x >= f.lo);
-    const bool above = f.hi_open ? !(x < f.hi) : !(x <= f.hi);
-    if (below || above) return error(ptr, bounds_phrase(f), show(v)), json(nullptr);
-    if (f.kind == Kind::integer) return json(static_cast<std::int64_t>(x));
-    return json(x);
+  void object(const json& in, const Schema& s, const std::string& ptr, const std::string& case_ptr, json& out,
+              Template& t) {
+    t_ = &t;
+    root_ = ptr;
+    case_root_ = case_ptr;
+    SchemaValidator::object(in, s, ptr, out);
+    t_ = nullptr;
   }
 
   bool is_sweep(const json& v) const { return v.is_object() && (v.contains("sweep") || v.contains("range")); }
@@ -571,70 +418,31 @@ class Validator {
     return ok;
   }
 
-  void object(const json& in, const Schema& s, const std::string& ptr, const std::string& case_ptr, json& out,
-              Template& t) {
-    if (!in.is_object()) return error(ptr.empty() ? "" : ptr, "an object (" + s.what + ")", show(in));
-    const auto keys = s.keys();
-    for (const auto& [k, _] : in.items()) {
-      if (std::find(keys.begin(), keys.end(), k) != keys.end()) continue;
-      std::string found = "unknown key \"" + k + "\"";
-      if (const auto n = nearest(k, keys); !n.empty()) found += " (did you mean \"" + n + "\"?)";
-      std::string list;
-      for (const auto& x : keys) list += (list.empty() ? "" : ", ") + x;
-      error(ptr + "/" + escape_key(k), "a key of " + s.what + " (" + list + ")", found);
+ protected:
+  void absent(const Field& f, const std::string& fp, json& out) override {
+    const std::string cp = case_pointer(fp);
+    if (!f.required && f.default_value.is_null() && !f.default_from.empty()) {
+      t_->links.push_back({cp, cp.substr(0, cp.rfind('/') + 1) + escape_key(f.default_from)});
+      return;
     }
-    for (const auto& group : s.exactly_one_of) {
-      int present = 0;
-      for (const auto& k : group) present += in.contains(k) ? 1 : 0;
-      if (present != 1) {
-        std::string list;
-        for (const auto& k : group) list += (list.empty() ? "" : " or ") + ("\"" + k + "\"");
-        error(ptr, "exactly one of " + list, present == 0 ? "neither" : "both");
-      }
-    }
-    for (const auto& f : s.fields) {
-      const std::string fp = ptr + "/" + escape_key(f.key);
-      const std::string cp = case_ptr + "/" + escape_key(f.key);
-      if (!in.contains(f.key)) {
-        if (f.required)
-          error(fp, "a value for \"" + f.key + "\" (" + describe(f) + ")", "nothing");
-        else if (!f.default_value.is_null())
-          out[f.key] = f.default_value, t.sources[cp] = fp + " (default)";
-        else if (!f.default_from.empty())
-          t.links.push_back({cp, case_ptr + "/" + escape_key(f.default_from)});
-        continue;
-      }
-      const json& v = in[f.key];
-      if (f.kind == Kind::object) {
-        out[f.key] = json::object();
-        object(v, *f.schema, fp, cp, out[f.key], t);
-      } else if (is_sweep(v)) {
-        out[f.key] = nullptr;  // filled at expansion
-        sweep(v, f, fp, cp, t);
-      } else {
-        out[f.key] = scalar(v, f, fp);
-        t.sources[cp] = fp;
-      }
-    }
+    SchemaValidator::absent(f, fp, out);
+    if (!f.required && !f.default_value.is_null()) t_->sources[cp] = fp + " (default)";
   }
-
-  std::string describe(const Field& f) const {
-    switch (f.kind) {
-      case Kind::object:
-        return "an object";
-      case Kind::boolean:
-        return "true or false";
-      case Kind::string:
-        return f.choices.empty() ? "a string" : "one of the choices";
-      default:
-        return bounds_phrase(f);
+  void present(const json& v, const Field& f, const std::string& fp, json& out) override {
+    const std::string cp = case_pointer(fp);
+    if (is_sweep(v)) {
+      out[f.key] = nullptr;  // filled at expansion
+      sweep(v, f, fp, cp, *t_);
+      return;
     }
+    SchemaValidator::present(v, f, fp, out);
+    t_->sources[cp] = fp;
   }
 
  private:
-  std::string file_;
-  std::unordered_set<std::uint64_t> seen_;  // hashes of the problems collected (a set of strings would grow)
-  std::size_t unlisted_ = 0;
+  std::string case_pointer(const std::string& fp) const { return case_root_ + fp.substr(root_.size()); }
+  Template* t_ = nullptr;
+  std::string root_, case_root_;
 };
 
 /// a * b, or SIZE_MAX when it overflows.

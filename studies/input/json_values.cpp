@@ -24,6 +24,12 @@ std::string show_json(const nlohmann::json& v) {
   return s;
 }
 
+std::string number_text(double v, int digits) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
 std::string escape_pointer_key(const std::string& k) {
   std::string o;
   for (char c : k) {

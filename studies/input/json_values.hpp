@@ -13,6 +13,9 @@ namespace toughness::studies {
 /// A value as an error message shows it ("string \"abc\"", "object {...}", a number), at most 80 chars.
 std::string show_json(const nlohmann::json& v);
 
+/// v with `digits` significant digits (%g style): 12 for messages and labels.
+std::string number_text(double v, int digits = 12);
+
 /// A key escaped for a JSON pointer (~ -> ~0, / -> ~1).
 std::string escape_pointer_key(const std::string& k);
 

@@ -5,6 +5,7 @@
 
 #include "brick_mortar/load_ramp.hpp"
 #include "input/enum_names.hpp"
+#include "peridynamics/laws/lps.hpp"
 #include "peridynamics/model.hpp"
 
 namespace toughness::studies {
@@ -23,6 +24,20 @@ struct EnumTable<peridynamics::PartialVolume> {
       {{peridynamics::PartialVolume::linear, "linear"},
        {peridynamics::PartialVolume::none, "none"},
        {peridynamics::PartialVolume::lammps, "lammps"}}};
+};
+
+template <>
+struct EnumTable<peridynamics::Dimension> {
+  static constexpr std::array<EnumName<peridynamics::Dimension>, 3> values{
+      {{peridynamics::Dimension::three, "3d"},
+       {peridynamics::Dimension::plane_stress, "plane_stress"},
+       {peridynamics::Dimension::plane_strain, "plane_strain"}}};
+};
+
+template <>
+struct EnumTable<peridynamics::Influence> {
+  static constexpr std::array<EnumName<peridynamics::Influence>, 2> values{
+      {{peridynamics::Influence::constant, "constant"}, {peridynamics::Influence::inverse_length, "inverse_length"}}};
 };
 
 }  // namespace toughness::studies

@@ -4,12 +4,12 @@
 #include <cstdint>
 #include <fstream>
 #include <limits>
-#include <sstream>
 
 #include "analysis/case_size.hpp"
 #include "campaign/manifest.hpp"
 #include "input/diagnostics.hpp"
 #include "input/json_values.hpp"
+#include "input/schema.hpp"
 #include "input/solver_names.hpp"
 #include "input/units.hpp"
 
@@ -50,298 +50,359 @@ void check_grid_size(R& r, const pd::GridSpec& grid, int d, const std::string& f
 
 std::string show(const json& v) { return show_json(v); }
 
-/// Reads values out of a JSON document, collecting every problem with its JSON pointer.
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
+using namespace fields;
 
-  void error(const std::string& ptr, const std::string& expected, const std::string& found) {
-    diags_.push_back({file_, ptr, expected, found});
-  }
-  const std::vector<Diagnostic>& diagnostics() const { return diags_; }
-  const std::vector<std::string>& warnings() const { return warnings_; }
+// ---------------------------------------------------------------------------------------------- schema
+// Each default is written once: here, taken from the struct that holds it (PdInput, pd::GridSpec,
+// pd::VerletOptions, pd::AdrOptions). Sections whose keys depend on the grid's dimension come in a 2D
+// and a 3D version.
 
-  /// Unknown keys are errors, with a suggestion when one is a plausible typo.
-  void only(const json& obj, const std::string& ptr, const std::vector<std::string>& keys) {
-    if (!obj.is_object()) return;
-    for (auto it = obj.begin(); it != obj.end(); ++it) {
-      bool ok = false;
-      for (const auto& k : keys) ok = ok || k == it.key();
-      if (ok) continue;
-      const std::string near = nearest(it.key(), keys);
-      error(ptr + "/" + it.key(),
-            near.empty() ? "one of the keys of " + (ptr.empty() ? std::string("the input") : ptr)
-                         : "\"" + near + "\" (did you mean it?)",
-            "unknown key \"" + it.key() + "\"");
-    }
-  }
-
-  const json* object(const json& obj, const std::string& ptr, const std::string& key, bool required) {
-    if (!obj.contains(key)) {
-      if (required) error(ptr + "/" + key, "an object", "nothing");
-      return nullptr;
-    }
-    const json& v = obj[key];
-    if (!v.is_object()) {
-      error(ptr + "/" + key, "an object", show(v));
-      return nullptr;
-    }
-    return &v;
-  }
-
-  /// A number, or {"value": x, "unit": u} for dimensions with units; checked against (lo, hi).
-  std::optional<double> number(const json& obj, const std::string& ptr, const std::string& key, bool required,
-                               Dimension dim = Dimension::dimensionless, double lo = -INFINITY, bool lo_open = false,
-                               double hi = INFINITY) {
-    const std::string p = ptr + "/" + key;
-    if (!obj.contains(key) || obj[key].is_null()) {
-      if (required)
-        error(p, "a number" + (dim == Dimension::dimensionless ? std::string() : " (" + dimension_phrase(dim) + ")"),
-              "nothing");
-      return std::nullopt;
-    }
-    const json& v = obj[key];
-    const auto q = quantity_to_si(
-        v, dim, p, [this](const std::string& pp, const std::string& e, const std::string& f) { error(pp, e, f); });
-    if (!q) return std::nullopt;
-    if (const auto w = implausible_bare_value(v, dim); !w.empty()) warnings_.push_back(p + ": " + w);
-    const double x = *q;
-    if (!std::isfinite(x) || (lo_open ? !(x > lo) : !(x >= lo)) || !(x <= hi)) {
-      std::ostringstream e;
-      e << "a number " << (lo_open ? "> " : ">= ") << lo;
-      if (std::isfinite(hi)) e << " and <= " << hi;
-      error(p, e.str(), show(v));
-      return std::nullopt;
-    }
-    return x;
-  }
-
-  std::optional<long long> integer(const json& obj, const std::string& ptr, const std::string& key, bool required,
-                                   long long lo) {
-    const std::string p = ptr + "/" + key;
-    if (!obj.contains(key)) {
-      if (required) error(p, "an integer", "nothing");
-      return std::nullopt;
-    }
-    const json& v = obj[key];
-    if (!v.is_number_integer() || v.get<long long>() < lo) {
-      error(p, "an integer >= " + std::to_string(lo), show(v));
-      return std::nullopt;
-    }
-    return v.get<long long>();
-  }
-
-  std::string choice(const json& obj, const std::string& ptr, const std::string& key,
-                     const std::vector<std::string>& choices, const std::string& def) {
-    if (!obj.contains(key)) {
-      if (def.empty()) {
-        std::string list;
-        for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
-        error(ptr + "/" + key, "one of " + list, "nothing");
-      }
-      return def;
-    }
-    const json& v = obj[key];
-    if (v.is_string())
-      for (const auto& c : choices)
-        if (v.get<std::string>() == c) return c;
-    std::string list;
-    for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
-    const std::string near = v.is_string() ? nearest(v.get<std::string>(), choices) : "";
-    error(ptr + "/" + key, "one of " + list + (near.empty() ? "" : " (did you mean \"" + near + "\"?)"), show(v));
-    return def.empty() ? choices.front() : def;
-  }
-
-  bool flag(const json& obj, const std::string& ptr, const std::string& key, bool def) {
-    if (!obj.contains(key)) return def;
-    if (!obj[key].is_boolean()) {
-      error(ptr + "/" + key, "true or false", show(obj[key]));
-      return def;
-    }
-    return obj[key].get<bool>();
-  }
-
-  std::string string(const json& obj, const std::string& ptr, const std::string& key, bool required) {
-    if (!obj.contains(key)) {
-      if (required) error(ptr + "/" + key, "a string", "nothing");
-      return {};
-    }
-    if (!obj[key].is_string()) {
-      error(ptr + "/" + key, "a string", show(obj[key]));
-      return {};
-    }
-    return obj[key].get<std::string>();
-  }
-
-  /// A vector of n numbers (SI); null entries allowed (and reported as inactive) when nullable.
-  bool vec(const json& obj, const std::string& ptr, const std::string& key, int n, bool required,
-           std::array<double, 3>& out, std::array<bool, 3>* active = nullptr) {
-    const std::string p = ptr + "/" + key;
-    if (!obj.contains(key)) {
-      if (required) error(p, "an array of " + std::to_string(n) + " numbers", "nothing");
-      return false;
-    }
-    const json& v = obj[key];
-    if (!v.is_array() || static_cast<int>(v.size()) != n) {
-      error(p, "an array of " + std::to_string(n) + " numbers" + (active ? " (null leaves a component free)" : ""),
-            show(v));
-      return false;
-    }
-    for (int k = 0; k < n; ++k) {
-      const json& e = v[static_cast<std::size_t>(k)];
-      if (active && e.is_null()) {
-        (*active)[k] = false;
-        continue;
-      }
-      if (!e.is_number() || !std::isfinite(e.get<double>())) {
-        error(p + "/" + std::to_string(k), active ? "a number or null" : "a number", show(e));
-        return false;
-      }
-      out[k] = e.get<double>();
-      if (active) (*active)[k] = true;
-    }
-    return true;
-  }
-
- private:
-  std::string file_;
-  std::vector<Diagnostic> diags_;
-  std::vector<std::string> warnings_;
-};
-
-std::vector<std::string> string_list(Reader& r, const json& obj, const std::string& ptr, const std::string& key) {
-  std::vector<std::string> out;
-  if (!obj.contains(key)) return out;
-  const json& v = obj[key];
-  if (!v.is_array()) {
-    r.error(ptr + "/" + key, "an array of region names", show(v));
-    return out;
-  }
-  for (std::size_t k = 0; k < v.size(); ++k) {
-    if (!v[k].is_string())
-      r.error(ptr + "/" + key + "/" + std::to_string(k), "a region name", show(v[k]));
-    else
-      out.push_back(v[k].get<std::string>());
-  }
-  return out;
+/// The top level: the sections' kinds; their content is checked against the sections' own schemas.
+const Schema& top_schema() {
+  static const Schema s{
+      "the PD input",
+      {text("name", false, {}, "pd"), text("description", false), object("grid", nullptr, true),
+       object("material", nullptr, true), object("regions", nullptr, false), strings("no_fail", "region names"),
+       array("precracks", Kind::object, "pre-cracks"), array("boundary_conditions", Kind::object, "conditions"),
+       array("body_forces", Kind::object, "body forces"), array("initial_velocity", Kind::object, "initial velocities"),
+       object("run", nullptr, true), object("observe", nullptr, false), object("output", nullptr, false)},
+      {}};
+  return s;
 }
 
-/// Reads a PD input section by section into a PdInput, collecting every problem with its JSON pointer.
+/// The 2D (d = 2) or 3D version of a section.
+template <class Make>
+const Schema& by_dimension(int d, Make make) {
+  static const Schema two = make(2), three = make(3);
+  return d == 2 ? two : three;
+}
+
+const Schema& grid_schema(int d) {
+  return by_dimension(d, [](int n) {
+    const pd::GridSpec g;
+    const PdInput in;
+    Schema m{"grid", {}, {}};
+    m.fields.push_back(text("dimension", false, enum_names<pd::Dimension>(), name_of(g.dim)));
+    m.fields.push_back(numbers("lo", static_cast<std::size_t>(n), true));
+    m.fields.push_back(numbers("hi", static_cast<std::size_t>(n), true));
+    m.fields.push_back(positive("dx", Dimension::length));
+    m.fields.push_back(quantity("horizon_factor", Dimension::dimensionless, false, 1.0, false, g.horizon_factor));
+    m.fields.push_back(positive("thickness", Dimension::length, n == 2));  // refused in 3D after the schema
+    m.fields.push_back(text("partial_volume", false, enum_names<pd::PartialVolume>(), name_of(g.partial_volume)));
+    m.fields.push_back(flag("surface_correction", in.surface_correction));
+    m.fields.push_back(strings("remove", "region names"));
+    return m;
+  });
+}
+
+const Schema& material_schema() {
+  static const Schema s = [] {
+    Schema m{"material", {}, {}};
+    m.fields.push_back(text("model", true, {"pmb", "lps"}));
+    m.fields.push_back(positive("youngs_modulus", Dimension::pressure, false));
+    m.fields.push_back(positive("bulk_modulus", Dimension::pressure, false));
+    m.fields.push_back(fraction("poisson_ratio", -1.0, 0.5, true, false, false));
+    m.fields.push_back(positive("density", Dimension::dimensionless));
+    m.fields.push_back(positive("fracture_energy", Dimension::energy_per_area, false));
+    m.fields.push_back(positive("critical_stretch", Dimension::dimensionless, false));
+    m.fields.push_back(text("influence", false, enum_names<pd::Influence>(), name_of(PdInput{}.influence)));
+    return m;
+  }();
+  return s;
+}
+
+const Schema& region_schema(int d) {
+  return by_dimension(d, [](int n) {
+    const auto size = static_cast<std::size_t>(n);
+    return Schema{
+        "region", {numbers("lo", size, true), numbers("hi", size, true), flag("outside", PdRegion{}.outside)}, {}};
+  });
+}
+
+/// A 2D segment from -> to, or a 3D parallelogram origin + edges.
+const Schema& precrack_schema(int d) {
+  return by_dimension(d, [](int n) {
+    if (n == 2) return Schema{"2D pre-crack", {numbers("from", 2, true), numbers("to", 2, true)}, {}};
+    return Schema{
+        "3D pre-crack", {numbers("origin", 3, true), numbers("edge1", 3, true), numbers("edge2", 3, true)}, {}};
+  });
+}
+
+Field condition_type() { return text("type", false, {"displacement", "velocity", "k_field"}, "displacement"); }
+Field ramp_time() {
+  return quantity("ramp_time", Dimension::dimensionless, false, 0.0, false, PdCondition{}.ramp_time);
+}
+
+/// A prescribed displacement or velocity; null leaves a component free.
+const Schema& motion_schema(int d) {
+  return by_dimension(d, [](int n) {
+    return Schema{"boundary condition",
+                  {text("region", true), condition_type(), numbers("value", static_cast<std::size_t>(n), true, true),
+                   ramp_time()},
+                  {}};
+  });
+}
+
+/// The crack-tip (Williams) field of K_I and K_II around `tip` (2D grids only).
+const Schema& kfield_schema() {
+  static const Schema s = [] {
+    const PdCondition c;
+    Schema m{"K-field condition", {text("region", true), condition_type()}, {}};
+    m.fields.push_back(quantity("KI", Dimension::dimensionless, false, -kInf, false, c.KI));
+    m.fields.push_back(quantity("KII", Dimension::dimensionless, false, -kInf, false, c.KII));
+    m.fields.push_back(numbers("tip", 2, true));
+    m.fields.push_back(quantity("crack_angle", Dimension::angle, false, -kInf, false, c.crack_angle));
+    m.fields.push_back(ramp_time());
+    return m;
+  }();
+  return s;
+}
+
+const Schema& body_force_schema(int d) {
+  return by_dimension(d, [](int n) {
+    return Schema{"body force", {text("region", false), numbers("value", static_cast<std::size_t>(n), true)}, {}};
+  });
+}
+
+/// v = value + gradient (x - origin).
+const Schema& initial_velocity_schema(int d) {
+  return by_dimension(d, [](int n) {
+    const auto size = static_cast<std::size_t>(n);
+    return Schema{"initial velocity",
+                  {text("region", false), numbers("value", size, false),
+                   array("gradient", Kind::array, "rows dv_i/dx_j [1/s]", size), numbers("origin", size, false)},
+                  {}};
+  });
+}
+
+Field integrator() { return text("integrator", true, {"verlet", "adr"}); }
+
+/// The integrator alone, for a run whose integrator is missing or unknown.
+const Schema& integrator_schema() {
+  static const Schema s{"run", {integrator()}, {}};
+  return s;
+}
+
+const Schema& verlet_schema() {
+  static const Schema s = [] {
+    const PdInput in;
+    Schema m{"Verlet run", {integrator()}, {}};
+    m.fields.push_back(integer("steps", 0.0, true, true));
+    m.fields.push_back(positive("time_step", Dimension::dimensionless, false));
+    m.fields.push_back(fraction("safety_factor", 0.0, 1.0, true, false, false, in.safety_factor));
+    m.fields.push_back(flag("allow_unstable_time_step", in.allow_unstable_time_step));
+    m.fields.push_back(integer("output_every", 0.0, true, false));  // default: steps / 100, after the schema
+    m.fields.push_back(flag("fracture", in.verlet.fracture));
+    return m;
+  }();
+  return s;
+}
+
+const Schema& adr_schema() {
+  static const Schema s = [] {
+    const pd::AdrOptions o;
+    Schema m{"ADR run", {integrator()}, {}};
+    m.fields.push_back(integer("load_steps", 0.0, true, true));
+    m.fields.push_back(integer("max_iterations", 0.0, true, false, o.max_iterations));
+    m.fields.push_back(fraction("tolerance", 0.0, 1.0, true, false, false, o.tolerance));
+    m.fields.push_back(integer("settle_iterations", 0.0, false, false, o.settle_iterations));
+    m.fields.push_back(quantity("density_scale", Dimension::dimensionless, false, 0.25, false, o.density_scale));
+    m.fields.push_back(flag("fracture", o.fracture));
+    return m;
+  }();
+  return s;
+}
+
+const Schema& observe_schema(int d) {
+  return by_dimension(d, [](int n) {
+    Schema m{"observe",
+             {strings("regions", "region names"), numbers("crack_direction", static_cast<std::size_t>(n), false)},
+             {}};
+    m.fields.push_back(
+        fraction("crack_damage_threshold", 0.0, 1.0, true, false, false, PdInput{}.crack_damage_threshold));
+    return m;
+  });
+}
+
+const Schema& output_schema() {
+  static const Schema s{"output", {flag("fields", PdInput{}.write_fields)}, {}};
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------- reader
+
+/// Copies j[key] into x when the schema pass accepted a value there (a refused value is null).
+template <class T>
+bool take(const json& j, const char* key, T& x) {
+  if (!j.is_object() || !j.contains(key) || j[key].is_null()) return false;
+  x = j[key].get<T>();
+  return true;
+}
+
+/// An accepted count (a non-negative integer) into x.
+bool take_count(const json& j, const char* key, std::size_t& x) {
+  std::int64_t n = 0;
+  if (!take(j, key, n)) return false;
+  x = static_cast<std::size_t>(n);
+  return true;
+}
+
+/// An accepted array of numbers into the first components of out; a null component is marked inactive.
+bool take_vec(const json& j, const char* key, std::array<double, 3>& out, std::array<bool, 3>* active = nullptr) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_array()) return false;
+  const json& v = j[key];
+  for (std::size_t k = 0; k < v.size() && k < 3; ++k) {
+    if (active) (*active)[k] = !v[k].is_null();
+    if (!v[k].is_null()) out[k] = v[k].get<double>();
+  }
+  return true;
+}
+
+std::optional<double> optional_number(const json& j, const char* key) {
+  double x = 0.0;
+  return take(j, key, x) ? std::optional<double>(x) : std::nullopt;
+}
+
+/// Checks a PD input against the schemas section by section, then builds the PdInput from the checked
+/// values and checks what a schema cannot say (region names, the PMB and LPS moduli, the grid's size),
+/// collecting every problem with its JSON pointer.
 class PdInputReader {
  public:
-  PdInputReader(const json& doc, const std::string& file) : r(file), doc(doc) { in.file = file; }
+  PdInputReader(const json& document, const std::string& file) : val(file), doc(document) { in.file = file; }
   PdInput read();
 
  private:
-  Reader r;
+  SchemaValidator val;
   const json& doc;
+  json top = json::object();  ///< the top level as checked: each section as given, or null when refused
   PdInput in;
   int d = 3;  ///< spatial dimension of the grid
 
+  const json* section(const char* key) const;
+  std::vector<std::pair<std::string, const json*>> items(const char* key) const;
+  json checked(const json& raw, const Schema& s, const std::string& ptr);
   void grid();
+  void grid_box(const json& g, const json& raw);
   void material();
   void pmb_moduli(const json& m, std::optional<double> E, std::optional<double> K, std::optional<double> nu);
   void lps_moduli(const json& m, std::optional<double> E, std::optional<double> K, std::optional<double> nu);
   void regions();
   void check_region(const std::string& name, const std::string& ptr, bool allow_all);
   void precracks();
-  std::vector<PdCondition> conditions(const std::string& key, bool body);
+  void conditions();
+  void k_field(const json& c, const json& raw, const std::string& ptr, PdCondition& bc);
+  void body_forces();
   void initial_velocities();
   void run();
+  void verlet(const json& r);
+  void adr(const json& r);
   void observe_and_output();
   json resolved() const;
 };
 
 PdInput PdInputReader::read() {
   if (!doc.is_object()) throw InputError({{in.file, "", "a JSON object with keys grid, material, run", show(doc)}});
-  r.only(doc, "",
-         {"name", "description", "grid", "material", "regions", "no_fail", "precracks", "boundary_conditions",
-          "body_forces", "initial_velocity", "run", "observe", "output"});
-  in.name = doc.contains("name") ? r.string(doc, "", "name", false) : "pd";
-  r.string(doc, "", "description", false);
+  val.object(doc, top_schema(), "", top);
+  take(top, "name", in.name);
   grid();
   material();
   regions();
   precracks();
-  in.conditions = conditions("boundary_conditions", false);
-  in.body_forces = conditions("body_forces", true);
+  conditions();
+  body_forces();
   initial_velocities();
   run();
   observe_and_output();
-  if (!r.diagnostics().empty()) throw InputError(r.diagnostics());
-  in.warnings = r.warnings();
+  if (!val.diags.empty()) throw InputError(val.all());
+  in.warnings = val.warnings;
   in.resolved = resolved();
   return in;
 }
 
-void PdInputReader::grid() {
-  if (const json* g = r.object(doc, "", "grid", true)) {
-    r.only(*g, "/grid",
-           {"dimension", "lo", "hi", "dx", "horizon_factor", "thickness", "partial_volume", "surface_correction",
-            "remove"});
-    const std::string dim = r.choice(*g, "/grid", "dimension", {"3d", "plane_stress", "plane_strain"}, "3d");
-    in.grid.dim = dim == "3d" ? pd::Dimension::three
-                              : (dim == "plane_stress" ? pd::Dimension::plane_stress : pd::Dimension::plane_strain);
-    d = pd::spatial_dimension(in.grid.dim);
-    std::array<double, 3> lo{}, hi{};
-    const bool lo_ok = r.vec(*g, "/grid", "lo", d, true, lo);
-    const bool hi_ok = r.vec(*g, "/grid", "hi", d, true, hi);
-    if (lo_ok && hi_ok)
-      for (int k = 0; k < d; ++k)
-        if (!(hi[k] > lo[k])) r.error("/grid/hi/" + std::to_string(k), "a coordinate above lo's", show((*g)["hi"]));
-    in.grid.lo = lo;
-    in.grid.hi = hi;
-    if (d == 2) in.grid.hi[2] = 1.0;
-    const auto dx = r.number(*g, "/grid", "dx", true, Dimension::length, 0.0, true);
-    in.grid.dx = dx.value_or(1.0);
-    in.grid.horizon_factor = r.number(*g, "/grid", "horizon_factor", false, Dimension::dimensionless, 1.0, false)
-                                 .value_or(pd::GridSpec{}.horizon_factor);
-    if (d == 2)
-      in.grid.thickness = r.number(*g, "/grid", "thickness", true, Dimension::length, 0.0, true).value_or(1.0);
-    else if (g->contains("thickness"))
-      r.error("/grid/thickness", "no thickness in 3D (the grid has its own z extent)", show((*g)["thickness"]));
-    const pd::GridSpec defaults;
-    in.grid.partial_volume = enum_from<pd::PartialVolume>(
-        r.choice(*g, "/grid", "partial_volume", enum_names<pd::PartialVolume>(), name_of(defaults.partial_volume)));
-    in.surface_correction = r.flag(*g, "/grid", "surface_correction", false);
-    in.remove = string_list(r, *g, "/grid", "remove");
-    if (lo_ok && hi_ok && dx)  // a bad dx is reported once, not again as every side's misfit
-      for (int k = 0; k < d; ++k) {
-        const double cells = (hi[k] - lo[k]) / in.grid.dx;
-        if (cells > 0 && std::abs(cells - std::round(cells)) > 1e-6 * std::max(1.0, cells))
-          r.error("/grid/hi/" + std::to_string(k), "a box side that is a whole number of dx",
-                  json(hi[k] - lo[k]).dump() + " m = " + json(cells).dump() + " dx");
-      }
-  }
+/// The section `key` as given, when it is there and of its kind.
+const json* PdInputReader::section(const char* key) const {
+  return top.contains(key) && !top[key].is_null() ? &top[key] : nullptr;
+}
 
-  if (const json* g = doc.contains("grid") ? &doc["grid"] : nullptr; g && r.diagnostics().empty())
-    check_grid_size(r, in.grid, d, show((*g)["dx"]));
+/// The objects of the array `key` with their pointers (the top-level pass reported any other item).
+std::vector<std::pair<std::string, const json*>> PdInputReader::items(const char* key) const {
+  std::vector<std::pair<std::string, const json*>> out;
+  if (!doc.contains(key) || !doc[key].is_array()) return out;
+  for (std::size_t k = 0; k < doc[key].size(); ++k)
+    if (doc[key][k].is_object()) out.emplace_back("/" + std::string(key) + "/" + std::to_string(k), &doc[key][k]);
+  return out;
+}
+
+/// `raw` checked against `s`: the SI values with the defaults filled in.
+json PdInputReader::checked(const json& raw, const Schema& s, const std::string& ptr) {
+  json out = json::object();
+  val.object(raw, s, ptr, out);
+  return out;
+}
+
+void PdInputReader::grid() {
+  const json* raw = section("grid");
+  if (!raw) return;
+  if (raw->contains("dimension") && (*raw)["dimension"].is_string()) {
+    pd::Dimension dim{};
+    if (parse_enum((*raw)["dimension"].get<std::string>(), dim)) d = pd::spatial_dimension(dim);
+  }
+  const json g = checked(*raw, grid_schema(d), "/grid");
+  std::string dim;
+  if (take(g, "dimension", dim)) in.grid.dim = enum_from<pd::Dimension>(dim);
+  take(g, "horizon_factor", in.grid.horizon_factor);
+  if (d == 2)
+    take(g, "thickness", in.grid.thickness);
+  else if (raw->contains("thickness"))
+    val.error("/grid/thickness", "no thickness in 3D (the grid has its own z extent)", show((*raw)["thickness"]));
+  std::string pv;
+  if (take(g, "partial_volume", pv)) in.grid.partial_volume = enum_from<pd::PartialVolume>(pv);
+  take(g, "surface_correction", in.surface_correction);
+  take(g, "remove", in.remove);
+  grid_box(g, *raw);
+  if (val.diags.empty()) check_grid_size(val, in.grid, d, show((*raw)["dx"]));
+}
+
+/// The box and the spacing: hi above lo, and every side a whole number of dx.
+void PdInputReader::grid_box(const json& g, const json& raw) {
+  const bool lo_ok = take_vec(g, "lo", in.grid.lo), hi_ok = take_vec(g, "hi", in.grid.hi);
+  const bool dx_ok = take(g, "dx", in.grid.dx);
+  if (d == 2) in.grid.hi[2] = 1.0;
+  if (!lo_ok || !hi_ok) return;
+  const auto& lo = in.grid.lo;
+  const auto& hi = in.grid.hi;
+  for (int k = 0; k < d; ++k)
+    if (!(hi[k] > lo[k])) val.error("/grid/hi/" + std::to_string(k), "a coordinate above lo's", show(raw["hi"]));
+  if (!dx_ok) return;  // a bad dx is reported once, not again as every side's misfit
+  for (int k = 0; k < d; ++k) {
+    const double cells = (hi[k] - lo[k]) / in.grid.dx;
+    if (cells > 0 && std::abs(cells - std::round(cells)) > 1e-6 * std::max(1.0, cells))
+      val.error("/grid/hi/" + std::to_string(k), "a box side that is a whole number of dx",
+                json(hi[k] - lo[k]).dump() + " m = " + json(cells).dump() + " dx");
+  }
 }
 
 void PdInputReader::material() {
-  const json* m = r.object(doc, "", "material", true);
-  if (!m) return;
-  r.only(*m, "/material",
-         {"model", "youngs_modulus", "bulk_modulus", "poisson_ratio", "density", "fracture_energy", "critical_stretch",
-          "influence"});
-  in.model = r.choice(*m, "/material", "model", {"pmb", "lps"}, "");
-  const auto E = r.number(*m, "/material", "youngs_modulus", false, Dimension::pressure, 0.0, true);
-  const auto K = r.number(*m, "/material", "bulk_modulus", false, Dimension::pressure, 0.0, true);
-  const auto nu = r.number(*m, "/material", "poisson_ratio", false, Dimension::dimensionless, -1.0, true, 0.5);
+  const json* raw = section("material");
+  if (!raw) return;
+  const json m = checked(*raw, material_schema(), "/material");
+  take(m, "model", in.model);
+  const auto E = optional_number(m, "youngs_modulus"), K = optional_number(m, "bulk_modulus");
+  const auto nu = optional_number(m, "poisson_ratio");
   if (in.model == "pmb")
-    pmb_moduli(*m, E, K, nu);
+    pmb_moduli(*raw, E, K, nu);
   else if (in.model == "lps")
-    lps_moduli(*m, E, K, nu);
-  if (in.model == "pmb" && m->contains("influence"))
-    r.error("/material/influence", "no influence function for PMB (LPS only)", show((*m)["influence"]));
-  in.density = r.number(*m, "/material", "density", true, Dimension::dimensionless, 0.0, true).value_or(1.0);
-  if (m->contains("fracture_energy") && m->contains("critical_stretch"))
-    r.error("/material/critical_stretch", "fracture_energy or critical_stretch, not both",
-            show((*m)["critical_stretch"]));
-  if (const auto G0 = r.number(*m, "/material", "fracture_energy", false, Dimension::energy_per_area, 0.0, true))
-    in.fracture_energy = *G0;
-  if (const auto s0 = r.number(*m, "/material", "critical_stretch", false, Dimension::dimensionless, 0.0, true))
-    in.critical_stretch = *s0;
+    lps_moduli(*raw, E, K, nu);
+  if (in.model == "pmb" && raw->contains("influence"))
+    val.error("/material/influence", "no influence function for PMB (LPS only)", show((*raw)["influence"]));
+  std::string w;
+  if (take(m, "influence", w)) in.influence = enum_from<pd::Influence>(w);
+  take(m, "density", in.density);
+  if (raw->contains("fracture_energy") && raw->contains("critical_stretch"))
+    val.error("/material/critical_stretch", "fracture_energy or critical_stretch, not both",
+              show((*raw)["critical_stretch"]));
+  take(m, "fracture_energy", in.fracture_energy);
+  in.critical_stretch = optional_number(m, "critical_stretch");
 }
 
 /// Bond-based PMB has one Poisson's ratio per dimension; the modulus is E, or K in 3D.
@@ -349,19 +410,19 @@ void PdInputReader::pmb_moduli(const json& m, std::optional<double> E, std::opti
                                std::optional<double> nu) {
   const double nu_pmb = pd::pmb_poisson_ratio(in.grid.dim);
   if (nu && std::abs(*nu - nu_pmb) > 1e-12)
-    r.error("/material/poisson_ratio",
-            "no Poisson's ratio, or " + std::string(nu_pmb > 0.3 ? "1/3" : "1/4") + ": bond-based PMB in " +
-                pd::dimension_name(in.grid.dim) + " has only that one (use \"lps\")",
-            show(m["poisson_ratio"]));
+    val.error("/material/poisson_ratio",
+              "no Poisson's ratio, or " + std::string(nu_pmb > 0.3 ? "1/3" : "1/4") + ": bond-based PMB in " +
+                  pd::dimension_name(in.grid.dim) + " has only that one (use \"lps\")",
+              show(m["poisson_ratio"]));
   in.poisson_ratio = nu_pmb;
-  if (E && K) r.error("/material/bulk_modulus", "youngs_modulus or bulk_modulus, not both", show(m["bulk_modulus"]));
-  if (K && d == 2) r.error("/material/bulk_modulus", "youngs_modulus in 2D", "bulk_modulus");
+  if (E && K) val.error("/material/bulk_modulus", "youngs_modulus or bulk_modulus, not both", show(m["bulk_modulus"]));
+  if (K && d == 2) val.error("/material/bulk_modulus", "youngs_modulus in 2D", "bulk_modulus");
   if (E)
     in.youngs_modulus = *E;
   else if (K)
     in.youngs_modulus = 3.0 * *K * (1.0 - 2.0 * nu_pmb);
   else if (!(m.contains("youngs_modulus") || m.contains("bulk_modulus")))
-    r.error("/material/youngs_modulus", "youngs_modulus (or bulk_modulus in 3D)", "nothing");
+    val.error("/material/youngs_modulus", "youngs_modulus (or bulk_modulus in 3D)", "nothing");
 }
 
 /// State-based LPS takes any Poisson's ratio (below 1/2 outside plane stress) and E or K.
@@ -369,48 +430,40 @@ void PdInputReader::lps_moduli(const json& m, std::optional<double> E, std::opti
                                std::optional<double> nu) {
   if (!nu) {
     if (!m.contains("poisson_ratio"))
-      r.error("/material/poisson_ratio", "a Poisson's ratio (LPS takes any)", "nothing");
+      val.error("/material/poisson_ratio", "a Poisson's ratio (LPS takes any)", "nothing");
   } else {
     in.poisson_ratio = *nu;
     if (in.grid.dim != pd::Dimension::plane_stress && !(*nu < 0.5))
-      r.error("/material/poisson_ratio", "a Poisson's ratio below 1/2", show(m["poisson_ratio"]));
+      val.error("/material/poisson_ratio", "a Poisson's ratio below 1/2", show(m["poisson_ratio"]));
   }
-  if (E && K) r.error("/material/bulk_modulus", "youngs_modulus or bulk_modulus, not both", show(m["bulk_modulus"]));
+  if (E && K) val.error("/material/bulk_modulus", "youngs_modulus or bulk_modulus, not both", show(m["bulk_modulus"]));
   if (E)
     in.youngs_modulus = *E;
   else if (K && nu)
     in.youngs_modulus = 3.0 * *K * (1.0 - 2.0 * *nu);
   else if (!(m.contains("youngs_modulus") || m.contains("bulk_modulus")))
-    r.error("/material/youngs_modulus", "youngs_modulus or bulk_modulus", "nothing");
-  const std::string w = r.choice(m, "/material", "influence", {"constant", "inverse_length"}, "constant");
-  in.influence = w == "constant" ? pd::Influence::constant : pd::Influence::inverse_length;
+    val.error("/material/youngs_modulus", "youngs_modulus or bulk_modulus", "nothing");
 }
 
 void PdInputReader::regions() {
-  if (const json* regs = r.object(doc, "", "regions", false))
-    for (auto it = regs->begin(); it != regs->end(); ++it) {
-      const std::string p = "/regions/" + it.key();
-      if (!it->is_object()) {
-        r.error(p, "an object {\"lo\": [...], \"hi\": [...]}", show(*it));
-        continue;
-      }
-      r.only(*it, p, {"lo", "hi", "outside"});
+  if (const json* regs = section("regions"))
+    for (const auto& [name, raw] : regs->items()) {
+      const std::string p = "/regions/" + escape_pointer_key(name);
+      if (name == "all") val.error(p, "another name (\"all\" means every point)", "\"all\"");
+      const json r = checked(raw, region_schema(d), p);
+      if (!raw.is_object()) continue;
       PdRegion reg;
-      reg.name = it.key();
-      if (reg.name == "all") r.error(p, "another name (\"all\" means every point)", "\"all\"");
+      reg.name = name;
       std::array<double, 3> lo{-INFINITY, -INFINITY, -INFINITY}, hi{INFINITY, INFINITY, INFINITY};
-      std::array<double, 3> a{}, b{};
-      if (r.vec(*it, p, "lo", d, true, a))
-        for (int k = 0; k < d; ++k) lo[k] = a[k];
-      if (r.vec(*it, p, "hi", d, true, b))
-        for (int k = 0; k < d; ++k) hi[k] = b[k];
+      take_vec(r, "lo", lo);
+      take_vec(r, "hi", hi);
       reg.box = {lo, hi};
-      reg.outside = r.flag(*it, p, "outside", false);
+      take(r, "outside", reg.outside);
       in.regions.push_back(reg);
     }
   for (std::size_t k = 0; k < in.remove.size(); ++k)
     check_region(in.remove[k], "/grid/remove/" + std::to_string(k), false);
-  in.no_fail = string_list(r, doc, "", "no_fail");
+  take(top, "no_fail", in.no_fail);
   for (std::size_t k = 0; k < in.no_fail.size(); ++k)
     check_region(in.no_fail[k], "/no_fail/" + std::to_string(k), false);
 }
@@ -421,186 +474,146 @@ void PdInputReader::check_region(const std::string& name, const std::string& ptr
   std::vector<std::string> names;
   for (const auto& g : in.regions) names.push_back(g.name);
   const std::string near = nearest(name, names);
-  r.error(ptr, "the name of a region in /regions" + (near.empty() ? "" : " (did you mean \"" + near + "\"?)"),
-          "\"" + name + "\"");
+  val.error(ptr, "the name of a region in /regions" + (near.empty() ? "" : " (did you mean \"" + near + "\"?)"),
+            "\"" + name + "\"");
 }
 
 void PdInputReader::precracks() {
-  if (doc.contains("precracks")) {
-    const json& pcs = doc["precracks"];
-    if (!pcs.is_array())
-      r.error("/precracks", "an array of pre-cracks", show(pcs));
-    else
-      for (std::size_t k = 0; k < pcs.size(); ++k) {
-        const std::string p = "/precracks/" + std::to_string(k);
-        const json& c = pcs[k];
-        if (!c.is_object()) {
-          r.error(p, "an object", show(c));
-          continue;
-        }
-        PdPrecrack pc;
-        if (d == 2) {
-          r.only(c, p, {"from", "to"});
-          r.vec(c, p, "from", 2, true, pc.a);
-          r.vec(c, p, "to", 2, true, pc.b);
-        } else {
-          r.only(c, p, {"origin", "edge1", "edge2"});
-          pc.plane = true;
-          r.vec(c, p, "origin", 3, true, pc.a);
-          r.vec(c, p, "edge1", 3, true, pc.b);
-          r.vec(c, p, "edge2", 3, true, pc.c);
-        }
-        in.precracks.push_back(pc);
-      }
+  for (const auto& [p, raw] : items("precracks")) {
+    const json c = checked(*raw, precrack_schema(d), p);
+    PdPrecrack pc;
+    pc.plane = d == 3;
+    take_vec(c, pc.plane ? "origin" : "from", pc.a);
+    take_vec(c, pc.plane ? "edge1" : "to", pc.b);
+    if (pc.plane) take_vec(c, "edge2", pc.c);
+    in.precracks.push_back(pc);
   }
 }
 
-std::vector<PdCondition> PdInputReader::conditions(const std::string& key, bool body) {
-  std::vector<PdCondition> out;
-  if (!doc.contains(key)) return out;
-  const json& arr = doc[key];
-  if (!arr.is_array()) {
-    r.error("/" + key, "an array", show(arr));
-    return out;
-  }
-  for (std::size_t k = 0; k < arr.size(); ++k) {
-    const std::string p = "/" + key + "/" + std::to_string(k);
-    const json& c = arr[k];
-    if (!c.is_object()) {
-      r.error(p, "an object", show(c));
-      continue;
-    }
+void PdInputReader::conditions() {
+  for (const auto& [p, raw] : items("boundary_conditions")) {
+    const bool kf = raw->value("type", json()) == json("k_field");
+    const json c = checked(*raw, kf ? kfield_schema() : motion_schema(d), p);
     PdCondition bc;
-    if (body) {
-      r.only(c, p, {"region", "value"});
-      bc.region = r.string(c, p, "region", false);
-      check_region(bc.region, p + "/region", true);
-      r.vec(c, p, "value", d, true, bc.value);
+    take(c, "region", bc.region);
+    if (!bc.region.empty()) check_region(bc.region, p + "/region", false);
+    take(c, "ramp_time", bc.ramp_time);
+    if (kf) {
+      k_field(c, *raw, p, bc);
     } else {
-      const std::string t = r.choice(c, p, "type", {"displacement", "velocity", "k_field"}, "displacement");
-      bc.region = r.string(c, p, "region", true);
-      if (!bc.region.empty()) check_region(bc.region, p + "/region", false);
-      bc.ramp_time = r.number(c, p, "ramp_time", false, Dimension::dimensionless, 0.0, false).value_or(0.0);
-      if (t == "k_field") {
-        r.only(c, p, {"region", "type", "KI", "KII", "tip", "crack_angle", "ramp_time"});
-        if (d != 2) r.error(p + "/type", "a 2D grid for a K field (plane stress or plane strain)", "\"k_field\" in 3D");
-        bc.k_field = true;
-        bc.kind = pd::PrescribedMotion::Kind::displacement;
-        bc.active = {true, true, false};
-        bc.KI = r.number(c, p, "KI", false).value_or(0.0);
-        bc.KII = r.number(c, p, "KII", false).value_or(0.0);
-        if (!c.contains("KI") && !c.contains("KII")) r.error(p + "/KI", "KI and/or KII [Pa sqrt(m)]", "neither");
-        r.vec(c, p, "tip", 2, true, bc.tip);
-        bc.crack_angle = r.number(c, p, "crack_angle", false, Dimension::angle).value_or(0.0);
-      } else {
-        r.only(c, p, {"region", "type", "value", "ramp_time"});
-        bc.kind = t == "velocity" ? pd::PrescribedMotion::Kind::velocity : pd::PrescribedMotion::Kind::displacement;
-        r.vec(c, p, "value", d, true, bc.value, &bc.active);
-      }
+      std::string type;
+      take(c, "type", type);
+      bc.kind = type == "velocity" ? pd::PrescribedMotion::Kind::velocity : pd::PrescribedMotion::Kind::displacement;
+      take_vec(c, "value", bc.value, &bc.active);
     }
-    out.push_back(bc);
+    in.conditions.push_back(bc);
   }
-  return out;
+}
+
+/// A K-field condition: in-plane displacements of the crack-tip field on a 2D grid.
+void PdInputReader::k_field(const json& c, const json& raw, const std::string& p, PdCondition& bc) {
+  if (d != 2) val.error(p + "/type", "a 2D grid for a K field (plane stress or plane strain)", "\"k_field\" in 3D");
+  bc.k_field = true;
+  bc.kind = pd::PrescribedMotion::Kind::displacement;
+  bc.active = {true, true, false};
+  take(c, "KI", bc.KI);
+  take(c, "KII", bc.KII);
+  if (!raw.contains("KI") && !raw.contains("KII")) val.error(p + "/KI", "KI and/or KII [Pa sqrt(m)]", "neither");
+  take_vec(c, "tip", bc.tip);
+  take(c, "crack_angle", bc.crack_angle);
+}
+
+void PdInputReader::body_forces() {
+  for (const auto& [p, raw] : items("body_forces")) {
+    const json c = checked(*raw, body_force_schema(d), p);
+    PdCondition bf;
+    take(c, "region", bf.region);
+    check_region(bf.region, p + "/region", true);
+    take_vec(c, "value", bf.value);
+    in.body_forces.push_back(bf);
+  }
 }
 
 void PdInputReader::initial_velocities() {
-  if (doc.contains("initial_velocity")) {
-    const json& arr = doc["initial_velocity"];
-    if (!arr.is_array())
-      r.error("/initial_velocity", "an array", show(arr));
-    else
-      for (std::size_t k = 0; k < arr.size(); ++k) {
-        const std::string p = "/initial_velocity/" + std::to_string(k);
-        const json& c = arr[k];
-        if (!c.is_object()) {
-          r.error(p, "an object", show(c));
-          continue;
-        }
-        r.only(c, p, {"region", "value", "gradient", "origin"});
-        PdInitialVelocity iv;
-        iv.region = r.string(c, p, "region", false);
-        check_region(iv.region, p + "/region", true);
-        if (!r.vec(c, p, "value", d, false, iv.value) && !c.contains("gradient"))
-          r.error(p + "/value", "a velocity (and/or a gradient)", "nothing");
-        if (c.contains("gradient")) {
-          iv.linear = true;
-          const json& gm = c["gradient"];
-          if (!gm.is_array() || static_cast<int>(gm.size()) != d)
-            r.error(p + "/gradient", "a " + std::to_string(d) + "x" + std::to_string(d) + " matrix dv_i/dx_j [1/s]",
-                    show(gm));
-          else
-            for (int a = 0; a < d; ++a) {
-              json row = {{"row", gm[static_cast<std::size_t>(a)]}};
-              r.vec(row, p + "/gradient", "row", d, true, iv.gradient[static_cast<std::size_t>(a)]);
-            }
-          r.vec(c, p, "origin", d, false, iv.origin);
-        }
-        in.initial_velocities.push_back(iv);
-      }
+  for (const auto& [p, raw] : items("initial_velocity")) {
+    const json c = checked(*raw, initial_velocity_schema(d), p);
+    PdInitialVelocity iv;
+    take(c, "region", iv.region);
+    check_region(iv.region, p + "/region", true);
+    take_vec(c, "value", iv.value);
+    if (!raw->contains("value") && !raw->contains("gradient"))
+      val.error(p + "/value", "a velocity (and/or a gradient)", "nothing");
+    if (raw->contains("gradient")) {
+      iv.linear = true;
+      const Field row = numbers("row", static_cast<std::size_t>(d), true);
+      if (c.contains("gradient") && c["gradient"].is_array())
+        for (std::size_t a = 0; a < c["gradient"].size(); ++a)
+          take_vec(json{{"row", val.value(c["gradient"][a], row, p + "/gradient/" + std::to_string(a))}}, "row",
+                   iv.gradient[a]);
+      take_vec(c, "origin", iv.origin);
+    }
+    in.initial_velocities.push_back(iv);
   }
 }
 
 void PdInputReader::run() {
-  if (const json* run = r.object(doc, "", "run", true)) {
-    in.integrator = r.choice(*run, "/run", "integrator", {"verlet", "adr"}, "");
-    if (in.integrator == "verlet") {
-      r.only(*run, "/run",
-             {"integrator", "steps", "time_step", "safety_factor", "allow_unstable_time_step", "output_every",
-              "fracture"});
-      in.verlet.steps = static_cast<std::size_t>(r.integer(*run, "/run", "steps", true, 1).value_or(1));
-      in.time_step = r.number(*run, "/run", "time_step", false, Dimension::dimensionless, 0.0, true);
-      in.safety_factor =
-          r.number(*run, "/run", "safety_factor", false, Dimension::dimensionless, 0.0, true, 1.0).value_or(0.8);
-      in.allow_unstable_time_step = r.flag(*run, "/run", "allow_unstable_time_step", false);
-      in.verlet.output_every = static_cast<std::size_t>(
-          r.integer(*run, "/run", "output_every", false, 1)
-              .value_or(std::max<long long>(1, static_cast<long long>(in.verlet.steps / 100))));
-      in.verlet.fracture = r.flag(*run, "/run", "fracture", true);
-    } else if (in.integrator == "adr") {
-      r.only(*run, "/run",
-             {"integrator", "load_steps", "max_iterations", "tolerance", "settle_iterations", "density_scale",
-              "fracture"});
-      in.adr.load_steps = static_cast<std::size_t>(r.integer(*run, "/run", "load_steps", true, 1).value_or(1));
-      in.adr.max_iterations =
-          static_cast<std::size_t>(r.integer(*run, "/run", "max_iterations", false, 1).value_or(20000));
-      in.adr.tolerance =
-          r.number(*run, "/run", "tolerance", false, Dimension::dimensionless, 0.0, true, 1.0).value_or(1e-6);
-      in.adr.settle_iterations =
-          static_cast<std::size_t>(r.integer(*run, "/run", "settle_iterations", false, 0).value_or(20));
-      in.adr.density_scale =
-          r.number(*run, "/run", "density_scale", false, Dimension::dimensionless, 0.25, false).value_or(0.35);
-      in.adr.fracture = r.flag(*run, "/run", "fracture", true);
-      for (std::size_t k = 0; k < in.conditions.size(); ++k)
-        if (in.conditions[k].kind == pd::PrescribedMotion::Kind::velocity)
-          r.error("/boundary_conditions/" + std::to_string(k) + "/type",
-                  "\"displacement\" (ADR ramps displacements to their values over the load steps)", "\"velocity\"");
-    }
+  const json* raw = section("run");
+  if (!raw) return;
+  const json which = raw->value("integrator", json());
+  if (which != json("verlet") && which != json("adr")) {  // nothing else can be checked
+    json only = json::object();
+    if (raw->contains("integrator")) only["integrator"] = which;
+    checked(only, integrator_schema(), "/run");
+    return;
   }
+  in.integrator = which.get<std::string>();
+  if (in.integrator == "verlet")
+    verlet(checked(*raw, verlet_schema(), "/run"));
+  else
+    adr(checked(*raw, adr_schema(), "/run"));
+}
+
+void PdInputReader::verlet(const json& r) {
+  take_count(r, "steps", in.verlet.steps);
+  in.time_step = optional_number(r, "time_step");
+  take(r, "safety_factor", in.safety_factor);
+  take(r, "allow_unstable_time_step", in.allow_unstable_time_step);
+  if (!take_count(r, "output_every", in.verlet.output_every))
+    in.verlet.output_every = std::max<std::size_t>(1, in.verlet.steps / 100);
+  take(r, "fracture", in.verlet.fracture);
+}
+
+void PdInputReader::adr(const json& r) {
+  take_count(r, "load_steps", in.adr.load_steps);
+  take_count(r, "max_iterations", in.adr.max_iterations);
+  take(r, "tolerance", in.adr.tolerance);
+  take_count(r, "settle_iterations", in.adr.settle_iterations);
+  take(r, "density_scale", in.adr.density_scale);
+  take(r, "fracture", in.adr.fracture);
+  for (std::size_t k = 0; k < in.conditions.size(); ++k)
+    if (in.conditions[k].kind == pd::PrescribedMotion::Kind::velocity)
+      val.error("/boundary_conditions/" + std::to_string(k) + "/type",
+                "\"displacement\" (ADR ramps displacements to their values over the load steps)", "\"velocity\"");
 }
 
 void PdInputReader::observe_and_output() {
-  if (const json* ob = r.object(doc, "", "observe", false)) {
-    r.only(*ob, "/observe", {"regions", "crack_direction", "crack_damage_threshold"});
-    in.observe = string_list(r, *ob, "/observe", "regions");
+  if (const json* raw = section("observe")) {
+    const json ob = checked(*raw, observe_schema(d), "/observe");
+    take(ob, "regions", in.observe);
     for (std::size_t k = 0; k < in.observe.size(); ++k)
       check_region(in.observe[k], "/observe/regions/" + std::to_string(k), false);
-    std::array<double, 3> dir{1, 0, 0};
-    if (r.vec(*ob, "/observe", "crack_direction", d, false, dir)) {
+    std::array<double, 3> dir = in.crack_direction;
+    if (take_vec(ob, "crack_direction", dir)) {
       const double n = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
       if (!(n > 0))
-        r.error("/observe/crack_direction", "a non-zero direction", show((*ob)["crack_direction"]));
+        val.error("/observe/crack_direction", "a non-zero direction", show((*raw)["crack_direction"]));
       else
         for (auto& x : dir) x /= n;
     }
     in.crack_direction = dir;
-    in.crack_damage_threshold =
-        r.number(*ob, "/observe", "crack_damage_threshold", false, Dimension::dimensionless, 0.0, true, 1.0)
-            .value_or(0.35);
+    take(ob, "crack_damage_threshold", in.crack_damage_threshold);
   }
-  if (const json* out = r.object(doc, "", "output", false)) {
-    r.only(*out, "/output", {"fields"});
-    in.write_fields = r.flag(*out, "/output", "fields", true);
-  }
+  if (const json* raw = section("output")) take(checked(*raw, output_schema(), "/output"), "fields", in.write_fields);
 }
 
 /// The input as it ran, with the defaults filled in.

@@ -101,10 +101,11 @@ print("|---|---|---|---|---|---|---|---|---|")
 for cores in a.node_cores:
     slots = a.nodes * cores
     compute = n * (mean + overhead) / slots
-    # a checkpoint every 30 s reassembles the k cases stored so far (k grows to n), holding up the recording
-    # of results meanwhile: on average n / 2 cases each 30 s, a fraction of the run's time
-    stall = assembly_per_case * n / 2 / 30.0
-    solvers = (compute + longest) / (1.0 - stall) if stall < 1.0 else float("inf")
+    # a checkpoint reassembles the k cases stored so far, holding up the recording of results meanwhile;
+    # checkpoints are 30 s apart, or ten times the last assembly's duration when that is longer
+    t_asm = assembly_per_case * n / 2  # the mean assembly over the run
+    stall = t_asm / (max(30.0, 10.0 * t_asm) + t_asm)
+    solvers = (compute + longest) / (1.0 - stall)
     store = n * store_per_case
     final_assembly = n * assembly_per_case
     wall = max(solvers, store) + final_assembly

@@ -207,9 +207,12 @@ class Progress {
                    clock_text(eta).c_str(), c.label().c_str(), tty_ ? "" : "\n");
       std::fflush(stderr);
     }
-    if (now - last_checkpoint_ >= opt_.checkpoint_seconds && finished_ < n) {
-      last_checkpoint_ = now;
+    // the assembly reads every part stored so far and holds up the recording meanwhile: waiting at least
+    // ten times its last duration keeps a campaign of many thousand cases from stalling on it
+    if (now - last_checkpoint_ >= std::max(opt_.checkpoint_seconds, 10.0 * last_assembly_) && finished_ < n) {
       store_.assemble(m_);
+      last_checkpoint_ = elapsed();
+      last_assembly_ = last_checkpoint_ - now;
     }
   }
 
@@ -223,6 +226,7 @@ class Progress {
   std::mutex mutex_;
   std::size_t finished_ = 0, failed_ = 0;
   double cost_done_ = 0.0, last_print_ = -1.0, last_checkpoint_ = 0.0;
+  double last_assembly_ = 0.0;  ///< seconds the last checkpoint's assembly took
 };
 
 /// Runs the work on `jobs` workers (this thread one of them). No exception leaves a worker: a case's own

@@ -16,7 +16,9 @@ struct RunOptions {
   bool retry_failed = false;             ///< rerun cases recorded as failed
   int shard_index = 0, shard_count = 1;  ///< run only cases with index % count == index
   bool quiet = false;
-  double checkpoint_seconds = 30.0;  ///< reassemble the results file at most this often while running
+  /// reassemble the results file at most this often while running, and at least ten times the last
+  /// assembly's duration apart
+  double checkpoint_seconds = 30.0;
   /// Take the cases with the largest expected cost first (CaseSpec::expected_cost), so that the last minutes of a
   /// campaign are not one big case on one worker; false: in manifest order (for comparing the two).
   bool longest_first = true;

@@ -140,7 +140,7 @@ void print_finished(const cal::Model& model, const cal::CalibrationResult& r, co
 
 /// Fits the calibration; with `farm`, rank 0's side of the task farm: the other ranks solve cases too.
 int calibrate(const std::string& file, std::string output, int jobs, bool as_json, bool quiet,
-              studies::farm::Dispatcher* farm = nullptr) {
+              studies::farm::CaseFarm* farm = nullptr) {
   cal::CalibrationSpec spec;
   try {
     spec = cal::load_calibration(file);
@@ -216,29 +216,17 @@ struct CalibrateArgs {
   bool as_json = false, quiet = false;
 };
 
-/// `calibrate`, under an MPI launcher as a task farm: rank 0 runs the optimiser and the store, every
-/// rank solves the evaluations' cases.
+/// `calibrate`; under an MPI launcher a task farm: rank 0 runs the optimiser and the store, every rank
+/// solves the evaluations' cases.
 int calibrate_parsed(const CalibrateArgs& a) {
-  if (studies::farm::launched_size() <= 1) return calibrate(a.file, a.output, a.jobs, a.as_json, a.quiet);
-#if TOUGHNESS_HAVE_MPI
-  studies::farm::Session session;
-  if (session.rank() != 0)
-    return studies::farm::serve(session, a.jobs, [](const json&) { return studies::CaseFunction(solve_case); });
-  studies::farm::Dispatcher farm(session, a.jobs > 0 ? a.jobs : core::available_threads());
-  int code = kExitBadInput;
-  try {
-    code = calibrate(a.file, a.output, a.jobs, a.as_json, a.quiet, &farm);
-  } catch (const std::exception& e) {
-    code = run_error_exit(e);
-  }
-  farm.finish(code);
-  return code;
-#else
-  std::cerr << "error: started as one of " << studies::farm::launched_size()
-            << " MPI ranks, but this toughness was built without MPI (TOUGHNESS_ENABLE_MPI needs an MPI library, "
-               "Debian: libopenmpi-dev)\n";
-  return kExitBadInput;
-#endif
+  const auto make = [](const json&) { return studies::CaseFunction(solve_case); };
+  return studies::farm::run_as_farm(a.jobs, make, [&a](studies::farm::CaseFarm* farm) {
+    try {
+      return calibrate(a.file, a.output, a.jobs, a.as_json, a.quiet, farm);
+    } catch (const std::exception& e) {
+      return run_error_exit(e);
+    }
+  });
 }
 
 }  // namespace

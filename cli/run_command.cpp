@@ -96,7 +96,7 @@ json farm_json(const studies::farm::FarmStats& f) {
 
 /// Runs the manifest; with `farm`, rank 0's side of the task farm: the other ranks solve cases too.
 int run(const std::string& file, std::string output, studies::RunOptions opt, std::size_t max_cases, bool as_json,
-        studies::farm::Dispatcher* farm = nullptr) {
+        studies::farm::CaseFarm* farm = nullptr) {
   const auto read = read_manifest(file, max_cases, as_json);
   if (!read) return kExitBadInput;
   const studies::Manifest& m = *read;
@@ -149,33 +149,6 @@ struct RunArgs {
   bool allow_large = false, manifest_order = false, as_json = false;
 };
 
-/// `run` under an MPI launcher: rank 0 reads, schedules and stores; every other rank solves cases.
-int run_farm(const RunArgs& a) {
-#if TOUGHNESS_HAVE_MPI
-  studies::farm::Session session;
-  if (session.rank() != 0)
-    return studies::farm::serve(session, a.options.jobs, [](const json& context) {
-      return case_function(context.at("store_fields").get<bool>(), context.at("field_window").get<double>());
-    });
-  studies::farm::Dispatcher farm(session, a.options.jobs > 0 ? a.options.jobs : core::available_threads());
-  int code = kExitBadInput;
-  try {
-    code = run(a.file, a.output, a.options, max_cases(a.allow_large), a.as_json, &farm);
-  } catch (const std::exception& e) {
-    code = run_error_exit(e);
-  }
-  farm.finish(code);
-  return code;
-#else
-  std::cerr << "error: started as one of " << studies::farm::launched_size()
-            << " MPI ranks, but this toughness was built without MPI (TOUGHNESS_ENABLE_MPI needs an MPI library, "
-               "Debian: libopenmpi-dev): every rank would run the whole campaign. Rebuild with MPI, or run "
-               "separate processes with --shard i/N and combine them with toughness merge\n";
-  (void)a;
-  return kExitBadInput;
-#endif
-}
-
 /// `run` once the command line is parsed: --shard is checked here, before the manifest is read.
 int run_parsed(RunArgs& a) {
   if (!a.shard.empty() && !parse_shard(a.shard, a.options.shard_index, a.options.shard_count)) {
@@ -183,8 +156,17 @@ int run_parsed(RunArgs& a) {
     return kExitBadInput;
   }
   a.options.longest_first = !a.manifest_order;
-  if (studies::farm::launched_size() > 1) return run_farm(a);
-  return run(a.file, a.output, a.options, max_cases(a.allow_large), a.as_json);
+  // under an MPI launcher a task farm: rank 0 reads, schedules and stores; every other rank solves cases
+  const auto make = [](const json& context) {
+    return case_function(context.at("store_fields").get<bool>(), context.at("field_window").get<double>());
+  };
+  return studies::farm::run_as_farm(a.options.jobs, make, [&a](studies::farm::CaseFarm* farm) {
+    try {
+      return run(a.file, a.output, a.options, max_cases(a.allow_large), a.as_json, farm);
+    } catch (const std::exception& e) {
+      return run_error_exit(e);
+    }
+  });
 }
 
 }  // namespace

@@ -28,6 +28,40 @@
 
 namespace toughness::studies::farm {
 
+/// MPI for the life of the object: MPI_Init_thread at construction, MPI_Finalize at destruction.
+class Session {
+ public:
+  Session();
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+
+ private:
+  int rank_ = 0, size_ = 1;
+};
+
+/// Rank 0's side. Construction collects every other rank's slot count; start() sends them the context;
+/// finish() (or the destructor) tells them to stop with an exit code.
+class Dispatcher final : public CaseFarm {
+ public:
+  Dispatcher(Session& session, int local_slots);
+  ~Dispatcher() override;
+  Dispatcher(const Dispatcher&) = delete;
+  Dispatcher& operator=(const Dispatcher&) = delete;
+
+  int slots() const override;
+  void start(const nlohmann::json& context) override;
+  CaseFunction solver(CaseFunction local) override;
+  FarmStats stats() const override;
+  void finish(int exit_code);
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
 using nlohmann::json;
 
 namespace {
@@ -394,8 +428,11 @@ class Solvers {
 
 }  // namespace
 
-int serve(Session& session, int slots, const CaseFunctionFactory& make) {
-  (void)session;
+namespace {
+
+/// A rank other than 0: offers `slots` slots (0: one per available thread), solves the cases it is sent
+/// with the function `make` builds, and returns the exit code rank 0 finishes with.
+int serve(int slots, const CaseFunctionFactory& make) {
   // the launcher passes Ctrl-C on to every rank: a solver finishes its case, and rank 0 sends no more
   install_interrupt_handler(false);
   int mine = slots > 0 ? slots : core::available_threads();
@@ -431,6 +468,18 @@ int serve(Session& session, int slots, const CaseFunctionFactory& make) {
   solvers->stop();
   post.close();
   return *code;
+}
+
+}  // namespace
+
+int run_as_farm(int jobs, const CaseFunctionFactory& make, const FarmCommand& rank0) {
+  if (launched_size() <= 1) return rank0(nullptr);
+  Session session;
+  if (session.rank() != 0) return serve(jobs, make);
+  Dispatcher farm(session, jobs > 0 ? jobs : core::available_threads());
+  const int code = rank0(&farm);  // an exception ends the others with exit 2 (the destructor)
+  farm.finish(code);
+  return code;
 }
 
 }  // namespace toughness::studies::farm

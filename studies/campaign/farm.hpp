@@ -30,20 +30,6 @@ int launched_size();
 /// True when this build has the task farm (TOUGHNESS_ENABLE_MPI).
 bool available();
 
-/// MPI for the life of the object: MPI_Init_thread at construction, MPI_Finalize at destruction.
-class Session {
- public:
-  Session();
-  ~Session();
-  Session(const Session&) = delete;
-  Session& operator=(const Session&) = delete;
-  int rank() const { return rank_; }
-  int size() const { return size_; }
-
- private:
-  int rank_ = 0, size_ = 1;
-};
-
 /// What the farm did, for the end of a run: the cases solved on other ranks and the mean time each spent
 /// outside its solve (sending, queueing, receiving).
 struct FarmStats {
@@ -53,33 +39,30 @@ struct FarmStats {
   double result_bytes = 0.0;      ///< the results' messages, summed
 };
 
-/// Rank 0's side. Construction collects every other rank's slot count; start() sends them the context
-/// their case function is built from; finish() (or the destructor) tells them to stop with an exit code.
-class Dispatcher {
+/// Where rank 0's runner has its cases solved: its own slots and every other rank's.
+class CaseFarm {
  public:
-  Dispatcher(Session& session, int local_slots);
-  ~Dispatcher();
-  Dispatcher(const Dispatcher&) = delete;
-  Dispatcher& operator=(const Dispatcher&) = delete;
-
-  int slots() const;  ///< local and remote slots together
-  void start(const nlohmann::json& context);
+  virtual ~CaseFarm() = default;
+  virtual int slots() const = 0;  ///< local and remote slots together
+  /// Sends the other ranks the context their case function is built from (CaseFunctionFactory).
+  virtual void start(const nlohmann::json& context) = 0;
   /// The case function of the runner: solves locally with `local` while a local slot is free, otherwise
   /// on a free remote slot. Call it from at most slots() threads at once.
-  CaseFunction solver(CaseFunction local);
-  void finish(int exit_code);
-  FarmStats stats() const;
-
- private:
-  struct State;
-  std::unique_ptr<State> state_;
+  virtual CaseFunction solver(CaseFunction local) = 0;
+  virtual FarmStats stats() const = 0;
 };
 
 /// Builds a rank's case function from the context rank 0 sent.
 using CaseFunctionFactory = std::function<CaseFunction(const nlohmann::json& context)>;
 
-/// A rank other than 0: offers `slots` slots (0: one per available thread), solves the cases it is sent
-/// with the function `make` builds, and returns the exit code rank 0 finishes with.
-int serve(Session& session, int slots, const CaseFunctionFactory& make);
+/// A command as rank 0 runs it: with the farm, or with nullptr when there is no launcher. Returns the
+/// exit code, which the other ranks end with too.
+using FarmCommand = std::function<int(CaseFarm* farm)>;
+
+/// Runs `rank0` alone when no launcher started several ranks; otherwise as a task farm: MPI is
+/// initialised, rank 0 runs `rank0` with `jobs` slots of its own (0: one per available thread), and every
+/// other rank offers `jobs` slots and solves the cases it is sent with the function `make` builds. Throws
+/// std::runtime_error when several ranks were launched but this build has no MPI.
+int run_as_farm(int jobs, const CaseFunctionFactory& make, const FarmCommand& rank0);
 
 }  // namespace toughness::studies::farm

@@ -1,6 +1,9 @@
 // The part of the task farm that every build has: whether a launcher started this process as one of
-// several ranks, and whether this build can serve them (campaign/farm.hpp).
+// several ranks, and whether this build can serve them (campaign/farm.hpp); without MPI, run_as_farm
+// runs the command alone and refuses several ranks.
 #include <cstdlib>
+#include <stdexcept>
+#include <string>
 
 #include "campaign/farm.hpp"
 
@@ -24,5 +27,15 @@ int launched_size() {
 }
 
 bool available() { return TOUGHNESS_HAVE_MPI != 0; }
+
+#if !TOUGHNESS_HAVE_MPI
+int run_as_farm(int, const CaseFunctionFactory&, const FarmCommand& rank0) {
+  if (launched_size() <= 1) return rank0(nullptr);
+  throw std::runtime_error("started as one of " + std::to_string(launched_size()) +
+                           " MPI ranks, but this toughness was built without MPI (TOUGHNESS_ENABLE_MPI needs an MPI "
+                           "library, Debian: libopenmpi-dev): every rank would do the whole work. Rebuild with "
+                           "MPI, or run separate processes with --shard i/N and combine them with toughness merge");
+}
+#endif
 
 }  // namespace toughness::studies::farm

@@ -87,6 +87,21 @@ def test_bad_input_stops_every_rank(tmp_path):
     assert "error" in p.stderr
 
 
+def start_farm(ranks, manifest, out, delay_ms, wait_for_parts):
+    """A farm of `ranks` ranks running `manifest` into `out` in the background, every case slowed by
+    `delay_ms`, returned once `wait_for_parts` cases are stored (or after two minutes): (process, parts folder)."""
+    e = dict(os.environ)
+    e.update(MPI_ENV)
+    e["TOUGHNESS_TEST_CASE_DELAY_MS"] = str(delay_ms)
+    job = subprocess.Popen([MPIRUN, "-np", str(ranks), "--oversubscribe", BIN, "run", str(manifest), "-o", str(out),
+                            "-j", "1"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=e, text=True)
+    parts = out.parent / (out.name + ".parts")
+    deadline = time.time() + 120
+    while time.time() < deadline and len(list(parts.glob("*.h5")) if parts.exists() else []) < wait_for_parts:
+        time.sleep(0.05)
+    return job, parts
+
+
 def rank_pids(rank):
     """Processes of this test's toughness with OMPI_COMM_WORLD_RANK == rank."""
     out = []
@@ -112,15 +127,7 @@ def test_killed_rank_loses_only_its_cases(tmp_path):
     reference = tmp_path / "threads.h5"
     run("run", str(manifest), "-o", str(reference), "-j", "2", check=0)
     out = tmp_path / "farm.h5"
-    e = dict(os.environ)
-    e.update(MPI_ENV)
-    e["TOUGHNESS_TEST_CASE_DELAY_MS"] = "400"
-    job = subprocess.Popen([MPIRUN, "-np", "3", "--oversubscribe", BIN, "run", str(manifest), "-o", str(out), "-j", "1"],
-                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=e, text=True)
-    parts = tmp_path / "farm.h5.parts"
-    deadline = time.time() + 120
-    while time.time() < deadline and len(list(parts.glob("*.h5")) if parts.exists() else []) < 4:
-        time.sleep(0.1)
+    job, parts = start_farm(3, manifest, out, delay_ms=400, wait_for_parts=4)
     victims = rank_pids(2)
     assert victims, "rank 2 not found"
     for pid in victims:
@@ -146,15 +153,7 @@ def test_calibration_over_ranks_equals_one_process(tmp_path):
 
 def test_ctrl_c_stops_after_the_cases_in_flight(tmp_path, manifest, single):
     out = tmp_path / "farm.h5"
-    e = dict(os.environ)
-    e.update(MPI_ENV)
-    e["TOUGHNESS_TEST_CASE_DELAY_MS"] = "700"
-    job = subprocess.Popen([MPIRUN, "-np", "2", "--oversubscribe", BIN, "run", str(manifest), "-o", str(out), "-j", "1"],
-                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=e, text=True)
-    parts = tmp_path / "farm.h5.parts"
-    deadline = time.time() + 60
-    while time.time() < deadline and len(list(parts.glob("*.h5")) if parts.exists() else []) < 2:
-        time.sleep(0.05)
+    job, parts = start_farm(2, manifest, out, delay_ms=700, wait_for_parts=2)
     job.send_signal(signal.SIGINT)  # what Ctrl-C does to mpirun, which passes it on to every rank
     _, err = job.communicate(timeout=60)
     assert "interrupted: stopping after the cases in flight" in err

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <mutex>
 #include <stdexcept>
 
 #include "core/trace.hpp"
@@ -181,8 +182,12 @@ bool BlockCholesky::factorize(const Eigen::SparseMatrix<double>& K, const std::v
       const double t_graph = std::chrono::duration<double>(std::chrono::steady_clock::now() - to).count();
       cholmod_sparse Cs = lower_view(C);
       std::vector<int> node_perm(static_cast<std::size_t>(nb));
-      if (!cholmod_metis(&Cs, nullptr, 0, 1, node_perm.data(), &m.c) &&
-          !cholmod_amd(&Cs, nullptr, 0, node_perm.data(), &m.c))
+      bool ordered = false;
+      {
+        const std::lock_guard lock(metis_mutex());
+        ordered = cholmod_metis(&Cs, nullptr, 0, 1, node_perm.data(), &m.c) != 0;
+      }
+      if (!ordered && !cholmod_amd(&Cs, nullptr, 0, node_perm.data(), &m.c))
         throw std::runtime_error("BlockCholesky: no fill-reducing ordering (METIS and AMD failed)");
       if (tracing(TraceTopic::cholmod))
         std::fprintf(stderr, "BlockCholesky: node graph %ld nodes %.2f s, METIS %.2f s\n", static_cast<long>(nb),

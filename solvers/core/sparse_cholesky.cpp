@@ -34,6 +34,11 @@ void single_threaded_blas() {
   });
 }
 
+std::mutex& metis_mutex() {
+  static std::mutex m;
+  return m;
+}
+
 constexpr Eigen::Index kCholmodFromSize = 30000;
 
 struct SparseCholesky::Impl {
@@ -68,7 +73,11 @@ bool SparseCholesky::factorize(const Eigen::SparseMatrix<double>& K) {
   if (fresh && m.automatic) m.use_cholmod = K.rows() >= kCholmodFromSize;
 #if defined(TOUGHNESS_HAVE_CHOLMOD)
   if (m.use_cholmod) {
-    if (fresh) m.cholmod.analyzePattern(K);
+    if (fresh) {
+      // CHOLMOD's default analysis tries METIS besides AMD
+      const std::lock_guard lock(metis_mutex());
+      m.cholmod.analyzePattern(K);
+    }
     m.cholmod.factorize(K);
     m.analysed_size = K.rows();
     m.analysed_nnz = K.nonZeros();

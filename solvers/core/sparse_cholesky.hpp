@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <memory>
+#include <mutex>
 #include <string>
 
 namespace toughness::core {
@@ -23,6 +24,13 @@ bool cholmod_available();
 /// numeric factorisation either way, 13.2 s instead of 16.8 s of substitutions). It also keeps the
 /// study driver's concurrent cases from sharing one BLAS thread pool. Called by the Cholesky classes.
 void single_threaded_blas();
+
+/// Held by every call that may run METIS (CHOLMOD's nested-dissection orderings). METIS draws its random
+/// numbers from libc's rand(), one stream for the whole process, which it reseeds at the start of each
+/// ordering: two orderings at once (concurrent cases of a campaign) would interleave that stream, each
+/// get an order that depends on the threads' timing, and with it factors that differ in round-off. Under
+/// this lock each ordering is the one a serial run computes.
+std::mutex& metis_mutex();
 
 class SparseCholesky {
  public:

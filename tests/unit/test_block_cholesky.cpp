@@ -6,9 +6,12 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <thread>
 #include <vector>
 
 #include "core/block_cholesky.hpp"
+#include "core/sparse_cholesky.hpp"
 
 using namespace toughness;
 
@@ -163,4 +166,38 @@ TEST(BlockCholesky, ReportsAMatrixThatIsNotPositiveDefinite) {
     core::BlockCholesky chol(backend);
     EXPECT_FALSE(chol.factorize(K, {1, 2, 3}));
   }
+}
+
+// METIS draws its random numbers from the process's one rand() stream: orderings computed at once on
+// several threads (the concurrent cases of a campaign) must still each be the one a lone ordering gives,
+// for the factor, and every result after it, to be bitwise that of a serial run.
+TEST(BlockCholesky, ConcurrentOrderingsAreThoseOfASerialRun) {
+  if (!core::cholmod_available()) GTEST_SKIP() << "this build has no CHOLMOD";
+  const Eigen::SparseMatrix<double> K = grid_matrix(90, 80);
+  const Eigen::Index n = K.rows();
+  Eigen::VectorXd b(n);
+  for (Eigen::Index i = 0; i < n; ++i) b[i] = std::sin(0.37 * static_cast<double>(i) + 1.0);
+  const std::vector<int> last = {40 * 90 + 45, 40 * 90 + 46, 41 * 90 + 45};
+  // y = L^-1 P b in factor order: a different ordering gives other values
+  auto forward_of_a_fresh_factor = [&] {
+    core::BlockCholesky chol(core::CholeskyBackend::cholmod);
+    if (!chol.factorize(K, last)) return Eigen::VectorXd();
+    return chol.forward(b);
+  };
+  const Eigen::VectorXd reference = forward_of_a_fresh_factor();
+  ASSERT_EQ(reference.size(), n);
+  constexpr int kThreads = 3, kRepeats = 8;
+  std::vector<int> differing(kThreads, 0);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < kThreads; ++t)
+    pool.emplace_back([&, t] {
+      for (int r = 0; r < kRepeats; ++r) {
+        const Eigen::VectorXd y = forward_of_a_fresh_factor();
+        if (y.size() != n || std::memcmp(y.data(), reference.data(), sizeof(double) * static_cast<std::size_t>(n)) != 0)
+          ++differing[static_cast<std::size_t>(t)];
+      }
+    });
+  for (auto& th : pool) th.join();
+  for (int t = 0; t < kThreads; ++t)
+    EXPECT_EQ(differing[static_cast<std::size_t>(t)], 0) << "thread " << t << ": factorisations unlike the serial one";
 }

@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <latch>
+#include <thread>
 #include <vector>
 
 #include "brick_mortar/assembly.hpp"
@@ -389,6 +391,51 @@ TEST(LoadRamp, CondensedRampIsIndependentOfTheThreadCount) {
   ASSERT_EQ(a.failures.size(), b.failures.size());
   EXPECT_EQ(a.failures.front().interface, b.failures.front().interface);
   EXPECT_EQ(a.q, b.q);
+}
+
+// Ramps at once in one process (the concurrent cases of a campaign run, here more of them than cores)
+// each give the bits of the same ramp run alone: the cases share no state, METIS's orderings included
+// (core::metis_mutex).
+TEST(LoadRamp, ConcurrentCondensedRampsAreThoseOfASerialRun) {
+  auto setup = [] {
+    RampOptions o;
+    o.stop = StopAt::first_failure;
+    o.d_lambda = 0.01;
+    o.d_lambda_max = 0.02;
+    return o;
+  };
+  auto serial_sp = small_sent(160e-6, 40e-6, 0.5, 60e-9);
+  auto serial_sys = tip_system(serial_sp);
+  const RampResult serial = run_load_ramp(serial_sys, serial_sp.load, setup());
+  ASSERT_TRUE(serial.completed) << serial.message;
+  ASSERT_GT(serial.steps.back().dissipated, 0.0) << "the joints must soften (a region must form)";
+  constexpr int kConcurrent = 4;
+  std::vector<SmallSpecimen> sps;
+  for (int t = 0; t < kConcurrent; ++t) sps.push_back(small_sent(160e-6, 40e-6, 0.5, 60e-9));
+  std::vector<BrickSystem<BilinearCohesiveMortar>> systems;
+  for (auto& sp : sps) systems.push_back(tip_system(sp));
+  std::vector<RampResult> runs(kConcurrent);
+  std::latch start(kConcurrent);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < kConcurrent; ++t)
+    pool.emplace_back([&, t] {
+      const auto k = static_cast<std::size_t>(t);
+      start.arrive_and_wait();  // so that the ramps' orderings and factorisations overlap
+      runs[k] = run_load_ramp(systems[k], sps[k].load, setup());
+    });
+  for (auto& th : pool) th.join();
+  for (int t = 0; t < kConcurrent; ++t) {
+    const RampResult& r = runs[static_cast<std::size_t>(t)];
+    ASSERT_TRUE(r.completed) << r.message;
+    ASSERT_EQ(r.steps.size(), serial.steps.size()) << "ramp " << t;
+    for (std::size_t i = 0; i < r.steps.size(); ++i) {
+      EXPECT_EQ(r.steps[i].lambda, serial.steps[i].lambda) << "ramp " << t << " step " << i;
+      EXPECT_EQ(r.steps[i].reaction, serial.steps[i].reaction) << "ramp " << t << " step " << i;
+      EXPECT_EQ(r.steps[i].stored, serial.steps[i].stored) << "ramp " << t << " step " << i;
+      EXPECT_EQ(r.steps[i].dissipated, serial.steps[i].dissipated) << "ramp " << t << " step " << i;
+    }
+    EXPECT_EQ(r.q, serial.q) << "ramp " << t;
+  }
 }
 
 // The condensed region's two solvers compute the region's Newton systems independently: dense from

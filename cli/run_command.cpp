@@ -196,7 +196,8 @@ void add_run_command(CLI::App& app, Action& action) {
       "finished case is kept and the next run resumes from there.\n"
       "On a cluster: mpirun -np N toughness run manifest.json -o results.h5 runs one task farm: rank 0 reads\n"
       "the manifest, schedules the cases (largest first) and alone writes the results file; every rank solves\n"
-      "cases (-j per rank, default one per core it may use). Ctrl-C stops after the cases in flight on every\n"
+      "cases (-j per rank, default one per core it may use; Open MPI binds a rank to one core unless given\n"
+      "more, e.g. mpirun --map-by slot:PE=4 ... -j 4). Ctrl-C stops after the cases in flight on every\n"
       "rank (the exit status is then mpirun's own). A rank that dies ends the job; rerun to resume.");
   set_action_when_given(sub, action, [args] { return run_parsed(*args); });
 }

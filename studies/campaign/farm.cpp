@@ -17,7 +17,6 @@
 #include <list>
 #include <map>
 #include <mutex>
-#include <new>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -389,33 +388,12 @@ class Solvers {
       }
       const auto t0 = std::chrono::steady_clock::now();
       const CaseMemory memory;
-      CaseResult r = solve(job.c, exec);
+      CaseResult r = solve_guarded(job.c, exec, fn_);
       r.peak_memory = memory.peak_bytes();
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       post_.post({0, kResult, encode_result(r, job.tag, seconds)});
     }
   }
-  /// Never throws: a failure is a failed result, as in the runner's solve_safely.
-  CaseResult solve(const CaseSpec& c, const core::Exec& exec) const {
-    CaseResult r;
-    try {
-      r = fn_(c, exec);
-    } catch (const std::bad_alloc&) {
-      r = CaseResult{};
-      r.status = "failed";
-      r.message = "out of memory";
-    } catch (const std::exception& e) {
-      r = CaseResult{};
-      r.status = "failed";
-      r.message = e.what();
-    } catch (...) {
-      r = CaseResult{};
-      r.status = "failed";
-      r.message = "unknown exception";
-    }
-    return r;
-  }
-
   PostOffice& post_;
   const int slots_;
   CaseFunction fn_;

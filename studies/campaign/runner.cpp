@@ -99,23 +99,29 @@ void apply_test_hooks(std::size_t index) {
   if (fail_set.count(index)) throw std::runtime_error("injected failure (TOUGHNESS_TEST_FAIL_CASES)");
 }
 
-CaseResult solve_safely(const CaseSpec& c, const core::Exec& exec, const CaseFunction& run_one) {
-  const auto c0 = std::chrono::steady_clock::now();
-  const CaseMemory memory;
-  CaseResult r;
+CaseResult solve_guarded(const CaseSpec& c, const core::Exec& exec, const CaseFunction& run_one) {
   try {
-    apply_test_hooks(c.index);
-    r = run_one(c, exec);
+    CaseResult r = run_one(c, exec);
     if (r.status == "done")
       if (const std::string bad = non_finite_entry(r.summary); !bad.empty())
         r = failed_result("non-finite result " + bad + ": the inputs are outside the range the solver resolves");
+    return r;
   } catch (const std::bad_alloc&) {
-    r = failed_result("out of memory");
+    return failed_result("out of memory");
   } catch (const std::exception& e) {
-    r = failed_result(e.what());
+    return failed_result(e.what());
   } catch (...) {
-    r = failed_result("unknown exception");
+    return failed_result("unknown exception");
   }
+}
+
+CaseResult solve_safely(const CaseSpec& c, const core::Exec& exec, const CaseFunction& run_one) {
+  const auto c0 = std::chrono::steady_clock::now();
+  const CaseMemory memory;
+  CaseResult r = solve_guarded(c, exec, [&](const CaseSpec& cs, const core::Exec& ex) {
+    apply_test_hooks(cs.index);
+    return run_one(cs, ex);
+  });
   r.id = c.id;
   r.index = c.index;
   r.parameters = c.parameters;

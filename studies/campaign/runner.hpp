@@ -40,6 +40,10 @@ using CaseFunction = std::function<CaseResult(const CaseSpec&, const core::Exec&
 RunSummary run_campaign(const Manifest& manifest, const std::string& results_path, const RunOptions& options,
                         const CaseFunction& run_one);
 
+/// One case through `run_one`, never throwing: an exception, or a non-finite summary entry, becomes a
+/// failed result with the reason as its message.
+CaseResult solve_guarded(const CaseSpec& c, const core::Exec& exec, const CaseFunction& run_one);
+
 /// One case through `run_one` with the test hooks, never throwing: any exception becomes a failed result
 /// with the reason as its message. Id, index, parameters and wall time are filled in.
 CaseResult solve_safely(const CaseSpec& c, const core::Exec& exec, const CaseFunction& run_one);

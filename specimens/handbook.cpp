@@ -30,6 +30,12 @@ double ct_f(double x) {
          std::pow(1.0 - x, 1.5);
 }
 
+double dct_f(double x) {
+  require(x >= 0.2 && x < 1.0, "DC(T): a/W must lie in [0.2, 1) for the ASTM E399 polynomial", x);
+  return (2.0 + x) * (0.76 + 4.8 * x - 11.58 * x * x + 11.43 * x * x * x - 4.08 * x * x * x * x) /
+         std::pow(1.0 - x, 1.5);
+}
+
 double sent_F(double x) {
   require(x > 0.0 && x < 1.0, "SENT: a/W must lie in (0, 1)", x);
   const double t = kPi * x / 2.0;

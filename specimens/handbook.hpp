@@ -12,6 +12,8 @@ double senb_f(double x);
 double sen4pb_F(double x);
 /// C(T) compact tension: K = P / (B sqrt(W)) f(x) (ASTM E399), 0.2 <= x < 1.
 double ct_f(double x);
+/// DC(T) disk-shaped compact tension, D = 1.35 W: K = P / (B sqrt(W)) f(x) (ASTM E399), 0.2 <= x < 1.
+double dct_f(double x);
 /// SENT under uniform remote tension (Tada): K = sigma sqrt(pi a) F(x), 0 < x < 1.
 double sent_F(double x);
 /// Centre crack of half length a in a panel of half width b (Feddersen): K = sigma sqrt(pi a) sqrt(sec(pi a / 2 b)),

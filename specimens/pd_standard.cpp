@@ -1,7 +1,9 @@
 #include "specimens/pd_standard.hpp"
 
 #include <cmath>
+#include <functional>
 #include <stdexcept>
+#include <string>
 
 #include "specimens/format.hpp"
 
@@ -11,34 +13,63 @@ namespace pd = toughness::peridynamics;
 
 namespace {
 
-struct PdOutline {
-  double width = 0.0, height = 0.0, crack_y = 0.0, from = 0.0, to = 0.0, span = 0.0, length = 0.0;
-  double inner_span = 0.0;
-};
-
 double cells(double len, double dx) { return std::max(1.0, std::round(len / dx)); }
 
-/// The outline of standard_outline on the grid: width and height rounded to whole cells, the crack line
-/// to a cell boundary, a centre crack centred on the rounded width; a crack from the left edge starts at 0.
-PdOutline pd_outline(const StandardParameters& p, double dx) {
-  const Outline s = standard_outline(p);
-  PdOutline o;
-  o.span = s.span;
-  o.length = s.length;
-  o.inner_span = s.inner_span;
+/// The outline of the geometry on the grid: width and height rounded to whole cells, the crack line to a
+/// cell boundary, an interior crack centred on the rounded width; an edge crack starts at 0.
+Outline pd_outline(const Outline& s, double dx) {
+  Outline o = s;
   o.width = cells(s.width, dx) * dx;
   o.height = cells(s.height, dx) * dx;
   o.crack_y = std::round(0.5 * o.height / dx) * dx;
-  o.from = p.type == StandardType::centre_crack ? 0.5 * (o.width - p.crack_length) : 0.0;
-  o.to = p.type == StandardType::centre_crack ? o.from + p.crack_length : s.cut_to;
+  if (s.interior_crack()) {
+    o.cut_from = 0.5 * (o.width - s.crack_length);
+    o.cut_to = o.cut_from + s.crack_length;
+  }
   return o;
+}
+
+/// The measured crack length: from the origin to the tip, or tip to tip.
+double measured_length(const Outline& o) {
+  return o.interior_crack() ? o.cut_to - o.cut_from : o.cut_to - o.crack_origin;
+}
+
+/// A contact's line of points and the point it turns about. Along x (u prescribed): the cell row that
+/// mirrors its partner's about the crack line (an offset dy on a cell boundary would otherwise take the
+/// row above on both sides), so that the grid, supports and load points of a symmetric specimen are
+/// symmetric; along y: the cell column through the point. Either way the points within one horizon of the
+/// point along the line.
+struct ContactLine {
+  std::vector<int> points;
+  int hinge = -1;
+};
+ContactLine contact_line(const pd::PdModel& m, const Outline& o, const Contact& c) {
+  const double dx = m.dx, delta = m.delta;
+  const double ax = c.face == Face::left ? 0.0 : c.face == Face::right ? o.width : c.x;
+  const double ay = c.face == Face::bottom ? 0.0 : c.face == Face::top ? o.height : o.crack_y + c.dy;
+  const double row = o.crack_y + std::copysign((std::floor(std::fabs(c.dy) / dx) + 0.5) * dx, c.dy);
+  const double column = (std::floor(ax / dx) + 0.5) * dx;
+  ContactLine line;
+  double best = 1e300;
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    const bool on = c.along == 0 ? std::fabs(m.y[i] - row) < 0.5 * dx && std::fabs(m.x[i] - ax) <= delta
+                                 : std::fabs(m.x[i] - column) < 0.5 * dx && std::fabs(m.y[i] - ay) <= delta;
+    if (!on) continue;
+    line.points.push_back(static_cast<int>(i));
+    const double along = c.along == 0 ? std::fabs(m.x[i] - ax) : std::fabs(m.y[i] - ay);
+    if (along < best) {
+      best = along;
+      line.hinge = static_cast<int>(i);
+    }
+  }
+  return line;
 }
 
 }  // namespace
 
 double pd_standard_points(const StandardParameters& p, double dx) {
-  const PdOutline o = pd_outline(p, dx);
-  return std::round(o.width / dx) * std::round(o.height / dx);
+  const Outline o = pd_outline(standard_outline(p), dx);
+  return o.fill * std::round(o.width / dx) * std::round(o.height / dx);
 }
 
 const std::vector<int>& PdStandardSpecimen::set(const std::string& name) const {
@@ -48,7 +79,7 @@ const std::vector<int>& PdStandardSpecimen::set(const std::string& name) const {
 }
 
 std::vector<std::array<double, 2>> PdStandardSpecimen::tips() const {
-  if (type == StandardType::centre_crack) return {{crack_from, crack_y}, {crack_to, crack_y}};
+  if (interior_crack) return {{crack_from, crack_y}, {crack_to, crack_y}};
   return {{crack_to, crack_y}};
 }
 
@@ -64,7 +95,8 @@ std::vector<SpecimenProblem> check_pd_standard(const StandardParameters& p, cons
   const bool needs_height = info.height_required;
   if (needs_height && !(p.height > 0.0)) out.push_back({"height", "height must be positive, got " + fmt(p.height)});
   if (!out.empty()) return out;
-  const PdOutline o = pd_outline(p, g.dx);
+  const SpecimenGeometry geometry = standard_geometry(p);
+  const Outline o = pd_outline(geometry.outline, g.dx);
   const double delta = g.horizon_factor * g.dx;
   if (o.width < 8.0 * g.dx * (1 - 1e-9) || o.width < 4.0 * delta)
     out.push_back({"width", std::string(name) + " width " + fmt(o.width) +
@@ -74,14 +106,14 @@ std::vector<SpecimenProblem> check_pd_standard(const StandardParameters& p, cons
     out.push_back({*info.height_key ? "height" : "width", std::string(name) + " outline height " + fmt(o.height) +
                                                               " m is less than 8 grid cells or 4 horizons"});
   const double a = p.crack_length;
-  if (p.type != StandardType::kfield && !(a > 0.0))
+  const bool crack_optional = geometry.crack_tip_field();  // the K-field: to the centre
+  if (!crack_optional && !(a > 0.0))
     out.push_back({"crack_length", "crack length must be positive, got " + fmt(a)});
   else {
-    const double ligament = p.type == StandardType::centre_crack ? 0.5 * (o.width - a) : o.width - o.to;
-    if (ligament < 2.0 * delta)
-      out.push_back({"crack_length", "crack length " + fmt(a) + " m leaves " + fmt(std::max(ligament, 0.0)) +
+    if (const double left = ligament(o); left < 2.0 * delta)
+      out.push_back({"crack_length", "crack length " + fmt(a) + " m leaves " + fmt(std::max(left, 0.0)) +
                                          " m of ligament, less than two horizons (" + fmt(2.0 * delta) + " m)"});
-    if (a > 0.0 && a < delta && p.type != StandardType::kfield)
+    if (a > 0.0 && a < delta && !crack_optional)
       out.push_back({"crack_length", "crack length " + fmt(a) + " m is shorter than the horizon " + fmt(delta) + " m"});
   }
   if (info.bend_beam && o.span > o.length - 2.0 * delta)
@@ -92,21 +124,45 @@ std::vector<SpecimenProblem> check_pd_standard(const StandardParameters& p, cons
   return out;
 }
 
+namespace {
+
+/// The named point sets: each band's points within one horizon of its edges, then each contact's line.
+void collect_sets(PdStandardSpecimen& s, const SpecimenGeometry& g, const Outline& o, const std::string& what) {
+  const auto& m = s.model;
+  for (const Band& b : g.bands) {
+    PointSet set{b.name, {}};
+    for (std::size_t i = 0; i < m.size(); ++i)
+      if (in_band(b, o, m.delta, m.x[i], m.y[i])) set.points.push_back(static_cast<int>(i));
+    if (set.points.empty()) throw std::invalid_argument(what + ": point set '" + set.name + "' is empty");
+    s.sets.push_back(std::move(set));
+  }
+  for (const Contact& c : g.contacts) {
+    ContactLine line = contact_line(m, o, c);
+    if (line.points.empty()) throw std::invalid_argument(what + ": point set '" + std::string(c.name) + "' is empty");
+    s.sets.push_back({c.name, std::move(line.points)});
+    s.hinges.push_back(line.hinge);
+  }
+}
+
+}  // namespace
+
 PdStandardSpecimen build_pd_standard(const StandardParameters& p, const PdGridOptions& g) {
   const std::string what = std::string(standard_type_name(p.type)) + " peridynamic specimen";
   throw_if_problems(what, check_pd_standard(p, g));
-  const PdOutline o = pd_outline(p, g.dx);
+  const SpecimenGeometry geometry = standard_geometry(p);
+  const Outline o = pd_outline(geometry.outline, g.dx);
   PdStandardSpecimen s;
   s.type = p.type;
   s.outline_width = o.width;
   s.outline_height = o.height;
   s.crack_y = o.crack_y;
-  s.crack_from = o.from;
-  s.crack_to = o.to;
+  s.crack_from = o.interior_crack() ? o.cut_from : 0.0;
+  s.crack_to = o.cut_to;
   s.span = o.span;
   s.length = o.length;
   s.inner_span = o.inner_span;
-  s.crack_length = p.type == StandardType::ct ? o.to - 0.25 * p.width : o.to - o.from;
+  s.interior_crack = o.interior_crack();
+  s.crack_length = measured_length(o);
   pd::GridSpec spec;
   spec.dim = g.dim;
   spec.dx = g.dx;
@@ -115,154 +171,27 @@ PdStandardSpecimen build_pd_standard(const StandardParameters& p, const PdGridOp
   spec.partial_volume = g.partial_volume;
   spec.lo = {0.0, 0.0, 0.0};
   spec.hi = {o.width, o.height, g.dx};
-  s.model = pd::build_grid(spec);
+  std::function<bool(double, double, double)> keep;
+  if (o.inside) keep = [&o](double x, double y, double) { return o.inside(x, y - o.crack_y); };
+  s.model = pd::build_grid(spec, keep);
   // the cut starts outside the outline for an edge crack, so that the mouth bonds break too
-  const double from = p.type == StandardType::centre_crack ? o.from : -g.dx;
-  pd::cut_segment(s.model, {from, o.crack_y}, {o.to, o.crack_y});
-  const auto& m = s.model;
-  const double delta = m.delta;
-  auto collect = [&](const char* name, auto inside) {
-    PointSet set{name, {}};
-    for (std::size_t i = 0; i < m.size(); ++i)
-      if (inside(m.x[i], m.y[i])) set.points.push_back(static_cast<int>(i));
-    if (set.points.empty()) throw std::invalid_argument(what + ": point set '" + set.name + "' is empty");
-    s.sets.push_back(std::move(set));
-  };
-  // Supports, load points and pins are short lines of points through the ideal point, perpendicular to
-  // the prescribed displacement: the line may turn about the point (a hinge), so it carries a force and no
-  // moment. Rollers and the SE(B) load point: a row of points reaching one horizon into the face; pins: a
-  // column of points one horizon above and below the pin centre.
-  auto centre_of_cell = [&](double v) { return (std::floor(v / g.dx) + 0.5) * g.dx; };
-  auto row_line = [&](const char* name, double y, double x_lo, double x_hi) {
-    const double yr = centre_of_cell(y);
-    collect(name, [&](double x, double yy) { return std::fabs(yy - yr) < 0.5 * g.dx && x >= x_lo && x <= x_hi; });
-  };
-  auto column_line = [&](const char* name, double x, double y) {
-    const double xc = centre_of_cell(x);
-    collect(name, [&](double xx, double yy) { return std::fabs(xx - xc) < 0.5 * g.dx && std::fabs(yy - y) <= delta; });
-  };
-  switch (p.type) {
-    case StandardType::sent:
-      if (p.pinned) {
-        column_line("bottom_pin", 0.5 * o.width, delta);
-        column_line("top_pin", 0.5 * o.width, o.height - delta);
-        break;
-      }
-      [[fallthrough]];
-    case StandardType::centre_crack:
-      collect("bottom_grip", [&](double, double y) { return y < delta; });
-      collect("top_grip", [&](double, double y) { return y > o.height - delta; });
-      break;
-    case StandardType::senb:
-    case StandardType::sen4pb:
-      // SE(B): the row through each ideal point. SEN(4PB): rows that mirror each other about the crack
-      // line (an ideal point on a cell boundary would otherwise take the cell above it on both sides), so
-      // that the grid, the supports and the load points are symmetric and the equal load-point
-      // displacements share the load equally.
-      for (const auto& c : bend_contacts(standard_outline(p))) {
-        const double y =
-            p.type == StandardType::senb
-                ? c.y
-                : o.crack_y + std::copysign((std::floor(std::fabs(c.from_mid) / g.dx) + 0.5) * g.dx, c.from_mid);
-        if (c.x == 0.0)
-          row_line(c.name, y, 0.0, delta);
-        else
-          row_line(c.name, y, o.width - delta, o.width);
-      }
-      break;
-    case StandardType::ct:
-      column_line("lower_pin", 0.25 * p.width, o.crack_y - 0.275 * p.width);
-      column_line("upper_pin", 0.25 * p.width, o.crack_y + 0.275 * p.width);
-      break;
-    case StandardType::kfield:
-      collect("ring", [&](double x, double y) { return std::min({x, y, o.width - x, o.height - y}) < delta; });
-      break;
-  }
+  pd::cut_segment(s.model, {o.interior_crack() ? o.cut_from : -g.dx, o.crack_y}, {o.cut_to, o.crack_y});
+  collect_sets(s, geometry, o, what);
   return s;
 }
 
 core::LoadPattern pd_standard_load_pattern(const PdStandardSpecimen& s, const StandardParameters& p,
                                            const StandardLoad& load) {
-  core::LoadPattern L;
-  auto prescribe = [&](int point, int component, double value) {
-    L.dofs.push_back(2 * point + component);
-    L.unit_values.push_back(value);
-  };
-  const double d = load.opening;
-  const auto& m = s.model;
-  // a pin: v on its column of points, u = 0 on the point nearest its centre (a hinge; both pins on one
-  // vertical line also hold the rigid rotation)
-  auto pin = [&](const char* name, double yc, double v) {
-    const auto& pts = s.set(name);
-    int mid = pts.front();
-    for (int i : pts)
-      if (std::fabs(m.y[static_cast<std::size_t>(i)] - yc) < std::fabs(m.y[static_cast<std::size_t>(mid)] - yc))
-        mid = i;
-    for (int i : pts) {
-      if (i == mid) prescribe(i, 0, 0.0);
-      prescribe(i, 1, v);
-    }
-  };
-  switch (s.type) {
-    case StandardType::sent:
-      if (p.pinned) {
-        const double delta = m.delta;
-        pin("bottom_pin", delta, -0.5 * d);
-        pin("top_pin", s.outline_height - delta, 0.5 * d);
-        L.unit_displacement = d;
-        break;
-      }
-      [[fallthrough]];
-    case StandardType::centre_crack:
-      for (const auto& [name, sign] : {std::pair{"bottom_grip", -0.5}, std::pair{"top_grip", 0.5}})
-        for (int i : s.set(name)) {
-          prescribe(i, 0, 0.0);
-          prescribe(i, 1, sign * d);
-        }
-      L.unit_displacement = d;
-      break;
-    case StandardType::senb:
-    case StandardType::sen4pb:
-      for (const auto& c : bend_contacts(standard_outline(p))) {
-        // v = 0 at the lower roller's point on the face, against the rigid slide along y
-        const auto& pts = s.set(c.name);
-        int leftmost = pts.front();
-        for (int i : pts)
-          if (m.x[static_cast<std::size_t>(i)] < m.x[static_cast<std::size_t>(leftmost)]) leftmost = i;
-        for (int i : pts) {
-          prescribe(i, 0, c.pushed ? -d : 0.0);
-          if (c.hold_v && i == leftmost) prescribe(i, 1, 0.0);
-        }
-      }
-      L.unit_displacement = d;
-      break;
-    case StandardType::ct:
-      // each pin's middle point also has u = 0 (the load line), which removes the rigid rotation
-      pin("lower_pin", s.crack_y - 0.275 * p.width, -0.5 * d);
-      pin("upper_pin", s.crack_y + 0.275 * p.width, 0.5 * d);
-      L.unit_displacement = d;
-      break;
-    case StandardType::kfield: {
-      const double tip_x = kfield_crack_length(p);
-      const double KI = load.stress_intensity * std::cos(p.phase_angle),
-                   KII = load.stress_intensity * std::sin(p.phase_angle);
-      double largest = 0.0;
-      for (int i : s.set("ring")) {
-        const double dx = m.x[static_cast<std::size_t>(i)] - tip_x, dy = m.y[static_cast<std::size_t>(i)] - s.crack_y;
-        double u = 0.0, v = 0.0;
-        crack_tip_displacement(load.compliance, KI, KII, std::hypot(dx, dy), std::atan2(dy, dx), u, v);
-        prescribe(i, 0, u);
-        prescribe(i, 1, v);
-        largest = std::max({largest, std::fabs(u), std::fabs(v)});
-      }
-      if (!(largest > 0.0)) throw std::invalid_argument("kfield peridynamic specimen: the imposed K moves no point");
-      L.unit_displacement = largest;
-      break;
-    }
-  }
-  L.reaction_weights.resize(L.dofs.size());
-  for (std::size_t i = 0; i < L.dofs.size(); ++i) L.reaction_weights[i] = L.unit_values[i] / L.unit_displacement;
-  return L;
+  const SpecimenGeometry g = standard_geometry(p);
+  DiscreteBoundary d;
+  d.x = &s.model.x;
+  d.y = &s.model.y;
+  d.crack_y = s.crack_y;
+  d.dofs_per_point = 2;
+  for (const Band& b : g.bands) d.bands.push_back(&s.set(b.name));
+  for (const Contact& c : g.contacts) d.contacts.push_back(&s.set(c.name));
+  d.hinges = s.hinges;
+  return geometry_load_pattern(g, p, load, d, std::string(standard_type_name(p.type)) + " peridynamic specimen");
 }
 
 }  // namespace toughness::specimens

@@ -1,23 +1,19 @@
 #pragma once
-// The standard specimens of standard.hpp as peridynamic grids: the same outlines, crack line and loads
-// (the crack along +x at y = crack_y; SE(B) with its beam along y), a square grid of spacing dx with the
-// points at cell centres, the pre-crack as the bonds that cross the crack line behind the tip (cut_segment's
+// The standard specimens of geometry.hpp as peridynamic grids: any type's outline, crack and boundary
+// regions on a square grid of spacing dx with the points at cell centres (the outline's shape keeps the
+// points inside it), the pre-crack as the bonds that cross the crack line behind the tip (cut_segment's
 // rule in grid coordinates, peridynamics/model.hpp: the bonds through a tip are cut, and lengths that agree
 // to 2^-30 cell cut the same bonds), and boundary sets of points:
-//   sent, centre_crack  grips: the points within one horizon of the bottom and top edges, clamped
-//                       (u = 0) and pulled apart, v = -+Delta/2;
-//   senb                rollers: the row of points through (0, L/2 -+ S/2) reaching one horizon into the
-//                       face, u = 0 (and v = 0 at the lower roller's face point); load: the row through
-//                       (W, L/2), u = -Delta; each row may turn about its point (a hinge, no moment);
-//   sen4pb              the senb rollers and two load rows through (W, L/2 -+ S_i/2), each u = -Delta, all
-//                       four rows mirror-symmetric about the crack line;
-//   ct                  pins: the column of points within one horizon above and below (W/4, 0.6 W -+
-//                       0.275 W), v = -+Delta/2, the middle point also u = 0 (the load line);
-//   kfield              ring: the points within one horizon of the outline get the isotropic (or any
-//                       anisotropic) crack-tip displacements of K about the requested tip.
+//   bands     grips: the points within one horizon of the bottom and top edges, clamped (u = 0) and
+//             pulled apart; the K-field ring: the points within one horizon of the outline, given the
+//             isotropic (or any anisotropic) crack-tip displacements of K about the requested tip;
+//   contacts  a line of points one cell wide along the prescribed displacement, within one horizon of
+//             the ideal point: rows (rollers, load points; a row at an offset from the crack line mirrors
+//             its partner's, so that symmetric supports stay symmetric on the grid) and columns (pins),
+//             the other component held at the line's point nearest the ideal point (a hinge, no moment).
 // Outline sides are rounded to whole cells; the crack line is put on the nearest cell boundary so that no
-// point sits on it; the centre crack is centred on the rounded outline. The load pattern numbers DOFs 2 i + {0, 1} and
-// reads P as the work conjugate of Delta.
+// point sits on it; an interior crack is centred on the rounded outline. The load pattern numbers DOFs
+// 2 i + {0, 1} and reads P as the work conjugate of Delta.
 #include <vector>
 
 #include "core/load_pattern.hpp"
@@ -46,7 +42,9 @@ struct PdStandardSpecimen {
   double crack_length = 0.0;                ///< as the parameter measures it
   double span = 0.0, length = 0.0;          ///< bend beams
   double inner_span = 0.0;                  ///< SEN(4PB)
-  std::vector<PointSet> sets;
+  bool interior_crack = false;              ///< two tips (the centre crack)
+  std::vector<PointSet> sets;               ///< the geometry's bands, then its contacts
+  std::vector<int> hinges;                  ///< per contact: the point its line turns about
   const std::vector<int>& set(const std::string& name) const;
   /// The crack tip(s): (crack_to, crack_y), and (crack_from, crack_y) for the centre crack.
   std::vector<std::array<double, 2>> tips() const;

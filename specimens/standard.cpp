@@ -1,19 +1,18 @@
 #include "standard.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "specimens/format.hpp"
-#include "specimens/handbook.hpp"
 
 namespace toughness::specimens {
 
 namespace bm = toughness::brick_mortar;
 
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// Half extents of one brick of the rotated lattice along x and y, plus one mortar thickness: a band of
 /// this width along an edge holds the particles that touch it.
@@ -66,77 +65,6 @@ std::vector<SpecimenProblem> check_inner_span(const StandardParameters& p, const
   return out;
 }
 
-Outline standard_outline(const StandardParameters& p) {
-  const double W = p.width, a = p.crack_length;
-  switch (p.type) {
-    case StandardType::sent:
-      return {W, p.height, 0.5 * p.height, -1e300, a, 0.0, 0.0};
-    case StandardType::senb: {
-      const double S = p.span > 0.0 ? p.span : 4.0 * W;
-      const double L = p.height > 0.0 ? p.height : S + 0.5 * W;
-      return {W, L, 0.5 * L, -1e300, a, S, L};
-    }
-    case StandardType::sen4pb: {
-      // the quarter-point fixture of the ASTM flexure standards (C1161, C1421): S_i = S / 2, which with
-      // S = 4 W puts the load points W from the crack plane, where the pure-bending handbook K applies
-      const double S = p.span > 0.0 ? p.span : 4.0 * W;
-      const double L = p.height > 0.0 ? p.height : S + 0.5 * W;
-      return {W, L, 0.5 * L, -1e300, a, S, L, p.inner_span > 0.0 ? p.inner_span : 0.5 * S};
-    }
-    case StandardType::ct:
-      return {1.25 * W, 1.2 * W, 0.6 * W, -1e300, 0.25 * W + a, 0.0, 0.0};
-    case StandardType::centre_crack:
-      return {W, p.height, 0.5 * p.height, 0.5 * (W - a), 0.5 * (W + a), 0.0, 0.0};
-    case StandardType::kfield:
-      return {W, W, 0.5 * W, -1e300, kfield_crack_length(p), 0.0, 0.0};
-  }
-  return {};
-}
-
-std::vector<BendContact> bend_contacts(const Outline& o) {
-  const double mid = 0.5 * o.length;
-  const double s = 0.5 * o.span, si = 0.5 * o.inner_span;
-  std::vector<BendContact> c{{"lower_roller", 0.0, mid - s, -s, true, false},
-                             {"upper_roller", 0.0, mid + s, s, false, false}};
-  if (o.inner_span > 0.0) {
-    c.push_back({"lower_load_point", o.width, mid - si, -si, false, true});
-    c.push_back({"upper_load_point", o.width, mid + si, si, false, true});
-  } else {
-    c.push_back({"load_point", o.width, mid, 0.0, false, true});
-  }
-  return c;
-}
-
-const std::vector<StandardTypeInfo>& standard_types() {
-  // {type, name, height key, height required, bend beam, inner span}
-  static const std::vector<StandardTypeInfo> all{
-      {StandardType::sent, "sent", "height", true, false, false},
-      {StandardType::senb, "senb", "length", false, true, false},
-      {StandardType::sen4pb, "sen4pb", "length", false, true, true},
-      {StandardType::ct, "ct", "", false, false, false},
-      {StandardType::centre_crack, "centre_crack", "height", true, false, false},
-      {StandardType::kfield, "kfield", "", false, false, false},
-  };
-  return all;
-}
-
-const StandardTypeInfo& standard_type_info(StandardType t) {
-  for (const auto& i : standard_types())
-    if (i.type == t) return i;
-  throw std::logic_error("standard type without an entry in standard_types()");
-}
-
-const char* standard_type_name(StandardType t) { return standard_type_info(t).name; }
-
-bool parse_standard_type(const std::string& name, StandardType& t) {
-  for (const auto& i : standard_types())
-    if (name == i.name) {
-      t = i.type;
-      return true;
-    }
-  return false;
-}
-
 const std::vector<int>& StandardSpecimen::set(const std::string& name) const {
   for (const auto& s : sets)
     if (s.name == name) return s.particles;
@@ -170,17 +98,14 @@ std::vector<SpecimenProblem> check_standard(const bm::Architecture& arch, const 
                        " m in y)"});
   const double period = arch.period();
   const double a = p.crack_length;
-  if (p.type != StandardType::kfield && !(a > 0.0))
+  const bool crack_optional = standard_geometry(p).crack_tip_field();  // the K-field: to the centre
+  if (!crack_optional && !(a > 0.0))
     out.push_back({"crack_length", "crack length must be positive, got " + fmt(a)});
-  else if (p.type == StandardType::kfield && !(a >= 0.0))
+  else if (crack_optional && !(a >= 0.0))
     out.push_back({"crack_length", "crack length must not be negative, got " + fmt(a)});
-  else {
-    // the ligament left beyond the tip (both tips for the centre crack)
-    const double ligament = p.type == StandardType::centre_crack ? 0.5 * (o.width - a) : o.width - o.cut_to;
-    if (ligament < 2.0 * period)
-      out.push_back({"crack_length", "crack length " + fmt(a) + " m leaves " + fmt(std::max(ligament, 0.0)) +
-                                         " m of ligament, less than two brick periods (" + fmt(2.0 * period) + " m)"});
-  }
+  else if (const double left = ligament(o); left < 2.0 * period)
+    out.push_back({"crack_length", "crack length " + fmt(a) + " m leaves " + fmt(std::max(left, 0.0)) +
+                                       " m of ligament, less than two brick periods (" + fmt(2.0 * period) + " m)"});
   if (info.bend_beam) {
     if (p.span < 0.0)
       out.push_back({"span", "support span must be positive, got " + fmt(p.span)});
@@ -193,12 +118,63 @@ std::vector<SpecimenProblem> check_standard(const bm::Architecture& arch, const 
   return out;
 }
 
+namespace {
+
+/// The oriented lattice on the outline's rectangle, less the bricks with a particle outside its shape.
+bm::BrickLattice outline_lattice(const bm::Architecture& arch, const Outline& o, double orientation) {
+  bm::BrickLattice lat = bm::build_oriented_running_bond(arch, o.width, o.height, orientation);
+  if (!o.inside) return lat;
+  const auto& B = lat.particles;
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(lat.num_bricks), 0);
+  for (std::size_t i = 0; i < B.size(); ++i)
+    if (!o.inside(B.cx[i], B.cy[i] - o.crack_y)) out[static_cast<std::size_t>(B.parent[i])] = 1;
+  std::vector<int> gone;
+  for (int b = 0; b < lat.num_bricks; ++b)
+    if (out[static_cast<std::size_t>(b)]) gone.push_back(b);
+  if (!gone.empty()) bm::remove_bricks(lat, gone);
+  return lat;
+}
+
+/// The crack length as cut, measured like the parameter: from the origin to the tip, or tip to tip.
+double cut_length(const Outline& o, const bm::CutExtent& cut) {
+  return o.interior_crack() ? cut.x_max - cut.x_min : cut.x_max - o.crack_origin;
+}
+
+/// The ideal point of a contact in the outline's frame.
+std::pair<double, double> contact_point(const Contact& c, const Outline& o) {
+  const double x = c.face == Face::left ? 0.0 : c.face == Face::right ? o.width : c.x;
+  const double y = c.face == Face::bottom ? 0.0 : c.face == Face::top ? o.height : o.crack_y + c.dy;
+  return {x, y};
+}
+
+/// The named boundary sets: each band's particles (grips one grip_band deep, the ring one brick), then
+/// each contact's nearest particle.
+void collect_sets(StandardSpecimen& s, const SpecimenGeometry& g, const bm::Architecture& arch, const Extent& band,
+                  const std::string& what) {
+  const auto& lat = s.base.lattice;
+  const auto& B = lat.particles;
+  for (const Band& b : g.bands) {
+    const double depth = b.crack_tip_field ? std::max(band.x, band.y) : grip_band(arch, band);
+    NamedSet set{b.name, {}};
+    for (std::size_t i = 0; i < B.size(); ++i)
+      if (in_band(b, g.outline, depth, B.cx[i], B.cy[i])) set.particles.push_back(static_cast<int>(i));
+    if (set.particles.empty())
+      throw std::invalid_argument(what + ": boundary set '" + set.name + "' holds no particle");
+    s.sets.push_back(std::move(set));
+  }
+  for (const Contact& c : g.contacts) {
+    const auto [x, y] = contact_point(c, g.outline);
+    s.sets.push_back({c.name, {nearest(lat, x, y)}});
+  }
+}
+
+}  // namespace
+
 StandardSpecimen build_standard(const bm::Architecture& arch, const StandardParameters& p) {
-  // parameters
   const std::string what = std::string(standard_type_name(p.type)) + " specimen";
   throw_if_problems(what, check_standard(arch, p));
-  const Outline o = standard_outline(p);
-  // outline and lattice
+  const SpecimenGeometry g = standard_geometry(p);
+  const Outline& o = g.outline;
   StandardSpecimen s;
   s.type = p.type;
   s.outline_width = o.width;
@@ -207,155 +183,37 @@ StandardSpecimen build_standard(const bm::Architecture& arch, const StandardPara
   s.span = o.span;
   s.length = o.length;
   s.inner_span = o.inner_span;
+  s.interior_crack = o.interior_crack();
   s.base.thickness = p.thickness;
-  s.base.lattice = bm::build_oriented_running_bond(arch, o.width, o.height, p.orientation);
-  const auto& lat = s.base.lattice;
+  s.base.lattice = outline_lattice(arch, o, p.orientation);
   // pre-crack (then the loose bits go: corner slivers of an oriented outline, particles the cut isolated)
   const bm::CutExtent cut = bm::cut_line_crack(s.base.lattice, o.crack_y, o.cut_from, o.cut_to);
   if (cut.interfaces == 0) throw std::invalid_argument(what + ": the crack cuts no interface");
   bm::keep_largest_connected_part(s.base.lattice);
   s.tip_x = cut.x_max;
-  switch (p.type) {
-    case StandardType::ct:
-      s.base.crack_length = cut.x_max - 0.25 * p.width;
-      break;
-    case StandardType::centre_crack:
-      s.base.crack_length = cut.x_max - cut.x_min;
-      break;
-    default:
-      s.base.crack_length = cut.x_max;
-      break;
-  }
-  // boundary sets
-  const Extent band = edge_band(arch, p.orientation);
-  const auto& B = lat.particles;
-  auto collect = [&](const char* name, auto inside) {
-    NamedSet set{name, {}};
-    for (std::size_t i = 0; i < B.size(); ++i)
-      if (inside(B.cx[i], B.cy[i])) set.particles.push_back(static_cast<int>(i));
-    if (set.particles.empty())
-      throw std::invalid_argument(what + ": boundary set '" + set.name + "' holds no particle");
-    s.sets.push_back(std::move(set));
-  };
-  auto point = [&](const char* name, double x, double y) { s.sets.push_back({name, {nearest(lat, x, y)}}); };
-  switch (p.type) {
-    case StandardType::sent:
-    case StandardType::centre_crack:
-      collect("bottom_grip", [&](double, double y) { return y < grip_band(arch, band); });
-      collect("top_grip", [&](double, double y) { return y > o.height - grip_band(arch, band); });
-      break;
-    case StandardType::senb:
-    case StandardType::sen4pb:
-      for (const auto& c : bend_contacts(o)) point(c.name, c.x, c.y);
-      break;
-    case StandardType::ct:
-      point("lower_pin", 0.25 * p.width, 0.6 * p.width - 0.275 * p.width);
-      point("upper_pin", 0.25 * p.width, 0.6 * p.width + 0.275 * p.width);
-
-      break;
-    case StandardType::kfield: {
-      const double g = std::max(band.x, band.y);
-      collect("ring", [&](double x, double y) { return std::min({x, y, o.width - x, o.height - y}) < g; });
-      break;
-    }
-  }
-  if (p.type == StandardType::sent || p.type == StandardType::centre_crack) {
-    s.base.bottom_grip = s.set("bottom_grip");
-    s.base.top_grip = s.set("top_grip");
+  s.base.crack_length = cut_length(o, cut);
+  collect_sets(s, g, arch, edge_band(arch, p.orientation), what);
+  for (const NamedSet& set : s.sets) {
+    if (set.name == "bottom_grip") s.base.bottom_grip = set.particles;
+    if (set.name == "top_grip") s.base.top_grip = set.particles;
   }
   return s;
 }
 
 core::LoadPattern standard_load_pattern(const StandardSpecimen& s, const StandardParameters& p,
                                         const StandardLoad& load) {
-  core::LoadPattern L;
-  auto prescribe = [&](int particle, int component, double value) {
-    L.dofs.push_back(3 * particle + component);
-    L.unit_values.push_back(value);
-  };
-  const double d = load.opening;
-  switch (s.type) {
-    case StandardType::sent:
-    case StandardType::centre_crack:
-      for (const auto& [name, sign] : {std::pair{"bottom_grip", -0.5}, std::pair{"top_grip", 0.5}})
-        for (int b : s.set(name)) {
-          prescribe(b, 0, 0.0);
-          prescribe(b, 1, sign * d);
-          prescribe(b, 2, 0.0);
-        }
-      L.unit_displacement = d;
-      break;
-    case StandardType::senb:
-    case StandardType::sen4pb:
-      for (const auto& c : bend_contacts(standard_outline(p))) {
-        prescribe(s.set(c.name)[0], 0, c.pushed ? -d : 0.0);
-        if (c.hold_v) prescribe(s.set(c.name)[0], 1, 0.0);
-      }
-      L.unit_displacement = d;
-      break;
-    case StandardType::ct:
-      // The load train holds both pins on the load line (u = 0): under a load symmetric about the crack
-      // plane the horizontal pin forces vanish, so this only removes the rigid rotation.
-      prescribe(s.set("lower_pin")[0], 0, 0.0);
-      prescribe(s.set("lower_pin")[0], 1, -0.5 * d);
-      prescribe(s.set("upper_pin")[0], 0, 0.0);
-      prescribe(s.set("upper_pin")[0], 1, 0.5 * d);
-      L.unit_displacement = d;
-      break;
-    case StandardType::kfield: {
-      const double tip_x = kfield_crack_length(p);
-      const double KI = load.stress_intensity * std::cos(p.phase_angle),
-                   KII = load.stress_intensity * std::sin(p.phase_angle);
-      const auto& B = s.base.lattice.particles;
-      double largest = 0.0;
-      for (int b : s.set("ring")) {
-        const double dx = B.cx[static_cast<std::size_t>(b)] - tip_x, dy = B.cy[static_cast<std::size_t>(b)] - s.crack_y;
-        double u = 0.0, v = 0.0;
-        crack_tip_displacement(load.compliance, KI, KII, std::hypot(dx, dy), std::atan2(dy, dx), u, v);
-        prescribe(b, 0, u);
-        prescribe(b, 1, v);
-        largest = std::max({largest, std::fabs(u), std::fabs(v)});
-      }
-      L.unit_displacement = largest;
-      break;
-    }
+  const SpecimenGeometry g = standard_geometry(p);
+  DiscreteBoundary d;
+  d.x = &s.base.lattice.particles.cx;
+  d.y = &s.base.lattice.particles.cy;
+  d.crack_y = s.crack_y;
+  d.dofs_per_point = 3;
+  for (const Band& b : g.bands) d.bands.push_back(&s.set(b.name));
+  for (const Contact& c : g.contacts) {
+    d.contacts.push_back(&s.set(c.name));
+    d.hinges.push_back(s.set(c.name)[0]);
   }
-  if (s.type == StandardType::kfield && !(L.unit_displacement > 0.0))
-    throw std::invalid_argument("kfield specimen: the imposed stress intensity moves no boundary particle");
-  // P = sum R_i u_i / Delta: the work conjugate of the load-point displacement
-  L.reaction_weights.resize(L.dofs.size());
-  for (std::size_t i = 0; i < L.dofs.size(); ++i) L.reaction_weights[i] = L.unit_values[i] / L.unit_displacement;
-  return L;
-}
-
-double handbook_k_per_load(const StandardSpecimen& s, const StandardParameters& p, double a) {
-  const double W = p.width, B = p.thickness;
-  try {
-    switch (s.type) {
-      case StandardType::senb:
-        if (std::fabs(s.span / W - 4.0) > 1e-9) return kNaN;
-        return s.span / (B * std::pow(W, 1.5)) * senb_f(a / W);
-      case StandardType::sen4pb:
-        // pure bending between the load points once they lie a beam depth from the crack plane:
-        // sigma = 6 M / (B W^2) with M = P (S - S_i) / 4
-        if (!(s.inner_span >= 2.0 * W * (1.0 - 1e-9))) return kNaN;
-        return 1.5 * (s.span - s.inner_span) / (B * W * W) * std::sqrt(M_PI * a) * sen4pb_F(a / W);
-      case StandardType::ct:
-        if (a / W < 0.2) return kNaN;
-        return ct_f(a / W) / (B * std::sqrt(W));
-      case StandardType::centre_crack:
-        return std::sqrt(M_PI * 0.5 * a) * centre_crack_F(a / W) / (W * B);
-      case StandardType::sent:
-        // Tada's uniform tension: pinned ends far enough from the crack plane (clamped grips restrain the
-        // bending the one-sided crack causes: the pinned G is 1.5x to 3x the clamped one at H = 4 W)
-        if (!p.pinned || !(p.height >= 3.0 * W)) return kNaN;
-        return std::sqrt(M_PI * a) * sent_F(a / W) / (W * B);
-      default:
-        return kNaN;
-    }
-  } catch (const std::invalid_argument&) {
-    return kNaN;
-  }
+  return geometry_load_pattern(g, p, load, d, std::string(standard_type_name(p.type)) + " specimen");
 }
 
 }  // namespace toughness::specimens

@@ -28,10 +28,10 @@ target_link_libraries(calibration_tests PRIVATE toughness::calibration GTest::gt
 toughness_warnings(calibration_tests)
 gtest_discover_tests(calibration_tests TEST_PREFIX "unit." PROPERTIES LABELS unit)
 
-add_executable(kfield_tests unit/test_kfield.cpp)
-target_link_libraries(kfield_tests PRIVATE toughness::specimens GTest::gtest_main)
-toughness_warnings(kfield_tests)
-gtest_discover_tests(kfield_tests TEST_PREFIX "unit." PROPERTIES LABELS unit)
+add_executable(specimen_tests unit/test_kfield.cpp unit/test_specimen_geometry.cpp)
+target_link_libraries(specimen_tests PRIVATE toughness::specimens GTest::gtest_main)
+toughness_warnings(specimen_tests)
+gtest_discover_tests(specimen_tests TEST_PREFIX "unit." PROPERTIES LABELS unit)
 
 add_executable(pd_unit_tests unit/test_pd_kernels.cpp)
 target_link_libraries(pd_unit_tests PRIVATE toughness::peridynamics GTest::gtest_main)

@@ -227,7 +227,7 @@ def g_routes_figure(res: Results):
     return fig
 
 
-_TYPE_MARKERS = {"sent": "o", "senb": "s", "sen4pb": "P", "ct": "^", "centre_crack": "D", "kfield": "*", "dcb": "v"}
+_TYPE_MARKERS = {"sent": "o", "senb": "s", "sen4pb": "P", "ct": "^", "dct": "h", "centre_crack": "D", "kfield": "*", "dcb": "v"}
 
 
 def _orientation_colors(orientation: np.ndarray):

@@ -402,7 +402,7 @@ CaseSpecimen standard_case_specimen(const BrickCase& c, const StandardSpec& spec
   // the K field stays centred on the requested tip when the crack is extended for the energy route
   s.load = specimens::standard_load_pattern(st, spec.parameters, load);
   s.thickness = p.thickness;
-  s.handbook_k_per_load = specimens::handbook_k_per_load(st, p, s.base.crack_length);
+  s.handbook_k_per_load = specimens::handbook_k_per_load(p, s.base.crack_length);
   s.geometry = {{"a_over_w", s.base.crack_length / p.width}, {"width", p.width}, {"height", st.outline_height}};
   if (specimens::standard_type_info(p.type).bend_beam) s.geometry.push_back({"span", st.span});
   if (specimens::standard_type_info(p.type).inner_span) s.geometry.push_back({"inner_span", st.inner_span});
@@ -427,7 +427,8 @@ CaseSpecimen build_case_specimen(const BrickCase& c, double crack_length) {
   CaseSpecimen s = c.dcb()                     ? dcb_case_specimen(c, *c.dcb(), crack_length)
                    : c.uses_standard_builder() ? standard_case_specimen(c, *c.standard(), crack_length)
                                                : sent_case_specimen(c, *c.standard(), crack_length);
-  s.tips = crack_tips(s.base.lattice, c.is(specimens::StandardType::centre_crack));
+  s.tips = crack_tips(s.base.lattice,
+                      c.standard() && specimens::standard_outline(c.standard()->parameters).interior_crack());
   return s;
 }
 

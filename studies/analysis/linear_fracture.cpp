@@ -54,12 +54,7 @@ void record_routes(CaseResult& r, const LinearRoutes& g) {
 double handbook_ki(const sp::StandardParameters& p, double a, double P) {
   auto at = p;
   at.crack_length = a;
-  sp::StandardSpecimen shape;
-  shape.type = p.type;
-  const sp::Outline o = sp::standard_outline(p);
-  shape.span = o.span;
-  shape.inner_span = o.inner_span;
-  return P * sp::handbook_k_per_load(shape, at, a);
+  return P * sp::handbook_k_per_load(at, a);
 }
 
 void record_k_route(CaseResult& r, const sp::PlaneCompliance& S, double KI, double KII) {

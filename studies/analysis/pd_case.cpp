@@ -71,7 +71,7 @@ sp::PlaneCompliance isotropic(const PdCase& c) {
 /// tips both move, so its length grows by twice that.
 double crack_advance(const PdCase& c) {
   const double per_tip = std::ceil(c.grid.horizon_factor - 1e-9) * c.grid.dx;
-  return c.specimen.type == sp::StandardType::centre_crack ? 2.0 * per_tip : per_tip;
+  return sp::standard_outline(c.specimen).interior_crack() ? 2.0 * per_tip : per_tip;
 }
 
 struct PdSolve {

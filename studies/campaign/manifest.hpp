@@ -12,7 +12,7 @@ namespace toughness::studies {
 using json = nlohmann::json;
 
 /// Version of the physics a case id is bound to: bump it when a change alters any result.
-inline constexpr const char* kModelVersion = "brick-mortar/6";
+inline constexpr const char* kModelVersion = "brick-mortar/7";
 
 struct CaseSpec {
   std::size_t index = 0;       ///< position in the expansion order

@@ -147,18 +147,32 @@ TEST(Handbook, PureBendingEdgeCrack) {
   }
   // the beam's K / P = 6 M / (P B W^2) sqrt(pi a) F with M = P (S - S_i) / 4: at W = B = 1, S = 4, S_i = 2,
   // a = 0.5 by hand 3 sqrt(pi / 2) 1.4945 = 5.6195; load points nearer the crack than W: none
-  StandardSpecimen beam;
-  beam.type = StandardType::sen4pb;
-  beam.span = 4.0;
-  beam.inner_span = 2.0;
   StandardParameters p;
   p.type = StandardType::sen4pb;
   p.width = 1.0;
-  EXPECT_NEAR(handbook_k_per_load(beam, p, 0.5), 3.0 * std::sqrt(M_PI / 2) * 1.4945, 1e-12);
-  beam.inner_span = 1.9;
-  EXPECT_TRUE(std::isnan(handbook_k_per_load(beam, p, 0.5)));
+  p.span = 4.0;
+  p.inner_span = 2.0;
+  EXPECT_NEAR(handbook_k_per_load(p, 0.5), 3.0 * std::sqrt(M_PI / 2) * 1.4945, 1e-12);
+  p.inner_span = 1.9;
+  EXPECT_TRUE(std::isnan(handbook_k_per_load(p, 0.5)));
   EXPECT_THROW(sen4pb_F(0.0), std::invalid_argument);
   EXPECT_THROW(sen4pb_F(0.61), std::invalid_argument);
+}
+
+// ASTM E399's DC(T) polynomial: at a/W = 0.5 by hand 2.5 (0.76 + 2.4 - 2.895 + 1.42875 - 0.255) / 0.5^1.5
+// = 10.1735, above the C(T)'s 9.66 at the same a/W (the disk has less material beside the crack);
+// no value below a/W = 0.2.
+TEST(Handbook, DiskCompactTension) {
+  EXPECT_NEAR(dct_f(0.5), 2.5 * 1.43875 / std::pow(0.5, 1.5), 1e-12);
+  EXPECT_NEAR(dct_f(0.5), 10.1735, 1e-4);
+  EXPECT_GT(dct_f(0.5), ct_f(0.5));
+  EXPECT_THROW(dct_f(0.19), std::invalid_argument);
+  StandardParameters p;
+  p.type = StandardType::dct;
+  p.width = 2.0;
+  p.thickness = 0.5;
+  EXPECT_NEAR(handbook_k_per_load(p, 1.0), dct_f(0.5) / (0.5 * std::sqrt(2.0)), 1e-12);
+  EXPECT_TRUE(std::isnan(handbook_k_per_load(p, 0.3)));
 }
 
 // Williams's root-rotation length of an orthotropic DCB. Isotropic, nu = 0.3 (G = E / 2.6): by hand

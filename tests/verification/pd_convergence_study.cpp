@@ -106,6 +106,7 @@ void convergence_rows(const Specimen& s) {
 
 const Specimen kSenb{"SE(B) W = 60 um", {{"type", "senb"}, {"width", 60e-6}}, {0.3, 0.5}};
 const Specimen kCt{"C(T) W = 60 um", {{"type", "ct"}, {"width", 60e-6}}, {0.3, 0.5}};
+const Specimen kDct{"DC(T) W = 60 um", {{"type", "dct"}, {"width", 60e-6}}, {0.3, 0.5}};
 const Specimen kCentre{
     "centre crack W = 80 um, H = 2 W", {{"type", "centre_crack"}, {"width", 80e-6}, {"height", 160e-6}}, {0.3, 0.5}};
 const Specimen kSent{"SENT pinned W = 60 um, H = 4 W",
@@ -116,6 +117,7 @@ const Specimen kSent{"SENT pinned W = 60 um, H = 4 W",
 
 TEST(PdConvergence, SingleEdgeNotchedBend) { convergence_rows(kSenb); }
 TEST(PdConvergence, CompactTension) { convergence_rows(kCt); }
+TEST(PdConvergence, DiskCompactTension) { convergence_rows(kDct); }
 TEST(PdConvergence, CentreCrack) { convergence_rows(kCentre); }
 TEST(PdConvergence, PinnedSingleEdgeNotchedTension) { convergence_rows(kSent); }
 

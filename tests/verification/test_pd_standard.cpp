@@ -64,8 +64,9 @@ TEST(PdStandard, StiffnessIsTheTangentOfThePmbForces) {
 // Handbook K on the isotropic PMB solid (plane strain, nu = 1/4), m = 3. The crack-extension energy at
 // fixed grips against G = K^2 / E' from the handbook K at the measured load and a + da/2 (da: each tip
 // advances by three cells). Measured at dx = 1 um (handbook over energy, a/W = 0.3 and 0.5): SE(B) (W =
-// 60 dx) 0.959, 0.935; C(T) 0.919, 0.952; centre crack (W = 80 dx) 0.940, 0.943; SENT with pinned ends
-// (H = 4 W) 1.028, 0.989; the K-field, where the displacements are imposed, 1.061. (SENT with clamped
+// 60 dx) 0.950, 0.927; C(T) 0.919, 0.952; DC(T) 0.902, 0.932 (ASTM E399's disk; the same agreement as the
+// C(T)'s checks its polynomial); centre crack (W = 80 dx) 0.940, 0.943; SENT with pinned ends (H = 4 W)
+// 1.028, 0.990; the K-field, where the displacements are imposed, 1.061. (SENT with clamped
 // grips has no handbook K: Tada's pinned G is 1.5x (a/W = 0.3) to 3x (0.5) its G.) The grid itself is
 // not softer than the continuum: its interior is 2 % stiffer for G = K^2 / E' (test_pd_grid_stiffness.cpp),
 // which alone would put handbook over energy at 1.02. The rest is the horizon against the specimen: the
@@ -77,6 +78,8 @@ TEST(PdStandard, EnergyReleaseRateAgreesWithTheHandbook) {
       {{"type", "senb"}, {"width", 60e-6}, {"a_over_w", 0.5}},
       {{"type", "ct"}, {"width", 60e-6}, {"a_over_w", 0.3}},
       {{"type", "ct"}, {"width", 60e-6}, {"a_over_w", 0.5}},
+      {{"type", "dct"}, {"width", 60e-6}, {"a_over_w", 0.3}},
+      {{"type", "dct"}, {"width", 60e-6}, {"a_over_w", 0.5}},
       {{"type", "centre_crack"}, {"width", 80e-6}, {"height", 160e-6}, {"a_over_w", 0.3}},
       {{"type", "centre_crack"}, {"width", 80e-6}, {"height", 160e-6}, {"a_over_w", 0.5}},
       {{"type", "kfield"}, {"width", 80e-6}, {"stress_intensity", 1e6}},

@@ -49,7 +49,8 @@ bm::Architecture nacre() { return {5e-6, 0.5e-6, 25e-9, 25e-9, 0.5, 1}; }
 
 // Every type at the classic orientations. With P the work conjugate of the load-point displacement,
 // Clapeyron holds exactly (P delta = 2 U); the two-solve compliance route then carries the energy
-// route's information (measured 0.91 .. 1.00 of it). The compliance fit over four crack lengths is
+// route's information (measured 0.91 .. 1.00 of it; the DC(T) at 12 bricks: at 8 its compliance grows so
+// fast within the period that the two-solve route gives 0.898). The compliance fit over four crack lengths is
 // independent of it: on these specimens, 8 to 12 bricks wide, its four crack lengths span 3 brick
 // periods, a third of the width or more, over which G changes, so it is only asserted within 30 %
 // (measured 0.77 .. 1.25; test_lattice_fracture.cpp and test_dcb.cpp check it to 1 % on specimens large
@@ -58,6 +59,7 @@ TEST(StandardSpecimens, EveryTypeGivesConsistentEnergyReleaseRates) {
   const std::vector<json> specimens{
       {{"type", "senb"}, {"width", 40e-6}, {"a_over_w", 0.4}},
       {{"type", "ct"}, {"width", 40e-6}, {"a_over_w", 0.45}},
+      {{"type", "dct"}, {"width", 60e-6}, {"a_over_w", 0.45}},
       {{"type", "centre_crack"}, {"width", 60e-6}, {"height", 120e-6}, {"a_over_w", 0.4}},
       {{"type", "sent"}, {"width", 40e-6}, {"height", 40e-6}, {"a_over_w", 0.4}},
       {{"type", "kfield"}, {"width", 50e-6}, {"stress_intensity", 1e6}},

@@ -141,22 +141,15 @@ std::vector<double> segment_edges(const Architecture& arch, bool odd_row) {
   return edges;
 }
 
-BrickLattice build_running_bond(const Architecture& arch, double width, double height) {
-  if (const auto msg = arch.check(); !msg.empty()) throw std::invalid_argument(msg);
-  if (!(width > 0.0) || !(height > 0.0)) throw std::invalid_argument("specimen width and height must be positive");
+namespace {
 
-  BrickLattice lat;
-  lat.arch = arch;
-  lat.width = width;
-  const double L = arch.brick_length, t = arch.brick_thickness, h = arch.bed_thickness;
+/// The particles of whole rows parallel to x, each brick (and its segments) clipped to [0, width]; a
+/// brick or segment shorter than kMinPartialBrickFraction of its own length is dropped. Returns each
+/// row's particles, left to right.
+std::vector<std::vector<int>> place_aligned_rows(const Architecture& arch, double width, BrickLattice& lat) {
+  const double L = arch.brick_length, t = arch.brick_thickness;
   const double p = arch.period(), pitch = arch.row_pitch();
-  // rows t + (rows - 1) h <= height, with a relative slack so that an exact fit is not lost to round-off
-  lat.rows = static_cast<int>(std::floor((height + h) / pitch * (1.0 + 1e-12)));
-  if (lat.rows < 2) throw std::invalid_argument("specimen height holds fewer than two brick rows");
-  lat.height = lat.rows * t + (lat.rows - 1) * h;
-
-  const double min_len = kMinPartialBrickFraction * L;
-  const double tol = 1e-9 * L;
+  const double min_len = kMinPartialBrickFraction * L, tol = 1e-9 * L;
   std::vector<std::vector<int>> row_bricks(static_cast<std::size_t>(lat.rows));
   Particles& B = lat.particles;
   const std::vector<double> edges[2] = {segment_edges(arch, false), segment_edges(arch, true)};
@@ -184,34 +177,46 @@ BrickLattice build_running_bond(const Architecture& arch, double width, double h
     }
     if (row_bricks[static_cast<std::size_t>(j)].empty()) throw std::invalid_argument("a brick row holds no brick");
   }
+  return row_bricks;
+}
 
+/// Within each row: links between consecutive segments of one brick, joined across their common section
+/// (zero thickness), then head joints between consecutive bricks whose facing ends are t1 apart.
+void add_aligned_row_joints(const Architecture& arch, const std::vector<std::vector<int>>& row_bricks,
+                            BrickLattice& lat) {
+  const Particles& B = lat.particles;
   Interfaces& F = lat.interfaces;
-  // Links: consecutive segments of one brick, joined across their common section (zero thickness).
+  const double t = arch.brick_thickness, ht = 0.5 * t;
   for (const auto& rb : row_bricks) {
     auto same = [&](std::size_t i, std::size_t k) { return i < rb.size() && B.parent[rb[i]] == B.parent[rb[k]]; };
     for (std::size_t k = 0; k + 1 < rb.size(); ++k) {
       const int a = rb[k], b = rb[k + 1];
       if (!same(k + 1, k)) continue;
-      const double ht = 0.5 * t, xm = B.cx[a] + 0.5 * B.length[a];
+      const double xm = B.cx[a] + 0.5 * B.length[a];
       const double span =
           link_span(B.cx[b] - B.cx[a], k == 0 || !same(k - 1, k), B.length[a], !same(k + 2, k + 1), B.length[b]);
       push_interface(F, a, b, JointKind::link, t, 0.5 * B.length[a], -ht, 0.5 * B.length[a], ht, -0.5 * B.length[b],
                      -ht, -0.5 * B.length[b], ht, 1.0, 0.0, xm, B.cy[a] - ht, xm, B.cy[a] + ht, span);
     }
   }
-  // Head joints: consecutive bricks of one row whose facing ends are t1 apart.
   for (const auto& rb : row_bricks) {
     for (std::size_t k = 0; k + 1 < rb.size(); ++k) {
       const int a = rb[k], b = rb[k + 1];
       if (B.parent[a] == B.parent[b]) continue;
       const double ea = B.cx[a] + 0.5 * B.length[a], eb = B.cx[b] - 0.5 * B.length[b];
-      if (std::abs((eb - ea) - arch.head_thickness) > 1e-6 * L) continue;  // a dropped sliver leaves a gap
-      const double ht = 0.5 * t, xm = 0.5 * (ea + eb);
+      if (std::abs((eb - ea) - arch.head_thickness) > 1e-6 * arch.brick_length) continue;  // a dropped sliver
+      const double xm = 0.5 * (ea + eb);
       push_interface(F, a, b, JointKind::head, t, 0.5 * B.length[a], -ht, 0.5 * B.length[a], ht, -0.5 * B.length[b],
                      -ht, -0.5 * B.length[b], ht, 1.0, 0.0, xm, B.cy[a] - ht, xm, B.cy[a] + ht);
     }
   }
-  // Bed joints: every pair of bricks in rows j and j + 1 whose x ranges overlap.
+}
+
+/// Bed joints: every pair of particles in rows j and j + 1 whose x ranges overlap.
+void add_aligned_bed_joints(const Architecture& arch, const std::vector<std::vector<int>>& row_bricks,
+                            BrickLattice& lat) {
+  const Particles& B = lat.particles;
+  const double ht = 0.5 * arch.brick_thickness, tol = 1e-9 * arch.brick_length;
   for (int j = 0; j + 1 < lat.rows; ++j) {
     const auto& lower = row_bricks[static_cast<std::size_t>(j)];
     const auto& upper = row_bricks[static_cast<std::size_t>(j + 1)];
@@ -225,12 +230,30 @@ BrickLattice build_running_bond(const Architecture& arch, double width, double h
         if (bl >= ar) break;
         const double x0 = std::max(al, bl), x1 = std::min(ar, br);
         if (x1 - x0 <= tol) continue;
-        const double ht = 0.5 * t, ym = B.cy[a] + ht + 0.5 * h;
-        push_interface(F, a, b, JointKind::bed, x1 - x0, x0 - B.cx[a], ht, x1 - B.cx[a], ht, x0 - B.cx[b], -ht,
-                       x1 - B.cx[b], -ht, 0.0, 1.0, x0, ym, x1, ym);
+        const double ym = B.cy[a] + ht + 0.5 * arch.bed_thickness;
+        push_interface(lat.interfaces, a, b, JointKind::bed, x1 - x0, x0 - B.cx[a], ht, x1 - B.cx[a], ht, x0 - B.cx[b],
+                       -ht, x1 - B.cx[b], -ht, 0.0, 1.0, x0, ym, x1, ym);
       }
     }
   }
+}
+
+}  // namespace
+
+BrickLattice build_running_bond(const Architecture& arch, double width, double height) {
+  if (const auto msg = arch.check(); !msg.empty()) throw std::invalid_argument(msg);
+  if (!(width > 0.0) || !(height > 0.0)) throw std::invalid_argument("specimen width and height must be positive");
+  BrickLattice lat;
+  lat.arch = arch;
+  lat.width = width;
+  const double t = arch.brick_thickness, h = arch.bed_thickness;
+  // rows t + (rows - 1) h <= height, with a relative slack so that an exact fit is not lost to round-off
+  lat.rows = static_cast<int>(std::floor((height + h) / arch.row_pitch() * (1.0 + 1e-12)));
+  if (lat.rows < 2) throw std::invalid_argument("specimen height holds fewer than two brick rows");
+  lat.height = lat.rows * t + (lat.rows - 1) * h;
+  const auto row_bricks = place_aligned_rows(arch, width, lat);
+  add_aligned_row_joints(arch, row_bricks, lat);
+  add_aligned_bed_joints(arch, row_bricks, lat);
   return lat;
 }
 
@@ -313,72 +336,82 @@ bool clip_segment(P2 p, P2 q, double W, double H, double& u0, double& u1) {
   return u1 > u0;
 }
 
-}  // namespace
-
-BrickLattice build_oriented_running_bond(const Architecture& arch, double width, double height, double angle) {
-  if (const auto msg = arch.check(); !msg.empty()) throw std::invalid_argument(msg);
-  if (!(width > 0.0) || !(height > 0.0)) throw std::invalid_argument("specimen width and height must be positive");
-  if (!std::isfinite(angle)) throw std::invalid_argument("lattice orientation must be finite");
-  const double c = std::cos(angle), s = std::sin(angle), xo = 0.5 * width, yo = 0.5 * height;
-  auto to_specimen = [&](double xi, double eta) { return P2{xo + c * xi - s * eta, yo + s * xi + c * eta}; };
-  // the outline in lattice coordinates: its bounding box
+/// The lattice frame of an oriented outline: lattice coordinates (xi along the rows, eta across them)
+/// about the outline's centre, turned by the angle, and the outline's bounding box in them.
+struct OrientedFrame {
+  double c, s, xo, yo, width, height;
   double xi_min = 1e300, xi_max = -1e300, eta_min = 1e300, eta_max = -1e300;
-  for (const P2 p : {P2{0, 0}, P2{width, 0}, P2{width, height}, P2{0, height}}) {
-    const double xi = c * (p.x - xo) + s * (p.y - yo), eta = -s * (p.x - xo) + c * (p.y - yo);
-    xi_min = std::min(xi_min, xi);
-    xi_max = std::max(xi_max, xi);
-    eta_min = std::min(eta_min, eta);
-    eta_max = std::max(eta_max, eta);
+  OrientedFrame(double w, double h, double angle)
+      : c(std::cos(angle)), s(std::sin(angle)), xo(0.5 * w), yo(0.5 * h), width(w), height(h) {
+    for (const P2 p : {P2{0, 0}, P2{w, 0}, P2{w, h}, P2{0, h}}) {
+      const double xi = c * (p.x - xo) + s * (p.y - yo), eta = -s * (p.x - xo) + c * (p.y - yo);
+      xi_min = std::min(xi_min, xi);
+      xi_max = std::max(xi_max, xi);
+      eta_min = std::min(eta_min, eta);
+      eta_max = std::max(eta_max, eta);
+    }
   }
-  const double L = arch.brick_length, t = arch.brick_thickness, h = arch.bed_thickness, P = arch.period();
-  const double pitch = arch.row_pitch();
+  P2 to_specimen(double xi, double eta) const { return P2{xo + c * xi - s * eta, yo + s * xi + c * eta}; }
+};
+
+/// A segment of a lattice row, kept as a particle or dropped (-1: too little of it inside the outline).
+struct RowSegment {
+  int particle;
+  double xi0;  ///< lattice-frame left end
+  double len;
+  int parent_key;
+};
+
+/// The area and centroid of a polygon (shoelace); area 0 for an empty one.
+void polygon_centroid(const std::vector<P2>& poly, double& area, double& cx, double& cy) {
+  area = cx = cy = 0.0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const P2 p = poly[i], q = poly[(i + 1) % poly.size()];
+    const double cr = p.x * q.y - q.x * p.y;
+    area += cr;
+    cx += (p.x + q.x) * cr;
+    cy += (p.y + q.y) * cr;
+  }
+  area *= 0.5;
+  if (area != 0.0) {
+    cx /= 6.0 * area;
+    cy /= 6.0 * area;
+  }
+}
+
+/// Rows j0..j1 of the running bond in the lattice frame, their segments clipped to the outline: a segment
+/// whose clipped area is at least kMinPartialBrickFraction of its own becomes a particle at the clipped
+/// centroid. Returns the rows; lat gets the particles (rows numbered from the first kept row) and bricks.
+std::vector<std::vector<RowSegment>> place_segments(const Architecture& arch, const OrientedFrame& fr, int j0, int j1,
+                                                    BrickLattice& lat) {
+  const double t = arch.brick_thickness, P = arch.period(), pitch = arch.row_pitch();
   const std::vector<double> edges[2] = {segment_edges(arch, false), segment_edges(arch, true)};
-  const int j0 = static_cast<int>(std::floor(eta_min / pitch)) - 1,
-            j1 = static_cast<int>(std::ceil(eta_max / pitch)) + 1;
-  BrickLattice lat;
-  lat.arch = arch;
-  lat.width = width;
-  lat.height = height;
   Particles& B = lat.particles;
-  struct Seg {
-    int particle;  // -1 when dropped
-    double xi0;    // lattice-frame left end
-    double len;
-    int parent_key;
-  };
-  std::vector<std::vector<Seg>> rows;
+  std::vector<std::vector<RowSegment>> rows;
   int first_row = -1, parents = 0;
   for (int j = j0; j <= j1; ++j) {
-    std::vector<Seg> row;
+    std::vector<RowSegment> row;
     const int odd = ((j % 2) + 2) % 2;
-    const double shift = arch.overlap * P * odd;
+    const double shift = arch.overlap * P * odd, eta0 = j * pitch;
     const auto& e = edges[odd];
-    const double eta0 = j * pitch;
-    const int k0 = static_cast<int>(std::floor((xi_min - shift) / P)) - 1;
-    const int k1 = static_cast<int>(std::ceil((xi_max - shift) / P)) + 1;
+    const int k0 = static_cast<int>(std::floor((fr.xi_min - shift) / P)) - 1;
+    const int k1 = static_cast<int>(std::ceil((fr.xi_max - shift) / P)) + 1;
     for (int k = k0; k <= k1; ++k) {
       const double left = shift + k * P;
       bool any = false;
       for (std::size_t m = 0; m + 1 < e.size(); ++m) {
         const double a = left + e[m], b = left + e[m + 1];
-        auto poly = clip_to_box(
-            {to_specimen(a, eta0), to_specimen(b, eta0), to_specimen(b, eta0 + t), to_specimen(a, eta0 + t)}, width,
-            height);
         double area = 0.0, cx = 0.0, cy = 0.0;
-        for (std::size_t i = 0; i < poly.size(); ++i) {
-          const P2 p = poly[i], q = poly[(i + 1) % poly.size()];
-          const double cr = p.x * q.y - q.x * p.y;
-          area += cr;
-          cx += (p.x + q.x) * cr;
-          cy += (p.y + q.y) * cr;
-        }
-        area *= 0.5;
+        polygon_centroid(clip_to_box({fr.to_specimen(a, eta0), fr.to_specimen(b, eta0), fr.to_specimen(b, eta0 + t),
+                                      fr.to_specimen(a, eta0 + t)},
+                                     fr.width, fr.height),
+                         area, cx, cy);
         int id = -1;
         if (area >= kMinPartialBrickFraction * (b - a) * t) {
           if (first_row < 0) first_row = j;
           id = static_cast<int>(B.size());
-          B.cx.push_back(cx / (6.0 * area));
-          B.cy.push_back(cy / (6.0 * area));
+          B.cx.push_back(cx);
+          B.cy.push_back(cy);
           B.length.push_back(b - a);
           B.thickness.push_back(t);
           B.row.push_back(j);
@@ -396,25 +429,37 @@ BrickLattice build_oriented_running_bond(const Architecture& arch, double width,
   lat.num_bricks = parents;
   lat.rows = 0;
   for (int r : B.row) lat.rows = std::max(lat.rows, r + 1);
-  const double nx = -s, ny = c;  // lattice normal (0, 1) in the specimen frame
-  Interfaces& F = lat.interfaces;
-  // a joint whose mid-plane runs from (xi_a, eta_a) to (xi_b, eta_b) in lattice coordinates, with the
-  // material points of particle A offset by -off and those of B by +off along the joint normal
-  auto add = [&](int a, int b, JointKind kind, double xi_a, double eta_a, double xi_b, double eta_b, double off_x,
-                 double off_y, double nrm_x, double nrm_y, double span) {
+  return rows;
+}
+
+/// Adds a joint whose mid-plane runs from (xi_a, eta_a) to (xi_b, eta_b) in lattice coordinates, clipped
+/// to the outline, with the material points of particle a offset by -off and those of b by +off along
+/// the joint normal; nothing where a particle was dropped or the clipped joint has no length.
+struct JointAdder {
+  const OrientedFrame& fr;
+  BrickLattice& lat;
+  void operator()(int a, int b, JointKind kind, double xi_a, double eta_a, double xi_b, double eta_b, double off_x,
+                  double off_y, double nrm_x, double nrm_y, double span) const {
     if (a < 0 || b < 0) return;
-    const P2 p = to_specimen(xi_a, eta_a), q = to_specimen(xi_b, eta_b);
+    const P2 p = fr.to_specimen(xi_a, eta_a), q = fr.to_specimen(xi_b, eta_b);
     double u0, u1;
-    if (!clip_segment(p, q, width, height, u0, u1)) return;
+    if (!clip_segment(p, q, fr.width, fr.height, u0, u1)) return;
     const P2 m0{p.x + u0 * (q.x - p.x), p.y + u0 * (q.y - p.y)}, m1{p.x + u1 * (q.x - p.x), p.y + u1 * (q.y - p.y)};
     const double len = std::hypot(m1.x - m0.x, m1.y - m0.y);
-    if (len <= 1e-9 * L) return;
+    if (len <= 1e-9 * lat.arch.brick_length) return;
+    const Particles& B = lat.particles;
     const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
-    push_interface(F, a, b, kind, len, m0.x - off_x - B.cx[ua], m0.y - off_y - B.cy[ua], m1.x - off_x - B.cx[ua],
-                   m1.y - off_y - B.cy[ua], m0.x + off_x - B.cx[ub], m0.y + off_y - B.cy[ub], m1.x + off_x - B.cx[ub],
-                   m1.y + off_y - B.cy[ub], nrm_x, nrm_y, m0.x, m0.y, m1.x, m1.y, span);
-  };
-  const double tx = c, ty = s;  // lattice axis xi in the specimen frame (the head-joint normal)
+    push_interface(lat.interfaces, a, b, kind, len, m0.x - off_x - B.cx[ua], m0.y - off_y - B.cy[ua],
+                   m1.x - off_x - B.cx[ua], m1.y - off_y - B.cy[ua], m0.x + off_x - B.cx[ub], m0.y + off_y - B.cy[ub],
+                   m1.x + off_x - B.cx[ub], m1.y + off_y - B.cy[ub], nrm_x, nrm_y, m0.x, m0.y, m1.x, m1.y, span);
+  }
+};
+
+/// Within each row: links between the segments of one brick, head joints (thickness t1) between bricks.
+void add_row_joints(const Architecture& arch, const OrientedFrame& fr, int j0,
+                    const std::vector<std::vector<RowSegment>>& rows, const JointAdder& add) {
+  const Particles& B = add.lat.particles;
+  const double t = arch.brick_thickness, pitch = arch.row_pitch(), tx = fr.c, ty = fr.s;  // the head-joint normal
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const double eta0 = (j0 + static_cast<int>(r)) * pitch;
     const auto& row = rows[r];
@@ -423,7 +468,7 @@ BrickLattice build_oriented_running_bond(const Architecture& arch, double width,
       return i >= row.size() || row[i].parent_key != row[k].parent_key || row[i].particle < 0;
     };
     for (std::size_t i = 0; i + 1 < row.size(); ++i) {
-      const Seg &A = row[i], &Bs = row[i + 1];
+      const RowSegment &A = row[i], &Bs = row[i + 1];
       if (A.parent_key == Bs.parent_key) {  // link across the common section
         const double xi = A.xi0 + A.len;
         if (A.particle < 0 || Bs.particle < 0) continue;
@@ -431,27 +476,54 @@ BrickLattice build_oriented_running_bond(const Architecture& arch, double width,
         const double span = link_span(std::hypot(B.cx[ub] - B.cx[ua], B.cy[ub] - B.cy[ua]), i == 0 || ends(i - 1, i),
                                       A.len, ends(i + 2, i + 1), Bs.len);
         add(A.particle, Bs.particle, JointKind::link, xi, eta0, xi, eta0 + t, 0.0, 0.0, tx, ty, span);
-      } else {  // head joint, thickness t1
+      } else {
         const double xi = A.xi0 + A.len + 0.5 * arch.head_thickness, off = 0.5 * arch.head_thickness;
         add(A.particle, Bs.particle, JointKind::head, xi, eta0, xi, eta0 + t, off * tx, off * ty, tx, ty, 0.0);
       }
     }
   }
+}
+
+/// Between neighbouring rows: a bed joint (thickness h) over each overlap of a lower and an upper segment.
+void add_bed_joints(const Architecture& arch, const OrientedFrame& fr, int j0,
+                    const std::vector<std::vector<RowSegment>>& rows, const JointAdder& add) {
+  const double h = arch.bed_thickness, nx = -fr.s, ny = fr.c;  // lattice normal (0, 1) in the specimen frame
   for (std::size_t r = 0; r + 1 < rows.size(); ++r) {
-    const double eta_mid = (j0 + static_cast<int>(r)) * pitch + t + 0.5 * h, off = 0.5 * h;
+    const double eta_mid = (j0 + static_cast<int>(r)) * arch.row_pitch() + arch.brick_thickness + 0.5 * h,
+                 off = 0.5 * h;
     const auto& lower = rows[r];
     const auto& upper = rows[r + 1];
     std::size_t m0 = 0;
-    for (const Seg& A : lower) {
+    for (const RowSegment& A : lower) {
       const double al = A.xi0, ar = A.xi0 + A.len;
       while (m0 < upper.size() && upper[m0].xi0 + upper[m0].len <= al) ++m0;
       for (std::size_t m = m0; m < upper.size() && upper[m].xi0 < ar; ++m) {
         const double x0 = std::max(al, upper[m].xi0), x1 = std::min(ar, upper[m].xi0 + upper[m].len);
-        if (x1 - x0 <= 1e-9 * L) continue;
+        if (x1 - x0 <= 1e-9 * arch.brick_length) continue;
         add(A.particle, upper[m].particle, JointKind::bed, x0, eta_mid, x1, eta_mid, off * nx, off * ny, nx, ny, 0.0);
       }
     }
   }
+}
+
+}  // namespace
+
+BrickLattice build_oriented_running_bond(const Architecture& arch, double width, double height, double angle) {
+  if (const auto msg = arch.check(); !msg.empty()) throw std::invalid_argument(msg);
+  if (!(width > 0.0) || !(height > 0.0)) throw std::invalid_argument("specimen width and height must be positive");
+  if (!std::isfinite(angle)) throw std::invalid_argument("lattice orientation must be finite");
+  const OrientedFrame fr(width, height, angle);
+  const double pitch = arch.row_pitch();
+  const int j0 = static_cast<int>(std::floor(fr.eta_min / pitch)) - 1,
+            j1 = static_cast<int>(std::ceil(fr.eta_max / pitch)) + 1;
+  BrickLattice lat;
+  lat.arch = arch;
+  lat.width = width;
+  lat.height = height;
+  const auto rows = place_segments(arch, fr, j0, j1, lat);
+  const JointAdder add{fr, lat};
+  add_row_joints(arch, fr, j0, rows, add);
+  add_bed_joints(arch, fr, j0, rows, add);
   return lat;
 }
 

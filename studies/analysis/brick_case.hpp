@@ -49,11 +49,6 @@ struct BrickCase {
   bool is(specimens::StandardType t) const { return standard() && standard()->parameters.type == t; }
   /// The angle between the crack plane and the brick rows [rad]; a DCB's crack runs along a bed joint.
   double orientation() const { return standard() ? standard()->parameters.orientation : 0.0; }
-  /// SENT at orientation 0 keeps whole brick rows with the crack on the middle bed joint (sent.hpp);
-  /// the other standard specimens and oriented SENTs use the oriented lattice (standard.hpp).
-  bool uses_standard_builder() const {
-    return standard() && !(is(specimens::StandardType::sent) && orientation() == 0.0);
-  }
 
   SolverSpec solver;
 

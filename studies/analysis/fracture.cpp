@@ -116,11 +116,6 @@ std::string pointer_of(const BrickCase& c, const std::string& field) {
   return "/specimen/" + field;
 }
 
-/// The classic SENT builder's parameters (sent.hpp) of a standard SENT.
-specimens::SentParameters sent_parameters(const specimens::StandardParameters& p) {
-  return {p.width, p.height, p.thickness, p.crack_length};
-}
-
 /// The specimen checks of the case's type with its crack at `crack_length`; builds nothing.
 std::vector<specimens::SpecimenProblem> check_specimen(const BrickCase& c, double crack_length) {
   if (const DcbSpec* d = c.dcb()) {
@@ -130,8 +125,7 @@ std::vector<specimens::SpecimenProblem> check_specimen(const BrickCase& c, doubl
   }
   auto p = c.standard()->parameters;
   p.crack_length = crack_length;
-  if (c.uses_standard_builder()) return specimens::check_standard(c.arch, p);
-  return specimens::check_sent(c.arch, sent_parameters(p));
+  return specimens::check_standard(c.arch, p);
 }
 
 /// The solves behind the compliance fit, in increasing crack length: a1 - da, a1, a2 = a1 + da and
@@ -409,24 +403,11 @@ CaseSpecimen standard_case_specimen(const BrickCase& c, const StandardSpec& spec
   return s;
 }
 
-/// A SENT at orientation 0 on whole brick rows (specimens::build_sent).
-CaseSpecimen sent_case_specimen(const BrickCase& c, const StandardSpec& spec, double crack_length) {
-  CaseSpecimen s;
-  auto p = sent_parameters(spec.parameters);
-  p.crack_length = crack_length;
-  s.base = specimens::build_sent(c.arch, p);
-  s.load = specimens::sent_load_pattern(s.base, c.opening);
-  s.thickness = p.thickness;
-  s.geometry = {{"a_over_w", s.base.crack_length / p.width}, {"width", p.width}, {"height", s.base.lattice.height}};
-  return s;
-}
-
 }  // namespace
 
 CaseSpecimen build_case_specimen(const BrickCase& c, double crack_length) {
-  CaseSpecimen s = c.dcb()                     ? dcb_case_specimen(c, *c.dcb(), crack_length)
-                   : c.uses_standard_builder() ? standard_case_specimen(c, *c.standard(), crack_length)
-                                               : sent_case_specimen(c, *c.standard(), crack_length);
+  CaseSpecimen s =
+      c.dcb() ? dcb_case_specimen(c, *c.dcb(), crack_length) : standard_case_specimen(c, *c.standard(), crack_length);
   s.tips = crack_tips(s.base.lattice,
                       c.standard() && specimens::standard_outline(c.standard()->parameters).interior_crack());
   return s;

@@ -79,8 +79,8 @@ const std::vector<int>& PdStandardSpecimen::set(const std::string& name) const {
 }
 
 std::vector<std::array<double, 2>> PdStandardSpecimen::tips() const {
-  if (interior_crack) return {{crack_from, crack_y}, {crack_to, crack_y}};
-  return {{crack_to, crack_y}};
+  if (outline.interior_crack()) return {{outline.cut_from, outline.crack_y}, {outline.cut_to, outline.crack_y}};
+  return {{outline.cut_to, outline.crack_y}};
 }
 
 std::vector<SpecimenProblem> check_pd_standard(const StandardParameters& p, const PdGridOptions& g) {
@@ -153,15 +153,7 @@ PdStandardSpecimen build_pd_standard(const StandardParameters& p, const PdGridOp
   const Outline o = pd_outline(geometry.outline, g.dx);
   PdStandardSpecimen s;
   s.type = p.type;
-  s.outline_width = o.width;
-  s.outline_height = o.height;
-  s.crack_y = o.crack_y;
-  s.crack_from = o.interior_crack() ? o.cut_from : 0.0;
-  s.crack_to = o.cut_to;
-  s.span = o.span;
-  s.length = o.length;
-  s.inner_span = o.inner_span;
-  s.interior_crack = o.interior_crack();
+  s.outline = o;
   s.crack_length = measured_length(o);
   pd::GridSpec spec;
   spec.dim = g.dim;
@@ -186,7 +178,7 @@ core::LoadPattern pd_standard_load_pattern(const PdStandardSpecimen& s, const St
   DiscreteBoundary d;
   d.x = &s.model.x;
   d.y = &s.model.y;
-  d.crack_y = s.crack_y;
+  d.crack_y = s.outline.crack_y;
   d.dofs_per_point = 2;
   for (const Band& b : g.bands) d.bands.push_back(&s.set(b.name));
   for (const Contact& c : g.contacts) d.contacts.push_back(&s.set(c.name));

@@ -37,14 +37,10 @@ struct PointSet {
 struct PdStandardSpecimen {
   StandardType type = StandardType::sent;
   peridynamics::PdModel model;
-  double outline_width = 0.0, outline_height = 0.0, crack_y = 0.0;
-  double crack_from = 0.0, crack_to = 0.0;  ///< the cut segment's ends in x
-  double crack_length = 0.0;                ///< as the parameter measures it
-  double span = 0.0, length = 0.0;          ///< bend beams
-  double inner_span = 0.0;                  ///< SEN(4PB)
-  bool interior_crack = false;              ///< two tips (the centre crack)
-  std::vector<PointSet> sets;               ///< the geometry's bands, then its contacts
-  std::vector<int> hinges;                  ///< per contact: the point its line turns about
+  Outline outline;  ///< the geometry's outline on the grid (sides whole cells, the crack line a cell boundary)
+  double crack_length = 0.0;   ///< as the parameter measures it
+  std::vector<PointSet> sets;  ///< the geometry's bands, then its contacts
+  std::vector<int> hinges;     ///< per contact: the point its line turns about
   const std::vector<int>& set(const std::string& name) const;
   /// The crack tip(s): (crack_to, crack_y), and (crack_from, crack_y) for the centre crack.
   std::vector<std::array<double, 2>> tips() const;

@@ -177,13 +177,7 @@ StandardSpecimen build_standard(const bm::Architecture& arch, const StandardPara
   const Outline& o = g.outline;
   StandardSpecimen s;
   s.type = p.type;
-  s.outline_width = o.width;
-  s.outline_height = o.height;
-  s.crack_y = o.crack_y;
-  s.span = o.span;
-  s.length = o.length;
-  s.inner_span = o.inner_span;
-  s.interior_crack = o.interior_crack();
+  s.outline = o;
   s.base.thickness = p.thickness;
   s.base.lattice = outline_lattice(arch, o, p.orientation);
   // pre-crack (then the loose bits go: corner slivers of an oriented outline, particles the cut isolated)
@@ -206,7 +200,7 @@ core::LoadPattern standard_load_pattern(const StandardSpecimen& s, const Standar
   DiscreteBoundary d;
   d.x = &s.base.lattice.particles.cx;
   d.y = &s.base.lattice.particles.cy;
-  d.crack_y = s.crack_y;
+  d.crack_y = s.outline.crack_y;
   d.dofs_per_point = 3;
   for (const Band& b : g.bands) d.bands.push_back(&s.set(b.name));
   for (const Contact& c : g.contacts) {

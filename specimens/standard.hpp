@@ -30,14 +30,10 @@ struct NamedSet {
 
 struct StandardSpecimen {
   StandardType type = StandardType::sent;
-  BrickSpecimen base;  ///< lattice, thickness, crack_length as cut (measured like the parameter)
-  double outline_width = 0.0, outline_height = 0.0;
-  double crack_y = 0.0;             ///< the crack line
-  double tip_x = 0.0;               ///< the (right) crack tip as cut
-  double span = 0.0, length = 0.0;  ///< bend beams
-  double inner_span = 0.0;          ///< SEN(4PB)
-  bool interior_crack = false;      ///< two tips (the centre crack)
-  std::vector<NamedSet> sets;       ///< boundary sets by name (grips, rollers, load points, pins, ring)
+  BrickSpecimen base;          ///< lattice, thickness, crack_length as cut (measured like the parameter)
+  Outline outline;             ///< the geometry's outline, which the lattice fills
+  double tip_x = 0.0;          ///< the (right) crack tip as cut
+  std::vector<NamedSet> sets;  ///< boundary sets by name (grips, rollers, load points, pins, ring)
   /// The particles of set `name`; throws std::out_of_range when there is none.
   const std::vector<int>& set(const std::string& name) const;
 };

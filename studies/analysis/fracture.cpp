@@ -397,9 +397,9 @@ CaseSpecimen standard_case_specimen(const BrickCase& c, const StandardSpec& spec
   s.load = specimens::standard_load_pattern(st, spec.parameters, load);
   s.thickness = p.thickness;
   s.handbook_k_per_load = specimens::handbook_k_per_load(p, s.base.crack_length);
-  s.geometry = {{"a_over_w", s.base.crack_length / p.width}, {"width", p.width}, {"height", st.outline_height}};
-  if (specimens::standard_type_info(p.type).bend_beam) s.geometry.push_back({"span", st.span});
-  if (specimens::standard_type_info(p.type).inner_span) s.geometry.push_back({"inner_span", st.inner_span});
+  s.geometry = {{"a_over_w", s.base.crack_length / p.width}, {"width", p.width}, {"height", st.outline.height}};
+  if (specimens::standard_type_info(p.type).bend_beam) s.geometry.push_back({"span", st.outline.span});
+  if (specimens::standard_type_info(p.type).inner_span) s.geometry.push_back({"inner_span", st.outline.inner_span});
   return s;
 }
 

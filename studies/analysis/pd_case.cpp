@@ -219,9 +219,9 @@ CaseResult run_pd_case(const json& parameters, const core::Exec&, bool store_fie
   record_routes(r, g);
   r.set("a_over_w", g.a1 / c.specimen.width, "1");
   r.set("width", c.specimen.width, "m");
-  r.set("height", s1.specimen.outline_height, "m");
-  if (sp::standard_type_info(c.specimen.type).bend_beam) r.set("span", s1.specimen.span, "m");
-  if (sp::standard_type_info(c.specimen.type).inner_span) r.set("inner_span", s1.specimen.inner_span, "m");
+  r.set("height", s1.specimen.outline.height, "m");
+  if (sp::standard_type_info(c.specimen.type).bend_beam) r.set("span", s1.specimen.outline.span, "m");
+  if (sp::standard_type_info(c.specimen.type).inner_span) r.set("inner_span", s1.specimen.outline.inner_span, "m");
   r.set("orientation", 0.0, "deg");
   r.set("n_points", static_cast<double>(model.size()), "1");
   r.set("grid_spacing", c.grid.dx, "m");

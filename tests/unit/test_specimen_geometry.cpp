@@ -62,13 +62,14 @@ TEST(SpecimenGeometry, DiskCompactTensionGridIsTheDisk) {
   const double D = 1.35 * p.width, R = 0.5 * D, n = D / g.dx;
   EXPECT_NEAR(static_cast<double>(s.model.size()), 0.25 * M_PI * n * n, M_PI * n);
   EXPECT_NEAR(pd_standard_points(p, g.dx), static_cast<double>(s.model.size()), M_PI * n);
-  for (std::size_t i = 0; i < s.model.size(); ++i) ASSERT_LE(std::hypot(s.model.x[i] - R, s.model.y[i] - s.crack_y), R);
+  for (std::size_t i = 0; i < s.model.size(); ++i)
+    ASSERT_LE(std::hypot(s.model.x[i] - R, s.model.y[i] - s.outline.crack_y), R);
   EXPECT_NEAR(s.crack_length, p.crack_length, 1e-12);
   const auto &lower = s.set("lower_pin"), &upper = s.set("upper_pin");
   ASSERT_EQ(lower.size(), upper.size());
   ASSERT_EQ(s.hinges.size(), 2u);
   auto y = [&](int i) { return s.model.y[static_cast<std::size_t>(i)]; };
-  EXPECT_NEAR(s.crack_y - y(s.hinges[0]), y(s.hinges[1]) - s.crack_y, 1e-12);
+  EXPECT_NEAR(s.outline.crack_y - y(s.hinges[0]), y(s.hinges[1]) - s.outline.crack_y, 1e-12);
   EXPECT_NEAR(s.model.x[static_cast<std::size_t>(lower[0])], (std::floor(0.35 * p.width / g.dx) + 0.5) * g.dx, 1e-12);
 }
 
@@ -84,7 +85,7 @@ TEST(SpecimenGeometry, DiskCompactTensionLatticeIsTheDisk) {
     const double R = 0.675 * p.width;
     double area = 0.0;
     for (std::size_t i = 0; i < B.size(); ++i) {
-      EXPECT_LE(std::hypot(B.cx[i] - R, B.cy[i] - s.crack_y), R);
+      EXPECT_LE(std::hypot(B.cx[i] - R, B.cy[i] - s.outline.crack_y), R);
       area += B.length[i] * B.thickness[i];
     }
     const double brick = nacre().brick_length;

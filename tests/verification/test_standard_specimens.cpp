@@ -119,7 +119,7 @@ TEST(StandardSpecimens, CrackSeparatesTheHalvesAtAnyOrientation) {
     for (std::size_t k = 0; k < L.interfaces.size(); ++k) {
       if (!L.interfaces.intact[k]) continue;
       const auto a = static_cast<std::size_t>(L.interfaces.a[k]), b = static_cast<std::size_t>(L.interfaces.b[k]);
-      if ((L.particles.cy[a] >= s.crack_y) == (L.particles.cy[b] >= s.crack_y)) continue;
+      if ((L.particles.cy[a] >= s.outline.crack_y) == (L.particles.cy[b] >= s.outline.crack_y)) continue;
       const double xm = 0.5 * (L.interfaces.x0[k] + L.interfaces.x1[k]);
       (xm < p.crack_length ? joined_behind : joined_ahead) += 1;
     }

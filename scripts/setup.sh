@@ -9,7 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libomp-dev libsuitesparse-dev libopenblas0-pthread
   libopenmpi-dev openmpi-bin
   slurm-wlm munge
-  python3 python3-matplotlib python3-numpy python3-h5py python3-pytest
+  python3 python3-matplotlib python3-numpy python3-h5py python3-pytest python3-pandas python3-setuptools python3-pip
   clang libclang-rt-14-dev clang-format
 )
 

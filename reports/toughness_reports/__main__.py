@@ -12,6 +12,7 @@ import sys
 import numpy as np
 
 from .data import load
+from .frames import load_summary, summary_csv
 from .calibration_report import is_calibration_results, write_calibration_report
 from .pd_report import is_pd_results, write_pd_report
 from .figures import (write_index, compliance_figure, energy_map_figure, energy_release_rate_figure, g_routes_figure,
@@ -77,6 +78,9 @@ def write_report(results_path: str, outdir: str) -> list[str]:
             sections.append(save_section(fig, outdir, stem, title, written))
 
     spread_html = _spread_section(results_path)
+    csv_path = os.path.join(outdir, "summary.csv")
+    summary_csv(load_summary(results_path), csv_path)
+    written.append(csv_path)
     p = res.provenance
     cols = ["index", "id", "status", "material", "specimen", "a_over_w", "G_energy", "G_compliance",
             "compliance", "peak_load", "P_init", "displacement_init", "failed_interfaces", "wall_time", "message"]
@@ -106,7 +110,8 @@ manifest hash {html.escape(str(p.get('manifest_hash', '')))}. Source: {html.esca
 {spread_html}
 <h2>All cases</h2>
 <p>Units: G in J/m&sup2;, compliance in m/N, loads in N (per the specimen thickness B), wall time in s;
-lengths in m.</p>
+lengths in m. Every column of every case: <a href="summary.csv">summary.csv</a> (a header row
+"name [unit]"), or in Python <code>toughness_reports.load_summary(path)</code> (docs/results.md).</p>
 <table><tr>{head}</tr>
 {''.join(rows)}
 </table></body></html>

@@ -91,6 +91,21 @@ bool exists(hid_t parent, const std::string& name) {
   return H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0;
 }
 
+std::vector<std::string> member_names(hid_t group) {
+  H5G_info_t info;
+  check_status(H5Gget_info(group, &info), "group info");
+  std::vector<std::string> names;
+  for (hsize_t i = 0; i < info.nlinks; ++i) {
+    const ssize_t n = H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    if (n < 0) throw std::runtime_error("HDF5: cannot read a member name");
+    std::string name(static_cast<std::size_t>(n), '\0');
+    H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), static_cast<std::size_t>(n) + 1,
+                       H5P_DEFAULT);
+    names.push_back(name);
+  }
+  return names;
+}
+
 void write_attr(hid_t obj, const std::string& name, const std::string& value) {
   Handle type(check(H5Tcopy(H5T_C_S1), "string type"));
   H5Tset_size(type, H5T_VARIABLE);

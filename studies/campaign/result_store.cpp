@@ -690,16 +690,7 @@ json read_case(const std::string& path, const std::string& id) {
   out["peak_memory"] = h5::read_attr_double(g, "peak_memory").value_or(std::nan(""));
   for (const char* grp : {"curves", "err", "solves", "fields", "events"}) {
     if (!h5::exists(g, grp)) continue;
-    h5::Handle sub = h5::open_group(g, grp);
-    H5G_info_t info;
-    H5Gget_info(sub, &info);
-    json names = json::array();
-    for (hsize_t i = 0; i < info.nlinks; ++i) {
-      char buf[256];
-      H5Lget_name_by_idx(sub, ".", H5_INDEX_NAME, H5_ITER_INC, i, buf, sizeof buf, H5P_DEFAULT);
-      names.push_back(std::string(buf));
-    }
-    out["datasets"][grp] = names;
+    out["datasets"][grp] = h5::member_names(h5::open_group(g, grp));
   }
   return out;
 }

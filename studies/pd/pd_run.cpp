@@ -345,4 +345,29 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
   return summary;
 }
 
+bool is_pd_results(const std::string& path) {
+  h5::QuietErrors quiet;
+  h5::Handle f = h5::try_open_file_read(path);
+  return f.valid() && h5::read_attr_string(f, "kind").value_or("") == "peridynamics";
+}
+
+json read_pd_results(const std::string& path) {
+  h5::QuietErrors quiet;
+  h5::Handle f = h5::open_file_read(path);
+  json out;
+  for (const char* k : {"toolkit_version", "git_sha", "created"})
+    out["provenance"][k] = h5::read_attr_string(f, k).value_or("");
+  out["summary"] = json::parse(h5::read_attr_string(h5::open_group(f, "summary"), "json").value_or("{}"));
+  h5::Handle history = h5::open_group(f, "history");
+  for (const auto& name : h5::member_names(history)) {
+    h5::Handle sub(H5Gopen2(history, name.c_str(), H5P_DEFAULT));  // a group of histories, or one history
+    if (!sub.valid()) {
+      out["history"][""][name] = h5::read_doubles(history, name).size();
+      continue;
+    }
+    for (const auto& leaf : h5::member_names(sub)) out["history"][name][leaf] = h5::read_doubles(sub, leaf).size();
+  }
+  return out;
+}
+
 }  // namespace toughness::studies

@@ -18,4 +18,11 @@ struct PdRunOptions {
 /// InputError for input that only the built model can refute (an unstable time step, an empty region).
 json run_pd(const PdInput& in, const PdRunOptions& opt);
 
+/// Whether `path` is a results file of run_pd (its "kind" attribute is "peridynamics").
+bool is_pd_results(const std::string& path);
+
+/// A run_pd results file's provenance (toolkit_version, git_sha, created), its summary and, per history
+/// group ("" for the top level), the histories it holds with their number of rows.
+json read_pd_results(const std::string& path);
+
 }  // namespace toughness::studies

@@ -123,6 +123,34 @@ def test_inspect_shows_summary_and_one_case(tmp_path, manifest):
     assert run("inspect", str(out), "0000000000000000").returncode == 2
 
 
+
+def test_inspect_names_a_case_by_row_index_and_lists_failures_with_their_reasons(tmp_path, manifest):
+    out = tmp_path / "r.h5"
+    run("run", str(manifest), "-o", str(out), "-q", env=dict(os.environ, TOUGHNESS_TEST_FAIL_CASES="3"), check=1)
+    rows = json.loads(run("inspect", str(out), "--json", check=0).stdout)["summary"]
+    by_index = json.loads(run("inspect", str(out), "5", "--json", check=0).stdout)
+    assert by_index["id"] == rows[5]["id"] and by_index == json.loads(run("inspect", str(out), rows[5]["id"], "--json",
+                                                                          check=0).stdout)
+    table = run("inspect", str(out), check=0).stdout
+    header = next(line for line in table.splitlines() if line.startswith("index"))
+    for column in ("a_over_w", "G_init", "K_init", "G_energy"):  # the swept values and both toughnesses
+        assert column in header, header
+    assert "not done:" in table and "injected failure" in table.split("not done:")[1]
+    for bad in ("12", "-1", "1.5", "abc"):  # 12 cases: indices 0..11
+        p = run("inspect", str(out), bad, check=2)
+        assert "index" in p.stderr, p.stderr
+
+
+def test_inspect_reads_a_pd_results_file(tmp_path):
+    out = tmp_path / "strip.h5"
+    run("pd", os.path.join(SRC, "examples", "pd", "strip-adr.json"), "-o", str(out), check=0)
+    text = run("inspect", str(out), check=0).stdout
+    assert "toughness pd results" in text and "integrator = adr" in text and "history:" in text
+    data = json.loads(run("inspect", str(out), "--json", check=0).stdout)
+    assert data["summary"]["integrator"] == "adr"
+    assert data["history"][""]["load_factor"] == data["history"][""]["step"] >= 2
+
+
 def test_ctrl_c_stops_cleanly_with_finished_cases_saved(tmp_path, manifest):
     out = tmp_path / "r.h5"
     env = dict(os.environ, TOUGHNESS_TEST_CASE_DELAY_MS="150")

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "campaign/h5.hpp"
+#include "campaign/provenance.hpp"
 #include "toughness/build_info.hpp"
 
 namespace toughness::calibration {
@@ -156,6 +157,7 @@ void write_calibration_group(hid_t file, const Model& model, const CalibrationRe
   h5::write_attr(cal, "git_sha", std::string(git_sha()));
   h5::write_attr(cal, "model_version", std::string(studies::kModelVersion));
   h5::write_attr(cal, "created", std::string(when));
+  studies::write_run_provenance(cal);
   h5::write_attr(cal, "parameters", parameters_json(spec).dump());
   h5::write_attr(cal, "result", result_json(model, r).dump());
   write_evaluations(cal, model, r);

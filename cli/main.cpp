@@ -9,6 +9,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "campaign/provenance.hpp"
 #include "commands.hpp"
 #include "common.hpp"
 #include "core/trace.hpp"
@@ -37,6 +38,7 @@ bool apply_environment() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  toughness::studies::record_command_line(argc, argv);
   if (!apply_environment()) return cli::kExitBadInput;
   cli::Action action;  // set by the callback of the subcommand given
   CLI::App app{

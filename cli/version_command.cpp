@@ -1,5 +1,4 @@
 // `toughness version`: prints the version, git sha, model version and libraries of this build.
-#include <Eigen/Core>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -7,6 +6,7 @@
 
 #include "campaign/farm.hpp"
 #include "campaign/manifest.hpp"
+#include "campaign/provenance.hpp"
 #include "commands.hpp"
 #include "core/exec.hpp"
 #include "toughness/build_info.hpp"
@@ -18,23 +18,28 @@ using nlohmann::json;
 namespace {
 
 int version(bool as_json) {
+  const json libraries = studies::library_versions();
   const json v{{"toughness", toolkit_version},
                {"git_sha", git_sha()},
                {"model_version", studies::kModelVersion},
                {"build_type", build_type},
-               {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
-                             std::to_string(EIGEN_MINOR_VERSION)},
-               {"hdf5", hdf5_version},
+               {"libraries", libraries},
                {"threads", core::available_threads()},
                {"mpi", studies::farm::available()},
+               {"cuda", std::string(cuda_version) != ""},
                {"python", python_executable}};
-  if (as_json)
+  if (as_json) {
     std::cout << v.dump(2) << "\n";
-  else
-    std::cout << "toughness " << toolkit_version << " (" << git_sha() << ", " << build_type << ")\nmodel "
-              << studies::kModelVersion << "\nEigen " << v["eigen"].get<std::string>() << ", HDF5 " << hdf5_version
-              << ", " << core::available_threads() << " threads, MPI task farm "
-              << (studies::farm::available() ? "on" : "off") << "\nreports: " << python_executable << "\n";
+    return 0;
+  }
+  std::cout << "toughness " << toolkit_version << " (" << git_sha() << ", " << build_type << ")\nmodel "
+            << studies::kModelVersion << "\n"
+            << core::available_threads() << " threads, MPI task farm " << (studies::farm::available() ? "on" : "off")
+            << ", CUDA " << (*cuda_version ? cuda_version : "off") << "\nreports: " << python_executable
+            << "\nbuilt with:\n";
+  for (const auto& [name, text] : libraries.items())
+    std::cout << "  " << name << ": "
+              << (text.get<std::string>().empty() ? "(not in this build)" : text.get<std::string>()) << "\n";
   return 0;
 }
 

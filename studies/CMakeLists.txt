@@ -7,7 +7,7 @@ add_library(toughness_studies STATIC
   input/diagnostics.cpp input/json_values.cpp input/schema.cpp input/units.cpp
   analysis/brick_case.cpp analysis/standard_spec.cpp analysis/specimen_spec.cpp analysis/case_size.cpp analysis/linear_fracture.cpp analysis/fracture.cpp
   analysis/ramp_case.cpp analysis/pd_case.cpp
-  campaign/manifest.cpp campaign/h5.cpp campaign/result_store.cpp campaign/runner.cpp campaign/merge.cpp campaign/case_wire.cpp campaign/case_memory.cpp campaign/farm_launch.cpp
+  campaign/manifest.cpp campaign/h5.cpp campaign/result_store.cpp campaign/runner.cpp campaign/merge.cpp campaign/case_wire.cpp campaign/case_memory.cpp campaign/farm_launch.cpp campaign/provenance.cpp
   pd/pd_input.cpp pd/pd_run.cpp
   ${PROJECT_BINARY_DIR}/generated/git_sha.cpp)
 add_library(toughness::studies ALIAS toughness_studies)

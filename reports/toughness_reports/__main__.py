@@ -51,6 +51,18 @@ def _spread_section(results_path: str) -> str:
             "<th>min</th><th>max</th></tr>" + "".join(rows) + "</table>")
 
 
+def _run_line(p: dict) -> str:
+    """Where and how the file was made: the command line, the host and the libraries, where recorded."""
+    import json
+
+    if not p.get("command_line"):
+        return ""
+    libs = json.loads(p.get("libraries", "{}") or "{}")
+    built = ", ".join(f"{k} {v}" for k, v in libs.items() if v)
+    return (f"<p>Run as <code>{html.escape(str(p['command_line']))}</code> on {html.escape(str(p.get('host', '')))}"
+            f"; built with {html.escape(built)}.</p>")
+
+
 def write_report(results_path: str, outdir: str) -> list[str]:
     res = load(results_path)
     os.makedirs(outdir, exist_ok=True)
@@ -106,6 +118,7 @@ table{{border-collapse:collapse;font-size:0.85em}}td,th{{border:1px solid #ccc;p
 toughness {html.escape(str(p.get('toolkit_version', '')))} ({html.escape(str(p.get('git_sha', '')))}),
 model {html.escape(str(p.get('model_version', '')))}, results written {html.escape(str(p.get('created', '')))},
 manifest hash {html.escape(str(p.get('manifest_hash', '')))}. Source: {html.escape(os.path.abspath(results_path))}</p>
+{_run_line(p)}
 {''.join(sections)}
 {spread_html}
 <h2>All cases</h2>

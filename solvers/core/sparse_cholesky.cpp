@@ -22,6 +22,23 @@ bool cholmod_available() {
 #endif
 }
 
+std::string cholmod_version() {
+#if defined(TOUGHNESS_HAVE_CHOLMOD)
+  return std::to_string(CHOLMOD_MAIN_VERSION) + "." + std::to_string(CHOLMOD_SUB_VERSION) + "." +
+         std::to_string(CHOLMOD_SUBSUB_VERSION);
+#else
+  return "";
+#endif
+}
+
+std::string blas_version() {
+  void* sym = dlsym(RTLD_DEFAULT, "openblas_get_config");
+  if (!sym) return "a BLAS other than OpenBLAS (libblas.so.3)";
+  const char* (*config)() = nullptr;
+  std::memcpy(&config, &sym, sizeof config);
+  return config();  // "OpenBLAS 0.3.21 DYNAMIC_ARCH ..."
+}
+
 void single_threaded_blas() {
   static std::once_flag once;
   std::call_once(once, [] {

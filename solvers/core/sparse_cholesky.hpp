@@ -17,6 +17,12 @@ enum class CholeskyBackend { automatic, eigen, cholmod };
 /// True when this build links CHOLMOD.
 bool cholmod_available();
 
+/// The CHOLMOD version this build was compiled against ("" without CHOLMOD).
+std::string cholmod_version();
+
+/// The BLAS this process runs: OpenBLAS's configuration line where it is OpenBLAS, otherwise a note.
+std::string blas_version();
+
 /// Runs a multithreaded OpenBLAS (the BLAS under CHOLMOD) on one thread, once per process, unless
 /// OPENBLAS_NUM_THREADS is set; any other BLAS is left alone. Measured on the two-core machine
 /// (BENCHMARKS.md): the supernodes of these 2D lattices are too small for BLAS threads to pay, and

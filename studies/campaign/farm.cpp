@@ -27,6 +27,14 @@
 
 namespace toughness::studies::farm {
 
+std::string mpi_library_version() {
+  char text[MPI_MAX_LIBRARY_VERSION_STRING];
+  int length = 0;
+  if (MPI_Get_library_version(text, &length) != MPI_SUCCESS) return "unknown MPI";
+  std::string v(text, static_cast<std::size_t>(length));
+  return v.substr(0, v.find_first_of(",\n"));  // the first clause: the library and its version
+}
+
 /// MPI for the life of the object: MPI_Init_thread at construction, MPI_Finalize at destruction.
 class Session {
  public:

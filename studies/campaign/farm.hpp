@@ -30,6 +30,9 @@ int launched_size();
 /// True when this build has the task farm (TOUGHNESS_ENABLE_MPI).
 bool available();
 
+/// The MPI library's version line (MPI_Get_library_version); "" in a build without MPI.
+std::string mpi_library_version();
+
 /// What the farm did, for the end of a run: the cases solved on other ranks and the mean time each spent
 /// outside its solve (sending, queueing, receiving).
 struct FarmStats {

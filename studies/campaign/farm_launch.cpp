@@ -29,6 +29,8 @@ int launched_size() {
 bool available() { return TOUGHNESS_HAVE_MPI != 0; }
 
 #if !TOUGHNESS_HAVE_MPI
+std::string mpi_library_version() { return ""; }
+
 int run_as_farm(int, const CaseFunctionFactory&, const FarmCommand& rank0) {
   if (launched_size() <= 1) return rank0(nullptr);
   throw std::runtime_error("started as one of " + std::to_string(launched_size()) +

@@ -19,6 +19,7 @@
 #include <stdexcept>
 
 #include "campaign/h5.hpp"
+#include "campaign/provenance.hpp"
 #include "toughness/build_info.hpp"
 
 namespace toughness::studies {
@@ -595,6 +596,7 @@ AssemblyCounts ResultStore::assemble(const Manifest& m) {
     h5::write_attr(f, "manifest_hash", m.hash);
     h5::write_attr(f, "manifest_file", m.file);
     h5::write_attr(f, "swept_columns", swept_columns.dump());
+    write_run_provenance(f);
     h5::write_attr(f, "n_cases", static_cast<long long>(m.cases.size()));
     h5::write_attr(f, "n_done", static_cast<long long>(counts.done));
     h5::write_attr(f, "n_failed", static_cast<long long>(counts.failed));

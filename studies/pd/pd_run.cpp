@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "campaign/h5.hpp"
+#include "campaign/provenance.hpp"
 #include "campaign/result_store.hpp"
 #include "input/diagnostics.hpp"
 #include "specimens/kfield.hpp"
@@ -248,6 +249,7 @@ void write_pd_results(const PdInput& in, const PdRunOptions& opt, const json& su
     h5::write_attr(f, "git_sha", std::string(git_sha()));
     h5::write_attr(f, "created", now_iso());
     h5::write_attr(f, "kind", std::string("peridynamics"));
+    write_run_provenance(f);
     h5::write_attr(f, "input", in.resolved.dump(2));
     {
       auto s = h5::create_group(f, "summary");

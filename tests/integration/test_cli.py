@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import signal
 import subprocess
 import time
@@ -28,9 +29,29 @@ def test_every_subcommand_has_help_with_an_example():
             assert "Example" in p.stdout, sub
 
 
-def test_version_json():
+def test_version_json_lists_every_library():
     v = json.loads(run("version", "--json", check=0).stdout)
     assert v["model_version"] and v["toughness"]
+    libs = v["libraries"]
+    assert set(libs) == {"compiler", "eigen", "hdf5", "cholmod", "blas", "nlopt", "mpi", "cuda"}
+    for name in ("eigen", "hdf5", "cholmod", "nlopt"):
+        assert re.fullmatch(r"\d+\.\d+\.\d+", libs[name]), (name, libs[name])
+    assert libs["compiler"].split()[0] in ("GNU", "Clang") and libs["blas"]
+    assert (libs["mpi"] != "") == v["mpi"] and (libs["cuda"] != "") == v["cuda"]
+    # the running HDF5 is the one h5py reads the files with, on a Debian machine
+    assert libs["hdf5"] == h5py.version.hdf5_version
+
+
+def test_every_results_file_records_its_command_line_host_and_libraries(tmp_path, manifest):
+    out = tmp_path / "with space.h5"
+    run("run", str(manifest), "-o", str(out), "-q", "-j", "1", check=0)
+    with h5py.File(out, "r") as f:
+        line = f.attrs["command_line"]
+        libs = json.loads(f.attrs["libraries"])
+        host = f.attrs["host"]
+    assert line.endswith(f"run {manifest} -o '{out}' -q -j 1"), line  # shell-quoted where needed
+    assert host == os.uname().nodename
+    assert libs == json.loads(run("version", "--json", check=0).stdout)["libraries"]
 
 
 def test_validate_reports_every_error_with_its_path(tmp_path):

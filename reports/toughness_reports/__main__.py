@@ -16,7 +16,8 @@ from .frames import load_summary, summary_csv
 from .calibration_report import is_calibration_results, write_calibration_report
 from .pd_report import is_pd_results, write_pd_report
 from .figures import (write_index, compliance_figure, energy_map_figure, energy_release_rate_figure, g_routes_figure,
-                      initiation_load_figure, load_displacement_figure, save_section, toughness_geometry_figure)
+                      initiation_load_figure, load_displacement_figure, save_section, toughness_geometry_figure,
+                      toughness_k_figure, toughness_spread_figure)
 
 
 def _spread_section(results_path: str) -> str:
@@ -63,11 +64,73 @@ def _run_line(p: dict) -> str:
             f"; built with {html.escape(built)}.</p>")
 
 
+# Click a column header to sort the table by it (again to reverse); numbers sort as numbers.
+_SORT_SCRIPT = """
+document.querySelectorAll('#cases th').forEach(function (th, col) {
+  th.style.cursor = 'pointer';
+  th.addEventListener('click', function () {
+    var body = document.querySelector('#cases tbody');
+    var rows = Array.from(body.rows);
+    var up = th.dataset.up !== '1';
+    th.dataset.up = up ? '1' : '0';
+    rows.sort(function (a, b) {
+      var x = a.cells[col].textContent, y = b.cells[col].textContent;
+      var p = parseFloat(x), q = parseFloat(y);
+      var c = (isNaN(p) || isNaN(q)) ? x.localeCompare(y) : p - q;
+      return up ? c : -c;
+    });
+    rows.forEach(function (r) { body.appendChild(r); });
+  });
+});
+"""
+
+
+def _answer(res) -> str:
+    """The report's first paragraph: the spread of the initiation toughness over the geometries, and
+    which swept parameter or specimen type moves it most (the largest spread of the group means)."""
+    if not res.has("G_init"):
+        return ""
+    ok = res.done() & np.isfinite(res.column("G_init"))
+    g = res.column("G_init")[ok]
+    if g.size < 2:
+        return ""
+    cv = np.std(g, ddof=1) / np.mean(g)
+    text = (f"<p><b>Initiation toughness over {g.size} cases: G<sub>init</sub> = {np.mean(g):.4g} J/m&sup2; "
+            f"on average, from {g.min():.4g} to {g.max():.4g}, a coefficient of variation of {100 * cv:.0f} %.</b> ")
+    keys = [("specimen type", "specimen_type")] + [(c, c) for c in res.swept_columns]
+    best = None
+    for label, col in keys:
+        if not res.has(col):
+            continue
+        values = res.column(col)[ok] if res.summary[col].dtype.kind not in "SOU" else np.array(res.text_column(col))[ok]
+        groups = [x for x in (g[values == v] for v in sorted(set(values.tolist()))) if x.size]  # NaN: no group
+        if len(groups) < 2:
+            continue
+        means = np.array([x.mean() for x in groups])
+        spread = (means.max() - means.min()) / np.mean(g)
+        within = np.mean([np.std(x) / np.mean(x) for x in groups if x.size > 1] or [np.nan])
+        if best is None or spread > best[1]:
+            best = (label, spread, within)
+    if best is not None:
+        text += (f"It depends most on {html.escape(best[0])}: the group means differ by {100 * best[1]:.0f} % of the "
+                 f"mean, and the CV within a group is {100 * best[2]:.0f} % on average. ")
+    verdict = ("small: here toughness behaves as a material property" if cv < 0.1 else
+               "large: the number belongs to the specimen and loading as much as to the material")
+    return text + f"A spread this size is {verdict}.</p>"
+
+
 def write_report(results_path: str, outdir: str) -> list[str]:
     res = load(results_path)
     os.makedirs(outdir, exist_ok=True)
     written = []
     figures = []
+    if res.has("G_init") and bool(np.isfinite(res.column("G_init")).any()):  # the answer first
+        figures.append(("toughness_geometry", "Initiation toughness G_init versus crack length and specimen size",
+                        toughness_geometry_figure))
+        figures.append(("toughness_k", "Initiation toughness K_init versus crack length and specimen size",
+                        toughness_k_figure))
+        figures.append(("toughness_spread", "Spread of the initiation toughness by specimen and orientation",
+                        toughness_spread_figure))
     has_aw = res.has("a_over_w") and bool(np.isfinite(res.column("a_over_w")).any())
     if res.has("G_energy") and has_aw:
         figures.append(("energy_release_rate", "Energy release rate versus crack length", energy_release_rate_figure))
@@ -76,8 +139,6 @@ def write_report(results_path: str, outdir: str) -> list[str]:
     if res.has("compliance") and has_aw:
         figures.append(("compliance", "Load-point compliance versus crack length", compliance_figure))
     if res.has("G_init") and bool(np.isfinite(res.column("G_init")).any()):
-        figures.append(("toughness_geometry", "Initiation toughness versus crack length and specimen size",
-                        toughness_geometry_figure))
         figures.append(("energy_maps", "Energy per interface at initiation", energy_map_figure))
     if res.has("peak_load") or res.has("P_init"):
         figures.append(("load_displacement", "Load versus load-point displacement", load_displacement_figure))
@@ -94,8 +155,9 @@ def write_report(results_path: str, outdir: str) -> list[str]:
     summary_csv(load_summary(results_path), csv_path)
     written.append(csv_path)
     p = res.provenance
-    cols = ["index", "id", "status", "material", "specimen", "a_over_w", "G_energy", "G_compliance",
-            "compliance", "peak_load", "P_init", "displacement_init", "failed_interfaces", "wall_time", "message"]
+    cols = ["index", "id", "status", "material", "specimen", "a_over_w", "G_init", "K_init", "G_energy",
+            "G_compliance", "compliance", "peak_load", "P_init", "displacement_init", "failed_interfaces", "wall_time",
+            "message"]
     cols += [c for c in res.swept_columns if c not in cols]
     cols = [c for c in cols if res.has(c)]
     head = "".join(f"<th>{html.escape(c)}</th>" for c in cols)
@@ -119,15 +181,17 @@ toughness {html.escape(str(p.get('toolkit_version', '')))} ({html.escape(str(p.g
 model {html.escape(str(p.get('model_version', '')))}, results written {html.escape(str(p.get('created', '')))},
 manifest hash {html.escape(str(p.get('manifest_hash', '')))}. Source: {html.escape(os.path.abspath(results_path))}</p>
 {_run_line(p)}
+{_answer(res)}
 {''.join(sections)}
 {spread_html}
 <h2>All cases</h2>
 <p>Units: G in J/m&sup2;, compliance in m/N, loads in N (per the specimen thickness B), wall time in s;
 lengths in m. Every column of every case: <a href="summary.csv">summary.csv</a> (a header row
 "name [unit]"), or in Python <code>toughness_reports.load_summary(path)</code> (docs/results.md).</p>
-<table><tr>{head}</tr>
+<table id="cases"><thead><tr>{head}</tr></thead><tbody>
 {''.join(rows)}
-</table></body></html>
+</tbody></table>
+<script>{_SORT_SCRIPT}</script></body></html>
 """
     return write_index(outdir, page, written)
 

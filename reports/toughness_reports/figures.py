@@ -236,40 +236,114 @@ def _orientation_colors(orientation: np.ndarray):
     return levels, {v: cmap(i) for i, v in enumerate(levels)}
 
 
-def toughness_geometry_figure(res: Results):
-    """Initiation toughness G_init versus a/W and versus specimen size, every finished case on both plots:
-    one marker per specimen type, one color per brick orientation. A property would give one band."""
-    ok = res.done() & np.isfinite(res.column("G_init"))
-    g = res.column("G_init")[ok]
-    types = np.array(res.text_column("specimen_type"))[ok] if res.has("specimen_type") else np.array(["?"] * int(ok.sum()))
-    orient = res.column("orientation")[ok] if res.has("orientation") else np.zeros(int(ok.sum()))
-    aw = res.column("a_over_w")[ok] if res.has("a_over_w") else np.full(int(ok.sum()), np.nan)
-    size = res.column("width")[ok] * 1e6 if res.has("width") else np.full(int(ok.sum()), np.nan)
+def _size_ticks(ax, values: np.ndarray) -> None:
+    """A log axis of specimen sizes ticked at the sizes themselves (a few decades of W carry one or no
+    default log tick), labelled in plain numbers."""
+    from matplotlib.ticker import FixedLocator, FuncFormatter, NullLocator
+
+    ax.set_xscale("log")
+    ticks = sorted(set(np.round(values[np.isfinite(values)], 6)))
+    if ticks:
+        ax.xaxis.set_major_locator(FixedLocator(ticks))
+        ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+        ax.xaxis.set_minor_locator(NullLocator())
+        ax.set_xlim(ticks[0] / 1.25, ticks[-1] * 1.25)
+
+
+def _cv(values: np.ndarray) -> float:
+    return float(np.std(values, ddof=1) / np.mean(values)) if values.size > 1 else float("nan")
+
+
+def toughness_facets_figure(res: Results, column: str = "G_init"):
+    """Initiation toughness (G_init in J/m^2, or K_init in MPa m^0.5) of every finished case against a/W
+    (top row) and specimen size W (bottom row), one column per specimen type, one colour per brick
+    orientation (offset a little so coinciding cases stay visible), the coefficient of variation over
+    each type in its title and over all cases in the figure's. A property would give one flat band."""
+    from matplotlib.lines import Line2D
+
+    if not res.has(column):
+        return None
+    ok = res.done() & np.isfinite(res.column(column))
+    if not ok.any():
+        return None
+    scale, ylabel = (1e-6, "K$_{init}$ [MPa m$^{1/2}$]") if column == "K_init" else (1.0, "G$_{init}$ [J/m$^2$]")
+    y = res.column(column)[ok] * scale
+    n = int(ok.sum())
+    types = np.array(res.text_column("specimen_type"))[ok] if res.has("specimen_type") else np.array(["?"] * n)
+    orient = np.round(res.column("orientation")[ok], 6) if res.has("orientation") else np.zeros(n)
+    aw = res.column("a_over_w")[ok] if res.has("a_over_w") else np.full(n, np.nan)
+    size = res.column("width")[ok] * 1e6 if res.has("width") else np.full(n, np.nan)
     levels, colors = _orientation_colors(orient)
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), constrained_layout=True, sharey=True)
-    rng = np.random.default_rng(0)  # a small horizontal jitter separates coinciding markers (sizes)
-    for ax, x, xlabel, log in ((axes[0], aw, "crack length a/W", False),
-                               (axes[1], size, "specimen size W [µm]", True)):
-        jitter = (1 + 0.03 * rng.standard_normal(x.size)) if log else (x * 0 + 0.006 * rng.standard_normal(x.size))
-        xx = x * jitter if log else x + jitter
-        for t in sorted(set(types)):
-            for o in levels:
-                sel = (types == t) & np.isclose(np.round(orient, 6), o) & np.isfinite(x)
-                if sel.any():
-                    ax.scatter(xx[sel], g[sel], marker=_TYPE_MARKERS.get(t, "o"), s=34, color=colors[o],
-                               edgecolors="k", linewidths=0.3, alpha=0.85)
-        ax.set_xlabel(xlabel)
-        if log:
-            ax.set_xscale("log")
-        ax.grid(True, alpha=0.3)
-    axes[0].set_ylabel("initiation toughness G$_{init}$ [J/m$^2$]")
-    for t in sorted(set(types)):
-        axes[1].scatter([], [], marker=_TYPE_MARKERS.get(t, "o"), color="0.6", edgecolors="k", label=t)
-    for o in levels:
-        axes[1].scatter([], [], marker="o", color=colors[o], label=f"orientation {o:g}°")
-    axes[1].legend(fontsize=8, loc="best", ncol=2)
-    cv = np.std(g) / np.mean(g) if g.size else np.nan
-    fig.suptitle(f"{res.provenance.get('campaign', '')}: G_init of {g.size} cases (CV {100 * cv:.0f} %)")
+    kinds = sorted(set(types))
+    fig, axes = plt.subplots(2, len(kinds) + 1, figsize=(2.7 * len(kinds) + 1.7, 5.8), sharey=True, squeeze=False,
+                             gridspec_kw={"width_ratios": [1] * len(kinds) + [0.45]}, constrained_layout=True)
+    for j, kind in enumerate(kinds):
+        mine = types == kind
+        for k, o in enumerate(levels):
+            sel = mine & (orient == o)
+            shift = (k - 0.5 * (len(levels) - 1)) * 0.006
+            style = dict(marker=_TYPE_MARKERS.get(kind, "o"), s=30, color=colors[o], edgecolors="k", linewidths=0.3)
+            axes[0][j].scatter(aw[sel] + shift, y[sel], **style)
+            axes[1][j].scatter(size[sel] * (1 + 0.6 * shift), y[sel], **style)
+        axes[0][j].set_title(f"{kind}: n = {int(mine.sum())}, CV {100 * _cv(y[mine]):.0f} %", fontsize=10)
+        axes[0][j].set_xlabel("crack length a/W [1]")
+        axes[1][j].set_xlabel("specimen size W [µm]")
+        _size_ticks(axes[1][j], size[mine])
+        for ax in (axes[0][j], axes[1][j]):
+            ax.grid(True, alpha=0.3)
+    for row in axes:
+        row[0].set_ylabel(ylabel)
+        row[-1].axis("off")
+    handles = [Line2D([], [], marker="o", ls="", color=colors[o], markeredgecolor="k", label=f"{o:g}°")
+               for o in levels]  # the summary's orientation is in degrees
+    axes[0][-1].legend(handles=handles, title="orientation", loc="upper left", frameon=False, fontsize=9)
+    name = "K_init" if column == "K_init" else "G_init"
+    fig.suptitle(f"{res.provenance.get('campaign', '')}: {name} of {n} cases, CV {100 * _cv(y):.0f} % over all")
+    return fig
+
+
+def toughness_geometry_figure(res: Results):
+    """The initiation toughness G_init against crack length and size, faceted by specimen type."""
+    return toughness_facets_figure(res, "G_init")
+
+
+def toughness_k_figure(res: Results):
+    """The initiation toughness K_init (MPa m^0.5) against crack length and size, faceted by specimen type."""
+    return toughness_facets_figure(res, "K_init")
+
+
+def toughness_spread_figure(res: Results, column: str = "G_init"):
+    """The spread of G_init: a box (quartiles, whiskers to 1.5 IQR) per specimen type and per brick
+    orientation, every case on it as a point, the CV of each group under its label."""
+    if not res.has(column):
+        return None
+    ok = res.done() & np.isfinite(res.column(column))
+    if int(ok.sum()) < 2:
+        return None
+    y = res.column(column)[ok]
+    n = int(ok.sum())
+    groups = []
+    if res.has("specimen_type"):
+        groups.append(("specimen type", np.array(res.text_column("specimen_type"))[ok], str))
+    if res.has("orientation"):
+        groups.append(("brick orientation", np.round(res.column("orientation")[ok], 3), lambda v: f"{v:g}°"))
+    if not groups:
+        return None
+    fig, axes = plt.subplots(1, len(groups), figsize=(5.2 * len(groups), 4.2), sharey=True, squeeze=False,
+                             constrained_layout=True)
+    rng = np.random.default_rng(0)
+    for ax, (title, key, text) in zip(axes[0], groups):
+        labels = sorted(set(key))
+        data = [y[key == v] for v in labels]
+        ax.boxplot(data, widths=0.5, showfliers=False)
+        for i, d in enumerate(data, start=1):
+            ax.scatter(i + 0.08 * rng.standard_normal(d.size), d, s=10, color="C0", alpha=0.6, zorder=3)
+        ax.set_xticks(range(1, len(labels) + 1),
+                      [f"{text(v)}\nCV {100 * _cv(d):.0f} %" for v, d in zip(labels, data)])
+        ax.set_xlabel(title)
+        ax.grid(True, axis="y", alpha=0.3)
+    axes[0][0].set_ylabel("G$_{init}$ [J/m$^2$]")
+    fig.suptitle(f"Spread of G_init over {n} cases (CV {100 * _cv(y):.0f} %): by specimen and by orientation")
     return fig
 
 

@@ -126,9 +126,24 @@ def test_standard_specimen_campaign_plots_toughness_against_geometry(tmp_path):
     assert res.done().all() and len(res.summary) == 8
     from toughness_reports.figures import energy_map_figure, toughness_geometry_figure
 
-    fig = toughness_geometry_figure(res)
-    plotted = np.concatenate([c.get_offsets()[:, 1] for c in fig.axes[0].collections])
-    np.testing.assert_array_equal(np.sort(plotted), np.sort(res.column("G_init")))
+    from toughness_reports.figures import toughness_k_figure, toughness_spread_figure
+
+    # every case once on each row of the facets (a/W above, size below), its stored value: G_init in J/m^2,
+    # K_init in MPa m^0.5; one facet per specimen type, titled with its CV
+    for figure, column, scale in ((toughness_geometry_figure, "G_init", 1.0), (toughness_k_figure, "K_init", 1e-6)):
+        fig = figure(res)
+        types = sorted(set(res.text_column("specimen_type")))
+        top, bottom = fig.axes[: len(types) + 1], fig.axes[len(types) + 1:]
+        for row in (top, bottom):
+            plotted = np.concatenate([c.get_offsets()[:, 1] for ax in row for c in ax.collections])
+            np.testing.assert_allclose(np.sort(plotted), np.sort(res.column(column) * scale), rtol=1e-15)
+        for ax, kind in zip(top, types):
+            g = res.column(column)[np.array(res.text_column("specimen_type")) == kind]
+            assert ax.get_title() == f"{kind}: n = {g.size}, CV {100 * np.std(g, ddof=1) / np.mean(g):.0f} %"
+        assert [t.get_text() for t in bottom[0].get_xticklabels()] != []  # the sizes label their own ticks
+    spread = toughness_spread_figure(res)
+    boxed = np.concatenate([c.get_offsets()[:, 1] for c in spread.axes[0].collections])
+    np.testing.assert_array_equal(np.sort(boxed), np.sort(res.column("G_init")))
     # the fields were cut to the window around the tip: every stored interface lies within it
     with h5py.File(out, "r") as f:
         s = f["summary"][:]
@@ -140,4 +155,12 @@ def test_standard_specimen_campaign_plots_toughness_against_geometry(tmp_path):
     maps = energy_map_figure(res)
     assert maps is not None and len([a for a in maps.axes if a.get_title()]) == 6  # 3 types x 2 orientations
     names = {os.path.basename(p) for p in write_report(str(out), str(tmp_path / "rep"))}
-    assert {"toughness_geometry.png", "energy_maps.png", "load_displacement.png"} <= names
+    assert {"toughness_geometry.png", "toughness_k.png", "toughness_spread.png", "energy_maps.png",
+            "load_displacement.png", "summary.csv"} <= names
+    page = (tmp_path / "rep" / "index.html").read_text()
+    g = res.column("G_init")
+    answer = page.index("Initiation toughness over 8 cases")
+    assert answer < page.index("<img")  # the answer opens the report, before any figure
+    assert f"coefficient of variation of {100 * np.std(g, ddof=1) / np.mean(g):.0f} %" in page
+    assert page.index("toughness_geometry.png") < page.index("energy_maps.png")
+    assert "<th>G_init</th><th>K_init</th>" in page and "#cases th" in page  # the sortable table

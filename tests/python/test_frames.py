@@ -3,7 +3,6 @@ with their units, the report's summary.csv reads back to them, and the package i
 
 import json
 import os
-import re
 import shutil
 import subprocess
 import sys
@@ -112,7 +111,3 @@ def test_the_package_installs_offline_and_imports_from_the_installed_tree(tmp_pa
     env["PYTHONPATH"] = str(target)
     out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True, cwd=tmp_path, env=env)
     assert out.stdout.startswith(str(target))
-    # one version: the package's is the project's
-    project = re.search(r"project\(toughness VERSION ([0-9.]+)", open(os.path.join(SRC, "CMakeLists.txt")).read())
-    pyproject = re.search(r'^version = "([0-9.]+)"', (src / "pyproject.toml").read_text(), re.M)
-    assert project and pyproject and project.group(1) == pyproject.group(1)

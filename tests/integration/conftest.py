@@ -23,6 +23,17 @@ def small_manifest(n_crack=6, heights=(8e-6, 10e-6)):
     }
 
 
+def campaign_with_one_failure(directory, n_crack):
+    """Runs small_manifest(n_crack) in `directory` with its case 1 failing on purpose (a row with a
+    message and no results); returns the results file."""
+    m = directory / "m.json"
+    m.write_text(json.dumps(small_manifest(n_crack=n_crack)))
+    out = directory / "r.h5"
+    p = subprocess.run([BIN, "run", str(m), "-o", str(out), "-q"], env=dict(os.environ, TOUGHNESS_TEST_FAIL_CASES="1"))
+    assert p.returncode == 1  # one case failed
+    return out
+
+
 def run(*args, env=None, check=None):
     e = dict(os.environ)
     e.update(env or {})

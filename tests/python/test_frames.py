@@ -13,7 +13,7 @@ import pandas as pd
 import pytest
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "integration"))
-from conftest import BIN, SRC, small_manifest  # noqa: E402
+from conftest import SRC, campaign_with_one_failure  # noqa: E402
 
 import toughness_reports as tr  # noqa: E402
 from toughness_reports.__main__ import write_report  # noqa: E402
@@ -21,13 +21,7 @@ from toughness_reports.__main__ import write_report  # noqa: E402
 
 @pytest.fixture(scope="module")
 def results(tmp_path_factory):
-    d = tmp_path_factory.mktemp("frames")
-    m = d / "m.json"
-    m.write_text(json.dumps(small_manifest(n_crack=3)))
-    out = d / "r.h5"
-    p = subprocess.run([BIN, "run", str(m), "-o", str(out), "-q"], env=dict(os.environ, TOUGHNESS_TEST_FAIL_CASES="1"))
-    assert p.returncode == 1  # one case failed on purpose: a row with a message and no results
-    return out
+    return campaign_with_one_failure(tmp_path_factory.mktemp("frames"), n_crack=3)
 
 
 def stored_summary(path):

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "integration"))
-from conftest import BIN, small_manifest  # noqa: E402
+from conftest import BIN, campaign_with_one_failure, small_manifest  # noqa: E402
 
 from toughness_reports import energy_release_rate_figure, load  # noqa: E402
 from toughness_reports.__main__ import write_report  # noqa: E402
@@ -18,13 +18,7 @@ from toughness_reports.__main__ import write_report  # noqa: E402
 
 @pytest.fixture(scope="module")
 def results(tmp_path_factory):
-    d = tmp_path_factory.mktemp("report")
-    m = d / "m.json"
-    m.write_text(json.dumps(small_manifest(n_crack=4)))
-    out = d / "r.h5"
-    p = subprocess.run([BIN, "run", str(m), "-o", str(out), "-q"], env=dict(os.environ, TOUGHNESS_TEST_FAIL_CASES="1"))
-    assert p.returncode == 1  # one case failed on purpose
-    return out
+    return campaign_with_one_failure(tmp_path_factory.mktemp("report"), n_crack=4)
 
 
 def test_plotted_points_are_the_stored_values(results):

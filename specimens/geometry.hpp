@@ -48,6 +48,11 @@ struct Outline {
   std::function<bool(double x, double dy)> inside;
   double fill = 1.0;  ///< the fraction of the rectangle inside the outline
   bool interior_crack() const { return cut_from > -1e299; }
+  /// The crack length of a cut from x_min to x_max, measured like the parameter: from the origin to the
+  /// tip, or tip to tip for an interior crack.
+  double measured_length(double x_min, double x_max) const {
+    return interior_crack() ? x_max - x_min : x_max - crack_origin;
+  }
   double area() const { return fill * width * height; }
 };
 
@@ -82,6 +87,20 @@ struct Contact {
   double per_opening;
   bool hold;
 };
+
+/// A contact's ideal point on outline o (the outline as discretised): (x, crack_y + dy), with the
+/// coordinate of its face where it names one.
+struct Point2 {
+  double x, y;
+};
+inline Point2 contact_point(const Contact& c, const Outline& o) {
+  return {c.face == Face::left    ? 0.0
+          : c.face == Face::right ? o.width
+                                  : c.x,
+          c.face == Face::bottom ? 0.0
+          : c.face == Face::top  ? o.height
+                                 : o.crack_y + c.dy};
+}
 
 struct SpecimenGeometry {
   Outline outline;

@@ -29,11 +29,6 @@ Outline pd_outline(const Outline& s, double dx) {
   return o;
 }
 
-/// The measured crack length: from the origin to the tip, or tip to tip.
-double measured_length(const Outline& o) {
-  return o.interior_crack() ? o.cut_to - o.cut_from : o.cut_to - o.crack_origin;
-}
-
 /// A contact's line of points and the point it turns about. Along x (u prescribed): the cell row that
 /// mirrors its partner's about the crack line (an offset dy on a cell boundary would otherwise take the
 /// row above on both sides), so that the grid, supports and load points of a symmetric specimen are
@@ -45,8 +40,8 @@ struct ContactLine {
 };
 ContactLine contact_line(const pd::PdModel& m, const Outline& o, const Contact& c) {
   const double dx = m.dx, delta = m.delta;
-  const double ax = c.face == Face::left ? 0.0 : c.face == Face::right ? o.width : c.x;
-  const double ay = c.face == Face::bottom ? 0.0 : c.face == Face::top ? o.height : o.crack_y + c.dy;
+  const Point2 at = contact_point(c, o);
+  const double ax = at.x, ay = at.y;
   const double row = o.crack_y + std::copysign((std::floor(std::fabs(c.dy) / dx) + 0.5) * dx, c.dy);
   const double column = (std::floor(ax / dx) + 0.5) * dx;
   ContactLine line;
@@ -154,7 +149,7 @@ PdStandardSpecimen build_pd_standard(const StandardParameters& p, const PdGridOp
   PdStandardSpecimen s;
   s.type = p.type;
   s.outline = o;
-  s.crack_length = measured_length(o);
+  s.crack_length = o.measured_length(o.cut_from, o.cut_to);
   pd::GridSpec spec;
   spec.dim = g.dim;
   spec.dx = g.dx;

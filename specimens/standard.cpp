@@ -4,7 +4,6 @@
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
-#include <utility>
 
 #include "specimens/format.hpp"
 
@@ -135,18 +134,6 @@ bm::BrickLattice outline_lattice(const bm::Architecture& arch, const Outline& o,
   return lat;
 }
 
-/// The crack length as cut, measured like the parameter: from the origin to the tip, or tip to tip.
-double cut_length(const Outline& o, const bm::CutExtent& cut) {
-  return o.interior_crack() ? cut.x_max - cut.x_min : cut.x_max - o.crack_origin;
-}
-
-/// The ideal point of a contact in the outline's frame.
-std::pair<double, double> contact_point(const Contact& c, const Outline& o) {
-  const double x = c.face == Face::left ? 0.0 : c.face == Face::right ? o.width : c.x;
-  const double y = c.face == Face::bottom ? 0.0 : c.face == Face::top ? o.height : o.crack_y + c.dy;
-  return {x, y};
-}
-
 /// The named boundary sets: each band's particles (grips one grip_band deep, the ring one brick), then
 /// each contact's nearest particle.
 void collect_sets(StandardSpecimen& s, const SpecimenGeometry& g, const bm::Architecture& arch, const Extent& band,
@@ -163,8 +150,8 @@ void collect_sets(StandardSpecimen& s, const SpecimenGeometry& g, const bm::Arch
     s.sets.push_back(std::move(set));
   }
   for (const Contact& c : g.contacts) {
-    const auto [x, y] = contact_point(c, g.outline);
-    s.sets.push_back({c.name, {nearest(lat, x, y)}});
+    const Point2 at = contact_point(c, g.outline);
+    s.sets.push_back({c.name, {nearest(lat, at.x, at.y)}});
   }
 }
 
@@ -185,7 +172,7 @@ StandardSpecimen build_standard(const bm::Architecture& arch, const StandardPara
   if (cut.interfaces == 0) throw std::invalid_argument(what + ": the crack cuts no interface");
   bm::keep_largest_connected_part(s.base.lattice);
   s.tip_x = cut.x_max;
-  s.base.crack_length = cut_length(o, cut);
+  s.base.crack_length = o.measured_length(cut.x_min, cut.x_max);
   collect_sets(s, g, arch, edge_band(arch, p.orientation), what);
   for (const NamedSet& set : s.sets) {
     if (set.name == "bottom_grip") s.base.bottom_grip = set.particles;

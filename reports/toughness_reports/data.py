@@ -43,10 +43,15 @@ class Results:
         return np.array([s == "done" for s in self.text_column("status")], dtype=bool)
 
 
+def provenance(f: h5py.File) -> dict:
+    """A results file's attributes: text as str, numbers as Python scalars."""
+    return {k: (_text(v) if isinstance(v, (bytes, str)) else v.item() if hasattr(v, "item") else v)
+            for k, v in f.attrs.items()}
+
+
 def load(path: str) -> Results:
     with h5py.File(path, "r") as f:
-        prov = {k: (_text(v) if isinstance(v, (bytes, str)) else v.item() if hasattr(v, "item") else v)
-                for k, v in f.attrs.items()}
+        prov = provenance(f)
         summary = f["summary"][:]
         units = json.loads(_text(f["summary"].attrs.get("units", "{}")))
     swept = json.loads(prov.get("swept_columns", "[]") or "[]")

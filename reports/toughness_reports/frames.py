@@ -17,7 +17,7 @@ import h5py
 import numpy as np
 import pandas as pd
 
-from .data import _text
+from .data import _text, provenance
 
 
 def _require_summary(f: h5py.File, path: str) -> None:
@@ -34,18 +34,6 @@ def _attr_json(obj, name: str, default):
     return default if raw is None else json.loads(_text(raw) or json.dumps(default))
 
 
-def _provenance(f: h5py.File) -> dict:
-    out = {}
-    for key, value in f.attrs.items():
-        if isinstance(value, (bytes, str)):
-            out[key] = _text(value)
-        elif hasattr(value, "item"):
-            out[key] = value.item()
-        else:
-            out[key] = value
-    return out
-
-
 def load_summary(path: str) -> pd.DataFrame:
     """The /summary table of a campaign or calibration results file: one row per case in case order
     (index: the case index), text columns as str, numbers as float (NaN where a case has no value).
@@ -57,7 +45,7 @@ def load_summary(path: str) -> pd.DataFrame:
         _require_summary(f, path)
         table = f["summary"][:]
         units = _attr_json(f["summary"], "units", {})
-        provenance = _provenance(f)
+        prov = provenance(f)
     columns = {}
     for name in table.dtype.names or ():
         values = table[name]
@@ -67,8 +55,8 @@ def load_summary(path: str) -> pd.DataFrame:
         df = df.set_index("index", drop=False)
         df.index.name = None
     df.attrs["units"] = {name: units.get(name, "") for name in df.columns}
-    df.attrs["swept_columns"] = json.loads(provenance.get("swept_columns", "[]") or "[]")
-    df.attrs["provenance"] = provenance
+    df.attrs["swept_columns"] = json.loads(prov.get("swept_columns", "[]") or "[]")
+    df.attrs["provenance"] = prov
     df.attrs["path"] = path
     return df
 

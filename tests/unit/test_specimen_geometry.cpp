@@ -35,8 +35,7 @@ TEST(SpecimenGeometry, EveryTypeHasItsSupportsInItsOutline) {
     const Outline& o = g.outline;
     EXPECT_FALSE(g.bands.empty() && g.contacts.empty());
     for (const Contact& c : g.contacts) {
-      const double x = c.face == Face::left ? 0.0 : c.face == Face::right ? o.width : c.x;
-      const double y = c.face == Face::bottom ? 0.0 : c.face == Face::top ? o.height : o.crack_y + c.dy;
+      const auto [x, y] = contact_point(c, o);
       EXPECT_GE(x, 0.0) << c.name;
       EXPECT_LE(x, o.width) << c.name;
       EXPECT_GE(y, 0.0) << c.name;
@@ -45,8 +44,8 @@ TEST(SpecimenGeometry, EveryTypeHasItsSupportsInItsOutline) {
     }
     if (o.inside) EXPECT_TRUE(o.inside(o.cut_to, 0.0));
     EXPECT_GT(ligament(o), 0.0);
-    const double measured = o.interior_crack() ? o.cut_to - o.cut_from : o.cut_to - o.crack_origin;
-    EXPECT_NEAR(measured, info.type == StandardType::kfield ? kfield_crack_length(p) : p.crack_length, 1e-18);
+    EXPECT_NEAR(o.measured_length(o.cut_from, o.cut_to),
+                info.type == StandardType::kfield ? kfield_crack_length(p) : p.crack_length, 1e-18);
   }
 }
 

@@ -115,7 +115,7 @@ std::vector<SpecimenProblem> check_pd_standard(const StandardParameters& p, cons
     out.push_back({"span", "support span " + fmt(o.span) + " m does not fit in the beam of length " + fmt(o.length) +
                                " m (the rollers need one horizon of beam outside them)"});
   if (info.inner_span)
-    for (const auto& e : check_inner_span(p, standard_outline(p), delta, "a horizon")) out.push_back(e);
+    for (const auto& e : check_inner_span(p, geometry.outline, delta, "a horizon")) out.push_back(e);
   return out;
 }
 

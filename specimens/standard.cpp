@@ -82,7 +82,8 @@ std::vector<SpecimenProblem> check_standard(const bm::Architecture& arch, const 
   const bool needs_height = info.height_required;
   if (needs_height && !(p.height > 0.0)) out.push_back({"height", "height must be positive, got " + fmt(p.height)});
   if (!out.empty()) return out;
-  const Outline o = standard_outline(p);
+  const SpecimenGeometry geometry = standard_geometry(p);
+  const Outline& o = geometry.outline;
   const Extent band = edge_band(arch, p.orientation);
   // at least four particles across each side of the outline
   const double across_x = o.width / (2.0 * band.x), across_y = o.height / (2.0 * band.y);
@@ -97,7 +98,7 @@ std::vector<SpecimenProblem> check_standard(const bm::Architecture& arch, const 
                        " m in y)"});
   const double period = arch.period();
   const double a = p.crack_length;
-  const bool crack_optional = standard_geometry(p).crack_tip_field();  // the K-field: to the centre
+  const bool crack_optional = geometry.crack_tip_field();  // the K-field: to the centre
   if (!crack_optional && !(a > 0.0))
     out.push_back({"crack_length", "crack length must be positive, got " + fmt(a)});
   else if (crack_optional && !(a >= 0.0))

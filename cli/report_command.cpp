@@ -22,7 +22,7 @@ namespace {
 
 /// Runs `python -m toughness_reports RESULTS -o OUTDIR` in a child process and returns its exit code.
 /// TOUGHNESS_PYTHON and TOUGHNESS_REPORTS_PATH override the interpreter and package folder of the build.
-int report(const std::string& results, std::string outdir) {
+int report(const std::string& results, std::string outdir, const std::string& figure_style) {
   if (const auto why = missing_results(results); !why.empty()) {
     std::cerr << "error: " << why << "\n";
     return kExitBadInput;
@@ -40,7 +40,7 @@ int report(const std::string& results, std::string outdir) {
   }
   if (pid == 0) {
     setenv("PYTHONPATH", pythonpath.c_str(), 1);
-    std::vector<std::string> args{python, "-m", "toughness_reports", results, "-o", outdir};
+    std::vector<std::string> args{python, "-m", "toughness_reports", results, "-o", outdir, "--style", figure_style};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -54,7 +54,7 @@ int report(const std::string& results, std::string outdir) {
 }
 
 struct ReportArgs {
-  std::string results, output;
+  std::string results, output, style = "slide";
 };
 
 }  // namespace
@@ -64,10 +64,16 @@ void add_report_command(CLI::App& app, Action& action) {
   auto* sub = app.add_subcommand("report", "Write figures (PNG, PDF) and an index.html from a results file");
   sub->add_option("results", args->results, "Results file (HDF5)")->required();
   sub->add_option("-o,--output", args->output, "Report directory (default: <results name>-report)");
+  sub->add_option("--style", args->style,
+                  "Figure sizes and fonts: slide (a 16:9 slide at 100 %, 10-12 pt) or paper (a 7 in page of 3.4 in "
+                  "columns, 7-8 pt)")
+      ->check(CLI::IsMember({"slide", "paper"}))
+      ->capture_default_str();
   sub->footer(
       "Example:\n  toughness report results/quickstart.h5 -o results/quickstart-report\n"
-      "Then open results/quickstart-report/index.html in a browser.");
-  set_action_when_given(sub, action, [args] { return report(args->results, args->output); });
+      "Then open results/quickstart-report/index.html in a browser.\n"
+      "  toughness report results/quickstart.h5 -o figures-for-the-paper --style paper");
+  set_action_when_given(sub, action, [args] { return report(args->results, args->output, args->style); });
 }
 
 }  // namespace toughness::cli

@@ -2,8 +2,8 @@
 results as pandas objects (load_summary, load_case; docs/results.md)."""
 
 from .data import Results, load
-from .figures import energy_release_rate_figure, compliance_figure
+from .series import compliance_figure, g_routes_figure
 from .frames import Case, load_case, load_summary, summary_csv
 
-__all__ = ["Results", "load", "energy_release_rate_figure", "compliance_figure", "Case", "load_case", "load_summary",
+__all__ = ["Results", "load", "g_routes_figure", "compliance_figure", "Case", "load_case", "load_summary",
            "summary_csv"]

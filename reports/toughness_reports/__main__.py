@@ -15,9 +15,11 @@ from .data import load
 from .frames import load_summary, summary_csv
 from .calibration_report import is_calibration_results, write_calibration_report
 from .pd_report import is_pd_results, write_pd_report
-from .figures import (write_index, compliance_figure, energy_map_figure, energy_release_rate_figure, g_routes_figure,
-                      initiation_load_figure, load_displacement_figure, save_section, toughness_geometry_figure,
-                      toughness_k_figure, toughness_spread_figure)
+from . import style
+from .figures import save_section, toughness_geometry_figure, toughness_k_figure, toughness_spread_figure, write_index
+from .maps import damage_map_figure, dissipation_map_figure, energy_map_figure
+from .series import (compliance_figure, g_routes_figure, initiation_load_figure, load_displacement_figure,
+                     r_curve_figure)
 
 
 def _spread_section(results_path: str) -> str:
@@ -119,36 +121,43 @@ def _answer(res) -> str:
     return text + f"A spread this size is {verdict}.</p>"
 
 
-def write_report(results_path: str, outdir: str) -> list[str]:
+def _figures(res) -> list:
+    """The report's figures in order, the answer first: (file stem, title, function)."""
+    has_g_init = res.has("G_init") and bool(np.isfinite(res.column("G_init")).any())
+    figures = []
+    if has_g_init:
+        figures += [("toughness_geometry", "Initiation toughness G_init versus crack length and specimen size",
+                     toughness_geometry_figure),
+                    ("toughness_k", "Initiation toughness K_init versus crack length and specimen size",
+                     toughness_k_figure),
+                    ("toughness_spread", "Spread of the initiation toughness by specimen and orientation",
+                     toughness_spread_figure)]
+    if res.has("G_energy"):
+        figures.append(("g_routes", "Energy release rate by every route versus crack length", g_routes_figure))
+    if res.has("compliance"):
+        figures.append(("compliance", "Load-point compliance versus crack length", compliance_figure))
+    if res.has("peak_load") or res.has("P_init"):
+        figures.append(("load_displacement", "Load versus load-point displacement", load_displacement_figure))
+        figures.append(("r_curves", "R-curves: crack advance and resistance versus displacement", r_curve_figure))
+        if res.has("peak_load"):
+            figures.append(("initiation_load", "Initiation and peak load versus crack length", initiation_load_figure))
+    figures.append(("energy_maps", "Energy per interface near the crack tip", energy_map_figure))
+    figures.append(("damage_maps", "Interface damage near the crack tip", damage_map_figure))
+    figures.append(("dissipation_maps", "Energy dissipated per interface", dissipation_map_figure))
+    return figures
+
+
+def write_report(results_path: str, outdir: str, figure_style: str | None = None) -> list[str]:
     res = load(results_path)
     os.makedirs(outdir, exist_ok=True)
     written = []
-    figures = []
-    if res.has("G_init") and bool(np.isfinite(res.column("G_init")).any()):  # the answer first
-        figures.append(("toughness_geometry", "Initiation toughness G_init versus crack length and specimen size",
-                        toughness_geometry_figure))
-        figures.append(("toughness_k", "Initiation toughness K_init versus crack length and specimen size",
-                        toughness_k_figure))
-        figures.append(("toughness_spread", "Spread of the initiation toughness by specimen and orientation",
-                        toughness_spread_figure))
-    has_aw = res.has("a_over_w") and bool(np.isfinite(res.column("a_over_w")).any())
-    if res.has("G_energy") and has_aw:
-        figures.append(("energy_release_rate", "Energy release rate versus crack length", energy_release_rate_figure))
-    if res.has("G_energy") and res.has("crack_length_G"):
-        figures.append(("g_routes", "Energy release rate by every route versus crack length", g_routes_figure))
-    if res.has("compliance") and has_aw:
-        figures.append(("compliance", "Load-point compliance versus crack length", compliance_figure))
-    if res.has("G_init") and bool(np.isfinite(res.column("G_init")).any()):
-        figures.append(("energy_maps", "Energy per interface at initiation", energy_map_figure))
-    if res.has("peak_load") or res.has("P_init"):
-        figures.append(("load_displacement", "Load versus load-point displacement", load_displacement_figure))
-        if has_aw and res.has("peak_load"):
-            figures.append(("initiation_load", "Initiation and peak load versus crack length", initiation_load_figure))
+    figures = _figures(res)
     sections = []
-    for stem, title, make in figures:
-        fig = make(res)
-        if fig is not None:
-            sections.append(save_section(fig, outdir, stem, title, written))
+    with style.use(figure_style or style.current().name):
+        for stem, title, make in figures:
+            fig = make(res)
+            if fig is not None:
+                sections.append(save_section(fig, outdir, stem, title, written))
 
     spread_html = _spread_section(results_path)
     csv_path = os.path.join(outdir, "summary.csv")
@@ -215,6 +224,9 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="toughness report", description=__doc__)
     ap.add_argument("results", help="results file (HDF5) written by toughness run, solve, pd or calibrate")
     ap.add_argument("-o", "--output", required=True, help="report directory")
+    ap.add_argument("--style", choices=sorted(style.STYLES), default="slide",
+                    help="figure sizes and fonts: slide (a 16:9 slide at 100 %%, the default) or paper (a 7 in "
+                         "page, 3.4 in columns, 7-8 pt text)")
     args = ap.parse_args(argv)
     out = os.path.abspath(args.output)
     if os.path.exists(out) and not os.path.isdir(out):
@@ -231,7 +243,8 @@ def main(argv=None) -> int:
             writer = write_calibration_report
         else:
             writer = write_report
-        written = writer(args.results, partial)
+        with style.use(args.style):
+            written = writer(args.results, partial)
         _move_into(partial, out)
     except Exception as e:  # one line, never a traceback: the file is damaged or the disk is full
         shutil.rmtree(partial, ignore_errors=True)

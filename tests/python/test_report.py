@@ -12,7 +12,7 @@ import pytest
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "integration"))
 from conftest import BIN, campaign_with_one_failure, small_manifest  # noqa: E402
 
-from toughness_reports import energy_release_rate_figure, load  # noqa: E402
+from toughness_reports import g_routes_figure, load, style  # noqa: E402
 from toughness_reports.__main__ import write_report  # noqa: E402
 
 
@@ -23,8 +23,8 @@ def results(tmp_path_factory):
 
 def test_plotted_points_are_the_stored_values(results):
     res = load(str(results))
-    fig = energy_release_rate_figure(res)
-    ax = fig.axes[0]
+    fig = g_routes_figure(res)
+    ax = fig.axes[0]  # the one specimen type's panel
     with h5py.File(results, "r") as f:
         s = f["summary"][:]
     ok = np.array([x.decode() == "done" for x in s["status"]])
@@ -33,21 +33,47 @@ def test_plotted_points_are_the_stored_values(results):
     np.testing.assert_array_equal(energy[:, 0], s["a_over_w"][ok])
     np.testing.assert_array_equal(energy[:, 1], s["G_energy"][ok])
     np.testing.assert_array_equal(compliance[:, 1], s["G_compliance"][ok])
-    # colored by the second swept parameter: two heights, two colors
-    colors = {tuple(c) for c in ax.collections[0].get_facecolors()}
-    assert len(colors) == 2
+    # thin lines join each height's crack-length sweep of one route, never two heights
+    assert len(ax.lines) == 2 * len(ax.collections)
+    height = s["height"][ok]
+    g_all = np.concatenate([s[c][ok] for c in ("G_energy", "G_compliance", "G_compliance_fit")])
+    for line in ax.lines:
+        rows = [int(np.where(g_all == y)[0][0]) % int(ok.sum()) for y in line.get_ydata()]
+        assert len(rows) in (3, 4) and len(set(height[rows])) == 1
     assert "specimen.height" in res.swept_columns
 
 
 def test_report_writes_png_pdf_and_index(results, tmp_path):
     written = write_report(str(results), str(tmp_path / "rep"))
     names = {os.path.basename(p) for p in written}
-    assert {"energy_release_rate.png", "energy_release_rate.pdf", "g_routes.png", "index.html"} <= names
+    assert {"g_routes.png", "g_routes.pdf", "compliance.png", "index.html"} <= names
     html = (tmp_path / "rep" / "index.html").read_text()
-    assert 'src="energy_release_rate.png"' in html
+    assert 'src="g_routes.png"' in html
     assert "failed" in html
-    assert (tmp_path / "rep" / "energy_release_rate.png").stat().st_size > 10000
+    assert (tmp_path / "rep" / "g_routes.png").stat().st_size > 10000
     assert "Spread across cases" in html
+
+
+@pytest.mark.parametrize("name", sorted(style.STYLES))
+def test_every_figure_fits_its_page_and_prints_its_text_at_the_style_size(results, tmp_path, name):
+    """Each figure of the report, in each style, fits the page (a 16:9 slide, or a 7 in paper page) and no
+    text prints smaller than the style's smallest size times the tick-label shrink (0.85)."""
+    from toughness_reports.__main__ import _figures
+
+    res = load(str(results))
+    s = style.STYLES[name]
+    smallest = 0.85 * min(v for k, v in s.rc.items() if k.endswith("size"))
+    with style.use(name):
+        drawn = [(stem, make(res)) for stem, _, make in _figures(res)]
+    drawn = [(stem, fig) for stem, fig in drawn if fig is not None]
+    assert {"g_routes", "compliance"} <= {stem for stem, _ in drawn}
+    for stem, fig in drawn:
+        w, h = fig.get_size_inches()
+        assert w <= s.max_width + 1e-9 and h <= s.max_height + 1e-9, (stem, w, h)
+        sizes = [t.get_fontsize() for t in fig.findobj(lambda o: hasattr(o, "get_fontsize") and o.get_text())]
+        assert min(sizes) >= smallest - 1e-9, (stem, min(sizes))
+        fig.savefig(tmp_path / f"{stem}.png", dpi=100)
+        assert (tmp_path / f"{stem}.png").stat().st_size > 5000
 
 
 def test_spread_statistics_are_those_of_the_stored_values(results):
@@ -72,7 +98,7 @@ def test_cli_report_command(results, tmp_path):
 
 def test_ramp_campaign_report_plots_curves_and_initiation(tmp_path):
     """Load-ramp results (no G columns): load-displacement curves with the initiation point, P vs a/W."""
-    from toughness_reports.figures import load_displacement_figure
+    from toughness_reports.series import load_displacement_figure
 
     m = small_manifest(n_crack=2, heights=(6e-6,))
     m["specimens"][0]["width"] = {"value": 30, "unit": "um"}
@@ -118,7 +144,8 @@ def test_standard_specimen_campaign_plots_toughness_against_geometry(tmp_path):
     subprocess.run([BIN, "run", str(path), "-o", str(out), "-q"], check=True)
     res = load(str(out))
     assert res.done().all() and len(res.summary) == 8
-    from toughness_reports.figures import energy_map_figure, toughness_geometry_figure
+    from toughness_reports.figures import toughness_geometry_figure
+    from toughness_reports.maps import energy_map_figure
 
     from toughness_reports.figures import toughness_k_figure, toughness_spread_figure
 
@@ -127,7 +154,7 @@ def test_standard_specimen_campaign_plots_toughness_against_geometry(tmp_path):
     for figure, column, scale in ((toughness_geometry_figure, "G_init", 1.0), (toughness_k_figure, "K_init", 1e-6)):
         fig = figure(res)
         types = sorted(set(res.text_column("specimen_type")))
-        top, bottom = fig.axes[: len(types) + 1], fig.axes[len(types) + 1:]
+        top, bottom = fig.axes[0: 2 * len(types): 2], fig.axes[1: 2 * len(types): 2]  # each type's pair
         for row in (top, bottom):
             plotted = np.concatenate([c.get_offsets()[:, 1] for ax in row for c in ax.collections])
             np.testing.assert_allclose(np.sort(plotted), np.sort(res.column(column) * scale), rtol=1e-15)
@@ -147,7 +174,10 @@ def test_standard_specimen_campaign_plots_toughness_against_geometry(tmp_path):
         assert np.hypot(xm - s["crack_tip_x"][0], ym - s["crack_tip_y"][0]).max() <= 15e-6 * (1 + 1e-12)
         assert len(xm) < s["n_interfaces"][0]
     maps = energy_map_figure(res)
-    assert maps is not None and len([a for a in maps.axes if a.get_title()]) == 6  # 3 types x 2 orientations
+    assert maps is not None and len([a for a in maps.axes if a.get_title()]) == 8  # every case: they fit
+    from toughness_reports.maps import representative_cases
+
+    assert len(representative_cases(res, fit=4)) == 6  # else one per type and orientation
     names = {os.path.basename(p) for p in write_report(str(out), str(tmp_path / "rep"))}
     assert {"toughness_geometry.png", "toughness_k.png", "toughness_spread.png", "energy_maps.png",
             "load_displacement.png", "summary.csv"} <= names
@@ -158,3 +188,45 @@ def test_standard_specimen_campaign_plots_toughness_against_geometry(tmp_path):
     assert f"coefficient of variation of {100 * np.std(g, ddof=1) / np.mean(g):.0f} %" in page
     assert page.index("toughness_geometry.png") < page.index("energy_maps.png")
     assert "<th>G_init</th><th>K_init</th>" in page and "#cases th" in page  # the sortable table
+
+
+def test_r_curves_dissipate_the_work_of_fracture_once_the_crack_has_crossed_the_ligament(tmp_path):
+    """Ramps run past the load drop: the R-curve's crack advance is the stored crack length less the initial
+    one, and its average resistance D/(B Δa), once the crack has run through the ligament, is the mortar's
+    work of fracture (energy conservation: every failed interface dissipated Gc per unit area) plus the
+    damage left in the intact interfaces beside the crack path; the damage map draws the stored damage of
+    every interface."""
+    from toughness_reports.maps import damage_map_figure
+    from toughness_reports.series import r_curve_figure, resistance
+
+    m = small_manifest(n_crack=1, heights=(20e-6,))
+    gc = 0.25
+    m["specimens"][0].update({"width": {"value": 40, "unit": "um"}, "a_over_w": {"sweep": [0.3, 0.5]}})
+    m["materials"][0]["mortar"]["law"] = {"type": "bilinear", "strength": {"value": 90, "unit": "MPa"},
+                                          "work_of_fracture": {"value": gc, "unit": "J/m^2"}}
+    m["loading"]["opening"] = {"value": 1, "unit": "um"}
+    m["solver"] = {"type": "newton", "stop": "load_drop"}
+    path = tmp_path / "ramp.json"
+    path.write_text(json.dumps(m))
+    out = tmp_path / "ramp.h5"
+    subprocess.run([BIN, "run", str(path), "-o", str(out), "-q"], check=True)
+    res = load(str(out))
+    assert res.done().all()
+    fig = r_curve_figure(res)
+    top, bottom = fig.axes[0], fig.axes[1]
+    for i, cid in enumerate(res.text_column("id")):
+        c = res.curves(cid)
+        advance, g = resistance(c, res.column("thickness")[i])
+        np.testing.assert_array_equal(top.lines[2 * i].get_ydata(), (c["crack_length"] - c["crack_length"][0]) * 1e6)
+        ligament = res.column("width")[i] * (1 - res.column("a_over_w")[i])
+        assert advance[-1] > 0.8 * ligament  # the crack ran through most of the ligament
+        # every failed interface dissipated Gc over an area of at least B Δa: G_R >= Gc; the excess is the
+        # damage of the intact interfaces beside the path (2 % over a 70 µm path, 5 % over 20 µm)
+        assert gc <= g[-1] <= 1.1 * gc
+    damage = damage_map_figure(res)
+    with h5py.File(out, "r") as f:
+        stored = f[f"cases/{res.text_column('id')[0]}/fields/interface_damage"][...]
+    coloured = damage.axes[0].collections[1].get_array()
+    np.testing.assert_array_equal(np.sort(coloured), np.sort(stored[stored >= 1e-3]))
+    names = {os.path.basename(p) for p in write_report(str(out), str(tmp_path / "rep"))}
+    assert {"r_curves.png", "damage_maps.png", "dissipation_maps.png", "load_displacement.png"} <= names

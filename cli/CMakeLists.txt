@@ -14,6 +14,7 @@ add_executable(toughness
   calibrate_command.cpp
   merge_command.cpp
   report_command.cpp
+  export_command.cpp
   inspect_command.cpp
   version_command.cpp)
 target_include_directories(toughness PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
   for (const auto add :
        {cli::add_run_command, cli::add_validate_command, cli::add_cases_command, cli::add_solve_command,
         cli::add_homogenize_command, cli::add_pd_command, cli::add_calibrate_command, cli::add_merge_command,
-        cli::add_report_command, cli::add_inspect_command, cli::add_version_command})
+        cli::add_report_command, cli::add_export_command, cli::add_inspect_command, cli::add_version_command})
     add(app, action);
   try {
     app.parse(argc, argv);

@@ -3,12 +3,14 @@
 #   analysis/  one case: its specimen built and solved, and the fracture routes (brick and PD adapters)
 #   campaign/  manifests expanded into cases, the crash-safe result store and the case runner
 #   pd/        the standalone peridynamic run (`toughness pd`): its input file and its results
+#   output/    fields for other tools: XDMF documents that ParaView opens
 add_library(toughness_studies STATIC
   input/diagnostics.cpp input/json_values.cpp input/schema.cpp input/units.cpp
   analysis/brick_case.cpp analysis/standard_spec.cpp analysis/specimen_spec.cpp analysis/case_size.cpp analysis/linear_fracture.cpp analysis/fracture.cpp
   analysis/ramp_case.cpp analysis/pd_case.cpp
   campaign/manifest.cpp campaign/h5.cpp campaign/result_store.cpp campaign/runner.cpp campaign/merge.cpp campaign/case_wire.cpp campaign/case_memory.cpp campaign/farm_launch.cpp campaign/provenance.cpp
   pd/pd_input.cpp pd/pd_run.cpp
+  output/xdmf.cpp output/field_export.cpp
   ${PROJECT_BINARY_DIR}/generated/git_sha.cpp)
 add_library(toughness::studies ALIAS toughness_studies)
 add_dependencies(toughness_studies toughness_git_sha)

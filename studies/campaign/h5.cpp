@@ -176,16 +176,32 @@ void write_doubles(hid_t parent, const std::string& name, const std::vector<doub
   if (!unit.empty()) write_attr(dset, "unit", unit);
 }
 
-void write_matrix(hid_t parent, const std::string& name, const std::vector<double>& row_major, std::size_t rows,
-                  std::size_t cols, const std::string& unit) {
-  if (row_major.size() != rows * cols) throw std::invalid_argument("write_matrix: " + name + " has the wrong size");
+namespace {
+
+/// A rows x cols dataset of the file type `stored` from row-major data of the memory type `memory`.
+Handle write_2d(hid_t parent, const std::string& name, hid_t stored, hid_t memory, const void* data, std::size_t size,
+                std::size_t rows, std::size_t cols) {
+  if (size != rows * cols) throw std::invalid_argument("HDF5 dataset " + name + " has the wrong size");
   const hsize_t dims[2] = {rows, cols};
   Handle space(check(H5Screate_simple(2, dims, nullptr), "dataspace"));
-  Handle dset(check(H5Dcreate2(parent, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                    "dataset " + name));
-  if (!row_major.empty())
-    check_status(H5Dwrite(dset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, row_major.data()), "writing " + name);
+  Handle dset(
+      check(H5Dcreate2(parent, name.c_str(), stored, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "dataset " + name));
+  if (size > 0) check_status(H5Dwrite(dset, memory, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "writing " + name);
+  return dset;
+}
+
+}  // namespace
+
+void write_matrix(hid_t parent, const std::string& name, const std::vector<double>& row_major, std::size_t rows,
+                  std::size_t cols, const std::string& unit) {
+  Handle dset =
+      write_2d(parent, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, row_major.data(), row_major.size(), rows, cols);
   if (!unit.empty()) write_attr(dset, "unit", unit);
+}
+
+void write_index_matrix(hid_t parent, const std::string& name, const std::vector<std::int64_t>& row_major,
+                        std::size_t rows, std::size_t cols) {
+  write_2d(parent, name, H5T_STD_I64LE, H5T_NATIVE_INT64, row_major.data(), row_major.size(), rows, cols);
 }
 
 void close_file(Handle& file, const std::string& path) {

@@ -2,6 +2,7 @@
 // A thin RAII layer over the HDF5 C API: just what the result store needs.
 #include <hdf5.h>
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -58,6 +59,9 @@ std::vector<double> read_doubles(hid_t parent, const std::string& name);
 /// 2-D double dataset (rows x cols, row-major data) with a "unit" attribute.
 void write_matrix(hid_t parent, const std::string& name, const std::vector<double>& row_major, std::size_t rows,
                   std::size_t cols, const std::string& unit);
+/// 2-D 64-bit integer dataset (rows x cols, row-major data): cell connectivity.
+void write_index_matrix(hid_t parent, const std::string& name, const std::vector<std::int64_t>& row_major,
+                        std::size_t rows, std::size_t cols);
 /// Flushes and closes a file, checking both: HDF5 may write a file's data only here, so a full disk can
 /// first show at the close. Throws std::runtime_error naming `path`. Close every object in it first.
 void close_file(Handle& file, const std::string& path);

@@ -225,7 +225,8 @@ const Schema& observe_schema(int d) {
 }
 
 const Schema& output_schema() {
-  static const Schema s{"output", {flag("fields", PdInput{}.write_fields)}, {}};
+  static const Schema s{
+      "output", {flag("fields", PdInput{}.write_fields), integer("snapshots_every", 0.0, false, false, 0)}, {}};
   return s;
 }
 
@@ -613,7 +614,20 @@ void PdInputReader::observe_and_output() {
     in.crack_direction = dir;
     take(ob, "crack_damage_threshold", in.crack_damage_threshold);
   }
-  if (const json* raw = section("output")) take(checked(*raw, output_schema(), "/output"), "fields", in.write_fields);
+  if (const json* raw = section("output")) {
+    const json out = checked(*raw, output_schema(), "/output");
+    take(out, "fields", in.write_fields);
+    take_count(out, "snapshots_every", in.snapshots_every);
+  }
+  // Verlet records (and so can snapshot) only every run.output_every steps
+  if (in.snapshots_every > 0 && in.integrator == "verlet" && in.verlet.output_every > 0 &&
+      in.snapshots_every % in.verlet.output_every != 0)
+    val.error("/output/snapshots_every",
+              "a multiple of run.output_every (" + std::to_string(in.verlet.output_every) + ")",
+              std::to_string(in.snapshots_every));
+  if (in.snapshots_every > 0 && !in.write_fields)
+    val.error("/output/snapshots_every", "no snapshots without fields (output.fields is false)",
+              std::to_string(in.snapshots_every));
 }
 
 /// The input as it ran, with the defaults filled in.
@@ -635,6 +649,8 @@ json PdInputReader::resolved() const {
     res["run"]["density_scale"] = in.adr.density_scale;
     res["run"]["fracture"] = in.adr.fracture;
   }
+  res["output"]["fields"] = in.write_fields;
+  res["output"]["snapshots_every"] = in.snapshots_every;
   return res;
 }
 

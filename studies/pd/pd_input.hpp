@@ -82,6 +82,7 @@ struct PdInput {
   std::array<double, 3> crack_direction{1.0, 0.0, 0.0};
   double crack_damage_threshold = 0.35;
   bool write_fields = true;
+  std::size_t snapshots_every = 0;  ///< fields every this many steps (Verlet) or load steps (ADR); 0: none
 
   const PdRegion* region(const std::string& name) const;
 };

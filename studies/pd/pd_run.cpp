@@ -11,6 +11,7 @@
 #include "campaign/provenance.hpp"
 #include "campaign/result_store.hpp"
 #include "input/diagnostics.hpp"
+#include "output/field_export.hpp"
 #include "specimens/kfield.hpp"
 #include "toughness/build_info.hpp"
 
@@ -47,6 +48,23 @@ std::string now_iso() {
 }
 
 /// What run_pd measures on the way, for the summary.
+/// The fields at one recorded step, kept for the results file's /snapshots.
+struct Snapshot {
+  std::size_t step = 0;
+  double time = 0.0;                 ///< Verlet: the time [s]; ADR: the load step
+  std::vector<double> displacement;  ///< n x 3, row-major
+  std::vector<double> damage;
+};
+
+/// A Field3 as an n x 3 row-major matrix (zeros for the components a 2D grid lacks).
+std::vector<double> interleaved(const pd::Field3& f, int dim) {
+  const std::size_t n = f[0].size();
+  std::vector<double> out(3 * n, 0.0);
+  for (int c = 0; c < dim; ++c)
+    for (std::size_t i = 0; i < n; ++i) out[3 * i + static_cast<std::size_t>(c)] = f[static_cast<std::size_t>(c)][i];
+  return out;
+}
+
 struct PdRunStats {
   std::size_t precut = 0;            ///< bonds cut by the pre-cracks
   double s0 = 0.0;                   ///< critical stretch
@@ -240,9 +258,35 @@ json pd_summary(const PdInput& in, const PdRunOptions& opt, const pd::PdModel& m
 }
 
 /// The results file, written beside the output and renamed into place complete.
+/// The grid's points (n x 3) and vertex cells beside the per-component fields, for XDMF readers.
+void write_point_grid(hid_t g, const pd::PdModel& model) {
+  const std::size_t n = model.size();
+  std::vector<double> xyz(3 * n, 0.0);
+  std::vector<std::int64_t> vertex(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    xyz[3 * i] = model.x[i];
+    xyz[3 * i + 1] = model.y[i];
+    if (model.spatial_dim() == 3) xyz[3 * i + 2] = model.z[i];
+    vertex[i] = static_cast<std::int64_t>(i);
+  }
+  h5::write_matrix(g, "points", xyz, n, 3, "m");
+  h5::write_index_matrix(g, "vertex", vertex, n, 1);
+}
+
+void write_snapshots(hid_t f, const std::vector<Snapshot>& snaps) {
+  auto g = h5::create_group(f, "snapshots");
+  for (std::size_t k = 0; k < snaps.size(); ++k) {
+    auto s = h5::create_group(g, std::to_string(k));
+    h5::write_attr(s, "step", static_cast<long long>(snaps[k].step));
+    h5::write_attr(s, "time", snaps[k].time);
+    h5::write_matrix(s, "displacement", snaps[k].displacement, snaps[k].damage.size(), 3, "m");
+    h5::write_doubles(s, "damage", snaps[k].damage, "");
+  }
+}
+
 void write_pd_results(const PdInput& in, const PdRunOptions& opt, const json& summary, const pd::History& h,
                       const pd::PdModel& model, const pd::Simulation& sim, pd::ForceModel& forces,
-                      const core::Exec& exec) {
+                      const core::Exec& exec, const std::vector<Snapshot>& snaps) {
   const std::vector<double> phi = pd::damage(model);
   write_file_atomically(opt.output, opt.output + ".writing." + std::to_string(::getpid()), [&](hid_t f) {
     h5::write_attr(f, "toolkit_version", std::string(toolkit_version));
@@ -287,8 +331,15 @@ void write_pd_results(const PdInput& in, const PdRunOptions& opt, const json& su
       }
       h5::write_doubles(g, "damage", phi, "");
       h5::write_doubles(g, "energy_density", forces.energy_density(exec, sim.u), "J/m^3");
+      write_point_grid(g, model);
+      h5::write_matrix(g, "displacement", interleaved(sim.u, model.spatial_dim()), model.size(), 3, "m");
+      h5::write_matrix(g, "velocity", interleaved(sim.v, model.spatial_dim()), model.size(), 3, "m/s");
+      h5::write_attr(g, "time", h.column("time").back());
+      h5::write_attr(g, "step", h.column("step").back());
+      write_snapshots(f, snaps);
     }
   });
+  if (in.write_fields) write_pd_xdmf(opt.output, xdmf_path_for(opt.output));
 }
 
 }  // namespace
@@ -321,7 +372,11 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
               << (in.integrator == "verlet" ? "Verlet dt = " + fmt_seconds(st.dt) : std::string("ADR")) << ", "
               << st.threads << " thread(s)\n";
   auto last = std::chrono::steady_clock::now();
+  std::vector<Snapshot> snaps;
   pd::Progress progress = [&](std::size_t done, std::size_t total, const std::string& msg) {
+    if (in.snapshots_every > 0 && done % in.snapshots_every == 0)
+      snaps.push_back({done, in.integrator == "verlet" ? static_cast<double>(done) * st.dt : static_cast<double>(done),
+                       interleaved(sim.u, model.spatial_dim()), pd::damage(model)});
     if (!opt.progress) return;
     const auto now = std::chrono::steady_clock::now();
     if (done != total && std::chrono::duration<double>(now - last).count() < 2.0 && in.integrator == "verlet") return;
@@ -342,7 +397,7 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
   }
   st.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
   json summary = pd_summary(in, opt, model, h, obs, st);
-  write_pd_results(in, opt, summary, h, model, sim, forces, exec);
+  write_pd_results(in, opt, summary, h, model, sim, forces, exec, snaps);
   summary["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return summary;
 }

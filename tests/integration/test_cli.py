@@ -22,7 +22,8 @@ def summary_without_timing(path):
 
 
 def test_every_subcommand_has_help_with_an_example():
-    for sub in ("run", "validate", "cases", "solve", "homogenize", "pd", "calibrate", "report", "inspect", "version"):
+    for sub in ("run", "validate", "cases", "solve", "homogenize", "pd", "calibrate", "report", "export", "inspect",
+                "version"):
         p = run(sub, "--help", check=0)
         assert "Usage" in p.stdout or "usage" in p.stdout.lower()
         if sub != "version":

@@ -50,8 +50,8 @@ def _spread_section(results_path: str) -> str:
                         f"<td>{st['min']:.5g}</td><td>{st['max']:.5g}</td></tr>")
     return ("<h2>Spread across cases</h2>\n<p>If toughness is a property, its spread across specimens and "
             "loadings is small; a large coefficient of variation says the number belongs to the specimen.</p>\n"
-            "<table><tr><th>result</th><th>group</th><th>n</th><th>mean</th><th>std</th><th>CV</th>"
-            "<th>min</th><th>max</th></tr>" + "".join(rows) + "</table>")
+            "<div class=\"wide\"><table><tr><th>result</th><th>group</th><th>n</th><th>mean</th><th>std</th><th>CV</th>"
+            "<th>min</th><th>max</th></tr>" + "".join(rows) + "</table></div>")
 
 
 def _run_line(p: dict) -> str:
@@ -181,7 +181,8 @@ def write_report(results_path: str, outdir: str, figure_style: str | None = None
     page = f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>toughness report: {html.escape(str(p.get('campaign', '')))}</title>
 <style>body{{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em}}
-table{{border-collapse:collapse;font-size:0.85em}}td,th{{border:1px solid #ccc;padding:2px 6px;text-align:right}}</style>
+.wide{{overflow-x:auto;max-height:36em;overflow-y:auto}}
+table{{border-collapse:collapse;font-size:0.85em}}th{{position:sticky;top:0;background:#eee}}td,th{{border:1px solid #ccc;padding:2px 6px;text-align:right}}</style>
 </head><body>
 <h1>Campaign {html.escape(str(p.get('campaign', '')))}</h1>
 <p>{html.escape(str(p.get('description', '')))}</p>
@@ -197,9 +198,9 @@ manifest hash {html.escape(str(p.get('manifest_hash', '')))}. Source: {html.esca
 <p>Units: G in J/m&sup2;, compliance in m/N, loads in N (per the specimen thickness B), wall time in s;
 lengths in m. Every column of every case: <a href="summary.csv">summary.csv</a> (a header row
 "name [unit]"), or in Python <code>toughness_reports.load_summary(path)</code> (docs/results.md).</p>
-<table id="cases"><thead><tr>{head}</tr></thead><tbody>
+<div class="wide"><table id="cases"><thead><tr>{head}</tr></thead><tbody>
 {''.join(rows)}
-</tbody></table>
+</tbody></table></div>
 <script>{_SORT_SCRIPT}</script></body></html>
 """
     return write_index(outdir, page, written)

@@ -1,5 +1,5 @@
 add_library(toughness_calibration STATIC parameter_space.cpp spec.cpp model.cpp calibrate.cpp results.cpp)
 add_library(toughness::calibration ALIAS toughness_calibration)
-target_include_directories(toughness_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_include_directories(toughness_calibration PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>)
 target_link_libraries(toughness_calibration PUBLIC toughness::studies NLopt::nlopt_cxx)
 toughness_warnings(toughness_calibration)

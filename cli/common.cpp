@@ -4,11 +4,13 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "campaign/result_store.hpp"
+#include "toughness/build_info.hpp"
 
 namespace toughness::cli {
 
@@ -71,5 +73,19 @@ void add_allow_large_flag(CLI::App* sub, bool& allow_large) {
 }
 
 std::size_t max_cases(bool allow_large) { return allow_large ? SIZE_MAX : studies::kMaxCases; }
+
+/// The folder holding the toughness_reports package: TOUGHNESS_REPORTS_PATH where set, else
+/// <prefix>/share/toughness/reports beside an installed program (<prefix>/bin/toughness), else the
+/// source tree the program was built from.
+std::string reports_package_path() {
+  if (const char* env = std::getenv("TOUGHNESS_REPORTS_PATH"); env && *env) return env;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / "share" / "toughness" / "reports";
+    if (fs::exists(installed / "toughness_reports" / "__main__.py", ec)) return installed.string();
+  }
+  return reports_source_dir;
+}
 
 }  // namespace toughness::cli

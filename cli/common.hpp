@@ -40,6 +40,10 @@ std::string campaign_conflict(const std::string& output, const std::string& camp
 /// when it is a file.
 std::string missing_results(const std::string& path);
 
+/// The folder holding the toughness_reports package that `toughness report` runs: TOUGHNESS_REPORTS_PATH
+/// where set, else <prefix>/share/toughness/reports beside an installed program, else the source tree.
+std::string reports_package_path();
+
 /// `v` with `prec` significant digits (printf %g); "-" when it is not finite.
 std::string fmt_g(double v, int prec = 4);
 

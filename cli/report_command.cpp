@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 namespace {
 
 /// Runs `python -m toughness_reports RESULTS -o OUTDIR` in a child process and returns its exit code.
-/// TOUGHNESS_PYTHON and TOUGHNESS_REPORTS_PATH override the interpreter and package folder of the build.
+/// TOUGHNESS_PYTHON overrides the interpreter the program was built with.
 int report(const std::string& results, std::string outdir, const std::string& figure_style) {
   if (const auto why = missing_results(results); !why.empty()) {
     std::cerr << "error: " << why << "\n";
@@ -30,8 +30,7 @@ int report(const std::string& results, std::string outdir, const std::string& fi
   if (outdir.empty()) outdir = fs::path(results).stem().string() + "-report";
   const char* py_env = std::getenv("TOUGHNESS_PYTHON");
   const std::string python = py_env && *py_env ? py_env : python_executable;
-  const char* rp_env = std::getenv("TOUGHNESS_REPORTS_PATH");
-  std::string pythonpath = rp_env && *rp_env ? rp_env : reports_source_dir;
+  std::string pythonpath = reports_package_path();
   if (const char* old = std::getenv("PYTHONPATH"); old && *old) pythonpath += std::string(":") + old;
   const pid_t pid = fork();
   if (pid < 0) {

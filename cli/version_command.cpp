@@ -8,6 +8,7 @@
 #include "campaign/manifest.hpp"
 #include "campaign/provenance.hpp"
 #include "commands.hpp"
+#include "common.hpp"
 #include "core/exec.hpp"
 #include "toughness/build_info.hpp"
 
@@ -27,7 +28,8 @@ int version(bool as_json) {
                {"threads", core::available_threads()},
                {"mpi", studies::farm::available()},
                {"cuda", std::string(cuda_version) != ""},
-               {"python", python_executable}};
+               {"python", python_executable},
+               {"reports_package", reports_package_path()}};
   if (as_json) {
     std::cout << v.dump(2) << "\n";
     return 0;
@@ -36,7 +38,7 @@ int version(bool as_json) {
             << studies::kModelVersion << "\n"
             << core::available_threads() << " threads, MPI task farm " << (studies::farm::available() ? "on" : "off")
             << ", CUDA " << (*cuda_version ? cuda_version : "off") << "\nreports: " << python_executable
-            << "\nbuilt with:\n";
+            << " -m toughness_reports from " << reports_package_path() << "\nbuilt with:\n";
   for (const auto& [name, text] : libraries.items())
     std::cout << "  " << name << ": "
               << (text.get<std::string>().empty() ? "(not in this build)" : text.get<std::string>()) << "\n";

@@ -1,6 +1,7 @@
 add_library(toughness_core STATIC core/exec.cpp core/linear_solve.cpp core/sparse_cholesky.cpp core/block_cholesky.cpp core/trace.cpp)
 add_library(toughness::core ALIAS toughness_core)
-target_include_directories(toughness_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(toughness_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/toughness/solvers>)
 target_compile_features(toughness_core PUBLIC cxx_std_20)
 target_link_libraries(toughness_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen ${CMAKE_DL_LIBS})
 # CHOLMOD (SuiteSparse) for the supernodal sparse Cholesky; optional, Eigen's simplicial one is the fallback.
@@ -22,7 +23,7 @@ add_library(toughness_brick_mortar STATIC
   brick_mortar/load_ramp.cpp
   brick_mortar/homogenize.cpp)
 add_library(toughness::brick_mortar ALIAS toughness_brick_mortar)
-target_include_directories(toughness_brick_mortar PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(toughness_brick_mortar PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(toughness_brick_mortar PUBLIC toughness::core)
 toughness_warnings(toughness_brick_mortar)
 
@@ -40,7 +41,7 @@ add_library(toughness_peridynamics STATIC
   peridynamics/simulation.cpp
   peridynamics/linear_stiffness.cpp)
 add_library(toughness::peridynamics ALIAS toughness_peridynamics)
-target_include_directories(toughness_peridynamics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(toughness_peridynamics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(toughness_peridynamics PUBLIC toughness::core)
 toughness_warnings(toughness_peridynamics)
 # No floating-point contraction: the structured fast path and the per-point gather must round alike.

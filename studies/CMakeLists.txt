@@ -14,7 +14,10 @@ add_library(toughness_studies STATIC
   ${PROJECT_BINARY_DIR}/generated/git_sha.cpp)
 add_library(toughness::studies ALIAS toughness_studies)
 add_dependencies(toughness_studies toughness_git_sha)
-target_include_directories(toughness_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+target_include_directories(toughness_studies PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                                $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/toughness/studies>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/toughness>)
 target_link_libraries(toughness_studies PUBLIC toughness::specimens toughness::peridynamics nlohmann_json::nlohmann_json hdf5::hdf5)
 toughness_warnings(toughness_studies)
 # The MPI task farm (campaign/farm.hpp) when the build has MPI; TOUGHNESS_HAVE_MPI tells the CLI.

@@ -54,6 +54,18 @@ add_test(NAME python.reports
 set_tests_properties(python.reports PROPERTIES LABELS python
   ENVIRONMENT "TOUGHNESS_BIN=$<TARGET_FILE:toughness>;TOUGHNESS_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/reports")
 
+# Installed, the toolkit serves other projects and runs on its own: `cmake --install` under a fresh prefix
+# with a consumer project built against it (find_package(toughness)), and the Debian package of CPack
+# unpacked into a fresh root; each runs the quickstart campaign and its report from the install.
+add_test(NAME install.consumer
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/install-consumer)
+add_test(NAME install.debian_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_deb.sh ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/install-deb)
+set_tests_properties(install.consumer install.debian_package PROPERTIES LABELS install RESOURCE_LOCK build_install
+  TIMEOUT 600 ENVIRONMENT "TOUGHNESS_PYTHON=${TOUGHNESS_PYTHON}")
+
 # The project's clang-format style (.clang-format) holds for every C++ and CUDA source.
 find_program(TOUGHNESS_CLANG_FORMAT clang-format)
 if(TOUGHNESS_CLANG_FORMAT)

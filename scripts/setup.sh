@@ -10,7 +10,7 @@ packages=(
   libopenmpi-dev openmpi-bin
   slurm-wlm munge
   python3 python3-matplotlib python3-numpy python3-h5py python3-pytest python3-pandas python3-setuptools python3-pip
-  chromium chromium-driver python3-selenium python3-meshio
+  chromium chromium-driver fonts-liberation python3-selenium python3-meshio
   clang libclang-rt-14-dev clang-format
 )
 

@@ -35,7 +35,7 @@ def _regions(hist) -> list[str]:
 def _time_axis(hist, summary):
     if summary.get("integrator") == "adr":
         return hist["load_factor"][:], "load factor"
-    return hist["time"][:] * 1e6, "time [us]"
+    return hist["time"][:] * 1e6, "time [µs]"
 
 
 def energies_figure(hist, summary):
@@ -62,7 +62,7 @@ def reaction_figure(hist, summary):
             if np.max(np.abs(R)) == 0 and np.max(np.abs(U)) == 0:
                 continue
             ax.plot(U * 1e6, R, marker=".", label=f"{reg}, {axis}")
-    ax.set_xlabel("mean displacement of the region [um]")
+    ax.set_xlabel("mean displacement of the region [µm]")
     ax.set_ylabel("reaction [N]")
     ax.legend(fontsize="small")
     ax.set_title("Reaction versus displacement of each observed region")

@@ -28,11 +28,13 @@ target_link_libraries(toughness_brick_mortar PUBLIC toughness::core)
 toughness_warnings(toughness_brick_mortar)
 
 if(TOUGHNESS_ENABLE_CUDA)
-  add_library(toughness_cuda STATIC cuda/brick_mortar_energy.cu cuda/pd_forces.cu)
+  add_library(toughness_cuda STATIC cuda/brick_mortar_energy.cu cuda/pd_forces.cu cuda/pd_verlet.cu)
   add_library(toughness::cuda ALIAS toughness_cuda)
   find_package(CUDAToolkit REQUIRED)
   target_link_libraries(toughness_cuda PUBLIC toughness::brick_mortar toughness::peridynamics CUDA::cudart)
-  target_compile_options(toughness_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr>)
+  # No fused multiply-add: the device rounds as the host's peridynamic kernels (-ffp-contract=off), so
+  # forces and bond breaking agree bitwise.
+  target_compile_options(toughness_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr --fmad=false>)
 endif()
 
 add_library(toughness_peridynamics STATIC

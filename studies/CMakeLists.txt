@@ -22,6 +22,13 @@ target_link_libraries(toughness_studies PUBLIC toughness::specimens toughness::p
 toughness_warnings(toughness_studies)
 # The MPI task farm (campaign/farm.hpp) when the build has MPI; TOUGHNESS_HAVE_MPI tells the CLI.
 target_compile_definitions(toughness_studies PUBLIC TOUGHNESS_HAVE_MPI=${TOUGHNESS_HAVE_MPI})
+# `"device": "cuda"` in a toughness pd input runs the device-resident loop of solvers/cuda.
+if(TOUGHNESS_ENABLE_CUDA)
+  target_compile_definitions(toughness_studies PUBLIC TOUGHNESS_HAVE_CUDA=1)
+  target_link_libraries(toughness_studies PUBLIC toughness::cuda)
+else()
+  target_compile_definitions(toughness_studies PUBLIC TOUGHNESS_HAVE_CUDA=0)
+endif()
 if(TOUGHNESS_HAVE_MPI)
   target_sources(toughness_studies PRIVATE campaign/farm.cpp)
   target_link_libraries(toughness_studies PUBLIC MPI::MPI_C)

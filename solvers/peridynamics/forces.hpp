@@ -55,6 +55,11 @@ class ForceModel {
   PdModel& model() { return model_; }
   const PdModel& model() const { return model_; }
   const std::vector<double>& dilatation() const { return theta_; }  ///< LPS only; after forces()
+  /// What a device copy of this model needs (solvers/cuda): ((1 + s0) L)^2 per stencil entry, and for LPS
+  /// the weighted volume m_i and B / m_i of the reference bonds.
+  const std::vector<double>& break_limits() const { return lim2_; }
+  const std::vector<double>& weighted_volumes() const { return m_; }
+  const std::vector<double>& bulk_factors() const { return bm_; }
   /// Points currently on the structured fast path (a diagnostic; results do not depend on it).
   std::size_t fast_tiles() const;
   /// Off: every point takes the per-point gather (for tests comparing the two paths).

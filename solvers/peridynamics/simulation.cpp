@@ -101,6 +101,12 @@ void Simulation::add_body_force(Field3& F, double factor) const {
     }
 }
 
+Field3 Simulation::body_force_density() const {
+  Field3 b(model_.model().size());
+  add_body_force(b, 1.0);
+  return b;
+}
+
 double Simulation::kinetic_energy(const core::Exec& exec) const {
   const auto& V = model_.model().volume;
   return core::reduce_sum(exec, V.size(), [&](std::size_t i) {
@@ -151,8 +157,7 @@ History Simulation::run_verlet(const core::Exec& exec, const VerletOptions& opt,
   Field3 a(n);
   // a = (f + b) / rho on free components, 0 on prescribed ones. The body force density is constant in
   // time: assembled once.
-  Field3 body(n);
-  add_body_force(body, 1.0);
+  const Field3 body = body_force_density();
   auto accelerations = [&]() {
     const double inv_rho = 1.0 / rho_;
     for (int c = 0; c < 3; ++c) {

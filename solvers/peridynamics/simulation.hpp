@@ -102,11 +102,21 @@ class Simulation {
 
   double kinetic_energy(const core::Exec& exec) const;
 
+  // What a device-resident loop (solvers/cuda) shares with the host's: the same motions, body forces,
+  // constraints, force model and records.
+  const std::vector<PrescribedMotion>& prescribed() const { return prescribed_; }
+  const std::vector<std::uint8_t>& constrained() const { return constrained_; }  ///< 3 per point
+  double density() const { return rho_; }
+  ForceModel& force_model() { return model_; }
+  /// b per point, assembled from the body forces [N/m^3].
+  Field3 body_force_density() const;
+  /// Appends one row of observables of the current u, v, f and bonds to h.
+  void record(const core::Exec& exec, History& h, double t, double load_factor);
+
  private:
   void apply_prescribed_dynamic(double t);
   void apply_prescribed_static(double load_factor);
   void add_body_force(Field3& F, double factor) const;
-  void record(const core::Exec& exec, History& h, double t, double load_factor);
 
   ForceModel& model_;
   double rho_;

@@ -193,6 +193,7 @@ const Schema& verlet_schema() {
     m.fields.push_back(flag("allow_unstable_time_step", in.allow_unstable_time_step));
     m.fields.push_back(integer("output_every", 0.0, true, false));  // default: steps / 100, after the schema
     m.fields.push_back(flag("fracture", in.verlet.fracture));
+    m.fields.push_back(text("device", false, {"cpu", "cuda"}, in.device));
     return m;
   }();
   return s;
@@ -582,6 +583,11 @@ void PdInputReader::verlet(const json& r) {
   if (!take_count(r, "output_every", in.verlet.output_every))
     in.verlet.output_every = std::max<std::size_t>(1, in.verlet.steps / 100);
   take(r, "fracture", in.verlet.fracture);
+  take(r, "device", in.device);
+  if (in.device == "cuda" && !TOUGHNESS_HAVE_CUDA)
+    val.error("/run/device",
+              "a build with CUDA for \"cuda\" (configure with -DTOUGHNESS_ENABLE_CUDA=ON; this build has none)",
+              "\"cuda\"");
 }
 
 void PdInputReader::adr(const json& r) {
@@ -642,6 +648,7 @@ json PdInputReader::resolved() const {
     res["run"]["safety_factor"] = in.safety_factor;
     res["run"]["output_every"] = in.verlet.output_every;
     res["run"]["fracture"] = in.verlet.fracture;
+    res["run"]["device"] = in.device;
   } else {
     res["run"]["max_iterations"] = in.adr.max_iterations;
     res["run"]["tolerance"] = in.adr.tolerance;

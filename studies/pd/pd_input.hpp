@@ -73,6 +73,7 @@ struct PdInput {
 
   std::string integrator = "verlet";  ///< "verlet" | "adr"
   peridynamics::VerletOptions verlet;
+  std::string device = "cpu";  ///< Verlet: "cpu" or "cuda" (the device-resident loop, solvers/cuda)
   std::optional<double> time_step;
   double safety_factor = 0.8;
   bool allow_unstable_time_step = false;

@@ -12,6 +12,9 @@
 #include "campaign/result_store.hpp"
 #include "input/diagnostics.hpp"
 #include "output/field_export.hpp"
+#if TOUGHNESS_HAVE_CUDA
+#include "cuda/pd_verlet.hpp"
+#endif
 #include "specimens/kfield.hpp"
 #include "toughness/build_info.hpp"
 
@@ -389,7 +392,11 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
   if (in.integrator == "verlet") {
     pd::VerletOptions vo = in.verlet;
     vo.dt = st.dt;
+#if TOUGHNESS_HAVE_CUDA
+    h = in.device == "cuda" ? pd::cuda::run_verlet(sim, vo, progress) : sim.run_verlet(exec, vo, progress);
+#else
     h = sim.run_verlet(exec, vo, progress);
+#endif
     st.force_evaluations = vo.steps + 1;
   } else {
     h = sim.run_adr(exec, in.adr, progress);

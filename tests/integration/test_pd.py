@@ -182,3 +182,30 @@ def test_a_bad_dx_is_one_error_not_a_cascade(tmp_path):
     assert p.returncode == 2
     errs = json.loads(p.stdout)["errors"]
     assert [e["pointer"] for e in errs] == ["/grid/dx/unit"], errs
+
+
+def test_the_cuda_device_needs_a_cuda_build_and_a_gpu(tmp_path):
+    """`"device": "cuda"` runs the device-resident Verlet loop; a build without CUDA refuses it before
+    running, naming the key and how to build with CUDA, and a CUDA build on a machine without a GPU stops
+    with one line. Either way nothing is written."""
+    d = small_plate()
+    d["run"]["device"] = "cuda"
+    out = tmp_path / "x.h5"
+    p = run("pd", str(write(tmp_path, d)), "-o", str(out))
+    version = json.loads(run("version", "--json", check=0).stdout)
+    if not version["cuda"]:
+        assert p.returncode == 2
+        assert "/run/device" in p.stderr and "TOUGHNESS_ENABLE_CUDA=ON" in p.stderr
+    elif p.returncode != 0:
+        assert "no CUDA device" in p.stderr and p.stderr.count("\n") <= 2
+    else:  # a GPU: the device run breaks the same bonds as the host's
+        d["run"]["device"] = "cpu"
+        host = json.loads(run("pd", str(write(tmp_path, d, "cpu.json")), "-o", str(tmp_path / "c.h5"), "--json",
+                              check=0).stdout)
+        with h5py.File(out, "r") as f:
+            assert json.loads(f["summary"].attrs["json"])["broken_bonds"] == host["broken_bonds"]
+    if p.returncode != 0:
+        assert not out.exists()
+    d["run"]["device"] = "gpu"
+    p = run("pd", str(write(tmp_path, d, "gpu.json")), "-o", str(out), check=2)
+    assert "/run/device" in p.stderr and "did you mean" in p.stderr

@@ -6,6 +6,7 @@
 
 #include "cuda/brick_mortar_energy.hpp"
 #include "cuda/pd_forces.hpp"
+#include "cuda/pd_verlet.hpp"
 
 using namespace toughness::brick_mortar;
 
@@ -53,5 +54,78 @@ TEST(CudaKernels, PeridynamicForcesMatchHost) {
       ASSERT_NEAR(g.y[i], f.y[i], 1e-12 * scale);
       ASSERT_NEAR(g.z[i], f.z[i], 1e-12 * scale);
     }
+  }
+}
+
+namespace {
+
+namespace pd = toughness::peridynamics;
+
+/// A notched plane-strain plate (60 x 40 cells) pulled apart at its top and bottom rows: a run in which
+/// bonds break from the notch.
+struct NotchedPlate {
+  pd::PdModel model;
+  pd::PdLaw law;
+  std::vector<pd::PrescribedMotion> pulls;
+
+  explicit NotchedPlate(bool lps) {
+    pd::GridSpec s;
+    s.dim = pd::Dimension::plane_strain;
+    s.dx = 1e-3;
+    s.hi = {60e-3, 40e-3, 0.0};
+    s.thickness = 1e-3;
+    model = pd::build_grid(s);
+    pd::cut_segment(model, {-1e-3, 20e-3}, {20e-3, 20e-3});
+    law = lps ? pd::PdLaw{pd::LpsLaw::from_moduli(pd::Dimension::plane_strain, 70e9, 0.3, model.delta, 10.0,
+                                                  pd::Influence::constant)}
+              : pd::PdLaw{pd::PmbLaw::from_moduli(pd::Dimension::plane_strain, 70e9, model.delta, 1e-3, 10.0)};
+    for (const double sign : {-1.0, 1.0}) {
+      pd::PrescribedMotion p;
+      p.kind = pd::PrescribedMotion::Kind::velocity;
+      p.active = {false, true, false};
+      p.value = {0.0, sign * 20.0, 0.0};
+      p.ramp_time = 2e-6;
+      for (std::size_t i = 0; i < model.size(); ++i)
+        if (sign > 0 ? model.y[i] > 38e-3 : model.y[i] < 2e-3) p.points.push_back(static_cast<std::int32_t>(i));
+      pulls.push_back(p);
+    }
+  }
+};
+
+}  // namespace
+
+// The device-resident Verlet loop against the host's over a run with fracture: the same bonds break at
+// the same steps, and displacements, velocities and energies agree to round-off. The host runs the
+// per-point gather, the device one thread per point over the same kernel and in the same bond order, and
+// both round without fused multiply-adds, so they are expected to agree bitwise; the test allows 1e-12.
+TEST(CudaKernels, DeviceVerletMatchesHostWithFracture) {
+  if (!pd::cuda::device_available()) GTEST_SKIP() << "no CUDA device";
+  for (const bool lps : {false, true}) {
+    NotchedPlate a(lps), b(lps);
+    pd::ForceModel fa(a.model, a.law), fb(b.model, b.law);
+    fa.set_fast_path(false);
+    pd::Simulation host(fa, 2440.0, a.pulls, {}, {}), dev(fb, 2440.0, b.pulls, {}, {});
+    pd::VerletOptions opt;
+    opt.dt = 0.8 * fa.stable_time_step(2440.0);
+    opt.steps = 600;
+    opt.output_every = 50;
+    const pd::History ha = host.run_verlet({toughness::core::Backend::host, 2}, opt);
+    const pd::History hb = pd::cuda::run_verlet(dev, opt);
+    ASSERT_EQ(ha.rows(), hb.rows());
+    const auto& broken_a = ha.column("broken_bonds");
+    ASSERT_GT(broken_a.back(), 0.0) << "no bond broke: the run does not test fracture";
+    for (std::size_t r = 0; r < ha.rows(); ++r) {
+      EXPECT_EQ(hb.column("broken_bonds")[r], broken_a[r]) << (lps ? "LPS" : "PMB") << " row " << r;
+      for (const char* e : {"kinetic_energy", "strain_energy"})
+        EXPECT_NEAR(hb.column(e)[r], ha.column(e)[r], 1e-12 * std::abs(ha.column(e).back()) + 1e-300) << e;
+    }
+    EXPECT_EQ(a.model.broken, b.model.broken);
+    double scale = 0, worst = 0;
+    for (std::size_t i = 0; i < a.model.size(); ++i) {
+      scale = std::max(scale, std::abs(host.u.y[i]));
+      worst = std::max({worst, std::abs(host.u.x[i] - dev.u.x[i]), std::abs(host.u.y[i] - dev.u.y[i])});
+    }
+    EXPECT_LE(worst, 1e-12 * scale) << (lps ? "LPS" : "PMB") << ": largest displacement difference " << worst;
+    RecordProperty(lps ? "lps_bitwise" : "pmb_bitwise", worst == 0.0 ? "yes" : "no");
   }
 }

@@ -2,7 +2,7 @@
 # (find_package(toughness CONFIG): toughness::core, ::brick_mortar, ::peridynamics, ::specimens,
 # ::studies, ::calibration), the report package, the examples and the docs; and a Debian package of it
 # all through CPack (cpack -G DEB). Headers keep the folders their sources include them by:
-#   include/toughness/solvers/{core,brick_mortar,peridynamics}/   ("core/exec.hpp")
+#   include/toughness/solvers/{core,brick_mortar,peridynamics,sph}/ ("core/exec.hpp")
 #   include/toughness/{specimens,calibration}/                     ("specimens/standard.hpp")
 #   include/toughness/studies/{input,analysis,campaign,pd,output}/ ("campaign/h5.hpp")
 #   include/toughness/toughness/build_info.hpp                     ("toughness/build_info.hpp")
@@ -13,7 +13,7 @@ set(TOUGHNESS_INSTALL_INCLUDE ${CMAKE_INSTALL_INCLUDEDIR}/toughness)
 set(TOUGHNESS_INSTALL_CMAKE ${CMAKE_INSTALL_LIBDIR}/cmake/toughness)
 set(TOUGHNESS_INSTALL_SHARE ${CMAKE_INSTALL_DATADIR}/toughness)
 
-set(_libraries core brick_mortar peridynamics specimens studies calibration)
+set(_libraries core brick_mortar peridynamics sph specimens studies calibration)
 if(TOUGHNESS_ENABLE_CUDA)
   list(APPEND _libraries cuda)
 endif()

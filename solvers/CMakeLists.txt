@@ -59,3 +59,11 @@ if(TOUGHNESS_NATIVE_ARCH)
     target_compile_options(toughness_peridynamics PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-march=native -mprefer-vector-width=512>)
   endif()
 endif()
+
+# Smoothed particle hydrodynamics: the total-Lagrangian solid (sph/solid.hpp) on bodies of fixed families
+add_library(toughness_sph STATIC sph/body.cpp sph/solid.cpp)
+add_library(toughness::sph ALIAS toughness_sph)
+target_include_directories(toughness_sph PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+target_link_libraries(toughness_sph PUBLIC toughness::core)
+toughness_warnings(toughness_sph)
+

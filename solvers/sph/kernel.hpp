@@ -1,0 +1,53 @@
+#pragma once
+// SPH kernels W(r, h) and their radial derivatives dW/dr, 2D and 3D. Each integrates to 1 over its
+// support (tests/unit/test_sph.cpp checks it by quadrature).
+//   wendland_c2: support 2h, W = alpha_d (1 - q/2)^4 (2q + 1), q = r/h; alpha_2 = 7/(4 pi h^2),
+//     alpha_3 = 21/(16 pi h^3) (Wendland 1995; Dehnen and Aly 2012). Positive Fourier transform, hence no
+//     pairing instability: the kernel of the Lagrangian solid.
+//   poly6: support h, W = 315/(64 pi h^9) (h^2 - r^2)^3 in 3D, 4/(pi h^8) (h^2 - r^2)^3 in 2D (Mueller,
+//     Charypar and Gross 2003): the density kernel of the lecture's fluid.
+#include "core/exec.hpp"
+
+namespace toughness::sph {
+
+inline constexpr double kPi = 3.14159265358979323846;
+
+struct WendlandC2 {
+  int dim = 3;
+  double h = 1.0;
+  TOUGH_HD double support() const { return 2.0 * h; }
+  TOUGH_HD double alpha() const { return dim == 3 ? 21.0 / (16.0 * kPi * h * h * h) : 7.0 / (4.0 * kPi * h * h); }
+  TOUGH_HD double value(double r) const {
+    const double q = r / h;
+    if (q >= 2.0) return 0.0;
+    const double t = 1.0 - 0.5 * q;
+    return alpha() * t * t * t * t * (2.0 * q + 1.0);
+  }
+  /// dW/dr (<= 0).
+  TOUGH_HD double derivative(double r) const {
+    const double q = r / h;
+    if (q >= 2.0) return 0.0;
+    const double t = 1.0 - 0.5 * q;
+    return -5.0 * alpha() * q * t * t * t / h;
+  }
+};
+
+struct Poly6 {
+  int dim = 3;
+  double h = 1.0;
+  TOUGH_HD double support() const { return h; }
+  TOUGH_HD double value(double r) const {
+    if (r >= h) return 0.0;
+    const double h2 = h * h, d = h2 - r * r;
+    const double a = dim == 3 ? 315.0 / (64.0 * kPi * h2 * h2 * h2 * h2 * h) : 4.0 / (kPi * h2 * h2 * h2 * h2);
+    return a * d * d * d;
+  }
+  TOUGH_HD double derivative(double r) const {
+    if (r >= h) return 0.0;
+    const double h2 = h * h, d = h2 - r * r;
+    const double a = dim == 3 ? 315.0 / (64.0 * kPi * h2 * h2 * h2 * h2 * h) : 4.0 / (kPi * h2 * h2 * h2 * h2);
+    return -6.0 * a * r * d * d;
+  }
+};
+
+}  // namespace toughness::sph

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sph/hourglass.hpp"
+
 namespace toughness::sph {
 namespace {
 
@@ -129,7 +131,8 @@ Forces internal_forces(const core::Exec& exec, const Body& b, const SolidLaw& la
     out.fy[i] = b.volume[i] * f[1];
     out.fz[i] = b.volume[i] * f[2];
   });
-  out.strain_energy = core::reduce_sum(exec, n, [&](std::size_t i) { return W[i]; });
+  out.hourglass_energy = add_hourglass_forces(exec, b, law.hourglass * law.mu, F, ux, uy, uz, out.fx, out.fy, out.fz);
+  out.strain_energy = core::reduce_sum(exec, n, [&](std::size_t i) { return W[i]; }) + out.hourglass_energy;
   return out;
 }
 

@@ -22,6 +22,7 @@ struct SolidLaw {
   enum class Kind { linear, saint_venant_kirchhoff };
   Kind kind = Kind::linear;
   double lambda = 0.0, mu = 0.0;  ///< Lame moduli [Pa]
+  double hourglass = 0.1;         ///< gamma of the zero-energy mode control (hourglass.hpp); 0: none
   static SolidLaw from_moduli(double E, double nu, Kind kind = Kind::linear, int dim = 3, Plane plane = Plane::strain);
 };
 
@@ -35,10 +36,12 @@ std::vector<Tensor> deformation_gradients(const core::Exec& exec, const Body& b,
 double energy_density(const SolidLaw& law, const Tensor& F);
 Tensor first_piola(const SolidLaw& law, const Tensor& F);
 
-/// Internal forces [N] at displacement u, and the strain energy sum_i V_i psi(F_i) [J].
+/// Internal forces [N] at displacement u, and the stored energy [J]: the strain energy sum_i V_i psi(F_i)
+/// plus the hourglass control's Pi_s (hourglass_energy, reported also on its own).
 struct Forces {
   std::vector<double> fx, fy, fz;
   double strain_energy = 0.0;
+  double hourglass_energy = 0.0;
 };
 Forces internal_forces(const core::Exec& exec, const Body& b, const SolidLaw& law, const std::vector<double>& ux,
                        const std::vector<double>& uy, const std::vector<double>& uz);

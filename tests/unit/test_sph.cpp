@@ -112,13 +112,16 @@ TEST(SphSolid, AffineMotionGivesItsDeformationGradientAndForcesBalance) {
     }
     ASSERT_GT(big, 0.0);
     for (double s : sum) EXPECT_LE(std::abs(s), 1e-12 * big * static_cast<double>(b.size()));
+    // the hourglass control costs nothing for an affine motion
+    EXPECT_LE(f.hourglass_energy, 1e-20 * f.strain_energy) << f.hourglass_energy;
   }
 }
 
 TEST(SphSolid, InternalForcesAreTheNegativeGradientOfTheStrainEnergy) {
   for (const auto kind : {SolidLaw::Kind::linear, SolidLaw::Kind::saint_venant_kirchhoff}) {
     const Body b = jittered_box(3, 6, 5, 5, 5);
-    const SolidLaw law = SolidLaw::from_moduli(5e9, 0.25, kind, 3);
+    SolidLaw law = SolidLaw::from_moduli(5e9, 0.25, kind, 3);
+    law.hourglass = 0.3;  // its forces must be the gradient of its energy too
     std::mt19937 gen(6);
     std::uniform_real_distribution<double> U(-2e-6, 2e-6);
     std::vector<double> ux(b.size()), uy(b.size()), uz(b.size());
@@ -135,4 +138,34 @@ TEST(SphSolid, InternalForcesAreTheNegativeGradientOfTheStrainEnergy) {
       EXPECT_NEAR(f.fy[i], fd, 1e-5 * std::abs(f.fy[i]) + 1e-9) << "particle " << i;
     }
   }
+}
+
+// A displacement alternating in sign from particle to particle (the checkerboard) cancels out of every
+// interior family's F (each neighbour's difference meets its mirror's): an interior zero-energy mode, so
+// its elastic energy comes from the boundary rows alone and grows with the perimeter (x 2 from a 20 x 20
+// to a 40 x 40 box). The control's energy grows with the area (x 4): it stiffens the mode everywhere.
+// A smooth shear of the same amplitude keeps its elastic energy within 1 % under the control.
+TEST(SphSolid, HourglassControlStiffensTheInteriorZeroEnergyMode) {
+  double elastic[2], control[2], smooth_change = 0;
+  for (int k = 0; k < 2; ++k) {
+    const double side = (k == 0 ? 20 : 40) * 1e-3;
+    const Body b = build_box(2, 1e-3, {0, 0, 0}, {side, side, 0}, 1.3, 1e-3);
+    std::vector<double> zero(b.size(), 0.0), checker(b.size()), smooth(b.size());
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      const long ix = std::lround(b.x[i] / 1e-3 - 0.5), iy = std::lround(b.y[i] / 1e-3 - 0.5);
+      checker[i] = ((ix + iy) % 2 ? 1.0 : -1.0) * 1e-7;
+      smooth[i] = 1e-7 * std::sin(2 * kPi * b.y[i] / side);
+    }
+    SolidLaw law = SolidLaw::from_moduli(70e9, 0.3, SolidLaw::Kind::linear, 2);
+    const Forces f = internal_forces({}, b, law, checker, zero, zero);
+    elastic[k] = f.strain_energy - f.hourglass_energy;
+    control[k] = f.hourglass_energy;
+    const Forces g = internal_forces({}, b, law, smooth, zero, zero);
+    law.hourglass = 0.0;
+    const Forces g0 = internal_forces({}, b, law, smooth, zero, zero);
+    smooth_change = std::max(smooth_change, std::abs(g.strain_energy / g0.strain_energy - 1.0));
+  }
+  EXPECT_NEAR(elastic[1] / elastic[0], 2.0, 0.25) << "the checkerboard is not an interior zero-energy mode";
+  EXPECT_NEAR(control[1] / control[0], 4.0, 0.4);
+  EXPECT_LT(smooth_change, 0.01);
 }

@@ -8,6 +8,7 @@
 
 #include "cuda/cuda_util.hpp"
 #include "cuda/pd_forces.hpp"
+#include "cuda/pd_point_kernels.cuh"
 #include "peridynamics/kernels.hpp"
 
 namespace toughness::peridynamics::cuda {
@@ -17,27 +18,6 @@ namespace {
 using cuda_util::check;
 using cuda_util::download;
 using cuda_util::upload;
-
-template <int D>
-__global__ void pmb_kernel(int n, PmbLaw law, FamilyView fam, DisplacementView u, const double* lim2, double* fx,
-                           double* fy, double* fz) {
-  const int i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i < n) pmb_point_force<D>(law, fam, u, lim2, i, false, fx[i], fy[i], fz[i]);
-}
-
-template <int D>
-__global__ void lps_dilatation_kernel(int n, LpsLaw law, FamilyView fam, DisplacementView u, LpsPointView p,
-                                      const double* lim2) {
-  const int i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i < n) lps_point_dilatation<D>(law, fam, u, p, lim2, i, false);
-}
-
-template <int D>
-__global__ void lps_force_kernel(int n, LpsLaw law, FamilyView fam, DisplacementView u, LpsPointView p, double* fx,
-                                 double* fy, double* fz) {
-  const int i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i < n) lps_point_force<D>(law, fam, u, p, i, fx[i], fy[i], fz[i]);
-}
 
 }  // namespace
 
@@ -64,9 +44,9 @@ Field3 forces(const PdModel& m, const PdLaw& law, const Field3& u) {
   if (const auto* pmb = std::get_if<PmbLaw>(&law)) {
     const double* lim2 = up(stretch_limits(m.stencil, pmb->s0));
     if (three)
-      pmb_kernel<3><<<blocks, threads>>>(n, *pmb, fam, uv, lim2, fx, fy, fz);
+      pmb_forces<3><<<blocks, threads>>>(n, *pmb, fam, uv, lim2, false, fx, fy, fz);
     else
-      pmb_kernel<2><<<blocks, threads>>>(n, *pmb, fam, uv, lim2, fx, fy, fz);
+      pmb_forces<2><<<blocks, threads>>>(n, *pmb, fam, uv, lim2, false, fx, fy, fz);
   } else {
     const LpsLaw& lps = std::get<LpsLaw>(law);
     std::vector<double> mm(m.size()), bm(m.size());
@@ -78,11 +58,11 @@ Field3 forces(const PdModel& m, const PdLaw& law, const Field3& u) {
     LpsPointView p{up(mm), up(bm), up(zero), up(zero)};
     const double* lim2 = up(stretch_limits(m.stencil, lps.s0));
     if (three) {
-      lps_dilatation_kernel<3><<<blocks, threads>>>(n, lps, fam, uv, p, lim2);
-      lps_force_kernel<3><<<blocks, threads>>>(n, lps, fam, uv, p, fx, fy, fz);
+      lps_dilatation<3><<<blocks, threads>>>(n, lps, fam, uv, p, lim2, false);
+      lps_forces<3><<<blocks, threads>>>(n, lps, fam, uv, p, fx, fy, fz);
     } else {
-      lps_dilatation_kernel<2><<<blocks, threads>>>(n, lps, fam, uv, p, lim2);
-      lps_force_kernel<2><<<blocks, threads>>>(n, lps, fam, uv, p, fx, fy, fz);
+      lps_dilatation<2><<<blocks, threads>>>(n, lps, fam, uv, p, lim2, false);
+      lps_forces<2><<<blocks, threads>>>(n, lps, fam, uv, p, fx, fy, fz);
     }
   }
   check(cudaGetLastError(), "kernel launch");

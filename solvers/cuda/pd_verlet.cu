@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cuda/cuda_util.hpp"
+#include "cuda/pd_point_kernels.cuh"
 #include "cuda/pd_verlet.hpp"
 #include "peridynamics/kernels.hpp"
 
@@ -66,27 +67,6 @@ __global__ void accelerate(int n, int c, double inv_rho, const std::uint8_t* fix
 __global__ void kick(int n, int c, double half, const std::uint8_t* fixed, double* v, const double* a) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i < n && !fixed[3 * i + c]) v[i] += half * a[i];
-}
-
-template <int D>
-__global__ void pmb_forces(int n, PmbLaw law, FamilyView fam, DisplacementView u, const double* lim2, bool fracture,
-                           double* fx, double* fy, double* fz) {
-  const int i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i < n) pmb_point_force<D>(law, fam, u, lim2, i, fracture, fx[i], fy[i], fz[i]);
-}
-
-template <int D>
-__global__ void lps_dilatation(int n, LpsLaw law, FamilyView fam, DisplacementView u, LpsPointView p,
-                               const double* lim2, bool fracture) {
-  const int i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i < n) lps_point_dilatation<D>(law, fam, u, p, lim2, i, fracture);
-}
-
-template <int D>
-__global__ void lps_forces(int n, LpsLaw law, FamilyView fam, DisplacementView u, LpsPointView p, double* fx,
-                           double* fy, double* fz) {
-  const int i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i < n) lps_point_force<D>(law, fam, u, p, i, fx[i], fy[i], fz[i]);
 }
 
 constexpr int kThreads = 128;

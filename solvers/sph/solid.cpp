@@ -1,5 +1,6 @@
 #include "sph/solid.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -178,6 +179,62 @@ EnergyHistory run_verlet(const core::Exec& exec, const Body& b, const SolidLaw& 
     if (step % every == 0 || step == steps) record(static_cast<double>(step) * dt, f.strain_energy);
   }
   return h;
+}
+
+RelaxResult relax(const core::Exec& exec, const Body& b, const SolidLaw& law, SolidState& s,
+                  const std::vector<std::uint8_t>& fixed, const std::vector<double>& fext_x,
+                  const std::vector<double>& fext_y, const std::vector<double>& fext_z, double tolerance,
+                  std::size_t max_steps) {
+  const std::size_t n = b.size();
+  const double rho = 1.0;  // the density only sets the time scale of a relaxation
+  const double dt = stable_time_step(b, law, rho, 0.3);
+  const std::vector<double>* fe[3] = {&fext_x, &fext_y, &fext_z};
+  std::vector<double>* u[3] = {&s.ux, &s.uy, &s.uz};
+  std::vector<double>* v[3] = {&s.vx, &s.vy, &s.vz};
+  auto is_free = [&](std::size_t i, int c) {
+    return (fixed.empty() || !fixed[3 * i + static_cast<std::size_t>(c)]) && (c < 2 || b.dim == 3);
+  };
+  double load = 0.0;
+  for (int c = 0; c < 3; ++c)
+    for (double f : *fe[c]) load = std::max(load, std::abs(f));
+  if (!(load > 0.0)) throw std::invalid_argument("SPH relax: no external force");
+  RelaxResult r;
+  Forces f = internal_forces(exec, b, law, s.ux, s.uy, s.uz);
+  double last_kinetic = 0.0;
+  auto residual = [&](const Forces& F) {
+    const std::vector<double>* fc[3] = {&F.fx, &F.fy, &F.fz};
+    double worst = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c)
+        if (is_free(i, c)) worst = std::max(worst, std::abs((*fc[c])[i] + (*fe[c])[i]));
+    return worst / load;
+  };
+  for (r.steps = 0; r.steps < max_steps; ++r.steps) {
+    r.residual = residual(f);
+    if (r.residual <= tolerance) {
+      r.converged = true;
+      break;
+    }
+    const std::vector<double>* fc[3] = {&f.fx, &f.fy, &f.fz};
+    double kinetic = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) {
+        if (!is_free(i, c)) continue;
+        const double m = rho * b.volume[i];
+        (*v[c])[i] += dt * ((*fc[c])[i] + (*fe[c])[i]) / m;
+        kinetic += 0.5 * m * (*v[c])[i] * (*v[c])[i];
+      }
+    if (kinetic < last_kinetic) {  // past a peak: the energy's minimum along this path is near
+      for (int c = 0; c < 3; ++c) std::fill(v[c]->begin(), v[c]->end(), 0.0);
+      kinetic = 0.0;
+    }
+    last_kinetic = kinetic;
+    for (std::size_t i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c)
+        if (is_free(i, c)) (*u[c])[i] += dt * (*v[c])[i];
+    f = internal_forces(exec, b, law, s.ux, s.uy, s.uz);
+  }
+  return r;
 }
 
 }  // namespace toughness::sph

@@ -61,6 +61,20 @@ EnergyHistory run_verlet(const core::Exec& exec, const Body& b, const SolidLaw& 
                          const std::vector<std::uint8_t>& fixed = {},
                          const std::function<void(double, const SolidState&)>& observe = {});
 
+/// Static equilibrium under external forces (fext, N per particle) by dynamic relaxation with kinetic
+/// damping: velocity Verlet at the stable step, every velocity zeroed whenever the kinetic energy passes a
+/// peak (Cundall's scheme: no damping parameter to choose). Converged when the largest free-component
+/// residual |f + fext| is within tolerance of the largest |fext|.
+struct RelaxResult {
+  std::size_t steps = 0;
+  double residual = 0.0;  ///< max |f + fext| / max |fext| on free components
+  bool converged = false;
+};
+RelaxResult relax(const core::Exec& exec, const Body& b, const SolidLaw& law, SolidState& s,
+                  const std::vector<std::uint8_t>& fixed, const std::vector<double>& fext_x,
+                  const std::vector<double>& fext_y, const std::vector<double>& fext_z, double tolerance = 1e-6,
+                  std::size_t max_steps = 1000000);
+
 /// A stable time step estimate: CFL factor times h over the P-wave speed sqrt((lambda + 2 mu) / rho).
 double stable_time_step(const Body& b, const SolidLaw& law, double rho, double cfl = 0.3);
 

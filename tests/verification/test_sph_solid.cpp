@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "sph/body.hpp"
 #include "sph/solid.hpp"
@@ -75,4 +76,41 @@ TEST(SphSolidDynamics, VerletConservesTheEnergyToSecondOrderInTheTimeStep) {
   }
   EXPECT_LT(error[0], 1e-2) << error[0];
   EXPECT_NEAR(error[1] / error[0], 0.25, 0.05) << error[0] << " then " << error[1];
+}
+
+// A plane-stress cantilever (L/H = 5, clamped over three columns behind x = 0) under a tip load, relaxed
+// to equilibrium: its tip deflection against Timoshenko's PL^3/(3EI) + PL/(kappa G A), kappa = 5/6, on
+// H/6 and H/10 grids. With 6 to 10 particles through the depth the discrete beam is softer (+25.6 %, then
+// +9.9 %: the error falls as dx^1.9); Richardson's extrapolation at second order lands within 3 % of
+// beam theory (measured +1.1 %).
+TEST(SphSolidStatics, CantileverTipDeflectionApproachesBeamTheory) {
+  const double E = 70e9, nu = 0.3, L = 5e-3, H = 1e-3, B = 1e-3, P = 10.0;
+  double err[2];
+  for (int k = 0; k < 2; ++k) {
+    const double dx = H / (k == 0 ? 6 : 10), clamp = 3 * dx;
+    const Body b = build_box(2, dx, {-clamp, 0, 0}, {L, H, 0}, 1.3, B);
+    SolidLaw law = SolidLaw::from_moduli(E, nu, SolidLaw::Kind::linear, 2, Plane::stress);
+    SolidState s(b.size());
+    std::vector<std::uint8_t> fixed(3 * b.size(), 0);
+    std::vector<double> fx(b.size(), 0.0), fy(b.size(), 0.0), fz(b.size(), 0.0);
+    std::vector<std::size_t> tip;
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      if (b.x[i] < 0) fixed[3 * i] = fixed[3 * i + 1] = 1;
+      if (b.x[i] > L - dx) tip.push_back(i);
+    }
+    for (std::size_t i : tip) fy[i] = -P / static_cast<double>(tip.size());
+    const RelaxResult r = relax({}, b, law, s, fixed, fx, fy, fz, 1e-7);
+    ASSERT_TRUE(r.converged) << "residual " << r.residual << " after " << r.steps << " steps";
+    double d = 0;
+    for (std::size_t i : tip) d -= s.uy[i] / static_cast<double>(tip.size());
+    const double I = B * H * H * H / 12, G = E / (2 * (1 + nu));
+    const double beam = P * L * L * L / (3 * E * I) + P * L / (5.0 / 6.0 * G * B * H);
+    err[k] = d / beam - 1.0;
+    std::printf("dx = H/%d: tip deflection %.5g m, beam theory %.5g m (%+.2f %%), %zu steps\n", k == 0 ? 6 : 10, d,
+                beam, 100 * err[k], r.steps);
+  }
+  EXPECT_LT(std::abs(err[1]), 0.5 * std::abs(err[0])) << "no convergence with the spacing";
+  const double ratio2 = (10.0 / 6.0) * (10.0 / 6.0);
+  const double extrapolated = err[1] - (err[0] - err[1]) / (ratio2 - 1.0);
+  EXPECT_LT(std::abs(extrapolated), 0.03) << "Richardson-extrapolated error " << extrapolated;
 }

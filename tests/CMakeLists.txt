@@ -38,7 +38,7 @@ target_link_libraries(pd_unit_tests PRIVATE toughness::peridynamics GTest::gtest
 toughness_warnings(pd_unit_tests)
 gtest_discover_tests(pd_unit_tests TEST_PREFIX "unit." PROPERTIES LABELS unit)
 
-add_executable(sph_tests unit/test_sph.cpp verification/test_sph_solid.cpp)
+add_executable(sph_tests unit/test_sph.cpp verification/test_sph_solid.cpp verification/test_sph_fluid.cpp)
 target_link_libraries(sph_tests PRIVATE toughness::sph GTest::gtest_main)
 toughness_warnings(sph_tests)
 gtest_discover_tests(sph_tests TEST_PREFIX "sph." PROPERTIES LABELS "unit;verification")

@@ -6,6 +6,10 @@
 //     pairing instability: the kernel of the Lagrangian solid.
 //   poly6: support h, W = 315/(64 pi h^9) (h^2 - r^2)^3 in 3D, 4/(pi h^8) (h^2 - r^2)^3 in 2D (Mueller,
 //     Charypar and Gross 2003): the density kernel of the lecture's fluid.
+//   spiky: support h, W = 15/(pi h^6) (h - r)^3 in 3D, 10/(pi h^5) (h - r)^3 in 2D (the same authors): the
+//     fluid's pressure gradient, which, unlike poly6's, does not vanish as two particles meet.
+//   viscosity (3D): the lecture's W_mu = 15/(2 pi h^3) (-r^3/(2h^3) + r^2/h^2 + h/(2r) - 1), whose
+//     Laplacian 45/(pi h^6) (h - r) the viscous force uses.
 #include "core/exec.hpp"
 
 namespace toughness::sph {
@@ -48,6 +52,35 @@ struct Poly6 {
     const double a = dim == 3 ? 315.0 / (64.0 * kPi * h2 * h2 * h2 * h2 * h) : 4.0 / (kPi * h2 * h2 * h2 * h2);
     return -6.0 * a * r * d * d;
   }
+};
+
+struct Spiky {
+  int dim = 3;
+  double h = 1.0;
+  TOUGH_HD double support() const { return h; }
+  TOUGH_HD double norm() const {
+    return dim == 3 ? 15.0 / (kPi * h * h * h * h * h * h) : 10.0 / (kPi * h * h * h * h * h);
+  }
+  TOUGH_HD double value(double r) const {
+    if (r >= h) return 0.0;
+    const double d = h - r;
+    return norm() * d * d * d;
+  }
+  TOUGH_HD double derivative(double r) const {
+    if (r >= h) return 0.0;
+    const double d = h - r;
+    return -3.0 * norm() * d * d;
+  }
+};
+
+struct Viscosity3 {
+  double h = 1.0;
+  TOUGH_HD double value(double r) const {
+    if (r >= h) return 0.0;
+    const double q = r / h;
+    return 15.0 / (2.0 * kPi * h * h * h) * (-0.5 * q * q * q + q * q + 0.5 / q - 1.0);
+  }
+  TOUGH_HD double laplacian(double r) const { return r >= h ? 0.0 : 45.0 / (kPi * h * h * h * h * h * h) * (h - r); }
 };
 
 }  // namespace toughness::sph

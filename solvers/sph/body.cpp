@@ -53,7 +53,10 @@ void pair_gradients(Body& b) {
   b.wy.assign(m, 0.0);
   b.wz.assign(m, 0.0);
   b.w.assign(m, 0.0);
+  b.pair_weight.assign(m, 0.0);
   b.L.assign(b.size(), {});
+  b.kernel_sum.assign(b.size(), 0.0);
+  b.gradient_sum.assign(b.size(), {});
   for (std::size_t i = 0; i < b.size(); ++i) {
     Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
     for (auto k = b.row[i]; k < b.row[i + 1]; ++k) {
@@ -67,6 +70,14 @@ void pair_gradients(Body& b) {
       b.wz[s] = g[2];
       b.w[s] = W.value(r);
       M += b.volume[j] * g * d.transpose();
+      b.kernel_sum[i] += b.volume[j] * b.w[s];
+      for (int c = 0; c < 3; ++c) b.gradient_sum[i][static_cast<std::size_t>(c)] += b.volume[j] * g[c];
+    }
+    for (auto k = b.row[i]; k < b.row[i + 1]; ++k) {
+      const auto s = static_cast<std::size_t>(k);
+      const auto j = static_cast<std::size_t>(b.neighbor[s]);
+      const double dx = b.x[j] - b.x[i], dy = b.y[j] - b.y[i], dz = b.z[j] - b.z[i];
+      b.pair_weight[s] = b.volume[i] * b.volume[j] * b.w[s] / (b.kernel_sum[i] * (dx * dx + dy * dy + dz * dz));
     }
     if (b.dim == 2) M(2, 2) = 1.0;  // no z gradient in 2D
     Eigen::FullPivLU<Eigen::Matrix3d> lu(M);

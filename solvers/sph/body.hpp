@@ -21,6 +21,9 @@ struct Body {
   std::vector<double> wx, wy, wz;        ///< per pair: grad W at X_j - X_i (the gradient with respect to X_j)
   std::vector<double> w;                 ///< per pair: W(|X_j - X_i|)
   std::vector<std::array<double, 9>> L;  ///< per particle, row-major: the inverse of sum_j V_j w_ij (X_j - X_i)^T
+  std::vector<double> kernel_sum;        ///< per particle: n_i = sum_j V_j W_ij
+  std::vector<std::array<double, 3>> gradient_sum;  ///< per particle: s_i = sum_j V_j w_ij (0 inside, not at faces)
+  std::vector<double> pair_weight;  ///< per pair: V_i V_j W_ij / (n_i |X_j - X_i|^2), the hourglass control's weight
 
   std::size_t size() const { return volume.size(); }
 };

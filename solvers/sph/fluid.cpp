@@ -89,9 +89,9 @@ Fluid fluid_block(double dx, const FluidParameters& p, std::array<double, 3> lo,
   return f;
 }
 
-void update_density(const core::Exec& exec, Fluid& f, const FluidParameters& p) {
-  if (!(p.h > 0.0)) throw std::invalid_argument("SPH fluid: the kernel support must be positive");
-  const Cells cells(f, p.h);
+namespace {
+
+void density_with(const core::Exec& exec, const Cells& cells, Fluid& f, const FluidParameters& p) {
   const Poly6 W{3, p.h};
   core::forall(exec, f.size(), [&](std::size_t i) {
     double rho = f.mass[i] * W.value(0.0);
@@ -101,9 +101,8 @@ void update_density(const core::Exec& exec, Fluid& f, const FluidParameters& p) 
   });
 }
 
-void accelerations(const core::Exec& exec, const Fluid& f, const FluidParameters& p, std::vector<double>& ax,
-                   std::vector<double>& ay, std::vector<double>& az) {
-  const Cells cells(f, p.h);
+void accelerations_with(const core::Exec& exec, const Cells& cells, const Fluid& f, const FluidParameters& p,
+                        std::vector<double>& ax, std::vector<double>& ay, std::vector<double>& az) {
   const Spiky S{3, p.h};
   const Viscosity3 V{p.h};
   ax.assign(f.size(), 0.0);
@@ -128,11 +127,25 @@ void accelerations(const core::Exec& exec, const Fluid& f, const FluidParameters
   });
 }
 
+}  // namespace
+
+void update_density(const core::Exec& exec, Fluid& f, const FluidParameters& p) {
+  if (!(p.h > 0.0)) throw std::invalid_argument("SPH fluid: the kernel support must be positive");
+  density_with(exec, Cells(f, p.h), f, p);
+}
+
+void accelerations(const core::Exec& exec, const Fluid& f, const FluidParameters& p, std::vector<double>& ax,
+                   std::vector<double>& ay, std::vector<double>& az) {
+  accelerations_with(exec, Cells(f, p.h), f, p, ax, ay, az);
+}
+
 void run(const core::Exec& exec, Fluid& f, const FluidParameters& p, double dt, std::size_t steps) {
+  if (!(p.h > 0.0)) throw std::invalid_argument("SPH fluid: the kernel support must be positive");
   std::vector<double> ax, ay, az;
   for (std::size_t s = 0; s < steps; ++s) {
-    update_density(exec, f, p);
-    accelerations(exec, f, p, ax, ay, az);
+    const Cells cells(f, p.h);  // the positions of this step serve the density and the forces
+    density_with(exec, cells, f, p);
+    accelerations_with(exec, cells, f, p, ax, ay, az);
     core::forall(exec, f.size(), [&](std::size_t i) {
       if (f.wall[i]) return;
       f.vx[i] += dt * ax[i];

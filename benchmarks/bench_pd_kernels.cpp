@@ -16,15 +16,17 @@ using namespace toughness::peridynamics;
 
 namespace {
 
-PdModel cube(int n) {
+PdModel box(int nx, int ny, int nz) {
   GridSpec s;
   s.dim = Dimension::three;
   s.dx = 5e-4;
   s.horizon_factor = 3.0;
-  s.hi = {n * s.dx, n * s.dx, n * s.dx};
+  s.hi = {nx * s.dx, ny * s.dx, nz * s.dx};
   s.partial_volume = PartialVolume::lammps;
   return build_grid(s);
 }
+
+PdModel cube(int n) { return box(n, n, n); }
 
 Field3 displacement(const PdModel& m) {
   Field3 u(m.size());
@@ -42,7 +44,9 @@ void BM_gather(benchmark::State& st) {
   const bool lps = st.range(0) != 0;
   const int threads = static_cast<int>(st.range(1));
   const bool fracture = st.range(2) != 0;
-  PdModel m = cube(static_cast<int>(st.range(4)));
+  const int n = static_cast<int>(st.range(4));
+  PdModel m =
+      box(n, st.range(5) > 0 ? static_cast<int>(st.range(5)) : n, st.range(6) > 0 ? static_cast<int>(st.range(6)) : n);
   const double E = 72e9;
   const PdLaw law = lps ? PdLaw{LpsLaw::from_moduli(Dimension::three, E, 0.25, m.delta, 1e6, Influence::constant)}
                         : PdLaw{PmbLaw::from_moduli(Dimension::three, E, m.delta, 1.0, 1e6)};
@@ -57,21 +61,31 @@ void BM_gather(benchmark::State& st) {
   }
   st.counters["points"] = static_cast<double>(m.size());
   st.counters["fast_points"] = static_cast<double>(fm.fast_tiles());
+  st.counters["tile_fill"] = fm.tile_fill();
   st.counters["ns_per_visit"] =
       benchmark::Counter(1e-9 * static_cast<double>(m.bond_slots()),
                          benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_gather)
-    ->ArgNames({"lps", "threads", "fracture", "fast", "n"})
-    ->Args({0, 1, 1, 0, 30})
-    ->Args({0, 1, 1, 1, 30})
-    ->Args({0, 2, 1, 1, 30})
-    ->Args({0, 1, 1, 0, 60})
-    ->Args({0, 1, 1, 1, 60})
-    ->Args({0, 2, 1, 1, 60})
-    ->Args({1, 1, 1, 0, 30})
-    ->Args({1, 1, 1, 1, 30})
-    ->Args({1, 2, 1, 1, 30})
+    ->ArgNames({"lps", "threads", "fracture", "fast", "n", "ny", "nz"})
+    ->Args({0, 1, 1, 0, 30, 0, 0})
+    ->Args({0, 1, 1, 1, 30, 0, 0})
+    ->Args({0, 2, 1, 1, 30, 0, 0})
+    ->Args({0, 1, 1, 0, 60, 0, 0})
+    ->Args({0, 1, 1, 1, 60, 0, 0})
+    ->Args({0, 2, 1, 1, 60, 0, 0})
+    ->Args({1, 1, 1, 0, 30, 0, 0})
+    ->Args({1, 1, 1, 1, 30, 0, 0})
+    ->Args({1, 2, 1, 1, 30, 0, 0})
+    ->Args({0, 1, 1, 1, 40, 0, 0})
+    ->Args({1, 1, 1, 1, 40, 0, 0})
+    // Thin bars of 27,000 points, 15 x 18 points across (5-6 horizons), long along x and along z.
+    ->Args({0, 1, 1, 1, 100, 18, 15})
+    ->Args({0, 2, 1, 1, 100, 18, 15})
+    ->Args({0, 1, 1, 1, 15, 18, 100})
+    ->Args({0, 2, 1, 1, 15, 18, 100})
+    ->Args({1, 1, 1, 1, 100, 18, 15})
+    ->Args({1, 1, 1, 1, 15, 18, 100})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

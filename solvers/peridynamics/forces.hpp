@@ -62,6 +62,8 @@ class ForceModel {
   const std::vector<double>& bulk_factors() const { return bm_; }
   /// Points currently on the structured fast path (a diagnostic; results do not depend on it).
   std::size_t fast_tiles() const;
+  /// Bonds of the fast-path points over the lane-slots their tiles evaluate (masked lanes included).
+  double tile_fill() const;
   /// Off: every point takes the per-point gather (for tests comparing the two paths).
   void set_fast_path(bool on) { fast_path_ = on; }
 
@@ -77,17 +79,18 @@ class ForceModel {
   std::vector<double> m_, bm_, theta_, q_;  // LPS per-point data
   std::vector<double> bound_;
   std::vector<int> newly_;  // per-point count of bonds broken in the last call
-  // Structured fast path: tiles of kPdTile consecutive points whose families are the complete stencil at
-  // the same index offsets, intact, and free of no-fail points.
+  // Structured fast path: tiles of up to kPdTile consecutive points with intact families free of no-fail
+  // points; a tile's slots are the union of its points' families, each with the mask of its lanes.
   struct Chunk {
     std::uint32_t begin = 0;
     std::uint16_t size = 0;
     std::uint8_t fast = 0;      ///< 1: a run of regular points on the fast path
-    std::uint32_t pattern = 0;  ///< their common family: stencil entries pattern_k_[pattern_begin_[p] ...]
+    std::uint32_t pattern = 0;  ///< their slots: pattern_k_, _d_, _m_ [pattern_begin_[p], pattern_begin_[p + 1])
   };
   std::vector<std::uint32_t> pattern_begin_;
   std::vector<std::uint16_t> pattern_k_;  ///< stencil entry of each slot of a pattern
   std::vector<std::int64_t> pattern_d_;   ///< its neighbour's index offset
+  std::vector<std::uint32_t> pattern_m_;  ///< the lanes of the tile whose points have that bond
   std::vector<Chunk> chunks_;
   bool fast_path_ = true;
 };

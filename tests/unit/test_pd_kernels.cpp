@@ -346,6 +346,47 @@ TEST(PdKernels, StructuredFastPathEqualsPointGatherBitwise) {
   }
 }
 
+// Tiles whose points have different families (near faces, at the ends of rows shorter than a tile, beside
+// no-fail points) evaluate the union of the families with masked lanes; they too must give the gather's
+// forces bitwise. Rows of 5 points make two stencil entries share an index offset (+3 and -2 one row on).
+TEST(PdKernels, MaskedTilesEqualPointGatherBitwise) {
+  struct Shape {
+    int nx, ny, nz;
+    double m;
+  };
+  for (const Shape sh : {Shape{5, 9, 12, 3.0}, Shape{7, 8, 30, 3.0}, Shape{30, 7, 6, 3.0}, Shape{11, 6, 9, 2.3}}) {
+    for (const bool lps : {false, true}) {
+      PdModel m1 = build_grid(box_spec(Dimension::three, sh.nx, sh.ny, sh.nz, 1e-3, sh.m, PartialVolume::lammps));
+      mark_no_fail(m1, Box{{0.0, 0.0, 0.0}, {1.2e-3, 1.2e-3, 1e-3 * sh.nz}});  // a column along one edge
+      if (!lps) apply_pmb_surface_correction(m1);
+      PdModel m2 = m1;
+      const double G0 = 2e-2;
+      const PdLaw law = lps ? PdLaw{LpsLaw::from_moduli(Dimension::three, 70e9, 0.3, m1.delta, G0, Influence::constant)}
+                            : PdLaw{PmbLaw::from_moduli(Dimension::three, 70e9, m1.delta, 1.0, G0)};
+      ForceModel fast(m1, law), slow(m2, law);
+      slow.set_fast_path(false);
+      ASSERT_GT(fast.fast_tiles(), m1.size() / 3) << sh.nx << " x " << sh.ny << " x " << sh.nz;
+      ASSERT_LT(fast.tile_fill(), 1.0) << "these tiles must include masked lanes";
+      Field3 u = random_field(m1.size(), 4e-7, 5, false);
+      for (std::size_t i = 0; i < m1.size(); ++i) u.z[i] += 2e-4 * m1.z[i];
+      std::size_t broke = 0;
+      for (int pass = 0; pass < 3; ++pass) {
+        Field3 fa, fb;
+        const std::size_t ba = fast.forces({core::Backend::host, 2}, u, fa, true);
+        const std::size_t bb = slow.forces({core::Backend::host, 1}, u, fb, true);
+        EXPECT_EQ(ba, bb);
+        broke += ba;
+        ASSERT_EQ(m1.broken, m2.broken);
+        ASSERT_EQ(fa.x, fb.x) << (lps ? "LPS " : "PMB ") << sh.nx << " x " << sh.ny << " x " << sh.nz;
+        ASSERT_EQ(fa.y, fb.y);
+        ASSERT_EQ(fa.z, fb.z);
+        for (std::size_t i = 0; i < m1.size(); ++i) u.z[i] += 4e-5 * m1.z[i];
+      }
+      EXPECT_GT(broke, 0u) << "the stretch must break bonds inside a call";
+    }
+  }
+}
+
 TEST(PdLaws, BadParametersAreClearErrors) {
   EXPECT_THROW(PmbLaw::from_moduli(Dimension::three, -1.0, 1e-3, 1, 1), std::invalid_argument);
   EXPECT_THROW(PmbLaw::from_moduli(Dimension::plane_stress, 1e9, 1e-3, 0.0, 1), std::invalid_argument);

@@ -171,7 +171,7 @@ void lps_tile_force(const LpsLaw& law, const FamilyView& fam, const Displacement
   const double* __restrict uz = u.uz + i0;
   const double* __restrict V = fam.volume + i0;
   const double* __restrict q = p.q + i0;
-  const double* __restrict th = p.theta + i0;
+  const double* __restrict bt = p.bt + i0;
   const double* __restrict bm = p.bm + i0;
   for (int slot = 0; slot < K; ++slot) {
     const int k = pattern[slot];  // this slot of every point of the tile is stencil entry k ...
@@ -186,7 +186,7 @@ void lps_tile_force(const LpsLaw& law, const FamilyView& fam, const Displacement
       const bool on = lane_on(m, t);
       double ex, ey, ez;
       const double r = std::sqrt(tile_bond<D>(sb, ux, uy, uz, t, d, ex, ey, ez));
-      const double wb = lps_bond_weight<D>(lw, r, sb, V[t + d], q[t], q[t + d], bm[t], bm[t + d], th[t], th[t + d]);
+      const double wb = lps_bond_weight(lw, r, sb, V[t + d], q[t], q[t + d], bm[t], bm[t + d], bt[t], bt[t + d]);
       const double w = on ? wb : 0.0;
       axp[t] += w * ex;
       ayp[t] += w * ey;
@@ -214,6 +214,7 @@ ForceModel::ForceModel(PdModel& model, PdLaw law) : model_(model), law_(law) {
     m_.assign(n, 0.0);
     bm_.assign(n, 0.0);
     theta_.assign(n, 0.0);
+    bt_.assign(n, 0.0);
     q_.assign(n, 0.0);
     std::vector<double> g(n, 0.0);
     const int d = lps->d;
@@ -436,7 +437,7 @@ std::size_t ForceModel::forces_d(const core::Exec& exec, const Field3& u, Field3
     });
   } else {
     const LpsLaw law = std::get<LpsLaw>(law_);
-    const LpsPointView pv{m_.data(), bm_.data(), theta_.data(), q_.data()};
+    const LpsPointView pv{m_.data(), bm_.data(), theta_.data(), q_.data(), bt_.data()};
     core::forall(exec, chunks_.size(), [=](std::size_t c) {
       Chunk& ch = chunks[c];
       const std::size_t i0 = ch.begin, i1 = i0 + ch.size;
@@ -493,7 +494,7 @@ void ForceModel::energy_d(const core::Exec& exec, const Field3& u, std::vector<d
     core::forall(exec, n, [=](std::size_t i) { w[i] = pmb_point_energy<D>(law, fam, uv, static_cast<int>(i)); });
   } else {
     const LpsLaw law = std::get<LpsLaw>(law_);
-    const LpsPointView pv{m_.data(), bm_.data(), theta_.data(), q_.data()};
+    const LpsPointView pv{m_.data(), bm_.data(), theta_.data(), q_.data(), bt_.data()};
     const double* lim2 = lim2_.data();
     // Dilatation without breaking: the energy of the current bond states.
     core::forall(exec, n,

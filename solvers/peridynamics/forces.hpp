@@ -75,8 +75,8 @@ class ForceModel {
 
   PdModel& model_;
   PdLaw law_;
-  std::vector<double> lim2_;                // ((1 + s0) L)^2 per stencil entry
-  std::vector<double> m_, bm_, theta_, q_;  // LPS per-point data
+  std::vector<double> lim2_;                     // ((1 + s0) L)^2 per stencil entry
+  std::vector<double> m_, bm_, theta_, q_, bt_;  // LPS per-point data (LpsPointView)
   std::vector<double> bound_;
   std::vector<int> newly_;  // per-point count of bonds broken in the last call
   // Structured fast path: tiles of up to kPdTile consecutive points with intact families free of no-fail

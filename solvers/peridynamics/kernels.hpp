@@ -142,14 +142,16 @@ TOUGH_HD inline double pmb_point_stiffness_bound(const PmbLaw& law, const Family
 
 // ------------------------------------------------------------------------------------------------ LPS
 
-/// Per point: weighted volume m (reference, all bonds), B / m (0 for an empty family), dilatation theta
-/// and the coefficient q = (d kappa theta - B S / m) / m of the force state, where
-/// S = sum_intact omega L e^d v = theta (m - m~) / d and m~ is the intact weighted volume.
+/// Per point: weighted volume m (reference, all bonds), B / m (0 for an empty family), dilatation theta,
+/// the coefficient q = (d kappa theta - B S / m) / m of the force state, where
+/// S = sum_intact omega L e^d v = theta (m - m~) / d and m~ is the intact weighted volume, and
+/// bt = (B / m) theta / d, which the force pass reads instead of dividing by d per bond.
 struct LpsPointView {
   const double* m;
   const double* bm;
   double* theta;
   double* q;
+  double* bt;
 };
 
 TOUGH_HD inline double lps_weighted_volume(const LpsLaw& law, const FamilyView& fam, int i, bool intact_only) {
@@ -170,6 +172,7 @@ TOUGH_HD inline void lps_finish_point(const LpsLaw& law, const LpsPointView& p, 
   const double S = theta * (m - m_intact) / D;
   p.theta[i] = theta;
   p.q[i] = m > 0.0 ? (D * law.kappa * theta - law.B * S / m) / m : 0.0;
+  p.bt[i] = p.bm[i] * theta / D;
 }
 
 /// One bond of point i in pass 1, for the per-point gather and the structured tile path alike: r2 is its
@@ -212,13 +215,12 @@ TOUGH_HD inline int lps_point_dilatation(const LpsLaw& law, const FamilyView& fa
 }
 
 /// Weight w of an intact LPS bond, f_i += w (xi + eta): (t_ij + t_ji) beta V_j / r with
-/// t_ij = q_i omega L + (B / m_i) omega (e - theta_i L / d).
-template <int D>
+/// t_ij = q_i omega L + (B / m_i) omega (e - theta_i L / d), summed over both ends as
+/// omega ((q_i + q_j) L + (b_i + b_j) e - (bt_i + bt_j) L), b = B / m, bt = b theta / d.
 TOUGH_HD inline double lps_bond_weight(const LpsLaw& law, double r, const StencilBond& sb, double Vj, double qi,
-                                       double qj, double bi, double bj, double ti, double tj) {
+                                       double qj, double bi, double bj, double bti, double btj) {
   const double e = r - sb.length;
-  const double om = law.omega(sb.length);
-  const double t = (qi + qj) * om * sb.length + om * (bi * (e - ti * sb.length / D) + bj * (e - tj * sb.length / D));
+  const double t = law.omega(sb.length) * ((qi + qj) * sb.length + (bi + bj) * e - (bti + btj) * sb.length);
   return t * sb.beta * Vj / r;
 }
 
@@ -227,14 +229,14 @@ template <int D>
 TOUGH_HD inline void lps_point_force(const LpsLaw& law, const FamilyView& fam, const DisplacementView& u,
                                      const LpsPointView& p, int i, double& fx, double& fy, double& fz) {
   double ax = 0.0, ay = 0.0, az = 0.0;
-  const double qi = p.q[i], ti = p.theta[i], bi = p.bm[i];
+  const double qi = p.q[i], ti = p.bt[i], bi = p.bm[i];
   for (std::int64_t k = fam.row[i]; k < fam.row[i + 1]; ++k) {
     if (fam.broken[k]) continue;
     const int j = fam.neighbor[k];
     const StencilBond& sb = fam.stencil[fam.bond[k]];
     double ex, ey, ez;
     const double r = std::sqrt(bond_vector<D>(sb, u, i, j, ex, ey, ez));
-    const double w = lps_bond_weight<D>(law, r, sb, fam.volume[j], qi, p.q[j], bi, p.bm[j], ti, p.theta[j]);
+    const double w = lps_bond_weight(law, r, sb, fam.volume[j], qi, p.q[j], bi, p.bm[j], ti, p.bt[j]);
     ax += w * ex;
     ay += w * ey;
     az += w * ez;

@@ -9,6 +9,7 @@ kinetic-energy history and the final displacements, and reports ns per bond visi
 (toughness) or MPI ranks (LAMMPS), all in one run, interleaved. Installs Debian's lammps when missing.
 
   /usr/bin/python3 benchmarks/pd_vs_lammps.py [--shapes 40x40x40,15x18x100] [--laws pmb,lps] [--steps 100]
+      [--field mixed|dilatation|uniaxial|shear] [--repeat 2]
 """
 import argparse
 import json
@@ -31,8 +32,15 @@ RHO = 2440.0
 # delta = 3 dx, nudged up so that neighbours at exactly 3 dx are inside in both codes' floating point
 # (LAMMPS's own decks use 0.0015001 for dx = 0.0005 for the same reason).
 M = 3.0001
-# Velocity gradient [1/s]: dilatation, shear and rotation, so every part of the family is exercised.
-GRAD = [[100.0, 50.0, 0.0], [20.0, -50.0, 30.0], [0.0, 10.0, 80.0]]
+# Initial velocity gradients [1/s]. "mixed" (the default) has dilatation, shear and rotation, so that every
+# part of the family is exercised; the others isolate one mode.
+FIELDS = {
+    "mixed": [[100.0, 50.0, 0.0], [20.0, -50.0, 30.0], [0.0, 10.0, 80.0]],
+    "dilatation": [[100.0, 0.0, 0.0], [0.0, 100.0, 0.0], [0.0, 0.0, 100.0]],
+    "uniaxial": [[100.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]],
+    "shear": [[0.0, 100.0, 0.0], [100.0, 0.0, 0.0], [0.0, 0.0, 0.0]],
+}
+GRAD = FIELDS["mixed"]
 
 
 def ensure_lammps():
@@ -182,9 +190,11 @@ def compare(exe, w, law, shape, dx, steps, repeat):
     u_l = pos_l[:, 1:4] - x_t  # LAMMPS atoms are created in the same x-fastest order as the toolkit's grid
     order_ok = np.allclose(pos_l[:, 1:4] - u_t, x_t, atol=1e-3 * dx)
     u_err = np.max(np.abs(u_l - u_t)) / np.max(np.abs(u_t))
+    hist = " ".join(f"{a:.4f}/{b:.4f}" for a, b in zip(ke_l_joule[:k] / ke_t[0], ke_t[:k] / ke_t[0]))
     lines = [f"{law.upper()} on {'x'.join(map(str, shape))} = {int(np.prod(shape))} points, dt = {dt:.4e} s, "
              f"{steps} steps; bond slots: toughness {slots}, LAMMPS {partners}; kinetic energy to {ke_err:.1e} "
-             f"over {k} samples; final displacements to {u_err:.1e} of the largest (order matches: {order_ok})"]
+             f"over {k} samples; final displacements to {u_err:.1e} of the largest (order matches: {order_ok})\n"
+             f"  kinetic energy / its start, LAMMPS/toughness, every {every} steps: {hist}"]
     rows = []
     for key in [("lammps", 1), ("lammps", 2), ("toughness", 1), ("toughness", 2)]:
         # LAMMPS visits every partner entry once per step; the toolkit also evaluates the initial forces.
@@ -200,6 +210,8 @@ def main():
                     "27,000-point bar 15 x 18 points across, long along z)")
     ap.add_argument("--laws", default="pmb,lps", help="pmb, lps or both (default)")
     ap.add_argument("--steps", type=int, default=100)
+    ap.add_argument("--field", choices=sorted(FIELDS), default="mixed",
+                    help="the initial velocity gradient (default mixed: dilatation, shear and rotation)")
     ap.add_argument("--repeat", type=int, default=2, help="timing runs per configuration, the fastest counts "
                     "(the machines are shared; default 2)")
     ap.add_argument("--toughness", default=os.path.join(os.path.dirname(__file__), "..", "build", "toughness"))
@@ -208,6 +220,8 @@ def main():
     laws = args.laws.split(",")
     if any(len(sh) != 3 or min(sh) < 1 for sh in shapes) or not set(laws) <= {"pmb", "lps"}:
         sys.exit("--shapes takes NXxNYxNZ[,...] and --laws pmb and/or lps")
+    global GRAD
+    GRAD = FIELDS[args.field]
     ensure_lammps()
     exe = os.path.abspath(args.toughness)
     out_lines, rows = [], []

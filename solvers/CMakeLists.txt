@@ -62,7 +62,7 @@ endif()
 
 # Smoothed particle hydrodynamics: the total-Lagrangian solid (sph/solid.hpp) on bodies of fixed families and
 # the lecture's weakly compressible fluid (sph/fluid.hpp)
-add_library(toughness_sph STATIC sph/body.cpp sph/solid.cpp sph/hourglass.cpp sph/fluid.cpp)
+add_library(toughness_sph STATIC sph/body.cpp sph/solid.cpp sph/hourglass.cpp sph/fluid.cpp sph/linear_stiffness.cpp)
 add_library(toughness::sph ALIAS toughness_sph)
 target_include_directories(toughness_sph PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(toughness_sph PUBLIC toughness::core)

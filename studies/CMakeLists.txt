@@ -18,7 +18,8 @@ target_include_directories(toughness_studies PUBLIC $<BUILD_INTERFACE:${CMAKE_CU
                                                 $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/toughness/studies>
                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/toughness>)
-target_link_libraries(toughness_studies PUBLIC toughness::specimens toughness::peridynamics nlohmann_json::nlohmann_json hdf5::hdf5)
+target_link_libraries(toughness_studies PUBLIC toughness::specimens toughness::peridynamics toughness::sph nlohmann_json::nlohmann_json
+                                               hdf5::hdf5)
 toughness_warnings(toughness_studies)
 # The MPI task farm (campaign/farm.hpp) when the build has MPI; TOUGHNESS_HAVE_MPI tells the CLI.
 target_compile_definitions(toughness_studies PUBLIC TOUGHNESS_HAVE_MPI=${TOUGHNESS_HAVE_MPI})

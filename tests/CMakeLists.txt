@@ -18,7 +18,8 @@ toughness_warnings(unit_tests)
 gtest_discover_tests(unit_tests TEST_PREFIX "unit." PROPERTIES LABELS unit)
 
 add_executable(verification_tests verification/test_lattice_fracture.cpp verification/test_homogenize.cpp verification/test_brick_solvers.cpp verification/test_oriented_lattice.cpp verification/test_dcb.cpp
-  verification/test_standard_specimens.cpp verification/test_pd_standard.cpp verification/test_sen4pb.cpp)
+  verification/test_standard_specimens.cpp verification/test_pd_standard.cpp verification/test_sen4pb.cpp
+  verification/test_sph_specimens.cpp)
 target_link_libraries(verification_tests PRIVATE toughness::studies GTest::gtest_main)
 toughness_warnings(verification_tests)
 gtest_discover_tests(verification_tests TEST_PREFIX "verification." PROPERTIES LABELS verification)

@@ -19,6 +19,7 @@ from . import style
 from .figures import save_section, toughness_geometry_figure, toughness_k_figure, toughness_spread_figure, write_index
 from .maps import damage_map_figure, dissipation_map_figure, energy_map_figure
 from .series import (compliance_figure, g_routes_figure, initiation_load_figure, load_displacement_figure,
+                     refinement_figure,
                      r_curve_figure)
 
 
@@ -134,6 +135,8 @@ def _figures(res) -> list:
                      toughness_spread_figure)]
     if res.has("G_energy"):
         figures.append(("g_routes", "Energy release rate by every route versus crack length", g_routes_figure))
+        figures.append(("refinement", "Energy route over the handbook versus grid spacing, by material",
+                        refinement_figure))
     if res.has("compliance"):
         figures.append(("compliance", "Load-point compliance versus crack length", compliance_figure))
     if res.has("peak_load") or res.has("P_init"):

@@ -55,10 +55,18 @@ def save_section(fig, outdir: str, stem: str, title: str, written: list) -> str:
 
 
 def color_parameter(res: Results) -> str | None:
-    """The second swept parameter: the first swept column that is not the crack length."""
+    """The second swept parameter: the first swept column that is not the crack length. Where it belongs
+    to one material's parameters only (material.sph.grid_spacing beside material.peridynamics.grid_spacing)
+    and the results carry the quantity for every case (grid_spacing), that column instead."""
     for c in res.swept_columns:
-        if c not in CRACK_COLUMNS:
-            return c
+        if c in CRACK_COLUMNS:
+            continue
+        leaf = c.rsplit(".", 1)[-1]
+        done = res.done()
+        if (np.isnan(res.column(c)[done]).any() and leaf != c and res.has(leaf)
+                and not np.isnan(res.column(leaf)[done]).any()):
+            return leaf
+        return c
     return None
 
 
@@ -96,9 +104,12 @@ def case_colors(res: Results, ok: np.ndarray):
     if param is None:
         return [f"C{i % 10}" for i in range(n)], [], None
     values = np.round(res.column(param)[ok], 12)
-    levels, colors = levels_and_colors(values)
+    missing = np.isnan(values)  # cases the parameter does not apply to: grey
+    levels, colors = levels_and_colors(values[~missing])
     handles = [Line2D([], [], color=colors[v], marker="o", ls="-", label=value_text(param, v)) for v in levels]
-    return [colors[v] for v in values.tolist()], handles, label_of(param)
+    if missing.any():
+        handles.append(Line2D([], [], color="0.6", marker="o", ls="-", label="not set"))
+    return ["0.6" if np.isnan(v) else colors[v] for v in values.tolist()], handles, label_of(param)
 
 
 def specimen_types(res: Results, ok: np.ndarray) -> np.ndarray:

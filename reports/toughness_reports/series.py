@@ -267,3 +267,39 @@ def r_curve_figure(res: Results):
     style.legend_in(legend_ax, handles, legend_title)
     fig.suptitle(campaign_title(res, f"R-curves of {len(histories)} load ramps"))
     return fig
+
+
+def refinement_figure(res: Results):
+    """The energy route over the handbook (G_energy / G_anisotropic: the isotropic or anisotropic solid
+    with the specimen's K) against grid spacing, one panel per specimen type, one colour per material, a
+    line per specimen and crack length: how each discretisation approaches the continuum. None unless the
+    campaign has cases at more than one grid spacing."""
+    ok = res.done()
+    if not (res.has("grid_spacing") and res.has("G_energy") and res.has("G_anisotropic")) or not ok.any():
+        return None
+    dx = res.column("grid_spacing")[ok] * 1e6
+    ratio = res.column("G_energy")[ok] / res.column("G_anisotropic")[ok]
+    if len(set(np.round(dx[np.isfinite(dx)], 9).tolist())) < 2:
+        return None
+    materials = np.array(res.text_column("material"))[ok]
+    names = sorted(set(materials.tolist()))
+    colors = {m: f"C{i % 10}" for i, m in enumerate(names)}
+    spec = np.array(res.text_column("specimen"))[ok]
+    a = res.column("a_over_w")[ok] if res.has("a_over_w") else np.zeros(int(ok.sum()))
+    keys = [(materials[i], spec[i], round(float(a[i]), 9)) for i in range(int(ok.sum()))]
+    fig, panels, legend_ax = _type_panels(res, ok)
+    for kind, ax, mine in panels:
+        sel = mine & np.isfinite(ratio) & np.isfinite(dx)
+        for key in sorted(set(keys[i] for i in np.where(sel)[0])):
+            one = sel & np.array([k == key for k in keys])
+            order = np.argsort(dx[one])
+            ax.plot(dx[one][order], ratio[one][order], color=colors[key[0]], marker="o", lw=1.0)
+        ax.axhline(1.0, color="k", lw=0.8, ls="--")
+        ax.set_title(f"{kind}: {int(mine.sum())} cases")
+        ax.set_xlabel("grid spacing dx [µm]")
+        ax.set_ylabel("G_energy / G_handbook [1]")
+        ax.grid(True, alpha=0.3)
+    handles = [Line2D([], [], color=colors[m], marker="o", label=m) for m in names]
+    style.legend_in(legend_ax, handles, "material")
+    fig.suptitle(campaign_title(res, f"energy route over the handbook against grid spacing, {int(ok.sum())} cases"))
+    return fig

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <unordered_map>
 
 namespace toughness::sph {
@@ -92,8 +93,10 @@ void pair_gradients(Body& b) {
 
 }  // namespace
 
-Body build_body(int dim, double h, std::vector<double> x, std::vector<double> y, std::vector<double> z,
-                std::vector<double> volume) {
+namespace {
+
+Body particles(int dim, double h, std::vector<double> x, std::vector<double> y, std::vector<double> z,
+               std::vector<double> volume) {
   if (dim != 2 && dim != 3) throw std::invalid_argument("SPH: dimension must be 2 or 3");
   if (!(h > 0.0)) throw std::invalid_argument("SPH: the smoothing length must be positive");
   if (x.size() != y.size() || x.size() != z.size() || x.size() != volume.size())
@@ -105,7 +108,50 @@ Body build_body(int dim, double h, std::vector<double> x, std::vector<double> y,
   b.y = std::move(y);
   b.z = std::move(z);
   b.volume = std::move(volume);
+  return b;
+}
+
+/// Sorted rows, indices in range, and j in i's row exactly when i is in j's.
+void check_families(const Body& b) {
+  const std::size_t n = b.size();
+  if (b.row.size() != n + 1 || b.row.front() != 0 || b.row.back() != static_cast<std::int64_t>(b.neighbor.size()))
+    throw std::invalid_argument("SPH: the family offsets do not match the particles and neighbours");
+  auto has = [&](std::size_t i, std::int32_t j) {
+    const auto* first = b.neighbor.data() + b.row[i];
+    const auto* last = b.neighbor.data() + b.row[i + 1];
+    return std::binary_search(first, last, j);
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (b.row[i + 1] < b.row[i]) throw std::invalid_argument("SPH: family offsets must not decrease");
+    for (auto k = b.row[i]; k < b.row[i + 1]; ++k) {
+      const std::int32_t j = b.neighbor[static_cast<std::size_t>(k)];
+      if (j < 0 || static_cast<std::size_t>(j) >= n || static_cast<std::size_t>(j) == i ||
+          (k > b.row[i] && b.neighbor[static_cast<std::size_t>(k) - 1] >= j))
+        throw std::invalid_argument("SPH: particle " + std::to_string(i) +
+                                    "'s family is not sorted, distinct and in range");
+      if (!has(static_cast<std::size_t>(j), static_cast<std::int32_t>(i)))
+        throw std::invalid_argument("SPH: the families are not symmetric (" + std::to_string(i) + " and " +
+                                    std::to_string(j) + ")");
+    }
+  }
+}
+
+}  // namespace
+
+Body build_body(int dim, double h, std::vector<double> x, std::vector<double> y, std::vector<double> z,
+                std::vector<double> volume) {
+  Body b = particles(dim, h, std::move(x), std::move(y), std::move(z), std::move(volume));
   find_families(b);
+  pair_gradients(b);
+  return b;
+}
+
+Body build_body(int dim, double h, std::vector<double> x, std::vector<double> y, std::vector<double> z,
+                std::vector<double> volume, std::vector<std::int64_t> row, std::vector<std::int32_t> neighbor) {
+  Body b = particles(dim, h, std::move(x), std::move(y), std::move(z), std::move(volume));
+  b.row = std::move(row);
+  b.neighbor = std::move(neighbor);
+  check_families(b);
   pair_gradients(b);
   return b;
 }

@@ -37,4 +37,10 @@ Body build_box(int dim, double dx, std::array<double, 3> lo, std::array<double, 
 Body build_body(int dim, double h, std::vector<double> x, std::vector<double> y, std::vector<double> z,
                 std::vector<double> volume);
 
+/// The same with the families given (CSR, each row sorted, symmetric: j in i's family iff i in j's), for
+/// bodies whose pairs across a crack are left out; pairs at or beyond the support 2h carry no weight.
+/// Throws std::invalid_argument on sizes that differ, an index out of range or an asymmetric family.
+Body build_body(int dim, double h, std::vector<double> x, std::vector<double> y, std::vector<double> z,
+                std::vector<double> volume, std::vector<std::int64_t> row, std::vector<std::int32_t> neighbor);
+
 }  // namespace toughness::sph

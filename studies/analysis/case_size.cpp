@@ -54,6 +54,13 @@ CaseSize pd_case_size(const sp::StandardParameters& p, const sp::PdGridOptions& 
   return s;
 }
 
+CaseSize sph_case_size(const sp::StandardParameters& p, const sp::PdGridOptions& grid) {
+  CaseSize s = pd_case_size(p, grid);
+  s.unit = "particles";
+  s.bytes *= 3.0;
+  return s;
+}
+
 double physical_memory() {
   const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
   return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;

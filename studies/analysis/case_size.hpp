@@ -25,6 +25,10 @@ inline constexpr double kBytesPerBrickParticle = 12e3, kBytesPerPdPoint = 16e3;
 CaseSize brick_case_size(const BrickCase& c);
 /// Grid points and memory of a peridynamic case on a standard specimen.
 CaseSize pd_case_size(const specimens::StandardParameters& p, const specimens::PdGridOptions& grid);
+/// An SPH solid on the same grid (grid.horizon_factor: the support 2h over dx): its stiffness couples
+/// each particle to its neighbours' neighbours, about three times the nonzeros of a PMB grid with that
+/// horizon, which the estimate scales by.
+CaseSize sph_case_size(const specimens::StandardParameters& p, const specimens::PdGridOptions& grid);
 
 /// The machine's physical memory in bytes (0 when unknown).
 double physical_memory();

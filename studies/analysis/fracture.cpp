@@ -225,7 +225,7 @@ std::vector<IgnoredOption> ignored_options(const json& parameters,
   parse_enum(solver.value("initiation", name_of(d.initiation)), initiation);
   const bool pd = is_pd_case(parameters);
   if (pd && given("/specimen/orientation") && parameters.at("specimen").value("orientation", 0.0) != 0.0)
-    out.push_back({"/specimen/orientation", "a peridynamic solid is isotropic: it has no brick orientation"});
+    out.push_back({"/specimen/orientation", "a peridynamic or SPH solid is isotropic: it has no brick orientation"});
   if (type == SolverType::linear) {
     for (const char* k : {"stop", "tangent", "initiation", "crack_advance", "force_tolerance", "initial_increment",
                           "max_increment", "max_iterations"})

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <variant>
@@ -15,6 +16,7 @@
 #include "peridynamics/linear_stiffness.hpp"
 #include "specimens/handbook.hpp"
 #include "specimens/pd_standard.hpp"
+#include "sph/linear_stiffness.hpp"
 
 namespace toughness::studies {
 
@@ -25,7 +27,18 @@ namespace bm = toughness::brick_mortar;
 
 namespace {
 
+/// SPH's options on the grid: the smoothing length h = smoothing_factor dx (the support 2h is the grid's
+/// horizon) and the hourglass control's gamma.
+struct SphOptions {
+  double poisson_ratio = 0.25;
+  double smoothing_factor = 1.3;
+  double hourglass = sph::SolidLaw{}.hourglass;
+};
+
 struct PdCase {
+  bool sph = false;                  ///< "model": "sph": the grid's points are SPH particles
+  std::string key = "peridynamics";  ///< the material's parameter object
+  SphOptions sph_options;
   sp::StandardParameters specimen;
   sp::PdGridOptions grid;
   bool dcb = false;  ///< a DCB, which has no peridynamic specimen (refused)
@@ -37,14 +50,24 @@ struct PdCase {
 
 PdCase read_pd_case(const json& p) {
   PdCase c;
-  const json& m = p.at("material").at("peridynamics");
+  c.sph = p.at("material").value("model", std::string()) == "sph";
+  c.key = c.sph ? "sph" : "peridynamics";
+  const json& m = p.at("material").at(c.key);
   c.E = m.at("youngs_modulus").get<double>();
-  c.G0 = m.value("critical_energy_release_rate", 0.0);
   c.grid.dx = m.at("grid_spacing").get<double>();
-  c.grid.horizon_factor = m.value("horizon_factor", c.grid.horizon_factor);
   c.grid.dim =
       m.value("plane", std::string("strain")) == "stress" ? pd::Dimension::plane_stress : pd::Dimension::plane_strain;
-  c.grid.partial_volume = enum_from<pd::PartialVolume>(m.value("partial_volume", name_of(c.grid.partial_volume)));
+  if (c.sph) {
+    c.sph_options.poisson_ratio = m.value("poisson_ratio", c.sph_options.poisson_ratio);
+    c.sph_options.smoothing_factor = m.value("smoothing_factor", c.sph_options.smoothing_factor);
+    c.sph_options.hourglass = m.value("hourglass", c.sph_options.hourglass);
+    c.grid.horizon_factor = 2.0 * c.sph_options.smoothing_factor;  // the families: the kernel's support
+    c.grid.partial_volume = pd::PartialVolume::none;
+  } else {
+    c.G0 = m.value("critical_energy_release_rate", 0.0);
+    c.grid.horizon_factor = m.value("horizon_factor", c.grid.horizon_factor);
+    c.grid.partial_volume = enum_from<pd::PartialVolume>(m.value("partial_volume", name_of(c.grid.partial_volume)));
+  }
   const SpecimenSpec spec = read_specimen_spec(p.at("specimen"));
   c.dcb = std::holds_alternative<DcbSpec>(spec);
   if (const auto* st = std::get_if<StandardSpec>(&spec)) {
@@ -59,10 +82,17 @@ PdCase read_pd_case(const json& p) {
   return c;
 }
 
-double pmb_poisson(const PdCase& c) { return pd::pmb_poisson_ratio(c.grid.dim); }
+/// PMB's fixed Poisson's ratio, or the SPH solid's.
+std::string format_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+double poisson(const PdCase& c) { return c.sph ? c.sph_options.poisson_ratio : pd::pmb_poisson_ratio(c.grid.dim); }
 
 sp::PlaneCompliance isotropic(const PdCase& c) {
-  return sp::PlaneCompliance::isotropic(c.E, pmb_poisson(c), c.grid.dim == pd::Dimension::plane_strain);
+  return sp::PlaneCompliance::isotropic(c.E, poisson(c), c.grid.dim == pd::Dimension::plane_strain);
 }
 
 /// The energy route's crack advance: each tip moves by the same whole number of cells, the horizon rounded
@@ -82,6 +112,30 @@ struct PdSolve {
   double reaction = 0.0, seconds = 0.0;
 };
 
+/// The SPH body on the grid's points: the intact bonds (those not across the pre-crack) are the families.
+sph::Body sph_body(const PdCase& c, const pd::PdModel& m) {
+  std::vector<std::int64_t> row{0};
+  std::vector<std::int32_t> nb;
+  nb.reserve(m.bond_slots());
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    for (auto k = m.row[i]; k < m.row[i + 1]; ++k)
+      if (!m.broken[static_cast<std::size_t>(k)]) nb.push_back(m.neighbor[static_cast<std::size_t>(k)]);
+    row.push_back(static_cast<std::int64_t>(nb.size()));
+  }
+  return sph::build_body(2, c.sph_options.smoothing_factor * c.grid.dx, m.x, m.y, std::vector<double>(m.size(), 0.0),
+                         m.volume, std::move(row), std::move(nb));
+}
+
+/// The small-displacement stiffness of the case's model on the specimen's grid.
+Eigen::SparseMatrix<double> stiffness(const PdCase& c, const PdSolve& s) {
+  if (!c.sph) return pd::pmb_stiffness(s.specimen.model, s.law);
+  auto law =
+      sph::SolidLaw::from_moduli(c.E, c.sph_options.poisson_ratio, sph::SolidLaw::Kind::linear, 2,
+                                 c.grid.dim == pd::Dimension::plane_stress ? sph::Plane::stress : sph::Plane::strain);
+  law.hourglass = c.sph_options.hourglass;
+  return sph::solid_stiffness(sph_body(c, s.specimen.model), law);
+}
+
 PdSolve solve(const PdCase& c, double crack_length) {
   const auto t0 = std::chrono::steady_clock::now();
   PdSolve s;
@@ -94,7 +148,7 @@ PdSolve solve(const PdCase& c, double crack_length) {
   load.compliance = isotropic(c);
   s.load = sp::pd_standard_load_pattern(s.specimen, c.specimen, load);  // the K field stays on the requested tip
   s.law = pd::PmbLaw::from_moduli(c.grid.dim, c.E, s.specimen.model.delta, s.specimen.model.thickness, c.G0);
-  s.solution = core::solve_linear(pd::pmb_stiffness(s.specimen.model, s.law), {s.load.dofs, s.load.unit_values});
+  s.solution = core::solve_linear(stiffness(c, s), {s.load.dofs, s.load.unit_values});
   for (std::size_t i = 0; i < s.load.dofs.size(); ++i)
     s.reaction += s.load.reaction_weights[i] * s.solution.reactions[i];
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -105,7 +159,9 @@ PdSolve solve(const PdCase& c, double crack_length) {
 
 bool is_pd_case(const json& parameters) {
   const auto& m = parameters.at("material");
-  return m.is_object() && m.value("model", std::string()) == "peridynamics";
+  if (!m.is_object()) return false;
+  const std::string model = m.value("model", std::string());
+  return model == "peridynamics" || model == "sph";
 }
 
 std::vector<CaseProblem> check_pd_case(const json& parameters, CaseSize* size) {
@@ -121,12 +177,15 @@ std::vector<CaseProblem> check_pd_case(const json& parameters, CaseSize* size) {
   if (c.solver != SolverType::linear || !c.solver_name.empty()) {
     std::string found = "\"";
     found.append(c.solver_name.empty() ? name_of(c.solver) : c.solver_name).append("\"");
-    out.push_back(
-        {"/solver/type", "\"linear\" for a peridynamic material (dynamic fracture runs through toughness pd)", found});
+    out.push_back({"/solver/type",
+                   c.sph ? "\"linear\" for an SPH material"
+                         : "\"linear\" for a peridynamic material (dynamic fracture runs through toughness pd)",
+                   found});
   }
   auto pointer = [&](const std::string& field) -> std::string {
     if (field == "crack_length") return c.crack_from_ratio ? "/specimen/a_over_w" : "/specimen/crack_length";
-    if (field == "grid_spacing" || field == "horizon_factor") return "/material/peridynamics/" + field;
+    if (field == "grid_spacing") return "/material/" + c.key + "/" + field;
+    if (field == "horizon_factor") return "/material/" + c.key + (c.sph ? "/smoothing_factor" : "/horizon_factor");
     if (field == "height") {
       const char* key = sp::standard_type_info(c.specimen.type).height_key;
       return std::string("/specimen/") + (*key ? key : "width");
@@ -145,11 +204,11 @@ std::vector<CaseProblem> check_pd_case(const json& parameters, CaseSize* size) {
     if (!out.empty()) break;
   }
   if (!out.empty()) return out;
-  const CaseSize sz = pd_case_size(c.specimen, c.grid);
+  const CaseSize sz = c.sph ? sph_case_size(c.specimen, c.grid) : pd_case_size(c.specimen, c.grid);
   if (size) *size = sz;
   if (const auto why = size_problem(sz); !why.empty())
     out.push_back(
-        {"/material/peridynamics/grid_spacing", "a grid that fits in this machine's memory (check the unit)", why});
+        {"/material/" + c.key + "/grid_spacing", "a grid that fits in this machine's memory (check the unit)", why});
   return out;
 }
 
@@ -225,7 +284,7 @@ CaseResult run_pd_case(const json& parameters, const core::Exec&, bool store_fie
   r.set("orientation", 0.0, "deg");
   r.set("n_points", static_cast<double>(model.size()), "1");
   r.set("grid_spacing", c.grid.dx, "m");
-  r.set("horizon", model.delta, "m");
+  r.set(c.sph ? "support" : "horizon", model.delta, "m");
   record_tips(r, s1.specimen.tips());
   // the isotropic solid with the specimen's K (handbook, or the imposed K)
   const sp::PlaneCompliance S = isotropic(c);
@@ -243,7 +302,9 @@ CaseResult run_pd_case(const json& parameters, const core::Exec&, bool store_fie
     r.set("G_init_over_G0", onset.lambda * onset.lambda * g.G_energy / c.G0, "1");
   }
   r.solver_stats = linear_stats(g);
-  r.solver_stats["model"] = "peridynamics (PMB, small-displacement stiffness)";
+  r.solver_stats["model"] = c.sph ? "SPH (total-Lagrangian, linear elastic, corrected gradients, hourglass gamma " +
+                                        format_number(c.sph_options.hourglass) + ")"
+                                  : "peridynamics (PMB, small-displacement stiffness)";
   r.solver_stats["free_dofs"] = s1.solution.free_dofs;
   r.solver_stats["solve_seconds"] = {s1.seconds, s2.seconds};
   if (c.G0 > 0.0)

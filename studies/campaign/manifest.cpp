@@ -21,6 +21,7 @@
 #include "input/json_values.hpp"
 #include "input/schema.hpp"
 #include "input/units.hpp"
+#include "sph/solid.hpp"
 
 namespace toughness::studies {
 
@@ -90,6 +91,26 @@ const Schema& pd_parameters_schema() {
   }();
   return s;
 }
+const Schema& sph_parameters_schema() {
+  static const Schema s = [] {
+    Schema m{"SPH material", {}, {}};
+    m.fields.push_back(positive("youngs_modulus", Dimension::pressure));
+    m.fields.push_back(fraction("poisson_ratio", -1.0, 0.5, true, true, false, 0.25));
+    m.fields.push_back(positive("grid_spacing", Dimension::length));
+    // h / dx: the support 2h holds 21 neighbours at 1.3 (docs/physics.md section 6)
+    m.fields.push_back(fraction("smoothing_factor", 0.75, 5.0, false, false, false, 1.3));
+    m.fields.push_back(fraction("hourglass", 0.0, 10.0, false, false, false, sph::SolidLaw{}.hourglass));
+    m.fields.push_back(text("plane", false, {"strain", "stress"}, "strain"));
+    return m;
+  }();
+  return s;
+}
+/// A homogeneous solid discretised by SPH particles on the same grids (pd_case.hpp).
+const Schema& sph_material_schema() {
+  static const Schema s{
+      "SPH material", {name_field(), text("model", true, {"sph"}), object("sph", &sph_parameters_schema(), true)}, {}};
+  return s;
+}
 /// A homogeneous solid discretised by peridynamics (pd_case.hpp) instead of bricks and mortar.
 const Schema& pd_material_schema() {
   static const Schema s{
@@ -101,9 +122,9 @@ const Schema& pd_material_schema() {
 const Schema& material_schema() {
   static const Schema s{
       "material",
-      {name_field(), text("model", false, {"brick_mortar", "peridynamics"}), object("brick", &brick_schema(), true),
-       object("mortar", &mortar_schema(), true), fraction("overlap", 0.0, 1.0, true, true, false, 0.5),
-       text("plane", false, {"strain", "stress"}, "strain")},
+      {name_field(), text("model", false, {"brick_mortar", "peridynamics", "sph"}),
+       object("brick", &brick_schema(), true), object("mortar", &mortar_schema(), true),
+       fraction("overlap", 0.0, 1.0, true, true, false, 0.5), text("plane", false, {"strain", "stress"}, "strain")},
       {}};
   return s;
 }
@@ -747,9 +768,11 @@ std::vector<Template> entries(const json& doc, Validator& val, const char* key,
   return out;
 }
 
-/// The schema of a material entry: peridynamic or brick-and-mortar.
+/// The schema of a material entry: peridynamic, SPH or brick-and-mortar.
 const Schema* material_entry_schema(const json& e, const std::string&, Validator&) {
-  return e.is_object() && e.value("model", json()) == json("peridynamics") ? &pd_material_schema() : &material_schema();
+  if (e.is_object() && e.value("model", json()) == json("peridynamics")) return &pd_material_schema();
+  if (e.is_object() && e.value("model", json()) == json("sph")) return &sph_material_schema();
+  return &material_schema();
 }
 
 /// The schema of a specimen entry by its type, or null (with the error collected) for a missing or unknown type.

@@ -230,3 +230,48 @@ def test_r_curves_dissipate_the_work_of_fracture_once_the_crack_has_crossed_the_
     np.testing.assert_array_equal(np.sort(coloured), np.sort(stored[stored >= 1e-3]))
     names = {os.path.basename(p) for p in write_report(str(out), str(tmp_path / "rep"))}
     assert {"r_curves.png", "damage_maps.png", "dissipation_maps.png", "load_displacement.png"} <= names
+
+
+def test_peridynamic_and_sph_materials_side_by_side(tmp_path):
+    """A campaign with a PMB and an SPH material on the same specimens, each sweeping its own grid
+    spacing: the report colours by the spacing every case carries (not the one material's parameter,
+    which the other lacks), and the refinement figure draws one line per material and specimen through
+    exactly the stored G_energy / G_anisotropic."""
+    um = lambda v: {"value": v, "unit": "um"}  # noqa: E731
+    sweep = {"sweep": [um(4), um(2)]}
+    m = {
+        "campaign": {"name": "two-methods"},
+        "materials": [
+            {"name": "pmb", "model": "peridynamics",
+             "peridynamics": {"youngs_modulus": 70e9, "grid_spacing": sweep, "horizon_factor": 3}},
+            {"name": "sph", "model": "sph", "sph": {"youngs_modulus": 70e9, "poisson_ratio": 0.25, "grid_spacing": sweep}},
+        ],
+        "specimens": [{"name": "SENB", "type": "senb", "width": um(80), "a_over_w": 0.45},
+                      {"name": "K", "type": "kfield", "width": um(100)}],
+        "loading": {"opening": {"value": 50, "unit": "nm"}},
+    }
+    path = tmp_path / "m.json"
+    path.write_text(json.dumps(m))
+    out = tmp_path / "r.h5"
+    subprocess.run([BIN, "run", str(path), "-o", str(out), "-q"], check=True)
+    res = load(str(out))
+    assert res.done().all() and len(res.summary) == 8
+    from toughness_reports.figures import color_parameter
+    from toughness_reports.series import refinement_figure
+
+    assert color_parameter(res) == "grid_spacing"
+    fig = refinement_figure(res)
+    ratio = res.column("G_energy") / res.column("G_anisotropic")
+    dx = res.column("grid_spacing") * 1e6
+    materials = np.array(res.text_column("material"))
+    plotted = 0
+    for ax in fig.axes[:2]:
+        for line in [ln for ln in ax.lines if ln.get_linestyle() != "--"]:
+            x, y = line.get_xdata(), line.get_ydata()
+            assert len(x) == 2  # one material's two spacings, never two materials
+            rows = [int(np.where((np.abs(dx - xi) < 1e-9) & (np.abs(ratio - yi) < 1e-12))[0][0]) for xi, yi in zip(x, y)]
+            assert len(set(materials[rows])) == 1
+            plotted += 2
+    assert plotted == 8
+    written = write_report(str(out), str(tmp_path / "report"))
+    assert any(p.endswith("refinement.png") for p in written)

@@ -9,6 +9,7 @@
 
 #include "sph/body.hpp"
 #include "sph/kernel.hpp"
+#include "sph/linear_stiffness.hpp"
 #include "sph/solid.hpp"
 
 using namespace toughness::sph;
@@ -168,4 +169,83 @@ TEST(SphSolid, HourglassControlStiffensTheInteriorZeroEnergyMode) {
   EXPECT_NEAR(elastic[1] / elastic[0], 2.0, 0.25) << "the checkerboard is not an interior zero-energy mode";
   EXPECT_NEAR(control[1] / control[0], 4.0, 0.4);
   EXPECT_LT(smooth_change, 0.01);
+}
+
+// The assembled stiffness against the force loops, which it shares no code with: for the linear law
+// both energies are quadratic, so K u = -f(u) and u^T K u / 2 is the stored energy, to round-off (the
+// sums run in different orders: 1e-10 of the largest force). Jittered 2D and 3D bodies, a family with
+// the pairs across a cut removed, hourglass control on and off; K must also be symmetric.
+TEST(SphStiffness, StiffnessTimesDisplacementIsMinusTheInternalForces) {
+  for (const int dim : {2, 3}) {
+    for (const bool cut : {false, true}) {
+      for (const double gamma : {0.0, 0.25}) {
+        Body b = jittered_box(dim, 9, 7, 5, 11);
+        if (cut) {  // leave out the pairs that cross the plane y = 3.5 dx left of x = 4.5 dx
+          std::vector<std::int64_t> row{0};
+          std::vector<std::int32_t> nb;
+          for (std::size_t i = 0; i < b.size(); ++i) {
+            for (auto k = b.row[i]; k < b.row[i + 1]; ++k) {
+              const auto j = static_cast<std::size_t>(b.neighbor[static_cast<std::size_t>(k)]);
+              const double c = 3.5e-3;
+              const bool across = (b.y[i] - c) * (b.y[j] - c) < 0.0 && 0.5 * (b.x[i] + b.x[j]) < 4.5e-3;
+              if (!across) nb.push_back(static_cast<std::int32_t>(j));
+            }
+            row.push_back(static_cast<std::int64_t>(nb.size()));
+          }
+          ASSERT_LT(nb.size(), b.neighbor.size());
+          b = build_body(dim, b.h, b.x, b.y, b.z, b.volume, row, nb);
+        }
+        SolidLaw law =
+            SolidLaw::from_moduli(5e9, 0.3, SolidLaw::Kind::linear, dim, cut ? Plane::stress : Plane::strain);
+        law.hourglass = gamma;
+        const Eigen::SparseMatrix<double> K = solid_stiffness(b, law);
+        ASSERT_EQ(K.rows(), static_cast<Eigen::Index>(dim * b.size()));
+        EXPECT_LT((K - Eigen::SparseMatrix<double>(K.transpose())).norm(), 1e-12 * K.norm());
+        std::mt19937 gen(3);
+        std::uniform_real_distribution<double> U(-1e-6, 1e-6);
+        std::vector<double> ux(b.size()), uy(b.size()), uz(b.size(), 0.0);
+        Eigen::VectorXd q(K.rows());
+        for (std::size_t i = 0; i < b.size(); ++i) {
+          ux[i] = U(gen), uy[i] = U(gen);
+          if (dim == 3) uz[i] = U(gen);
+          q[static_cast<Eigen::Index>(dim * i)] = ux[i];
+          q[static_cast<Eigen::Index>(dim * i + 1)] = uy[i];
+          if (dim == 3) q[static_cast<Eigen::Index>(dim * i + 2)] = uz[i];
+        }
+        const Forces f = internal_forces({}, b, law, ux, uy, uz);
+        const Eigen::VectorXd Kq = K * q;
+        double fmax = 0.0, worst = 0.0;
+        for (std::size_t i = 0; i < b.size(); ++i) {
+          const double fi[3] = {f.fx[i], f.fy[i], f.fz[i]};
+          for (int c = 0; c < dim; ++c) {
+            fmax = std::max(fmax, std::abs(fi[c]));
+            worst = std::max(worst, std::abs(Kq[static_cast<Eigen::Index>(dim * i + c)] + fi[c]));
+          }
+        }
+        EXPECT_LT(worst, 1e-10 * fmax) << dim << "D, cut " << cut << ", gamma " << gamma;
+        EXPECT_NEAR(0.5 * q.dot(Kq), f.strain_energy, 1e-10 * f.strain_energy);
+      }
+    }
+  }
+}
+
+TEST(SphBody, GivenFamiliesMustBeSymmetricSortedAndInRange) {
+  const Body b = jittered_box(2, 5, 5, 1, 2);
+  auto rebuild = [&](std::vector<std::int64_t> row, std::vector<std::int32_t> nb) {
+    return build_body(2, b.h, b.x, b.y, b.z, b.volume, std::move(row), std::move(nb));
+  };
+  EXPECT_NO_THROW(rebuild(b.row, b.neighbor));
+  auto nb = b.neighbor;
+  nb[0] = static_cast<std::int32_t>(b.size());  // out of range
+  EXPECT_THROW(rebuild(b.row, nb), std::invalid_argument);
+  // drop one pair from one side only
+  std::vector<std::int64_t> row{0};
+  std::vector<std::int32_t> one;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    for (auto k = b.row[i]; k < b.row[i + 1]; ++k)
+      if (!(i == 0 && k == b.row[0])) one.push_back(b.neighbor[static_cast<std::size_t>(k)]);
+    row.push_back(static_cast<std::int64_t>(one.size()));
+  }
+  EXPECT_THROW(rebuild(row, one), std::invalid_argument);
+  EXPECT_THROW(rebuild({0}, {}), std::invalid_argument);  // offsets that do not match the particles
 }

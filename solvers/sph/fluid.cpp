@@ -10,48 +10,74 @@
 namespace toughness::sph {
 namespace {
 
-/// Particles binned into cubic cells of side h, rebuilt from the current positions.
+/// Particles binned into cells at least h wide, rebuilt from the current positions. A periodic axis has
+/// a whole number (at least 3) of cells over its period, indices wrap and distances take the nearest image.
 class Cells {
  public:
-  Cells(const Fluid& f, double h) : f_(f), h_(h) {
-    for (std::size_t i = 0; i < f.size(); ++i) bins_[key(cell(f.x[i]), cell(f.y[i]), cell(f.z[i]))].push_back(i);
+  Cells(const Fluid& f, const FluidParameters& p) : f_(f), h_(p.h), period_(p.period) {
+    for (int c = 0; c < 3; ++c) {
+      const double L = period_[static_cast<std::size_t>(c)];
+      if (L > 0.0) {
+        count_[static_cast<std::size_t>(c)] = static_cast<std::int64_t>(std::floor(L / h_));
+        if (count_[static_cast<std::size_t>(c)] < 3)
+          throw std::invalid_argument("SPH fluid: a periodic length must hold at least three supports");
+        size_[static_cast<std::size_t>(c)] = L / static_cast<double>(count_[static_cast<std::size_t>(c)]);
+      } else {
+        size_[static_cast<std::size_t>(c)] = h_;
+      }
+    }
+    for (std::size_t i = 0; i < f.size(); ++i) bins_[key(cell_of(i))].push_back(i);
   }
-  /// Calls visit(j, dx, dy, dz, r) for every j != i within h of particle i (dx = x_i - x_j).
+  /// Calls visit(j, dx, dy, dz, r) for every j != i within h of particle i (dx = x_i - x_j, nearest image).
   template <class Visit>
   void neighbours(std::size_t i, Visit&& visit) const {
-    const auto ci = cell(f_.x[i]), cj = cell(f_.y[i]), ck = cell(f_.z[i]);
+    const Index ci = cell_of(i);
     for (std::int64_t a = -1; a <= 1; ++a)
       for (std::int64_t b = -1; b <= 1; ++b)
         for (std::int64_t c = -1; c <= 1; ++c) {
-          const auto it = bins_.find(key(ci + a, cj + b, ck + c));
+          const Index cj = wrap({ci[0] + a, ci[1] + b, ci[2] + c});
+          const auto it = bins_.find(key(cj));
           if (it == bins_.end()) continue;
           for (std::size_t j : it->second) {
-            if (j == i) continue;
-            const double dx = f_.x[i] - f_.x[j], dy = f_.y[i] - f_.y[j], dz = f_.z[i] - f_.z[j];
+            if (j == i || cell_of(j) != cj) continue;  // a hashed bin may hold particles of another cell
+            const double dx = image(f_.x[i] - f_.x[j], 0), dy = image(f_.y[i] - f_.y[j], 1),
+                         dz = image(f_.z[i] - f_.z[j], 2);
             const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
-            if (r < h_ && cell_of(j, ci + a, cj + b, ck + c)) visit(j, dx, dy, dz, r);
+            if (r < h_) visit(j, dx, dy, dz, r);
           }
         }
   }
 
  private:
-  std::int64_t cell(double v) const { return static_cast<std::int64_t>(std::floor(v / h_)); }
-  static std::int64_t key(std::int64_t i, std::int64_t j, std::int64_t k) {
-    return (i * 73856093) ^ (j * 19349663) ^ (k * 83492791);
+  using Index = std::array<std::int64_t, 3>;
+  Index wrap(Index c) const {
+    for (std::size_t k = 0; k < 3; ++k)
+      if (count_[k] > 0) c[k] = ((c[k] % count_[k]) + count_[k]) % count_[k];
+    return c;
   }
-  /// A hashed bin may hold particles of another cell: each j is visited from its own cell only.
-  bool cell_of(std::size_t j, std::int64_t i, std::int64_t k, std::int64_t l) const {
-    return cell(f_.x[j]) == i && cell(f_.y[j]) == k && cell(f_.z[j]) == l;
+  Index cell_of(std::size_t i) const {
+    const double v[3] = {f_.x[i], f_.y[i], f_.z[i]};
+    Index c{};
+    for (std::size_t k = 0; k < 3; ++k) c[k] = static_cast<std::int64_t>(std::floor(v[k] / size_[k]));
+    return wrap(c);
   }
+  double image(double d, std::size_t k) const {
+    const double L = period_[k];
+    return L > 0.0 ? d - L * std::round(d / L) : d;
+  }
+  static std::int64_t key(const Index& c) { return (c[0] * 73856093) ^ (c[1] * 19349663) ^ (c[2] * 83492791); }
   const Fluid& f_;
   double h_;
+  std::array<double, 3> period_;
+  std::array<double, 3> size_{};
+  std::array<std::int64_t, 3> count_{0, 0, 0};
   std::unordered_map<std::int64_t, std::vector<std::size_t>> bins_;
 };
 
 }  // namespace
 
 Fluid fluid_block(double dx, const FluidParameters& p, std::array<double, 3> lo, std::array<double, 3> hi,
-                  std::array<double, 3> wall_lo, std::array<double, 3> wall_hi) {
+                  std::array<double, 3> wall_lo, std::array<double, 3> wall_hi, bool lid) {
   if (!(dx > 0.0)) throw std::invalid_argument("SPH fluid: the spacing must be positive");
   Fluid f;
   // the summation density of a full family on the lattice, per unit mass
@@ -73,7 +99,7 @@ Fluid fluid_block(double dx, const FluidParameters& p, std::array<double, 3> lo,
                              wall_lo[2] + (static_cast<double>(k) + 0.5) * dx};
         const bool inside = q[0] > lo[0] && q[0] < hi[0] && q[1] > lo[1] && q[1] < hi[1] && q[2] > lo[2];
         const bool fluid = inside && q[2] < hi[2];
-        if (!fluid && inside) continue;  // above the fluid, inside the walls: empty
+        if (!fluid && inside && !lid) continue;  // above the fluid, inside the walls: empty
         f.x.push_back(q[0]);
         f.y.push_back(q[1]);
         f.z.push_back(q[2]);
@@ -131,19 +157,19 @@ void accelerations_with(const core::Exec& exec, const Cells& cells, const Fluid&
 
 void update_density(const core::Exec& exec, Fluid& f, const FluidParameters& p) {
   if (!(p.h > 0.0)) throw std::invalid_argument("SPH fluid: the kernel support must be positive");
-  density_with(exec, Cells(f, p.h), f, p);
+  density_with(exec, Cells(f, p), f, p);
 }
 
 void accelerations(const core::Exec& exec, const Fluid& f, const FluidParameters& p, std::vector<double>& ax,
                    std::vector<double>& ay, std::vector<double>& az) {
-  accelerations_with(exec, Cells(f, p.h), f, p, ax, ay, az);
+  accelerations_with(exec, Cells(f, p), f, p, ax, ay, az);
 }
 
 void run(const core::Exec& exec, Fluid& f, const FluidParameters& p, double dt, std::size_t steps) {
   if (!(p.h > 0.0)) throw std::invalid_argument("SPH fluid: the kernel support must be positive");
   std::vector<double> ax, ay, az;
   for (std::size_t s = 0; s < steps; ++s) {
-    const Cells cells(f, p.h);  // the positions of this step serve the density and the forces
+    const Cells cells(f, p);  // the positions of this step serve the density and the forces
     density_with(exec, cells, f, p);
     accelerations_with(exec, cells, f, p, ax, ay, az);
     core::forall(exec, f.size(), [&](std::size_t i) {
@@ -154,6 +180,9 @@ void run(const core::Exec& exec, Fluid& f, const FluidParameters& p, double dt, 
       f.x[i] += dt * f.vx[i];
       f.y[i] += dt * f.vy[i];
       f.z[i] += dt * f.vz[i];
+      double* q[3] = {&f.x[i], &f.y[i], &f.z[i]};
+      for (std::size_t c = 0; c < 3; ++c)
+        if (p.period[c] > 0.0) *q[c] -= p.period[c] * std::floor(*q[c] / p.period[c]);
     });
   }
   update_density(exec, f, p);

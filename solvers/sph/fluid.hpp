@@ -24,6 +24,9 @@ struct FluidParameters {
   double kappa = 0.0;  ///< p = kappa (rho - rho0): the sound speed is sqrt(kappa) [m/s]
   double mu = 0.0;     ///< dynamic viscosity [Pa s]
   std::array<double, 3> gravity{0.0, 0.0, -9.81};
+  /// Per axis: the length L of a periodic domain [0, L) (positions wrap, distances take the nearest
+  /// image), or 0 for none. L must hold at least three supports.
+  std::array<double, 3> period{0.0, 0.0, 0.0};
 };
 
 struct Fluid {
@@ -33,9 +36,10 @@ struct Fluid {
 };
 
 /// Particles at the centres of cells of spacing dx: fluid in the box [lo, hi], walls in [wall_lo,
-/// wall_hi] outside it (open above the fluid), each mass such that a full family sums to rho0 under p.h.
+/// wall_hi] outside it (open above the fluid unless `lid`), each mass such that a full family sums to
+/// rho0 under p.h.
 Fluid fluid_block(double dx, const FluidParameters& p, std::array<double, 3> lo, std::array<double, 3> hi,
-                  std::array<double, 3> wall_lo, std::array<double, 3> wall_hi);
+                  std::array<double, 3> wall_lo, std::array<double, 3> wall_hi, bool lid = false);
 
 /// Density by summation and the pressure of every particle.
 void update_density(const core::Exec& exec, Fluid& f, const FluidParameters& p);

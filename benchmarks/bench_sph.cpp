@@ -81,7 +81,9 @@ int main(int argc, char** argv) {
     for (int threads : {1, 2}) {
       const toughness::core::Exec exec{toughness::core::Backend::host, threads};
       const double ts = best_seconds(repeats, [&] { sph::internal_forces(exec, body, law, ux, uy, uz); });
-      const double tf = best_seconds(repeats, [&] { sph::run(exec, fluid, fp, 1e-6, 1); });
+      // run() ends with a density update: one step is the difference of two steps and one
+      const double tf = best_seconds(repeats, [&] { sph::run(exec, fluid, fp, 1e-6, 2); }) -
+                        best_seconds(repeats, [&] { sph::run(exec, fluid, fp, 1e-6, 1); });
       const double tp = best_seconds(repeats, [&] { fm.forces(exec, u, f, false); });
       const auto pairs = static_cast<double>(body.neighbor.size()), bonds = static_cast<double>(m.bond_slots());
       std::printf("| %zu | %d | %.1f | %.2f | %.1f | %.2f | %.1f | %.2f | %.1f |\n", body.size(), threads,

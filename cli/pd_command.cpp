@@ -1,4 +1,5 @@
-// `toughness pd`: runs one peridynamic simulation (PMB or LPS, 2D or 3D; Verlet or ADR) and prints its summary.
+// `toughness pd`: runs one simulation on a peridynamic grid (PMB, LPS or the SPH solid, 2D or 3D; Verlet or
+// ADR) and prints its summary; `toughness sph` is the same for an input whose model is "sph".
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -16,9 +17,12 @@ using nlohmann::json;
 
 namespace {
 
-int pd(const std::string& file, const std::string& output, int threads, bool as_json) {
+int pd(const std::string& file, const std::string& output, int threads, bool as_json, bool sph_only) {
   try {
     const studies::PdInput in = studies::load_pd_input(file);
+    if (sph_only && in.model != "sph")
+      throw studies::InputError({{file, "/material/model", "\"sph\" for toughness sph (toughness pd runs PMB and LPS)",
+                                  "\"" + in.model + "\""}});
     for (const auto& w : in.warnings) std::cerr << "warning: " << file << ": " << w << "\n";
     studies::PdRunOptions opt;
     opt.output = output.empty() ? std::filesystem::path(file).stem().string() + ".h5" : output;
@@ -33,9 +37,11 @@ int pd(const std::string& file, const std::string& output, int threads, bool as_
       std::cout << s.dump(2) << "\n";
       return 0;
     }
+    const bool sph = in.model == "sph";
     std::cout << s["name"].get<std::string>() << ": " << s["model"].get<std::string>() << " "
-              << s["dimension"].get<std::string>() << ", " << s["points"] << " points, " << s["bonds"]
-              << " bonds, horizon " << fmt_g(s["horizon"].get<double>()) << " m\n";
+              << s["dimension"].get<std::string>() << ", " << s["points"] << (sph ? " particles, " : " points, ")
+              << s["bonds"] << (sph ? " pairs, support " : " bonds, horizon ") << fmt_g(s["horizon"].get<double>())
+              << " m\n";
     if (in.integrator == "verlet")
       std::cout << "  Verlet: " << s["steps"] << " steps of " << fmt_g(s["time_step"].get<double>()) << " s (stable "
                 << fmt_g(s["stable_time_step"].get<double>()) << " s), end time " << fmt_g(s["end_time"].get<double>())
@@ -88,7 +94,25 @@ void add_pd_command(CLI::App& app, Action& action) {
       "docs/physics.md section 2. The time step defaults to 0.8 of the stable one. docs/pd-input.md lists every key.\n"
       "Writes /history (energies, reactions, damage, crack tip), /fields (u, v, damage, energy density),\n"
       "the resolved input and /summary.");
-  set_action_when_given(sub, action, [args] { return pd(args->input, args->output, args->threads, args->as_json); });
+  set_action_when_given(sub, action,
+                        [args] { return pd(args->input, args->output, args->threads, args->as_json, false); });
+
+  auto sargs = std::make_shared<PdArgs>();
+  auto* ssub = app.add_subcommand(
+      "sph", "Run one SPH solid simulation (total-Lagrangian, 2D or 3D; Verlet or ADR) from a JSON input");
+  ssub->add_option("input", sargs->input, "SPH input (JSON): the PD input's keys with \"model\": \"sph\"")->required();
+  ssub->add_option("-o,--output", sargs->output, "Results file (default: <input name>.h5)");
+  ssub->add_option("-t,--threads", sargs->threads, "Threads (default: all)")->check(CLI::NonNegativeNumber);
+  ssub->add_flag("--json", sargs->as_json, "Machine-readable summary on stdout");
+  ssub->footer(
+      "Example:\n  toughness sph examples/pd/sph-strip-adr.json\n"
+      "The input is a toughness pd input (docs/pd-input.md) whose material is \"model\": \"sph\" with E (or K),\n"
+      "poisson_ratio, density, smoothing_factor h/dx (default 1.3: the grid's horizon is the support 2h),\n"
+      "hourglass (the zero-energy mode control's gamma, default 0.1) and solid_law (linear or\n"
+      "saint_venant_kirchhoff); docs/physics.md section 6. No pair breaks (no failure model). Writes the same\n"
+      "/history, /fields and out.xdmf as toughness pd.");
+  set_action_when_given(ssub, action,
+                        [sargs] { return pd(sargs->input, sargs->output, sargs->threads, sargs->as_json, true); });
 }
 
 }  // namespace toughness::cli

@@ -9,7 +9,7 @@ add_library(toughness_studies STATIC
   analysis/brick_case.cpp analysis/standard_spec.cpp analysis/specimen_spec.cpp analysis/case_size.cpp analysis/linear_fracture.cpp analysis/fracture.cpp
   analysis/ramp_case.cpp analysis/pd_case.cpp
   campaign/manifest.cpp campaign/h5.cpp campaign/result_store.cpp campaign/runner.cpp campaign/merge.cpp campaign/case_wire.cpp campaign/case_memory.cpp campaign/farm_launch.cpp campaign/provenance.cpp
-  pd/pd_input.cpp pd/pd_run.cpp
+  pd/pd_input.cpp pd/pd_run.cpp pd/sph_point_forces.cpp
   output/xdmf.cpp output/field_export.cpp
   ${PROJECT_BINARY_DIR}/generated/git_sha.cpp)
 add_library(toughness::studies ALIAS toughness_studies)

@@ -391,9 +391,9 @@ double ForceModel::tile_fill() const {
   return lanes > 0.0 ? bonds / lanes : 0.0;
 }
 
-double ForceModel::stable_time_step(double rho) const {
+double PointForces::stable_time_step(double rho) const {
   double dt = std::numeric_limits<double>::infinity();
-  for (double b : bound_)
+  for (double b : stiffness_bound())
     if (b > 0.0) dt = std::min(dt, 2.0 / std::sqrt(b / rho));
   return dt;
 }

@@ -32,7 +32,28 @@ inline DisplacementView view_of(const Field3& u) { return {u.x.data(), u.y.data(
 /// Most points per chunk of work; chunks of regular points take the structured fast path (forces.cpp).
 inline constexpr int kPdTile = 32;
 
-class ForceModel {
+/// What the time integrators (simulation.hpp) need of a force field on the points of a grid: the
+/// peridynamic ForceModel, or another particle method on the same grid (the SPH solid, studies/pd).
+class PointForces {
+ public:
+  virtual ~PointForces() = default;
+  /// f = internal force density at displacement u [N/m^3]; breaks over-stretched bonds when `fracture`
+  /// (where the method has a failure model). Returns the number of bonds broken by this call.
+  virtual std::size_t forces(const core::Exec& exec, const Field3& u, Field3& f, bool fracture) = 0;
+  /// Total stored energy [J] (breaks nothing).
+  virtual double strain_energy(const core::Exec& exec, const Field3& u) = 0;
+  /// Energy density per point [J/m^3].
+  virtual std::vector<double> energy_density(const core::Exec& exec, const Field3& u) = 0;
+  /// Per-point Gershgorin bound of the stiffness per unit volume (reference state) [N/m^5].
+  virtual const std::vector<double>& stiffness_bound() const = 0;
+  /// Largest stable velocity-Verlet step for density rho: min_i 2 / sqrt(bound_i / rho).
+  double stable_time_step(double rho) const;
+  /// The grid: points, volumes and bonds (for SPH, its pairs).
+  virtual PdModel& model() = 0;
+  virtual const PdModel& model() const = 0;
+};
+
+class ForceModel : public PointForces {
  public:
   /// Precomputes per-point data from the model's current bonds; call refresh() after changing them
   /// (pre-cracks, no-fail zones) from outside.
@@ -41,19 +62,17 @@ class ForceModel {
 
   /// f = internal force density at displacement u [N/m^3]; breaks over-stretched bonds when `fracture`.
   /// Returns the number of bonds broken by this call.
-  std::size_t forces(const core::Exec& exec, const Field3& u, Field3& f, bool fracture);
+  std::size_t forces(const core::Exec& exec, const Field3& u, Field3& f, bool fracture) override;
   /// Total strain energy sum_i W_i V_i [J] (does not break bonds).
-  double strain_energy(const core::Exec& exec, const Field3& u);
+  double strain_energy(const core::Exec& exec, const Field3& u) override;
   /// Energy density W_i per point [J/m^3].
-  std::vector<double> energy_density(const core::Exec& exec, const Field3& u);
+  std::vector<double> energy_density(const core::Exec& exec, const Field3& u) override;
   /// Per-point Gershgorin bound of the stiffness per unit volume (intact reference state) [N/m^5].
-  const std::vector<double>& stiffness_bound() const { return bound_; }
-  /// Largest stable velocity-Verlet step for density rho: min_i 2 / sqrt(bound_i / rho).
-  double stable_time_step(double rho) const;
+  const std::vector<double>& stiffness_bound() const override { return bound_; }
 
   const PdLaw& law() const { return law_; }
-  PdModel& model() { return model_; }
-  const PdModel& model() const { return model_; }
+  PdModel& model() override { return model_; }
+  const PdModel& model() const override { return model_; }
   const std::vector<double>& dilatation() const { return theta_; }  ///< LPS only; after forces()
   /// What a device copy of this model needs (solvers/cuda): ((1 + s0) L)^2 per stencil entry, and for LPS
   /// the weighted volume m_i and B / m_i of the reference bonds.

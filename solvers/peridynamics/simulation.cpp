@@ -43,7 +43,7 @@ std::string History::unit(const std::string& n) const {
   return "";
 }
 
-Simulation::Simulation(ForceModel& model, double density, std::vector<PrescribedMotion> prescribed,
+Simulation::Simulation(PointForces& model, double density, std::vector<PrescribedMotion> prescribed,
                        std::vector<BodyForce> body_forces, Observers observers)
     : model_(model),
       rho_(density),
@@ -62,6 +62,11 @@ Simulation::Simulation(ForceModel& model, double density, std::vector<Prescribed
         if (p.active[c]) constrained_[3 * static_cast<std::size_t>(i) + static_cast<std::size_t>(c)] = 1;
   if (model_.model().spatial_dim() == 2)  // the z components of a 2D model are never free
     for (std::size_t i = 0; i < n; ++i) constrained_[3 * i + 2] = 1;
+}
+
+ForceModel& Simulation::force_model() {
+  if (auto* pd = dynamic_cast<ForceModel*>(&model_)) return *pd;
+  throw std::logic_error("simulation: this run's forces are not a peridynamic force model");
 }
 
 void Simulation::apply_prescribed_dynamic(double t) {

@@ -88,7 +88,7 @@ using Progress = std::function<void(std::size_t, std::size_t, const std::string&
 
 class Simulation {
  public:
-  Simulation(ForceModel& model, double density, std::vector<PrescribedMotion> prescribed,
+  Simulation(PointForces& model, double density, std::vector<PrescribedMotion> prescribed,
              std::vector<BodyForce> body_forces, Observers observers);
 
   /// Explicit dynamics from the current u, v. Records at step 0, every output_every steps and at the end.
@@ -107,7 +107,9 @@ class Simulation {
   const std::vector<PrescribedMotion>& prescribed() const { return prescribed_; }
   const std::vector<std::uint8_t>& constrained() const { return constrained_; }  ///< 3 per point
   double density() const { return rho_; }
-  ForceModel& force_model() { return model_; }
+  PointForces& forces() { return model_; }
+  /// The peridynamic force model (the device loops); throws std::logic_error for another method.
+  ForceModel& force_model();
   /// b per point, assembled from the body forces [N/m^3].
   Field3 body_force_density() const;
   /// Appends one row of observables of the current u, v, f and bonds to h.
@@ -118,7 +120,7 @@ class Simulation {
   void apply_prescribed_static(double load_factor);
   void add_body_force(Field3& F, double factor) const;
 
-  ForceModel& model_;
+  PointForces& model_;
   double rho_;
   std::vector<PrescribedMotion> prescribed_;
   std::vector<BodyForce> body_;

@@ -11,6 +11,9 @@
 
 namespace toughness::sph {
 
+/// h / dx of a body on a lattice: the support 2h = 2.6 dx holds 20 neighbours in 2D, 80 in 3D.
+inline constexpr double kSmoothingFactor = 1.3;
+
 struct Body {
   int dim = 3;                    ///< 2 or 3; in 2D z stays 0 and V carries the thickness
   double h = 0.0;                 ///< smoothing length; support 2h
@@ -30,8 +33,8 @@ struct Body {
 
 /// The particles at the centres of the cells of a box [lo, hi] of spacing dx (2D: hi[2] ignored), each
 /// of volume dx^d (times thickness in 2D), with h = h_factor dx.
-Body build_box(int dim, double dx, std::array<double, 3> lo, std::array<double, 3> hi, double h_factor = 1.3,
-               double thickness = 1.0);
+Body build_box(int dim, double dx, std::array<double, 3> lo, std::array<double, 3> hi,
+               double h_factor = kSmoothingFactor, double thickness = 1.0);
 
 /// The families, pair gradients and correction matrices of particles given at positions with volumes.
 Body build_body(int dim, double h, std::vector<double> x, std::vector<double> y, std::vector<double> z,

@@ -12,6 +12,7 @@
 #include "analysis/specimen_spec.hpp"
 #include "core/linear_solve.hpp"
 #include "input/solver_names.hpp"
+#include "pd/sph_point_forces.hpp"
 #include "peridynamics/laws/pmb.hpp"
 #include "peridynamics/linear_stiffness.hpp"
 #include "specimens/handbook.hpp"
@@ -31,7 +32,7 @@ namespace {
 /// horizon) and the hourglass control's gamma.
 struct SphOptions {
   double poisson_ratio = 0.25;
-  double smoothing_factor = 1.3;
+  double smoothing_factor = sph::kSmoothingFactor;
   double hourglass = sph::SolidLaw{}.hourglass;
 };
 
@@ -112,20 +113,6 @@ struct PdSolve {
   double reaction = 0.0, seconds = 0.0;
 };
 
-/// The SPH body on the grid's points: the intact bonds (those not across the pre-crack) are the families.
-sph::Body sph_body(const PdCase& c, const pd::PdModel& m) {
-  std::vector<std::int64_t> row{0};
-  std::vector<std::int32_t> nb;
-  nb.reserve(m.bond_slots());
-  for (std::size_t i = 0; i < m.size(); ++i) {
-    for (auto k = m.row[i]; k < m.row[i + 1]; ++k)
-      if (!m.broken[static_cast<std::size_t>(k)]) nb.push_back(m.neighbor[static_cast<std::size_t>(k)]);
-    row.push_back(static_cast<std::int64_t>(nb.size()));
-  }
-  return sph::build_body(2, c.sph_options.smoothing_factor * c.grid.dx, m.x, m.y, std::vector<double>(m.size(), 0.0),
-                         m.volume, std::move(row), std::move(nb));
-}
-
 /// The small-displacement stiffness of the case's model on the specimen's grid.
 Eigen::SparseMatrix<double> stiffness(const PdCase& c, const PdSolve& s) {
   if (!c.sph) return pd::pmb_stiffness(s.specimen.model, s.law);
@@ -133,7 +120,7 @@ Eigen::SparseMatrix<double> stiffness(const PdCase& c, const PdSolve& s) {
       sph::SolidLaw::from_moduli(c.E, c.sph_options.poisson_ratio, sph::SolidLaw::Kind::linear, 2,
                                  c.grid.dim == pd::Dimension::plane_stress ? sph::Plane::stress : sph::Plane::strain);
   law.hourglass = c.sph_options.hourglass;
-  return sph::solid_stiffness(sph_body(c, s.specimen.model), law);
+  return sph::solid_stiffness(sph_body_on_grid(s.specimen.model, c.sph_options.smoothing_factor * c.grid.dx), law);
 }
 
 PdSolve solve(const PdCase& c, double crack_length) {

@@ -97,8 +97,8 @@ const Schema& sph_parameters_schema() {
     m.fields.push_back(positive("youngs_modulus", Dimension::pressure));
     m.fields.push_back(fraction("poisson_ratio", -1.0, 0.5, true, true, false, 0.25));
     m.fields.push_back(positive("grid_spacing", Dimension::length));
-    // h / dx: the support 2h holds 21 neighbours at 1.3 (docs/physics.md section 6)
-    m.fields.push_back(fraction("smoothing_factor", 0.75, 5.0, false, false, false, 1.3));
+    // h / dx: the support 2h holds 20 neighbours in 2D at the default (docs/physics.md section 6)
+    m.fields.push_back(fraction("smoothing_factor", 0.75, 5.0, false, false, false, sph::kSmoothingFactor));
     m.fields.push_back(fraction("hourglass", 0.0, 10.0, false, false, false, sph::SolidLaw{}.hourglass));
     m.fields.push_back(text("plane", false, {"strain", "stress"}, "strain"));
     return m;

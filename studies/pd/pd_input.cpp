@@ -98,7 +98,7 @@ const Schema& grid_schema(int d) {
 const Schema& material_schema() {
   static const Schema s = [] {
     Schema m{"material", {}, {}};
-    m.fields.push_back(text("model", true, {"pmb", "lps"}));
+    m.fields.push_back(text("model", true, {"pmb", "lps", "sph"}));
     m.fields.push_back(positive("youngs_modulus", Dimension::pressure, false));
     m.fields.push_back(positive("bulk_modulus", Dimension::pressure, false));
     m.fields.push_back(fraction("poisson_ratio", -1.0, 0.5, true, false, false));
@@ -106,6 +106,10 @@ const Schema& material_schema() {
     m.fields.push_back(positive("fracture_energy", Dimension::energy_per_area, false));
     m.fields.push_back(positive("critical_stretch", Dimension::dimensionless, false));
     m.fields.push_back(text("influence", false, enum_names<pd::Influence>(), name_of(PdInput{}.influence)));
+    const PdInput d;  // the SPH solid's defaults' one home
+    m.fields.push_back(fraction("smoothing_factor", 0.75, 5.0, false, false, false, d.smoothing_factor));
+    m.fields.push_back(fraction("hourglass", 0.0, 10.0, false, false, false, d.hourglass));
+    m.fields.push_back(text("solid_law", false, {"linear", "saint_venant_kirchhoff"}, d.solid_law));
     return m;
   }();
   return s;
@@ -288,6 +292,7 @@ class PdInputReader {
   void material();
   void pmb_moduli(const json& m, std::optional<double> E, std::optional<double> K, std::optional<double> nu);
   void lps_moduli(const json& m, std::optional<double> E, std::optional<double> K, std::optional<double> nu);
+  void sph_material(const json& raw, const json& m);
   void regions();
   void check_region(const std::string& name, const std::string& ptr, bool allow_all);
   void precracks();
@@ -393,8 +398,15 @@ void PdInputReader::material() {
   const auto nu = optional_number(m, "poisson_ratio");
   if (in.model == "pmb")
     pmb_moduli(*raw, E, K, nu);
-  else if (in.model == "lps")
+  else if (in.model == "lps" || in.model == "sph")
     lps_moduli(*raw, E, K, nu);
+  if (in.model == "sph")
+    sph_material(*raw, m);
+  else
+    for (const char* key : {"smoothing_factor", "hourglass", "solid_law"})
+      if (raw->contains(key))
+        val.error(std::string("/material/") + key, "no " + std::string(key) + " for " + in.model + " (SPH only)",
+                  show((*raw)[key]));
   if (in.model == "pmb" && raw->contains("influence"))
     val.error("/material/influence", "no influence function for PMB (LPS only)", show((*raw)["influence"]));
   std::string w;
@@ -405,6 +417,28 @@ void PdInputReader::material() {
               show((*raw)["critical_stretch"]));
   take(m, "fracture_energy", in.fracture_energy);
   in.critical_stretch = optional_number(m, "critical_stretch");
+}
+
+/// The SPH solid: its support 2h = 2 smoothing_factor dx is the grid's horizon (so the grid takes no
+/// horizon_factor or partial_volume of its own), and it has no failure model.
+void PdInputReader::sph_material(const json& raw, const json& m) {
+  take(m, "smoothing_factor", in.smoothing_factor);
+  take(m, "hourglass", in.hourglass);
+  take(m, "solid_law", in.solid_law);
+  for (const char* key : {"fracture_energy", "critical_stretch", "influence"})
+    if (raw.contains(key))
+      val.error(std::string("/material/") + key,
+                std::string("no ") + key + " for SPH (it has no failure model: no pair breaks)", show(raw[key]));
+  const json* g = section("grid");
+  for (const char* key : {"horizon_factor", "partial_volume"})
+    if (g && g->contains(key))
+      val.error(std::string("/grid/") + key,
+                std::string("no ") + key + " for SPH (material.smoothing_factor sets the families: the support 2h)",
+                show((*g)[key]));
+  if (in.solid_law == "saint_venant_kirchhoff" && in.grid.dim == pd::Dimension::plane_stress)
+    val.error("/material/solid_law", "\"linear\" in plane stress", "\"saint_venant_kirchhoff\"");
+  in.grid.horizon_factor = 2.0 * in.smoothing_factor;
+  in.grid.partial_volume = pd::PartialVolume::none;
 }
 
 /// Bond-based PMB has one Poisson's ratio per dimension; the modulus is E, or K in 3D.
@@ -584,6 +618,8 @@ void PdInputReader::verlet(const json& r) {
     in.verlet.output_every = std::max<std::size_t>(1, in.verlet.steps / 100);
   take(r, "fracture", in.verlet.fracture);
   take(r, "device", in.device);
+  if (in.device == "cuda" && in.model == "sph")
+    val.error("/run/device", "\"cpu\" for SPH (the device loop runs peridynamics)", "\"cuda\"");
   if (in.device == "cuda" && !TOUGHNESS_HAVE_CUDA)
     val.error("/run/device",
               "a build with CUDA for \"cuda\" (configure with -DTOUGHNESS_ENABLE_CUDA=ON; this build has none)",
@@ -644,6 +680,12 @@ json PdInputReader::resolved() const {
   res["grid"]["surface_correction"] = in.surface_correction;
   res["material"]["youngs_modulus"] = in.youngs_modulus;
   res["material"]["poisson_ratio"] = in.poisson_ratio;
+  if (in.model == "sph") {
+    res["grid"].erase("partial_volume");
+    res["material"]["smoothing_factor"] = in.smoothing_factor;
+    res["material"]["hourglass"] = in.hourglass;
+    res["material"]["solid_law"] = in.solid_law;
+  }
   if (in.integrator == "verlet") {
     res["run"]["safety_factor"] = in.safety_factor;
     res["run"]["output_every"] = in.verlet.output_every;

@@ -10,6 +10,7 @@
 
 #include "peridynamics/model.hpp"
 #include "peridynamics/simulation.hpp"
+#include "sph/solid.hpp"
 
 namespace toughness::studies {
 
@@ -58,11 +59,16 @@ struct PdInput {
   bool surface_correction = false;
   std::vector<std::string> remove;  ///< regions whose points are removed (notches, holes)
 
-  std::string model;  ///< "pmb" | "lps"
+  std::string model;  ///< "pmb" | "lps" | "sph"
   double youngs_modulus = 0.0, poisson_ratio = 0.25, density = 0.0;
   double fracture_energy = 0.0;            ///< G0; 0 = no failure
   std::optional<double> critical_stretch;  ///< overrides the one from G0
   peridynamics::Influence influence = peridynamics::Influence::constant;
+  // "sph": the SPH solid on the grid (pd/sph_point_forces.hpp): h = smoothing_factor dx, the hourglass
+  // control's gamma, and the law ("linear" or "saint_venant_kirchhoff")
+  double smoothing_factor = sph::kSmoothingFactor;
+  double hourglass = sph::SolidLaw{}.hourglass;
+  std::string solid_law = "linear";
 
   std::vector<PdRegion> regions;
   std::vector<std::string> no_fail;

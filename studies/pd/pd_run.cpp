@@ -6,12 +6,14 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 
 #include "campaign/h5.hpp"
 #include "campaign/provenance.hpp"
 #include "campaign/result_store.hpp"
 #include "input/diagnostics.hpp"
 #include "output/field_export.hpp"
+#include "pd/sph_point_forces.hpp"
 #if TOUGHNESS_HAVE_CUDA
 #include "cuda/pd_verlet.hpp"
 #endif
@@ -94,7 +96,9 @@ pd::PdModel build_model(const PdInput& in, std::size_t& precut) {
   if (in.surface_correction) {
     if (in.model != "pmb")
       throw InputError({{in.file, "/grid/surface_correction",
-                         "false for LPS (its weighted volume already is the discrete one)", "true"}});
+                         in.model == "lps" ? "false for LPS (its weighted volume already is the discrete one)"
+                                           : "false for SPH (its corrected gradients already hold at surfaces)",
+                         "true"}});
     pd::apply_pmb_surface_correction(model);
   }
   for (const auto& name : in.no_fail)
@@ -123,6 +127,25 @@ pd::PdLaw make_law(const PdInput& in, const pd::PdModel& model, double& s0) {
     law = l;
   }
   return law;
+}
+
+/// The force field of the input's model on the grid: a peridynamic law, or the SPH solid (no failure:
+/// s0 is infinite).
+std::unique_ptr<pd::PointForces> make_forces(const PdInput& in, pd::PdModel& model, double& s0) {
+  if (in.model != "sph") return std::make_unique<pd::ForceModel>(model, make_law(in, model, s0));
+  s0 = INFINITY;
+  const int dim = model.spatial_dim();
+  auto law = sph::SolidLaw::from_moduli(
+      in.youngs_modulus, in.poisson_ratio,
+      in.solid_law == "linear" ? sph::SolidLaw::Kind::linear : sph::SolidLaw::Kind::saint_venant_kirchhoff, dim,
+      in.grid.dim == pd::Dimension::plane_stress ? sph::Plane::stress : sph::Plane::strain);
+  law.hourglass = in.hourglass;
+  try {
+    return std::make_unique<SphPointForces>(model, law, in.smoothing_factor * model.dx);
+  } catch (const std::invalid_argument& e) {  // a particle without a gradient: too few neighbours in a plane
+    throw InputError(
+        {{in.file, "/material/smoothing_factor", "a support that gives every particle a gradient", e.what()}});
+  }
 }
 
 /// The boundary conditions on the grid; a region that holds no point is a problem in `late`.
@@ -288,7 +311,7 @@ void write_snapshots(hid_t f, const std::vector<Snapshot>& snaps) {
 }
 
 void write_pd_results(const PdInput& in, const PdRunOptions& opt, const json& summary, const pd::History& h,
-                      const pd::PdModel& model, const pd::Simulation& sim, pd::ForceModel& forces,
+                      const pd::PdModel& model, const pd::Simulation& sim, pd::PointForces& forces,
                       const core::Exec& exec, const std::vector<Snapshot>& snaps) {
   const std::vector<double> phi = pd::damage(model);
   write_file_atomically(opt.output, opt.output + ".writing." + std::to_string(::getpid()), [&](hid_t f) {
@@ -352,8 +375,8 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
   std::vector<Diagnostic> late;  // problems only the built model reveals
   PdRunStats st;
   pd::PdModel model = build_model(in, st.precut);
-  const pd::PdLaw law = make_law(in, model, st.s0);
-  pd::ForceModel forces(model, law);
+  const std::unique_ptr<pd::PointForces> owned = make_forces(in, model, st.s0);
+  pd::PointForces& forces = *owned;
   const std::vector<pd::PrescribedMotion> prescribed = prescribed_motions(in, model, late);
   std::vector<pd::BodyForce> body;
   for (const auto& b : in.body_forces)

@@ -1,0 +1,45 @@
+#pragma once
+// The SPH solid (solvers/sph) as the force field of a run on a peridynamic grid: the grid's points are the
+// particles (volume dx^d, times the thickness in 2D), its bonds that no pre-crack or removed region cut
+// are the fixed families, and the grid's horizon is the kernel's support 2h. The same grid builder, regions,
+// pre-crack rule, boundary conditions, integrators and records then serve peridynamics and SPH alike
+// (`toughness pd` / `toughness sph` with "model": "sph", and the campaign cases of analysis/pd_case.hpp).
+// There is no failure model: no pair breaks.
+#include <vector>
+
+#include "peridynamics/forces.hpp"
+#include "peridynamics/model.hpp"
+#include "sph/body.hpp"
+#include "sph/solid.hpp"
+
+namespace toughness::studies {
+
+/// The SPH body on the grid's points, the intact bonds as its families, smoothing length h.
+sph::Body sph_body_on_grid(const peridynamics::PdModel& m, double h);
+
+class SphPointForces : public peridynamics::PointForces {
+ public:
+  /// Builds the body and the Gershgorin bound of its small-displacement stiffness (the linear law's
+  /// moduli: Saint Venant-Kirchhoff's tangent at the reference state is the same).
+  SphPointForces(peridynamics::PdModel& grid, const sph::SolidLaw& law, double h);
+
+  /// The force density f_i / V_i; `fracture` is ignored (no failure model) and nothing breaks.
+  std::size_t forces(const core::Exec& exec, const peridynamics::Field3& u, peridynamics::Field3& f,
+                     bool fracture) override;
+  /// The strain energy plus the hourglass control's.
+  double strain_energy(const core::Exec& exec, const peridynamics::Field3& u) override;
+  /// psi(F_i) per particle (the control's energy is not apportioned).
+  std::vector<double> energy_density(const core::Exec& exec, const peridynamics::Field3& u) override;
+  const std::vector<double>& stiffness_bound() const override { return bound_; }
+  peridynamics::PdModel& model() override { return grid_; }
+  const peridynamics::PdModel& model() const override { return grid_; }
+  const sph::Body& body() const { return body_; }
+
+ private:
+  peridynamics::PdModel& grid_;
+  sph::SolidLaw law_;
+  sph::Body body_;
+  std::vector<double> bound_;
+};
+
+}  // namespace toughness::studies

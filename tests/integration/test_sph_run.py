@@ -1,0 +1,88 @@
+"""`toughness sph` end to end: the SPH solid on a peridynamic grid through the PD input, its integrators,
+records and files, against the continuum and against conservation, and clear errors for what it lacks."""
+import json
+import os
+
+import h5py
+import numpy as np
+import pytest
+
+from conftest import SRC, run
+
+
+def example(name):
+    with open(os.path.join(SRC, "examples", "pd", name)) as f:
+        return json.load(f)
+
+
+def write(tmp_path, doc, name="in.json"):
+    p = tmp_path / name
+    p.write_text(json.dumps(doc))
+    return p
+
+
+def test_strip_in_tension_carries_the_continuum_reaction(tmp_path):
+    """The plane-strain strip of examples/pd/sph-strip-adr.json (4 x 20 mm, dx = 0.25 mm): bands of three
+    columns at each end, the left held in x, the right pulled 20 um, lateral contraction free. The grips
+    are rigid in x, so the strain is uniform between their inner particles, L = 18.75 mm apart, and the
+    reaction is E / (1 - nu^2) B H delta / L = 937.7 N; where the gauge ends is uncertain by a spacing
+    (0.7 %), and the hourglass control and the strip's edges move it a little more: 2 % (measured -1.0 %)."""
+    out = tmp_path / "strip.h5"
+    p = run("sph", os.path.join(SRC, "examples", "pd", "sph-strip-adr.json"), "-o", str(out), "--json", check=0)
+    s = json.loads(p.stdout)
+    assert s["model"] == "sph" and s["all_steps_converged"]
+    E, nu, B, H, delta, L = 200e9, 0.3, 1e-3, 4e-3, 2e-5, 18.75e-3
+    expected = E / (1 - nu * nu) * B * H * delta / L
+    with h5py.File(out) as f:
+        R = f["history/right/reaction_x"][:]
+        lf = f["history/load_factor"][:]
+        assert R[-1] == pytest.approx(-expected, rel=0.02) or R[-1] == pytest.approx(expected, rel=0.02)
+        # linear elastic: the reaction grows in proportion to the load
+        assert np.allclose(R[1:] / lf[1:], R[-1], rtol=1e-4)
+        assert f["fields/ux"][:].max() == pytest.approx(delta, rel=1e-9)
+    assert os.path.exists(tmp_path / "strip.xdmf")
+
+
+def test_free_strip_conserves_energy_under_verlet(tmp_path):
+    """A free strip set ringing by a linear velocity field: velocity Verlet at 0.8 of the stable step keeps
+    kinetic plus stored energy within 0.1 % of the initial kinetic energy (the scheme is conservative;
+    the error is O(dt^2)), and the linear field's momentum stays zero."""
+    d = example("sph-strip-adr.json")
+    d["regions"] = {}
+    d.pop("boundary_conditions")
+    d.pop("observe")
+    d["initial_velocity"] = [{"value": [0, 0], "gradient": [[20.0, 0.0], [0.0, -6.0]], "origin": [0.01, 0.002]}]
+    d["run"] = {"integrator": "verlet", "steps": 600, "output_every": 20}
+    out = tmp_path / "ring.h5"
+    run("sph", str(write(tmp_path, d)), "-o", str(out), "--json", check=0)
+    with h5py.File(out) as f:
+        ke, se = f["history/kinetic_energy"][:], f["history/strain_energy"][:]
+        total = ke + se
+        assert se.max() > 0.5 * ke[0], "the strip must exchange kinetic and strain energy"
+        assert np.abs(total - total[0]).max() < 1e-3 * ke[0]
+        vx = f["fields/vx"][:]
+        assert abs(vx.sum()) < 1e-9 * np.abs(vx).sum()
+
+
+@pytest.mark.parametrize("mutate,pointer", [
+    (lambda d: d["material"].update({"fracture_energy": 10.0}), "/material/fracture_energy"),
+    (lambda d: d["grid"].update({"horizon_factor": 3.0}), "/grid/horizon_factor"),
+    (lambda d: d["material"].update({"smoothing_factor": 0.5}), "/material/smoothing_factor"),
+    (lambda d: d["material"].pop("poisson_ratio"), "/material/poisson_ratio"),
+    (lambda d: d["material"].update({"model": "pmb", "poisson_ratio": 0.25}) or d["material"].pop("smoothing_factor"),
+     "/material/model"),
+    (lambda d: d["run"].update({"device": "cuda"}), "/run/device"),
+])
+def test_what_sph_lacks_is_a_clear_error(tmp_path, mutate, pointer):
+    d = example("sph-strip-adr.json")
+    mutate(d)
+    p = run("sph", str(write(tmp_path, d)), "-o", str(tmp_path / "x.h5"), check=2)
+    assert pointer in p.stderr, p.stderr
+    assert not (tmp_path / "x.h5").exists()
+
+
+def test_pd_input_keys_of_sph_only_are_refused_for_pmb(tmp_path):
+    d = example("strip-adr.json")
+    d["material"]["hourglass"] = 0.2
+    p = run("pd", str(write(tmp_path, d)), "-o", str(tmp_path / "x.h5"), check=2)
+    assert "/material/hourglass" in p.stderr and "SPH only" in p.stderr

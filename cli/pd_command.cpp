@@ -79,40 +79,46 @@ struct PdArgs {
 
 }  // namespace
 
-void add_pd_command(CLI::App& app, Action& action) {
+namespace {
+
+/// One of the two run subcommands: its input, output, threads and --json, and its action.
+void add_run_subcommand(CLI::App& app, Action& action, const char* name, const char* description,
+                        const char* input_help, const char* footer, bool sph_only) {
   auto args = std::make_shared<PdArgs>();
-  auto* sub = app.add_subcommand(
-      "pd", "Run one peridynamic simulation (PMB or LPS, 2D or 3D; Verlet or ADR) from a JSON input");
-  sub->add_option("input", args->input, "PD input (JSON): grid, material, regions, precracks, conditions, run, observe")
-      ->required();
+  auto* sub = app.add_subcommand(name, description);
+  sub->add_option("input", args->input, input_help)->required();
   sub->add_option("-o,--output", args->output, "Results file (default: <input name>.h5)");
   sub->add_option("-t,--threads", args->threads, "Threads (default: all)")->check(CLI::NonNegativeNumber);
   sub->add_flag("--json", args->as_json, "Machine-readable summary on stdout");
-  sub->footer(
-      "Examples:\n  toughness pd examples/pd/plate-tension.json\n  toughness pd examples/pd/bar-adr.json --json\n"
-      "Material by E (or K), Poisson's ratio (LPS) and fracture energy G0: c and s0 follow from\n"
+  sub->footer(footer);
+  set_action_when_given(
+      sub, action, [args, sph_only] { return pd(args->input, args->output, args->threads, args->as_json, sph_only); });
+}
+
+}  // namespace
+
+void add_pd_command(CLI::App& app, Action& action) {
+  add_run_subcommand(
+      app, action, "pd",
+      "Run one simulation on a peridynamic grid (PMB, LPS or the SPH solid; 2D or 3D; Verlet or ADR) from a JSON "
+      "input",
+      "PD input (JSON): grid, material, regions, precracks, conditions, run, observe",
+      "Examples:\n  toughness pd examples/pd/plate-tension.json\n  toughness pd examples/pd/strip-adr.json --json\n"
+      "Material by E (or K), Poisson's ratio (LPS, SPH) and fracture energy G0: c and s0 follow from\n"
       "docs/physics.md section 2. The time step defaults to 0.8 of the stable one. docs/pd-input.md lists every key.\n"
       "Writes /history (energies, reactions, damage, crack tip), /fields (u, v, damage, energy density),\n"
-      "the resolved input and /summary.");
-  set_action_when_given(sub, action,
-                        [args] { return pd(args->input, args->output, args->threads, args->as_json, false); });
-
-  auto sargs = std::make_shared<PdArgs>();
-  auto* ssub = app.add_subcommand(
-      "sph", "Run one SPH solid simulation (total-Lagrangian, 2D or 3D; Verlet or ADR) from a JSON input");
-  ssub->add_option("input", sargs->input, "SPH input (JSON): the PD input's keys with \"model\": \"sph\"")->required();
-  ssub->add_option("-o,--output", sargs->output, "Results file (default: <input name>.h5)");
-  ssub->add_option("-t,--threads", sargs->threads, "Threads (default: all)")->check(CLI::NonNegativeNumber);
-  ssub->add_flag("--json", sargs->as_json, "Machine-readable summary on stdout");
-  ssub->footer(
+      "the resolved input and /summary.",
+      false);
+  add_run_subcommand(
+      app, action, "sph", "Run one SPH solid simulation (total-Lagrangian, 2D or 3D; Verlet or ADR) from a JSON input",
+      "SPH input (JSON): the PD input's keys with \"model\": \"sph\"",
       "Example:\n  toughness sph examples/pd/sph-strip-adr.json\n"
       "The input is a toughness pd input (docs/pd-input.md) whose material is \"model\": \"sph\" with E (or K),\n"
       "poisson_ratio, density, smoothing_factor h/dx (default 1.3: the grid's horizon is the support 2h),\n"
       "hourglass (the zero-energy mode control's gamma, default 0.1) and solid_law (linear or\n"
       "saint_venant_kirchhoff); docs/physics.md section 6. No pair breaks (no failure model). Writes the same\n"
-      "/history, /fields and out.xdmf as toughness pd.");
-  set_action_when_given(ssub, action,
-                        [sargs] { return pd(sargs->input, sargs->output, sargs->threads, sargs->as_json, true); });
+      "/history, /fields and out.xdmf as toughness pd.",
+      true);
 }
 
 }  // namespace toughness::cli

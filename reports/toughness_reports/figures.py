@@ -30,7 +30,7 @@ _LABELS = {
     "loading.opening": "opening",
 }
 
-_LENGTH_SUFFIXES = ("width", "height", "thickness", "crack_length", "opening", "length", "span")
+_LENGTH_SUFFIXES = ("width", "height", "thickness", "crack_length", "opening", "length", "span", "spacing")
 _PRESSURE_SUFFIXES = ("strength", "youngs_modulus", "shear_modulus", "yield_stress", "stress")
 
 

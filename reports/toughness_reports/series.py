@@ -282,7 +282,7 @@ def refinement_figure(res: Results):
     if len(set(np.round(dx[np.isfinite(dx)], 9).tolist())) < 2:
         return None
     materials = np.array(res.text_column("material"))[ok]
-    names = sorted(set(materials.tolist()))
+    names = sorted(set(materials[np.isfinite(ratio) & np.isfinite(dx)].tolist()))  # those with a point to draw
     colors = {m: f"C{i % 10}" for i, m in enumerate(names)}
     spec = np.array(res.text_column("specimen"))[ok]
     a = res.column("a_over_w")[ok] if res.has("a_over_w") else np.zeros(int(ok.sum()))
@@ -294,6 +294,10 @@ def refinement_figure(res: Results):
             one = sel & np.array([k == key for k in keys])
             order = np.argsort(dx[one])
             ax.plot(dx[one][order], ratio[one][order], color=colors[key[0]], marker="o", lw=1.0)
+            # which crack length a line is: its label at its finest spacing
+            if res.has("a_over_w") and np.isfinite(key[2]) and key[2] > 0:
+                ax.annotate(f"a/W {key[2]:.2g}", (dx[one][order][0], ratio[one][order][0]), fontsize="x-small",
+                            textcoords="offset points", xytext=(3, 3), color=colors[key[0]])
         ax.axhline(1.0, color="k", lw=0.8, ls="--")
         ax.set_title(f"{kind}: {int(mine.sum())} cases")
         ax.set_xlabel("grid spacing dx [µm]")

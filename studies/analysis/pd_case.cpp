@@ -157,7 +157,9 @@ std::vector<CaseProblem> check_pd_case(const json& parameters, CaseSize* size) {
   if (c.dcb) {
     std::string types;
     for (const auto& i : sp::standard_types()) types += (types.empty() ? "" : ", ") + std::string(i.name);
-    out.push_back({"/specimen/type", "a standard specimen type for a peridynamic material (" + types + ")",
+    out.push_back({"/specimen/type",
+                   std::string("a standard specimen type for ") + (c.sph ? "an SPH" : "a peridynamic") + " material (" +
+                       types + ")",
                    std::string("\"") + kDcbType + "\""});
     return out;
   }

@@ -293,6 +293,7 @@ class PdInputReader {
   void pmb_moduli(const json& m, std::optional<double> E, std::optional<double> K, std::optional<double> nu);
   void lps_moduli(const json& m, std::optional<double> E, std::optional<double> K, std::optional<double> nu);
   void sph_material(const json& raw, const json& m);
+  std::string model_name() const { return in.model == "sph" ? "SPH" : "LPS"; }
   void regions();
   void check_region(const std::string& name, const std::string& ptr, bool allow_all);
   void precracks();
@@ -425,10 +426,13 @@ void PdInputReader::sph_material(const json& raw, const json& m) {
   take(m, "smoothing_factor", in.smoothing_factor);
   take(m, "hourglass", in.hourglass);
   take(m, "solid_law", in.solid_law);
-  for (const char* key : {"fracture_energy", "critical_stretch", "influence"})
+  for (const char* key : {"fracture_energy", "critical_stretch"})
     if (raw.contains(key))
       val.error(std::string("/material/") + key,
                 std::string("no ") + key + " for SPH (it has no failure model: no pair breaks)", show(raw[key]));
+  if (raw.contains("influence"))
+    val.error("/material/influence", "no influence function for SPH (LPS only; SPH weighs pairs by its kernel)",
+              show(raw["influence"]));
   const json* g = section("grid");
   for (const char* key : {"horizon_factor", "partial_volume"})
     if (g && g->contains(key))
@@ -466,10 +470,11 @@ void PdInputReader::lps_moduli(const json& m, std::optional<double> E, std::opti
                                std::optional<double> nu) {
   if (!nu) {
     if (!m.contains("poisson_ratio"))
-      val.error("/material/poisson_ratio", "a Poisson's ratio (LPS takes any)", "nothing");
+      val.error("/material/poisson_ratio", "a Poisson's ratio (" + model_name() + " takes any)", "nothing");
   } else {
     in.poisson_ratio = *nu;
-    if (in.grid.dim != pd::Dimension::plane_stress && !(*nu < 0.5))
+    // LPS in plane stress takes 1/2 itself; the SPH solid's Lame constants need nu < 1/2 everywhere
+    if ((in.grid.dim != pd::Dimension::plane_stress || in.model == "sph") && !(*nu < 0.5))
       val.error("/material/poisson_ratio", "a Poisson's ratio below 1/2", show(m["poisson_ratio"]));
   }
   if (E && K) val.error("/material/bulk_modulus", "youngs_modulus or bulk_modulus, not both", show(m["bulk_modulus"]));

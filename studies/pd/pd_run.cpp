@@ -129,6 +129,15 @@ pd::PdLaw make_law(const PdInput& in, const pd::PdModel& model, double& s0) {
   return law;
 }
 
+/// Whether every displacement and velocity is finite (a run with absurd moduli or time step is not).
+bool finite_state(const pd::Simulation& sim, int dim) {
+  for (int c = 0; c < dim; ++c)
+    for (const auto* f : {&sim.u[c], &sim.v[c]})
+      for (double x : *f)
+        if (!std::isfinite(x)) return false;
+  return true;
+}
+
 /// The force field of the input's model on the grid: a peridynamic law, or the SPH solid (no failure:
 /// s0 is infinite).
 std::unique_ptr<pd::PointForces> make_forces(const PdInput& in, pd::PdModel& model, double& s0) {
@@ -426,6 +435,13 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
     for (double it : h.column("iterations")) st.force_evaluations += static_cast<std::size_t>(it) + 1;
   }
   st.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
+  if (!finite_state(sim, model.spatial_dim()))
+    throw InputError(
+        {{in.file, "/material",
+          in.integrator == "verlet"
+              ? "moduli, density and a time step (" + fmt_seconds(st.dt) + ") whose run stays finite: check their units"
+              : std::string("moduli whose relaxation stays finite: check their units"),
+          "non-finite displacements or velocities at the end of the run; no results were written"}});
   json summary = pd_summary(in, opt, model, h, obs, st);
   write_pd_results(in, opt, summary, h, model, sim, forces, exec, snaps);
   summary["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -72,6 +72,9 @@ def test_free_strip_conserves_energy_under_verlet(tmp_path):
     (lambda d: d["material"].update({"model": "pmb", "poisson_ratio": 0.25}) or d["material"].pop("smoothing_factor"),
      "/material/model"),
     (lambda d: d["run"].update({"device": "cuda"}), "/run/device"),
+    (lambda d: d["grid"].update({"dimension": "plane_stress"}) or d["material"].update({"poisson_ratio": 0.5}),
+     "/material/poisson_ratio"),
+    (lambda d: d["material"].update({"influence": "constant"}), "/material/influence"),
 ])
 def test_what_sph_lacks_is_a_clear_error(tmp_path, mutate, pointer):
     d = example("sph-strip-adr.json")
@@ -86,3 +89,14 @@ def test_pd_input_keys_of_sph_only_are_refused_for_pmb(tmp_path):
     d["material"]["hourglass"] = 0.2
     p = run("pd", str(write(tmp_path, d)), "-o", str(tmp_path / "x.h5"), check=2)
     assert "/material/hourglass" in p.stderr and "SPH only" in p.stderr
+
+
+def test_a_run_that_diverges_is_an_error_not_a_result(tmp_path):
+    """Moduli off by hundreds of orders of magnitude (a unit slip) overflow the relaxation: the run must
+    end with exit 2 naming the material, write no results, and not report NaN as zero reactions."""
+    d = example("sph-strip-adr.json")
+    d["material"]["youngs_modulus"] = 1e300
+    d["run"] = {"integrator": "adr", "load_steps": 1, "max_iterations": 200}
+    p = run("sph", str(write(tmp_path, d)), "-o", str(tmp_path / "x.h5"), check=2)
+    assert "/material" in p.stderr and "non-finite" in p.stderr
+    assert not (tmp_path / "x.h5").exists()

@@ -16,6 +16,15 @@ from toughness_reports import g_routes_figure, load, style  # noqa: E402
 from toughness_reports.__main__ import write_report  # noqa: E402
 
 
+def run_manifest(tmp_path, manifest):
+    """Runs the manifest into tmp_path/r.h5; the results file and its loaded results."""
+    path = tmp_path / "m.json"
+    path.write_text(json.dumps(manifest))
+    out = tmp_path / "r.h5"
+    subprocess.run([BIN, "run", str(path), "-o", str(out), "-q"], check=True)
+    return out, load(str(out))
+
+
 @pytest.fixture(scope="module")
 def results(tmp_path_factory):
     return campaign_with_one_failure(tmp_path_factory.mktemp("report"), n_crack=4)
@@ -138,11 +147,7 @@ def test_standard_specimen_campaign_plots_toughness_against_geometry(tmp_path):
         {"name": "K", "type": "kfield", "width": um(50), "orientation": orient},
     ]
     m["output"] = {"field_window": um(15)}
-    path = tmp_path / "m.json"
-    path.write_text(json.dumps(m))
-    out = tmp_path / "r.h5"
-    subprocess.run([BIN, "run", str(path), "-o", str(out), "-q"], check=True)
-    res = load(str(out))
+    out, res = run_manifest(tmp_path, m)
     assert res.done().all() and len(res.summary) == 8
     from toughness_reports.figures import toughness_geometry_figure
     from toughness_reports.maps import energy_map_figure
@@ -250,11 +255,7 @@ def test_peridynamic_and_sph_materials_side_by_side(tmp_path):
                       {"name": "K", "type": "kfield", "width": um(100)}],
         "loading": {"opening": {"value": 50, "unit": "nm"}},
     }
-    path = tmp_path / "m.json"
-    path.write_text(json.dumps(m))
-    out = tmp_path / "r.h5"
-    subprocess.run([BIN, "run", str(path), "-o", str(out), "-q"], check=True)
-    res = load(str(out))
+    out, res = run_manifest(tmp_path, m)
     assert res.done().all() and len(res.summary) == 8
     from toughness_reports.figures import color_parameter
     from toughness_reports.series import refinement_figure

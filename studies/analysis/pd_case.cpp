@@ -263,10 +263,16 @@ CaseResult run_pd_case(const json& parameters, const core::Exec&, bool store_fie
   const auto& model = s1.specimen.model;
   const bool kfield = c.specimen.type == sp::StandardType::kfield;
 
+  // The grid rounds the outline's sides to whole cells, which moves the back edge by the rounding: W as
+  // built (the handbook's and the record's) is the requested W plus it, except for the DC(T), whose disk
+  // stays as requested inside its rounded box.
+  sp::StandardParameters as_built = c.specimen;
+  if (c.specimen.type != sp::StandardType::dct)
+    as_built.width += s1.specimen.outline.width - sp::standard_outline(c.specimen).width;
   CaseResult r;
   record_routes(r, g);
-  r.set("a_over_w", g.a1 / c.specimen.width, "1");
-  r.set("width", c.specimen.width, "m");
+  r.set("a_over_w", g.a1 / as_built.width, "1");
+  r.set("width", as_built.width, "m");
   r.set("height", s1.specimen.outline.height, "m");
   if (sp::standard_type_info(c.specimen.type).bend_beam) r.set("span", s1.specimen.outline.span, "m");
   if (sp::standard_type_info(c.specimen.type).inner_span) r.set("inner_span", s1.specimen.outline.inner_span, "m");
@@ -281,7 +287,7 @@ CaseResult run_pd_case(const json& parameters, const core::Exec&, bool store_fie
   if (kfield)
     record_k_route(r, S, K * std::cos(psi), K * std::sin(psi));
   else
-    record_k_route(r, S, handbook_ki(c.specimen, g.a_mid, g.P_mid), 0.0);
+    record_k_route(r, S, handbook_ki(as_built, g.a_mid, g.P_mid), 0.0);
   std::vector<double> stretch;
   LinearOnset onset;
   if (c.G0 > 0.0) {

@@ -204,3 +204,21 @@ TEST(PdStandard, ShortSentDeficitIsTheSurfaceLayer) {
   EXPECT_LT(std::fabs(1.0 - corrected), 0.5 * (1.0 / 1.0195 - raw));
   EXPECT_LT(raw, 1.0 / 1.0195);
 }
+
+// A spacing that does not divide the outline: the grid rounds each side to whole cells, which moves the
+// back edge, so the W of the handbook and of the record is the one built. dx = 1.7 um: an SE(B) of
+// W = 60 um is 35 cells (59.5 um); a C(T)'s 1.25 W = 75 um is 44 cells (74.8 um) with the load line still
+// at 15 um, so W = 59.8 um; a DC(T)'s disk stays as requested (its box is rounded around it).
+TEST(PdStandard, TheHandbookTakesTheWidthAsBuilt) {
+  struct Case {
+    const char* type;
+    double width;
+  };
+  for (const Case k : {Case{"senb", 59.5e-6}, Case{"ct", 59.8e-6}, Case{"dct", 60e-6}}) {
+    auto p = pd_params({{"type", k.type}, {"width", 60e-6}, {"a_over_w", 0.45}}, 0.0, 1.7e-6);
+    const auto r = studies::run_case(p, core::Exec{}, false);
+    EXPECT_NEAR(r.summary["width"].get<double>(), k.width, 1e-12) << k.type;
+    const double a = r.summary["crack_length"].get<double>();
+    EXPECT_NEAR(r.summary["a_over_w"].get<double>(), a / k.width, 1e-12) << k.type;
+  }
+}

@@ -184,12 +184,14 @@ std::vector<CaseProblem> check_pd_case(const json& parameters, CaseSize* size) {
   for (double a : {c.specimen.crack_length, c.specimen.crack_length + crack_advance(c)}) {
     auto p = c.specimen;
     p.crack_length = a;
+    const bool advanced = a != c.specimen.crack_length;
     for (const auto& e : sp::check_pd_standard(p, c.grid))
       out.push_back({pointer(e.field),
-                     a == c.specimen.crack_length
-                         ? "a specimen that fits the grid"
-                         : "room to advance each crack tip by one horizon (whole cells) for the energy route",
-                     e.message});
+                     advanced ? "room to advance each crack tip by one horizon (whole cells) for the energy route"
+                              : "a specimen that fits the grid",
+                     advanced ? "with the crack advanced from " + format_number(c.specimen.crack_length) + " m to " +
+                                    format_number(a) + " m (the energy route's second solve): " + e.message
+                              : e.message});
     if (!out.empty()) break;
   }
   if (!out.empty()) return out;

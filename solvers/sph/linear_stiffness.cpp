@@ -71,10 +71,6 @@ void particle_block(const Body& b, const SolidLaw& law, const Eigen::MatrixXd& D
       for (int r = 0; r < d; ++r) Kl(d * p + r, d * q + r) += M(p, q);
 }
 
-}  // namespace
-
-namespace {
-
 /// The particles each particle's DOFs couple to: itself, its family and their families (sorted).
 std::vector<std::vector<std::int32_t>> coupling(const Body& b) {
   const std::size_t n = b.size();

@@ -12,11 +12,11 @@
 #include "analysis/specimen_spec.hpp"
 #include "core/linear_solve.hpp"
 #include "input/solver_names.hpp"
-#include "pd/sph_point_forces.hpp"
 #include "peridynamics/laws/pmb.hpp"
 #include "peridynamics/linear_stiffness.hpp"
 #include "specimens/handbook.hpp"
 #include "specimens/pd_standard.hpp"
+#include "specimens/sph_grid.hpp"
 #include "sph/linear_stiffness.hpp"
 
 namespace toughness::studies {
@@ -28,18 +28,10 @@ namespace bm = toughness::brick_mortar;
 
 namespace {
 
-/// SPH's options on the grid: the smoothing length h = smoothing_factor dx (the support 2h is the grid's
-/// horizon) and the hourglass control's gamma.
-struct SphOptions {
-  double poisson_ratio = 0.25;
-  double smoothing_factor = sph::kSmoothingFactor;
-  double hourglass = sph::SolidLaw{}.hourglass;
-};
-
 struct PdCase {
   bool sph = false;                  ///< "model": "sph": the grid's points are SPH particles
   std::string key = "peridynamics";  ///< the material's parameter object
-  SphOptions sph_options;
+  sp::SphOptions sph_options;
   sp::StandardParameters specimen;
   sp::PdGridOptions grid;
   bool dcb = false;  ///< a DCB, which has no peridynamic specimen (refused)
@@ -116,11 +108,8 @@ struct PdSolve {
 /// The small-displacement stiffness of the case's model on the specimen's grid.
 Eigen::SparseMatrix<double> stiffness(const PdCase& c, const PdSolve& s) {
   if (!c.sph) return pd::pmb_stiffness(s.specimen.model, s.law);
-  auto law =
-      sph::SolidLaw::from_moduli(c.E, c.sph_options.poisson_ratio, sph::SolidLaw::Kind::linear, 2,
-                                 c.grid.dim == pd::Dimension::plane_stress ? sph::Plane::stress : sph::Plane::strain);
-  law.hourglass = c.sph_options.hourglass;
-  return sph::solid_stiffness(sph_body_on_grid(s.specimen.model, c.sph_options.smoothing_factor * c.grid.dx), law);
+  return sph::solid_stiffness(sp::sph_body_on_grid(s.specimen.model, c.sph_options.smoothing_factor * c.grid.dx),
+                              c.sph_options.law(c.E, c.grid.dim));
 }
 
 PdSolve solve(const PdCase& c, double crack_length) {

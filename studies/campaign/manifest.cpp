@@ -21,7 +21,7 @@
 #include "input/json_values.hpp"
 #include "input/schema.hpp"
 #include "input/units.hpp"
-#include "sph/solid.hpp"
+#include "specimens/sph_grid.hpp"
 
 namespace toughness::studies {
 
@@ -93,13 +93,15 @@ const Schema& pd_parameters_schema() {
 }
 const Schema& sph_parameters_schema() {
   static const Schema s = [] {
+    using sp = specimens::SphOptions;  // the SPH solid's defaults and ranges' one home
+    const sp d;
     Schema m{"SPH material", {}, {}};
     m.fields.push_back(positive("youngs_modulus", Dimension::pressure));
-    m.fields.push_back(fraction("poisson_ratio", -1.0, 0.5, true, true, false, 0.25));
+    m.fields.push_back(fraction("poisson_ratio", -1.0, 0.5, true, true, false, d.poisson_ratio));
     m.fields.push_back(positive("grid_spacing", Dimension::length));
-    // h / dx: the support 2h holds 20 neighbours in 2D at the default (docs/physics.md section 6)
-    m.fields.push_back(fraction("smoothing_factor", 0.75, 5.0, false, false, false, sph::kSmoothingFactor));
-    m.fields.push_back(fraction("hourglass", 0.0, 10.0, false, false, false, sph::SolidLaw{}.hourglass));
+    m.fields.push_back(
+        fraction("smoothing_factor", sp::kMinSmoothing, sp::kMaxSmoothing, false, false, false, d.smoothing_factor));
+    m.fields.push_back(fraction("hourglass", 0.0, sp::kMaxHourglass, false, false, false, d.hourglass));
     m.fields.push_back(text("plane", false, {"strain", "stress"}, "strain"));
     return m;
   }();

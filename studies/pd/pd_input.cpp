@@ -106,10 +106,12 @@ const Schema& material_schema() {
     m.fields.push_back(positive("fracture_energy", Dimension::energy_per_area, false));
     m.fields.push_back(positive("critical_stretch", Dimension::dimensionless, false));
     m.fields.push_back(text("influence", false, enum_names<pd::Influence>(), name_of(PdInput{}.influence)));
-    const PdInput d;  // the SPH solid's defaults' one home
-    m.fields.push_back(fraction("smoothing_factor", 0.75, 5.0, false, false, false, d.smoothing_factor));
-    m.fields.push_back(fraction("hourglass", 0.0, 10.0, false, false, false, d.hourglass));
-    m.fields.push_back(text("solid_law", false, {"linear", "saint_venant_kirchhoff"}, d.solid_law));
+    using sp = specimens::SphOptions;  // the SPH solid's defaults and ranges' one home
+    const sp d;
+    m.fields.push_back(
+        fraction("smoothing_factor", sp::kMinSmoothing, sp::kMaxSmoothing, false, false, false, d.smoothing_factor));
+    m.fields.push_back(fraction("hourglass", 0.0, sp::kMaxHourglass, false, false, false, d.hourglass));
+    m.fields.push_back(text("solid_law", false, {"linear", "saint_venant_kirchhoff"}, "linear"));
     return m;
   }();
   return s;
@@ -423,9 +425,11 @@ void PdInputReader::material() {
 /// The SPH solid: its support 2h = 2 smoothing_factor dx is the grid's horizon (so the grid takes no
 /// horizon_factor or partial_volume of its own), and it has no failure model.
 void PdInputReader::sph_material(const json& raw, const json& m) {
-  take(m, "smoothing_factor", in.smoothing_factor);
-  take(m, "hourglass", in.hourglass);
-  take(m, "solid_law", in.solid_law);
+  take(m, "smoothing_factor", in.sph.smoothing_factor);
+  take(m, "hourglass", in.sph.hourglass);
+  std::string solid_law = "linear";
+  take(m, "solid_law", solid_law);
+  in.sph.kind = solid_law == "linear" ? sph::SolidLaw::Kind::linear : sph::SolidLaw::Kind::saint_venant_kirchhoff;
   for (const char* key : {"fracture_energy", "critical_stretch"})
     if (raw.contains(key))
       val.error(std::string("/material/") + key,
@@ -439,9 +443,9 @@ void PdInputReader::sph_material(const json& raw, const json& m) {
       val.error(std::string("/grid/") + key,
                 std::string("no ") + key + " for SPH (material.smoothing_factor sets the families: the support 2h)",
                 show((*g)[key]));
-  if (in.solid_law == "saint_venant_kirchhoff" && in.grid.dim == pd::Dimension::plane_stress)
+  if (in.sph.kind != sph::SolidLaw::Kind::linear && in.grid.dim == pd::Dimension::plane_stress)
     val.error("/material/solid_law", "\"linear\" in plane stress", "\"saint_venant_kirchhoff\"");
-  in.grid.horizon_factor = 2.0 * in.smoothing_factor;
+  in.grid.horizon_factor = 2.0 * in.sph.smoothing_factor;
   in.grid.partial_volume = pd::PartialVolume::none;
 }
 
@@ -687,9 +691,9 @@ json PdInputReader::resolved() const {
   res["material"]["poisson_ratio"] = in.poisson_ratio;
   if (in.model == "sph") {
     res["grid"].erase("partial_volume");
-    res["material"]["smoothing_factor"] = in.smoothing_factor;
-    res["material"]["hourglass"] = in.hourglass;
-    res["material"]["solid_law"] = in.solid_law;
+    res["material"]["smoothing_factor"] = in.sph.smoothing_factor;
+    res["material"]["hourglass"] = in.sph.hourglass;
+    res["material"]["solid_law"] = in.sph.kind == sph::SolidLaw::Kind::linear ? "linear" : "saint_venant_kirchhoff";
   }
   if (in.integrator == "verlet") {
     res["run"]["safety_factor"] = in.safety_factor;

@@ -10,7 +10,7 @@
 
 #include "peridynamics/model.hpp"
 #include "peridynamics/simulation.hpp"
-#include "sph/solid.hpp"
+#include "specimens/sph_grid.hpp"
 
 namespace toughness::studies {
 
@@ -64,11 +64,9 @@ struct PdInput {
   double fracture_energy = 0.0;            ///< G0; 0 = no failure
   std::optional<double> critical_stretch;  ///< overrides the one from G0
   peridynamics::Influence influence = peridynamics::Influence::constant;
-  // "sph": the SPH solid on the grid (pd/sph_point_forces.hpp): h = smoothing_factor dx, the hourglass
-  // control's gamma, and the law ("linear" or "saint_venant_kirchhoff")
-  double smoothing_factor = sph::kSmoothingFactor;
-  double hourglass = sph::SolidLaw{}.hourglass;
-  std::string solid_law = "linear";
+  /// "sph": the SPH solid's smoothing factor, hourglass control and law (specimens/sph_grid.hpp); its
+  /// Poisson's ratio is poisson_ratio above (sph.poisson_ratio is unused here)
+  specimens::SphOptions sph;
 
   std::vector<PdRegion> regions;
   std::vector<std::string> no_fail;

@@ -143,14 +143,11 @@ bool finite_state(const pd::Simulation& sim, int dim) {
 std::unique_ptr<pd::PointForces> make_forces(const PdInput& in, pd::PdModel& model, double& s0) {
   if (in.model != "sph") return std::make_unique<pd::ForceModel>(model, make_law(in, model, s0));
   s0 = INFINITY;
-  const int dim = model.spatial_dim();
-  auto law = sph::SolidLaw::from_moduli(
-      in.youngs_modulus, in.poisson_ratio,
-      in.solid_law == "linear" ? sph::SolidLaw::Kind::linear : sph::SolidLaw::Kind::saint_venant_kirchhoff, dim,
-      in.grid.dim == pd::Dimension::plane_stress ? sph::Plane::stress : sph::Plane::strain);
-  law.hourglass = in.hourglass;
+  specimens::SphOptions o = in.sph;
+  o.poisson_ratio = in.poisson_ratio;
   try {
-    return std::make_unique<SphPointForces>(model, law, in.smoothing_factor * model.dx);
+    return std::make_unique<SphPointForces>(model, o.law(in.youngs_modulus, in.grid.dim),
+                                            in.sph.smoothing_factor * model.dx);
   } catch (const std::invalid_argument& e) {  // a particle without a gradient: too few neighbours in a plane
     throw InputError(
         {{in.file, "/material/smoothing_factor", "a support that gives every particle a gradient", e.what()}});

@@ -1,10 +1,8 @@
 #pragma once
-// The SPH solid (solvers/sph) as the force field of a run on a peridynamic grid: the grid's points are the
-// particles (volume dx^d, times the thickness in 2D), its bonds that no pre-crack or removed region cut
-// are the fixed families, and the grid's horizon is the kernel's support 2h. The same grid builder, regions,
-// pre-crack rule, boundary conditions, integrators and records then serve peridynamics and SPH alike
-// (`toughness pd` / `toughness sph` with "model": "sph", and the campaign cases of analysis/pd_case.hpp).
-// There is no failure model: no pair breaks.
+// The SPH solid (solvers/sph) as the force field of a run on a peridynamic grid, its body built by
+// specimens/sph_grid.hpp. The same grid builder, regions, pre-crack rule, boundary conditions, integrators
+// and records then serve peridynamics and SPH alike (`toughness pd` / `toughness sph` with "model":
+// "sph"). There is no failure model: no pair breaks.
 #include <vector>
 
 #include "peridynamics/forces.hpp"
@@ -13,9 +11,6 @@
 #include "sph/solid.hpp"
 
 namespace toughness::studies {
-
-/// The SPH body on the grid's points, the intact bonds as its families, smoothing length h.
-sph::Body sph_body_on_grid(const peridynamics::PdModel& m, double h);
 
 class SphPointForces : public peridynamics::PointForces {
  public:

@@ -1,4 +1,4 @@
-add_library(toughness_core STATIC core/exec.cpp core/linear_solve.cpp core/sparse_cholesky.cpp core/block_cholesky.cpp core/trace.cpp)
+add_library(toughness_core STATIC core/exec.cpp core/linear_solve.cpp core/cohesive_pairs.cpp core/sparse_cholesky.cpp core/block_cholesky.cpp core/trace.cpp)
 add_library(toughness::core ALIAS toughness_core)
 target_include_directories(toughness_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/toughness/solvers>)

@@ -3,7 +3,11 @@
 // thickness in 2D), its bonds that no pre-crack or removed region cut are the fixed families, and its
 // horizon is the kernel's support 2h. Used by the campaign cases (studies/analysis/pd_case.hpp) and by
 // `toughness sph` (studies/pd/sph_point_forces.hpp).
+#include <vector>
+
+#include "core/cohesive_pairs.hpp"
 #include "peridynamics/model.hpp"
+#include "specimens/pd_standard.hpp"
 #include "sph/body.hpp"
 #include "sph/solid.hpp"
 
@@ -24,5 +28,21 @@ struct SphOptions {
   /// The law of Young's modulus E on a grid of dimension dim (plane stress reduces lambda).
   sph::SolidLaw law(double E, peridynamics::Dimension dim) const;
 };
+
+/// The SPH specimen with a cohesive ligament (docs/physics.md section 6.3): the grid with every bond
+/// across the crack line cut, so that the body is two halves, joined by the cohesive pairs, one per
+/// column whose bond straight across the line the pre-crack left intact: the points at crack_y -+ dx/2,
+/// normal +y, each standing for a tributary area dx B.
+struct CohesiveLigament {
+  peridynamics::PdModel model;
+  std::vector<core::CohesivePair> pairs;
+  std::vector<double> pair_x;  ///< each pair's abscissa
+};
+CohesiveLigament cohesive_ligament(const PdStandardSpecimen& s);
+
+/// The pairs' law for strength sigma_c and work of separation G0: the springs of the layer of one cell
+/// between the paired points, k_n = M dx B / dx (M = lambda + 2 mu, the constrained modulus in the plane)
+/// and k_t = mu B, so that the undamaged ligament is as stiff as the solid it replaces.
+core::CohesiveLaw cohesive_pair_law(const sph::SolidLaw& law, double dx, double thickness, double sigma_c, double G0);
 
 }  // namespace toughness::specimens

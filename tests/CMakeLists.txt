@@ -11,7 +11,8 @@ add_executable(unit_tests
   unit/test_parameter_space.cpp
   unit/test_cohesive_laws.cpp
   unit/test_low_rank_tangent.cpp
-  unit/test_block_cholesky.cpp)
+  unit/test_block_cholesky.cpp
+  unit/test_cohesive_pairs.cpp)
 target_link_libraries(unit_tests PRIVATE toughness::studies toughness::calibration GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE TOUGHNESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 toughness_warnings(unit_tests)

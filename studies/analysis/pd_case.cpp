@@ -10,6 +10,7 @@
 #include "analysis/linear_fracture.hpp"
 #include "analysis/solver_spec.hpp"
 #include "analysis/specimen_spec.hpp"
+#include "core/cohesive_pairs.hpp"
 #include "core/linear_solve.hpp"
 #include "input/solver_names.hpp"
 #include "peridynamics/laws/pmb.hpp"
@@ -36,6 +37,7 @@ struct PdCase {
   sp::PdGridOptions grid;
   bool dcb = false;  ///< a DCB, which has no peridynamic specimen (refused)
   double E = 0.0, G0 = 0.0, opening = 0.0, stress_intensity = 0.0;
+  double cohesive_strength = 0.0;  ///< SPH: the cohesive pairs' strength sigma_c (0: none)
   bool crack_from_ratio = false;
   SolverType solver = SolverSpec{}.type;
   std::string solver_name;  ///< a solver type that is none of SolverType's (refused)
@@ -56,8 +58,10 @@ PdCase read_pd_case(const json& p) {
     c.sph_options.hourglass = m.value("hourglass", c.sph_options.hourglass);
     c.grid.horizon_factor = 2.0 * c.sph_options.smoothing_factor;  // the families: the kernel's support
     c.grid.partial_volume = pd::PartialVolume::none;
-  } else {
-    c.G0 = m.value("critical_energy_release_rate", 0.0);
+    c.cohesive_strength = m.value("cohesive_strength", 0.0);
+  }
+  c.G0 = m.value("critical_energy_release_rate", 0.0);
+  if (!c.sph) {
     c.grid.horizon_factor = m.value("horizon_factor", c.grid.horizon_factor);
     c.grid.partial_volume = enum_from<pd::PartialVolume>(m.value("partial_volume", name_of(c.grid.partial_volume)));
   }
@@ -95,6 +99,27 @@ sp::PlaneCompliance isotropic(const PdCase& c) {
 double crack_advance(const PdCase& c) {
   const double per_tip = std::ceil(c.grid.horizon_factor - 1e-9) * c.grid.dx;
   return sp::standard_outline(c.specimen).interior_crack() ? 2.0 * per_tip : per_tip;
+}
+
+/// SPH fracture: the cohesive pairs need both G0 and the strength, and a law whose softening starts
+/// before its end (2 M G0 / sigma_c^2 > dx).
+CaseProblem cohesive_problem(const PdCase& c) {
+  const std::string base = "/material/sph/";
+  if ((c.G0 > 0.0) != (c.cohesive_strength > 0.0))
+    return {base + (c.G0 > 0.0 ? "cohesive_strength" : "critical_energy_release_rate"),
+            "both critical_energy_release_rate and cohesive_strength (the cohesive pairs' work of separation and "
+            "strength), or neither",
+            std::string("only ") + (c.G0 > 0.0 ? "critical_energy_release_rate" : "cohesive_strength")};
+  if (c.G0 > 0.0) {
+    const auto law = c.sph_options.law(c.E, c.grid.dim);
+    const double length = (law.lambda + 2.0 * law.mu) * c.G0 / (c.cohesive_strength * c.cohesive_strength);
+    if (!(2.0 * length > c.grid.dx))
+      return {base + "cohesive_strength",
+              "a strength whose length M G0 / sigma_c^2 (M = lambda + 2 mu) exceeds half the grid spacing, so that "
+              "a pair softens before it separates",
+              "M G0 / sigma_c^2 = " + format_number(length) + " m with dx = " + format_number(c.grid.dx) + " m"};
+  }
+  return {};
 }
 
 struct PdSolve {
@@ -184,6 +209,9 @@ std::vector<CaseProblem> check_pd_case(const json& parameters, CaseSize* size) {
     if (!out.empty()) break;
   }
   if (!out.empty()) return out;
+  if (c.sph) {
+    if (auto e = cohesive_problem(c); !e.case_pointer.empty()) return {e};
+  }
   const CaseSize sz = c.sph ? sph_case_size(c.specimen, c.grid) : pd_case_size(c.specimen, c.grid);
   if (size) *size = sz;
   if (const auto why = size_problem(sz); !why.empty())
@@ -228,6 +256,50 @@ LinearOnset pd_onset(const PdSolve& s1, std::vector<double>& stretch) {
   const auto wj = static_cast<std::size_t>(model.neighbor[where]);
   return {s1.law.s0 / s_tip, 0.5 * (model.x[wi] + model.x[wj]), 0.5 * (model.y[wi] + model.y[wj]), radius,
           s_all / s_tip};
+}
+
+/// The cohesive SPH specimen's initiation: the intact solve's specimen with its ligament cut and joined by
+/// cohesive pairs, ramped to the first pair's full separation (core/cohesive_pairs.hpp). G_init is the
+/// energy route's G of the intact pre-crack at the initiation load (lambda^2 G_energy with the load
+/// factor of the imposed field for the K-field, (P_init / P1)^2 G_energy for a specimen read by its load),
+/// as a handbook evaluation of a test reads K_init from P and a0.
+void record_cohesive_onset(CaseResult& r, const PdCase& c, const PdSolve& s1, const LinearRoutes& g, bool kfield,
+                           const sp::PlaneCompliance& S) {
+  const sp::CohesiveLigament lig = sp::cohesive_ligament(s1.specimen);
+  if (lig.pairs.empty()) throw std::runtime_error("the ligament has no cohesive pairs");
+  const double dx = c.grid.dx, B = s1.specimen.model.thickness;
+  const sph::SolidLaw law = c.sph_options.law(c.E, c.grid.dim);
+  const core::CohesiveLaw pair_law = sp::cohesive_pair_law(law, dx, B, c.cohesive_strength, c.G0);
+  const Eigen::SparseMatrix<double> K0 = core::add_pair_stiffness(
+      sph::solid_stiffness(sp::sph_body_on_grid(lig.model, c.sph_options.smoothing_factor * dx), law), lig.pairs,
+      pair_law);
+  const core::ConstrainedSystem system(K0, s1.load.dofs);
+  const core::CohesiveInitiation ini = core::cohesive_initiation(system, s1.load, lig.pairs, pair_law);
+  const double factor = kfield ? ini.lambda : ini.reaction / g.P1, G_init = factor * factor * g.G_energy;
+  const auto k = static_cast<std::size_t>(ini.control);
+  double zone = 0.0;  // the pairs softening at initiation, per tip
+  for (double d : ini.damage) zone += d > 0.0 ? dx : 0.0;
+  zone /= static_cast<double>(s1.specimen.tips().size());
+  const double E_plane = 1.0 / sp::energy_release_rate_anisotropic(S, 1.0, 0.0);  // G = K^2 / E'
+  r.set("lambda_init", ini.lambda, "1");
+  r.set("P_init", ini.reaction, "N");
+  r.set("displacement_init", ini.lambda * g.delta, "m");
+  r.set("P_peak", ini.peak_reaction, "N");
+  r.set("G_init", G_init, "J/m^2");
+  r.set("K_init", kfield ? ini.lambda * c.stress_intensity : std::sqrt(G_init * E_plane), "Pa m^0.5");
+  r.set("G_init_over_G0", G_init / c.G0, "1");
+  r.set("first_failure_x", lig.pair_x[k], "m");
+  r.set("first_failure_y", s1.specimen.outline.crack_y, "m");
+  r.set("cohesive_strength", c.cohesive_strength, "Pa");
+  r.set("characteristic_length", E_plane * c.G0 / (c.cohesive_strength * c.cohesive_strength), "m");
+  r.set("cohesive_zone_length", zone, "m");
+  r.set("glued_compliance_ratio", (g.delta / ini.unit_reaction) / g.C1, "1");
+  r.solver_stats["cohesive_pairs"] = lig.pairs.size();
+  r.solver_stats["cohesive_newton_iterations"] = ini.newton_iterations;
+  r.solver_stats["cohesive_energy_residual"] =
+      std::abs(ini.external_work - ini.stored_energy - ini.dissipated) / ini.external_work;
+  r.solver_stats["G_init_route"] =
+      "cohesive pairs: G_energy at the load where the first pair ahead of the tip separates fully";
 }
 
 /// Point positions and displacements.
@@ -281,7 +353,7 @@ CaseResult run_pd_case(const json& parameters, const core::Exec&, bool store_fie
     record_k_route(r, S, handbook_ki(as_built, g.a_mid, g.P_mid), 0.0);
   std::vector<double> stretch;
   LinearOnset onset;
-  if (c.G0 > 0.0) {
+  if (!c.sph && c.G0 > 0.0) {
     onset = pd_onset(s1, stretch);
     record_onset(r, g, onset, S, kfield ? K : std::numeric_limits<double>::quiet_NaN());
     r.set("critical_stretch", s1.law.s0, "1");
@@ -293,17 +365,18 @@ CaseResult run_pd_case(const json& parameters, const core::Exec&, bool store_fie
                                   : "peridynamics (PMB, small-displacement stiffness)";
   r.solver_stats["free_dofs"] = s1.solution.free_dofs;
   r.solver_stats["solve_seconds"] = {s1.seconds, s2.seconds};
-  if (c.G0 > 0.0)
+  if (!c.sph && c.G0 > 0.0)
     r.solver_stats["G_init_route"] =
         "brittle onset: G_energy scaled by the squared load factor at which the most stretched bond near the tip "
         "reaches s0";
+  if (c.sph && c.G0 > 0.0) record_cohesive_onset(r, c, s1, g, kfield, S);
   r.solves = {{"crack_length", "m", {g.a1, g.a2}},
               {"reaction", "N", {g.P1, g.P2}},
               {"compliance", "m/N", {g.C1, g.C2}},
               {"strain_energy", "J", {g.U1, g.U2}}};
   if (store_fields) {
     r.fields = point_fields(s1);
-    if (c.G0 > 0.0)  // each point's share of its bonds' energy at the onset load
+    if (!c.sph && c.G0 > 0.0)  // each point's share of its bonds' energy at the onset load
       r.fields.push_back(
           {"point_energy_init", "J", pd::pmb_point_energy(s1.specimen.model, s1.law, stretch, onset.lambda)});
   }

@@ -103,6 +103,9 @@ const Schema& sph_parameters_schema() {
         fraction("smoothing_factor", sp::kMinSmoothing, sp::kMaxSmoothing, false, false, false, d.smoothing_factor));
     m.fields.push_back(fraction("hourglass", 0.0, sp::kMaxHourglass, false, false, false, d.hourglass));
     m.fields.push_back(text("plane", false, {"strain", "stress"}, "strain"));
+    // the cohesive pairs across the ligament (both or neither: studies/analysis/pd_case.cpp)
+    m.fields.push_back(positive("critical_energy_release_rate", Dimension::energy_per_area, false));
+    m.fields.push_back(positive("cohesive_strength", Dimension::pressure, false));
     return m;
   }();
   return s;

@@ -19,7 +19,7 @@ from . import style
 from .figures import save_section, toughness_geometry_figure, toughness_k_figure, toughness_spread_figure, write_index
 from .maps import damage_map_figure, dissipation_map_figure, energy_map_figure
 from .series import (compliance_figure, g_routes_figure, initiation_load_figure, load_displacement_figure,
-                     refinement_figure,
+                     refinement_figure, size_effect_figure,
                      r_curve_figure)
 
 
@@ -132,7 +132,9 @@ def _figures(res) -> list:
                     ("toughness_k", "Initiation toughness K_init versus crack length and specimen size",
                      toughness_k_figure),
                     ("toughness_spread", "Spread of the initiation toughness by specimen and orientation",
-                     toughness_spread_figure)]
+                     toughness_spread_figure),
+                    ("size_effect", "Initiation by cohesive pairs: G_init over G0 versus specimen size over l_ch",
+                     size_effect_figure)]
     if res.has("G_energy"):
         figures.append(("g_routes", "Energy release rate by every route versus crack length", g_routes_figure))
         figures.append(("refinement", "Energy route over the handbook versus grid spacing, by material",

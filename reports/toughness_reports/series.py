@@ -307,3 +307,49 @@ def refinement_figure(res: Results):
     style.legend_in(legend_ax, handles, "material")
     fig.suptitle(campaign_title(res, f"energy route over the handbook against grid spacing, {int(ok.sum())} cases"))
     return fig
+
+
+def size_effect_figure(res: Results):
+    """Initiation by cohesive pairs (SPH materials with a cohesive strength): G_init / G0 against the
+    specimen size over the characteristic length, W / l_ch with l_ch = E' G0 / sigma_c^2 (log axis), one
+    panel per specimen type, one colour per material, a line per specimen, crack length and resolution
+    l_ch / dx: how the toughness read from the load by LEFM approaches the work of separation as the
+    cohesive zone shrinks against the specimen (the size effect of quasi-brittle fracture). None unless the
+    campaign has such cases at more than one W / l_ch."""
+    ok = res.done()
+    need = ("characteristic_length", "G_init_over_G0", "width", "grid_spacing")
+    if not all(res.has(c) for c in need) or not ok.any():
+        return None
+    lch = res.column("characteristic_length")[ok]
+    size = res.column("width")[ok] / lch
+    ratio = res.column("G_init_over_G0")[ok]
+    resolution = lch / res.column("grid_spacing")[ok]
+    good = np.isfinite(size) & np.isfinite(ratio)
+    if len(set(np.round(size[good], 6).tolist())) < 2:
+        return None
+    materials = np.array(res.text_column("material"))[ok]
+    names = sorted(set(materials[good].tolist()))
+    colors = {m: f"C{i % 10}" for i, m in enumerate(names)}
+    spec = np.array(res.text_column("specimen"))[ok]
+    a = res.column("a_over_w")[ok] if res.has("a_over_w") else np.zeros(int(ok.sum()))
+    keys = [(materials[i], spec[i], round(float(a[i]), 6), round(float(resolution[i]), 1))
+            for i in range(int(ok.sum()))]
+    fig, panels, legend_ax = _type_panels(res, ok)
+    for kind, ax, mine in panels:
+        sel = mine & good
+        for key in sorted(set(keys[i] for i in np.where(sel)[0])):
+            one = sel & np.array([k == key for k in keys])
+            order = np.argsort(size[one])
+            ax.plot(size[one][order], ratio[one][order], color=colors[key[0]], marker="o", lw=1.0)
+            ax.annotate(f"l_ch/dx {key[3]:.3g}", (size[one][order][-1], ratio[one][order][-1]), fontsize="x-small",
+                        textcoords="offset points", xytext=(3, 3), color=colors[key[0]])
+        ax.axhline(1.0, color="k", lw=0.8, ls="--")
+        ax.set_xscale("log")
+        ax.set_title(f"{kind}: {int(sel.sum())} cases")
+        ax.set_xlabel("W / l_ch [1]")
+        ax.set_ylabel("G_init / G0 [1]")
+        ax.grid(True, alpha=0.3, which="both")
+    handles = [Line2D([], [], color=colors[m], marker="o", label=m) for m in names]
+    style.legend_in(legend_ax, handles, "material")
+    fig.suptitle(campaign_title(res, f"initiation by cohesive pairs against size, {int(good.sum())} cases"))
+    return fig

@@ -276,10 +276,11 @@ void record_cohesive_onset(CaseResult& r, const PdCase& c, const PdSolve& s1, co
   const core::ConstrainedSystem system(K0, s1.load.dofs);
   const core::CohesiveInitiation ini = core::cohesive_initiation(system, s1.load, lig.pairs, pair_law);
   const double factor = kfield ? ini.lambda : ini.reaction / g.P1, G_init = factor * factor * g.G_energy;
+  const double peak = kfield ? ini.peak_lambda : ini.peak_reaction / g.P1;
   const auto k = static_cast<std::size_t>(ini.control);
-  double zone = 0.0;  // the pairs softening at initiation, per tip
-  for (double d : ini.damage) zone += d > 0.0 ? dx : 0.0;
-  zone /= static_cast<double>(s1.specimen.tips().size());
+  double softening = 0.0;  // the pairs softening at initiation
+  for (double d : ini.damage) softening += d > 0.0 ? 1.0 : 0.0;
+  const double zone = softening * dx / static_cast<double>(s1.specimen.tips().size());
   const double E_plane = 1.0 / sp::energy_release_rate_anisotropic(S, 1.0, 0.0);  // G = K^2 / E'
   r.set("lambda_init", ini.lambda, "1");
   r.set("P_init", ini.reaction, "N");
@@ -293,6 +294,11 @@ void record_cohesive_onset(CaseResult& r, const PdCase& c, const PdSolve& s1, co
   r.set("cohesive_strength", c.cohesive_strength, "Pa");
   r.set("characteristic_length", E_plane * c.G0 / (c.cohesive_strength * c.cohesive_strength), "m");
   r.set("cohesive_zone_length", zone, "m");
+  // the fraction of the ligament's pairs softening at initiation: near 1, the ligament failed as a whole
+  // (strength, not toughness, governs), and G_init reads the load left after it
+  r.set("ligament_softened", softening / static_cast<double>(lig.pairs.size()), "1");
+  // the reading at the peak load, as a test's K_Q from P_max
+  r.set("G_peak_over_G0", peak * peak * g.G_energy / c.G0, "1");
   r.set("glued_compliance_ratio", (g.delta / ini.unit_reaction) / g.C1, "1");
   r.solver_stats["cohesive_pairs"] = lig.pairs.size();
   r.solver_stats["cohesive_newton_iterations"] = ini.newton_iterations;

@@ -276,3 +276,33 @@ def test_peridynamic_and_sph_materials_side_by_side(tmp_path):
     assert plotted == 8
     written = write_report(str(out), str(tmp_path / "report"))
     assert any(p.endswith("refinement.png") for p in written)
+
+
+def test_size_effect_of_cohesive_sph_specimens(tmp_path):
+    """SPH specimens with cohesive pairs at two sizes W at one resolution l_ch / dx: the size-effect figure
+    draws G_init / G0 against W / l_ch, one line per specimen through exactly the stored values, and the
+    larger SE(B) reads the larger fraction of G0 (the zone is smaller against it)."""
+    um = lambda v: {"value": v, "unit": "um"}  # noqa: E731
+    m = {
+        "campaign": {"name": "size-effect"},
+        "materials": [{"name": "glass", "model": "sph",
+                       "sph": {"youngs_modulus": 70e9, "poisson_ratio": 0.25, "grid_spacing": um(2),
+                               "critical_energy_release_rate": 10.0, "cohesive_strength": 200e6}}],
+        "specimens": [{"name": "SENB", "type": "senb", "width": {"sweep": [um(60), um(120)]}, "a_over_w": 0.45}],
+        "loading": {"opening": {"value": 50, "unit": "nm"}},
+    }
+    out, res = run_manifest(tmp_path, m)
+    assert res.done().all() and len(res.summary) == 2
+    from toughness_reports.series import size_effect_figure
+
+    ratio = res.column("G_init_over_G0")
+    size = res.column("width") / res.column("characteristic_length")
+    order = np.argsort(size)
+    assert ratio[order[0]] < ratio[order[1]] < 1.0
+    fig = size_effect_figure(res)
+    lines = [ln for ln in fig.axes[0].lines if ln.get_linestyle() != "--"]
+    assert len(lines) == 1
+    np.testing.assert_allclose(lines[0].get_xdata(), size[order], rtol=1e-12)
+    np.testing.assert_allclose(lines[0].get_ydata(), ratio[order], rtol=1e-12)
+    written = write_report(str(out), str(tmp_path / "report"))
+    assert any(p.endswith("size_effect.png") for p in written)

@@ -116,7 +116,9 @@ void add_pd_command(CLI::App& app, Action& action) {
       "The input is a toughness pd input (docs/pd-input.md) whose material is \"model\": \"sph\" with E (or K),\n"
       "poisson_ratio, density, smoothing_factor h/dx (default 1.3: the grid's horizon is the support 2h),\n"
       "hourglass (the zero-energy mode control's gamma, default 0.1) and solid_law (linear or\n"
-      "saint_venant_kirchhoff); docs/physics.md section 6. No pair breaks (no failure model). Writes the same\n"
+      "saint_venant_kirchhoff); docs/physics.md section 6. Fracture: cohesive_lines (2D segments along x or\n"
+      "y, between rows of points) with the material's fracture_energy G0 and cohesive_strength; pairs break\n"
+      "only across them (docs/physics.md section 6.3), and /history gains dissipated_energy. Writes the same\n"
       "/history, /fields and out.xdmf as toughness pd.",
       true);
 }

@@ -30,25 +30,33 @@ sph::SolidLaw SphOptions::law(double E, pd::Dimension dim) const {
   return l;
 }
 
-CohesiveLigament cohesive_ligament(const PdStandardSpecimen& s) {
-  const pd::PdModel& m = s.model;
-  if (m.spatial_dim() != 2) throw std::invalid_argument("a cohesive ligament needs a 2D grid");
+CohesiveLigament cohesive_lines(const pd::PdModel& m, const std::vector<std::array<double, 4>>& segments) {
+  if (m.spatial_dim() != 2) throw std::invalid_argument("cohesive lines need a 2D grid");
   CohesiveLigament out;
   out.model = m;
-  const double y = s.outline.crack_y, dx = m.dx, reach = m.delta + dx;
-  pd::cut_segment(out.model, {-reach, y}, {s.outline.width + reach, y});
-  const double tol = 1e-6 * dx;
-  for (std::size_t i = 0; i < m.size(); ++i) {
-    if (std::fabs(m.y[i] - (y - 0.5 * dx)) > tol) continue;
-    for (auto k = m.row[i]; k < m.row[i + 1]; ++k) {
-      const auto j = static_cast<std::size_t>(m.neighbor[static_cast<std::size_t>(k)]);
-      if (std::fabs(m.x[j] - m.x[i]) > tol || std::fabs(m.y[j] - (y + 0.5 * dx)) > tol) continue;
-      if (m.broken[static_cast<std::size_t>(k)]) continue;  // behind the tip: the pre-crack's
-      out.pairs.push_back({static_cast<int>(i), static_cast<int>(j), 0.0, 1.0});
-      out.pair_x.push_back(m.x[i]);
-    }
+  for (const auto& g : segments) {
+    if (g[0] != g[2] && g[1] != g[3]) throw std::invalid_argument("a cohesive line runs along x or along y");
+    pd::cut_segment(out.model, {g[0], g[1]}, {g[2], g[3]});
   }
+  const double dx = m.dx, tol = 1e-6 * dx;
+  for (std::size_t i = 0; i < m.size(); ++i)
+    for (auto k = m.row[i]; k < m.row[i + 1]; ++k) {
+      const auto slot = static_cast<std::size_t>(k);
+      const auto j = static_cast<std::size_t>(m.neighbor[slot]);
+      const double ex = m.x[j] - m.x[i], ey = m.y[j] - m.y[i];
+      // once per pair, i on the side the normal (+x or +y) leaves; nearest neighbours the lines cut
+      if (ex + ey <= 0.0 || std::fabs(std::hypot(ex, ey) - dx) > tol) continue;
+      if (m.broken[slot] || !out.model.broken[slot]) continue;
+      out.pairs.push_back({static_cast<int>(i), static_cast<int>(j), ex / dx, ey / dx});
+      out.pair_x.push_back(m.x[i]);
+      out.pair_y.push_back(m.y[i]);
+    }
   return out;
+}
+
+CohesiveLigament cohesive_ligament(const PdStandardSpecimen& s) {
+  const double y = s.outline.crack_y, reach = s.model.delta + s.model.dx;
+  return cohesive_lines(s.model, {{-reach, y, s.outline.width + reach, y}});
 }
 
 core::CohesiveLaw cohesive_pair_law(const sph::SolidLaw& law, double dx, double thickness, double sigma_c, double G0) {

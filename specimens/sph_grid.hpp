@@ -3,6 +3,7 @@
 // thickness in 2D), its bonds that no pre-crack or removed region cut are the fixed families, and its
 // horizon is the kernel's support 2h. Used by the campaign cases (studies/analysis/pd_case.hpp) and by
 // `toughness sph` (studies/pd/sph_point_forces.hpp).
+#include <array>
 #include <vector>
 
 #include "core/cohesive_pairs.hpp"
@@ -36,9 +37,15 @@ struct SphOptions {
 struct CohesiveLigament {
   peridynamics::PdModel model;
   std::vector<core::CohesivePair> pairs;
-  std::vector<double> pair_x;  ///< each pair's abscissa
+  std::vector<double> pair_x, pair_y;  ///< each pair's first particle
 };
 CohesiveLigament cohesive_ligament(const PdStandardSpecimen& s);
+
+/// The same for any 2D segments (x0, y0, x1, y1) along x or y: every bond the segments cross is cut
+/// (cut_segment's rule), and each intact bond among them between nearest neighbours (length dx) becomes
+/// a pair, its normal +x or +y. Throws std::invalid_argument for a 3D grid or a segment along neither
+/// axis.
+CohesiveLigament cohesive_lines(const peridynamics::PdModel& grid, const std::vector<std::array<double, 4>>& segments);
 
 /// The pairs' law for strength sigma_c and work of separation G0: the springs of the layer of one cell
 /// between the paired points, k_n = M dx B / dx (M = lambda + 2 mu, the constrained modulus in the plane)

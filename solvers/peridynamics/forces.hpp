@@ -1,6 +1,7 @@
 #pragma once
 // Host loops over the point kernels: internal force density, strain energy and the stiffness bound of a
 // model under one law. The law and the dimension are chosen once per call, outside the loops.
+#include <cmath>
 #include <cstddef>
 #include <variant>
 #include <vector>
@@ -46,6 +47,8 @@ class PointForces {
   virtual std::vector<double> energy_density(const core::Exec& exec, const Field3& u) = 0;
   /// Per-point Gershgorin bound of the stiffness per unit volume (reference state) [N/m^5].
   virtual const std::vector<double>& stiffness_bound() const = 0;
+  /// Energy the failure model has dissipated so far [J]; NaN where the method does not track it.
+  virtual double dissipated_energy() const { return std::nan(""); }
   /// Largest stable velocity-Verlet step for density rho: min_i 2 / sqrt(bound_i / rho).
   double stable_time_step(double rho) const;
   /// The grid: points, volumes and bonds (for SPH, its pairs).

@@ -128,6 +128,7 @@ void Simulation::record(const core::Exec& exec, History& h, double t, double lf)
   h.add("kinetic_energy", ke);
   h.add("strain_energy", se);
   h.add("total_energy", ke + se);
+  if (const double D = model_.dissipated_energy(); std::isfinite(D)) h.add("dissipated_energy", D);
   const std::vector<double> phi = damage(m);
   std::size_t damaged = 0;
   double max_phi = 0.0, tip = -std::numeric_limits<double>::infinity();
@@ -226,6 +227,7 @@ History Simulation::run_adr(const core::Exec& exec, const AdrOptions& opt, const
   History h;
   v.fill(0.0);
   bool first = true;
+  double carried = 0.0;  // the largest force norm of a converged state so far
   for (std::size_t step = 1; step <= opt.load_steps; ++step) {
     const double lf = static_cast<double>(step) / static_cast<double>(opt.load_steps);
     apply_prescribed_static(lf);
@@ -249,7 +251,9 @@ History Simulation::run_adr(const core::Exec& exec, const AdrOptions& opt, const
             r2 += x * x;
         }
       residual = std::sqrt(r2);
-      scale = std::sqrt(s2);
+      // relative to the largest force the run has carried: once a body has separated, the load it
+      // carries falls to round-off, against which no residual converges
+      scale = std::max(std::sqrt(s2), carried);
       if (it > 0 && residual <= opt.tolerance * scale && quiet >= opt.settle_iterations) {
         converged = true;
         break;
@@ -288,6 +292,7 @@ History Simulation::run_adr(const core::Exec& exec, const AdrOptions& opt, const
       std::swap(F, F_old);
       ++it;
     }
+    carried = scale;
     // f holds the forces of the final u when converged; refresh otherwise.
     if (!converged) model_.forces(exec, u, f, false);
     record(exec, h, static_cast<double>(step), lf);

@@ -77,7 +77,7 @@ struct VerletOptions {
 struct AdrOptions {
   std::size_t load_steps = 10;         ///< the prescribed displacements reach their values at the last step
   std::size_t max_iterations = 20000;  ///< per load step
-  double tolerance = 1e-6;             ///< |residual| <= tolerance * |internal forces incl. reactions|
+  double tolerance = 1e-6;  ///< |residual| <= tolerance * the largest |internal forces incl. reactions| so far
   std::size_t settle_iterations = 20;  ///< and no bond broke in this many iterations
   double density_scale = 0.35;         ///< fictitious density Lambda_i = density_scale * stiffness bound_i
   bool fracture = true;

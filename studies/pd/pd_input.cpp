@@ -63,9 +63,10 @@ const Schema& top_schema() {
       "the PD input",
       {text("name", false, {}, "pd"), text("description", false), object("grid", nullptr, true),
        object("material", nullptr, true), object("regions", nullptr, false), strings("no_fail", "region names"),
-       array("precracks", Kind::object, "pre-cracks"), array("boundary_conditions", Kind::object, "conditions"),
-       array("body_forces", Kind::object, "body forces"), array("initial_velocity", Kind::object, "initial velocities"),
-       object("run", nullptr, true), object("observe", nullptr, false), object("output", nullptr, false)},
+       array("precracks", Kind::object, "pre-cracks"), array("cohesive_lines", Kind::object, "cohesive lines"),
+       array("boundary_conditions", Kind::object, "conditions"), array("body_forces", Kind::object, "body forces"),
+       array("initial_velocity", Kind::object, "initial velocities"), object("run", nullptr, true),
+       object("observe", nullptr, false), object("output", nullptr, false)},
       {}};
   return s;
 }
@@ -105,6 +106,7 @@ const Schema& material_schema() {
     m.fields.push_back(positive("density", Dimension::dimensionless));
     m.fields.push_back(positive("fracture_energy", Dimension::energy_per_area, false));
     m.fields.push_back(positive("critical_stretch", Dimension::dimensionless, false));
+    m.fields.push_back(positive("cohesive_strength", Dimension::pressure, false));
     m.fields.push_back(text("influence", false, enum_names<pd::Influence>(), name_of(PdInput{}.influence)));
     using sp = specimens::SphOptions;  // the SPH solid's defaults and ranges' one home
     const sp d;
@@ -299,6 +301,7 @@ class PdInputReader {
   void regions();
   void check_region(const std::string& name, const std::string& ptr, bool allow_all);
   void precracks();
+  void cohesive_lines();
   void conditions();
   void k_field(const json& c, const json& raw, const std::string& ptr, PdCondition& bc);
   void body_forces();
@@ -318,6 +321,7 @@ PdInput PdInputReader::read() {
   material();
   regions();
   precracks();
+  cohesive_lines();
   conditions();
   body_forces();
   initial_velocities();
@@ -423,17 +427,18 @@ void PdInputReader::material() {
 }
 
 /// The SPH solid: its support 2h = 2 smoothing_factor dx is the grid's horizon (so the grid takes no
-/// horizon_factor or partial_volume of its own), and it has no failure model.
+/// horizon_factor or partial_volume of its own); it fails only by cohesive lines (cohesive_lines()).
 void PdInputReader::sph_material(const json& raw, const json& m) {
   take(m, "smoothing_factor", in.sph.smoothing_factor);
   take(m, "hourglass", in.sph.hourglass);
   std::string solid_law = "linear";
   take(m, "solid_law", solid_law);
   in.sph.kind = solid_law == "linear" ? sph::SolidLaw::Kind::linear : sph::SolidLaw::Kind::saint_venant_kirchhoff;
-  for (const char* key : {"fracture_energy", "critical_stretch"})
-    if (raw.contains(key))
-      val.error(std::string("/material/") + key,
-                std::string("no ") + key + " for SPH (it has no failure model: no pair breaks)", show(raw[key]));
+  if (raw.contains("critical_stretch"))
+    val.error("/material/critical_stretch",
+              "no critical_stretch for SPH (its pairs break by a cohesive law: fracture_energy and cohesive_strength)",
+              show(raw["critical_stretch"]));
+  take(m, "cohesive_strength", in.cohesive_strength);
   if (raw.contains("influence"))
     val.error("/material/influence", "no influence function for SPH (LPS only; SPH weighs pairs by its kernel)",
               show(raw["influence"]));
@@ -533,6 +538,45 @@ void PdInputReader::precracks() {
     if (pc.plane) take_vec(c, "edge2", pc.c);
     in.precracks.push_back(pc);
   }
+}
+
+/// SPH fracture: segments along x or y in 2D, with the material's fracture_energy and cohesive_strength
+/// (all three, or none of them).
+void PdInputReader::cohesive_lines() {
+  for (const auto& [p, raw] : items("cohesive_lines")) {
+    if (d != 2) {
+      val.error(p, "no cohesive lines in 3D (2D grids only)", show(*raw));
+      continue;
+    }
+    const json c = checked(*raw, precrack_schema(2), p);
+    std::array<double, 3> a{}, b{};
+    take_vec(c, "from", a);
+    take_vec(c, "to", b);
+    if (a[0] != b[0] && a[1] != b[1])
+      val.error(p, "a segment along x or along y (its ends share x or y)", show(*raw));
+    else
+      in.cohesive_lines.push_back({a[0], a[1], b[0], b[1]});
+  }
+  const bool lines =
+      doc.contains("cohesive_lines") && doc["cohesive_lines"].is_array() && !doc["cohesive_lines"].empty();
+  const json* m = section("material");
+  if (!m || !m->is_object()) return;
+  if (lines && in.model != "sph")
+    val.error("/cohesive_lines", "no cohesive lines for " + in.model + " (SPH only)", show(doc["cohesive_lines"]));
+  if (in.model != "sph") {
+    if (m->contains("cohesive_strength"))
+      val.error("/material/cohesive_strength", "no cohesive_strength for " + in.model + " (SPH only)",
+                show((*m)["cohesive_strength"]));
+    return;
+  }
+  for (const char* key : {"fracture_energy", "cohesive_strength"})
+    if (lines != m->contains(key))
+      val.error(lines ? "/material" : std::string("/material/") + key,
+                lines ? std::string("the cohesive lines' ") + key +
+                            " (fracture_energy, cohesive_strength and "
+                            "cohesive_lines go together)"
+                      : std::string("no ") + key + " without cohesive_lines (SPH breaks pairs only across them)",
+                lines ? "nothing" : show((*m)[key]));
 }
 
 void PdInputReader::conditions() {

@@ -71,6 +71,10 @@ struct PdInput {
   std::vector<PdRegion> regions;
   std::vector<std::string> no_fail;
   std::vector<PdPrecrack> precracks;
+  /// SPH: 2D segments (x0, y0, x1, y1) along x or y held by cohesive pairs of strength cohesive_strength
+  /// and work of separation fracture_energy (docs/physics.md section 6.3)
+  std::vector<std::array<double, 4>> cohesive_lines;
+  double cohesive_strength = 0.0;
   std::vector<PdCondition> conditions;
   std::vector<PdCondition> body_forces;  ///< value = force density [N/m^3]; kind unused
   std::vector<PdInitialVelocity> initial_velocities;

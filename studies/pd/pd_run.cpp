@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "campaign/h5.hpp"
 #include "campaign/provenance.hpp"
@@ -14,6 +15,7 @@
 #include "input/diagnostics.hpp"
 #include "output/field_export.hpp"
 #include "pd/sph_point_forces.hpp"
+#include "specimens/sph_grid.hpp"
 #if TOUGHNESS_HAVE_CUDA
 #include "cuda/pd_verlet.hpp"
 #endif
@@ -145,12 +147,27 @@ std::unique_ptr<pd::PointForces> make_forces(const PdInput& in, pd::PdModel& mod
   s0 = INFINITY;
   specimens::SphOptions o = in.sph;
   o.poisson_ratio = in.poisson_ratio;
+  std::optional<SphCohesive> cohesive;
+  if (!in.cohesive_lines.empty()) cohesive = SphCohesive{in.cohesive_lines, in.fracture_energy, in.cohesive_strength};
+  const auto law = o.law(in.youngs_modulus, in.grid.dim);
+  if (cohesive) {
+    try {
+      (void)specimens::cohesive_pair_law(law, model.dx, model.thickness, cohesive->strength, cohesive->G0);
+    } catch (const std::invalid_argument& e) {
+      throw InputError({{in.file, "/material/cohesive_strength",
+                         "a strength at which a pair softens before it separates (2 M G0 / sigma_c^2 > dx, M = "
+                         "lambda + 2 mu)",
+                         e.what()}});
+    }
+  }
   try {
-    return std::make_unique<SphPointForces>(model, o.law(in.youngs_modulus, in.grid.dim),
-                                            in.sph.smoothing_factor * model.dx);
-  } catch (const std::invalid_argument& e) {  // a particle without a gradient: too few neighbours in a plane
+    return std::make_unique<SphPointForces>(model, law, in.sph.smoothing_factor * model.dx, cohesive);
+  } catch (const std::invalid_argument& e) {  // a particle without a gradient, or lines that hold no pair
+    const bool lines = std::string(e.what()).find("cohesive") != std::string::npos;
     throw InputError(
-        {{in.file, "/material/smoothing_factor", "a support that gives every particle a gradient", e.what()}});
+        {{in.file, lines ? "/cohesive_lines" : "/material/smoothing_factor",
+          lines ? "lines that cross pairs of neighbouring particles" : "a support that gives every particle a gradient",
+          e.what()}});
   }
 }
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <utility>
 
 #include "specimens/sph_grid.hpp"
 #include "sph/linear_stiffness.hpp"
@@ -10,11 +12,43 @@ namespace toughness::studies {
 
 namespace pd = toughness::peridynamics;
 
-SphPointForces::SphPointForces(pd::PdModel& grid, const sph::SolidLaw& law, double h)
-    : grid_(grid), law_(law), body_(specimens::sph_body_on_grid(grid, h)) {
+namespace {
+
+/// The body on the grid, or on the grid with the cohesive lines cut and their pairs.
+specimens::CohesiveLigament body_grid(const pd::PdModel& grid, const std::optional<SphCohesive>& c) {
+  if (!c) return {grid, {}, {}, {}};
+  auto lig = specimens::cohesive_lines(grid, c->lines);
+  if (lig.pairs.empty())
+    throw std::invalid_argument(
+        "the cohesive lines cross no pair of neighbouring particles (a line between two rows of points "
+        "crosses the bonds straight across it)");
+  return lig;
+}
+
+/// The grid slot of bond i -> j.
+std::int64_t slot_of(const pd::PdModel& m, int i, int j) {
+  for (auto k = m.row[static_cast<std::size_t>(i)]; k < m.row[static_cast<std::size_t>(i) + 1]; ++k)
+    if (m.neighbor[static_cast<std::size_t>(k)] == j) return k;
+  return -1;
+}
+
+}  // namespace
+
+SphPointForces::SphPointForces(pd::PdModel& grid, const sph::SolidLaw& law, double h,
+                               const std::optional<SphCohesive>& cohesive)
+    : grid_(grid), law_(law) {
+  specimens::CohesiveLigament lig = body_grid(grid, cohesive);
+  body_ = specimens::sph_body_on_grid(lig.model, h);
+  pairs_ = std::move(lig.pairs);
   sph::SolidLaw linear = law_;
   linear.kind = sph::SolidLaw::Kind::linear;
-  const Eigen::SparseMatrix<double> K = sph::solid_stiffness(body_, linear);
+  Eigen::SparseMatrix<double> K = sph::solid_stiffness(body_, linear);
+  if (cohesive) {
+    pair_law_ = specimens::cohesive_pair_law(law_, grid.dx, grid.thickness, cohesive->strength, cohesive->G0);
+    K = core::add_pair_stiffness(K, pairs_, pair_law_);
+    kappa_.assign(pairs_.size(), 0.0);
+    for (const auto& p : pairs_) slots_.insert(slots_.end(), {slot_of(grid, p.i, p.j), slot_of(grid, p.j, p.i)});
+  }
   const int d = body_.dim;
   bound_.assign(body_.size(), 0.0);
   std::vector<double> row_sum(static_cast<std::size_t>(K.rows()), 0.0);
@@ -27,7 +61,7 @@ SphPointForces::SphPointForces(pd::PdModel& grid, const sph::SolidLaw& law, doub
           std::max(bound_[i], row_sum[static_cast<std::size_t>(d) * i + static_cast<std::size_t>(r)] / body_.volume[i]);
 }
 
-std::size_t SphPointForces::forces(const core::Exec& exec, const pd::Field3& u, pd::Field3& f, bool) {
+std::size_t SphPointForces::forces(const core::Exec& exec, const pd::Field3& u, pd::Field3& f, bool fracture) {
   const sph::Forces F = sph::internal_forces(exec, body_, law_, u.x, u.y, u.z);
   if (f.size() != body_.size()) f = pd::Field3(body_.size());
   core::forall(exec, body_.size(), [&](std::size_t i) {
@@ -36,11 +70,58 @@ std::size_t SphPointForces::forces(const core::Exec& exec, const pd::Field3& u, 
     f.y[i] = F.fy[i] * inv;
     f.z[i] = body_.dim == 3 ? F.fz[i] * inv : 0.0;
   });
-  return 0;
+  return add_pair_forces(u, f, fracture);
+}
+
+std::size_t SphPointForces::add_pair_forces(const pd::Field3& u, pd::Field3& f, bool fracture) {
+  std::size_t separated = 0;
+  const double kn = pair_law_.normal_stiffness, kt = pair_law_.shear_stiffness;
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const auto& p = pairs_[k];
+    const auto i = static_cast<std::size_t>(p.i), j = static_cast<std::size_t>(p.j);
+    const double dux = u.x[j] - u.x[i], duy = u.y[j] - u.y[i];
+    const double wn = dux * p.nx + duy * p.ny, wt = -dux * p.ny + duy * p.nx;
+    if (fracture && wn > kappa_[k]) {
+      const double d0 = pair_law_.damage(kappa_[k]);
+      kappa_[k] = wn;
+      const double d1 = pair_law_.damage(wn);
+      shear_dissipated_ += 0.5 * kt * wt * wt * (d1 - d0);
+      if (d1 >= 1.0 && d0 < 1.0) {
+        for (std::size_t s = 2 * k; s < 2 * k + 2; ++s)
+          if (slots_[s] >= 0) grid_.broken[static_cast<std::size_t>(slots_[s])] = 1;
+        ++separated;
+      }
+    }
+    const double d = pair_law_.damage(kappa_[k]);
+    const double tn = (wn > 0.0 ? 1.0 - d : 1.0) * kn * wn, tt = (1.0 - d) * kt * wt;
+    const double fx = tn * p.nx - tt * p.ny, fy = tn * p.ny + tt * p.nx;  // on i, pulling it towards j
+    f.x[i] += fx / body_.volume[i];
+    f.y[i] += fy / body_.volume[i];
+    f.x[j] -= fx / body_.volume[j];
+    f.y[j] -= fy / body_.volume[j];
+  }
+  return separated;
 }
 
 double SphPointForces::strain_energy(const core::Exec& exec, const pd::Field3& u) {
-  return sph::internal_forces(exec, body_, law_, u.x, u.y, u.z).strain_energy;
+  double U = sph::internal_forces(exec, body_, law_, u.x, u.y, u.z).strain_energy;
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const auto& p = pairs_[k];
+    const auto i = static_cast<std::size_t>(p.i), j = static_cast<std::size_t>(p.j);
+    const double dux = u.x[j] - u.x[i], duy = u.y[j] - u.y[i];
+    const double wn = dux * p.nx + duy * p.ny, wt = -dux * p.ny + duy * p.nx;
+    const double d = pair_law_.damage(kappa_[k]);
+    U += 0.5 * ((wn > 0.0 ? 1.0 - d : 1.0) * pair_law_.normal_stiffness * wn * wn +
+                (1.0 - d) * pair_law_.shear_stiffness * wt * wt);
+  }
+  return U;
+}
+
+double SphPointForces::dissipated_energy() const {
+  if (pairs_.empty()) return std::nan("");
+  double D = shear_dissipated_;
+  for (double kappa : kappa_) D += pair_law_.dissipated(kappa);
+  return D;
 }
 
 std::vector<double> SphPointForces::energy_density(const core::Exec& exec, const pd::Field3& u) {

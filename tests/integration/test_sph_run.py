@@ -100,3 +100,63 @@ def test_a_run_that_diverges_is_an_error_not_a_result(tmp_path):
     p = run("sph", str(write(tmp_path, d)), "-o", str(tmp_path / "x.h5"), check=2)
     assert "/material" in p.stderr and "non-finite" in p.stderr
     assert not (tmp_path / "x.h5").exists()
+
+
+def cohesive_strip(steps=24, pull=24e-6):
+    """The strip of sph-strip-adr.json cut across at mid-length by a cohesive line, pulled apart."""
+    d = example("sph-strip-adr.json")
+    d["material"].update({"fracture_energy": 1000.0, "cohesive_strength": 105e6})
+    d["cohesive_lines"] = [{"from": [0.01, -0.001], "to": [0.01, 0.005]}]
+    d["boundary_conditions"][2]["value"] = [pull, None]
+    d["run"] = {"integrator": "adr", "load_steps": steps, "tolerance": 1e-6}
+    return d
+
+
+def test_cohesive_line_separates_with_its_strength_and_work(tmp_path):
+    """A strip (4 x 20 mm, B = 1 mm, E = 200 GPa) held by 16 cohesive pairs across x = 10 mm
+    (G0 = 1000 J/m^2, sigma_c = 105 MPa, so l_ch = E' G0 / sigma_c^2 = 20 mm: the bar's elastic stretch at the
+    peak, 9 um, is short of the softening range wc - w0 = 19 um, so there is no snap-back and the
+    quasi-static path is followed), pulled 24 um in 24 ADR steps. Uniform tension loads every pair alike:
+    the reaction peaks at sigma_c H B = 420 N (sampled at whole steps of the load: 2 %), falls to zero once
+    the pairs separate (wc = 2 G0 / sigma_c = 19 um), and the dissipated energy is G0 H B = 4 mJ (every
+    pair's work to separation, and a trace in the shear springs). The grip's work, the trapezoid of
+    the reaction over its displacement, matches it within the trapezoid's error at the two kinks (3 %;
+    measured: peak -0.6 %, work -0.2 %); every step converges, those after separation too."""
+    out = tmp_path / "cut.h5"
+    p = run("sph", str(write(tmp_path, cohesive_strip())), "-o", str(out), "--json", check=0)
+    s = json.loads(p.stdout)
+    assert s["all_steps_converged"]
+    with h5py.File(out) as f:
+        R = np.abs(f["history/right/reaction_x"][:])
+        U = f["history/right/displacement_x"][:]
+        D = f["history/dissipated_energy"][:]
+        broken = f["history/broken_bonds"][:]
+        se = f["history/strain_energy"][:]
+    G0, sc, H, B = 1000.0, 105e6, 4e-3, 1e-3
+    assert R.max() == pytest.approx(sc * H * B, rel=0.02)
+    assert R[-1] < 1e-3 * R.max()
+    # the normal law's G0 H B, plus the shear springs' share: the corner pin makes the contraction a little
+    # uneven across the line (measured 1.5e-6 of the total)
+    assert D[-1] == pytest.approx(G0 * H * B, rel=1e-4)
+    assert broken[-1] == 16  # each pair's bond, once separated
+    assert np.all(np.diff(D) >= -1e-15)  # dissipation only grows
+    work = np.sum(0.5 * (R[1:] + R[:-1]) * np.diff(U)) + 0.5 * R[0] * U[0]
+    assert work == pytest.approx(D[-1] + se[-1], rel=0.03)
+
+
+@pytest.mark.parametrize("mutate, pointer", [
+    (lambda d: d["material"].pop("cohesive_strength"), "/material"),
+    (lambda d: d.pop("cohesive_lines"), "/material/fracture_energy"),
+    (lambda d: d["cohesive_lines"][0].update({"to": [0.012, 0.005]}), "/cohesive_lines/0"),
+    (lambda d: d["cohesive_lines"][0].update({"from": [0.010125, -0.001], "to": [0.010125, 0.005]}), "/cohesive_lines"),
+    (lambda d: d["material"].update({"cohesive_strength": 5e9}), "/material/cohesive_strength"),
+    (lambda d: d["material"].update({"critical_stretch": 0.01}), "/material/critical_stretch"),
+])
+def test_cohesive_inputs_are_clear_errors(tmp_path, mutate, pointer):
+    """Each cohesive key without the others, a diagonal line, a line along a row of points (it crosses no
+    pair), a strength at which a pair cannot soften before it separates, and a critical stretch: exit 2
+    naming the key."""
+    d = cohesive_strip(steps=2)
+    mutate(d)
+    p = run("sph", str(write(tmp_path, d)), "-o", str(tmp_path / "x.h5"), check=2)
+    assert pointer in p.stderr, p.stderr

@@ -265,6 +265,7 @@ LinearOnset pd_onset(const PdSolve& s1, std::vector<double>& stretch) {
 /// as a handbook evaluation of a test reads K_init from P and a0.
 void record_cohesive_onset(CaseResult& r, const PdCase& c, const PdSolve& s1, const LinearRoutes& g, bool kfield,
                            const sp::PlaneCompliance& S) {
+  const auto t0 = std::chrono::steady_clock::now();
   const sp::CohesiveLigament lig = sp::cohesive_ligament(s1.specimen);
   if (lig.pairs.empty()) throw std::runtime_error("the ligament has no cohesive pairs");
   const double dx = c.grid.dx, B = s1.specimen.model.thickness;
@@ -301,6 +302,7 @@ void record_cohesive_onset(CaseResult& r, const PdCase& c, const PdSolve& s1, co
   r.set("G_peak_over_G0", peak * peak * g.G_energy / c.G0, "1");
   r.set("glued_compliance_ratio", (g.delta / ini.unit_reaction) / g.C1, "1");
   r.solver_stats["cohesive_pairs"] = lig.pairs.size();
+  r.solver_stats["cohesive_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.solver_stats["cohesive_newton_iterations"] = ini.newton_iterations;
   r.solver_stats["cohesive_energy_residual"] =
       std::abs(ini.external_work - ini.stored_energy - ini.dissipated) / ini.external_work;

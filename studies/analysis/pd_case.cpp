@@ -1,5 +1,6 @@
 #include "analysis/pd_case.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -101,8 +102,13 @@ double crack_advance(const PdCase& c) {
   return sp::standard_outline(c.specimen).interior_crack() ? 2.0 * per_tip : per_tip;
 }
 
-/// SPH fracture: the cohesive pairs need both G0 and the strength, and a law whose softening starts
-/// before its end (2 M G0 / sigma_c^2 > dx).
+/// The least characteristic length l_ch = E' G0 / sigma_c^2 of a cohesive case, in grid spacings: below,
+/// the cohesive zone is a pair or two and G_init means little (a K-field reads 0.95 G0 at 3.7 dx, 0.62 at
+/// 1.9 dx and 0.31 at 0.93 dx; docs/verification.md).
+constexpr double kMinCohesiveResolution = 4.0;
+
+/// SPH fracture: the cohesive pairs need both G0 and the strength, a resolved cohesive zone, and a mode I
+/// specimen (the pairs damage by the normal opening of the line ahead of the tip).
 CaseProblem cohesive_problem(const PdCase& c) {
   const std::string base = "/material/sph/";
   if ((c.G0 > 0.0) != (c.cohesive_strength > 0.0))
@@ -110,15 +116,19 @@ CaseProblem cohesive_problem(const PdCase& c) {
             "both critical_energy_release_rate and cohesive_strength (the cohesive pairs' work of separation and "
             "strength), or neither",
             std::string("only ") + (c.G0 > 0.0 ? "critical_energy_release_rate" : "cohesive_strength")};
-  if (c.G0 > 0.0) {
-    const auto law = c.sph_options.law(c.E, c.grid.dim);
-    const double length = (law.lambda + 2.0 * law.mu) * c.G0 / (c.cohesive_strength * c.cohesive_strength);
-    if (!(2.0 * length > c.grid.dx))
-      return {base + "cohesive_strength",
-              "a strength whose length M G0 / sigma_c^2 (M = lambda + 2 mu) exceeds half the grid spacing, so that "
-              "a pair softens before it separates",
-              "M G0 / sigma_c^2 = " + format_number(length) + " m with dx = " + format_number(c.grid.dx) + " m"};
-  }
+  if (!(c.G0 > 0.0)) return {};
+  const double E_plane = 1.0 / sp::energy_release_rate_anisotropic(isotropic(c), 1.0, 0.0);
+  const double length = E_plane * c.G0 / (c.cohesive_strength * c.cohesive_strength);
+  if (!(length >= kMinCohesiveResolution * c.grid.dx))
+    return {base + "cohesive_strength",
+            "a cohesive zone resolved by the grid: l_ch = E' G0 / sigma_c^2 at least " +
+                format_number(kMinCohesiveResolution) + " grid spacings (a lower strength, or a finer grid)",
+            "l_ch = " + format_number(length) + " m = " + format_number(length / c.grid.dx) + " dx"};
+  if (c.specimen.phase_angle != 0.0)
+    return {"/specimen/phase_angle",
+            "0 for an SPH material with cohesive pairs (they damage by the normal opening of the line ahead of the "
+            "tip: mode I)",
+            format_number(c.specimen.phase_angle) + " rad"};
   return {};
 }
 
@@ -281,6 +291,11 @@ void record_cohesive_onset(CaseResult& r, const PdCase& c, const PdSolve& s1, co
   const auto k = static_cast<std::size_t>(ini.control);
   double softening = 0.0;  // the pairs softening at initiation
   for (double d : ini.damage) softening += d > 0.0 ? 1.0 : 0.0;
+  if (softening >= static_cast<double>(lig.pairs.size()))
+    throw std::runtime_error(
+        "every cohesive pair of the ligament softens before the tip pair separates: the specimen fails by "
+        "strength, not by a crack, and has no G_init (l_ch = E' G0 / sigma_c^2 is too long for it: a higher "
+        "strength or a larger specimen)");
   const double zone = softening * dx / static_cast<double>(s1.specimen.tips().size());
   const double E_plane = 1.0 / sp::energy_release_rate_anisotropic(S, 1.0, 0.0);  // G = K^2 / E'
   r.set("lambda_init", ini.lambda, "1");
@@ -301,6 +316,16 @@ void record_cohesive_onset(CaseResult& r, const PdCase& c, const PdSolve& s1, co
   // the reading at the peak load, as a test's K_Q from P_max
   r.set("G_peak_over_G0", peak * peak * g.G_energy / c.G0, "1");
   r.set("glued_compliance_ratio", (g.delta / ini.unit_reaction) / g.C1, "1");
+  // the ramp's load path, from the origin through the first pair's strength to initiation
+  Column lf{"load_factor", "1", {0.0}}, disp{"load_point_displacement", "m", {0.0}}, P{"reaction", "N", {0.0}};
+  Column w{"tip_pair_opening", "m", {0.0}};
+  for (std::size_t i = 0; i < ini.history_lambda.size(); ++i) {
+    lf.values.push_back(ini.history_lambda[i]);
+    disp.values.push_back(ini.history_lambda[i] * g.delta);
+    P.values.push_back(ini.history_reaction[i]);
+    w.values.push_back(ini.history_control_opening[i]);
+  }
+  r.curves = {lf, disp, P, w, {"crack_length", "m", std::vector<double>(lf.values.size(), g.a1)}};
   r.solver_stats["cohesive_pairs"] = lig.pairs.size();
   r.solver_stats["cohesive_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.solver_stats["cohesive_newton_iterations"] = ini.newton_iterations;
@@ -308,6 +333,22 @@ void record_cohesive_onset(CaseResult& r, const PdCase& c, const PdSolve& s1, co
       std::abs(ini.external_work - ini.stored_energy - ini.dissipated) / ini.external_work;
   r.solver_stats["G_init_route"] =
       "cohesive pairs: G_energy at the load where the first pair ahead of the tip separates fully";
+}
+
+/// A cohesive case's crack length as built: the tip moved to the cell boundary before the first cohesive
+/// pair ahead of it (the nearest cell boundary), where the glued specimen's crack ends, so that the
+/// energy route's pre-crack and the cohesive ligament meet and G_init does not jump as the tip moves
+/// within a cell. Both tips of a centre crack move alike.
+double cohesive_crack_length(const PdCase& c) {
+  const sp::PdStandardSpecimen s = sp::build_pd_standard(c.specimen, c.grid);
+  const sp::CohesiveLigament lig = sp::cohesive_ligament(s);
+  const double tip = s.tips().back()[0];
+  double first = std::numeric_limits<double>::infinity();
+  for (double x : lig.pair_x)
+    if (x > tip) first = std::min(first, x);
+  if (!std::isfinite(first)) throw std::runtime_error("no cohesive pair ahead of the crack tip");
+  const double shift = first - 0.5 * c.grid.dx - tip;
+  return c.specimen.crack_length + (s.outline.interior_crack() ? 2.0 * shift : shift);
 }
 
 /// Point positions and displacements.
@@ -324,8 +365,9 @@ std::vector<Column> point_fields(const PdSolve& s1) {
 }  // namespace
 
 CaseResult run_pd_case(const json& parameters, const core::Exec&, bool store_fields) {
-  const PdCase c = read_pd_case(parameters);
+  PdCase c = read_pd_case(parameters);
   if (c.dcb) throw std::invalid_argument("a DCB has no peridynamic specimen");
+  if (c.sph && c.G0 > 0.0) c.specimen.crack_length = cohesive_crack_length(c);
   const PdSolve s1 = solve(c, c.specimen.crack_length);
   const PdSolve s2 = solve(c, c.specimen.crack_length + crack_advance(c));
   const LinearRoutes g = linear_routes(c.specimen.thickness, s1.load.unit_displacement,

@@ -1,5 +1,6 @@
 #include "pd/pd_input.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include "input/schema.hpp"
 #include "input/solver_names.hpp"
 #include "input/units.hpp"
+#include "specimens/sph_grid.hpp"
 
 namespace toughness::studies {
 
@@ -302,6 +304,7 @@ class PdInputReader {
   void check_region(const std::string& name, const std::string& ptr, bool allow_all);
   void precracks();
   void cohesive_lines();
+  std::string cohesive_line_problem(const std::array<double, 3>& a, const std::array<double, 3>& b) const;
   void conditions();
   void k_field(const json& c, const json& raw, const std::string& ptr, PdCondition& bc);
   void body_forces();
@@ -540,6 +543,28 @@ void PdInputReader::precracks() {
   }
 }
 
+/// Why a cohesive line from a to b cannot hold pairs on the grid ("" when it can): it must have a length,
+/// run along x or y, lie between two rows (columns) of points, where the bonds straight across it are,
+/// and meet the grid's box.
+std::string PdInputReader::cohesive_line_problem(const std::array<double, 3>& a, const std::array<double, 3>& b) const {
+  if (a[0] != b[0] && a[1] != b[1]) return "a segment along x or along y (its ends share x or y)";
+  if (a[0] == b[0] && a[1] == b[1]) return "a segment of some length (its ends differ)";
+  const int across = a[1] == b[1] ? 1 : 0, along = 1 - across;  // the line's fixed coordinate, and its run
+  const double dx = in.grid.dx, c = a[across];
+  if (!(dx > 0.0)) return "";  // the grid's own problem
+  const double cells = (c - in.grid.lo[static_cast<std::size_t>(across)]) / dx - 0.5;
+  if (std::fabs(cells - std::round(cells)) < 0x1p-30)
+    return std::string("a line between two ") + (across == 1 ? "rows" : "columns") +
+           " of points (on a cell boundary): this one runs through the points' centres and crosses no pair "
+           "straight across it";
+  const auto lo = in.grid.lo, hi = in.grid.hi;
+  const double from = std::min(a[along], b[along]), to = std::max(a[along], b[along]);
+  if (c <= lo[static_cast<std::size_t>(across)] || c >= hi[static_cast<std::size_t>(across)] ||
+      to <= lo[static_cast<std::size_t>(along)] || from >= hi[static_cast<std::size_t>(along)])
+    return "a line that meets the grid's box (grid.lo to grid.hi)";
+  return "";
+}
+
 /// SPH fracture: segments along x or y in 2D, with the material's fracture_energy and cohesive_strength
 /// (all three, or none of them).
 void PdInputReader::cohesive_lines() {
@@ -552,8 +577,8 @@ void PdInputReader::cohesive_lines() {
     std::array<double, 3> a{}, b{};
     take_vec(c, "from", a);
     take_vec(c, "to", b);
-    if (a[0] != b[0] && a[1] != b[1])
-      val.error(p, "a segment along x or along y (its ends share x or y)", show(*raw));
+    if (const std::string why = cohesive_line_problem(a, b); !why.empty())
+      val.error(p, why, show(*raw));
     else
       in.cohesive_lines.push_back({a[0], a[1], b[0], b[1]});
   }
@@ -568,6 +593,18 @@ void PdInputReader::cohesive_lines() {
       val.error("/material/cohesive_strength", "no cohesive_strength for " + in.model + " (SPH only)",
                 show((*m)["cohesive_strength"]));
     return;
+  }
+  if (lines && in.fracture_energy > 0.0 && in.cohesive_strength > 0.0 && in.grid.dx > 0.0 && in.youngs_modulus > 0.0) {
+    specimens::SphOptions o = in.sph;
+    o.poisson_ratio = in.poisson_ratio;
+    try {
+      (void)specimens::cohesive_pair_law(o.law(in.youngs_modulus, in.grid.dim), in.grid.dx, in.grid.thickness,
+                                         in.cohesive_strength, in.fracture_energy);
+    } catch (const std::invalid_argument& e) {
+      val.error("/material/cohesive_strength",
+                "a strength at which a pair softens before it separates (2 M G0 / sigma_c^2 > dx, M = lambda + 2 mu)",
+                e.what());
+    }
   }
   for (const char* key : {"fracture_energy", "cohesive_strength"})
     if (lines != m->contains(key))

@@ -25,11 +25,38 @@ specimens::CohesiveLigament body_grid(const pd::PdModel& grid, const std::option
   return lig;
 }
 
-/// The grid slot of bond i -> j.
-std::int64_t slot_of(const pd::PdModel& m, int i, int j) {
-  for (auto k = m.row[static_cast<std::size_t>(i)]; k < m.row[static_cast<std::size_t>(i) + 1]; ++k)
-    if (m.neighbor[static_cast<std::size_t>(k)] == j) return k;
-  return -1;
+/// The grid's bonds the lines cut (broken in `cut`, intact in `grid`), each given to the pair whose
+/// midpoint is nearest its own: CSR rows by pair in `row`, slots in `slots`.
+void line_bonds(const pd::PdModel& grid, const pd::PdModel& cut, const std::vector<core::CohesivePair>& pairs,
+                std::vector<std::size_t>& row, std::vector<std::int64_t>& slots) {
+  std::vector<std::vector<std::int64_t>> by_pair(pairs.size());
+  std::vector<std::array<double, 2>> mid;
+  for (const auto& p : pairs) {
+    const auto i = static_cast<std::size_t>(p.i), j = static_cast<std::size_t>(p.j);
+    mid.push_back({0.5 * (grid.x[i] + grid.x[j]), 0.5 * (grid.y[i] + grid.y[j])});
+  }
+  for (std::size_t i = 0; i < grid.size(); ++i)
+    for (auto k = grid.row[i]; k < grid.row[i + 1]; ++k) {
+      const auto slot = static_cast<std::size_t>(k);
+      if (grid.broken[slot] || !cut.broken[slot]) continue;
+      const auto j = static_cast<std::size_t>(grid.neighbor[slot]);
+      const double xm = 0.5 * (grid.x[i] + grid.x[j]), ym = 0.5 * (grid.y[i] + grid.y[j]);
+      std::size_t best = 0;
+      double d2 = INFINITY;
+      for (std::size_t q = 0; q < mid.size(); ++q) {
+        const double e = (mid[q][0] - xm) * (mid[q][0] - xm) + (mid[q][1] - ym) * (mid[q][1] - ym);
+        if (e < d2) {
+          d2 = e;
+          best = q;
+        }
+      }
+      by_pair[best].push_back(k);
+    }
+  row.assign(1, 0);
+  for (const auto& b : by_pair) {
+    slots.insert(slots.end(), b.begin(), b.end());
+    row.push_back(slots.size());
+  }
 }
 
 }  // namespace
@@ -39,7 +66,7 @@ SphPointForces::SphPointForces(pd::PdModel& grid, const sph::SolidLaw& law, doub
     : grid_(grid), law_(law) {
   specimens::CohesiveLigament lig = body_grid(grid, cohesive);
   body_ = specimens::sph_body_on_grid(lig.model, h);
-  pairs_ = std::move(lig.pairs);
+  pairs_ = lig.pairs;
   sph::SolidLaw linear = law_;
   linear.kind = sph::SolidLaw::Kind::linear;
   Eigen::SparseMatrix<double> K = sph::solid_stiffness(body_, linear);
@@ -47,7 +74,7 @@ SphPointForces::SphPointForces(pd::PdModel& grid, const sph::SolidLaw& law, doub
     pair_law_ = specimens::cohesive_pair_law(law_, grid.dx, grid.thickness, cohesive->strength, cohesive->G0);
     K = core::add_pair_stiffness(K, pairs_, pair_law_);
     kappa_.assign(pairs_.size(), 0.0);
-    for (const auto& p : pairs_) slots_.insert(slots_.end(), {slot_of(grid, p.i, p.j), slot_of(grid, p.j, p.i)});
+    line_bonds(grid, lig.model, pairs_, slot_row_, slots_);
   }
   const int d = body_.dim;
   bound_.assign(body_.size(), 0.0);
@@ -81,14 +108,14 @@ std::size_t SphPointForces::add_pair_forces(const pd::Field3& u, pd::Field3& f, 
     const auto i = static_cast<std::size_t>(p.i), j = static_cast<std::size_t>(p.j);
     const double dux = u.x[j] - u.x[i], duy = u.y[j] - u.y[i];
     const double wn = dux * p.nx + duy * p.ny, wt = -dux * p.ny + duy * p.nx;
-    if (fracture && wn > kappa_[k]) {
+    if (fracture && wn > kappa_[k] && !grid_.no_fail[i] && !grid_.no_fail[j]) {
       const double d0 = pair_law_.damage(kappa_[k]);
       kappa_[k] = wn;
       const double d1 = pair_law_.damage(wn);
       shear_dissipated_ += 0.5 * kt * wt * wt * (d1 - d0);
       if (d1 >= 1.0 && d0 < 1.0) {
-        for (std::size_t s = 2 * k; s < 2 * k + 2; ++s)
-          if (slots_[s] >= 0) grid_.broken[static_cast<std::size_t>(slots_[s])] = 1;
+        for (std::size_t s = slot_row_[k]; s < slot_row_[k + 1]; ++s)
+          grid_.broken[static_cast<std::size_t>(slots_[s])] = 1;
         ++separated;
       }
     }

@@ -34,8 +34,9 @@ class SphPointForces : public peridynamics::PointForces {
                  const std::optional<SphCohesive>& cohesive = std::nullopt);
 
   /// The force density f_i / V_i, the cohesive pairs' included. With `fracture`, each pair's largest
-  /// opening is updated first, and a pair that separates fully breaks its bond in the grid (so the
-  /// damage field and the crack observer see it); returns the pairs that separated in this call.
+  /// opening is updated first (not for a pair with a particle in a no_fail region), and a pair that
+  /// separates fully breaks the grid's bonds across its stretch of the line (so the damage field and the
+  /// crack observer see it); returns the pairs that separated in this call.
   std::size_t forces(const core::Exec& exec, const peridynamics::Field3& u, peridynamics::Field3& f,
                      bool fracture) override;
   /// The strain energy plus the hourglass control's and the cohesive pairs' (secant) energy.
@@ -57,9 +58,12 @@ class SphPointForces : public peridynamics::PointForces {
   std::vector<double> bound_;
   std::vector<core::CohesivePair> pairs_;
   core::CohesiveLaw pair_law_;
-  std::vector<double> kappa_;        ///< each pair's largest normal opening
-  std::vector<std::int64_t> slots_;  ///< each pair's bond slots in the grid (i -> j, j -> i)
-  double shear_dissipated_ = 0.0;    ///< the shear springs' energy released by damage
+  std::vector<double> kappa_;  ///< each pair's largest normal opening
+  /// the grid's bond slots across the lines, each with the pair nearest it (CSR by pair): a pair that
+  /// separates breaks them, so the grid's damage shows a separated line as a crack
+  std::vector<std::size_t> slot_row_;
+  std::vector<std::int64_t> slots_;
+  double shear_dissipated_ = 0.0;  ///< the shear springs' energy released by damage
   /// Adds the pairs' forces (density) at u to f; updates the damage when `fracture`.
   std::size_t add_pair_forces(const peridynamics::Field3& u, peridynamics::Field3& f, bool fracture);
 };

@@ -131,6 +131,7 @@ def test_cohesive_line_separates_with_its_strength_and_work(tmp_path):
         U = f["history/right/displacement_x"][:]
         D = f["history/dissipated_energy"][:]
         broken = f["history/broken_bonds"][:]
+        max_damage, crack_tip = f["history/max_damage"][:], f["history/crack_tip"][:]
         se = f["history/strain_energy"][:]
     G0, sc, H, B = 1000.0, 105e6, 4e-3, 1e-3
     assert R.max() == pytest.approx(sc * H * B, rel=0.02)
@@ -138,7 +139,9 @@ def test_cohesive_line_separates_with_its_strength_and_work(tmp_path):
     # the normal law's G0 H B, plus the shear springs' share: the corner pin makes the contraction a little
     # uneven across the line (measured 1.5e-6 of the total)
     assert D[-1] == pytest.approx(G0 * H * B, rel=1e-4)
-    assert broken[-1] == 16  # each pair's bond, once separated
+    # a separated pair breaks the grid's bonds across its stretch of the line: the crack observer sees it
+    assert broken[0] == 0 and broken[-1] > 16
+    assert max_damage[-1] >= 0.35 and np.isfinite(crack_tip[-1])
     assert np.all(np.diff(D) >= -1e-15)  # dissipation only grows
     work = np.sum(0.5 * (R[1:] + R[:-1]) * np.diff(U)) + 0.5 * R[0] * U[0]
     assert work == pytest.approx(D[-1] + se[-1], rel=0.03)
@@ -151,12 +154,17 @@ def test_cohesive_line_separates_with_its_strength_and_work(tmp_path):
     (lambda d: d["cohesive_lines"][0].update({"from": [0.010125, -0.001], "to": [0.010125, 0.005]}), "/cohesive_lines"),
     (lambda d: d["material"].update({"cohesive_strength": 5e9}), "/material/cohesive_strength"),
     (lambda d: d["material"].update({"critical_stretch": 0.01}), "/material/critical_stretch"),
+    (lambda d: d["cohesive_lines"][0].update({"to": [0.01, -0.001]}), "/cohesive_lines/0"),
+    (lambda d: d["cohesive_lines"][0].update({"from": [0.03, 0.0], "to": [0.03, 0.004]}), "/cohesive_lines/0"),
 ])
 def test_cohesive_inputs_are_clear_errors(tmp_path, mutate, pointer):
     """Each cohesive key without the others, a diagonal line, a line along a row of points (it crosses no
-    pair), a strength at which a pair cannot soften before it separates, and a critical stretch: exit 2
-    naming the key."""
+    pair), a strength at which a pair cannot soften before it separates, a critical stretch, a line of no
+    length and one outside the grid: exit 2 naming the key, from `validate` as from the run."""
     d = cohesive_strip(steps=2)
     mutate(d)
-    p = run("sph", str(write(tmp_path, d)), "-o", str(tmp_path / "x.h5"), check=2)
+    path = str(write(tmp_path, d))
+    p = run("sph", path, "-o", str(tmp_path / "x.h5"), check=2)
     assert pointer in p.stderr, p.stderr
+    v = run("validate", path, check=2)
+    assert pointer in v.stderr + v.stdout

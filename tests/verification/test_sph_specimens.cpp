@@ -131,28 +131,48 @@ TEST(SphSpecimens, CohesiveInitiationApproachesG0AsTheZoneShrinks) {
   }
 }
 
-// The cohesive pairs need both G0 and the strength, and a strength low enough that a pair softens before
-// it separates (2 M G0 / sigma_c^2 > dx); each refusal names the key.
+// The cohesive pairs need both G0 and the strength, a cohesive zone the grid resolves
+// (l_ch = E' G0 / sigma_c^2 >= 4 dx) and a mode I specimen; each refusal names the key.
 TEST(SphSpecimens, CohesiveInputsAreCheckedAtValidation) {
   const json sp{{"type", "senb"}, {"width", 60e-6}, {"a_over_w", 0.45}};
-  auto problems = [&](double G0, double sigma_c) {
-    json p = sph_params(sp, 2e-6, 0.25);
+  auto problems = [&](double G0, double sigma_c, json specimen) {
+    json p = sph_params(specimen, 2e-6, 0.25);
     if (G0 > 0.0) p["material"]["sph"]["critical_energy_release_rate"] = G0;
     if (sigma_c > 0.0) p["material"]["sph"]["cohesive_strength"] = sigma_c;
     return studies::check_case(p);
   };
-  EXPECT_TRUE(problems(10.0, 200e6).empty());
-  EXPECT_TRUE(problems(0.0, 0.0).empty());
-  const auto only_g0 = problems(10.0, 0.0);
+  EXPECT_TRUE(problems(10.0, 200e6, sp).empty());
+  EXPECT_TRUE(problems(0.0, 0.0, sp).empty());
+  const auto only_g0 = problems(10.0, 0.0, sp);
   ASSERT_EQ(only_g0.size(), 1u);
   EXPECT_EQ(only_g0[0].case_pointer, "/material/sph/cohesive_strength");
-  const auto only_strength = problems(0.0, 200e6);
+  const auto only_strength = problems(0.0, 200e6, sp);
   ASSERT_EQ(only_strength.size(), 1u);
   EXPECT_EQ(only_strength[0].case_pointer, "/material/sph/critical_energy_release_rate");
-  // M = 84 GPa (nu 1/4, plane strain), G0 10 J/m^2, dx 2 um: the limit is sigma_c = sqrt(2 M G0 / dx), 917 MPa
-  EXPECT_TRUE(problems(10.0, 900e6).empty());
-  const auto strong = problems(10.0, 940e6);
+  // E' = 74.67 GPa (nu 1/4, plane strain), G0 10 J/m^2, dx 2 um: l_ch = 4 dx at sigma_c = 305.5 MPa
+  EXPECT_TRUE(problems(10.0, 305e6, sp).empty());
+  const auto strong = problems(10.0, 306e6, sp);
   ASSERT_EQ(strong.size(), 1u);
   EXPECT_EQ(strong[0].case_pointer, "/material/sph/cohesive_strength");
-  EXPECT_NE(strong[0].found.find("M G0 / sigma_c^2"), std::string::npos);
+  EXPECT_NE(strong[0].found.find("l_ch"), std::string::npos);
+  const json mixed{{"type", "kfield"}, {"width", 80e-6}, {"stress_intensity", 1e6}, {"phase_angle", 0.3}};
+  const auto mode = problems(10.0, 200e6, mixed);
+  ASSERT_EQ(mode.size(), 1u);
+  EXPECT_EQ(mode[0].case_pointer, "/specimen/phase_angle");
+  EXPECT_TRUE(problems(0.0, 0.0, mixed).empty());  // without cohesive pairs a mixed K-field is fine
+}
+
+// A cohesive zone as long as the specimen: every pair of the ligament softens before the tip pair
+// separates, so the specimen fails by strength and the case fails with that reason, not a G_init.
+TEST(SphSpecimens, ACohesiveZoneOverTheWholeLigamentIsAFailedCase) {
+  json p = sph_params({{"type", "kfield"}, {"width", 40e-6}, {"stress_intensity", 1e6}}, 2e-6, 0.25);
+  p["material"]["sph"]["critical_energy_release_rate"] = 1e6;  // l_ch = 1.9 m
+  p["material"]["sph"]["cohesive_strength"] = 200e6;
+  EXPECT_TRUE(studies::check_case(p).empty());
+  try {
+    studies::run_case(p, core::Exec{}, false);
+    ADD_FAILURE() << "expected the case to fail";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("fails by strength"), std::string::npos) << e.what();
+  }
 }

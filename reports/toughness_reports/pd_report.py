@@ -43,6 +43,10 @@ def energies_figure(hist, summary):
     fig, ax = plt.subplots(figsize=(6.4, 4.0), layout="constrained")
     for name, style in (("kinetic_energy", "-"), ("strain_energy", "--"), ("total_energy", ":")):
         ax.plot(t, hist[name][:], style, label=name.replace("_", " "))
+    if "dissipated_energy" in hist:  # cohesive pairs: their work, and the sum the load's work balances
+        D = hist["dissipated_energy"][:]
+        ax.plot(t, D, "-.", label="dissipated energy")
+        ax.plot(t, hist["total_energy"][:] + D, color="k", lw=0.8, label="total + dissipated")
     ax.set_xlabel(label)
     ax.set_ylabel("energy [J]")
     ax.legend()

@@ -8,6 +8,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.lines import Line2D
+from matplotlib.ticker import LogLocator, NullFormatter, ScalarFormatter
 
 from . import style
 from .data import Results
@@ -344,7 +345,12 @@ def size_effect_figure(res: Results):
             ax.annotate(f"l_ch/dx {key[3]:.3g}", (size[one][order][-1], ratio[one][order][-1]), fontsize="x-small",
                         textcoords="offset points", xytext=(3, 3), color=colors[key[0]])
         ax.axhline(1.0, color="k", lw=0.8, ls="--")
-        ax.set_xscale("log")
+        span = size[sel]
+        if span.size and span.max() > 3.0 * span.min():  # a log axis where the sizes span a factor of 3
+            ax.set_xscale("log")
+            ax.xaxis.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 5.0)))
+            ax.xaxis.set_major_formatter(ScalarFormatter())
+            ax.xaxis.set_minor_formatter(NullFormatter())
         ax.set_title(f"{kind}: {int(sel.sum())} cases")
         ax.set_xlabel("W / l_ch [1]")
         ax.set_ylabel("G_init / G0 [1]")

@@ -313,8 +313,8 @@ def refinement_figure(res: Results):
 def size_effect_figure(res: Results):
     """Initiation by cohesive pairs (SPH materials with a cohesive strength): G_init / G0 against the
     specimen size over the characteristic length, W / l_ch with l_ch = E' G0 / sigma_c^2 (log axis), one
-    panel per specimen type, one colour per material, a line per specimen, crack length and resolution
-    l_ch / dx: how the toughness read from the load by LEFM approaches the work of separation as the
+    panel per specimen type, one colour per material, a line per specimen, requested crack length and
+    resolution l_ch / dx: how the toughness read from the load by LEFM approaches the work of separation as the
     cohesive zone shrinks against the specimen (the size effect of quasi-brittle fracture). None unless the
     campaign has such cases at more than one W / l_ch."""
     ok = res.done()
@@ -332,9 +332,11 @@ def size_effect_figure(res: Results):
     names = sorted(set(materials[good].tolist()))
     colors = {m: f"C{i % 10}" for i, m in enumerate(names)}
     spec = np.array(res.text_column("specimen"))[ok]
-    a = res.column("a_over_w")[ok] if res.has("a_over_w") else np.zeros(int(ok.sum()))
-    keys = [(materials[i], spec[i], round(float(a[i]), 6), round(float(resolution[i]), 1))
-            for i in range(int(ok.sum()))]
+    # a line per requested crack length: the swept one where the campaign sweeps it (a/W as built differs
+    # from the request by up to dx / 2W, the tip being put on the cell boundary before the first pair)
+    swept = next((c for c in ("specimen.a_over_w", "specimen.crack_length") if res.has(c)), None)
+    a = res.column(swept)[ok] if swept else np.zeros(int(ok.sum()))
+    keys = [(materials[i], spec[i], float(a[i]), round(float(resolution[i]), 1)) for i in range(int(ok.sum()))]
     fig, panels, legend_ax = _type_panels(res, ok)
     for kind, ax, mine in panels:
         sel = mine & good

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -188,6 +189,7 @@ CohesiveInitiation cohesive_initiation(const ConstrainedSystem& K0, const LoadPa
   const double a_ctrl = c.a[2 * out.control];
   if (!(a_ctrl > 0.0)) throw std::runtime_error("cohesive ramp: no cohesive pair opens under the load");
   out.unit_reaction = c.P_unit;
+  int control = out.control;
 
   RampState s;  // the elastic state at which the first pair reaches its strength
   s.lambda = law.peak_opening / a_ctrl;
@@ -195,8 +197,17 @@ CohesiveInitiation cohesive_initiation(const ConstrainedSystem& K0, const LoadPa
   s.r = Eigen::VectorXd::Zero(2 * m);
   s.kappa.assign(pairs.size(), 0.0);
   for (Eigen::Index k = 0; k < m; ++k) s.kappa[static_cast<std::size_t>(k)] = std::max(0.0, s.w[2 * k]);
+  double shear_dissipated = 0.0;
   auto reaction = [&](const RampState& st) { return st.lambda * c.P_unit + c.P.dot(st.r); };
   auto record = [&](const RampState& st) {
+    double D = shear_dissipated;
+    int separated = 0;
+    for (double kappa : st.kappa) {
+      D += law.dissipated(kappa);
+      separated += kappa >= law.final_opening;
+    }
+    out.history_dissipated.push_back(D);
+    out.history_separated.push_back(separated);
     const double P = reaction(st);
     if (!out.history_lambda.empty())
       out.external_work +=
@@ -205,7 +216,7 @@ CohesiveInitiation cohesive_initiation(const ConstrainedSystem& K0, const LoadPa
       out.external_work = 0.5 * P * st.lambda * load.unit_displacement;
     out.history_lambda.push_back(st.lambda);
     out.history_reaction.push_back(P);
-    out.history_control_opening.push_back(st.w[2 * out.control]);
+    out.history_control_opening.push_back(st.w[2 * control]);
     if (P > out.peak_reaction) {
       out.peak_reaction = P;
       out.peak_lambda = st.lambda;
@@ -213,16 +224,44 @@ CohesiveInitiation cohesive_initiation(const ConstrainedSystem& K0, const LoadPa
   };
   record(s);
 
-  const double w0 = law.peak_opening, wc = law.final_opening, step = (wc - w0) / o.steps;
-  double at = w0, h = step, shear_dissipated = 0.0;
+  const double w0 = law.peak_opening, wc = law.final_opening;
+  const double step = (wc - w0) / o.steps, step_after = (wc - w0) / std::max(1, o.steps_after);
+  double at = w0, h = step;
   int halvings = 0;
-  while (at < wc) {
+  bool initiated = false;
+  while (true) {
+    if (at >= wc) {  // the controlled pair has separated
+      if (!initiated) {
+        initiated = true;
+        out.lambda = s.lambda;
+        out.reaction = reaction(s);
+        for (Eigen::Index k = 0; k < m; ++k) {
+          out.opening.push_back(s.w[2 * k]);
+          out.damage.push_back(law.damage(s.kappa[static_cast<std::size_t>(k)]));
+        }
+      }
+      control = -1;  // the next: the most opened pair still holding
+      double widest = -std::numeric_limits<double>::infinity();
+      for (Eigen::Index k = 0; k < m; ++k)
+        if (s.kappa[static_cast<std::size_t>(k)] < wc && s.w[2 * k] > widest) {
+          widest = s.w[2 * k];
+          control = static_cast<int>(k);
+        }
+      if (out.history_separated.back() >= o.separations || control < 0) break;
+      at = std::max(0.0, widest);
+      h = step_after;
+      continue;
+    }
     const double target = std::min(wc, at + h);
     RampState trial = s;
-    if (!solve_step(c, s.kappa, law, out.control, target, o, trial, out.newton_iterations)) {
-      if (++halvings > o.max_halvings)
-        throw std::runtime_error("cohesive ramp: no converged state at the controlled pair's opening " +
-                                 std::to_string(target) + " m");
+    if (!solve_step(c, s.kappa, law, control, target, o, trial, out.newton_iterations)) {
+      if (++halvings > o.max_halvings) {
+        const std::string why =
+            "no converged state at the controlled pair's opening " + std::to_string(target / wc) + " wc";
+        if (!initiated) throw std::runtime_error("cohesive ramp: " + why);
+        out.growth_stopped = why;  // the crack's growth ends there; initiation stands
+        break;
+      }
       h *= 0.5;
       continue;
     }
@@ -236,18 +275,11 @@ CohesiveInitiation cohesive_initiation(const ConstrainedSystem& K0, const LoadPa
     }
     s = trial;
     at = target;
-    h = step;
+    h = initiated ? step_after : step;
     halvings = 0;
     record(s);
   }
-  out.lambda = s.lambda;
-  out.reaction = reaction(s);
-  for (Eigen::Index k = 0; k < m; ++k) {
-    out.opening.push_back(s.w[2 * k]);
-    out.damage.push_back(law.damage(s.kappa[static_cast<std::size_t>(k)]));
-    out.dissipated += law.dissipated(s.kappa[static_cast<std::size_t>(k)]);
-  }
-  out.dissipated += shear_dissipated;
+  out.dissipated = out.history_dissipated.back();
   out.stored_energy = stored_energy(c, law, s);
   return out;
 }

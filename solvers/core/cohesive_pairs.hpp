@@ -13,6 +13,7 @@
 // nonlinear problem is dense and of size 2 m + 1. The ramp controls the opening of the most opened pair
 // (so a falling load is followed) up to its full separation: the initiation of crack growth.
 #include <Eigen/SparseCore>
+#include <string>
 #include <vector>
 
 #include "core/linear_solve.hpp"
@@ -49,7 +50,9 @@ Eigen::SparseMatrix<double> add_pair_stiffness(const Eigen::SparseMatrix<double>
                                                const std::vector<CohesivePair>& pairs, const CohesiveLaw& law);
 
 struct CohesiveRampOptions {
-  int steps = 64;            ///< opening steps of the controlled pair from w0 to wc
+  int steps = 64;            ///< opening steps of the controlled pair from w0 to wc, up to initiation
+  int separations = 1;       ///< pairs separated before the ramp stops (1: at initiation)
+  int steps_after = 16;      ///< opening steps of each later controlled pair
   int max_iterations = 50;   ///< Newton iterations per step before the step is halved
   int max_halvings = 8;      ///< halvings of one step before the ramp gives up
   double tolerance = 1e-11;  ///< on the openings, relative to wc
@@ -64,17 +67,22 @@ struct CohesiveInitiation {
   double peak_lambda = 0.0;
   std::vector<double> opening;  ///< each pair's normal opening at initiation
   std::vector<double> damage;   ///< each pair's damage at initiation
-  /// Energy at initiation: the trapezoid of P over the load-point displacement, and the stored and
+  /// Energy at the ramp's end: the trapezoid of P over the load-point displacement, and the stored and
   /// dissipated energies (the normal law's, plus the shear springs' energy k_t wt^2 / 2 released per unit
   /// of damage, integrated over the steps); they balance to the trapezoids' error.
   double external_work = 0.0, stored_energy = 0.0, dissipated = 0.0;
-  std::vector<double> history_lambda, history_reaction, history_control_opening;
+  /// Per recorded state: lambda, P, the controlled pair's opening, the dissipated energy and the pairs
+  /// separated so far.
+  std::vector<double> history_lambda, history_reaction, history_control_opening, history_dissipated;
+  std::vector<int> history_separated;
+  std::string growth_stopped;  ///< why the ramp ended before its separations, after initiation ("": it did not)
   int newton_iterations = 0;
 };
 
-/// The ramp to the first pair's full separation. K0 is the factorised add_pair_stiffness matrix with the
-/// load's DOFs constrained. Throws std::runtime_error when no pair opens under the load or a step does
-/// not converge.
+/// The ramp to the first pair's full separation, and on (options.separations) with the most opened pair
+/// still holding as the controlled one: the crack's growth. K0 is the factorised add_pair_stiffness matrix
+/// with the load's DOFs constrained. Throws std::runtime_error when no pair opens under the load or a step
+/// does not converge.
 CohesiveInitiation cohesive_initiation(const ConstrainedSystem& K0, const LoadPattern& load,
                                        const std::vector<CohesivePair>& pairs, const CohesiveLaw& law,
                                        const CohesiveRampOptions& options = {});

@@ -285,7 +285,9 @@ void record_cohesive_onset(CaseResult& r, const PdCase& c, const PdSolve& s1, co
       sph::solid_stiffness(sp::sph_body_on_grid(lig.model, c.sph_options.smoothing_factor * dx), law), lig.pairs,
       pair_law);
   const core::ConstrainedSystem system(K0, s1.load.dofs);
-  const core::CohesiveInitiation ini = core::cohesive_initiation(system, s1.load, lig.pairs, pair_law);
+  core::CohesiveRampOptions ramp;  // on past initiation, through a quarter of the ligament: the R-curve
+  ramp.separations = std::max(1, static_cast<int>(lig.pairs.size() / 4));
+  const core::CohesiveInitiation ini = core::cohesive_initiation(system, s1.load, lig.pairs, pair_law, ramp);
   const double factor = kfield ? ini.lambda : ini.reaction / g.P1, G_init = factor * factor * g.G_energy;
   const double peak = kfield ? ini.peak_lambda : ini.peak_reaction / g.P1;
   const auto k = static_cast<std::size_t>(ini.control);
@@ -316,17 +318,24 @@ void record_cohesive_onset(CaseResult& r, const PdCase& c, const PdSolve& s1, co
   // the reading at the peak load, as a test's K_Q from P_max
   r.set("G_peak_over_G0", peak * peak * g.G_energy / c.G0, "1");
   r.set("glued_compliance_ratio", (g.delta / ini.unit_reaction) / g.C1, "1");
-  // the ramp's load path, from the origin through the first pair's strength to initiation
+  // the ramp's load path, from the origin through the first pair's strength, initiation and the growth
+  // of the crack by whole pairs (each separated pair adds dx to the crack's length, tip to tip for a
+  // centre crack): with the dissipated energy, the R-curve
   Column lf{"load_factor", "1", {0.0}}, disp{"load_point_displacement", "m", {0.0}}, P{"reaction", "N", {0.0}};
-  Column w{"tip_pair_opening", "m", {0.0}};
+  Column w{"controlled_pair_opening", "m", {0.0}}, a{"crack_length", "m", {g.a1}};
+  Column D{"dissipated_energy", "J", {0.0}};
   for (std::size_t i = 0; i < ini.history_lambda.size(); ++i) {
     lf.values.push_back(ini.history_lambda[i]);
     disp.values.push_back(ini.history_lambda[i] * g.delta);
     P.values.push_back(ini.history_reaction[i]);
     w.values.push_back(ini.history_control_opening[i]);
+    a.values.push_back(g.a1 + dx * ini.history_separated[i]);
+    D.values.push_back(ini.history_dissipated[i]);
   }
-  r.curves = {lf, disp, P, w, {"crack_length", "m", std::vector<double>(lf.values.size(), g.a1)}};
+  r.curves = {lf, disp, P, w, a, D};
   r.solver_stats["cohesive_pairs"] = lig.pairs.size();
+  r.solver_stats["cohesive_pairs_separated"] = ini.history_separated.back();
+  if (!ini.growth_stopped.empty()) r.solver_stats["cohesive_growth_stopped"] = ini.growth_stopped;
   r.solver_stats["cohesive_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.solver_stats["cohesive_newton_iterations"] = ini.newton_iterations;
   r.solver_stats["cohesive_energy_residual"] =

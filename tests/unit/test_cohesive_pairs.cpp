@@ -150,6 +150,7 @@ TEST(CohesivePairs, CondensedStateEqualsTheFullSolveWithSecantPairs) {
   auto residual = [&](int steps) {
     core::CohesiveRampOptions o;
     o.steps = steps;
+    o.steps_after = steps / 4;
     const auto e = core::cohesive_initiation(sys, load, pairs, law, o);
     std::printf("steps %d: energy residual %.3g\n", steps,
                 std::fabs(e.external_work - e.stored_energy - e.dissipated) / e.external_work);
@@ -158,4 +159,24 @@ TEST(CohesivePairs, CondensedStateEqualsTheFullSolveWithSecantPairs) {
   const double r64 = residual(64), r256 = residual(256), r1024 = residual(1024);
   EXPECT_LT(r256, r64 / 8.0);
   EXPECT_LT(r1024, r256 / 8.0);
+
+  // On past initiation, the crack grows pair by pair, the most opened pair still holding controlled: six
+  // pairs separate, each having dissipated its G0 A, and the energy still balances at second order.
+  core::CohesiveRampOptions o;
+  o.separations = 6;
+  const auto g = core::cohesive_initiation(sys, load, pairs, law, o);
+  EXPECT_TRUE(g.growth_stopped.empty()) << g.growth_stopped;
+  EXPECT_EQ(g.history_separated.back(), 6);
+  EXPECT_DOUBLE_EQ(g.lambda, r.lambda);  // initiation is the same ramp's
+  EXPECT_GE(g.dissipated, 6.0 * 10.0 * 1e-6);
+  for (std::size_t i = 1; i < g.history_dissipated.size(); ++i)
+    EXPECT_GE(g.history_dissipated[i], g.history_dissipated[i - 1]);
+  auto grown = [&](int steps) {
+    core::CohesiveRampOptions q = o;
+    q.steps = steps;
+    q.steps_after = steps / 4;
+    const auto e = core::cohesive_initiation(sys, load, pairs, law, q);
+    return std::fabs(e.external_work - e.stored_energy - e.dissipated) / e.external_work;
+  };
+  EXPECT_LT(grown(256), grown(64) / 8.0);
 }

@@ -14,8 +14,11 @@ std::vector<SpecimenProblem> check_dcb(const brick_mortar::Architecture& arch, c
   if (!(p.arm_height > 0.0)) out.push_back({"arm_height", "arm height must be positive, got " + fmt(p.arm_height)});
   if (!(p.thickness > 0.0)) out.push_back({"thickness", "thickness must be positive, got " + fmt(p.thickness)});
   if (!out.empty()) return out;
-  const int rows =
-      static_cast<int>(std::floor((p.arm_height + 0.5 * arch.bed_thickness) / arch.row_pitch() * (1 + 1e-12)));
+  const double rows_held = std::floor((p.arm_height + 0.5 * arch.bed_thickness) / arch.row_pitch() * (1 + 1e-12));
+  if (!(rows_held < 1e9))  // (and before the count is made an int)
+    return {{"arm_height", "arm height " + fmt(p.arm_height) + " m holds " + fmt(rows_held) +
+                               " brick rows; at most 10^9 can be built (check the unit)"}};
+  const int rows = static_cast<int>(rows_held);
   if (rows < 2)
     out.push_back({"arm_height", "arm height " + fmt(p.arm_height) + " m holds " + std::to_string(rows) +
                                      " brick rows; at least 2 are needed"});

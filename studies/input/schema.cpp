@@ -118,9 +118,11 @@ std::vector<Diagnostic> SchemaValidator::all() const {
 std::string SchemaValidator::bounds_phrase(const Field& f) const {
   const std::string unit = f.dim == Dimension::dimensionless ? "" : " " + si_unit(f.dim);
   std::string kind = f.kind == Kind::integer ? "an integer" : dimension_phrase(f.dim);
-  if (f.lo == 0.0 && f.lo_open && f.hi == kInf)
-    return std::string(f.kind == Kind::integer ? "a positive integer" : "a positive ") +
-           (f.kind == Kind::integer ? "" : dimension_phrase(f.dim).substr(2));
+  if (f.lo == 0.0 && f.lo_open && f.hi == kInf) {  // "a length" -> "a positive length", "an energy ..." too
+    if (f.kind == Kind::integer) return "a positive integer";
+    const std::string phrase = dimension_phrase(f.dim);
+    return "a positive " + phrase.substr(phrase.find(' ') + 1);
+  }
   if (f.lo > -kInf || f.hi < kInf) {
     kind += " in " + std::string(f.lo_open ? "(" : "[") + (f.lo > -kInf ? number_text(f.lo) : "-inf") + ", " +
             (f.hi < kInf ? number_text(f.hi) : "inf") + (f.hi_open ? ")" : "]") + unit;

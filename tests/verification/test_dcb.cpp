@@ -202,4 +202,8 @@ TEST(Dcb, BadParametersAreClearErrors) {
   EXPECT_EQ(specimens::check_dcb(arch, p)[0].field, "crack_length");
   p.crack_length = 50e-6;
   EXPECT_TRUE(specimens::check_dcb(arch, p).empty());
+  p.arm_height = 1.4e6;  // a unit slip: 10^12 rows, beyond an int (found by the fuzzer)
+  ASSERT_EQ(specimens::check_dcb(arch, p).size(), 1u);
+  EXPECT_EQ(specimens::check_dcb(arch, p)[0].field, "arm_height");
+  EXPECT_THROW(specimens::build_dcb(arch, p), std::invalid_argument);
 }

@@ -31,6 +31,16 @@ double CohesiveLaw::damage(double kappa) const {
   return final_opening * (kappa - peak_opening) / (kappa * (final_opening - peak_opening));
 }
 
+std::array<double, 2> CohesiveLaw::traction(double kappa, double wn, double wt) const {
+  const double d = damage(kappa);
+  return {(wn > 0.0 ? 1.0 - d : 1.0) * normal_stiffness * wn, (1.0 - d) * shear_stiffness * wt};
+}
+
+double CohesiveLaw::stored(double kappa, double wn, double wt) const {
+  const auto t = traction(kappa, wn, wt);
+  return 0.5 * (t[0] * wn + t[1] * wt);
+}
+
 double CohesiveLaw::dissipated(double kappa) const {
   if (kappa <= peak_opening) return 0.0;
   const double t0 = normal_stiffness * peak_opening;
@@ -149,12 +159,12 @@ bool solve_step(const Condensed& c, const std::vector<double>& kappa, const Cohe
   return false;
 }
 
+/// q^T K0 q / 2 holds every pair undamaged; each pair's secant energy replaces its undamaged one.
 double stored_energy(const Condensed& c, const CohesiveLaw& law, const RampState& s) {
-  double U = s.lambda * s.lambda * c.U_unit + 0.5 * s.r.dot(c.G * s.r);  // q^T K0 q / 2
+  double U = s.lambda * s.lambda * c.U_unit + 0.5 * s.r.dot(c.G * s.r);
   for (std::size_t k = 0; k < s.kappa.size(); ++k) {
-    const double d = law.damage(s.kappa[k]), wn = std::max(0.0, s.w[2 * static_cast<Eigen::Index>(k)]);
-    const double wt = s.w[2 * static_cast<Eigen::Index>(k) + 1];
-    U -= 0.5 * d * (law.normal_stiffness * wn * wn + law.shear_stiffness * wt * wt);
+    const double wn = s.w[2 * static_cast<Eigen::Index>(k)], wt = s.w[2 * static_cast<Eigen::Index>(k) + 1];
+    U += law.stored(s.kappa[k], wn, wt) - law.stored(0.0, wn, wt);
   }
   return U;
 }

@@ -13,6 +13,7 @@
 // nonlinear problem is dense and of size 2 m + 1. The ramp controls the opening of the most opened pair
 // (so a falling load is followed) up to its full separation: the initiation of crack growth.
 #include <Eigen/SparseCore>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,11 @@ struct CohesiveLaw {
   /// is positive and finite and wc > w0.
   static CohesiveLaw from_strength(double sigma_c, double G0, double area, double k_n, double k_t);
   double damage(double kappa) const;
+  /// The secant tractions (normal, shear) of a pair that reached kappa, at openings (wn, wt): the normal
+  /// spring whole in contact (wn < 0), both scaled by 1 - d(kappa) otherwise.
+  std::array<double, 2> traction(double kappa, double wn, double wt) const;
+  /// The energy those secant springs hold.
+  double stored(double kappa, double wn, double wt) const;
   /// Work the normal law dissipated in a pair that reached kappa (0 up to w0, G0 A at wc and beyond).
   double dissipated(double kappa) const;
 };
@@ -43,6 +49,8 @@ struct CohesiveLaw {
 struct CohesivePair {
   int i = 0, j = 0;
   double nx = 0.0, ny = 1.0;
+  /// The normal and tangential openings of a relative displacement (u_j - u_i) = (dux, duy).
+  std::array<double, 2> opening(double dux, double duy) const { return {dux * nx + duy * ny, -dux * ny + duy * nx}; }
 };
 
 /// K with every pair's undamaged springs added (k_n along n, k_t across it).

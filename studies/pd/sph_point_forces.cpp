@@ -66,7 +66,7 @@ SphPointForces::SphPointForces(pd::PdModel& grid, const sph::SolidLaw& law, doub
     : grid_(grid), law_(law) {
   specimens::CohesiveLigament lig = body_grid(grid, cohesive);
   body_ = specimens::sph_body_on_grid(lig.model, h);
-  pairs_ = lig.pairs;
+  pairs_ = std::move(lig.pairs);
   sph::SolidLaw linear = law_;
   linear.kind = sph::SolidLaw::Kind::linear;
   Eigen::SparseMatrix<double> K = sph::solid_stiffness(body_, linear);
@@ -102,12 +102,11 @@ std::size_t SphPointForces::forces(const core::Exec& exec, const pd::Field3& u, 
 
 std::size_t SphPointForces::add_pair_forces(const pd::Field3& u, pd::Field3& f, bool fracture) {
   std::size_t separated = 0;
-  const double kn = pair_law_.normal_stiffness, kt = pair_law_.shear_stiffness;
+  const double kt = pair_law_.shear_stiffness;
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const auto& p = pairs_[k];
     const auto i = static_cast<std::size_t>(p.i), j = static_cast<std::size_t>(p.j);
-    const double dux = u.x[j] - u.x[i], duy = u.y[j] - u.y[i];
-    const double wn = dux * p.nx + duy * p.ny, wt = -dux * p.ny + duy * p.nx;
+    const auto [wn, wt] = p.opening(u.x[j] - u.x[i], u.y[j] - u.y[i]);
     if (fracture && wn > kappa_[k] && !grid_.no_fail[i] && !grid_.no_fail[j]) {
       const double d0 = pair_law_.damage(kappa_[k]);
       kappa_[k] = wn;
@@ -119,8 +118,7 @@ std::size_t SphPointForces::add_pair_forces(const pd::Field3& u, pd::Field3& f, 
         ++separated;
       }
     }
-    const double d = pair_law_.damage(kappa_[k]);
-    const double tn = (wn > 0.0 ? 1.0 - d : 1.0) * kn * wn, tt = (1.0 - d) * kt * wt;
+    const auto [tn, tt] = pair_law_.traction(kappa_[k], wn, wt);
     const double fx = tn * p.nx - tt * p.ny, fy = tn * p.ny + tt * p.nx;  // on i, pulling it towards j
     f.x[i] += fx / body_.volume[i];
     f.y[i] += fy / body_.volume[i];
@@ -135,11 +133,8 @@ double SphPointForces::strain_energy(const core::Exec& exec, const pd::Field3& u
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const auto& p = pairs_[k];
     const auto i = static_cast<std::size_t>(p.i), j = static_cast<std::size_t>(p.j);
-    const double dux = u.x[j] - u.x[i], duy = u.y[j] - u.y[i];
-    const double wn = dux * p.nx + duy * p.ny, wt = -dux * p.ny + duy * p.nx;
-    const double d = pair_law_.damage(kappa_[k]);
-    U += 0.5 * ((wn > 0.0 ? 1.0 - d : 1.0) * pair_law_.normal_stiffness * wn * wn +
-                (1.0 - d) * pair_law_.shear_stiffness * wt * wt);
+    const auto [wn, wt] = p.opening(u.x[j] - u.x[i], u.y[j] - u.y[i]);
+    U += pair_law_.stored(kappa_[k], wn, wt);
   }
   return U;
 }

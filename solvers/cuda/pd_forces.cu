@@ -55,7 +55,7 @@ Field3 forces(const PdModel& m, const PdLaw& law, const Field3& u) {
       bm[static_cast<std::size_t>(i)] =
           mm[static_cast<std::size_t>(i)] > 0.0 ? lps.B / mm[static_cast<std::size_t>(i)] : 0.0;
     }
-    LpsPointView p{up(mm), up(bm), up(zero), up(zero), up(zero)};
+    LpsPointView p{up(mm), up(bm), up(zero), up(zero)};
     const double* lim2 = up(stretch_limits(m.stencil, lps.s0));
     if (three) {
       lps_dilatation<3><<<blocks, threads>>>(n, lps, fam, uv, p, lim2, false);

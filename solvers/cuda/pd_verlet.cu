@@ -115,8 +115,7 @@ class DeviceRun {
       lps_m_ = std::make_unique<DeviceVector<double>>(sim.force_model().weighted_volumes());
       lps_bm_ = std::make_unique<DeviceVector<double>>(sim.force_model().bulk_factors());
       lps_theta_ = std::make_unique<DeviceVector<double>>(std::vector<double>(n_, 0.0));
-      lps_q_ = std::make_unique<DeviceVector<double>>(std::vector<double>(n_, 0.0));
-      lps_bt_ = std::make_unique<DeviceVector<double>>(std::vector<double>(n_, 0.0));
+      lps_a_ = std::make_unique<DeviceVector<double>>(std::vector<double>(n_, 0.0));
     }
     for (const auto& p : sim.prescribed())
       for (int c = 0; c < 3; ++c)
@@ -145,7 +144,7 @@ class DeviceRun {
         pmb_forces<2><<<nb, kThreads>>>(n, *pmb, fam, uv, lim2_.p, fracture, f_.x.p, f_.y.p, f_.z.p);
     } else {
       const LpsLaw& lps = std::get<LpsLaw>(law);
-      const LpsPointView p{lps_m_->p, lps_bm_->p, lps_theta_->p, lps_q_->p, lps_bt_->p};
+      const LpsPointView p{lps_m_->p, lps_bm_->p, lps_theta_->p, lps_a_->p};
       if (three) {
         lps_dilatation<3><<<nb, kThreads>>>(n, lps, fam, uv, p, lim2_.p, fracture);
         lps_forces<3><<<nb, kThreads>>>(n, lps, fam, uv, p, f_.x.p, f_.y.p, f_.z.p);
@@ -195,7 +194,7 @@ class DeviceRun {
   DeviceVector<double> lim2_;
   DeviceVector<std::uint8_t> fixed_;
   DeviceField u_, v_, f_, a_, b_;
-  std::unique_ptr<DeviceVector<double>> lps_m_, lps_bm_, lps_theta_, lps_q_, lps_bt_;
+  std::unique_ptr<DeviceVector<double>> lps_m_, lps_bm_, lps_theta_, lps_a_;
   std::vector<std::unique_ptr<DeviceMotion>> motions_;
 };
 

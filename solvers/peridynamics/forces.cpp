@@ -1,7 +1,9 @@
 #include "peridynamics/forces.hpp"
 
 #include <algorithm>
+#include <bitset>
 #include <cmath>
+#include <experimental/simd>
 #include <limits>
 #include <stdexcept>
 
@@ -9,196 +11,220 @@ namespace toughness::peridynamics {
 
 // The structured fast path. On a regular grid the k-th bond of a point is to the point delta_k further on,
 // the same for every point whose family has that stencil entry. A tile of up to kPdTile consecutive points
-// is evaluated slot by slot over the union of its points' families, with the points as the inner loop:
-// the loads are contiguous and the square roots and divisions vectorise. A lane whose point lacks the
-// slot (near a face, a notch or the end of a row) is masked off and adds 0.0. Each point still sums its
-// bonds in its own row's order (the union is sorted by offset, as every row is), through the per-bond
-// kernels of the per-point gather (pmb_bond_weight, lps_dilatation_bond, lps_bond_weight, break_limit),
-// and the library is compiled without floating-point contraction, so the two paths give bitwise the same
-// forces (tested). Tiles touching a broken bond, a removed point or a no-fail point take the per-point
-// gather. The per-point kernels remain the reference and the body a GPU runs.
+// is evaluated in blocks of W points, each as one SIMD vector: a block goes through the union of its
+// tile's families slot by slot, with its sums in registers, so that every load is contiguous and the
+// square roots and divisions are vector instructions. A lane whose point lacks the slot (near a face, a
+// notch or the end of a row) is masked off and adds 0.0. Each point still sums its bonds in its own row's
+// order (the union is sorted by offset, as every row is), through the per-bond kernels of the per-point
+// gather (bond_vector_of, pmb_bond_weight, lps_extension_term, lps_bond_weight) instantiated for SIMD
+// vectors (std::experimental::simd), and the library is compiled without floating-point contraction, so
+// the two paths give bitwise the same forces (tested). A tile in which a bond breaks is done again by the
+// gather, which marks the bonds; tiles touching a broken bond, a removed point or a no-fail point take
+// the gather from then on. The per-point kernels remain the reference and the body a GPU runs.
 
 namespace {
 
+namespace stdx = std::experimental;
+
 constexpr int T = kPdTile;
 
-/// Lanes of the innermost loops: a compile-time trip count, so that they vectorise without runtime checks.
+/// Points per block: one SIMD vector of doubles (a 512-bit register with AVX-512).
 constexpr int W = 8;
+using Vd = stdx::fixed_size_simd<double, W>;
+using Vm = Vd::mask_type;
 
-/// The current bond vector of slot (t, d) of a tile and its squared length (the gather's bond_vector,
-/// over contiguous arrays).
-template <int D>
-inline double tile_bond(const StencilBond& sb, const double* __restrict ux, const double* __restrict uy,
-                        const double* __restrict uz, int t, std::int64_t d, double& ex, double& ey, double& ez) {
-  ex = sb.xi[0] + (ux[t + d] - ux[t]);
-  ey = sb.xi[1] + (uy[t + d] - uy[t]);
-  ez = D == 3 ? sb.xi[2] + (uz[t + d] - uz[t]) : 0.0;
-  return ex * ex + ey * ey + ez * ez;
+inline Vd load(const double* p) { return Vd(p, stdx::element_aligned); }
+
+/// Square roots of the lanes, which GCC turns into one vector square root (stdx::sqrt does the same but
+/// draws a false -Wmaybe-uninitialized from GCC 12's AVX-512 header).
+inline Vd sqrt_lanes(const Vd& x) {
+  return Vd([&](auto l) { return std::sqrt(static_cast<double>(x[l])); });
 }
 
-/// Runs lane(t, mask) over t in [0, nt) in blocks of W with compile-time trip counts, mask holding the
-/// lanes that are real bonds (bit t for point t); a last partial block is the last W points again, with
-/// the bits of those already done cleared (nt >= W). Returns the sum. The lane is copied in, with every
-/// pointer it uses by value, so that the vectoriser sees invariant bases.
-template <class Lane>
-int blocked(int nt, std::uint32_t mask, const Lane lane) {
-  int count = 0;
-  const int full = nt - nt % W;
+/// The lanes set in `bits` (bit l for lane l), as a mask: libstdc++'s bitset constructor of simd_mask,
+/// one mask-register move with AVX-512.
+inline Vm lanes_of(std::uint32_t bits) { return Vm::__from_bitset(std::bitset<W>(bits)); }
+
+/// One block of a tile: points i0 + b .. i0 + b + W - 1, of which the first `skip` are done by the
+/// previous block (a last partial block is the last W points of the tile again; nt >= W).
+struct Block {
+  int b;
+  int skip;
+};
+
+template <class Body>
+void for_blocks(int nt, const Body& body) {
   for (int base = 0; base < nt; base += W) {
     const int b = base + W <= nt ? base : nt - W;
-    const std::uint32_t m = base + W <= nt ? mask : mask & ~((1u << full) - 1u);
-    int oc = 0;
-#pragma omp simd reduction(+ : oc)
-    for (int l = 0; l < W; ++l) oc += lane(b + l, m);
-    count += oc;
+    body(Block{b, base - b});
   }
-  return count;
 }
 
-/// Whether lane t of a tile slot with lane mask `mask` is a real bond. Written as the sign of the mask
-/// shifted to put bit t on top, in 64 bits like the lanes' doubles: GCC vectorises that comparison, but
-/// not a bit extracted as a bool.
-inline bool lane_on(std::uint32_t mask, int t) {
-  return static_cast<std::int64_t>(static_cast<std::uint64_t>(mask) << static_cast<std::uint64_t>(63 - t)) < 0;
+/// The lanes of a tile slot whose lanes are `mask`, within block bl.
+inline Vm block_lanes(std::uint32_t mask, const Block& bl) {
+  return lanes_of((mask >> static_cast<unsigned>(bl.b)) & ~((1u << static_cast<unsigned>(bl.skip)) - 1u));
 }
 
-/// After the lanes of a slot found bonds over l2: marks that bond broken in each point of the tile whose
-/// bond there is over l2 (the lanes' own test, redone per point) and counts it in newly; returns the count.
+/// Stores v to p[skip .. W - 1] (the block's own lanes).
+inline void store_block(const Vd& v, double* p, int skip) {
+  static const Vd lane([](auto l) { return static_cast<double>(l); });
+  stdx::where(lane >= static_cast<double>(skip), v).copy_to(p, stdx::element_aligned);
+}
+
+/// The current bond vectors of one slot of a block (its points' bonds d points on) and their squared
+/// lengths: bond_vector_of over W lanes. ux, uy, uz point at the block's first point; ui holds its own
+/// displacements.
 template <int D>
-int mark_tile_breaks(const FamilyView& fam, const StencilBond& sb, const double* __restrict ux,
-                     const double* __restrict uy, const double* __restrict uz, std::int64_t d, std::uint32_t mask,
-                     double l2, std::size_t i0, int nt, int* newly) {
+inline Vd block_bond(const StencilBond& sb, const double* ux, const double* uy, const double* uz, const Vd (&ui)[3],
+                     std::int64_t d, Vd& ex, Vd& ey, Vd& ez) {
+  return bond_vector_of<D>(sb, ui[0], ui[1], ui[2], load(ux + d), load(uy + d), D == 3 ? load(uz + d) : Vd(0.0), ex, ey,
+                           ez);
+}
+
+template <int D>
+inline void load_own(const double* ux, const double* uy, const double* uz, Vd (&ui)[3]) {
+  ui[0] = load(ux);
+  ui[1] = load(uy);
+  ui[2] = D == 3 ? load(uz) : Vd(0.0);
+}
+
+/// The slots of a tile: stencil entry, index offset and lane mask of each.
+struct TileView {
+  const std::int64_t* deltas;
+  const std::uint16_t* pattern;
+  const std::uint32_t* masks;
+  int K;
+  std::size_t i0;
+  int nt;
+};
+
+/// Per stencil entry, what the tiles read instead of computing per slot: the limit of break_limit for
+/// this call (lim2, or +infinity without fracture) and, for LPS, lps_extension_coefficient and
+/// lps_force_coefficient; per point, LPS's m~ of the intact family.
+struct TileLaw {
+  const double* limit;
+  const double* c_ext;
+  const double* c_force;
+  const double* m_full;
+};
+
+/// PMB forces of a tile's points. When a lane finds a bond over its limit the tile is done again by the
+/// per-point gather, which breaks the bonds and gives the same forces; returns the bonds it broke.
+template <int D>
+int pmb_tile(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u, const double* lim2, const TileLaw& tl,
+             const TileView& tv, bool fracture, double* fx, double* fy, double* fz, int* newly) {
+  Vm over(false);
+  for_blocks(tv.nt, [&](const Block& bl) {
+    Vm ov(false);
+    const std::size_t i0 = tv.i0 + static_cast<std::size_t>(bl.b);
+    const double *ux = u.ux + i0, *uy = u.uy + i0, *uz = u.uz + i0, *V = fam.volume + i0, *S = fam.scale + i0;
+    Vd ui[3];
+    load_own<D>(ux, uy, uz, ui);
+    const Vd si = load(S);
+    Vd ax(0.0), ay(0.0), az(0.0);
+    for (int slot = 0; slot < tv.K; ++slot) {
+      const int k = tv.pattern[slot];  // this slot of every point of the tile is stencil entry k ...
+      const StencilBond& sb = fam.stencil[k];
+      const std::int64_t d = tv.deltas[slot];         // ... with its neighbour d points further on
+      const Vm on = block_lanes(tv.masks[slot], bl);  // ... in the lanes whose points have it
+      Vd ex, ey, ez;
+      const Vd r2 = block_bond<D>(sb, ux, uy, uz, ui, d, ex, ey, ez);
+      ov = ov || (on && r2 > Vd(tl.limit[k]));
+      // Evaluated in every lane, then selected. Adding 0.0 for a masked lane leaves the sum bitwise as
+      // skipping it does.
+      Vd w = pmb_bond_weight<Vd>(law, sqrt_lanes(r2), sb, load(V + d), si, load(S + d));
+      stdx::where(!on, w) = 0.0;
+      ax += w * ex;
+      ay += w * ey;
+      az += w * ez;
+    }
+    over = over || ov;
+    store_block(ax, fx + i0, bl.skip);
+    store_block(ay, fy + i0, bl.skip);
+    store_block(az, fz + i0, bl.skip);
+  });
+  if (!stdx::any_of(over)) return 0;
   int total = 0;
-  for (int t = 0; t < nt; ++t) {
-    double ex, ey, ez;
-    if (!lane_on(mask, t) || !over_stretched(tile_bond<D>(sb, ux, uy, uz, t, d, ex, ey, ez), l2)) continue;
-    const std::size_t i = i0 + static_cast<std::size_t>(t);
-    const auto j = static_cast<std::int32_t>(static_cast<std::int64_t>(i) + d);
-    const std::int32_t* slot = std::lower_bound(fam.neighbor + fam.row[i], fam.neighbor + fam.row[i + 1], j);
-    fam.broken[slot - fam.neighbor] = 1;
-    ++newly[i0 + static_cast<std::size_t>(t)];
-    ++total;
+  for (std::size_t i = tv.i0; i < tv.i0 + static_cast<std::size_t>(tv.nt); ++i) {
+    newly[i] = pmb_point_force<D>(law, fam, u, lim2, static_cast<int>(i), fracture, fx[i], fy[i], fz[i]);
+    total += newly[i];
   }
   return total;
 }
 
-template <int D>
-int pmb_tile(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u, const double* lim2,
-             const std::int64_t* deltas, const std::uint16_t* pattern, const std::uint32_t* masks, int K,
-             std::size_t i0, int nt, bool fracture, double* fx, double* fy, double* fz, int* newly) {
-  alignas(64) double ax[T] = {}, ay[T] = {}, az[T] = {};
-  const double* __restrict ux = u.ux + i0;
-  const double* __restrict uy = u.uy + i0;
-  const double* __restrict uz = u.uz + i0;
-  const double* __restrict V = fam.volume + i0;
-  const double* __restrict S = fam.scale + i0;
-  int total = 0;
-  for (int slot = 0; slot < K; ++slot) {
-    const int k = pattern[slot];  // this slot of every point of the tile is stencil entry k ...
-    const StencilBond sb = fam.stencil[k];
-    const std::int64_t d = deltas[slot];     // ... with its neighbour d points further on
-    const std::uint32_t mask = masks[slot];  // ... in the lanes whose points have it
-    const double l2 = break_limit(fracture, lim2, k);
-    int over_count = 0;
-    // Adding 0.0 for a broken or masked lane leaves the sum bitwise as skipping it does.
-    double* __restrict axp = ax;
-    double* __restrict ayp = ay;
-    double* __restrict azp = az;
-    const PmbLaw lw = law;
-    auto lane = [=](int t, std::uint32_t m) {
-      const bool on = lane_on(m, t);
-      double ex, ey, ez;
-      const double r2 = tile_bond<D>(sb, ux, uy, uz, t, d, ex, ey, ez);
-      const bool over = over_stretched(r2, l2);
-      // Evaluated in every lane, then selected: loads under a condition would not vectorise.
-      const double wb = pmb_bond_weight(lw, std::sqrt(r2), sb, V[t + d], S[t], S[t + d]);
-      const double w = (over || !on) ? 0.0 : wb;
-      axp[t] += w * ex;
-      ayp[t] += w * ey;
-      azp[t] += w * ez;
-      return over && on ? 1 : 0;
-    };
-    over_count = blocked(nt, mask, lane);
-    if (over_count > 0) total += mark_tile_breaks<D>(fam, sb, ux, uy, uz, d, mask, l2, i0, nt, newly);
-  }
-  for (int t = 0; t < nt; ++t) {
-    fx[i0 + static_cast<std::size_t>(t)] = ax[t];
-    fy[i0 + static_cast<std::size_t>(t)] = ay[t];
-    fz[i0 + static_cast<std::size_t>(t)] = az[t];
-  }
-  return total;
-}
-
+/// LPS pass 1 of a tile's points: the dilatation from the extensions, with the intact weighted volume
+/// m_full (every bond of a tile's point is intact). When a lane finds a bond over its limit the tile is
+/// done again by the per-point gather, which breaks the bonds; returns the bonds it broke.
 template <int D>
 int lps_tile_dilatation(const LpsLaw& law, const FamilyView& fam, const DisplacementView& u, const LpsPointView& p,
-                        const double* lim2, const std::int64_t* deltas, const std::uint16_t* pattern,
-                        const std::uint32_t* masks, int K, std::size_t i0, int nt, bool fracture, int* newly) {
-  alignas(64) double sum[T] = {}, mi[T] = {};
-  const double* __restrict ux = u.ux + i0;
-  const double* __restrict uy = u.uy + i0;
-  const double* __restrict uz = u.uz + i0;
-  const double* __restrict V = fam.volume + i0;
-  int total = 0;
-  for (int slot = 0; slot < K; ++slot) {
-    const int k = pattern[slot];  // this slot of every point of the tile is stencil entry k ...
-    const StencilBond sb = fam.stencil[k];
-    const std::int64_t d = deltas[slot];  // ... with its neighbour d points further on
-    const std::uint32_t mask = masks[slot];
-    const double l2 = break_limit(fracture, lim2, k);
-    const double om = law.omega(sb.length);
-    double* __restrict sp = sum;
-    double* __restrict mp = mi;
-    const int over_count = blocked(nt, mask, [=](int t, std::uint32_t m) {
-      const bool on = lane_on(m, t);
-      double ex, ey, ez;
-      const double r2 = tile_bond<D>(sb, ux, uy, uz, t, d, ex, ey, ez);
-      const bool over = lps_dilatation_bond(sb, om, V[t + d], r2, l2, on, sp[t], mp[t]);
-      return over && on ? 1 : 0;
-    });
-    if (over_count > 0) total += mark_tile_breaks<D>(fam, sb, ux, uy, uz, d, mask, l2, i0, nt, newly);
+                        const double* lim2, const TileLaw& tl, const TileView& tv, bool fracture, int* newly) {
+  alignas(64) double sum[T];
+  Vm over(false);
+  for_blocks(tv.nt, [&](const Block& bl) {
+    Vm ov(false);
+    const std::size_t i0 = tv.i0 + static_cast<std::size_t>(bl.b);
+    const double *ux = u.ux + i0, *uy = u.uy + i0, *uz = u.uz + i0, *V = fam.volume + i0;
+    Vd ui[3];
+    load_own<D>(ux, uy, uz, ui);
+    Vd s(0.0);
+    for (int slot = 0; slot < tv.K; ++slot) {
+      const int k = tv.pattern[slot];
+      const StencilBond& sb = fam.stencil[k];
+      const std::int64_t d = tv.deltas[slot];
+      const Vm on = block_lanes(tv.masks[slot], bl);
+      Vd ex, ey, ez;
+      const Vd r2 = block_bond<D>(sb, ux, uy, uz, ui, d, ex, ey, ez);
+      ov = ov || (on && r2 > Vd(tl.limit[k]));
+      Vd we = lps_extension_term<Vd>(tl.c_ext[k], load(V + d), sqrt_lanes(r2), sb.length);
+      stdx::where(!on, we) = 0.0;
+      s += we;
+    }
+    over = over || ov;
+    store_block(s, sum + bl.b, bl.skip);
+  });
+  if (!stdx::any_of(over)) {
+    for (int t = 0; t < tv.nt; ++t) {
+      const auto i = tv.i0 + static_cast<std::size_t>(t);
+      lps_finish_point<D>(law, p, static_cast<int>(i), sum[t], tl.m_full[i]);
+    }
+    return 0;
   }
-  for (int t = 0; t < nt; ++t) lps_finish_point<D>(law, p, static_cast<int>(i0) + t, sum[t], mi[t]);
+  int total = 0;
+  for (std::size_t i = tv.i0; i < tv.i0 + static_cast<std::size_t>(tv.nt); ++i) {
+    newly[i] = lps_point_dilatation<D>(law, fam, u, p, lim2, static_cast<int>(i), fracture);
+    total += newly[i];
+  }
   return total;
 }
 
 template <int D>
-void lps_tile_force(const LpsLaw& law, const FamilyView& fam, const DisplacementView& u, const LpsPointView& p,
-                    const std::int64_t* deltas, const std::uint16_t* pattern, const std::uint32_t* masks, int K,
-                    std::size_t i0, int nt, double* fx, double* fy, double* fz) {
-  alignas(64) double ax[T] = {}, ay[T] = {}, az[T] = {};
-  const double* __restrict ux = u.ux + i0;
-  const double* __restrict uy = u.uy + i0;
-  const double* __restrict uz = u.uz + i0;
-  const double* __restrict V = fam.volume + i0;
-  const double* __restrict q = p.q + i0;
-  const double* __restrict bt = p.bt + i0;
-  const double* __restrict bm = p.bm + i0;
-  for (int slot = 0; slot < K; ++slot) {
-    const int k = pattern[slot];  // this slot of every point of the tile is stencil entry k ...
-    const StencilBond sb = fam.stencil[k];
-    const std::int64_t d = deltas[slot];  // ... with its neighbour d points further on
-    const std::uint32_t mask = masks[slot];
-    double* __restrict axp = ax;
-    double* __restrict ayp = ay;
-    double* __restrict azp = az;
-    const LpsLaw lw = law;
-    blocked(nt, mask, [=](int t, std::uint32_t m) {
-      const bool on = lane_on(m, t);
-      double ex, ey, ez;
-      const double r = std::sqrt(tile_bond<D>(sb, ux, uy, uz, t, d, ex, ey, ez));
-      const double wb = lps_bond_weight(lw, r, sb, V[t + d], q[t], q[t + d], bm[t], bm[t + d], bt[t], bt[t + d]);
-      const double w = on ? wb : 0.0;
-      axp[t] += w * ex;
-      ayp[t] += w * ey;
-      azp[t] += w * ez;
-      return 0;
-    });
-  }
-  for (int t = 0; t < nt; ++t) {
-    fx[i0 + static_cast<std::size_t>(t)] = ax[t];
-    fy[i0 + static_cast<std::size_t>(t)] = ay[t];
-    fz[i0 + static_cast<std::size_t>(t)] = az[t];
-  }
+void lps_tile_force(const FamilyView& fam, const DisplacementView& u, const LpsPointView& p, const TileLaw& tl,
+                    const TileView& tv, double* fx, double* fy, double* fz) {
+  for_blocks(tv.nt, [&](const Block& bl) {
+    const std::size_t i0 = tv.i0 + static_cast<std::size_t>(bl.b);
+    const double *ux = u.ux + i0, *uy = u.uy + i0, *uz = u.uz + i0, *V = fam.volume + i0;
+    const double *a = p.a + i0, *bm = p.bm + i0;
+    Vd ui[3];
+    load_own<D>(ux, uy, uz, ui);
+    const Vd ai = load(a), bmi = load(bm);
+    Vd ax(0.0), ay(0.0), az(0.0);
+    for (int slot = 0; slot < tv.K; ++slot) {
+      const int k = tv.pattern[slot];
+      const StencilBond& sb = fam.stencil[k];
+      const std::int64_t d = tv.deltas[slot];
+      const Vm on = block_lanes(tv.masks[slot], bl);
+      Vd ex, ey, ez;
+      const Vd r = sqrt_lanes(block_bond<D>(sb, ux, uy, uz, ui, d, ex, ey, ez));
+      Vd w = lps_bond_weight<Vd>(tl.c_force[k], sb.length, r, load(V + d), ai, load(a + d), bmi, load(bm + d));
+      stdx::where(!on, w) = 0.0;
+      ax += w * ex;
+      ay += w * ey;
+      az += w * ez;
+    }
+    store_block(ax, fx + i0, bl.skip);
+    store_block(ay, fy + i0, bl.skip);
+    store_block(az, fz + i0, bl.skip);
+  });
 }
 
 }  // namespace
@@ -211,11 +237,15 @@ ForceModel::ForceModel(PdModel& model, PdLaw law) : model_(model), law_(law) {
   if (const auto* lps = std::get_if<LpsLaw>(&law_)) {
     if (lps->d != model_.spatial_dim()) throw std::invalid_argument("LPS law and grid differ in dimension");
     lim2_ = stretch_limits(model_.stencil, lps->s0);
+    for (const StencilBond& sb : model_.stencil) {
+      c_ext_.push_back(lps_extension_coefficient(*lps, sb));
+      c_force_.push_back(lps_force_coefficient(*lps, sb));
+    }
     m_.assign(n, 0.0);
     bm_.assign(n, 0.0);
     theta_.assign(n, 0.0);
-    bt_.assign(n, 0.0);
-    q_.assign(n, 0.0);
+    a_.assign(n, 0.0);
+    m_full_.assign(n, 0.0);
     std::vector<double> g(n, 0.0);
     const int d = lps->d;
     for (std::size_t i = 0; i < n; ++i) {
@@ -224,8 +254,9 @@ ForceModel::ForceModel(PdModel& model, PdLaw law) : model_(model), law_(law) {
       double s = 0.0;
       for (auto k = model_.row[i]; k < model_.row[i + 1]; ++k) {
         const auto& sb = model_.stencil[model_.bond[static_cast<std::size_t>(k)]];
-        s += lps->omega(sb.length) * sb.length * sb.beta *
-             model_.volume[static_cast<std::size_t>(model_.neighbor[static_cast<std::size_t>(k)])];
+        const double Vj = model_.volume[static_cast<std::size_t>(model_.neighbor[static_cast<std::size_t>(k)])];
+        s += lps->omega(sb.length) * sb.length * sb.beta * Vj;
+        m_full_[i] += lps_length_term(lps_extension_coefficient(*lps, sb), Vj, sb.length);  // the gather's m~
       }
       g[i] = m_[i] > 0.0 ? d * s / m_[i] : 0.0;
     }
@@ -239,6 +270,7 @@ ForceModel::ForceModel(PdModel& model, PdLaw law) : model_(model), law_(law) {
     lim2_ = stretch_limits(model_.stencil, pmb.s0);
     for (std::size_t i = 0; i < n; ++i) bound_[i] = pmb_point_stiffness_bound(pmb, fam, static_cast<int>(i));
   }
+  unbreakable_.assign(model_.stencil.size(), INFINITY);
   refresh();
 }
 
@@ -413,6 +445,7 @@ std::size_t ForceModel::forces_d(const core::Exec& exec, const Field3& u, Field3
   const std::uint16_t* pk = pattern_k_.data();
   const std::uint32_t* pm = pattern_m_.data();
   const double* lim2 = lim2_.data();
+  const TileLaw tl{fracture ? lim2 : unbreakable_.data(), c_ext_.data(), c_force_.data(), m_full_.data()};
   if (const auto* pmb = std::get_if<PmbLaw>(&law_)) {
     const PmbLaw law = *pmb;
     core::forall(exec, chunks_.size(), [=](std::size_t c) {
@@ -421,9 +454,8 @@ std::size_t ForceModel::forces_d(const core::Exec& exec, const Field3& u, Field3
       for (std::size_t i = i0; i < i1; ++i) newly[i] = 0;
       if (use_fast && ch.fast) {
         const auto K = static_cast<int>(pbegin[ch.pattern + 1] - pbegin[ch.pattern]);
-        if (pmb_tile<D>(law, fam, uv, lim2, pd + pbegin[ch.pattern], pk + pbegin[ch.pattern], pm + pbegin[ch.pattern],
-                        K, i0, ch.size, fracture, fx, fy, fz, newly) > 0)
-          ch.fast = 0;
+        const TileView tv{pd + pbegin[ch.pattern], pk + pbegin[ch.pattern], pm + pbegin[ch.pattern], K, i0, ch.size};
+        if (pmb_tile<D>(law, fam, uv, lim2, tl, tv, fracture, fx, fy, fz, newly) > 0) ch.fast = 0;
         return;
       }
       for (std::size_t i = i0; i < i1; ++i) {
@@ -437,16 +469,15 @@ std::size_t ForceModel::forces_d(const core::Exec& exec, const Field3& u, Field3
     });
   } else {
     const LpsLaw law = std::get<LpsLaw>(law_);
-    const LpsPointView pv{m_.data(), bm_.data(), theta_.data(), q_.data(), bt_.data()};
+    const LpsPointView pv{m_.data(), bm_.data(), theta_.data(), a_.data()};
     core::forall(exec, chunks_.size(), [=](std::size_t c) {
       Chunk& ch = chunks[c];
       const std::size_t i0 = ch.begin, i1 = i0 + ch.size;
       for (std::size_t i = i0; i < i1; ++i) newly[i] = 0;
       if (use_fast && ch.fast) {
         const auto K = static_cast<int>(pbegin[ch.pattern + 1] - pbegin[ch.pattern]);
-        if (lps_tile_dilatation<D>(law, fam, uv, pv, lim2, pd + pbegin[ch.pattern], pk + pbegin[ch.pattern],
-                                   pm + pbegin[ch.pattern], K, i0, ch.size, fracture, newly) > 0)
-          ch.fast = 0;
+        const TileView tv{pd + pbegin[ch.pattern], pk + pbegin[ch.pattern], pm + pbegin[ch.pattern], K, i0, ch.size};
+        if (lps_tile_dilatation<D>(law, fam, uv, pv, lim2, tl, tv, fracture, newly) > 0) ch.fast = 0;
         return;
       }
       for (std::size_t i = i0; i < i1; ++i) {
@@ -459,8 +490,8 @@ std::size_t ForceModel::forces_d(const core::Exec& exec, const Field3& u, Field3
       const std::size_t i0 = ch.begin, i1 = i0 + ch.size;
       if (use_fast && ch.fast) {
         const auto K = static_cast<int>(pbegin[ch.pattern + 1] - pbegin[ch.pattern]);
-        lps_tile_force<D>(law, fam, uv, pv, pd + pbegin[ch.pattern], pk + pbegin[ch.pattern], pm + pbegin[ch.pattern],
-                          K, i0, ch.size, fx, fy, fz);
+        const TileView tv{pd + pbegin[ch.pattern], pk + pbegin[ch.pattern], pm + pbegin[ch.pattern], K, i0, ch.size};
+        lps_tile_force<D>(fam, uv, pv, tl, tv, fx, fy, fz);
         return;
       }
       for (std::size_t i = i0; i < i1; ++i) {
@@ -494,7 +525,7 @@ void ForceModel::energy_d(const core::Exec& exec, const Field3& u, std::vector<d
     core::forall(exec, n, [=](std::size_t i) { w[i] = pmb_point_energy<D>(law, fam, uv, static_cast<int>(i)); });
   } else {
     const LpsLaw law = std::get<LpsLaw>(law_);
-    const LpsPointView pv{m_.data(), bm_.data(), theta_.data(), q_.data(), bt_.data()};
+    const LpsPointView pv{m_.data(), bm_.data(), theta_.data(), a_.data()};
     const double* lim2 = lim2_.data();
     // Dilatation without breaking: the energy of the current bond states.
     core::forall(exec, n,

@@ -97,8 +97,11 @@ class ForceModel : public PointForces {
 
   PdModel& model_;
   PdLaw law_;
-  std::vector<double> lim2_;                     // ((1 + s0) L)^2 per stencil entry
-  std::vector<double> m_, bm_, theta_, q_, bt_;  // LPS per-point data (LpsPointView)
+  std::vector<double> lim2_;                // ((1 + s0) L)^2 per stencil entry
+  std::vector<double> m_, bm_, theta_, a_;  // LPS per-point data (LpsPointView)
+  std::vector<double> m_full_;              // LPS: sum of omega L beta V_j L over all bonds, in row order
+  std::vector<double> unbreakable_;         // +infinity per stencil entry: the tiles' limits without fracture
+  std::vector<double> c_ext_, c_force_;     // LPS per stencil entry (TileLaw)
   std::vector<double> bound_;
   std::vector<int> newly_;  // per-point count of bonds broken in the last call
   // Structured fast path: tiles of up to kPdTile consecutive points with intact families free of no-fail

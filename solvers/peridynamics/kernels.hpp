@@ -41,14 +41,23 @@ struct DisplacementView {
   const double* uz;  ///< unused in 2D
 };
 
-/// Current bond vector xi + eta of slot k of point i; returns its squared length. D = 2 ignores z.
+/// Current bond vector xi + eta = xi + (u_j - u_i) from both ends' displacements; returns its squared
+/// length. R is double, or a SIMD vector of doubles for the host's tiles (the same operations in each lane,
+/// so both give bitwise the same values). D = 2 ignores z.
+template <int D, class R>
+TOUGH_HD inline R bond_vector_of(const StencilBond& sb, R uxi, R uyi, R uzi, R uxj, R uyj, R uzj, R& ex, R& ey, R& ez) {
+  ex = sb.xi[0] + (uxj - uxi);
+  ey = sb.xi[1] + (uyj - uyi);
+  ez = D == 3 ? sb.xi[2] + (uzj - uzi) : R(0.0);
+  return ex * ex + ey * ey + ez * ez;
+}
+
+/// Current bond vector of the bond from point i to point j; returns its squared length.
 template <int D>
 TOUGH_HD inline double bond_vector(const StencilBond& sb, const DisplacementView& u, int i, int j, double& ex,
                                    double& ey, double& ez) {
-  ex = sb.xi[0] + (u.ux[j] - u.ux[i]);
-  ey = sb.xi[1] + (u.uy[j] - u.uy[i]);
-  ez = D == 3 ? sb.xi[2] + (u.uz[j] - u.uz[i]) : 0.0;
-  return ex * ex + ey * ey + ez * ez;
+  return bond_vector_of<D>(sb, u.ux[i], u.uy[i], D == 3 ? u.uz[i] : 0.0, u.ux[j], u.uy[j], D == 3 ? u.uz[j] : 0.0, ex,
+                           ey, ez);
 }
 
 /// Breaking test without a square root: s > s0  <=>  r^2 > ((1 + s0) L)^2 = lim2 (per stencil entry).
@@ -72,10 +81,11 @@ inline std::vector<double> stretch_limits(const std::vector<StencilBond>& st, do
 // ------------------------------------------------------------------------------------------------ PMB
 
 /// Force density weight of an intact PMB bond, w, with f_i += w (xi + eta): c s beta V_j lambda_ij / r.
-/// One expression for every loop that evaluates it, so all give bitwise the same sums.
-TOUGH_HD inline double pmb_bond_weight(const PmbLaw& law, double r, const StencilBond& sb, double Vj, double si,
-                                       double sj) {
-  const double s = (r - sb.length) * sb.inv_length;
+/// One expression for every loop that evaluates it (R: a double or a SIMD vector of them), so all give
+/// bitwise the same sums.
+template <class R>
+TOUGH_HD inline R pmb_bond_weight(const PmbLaw& law, R r, const StencilBond& sb, R Vj, R si, R sj) {
+  const R s = (r - sb.length) * sb.inv_length;
   return law.force(s) * sb.beta * Vj * (0.5 * (si + sj)) / r;
 }
 
@@ -94,13 +104,12 @@ TOUGH_HD inline int pmb_point_force(const PmbLaw& law, const FamilyView& fam, co
     const StencilBond& sb = fam.stencil[fam.bond[k]];
     double ex, ey, ez;
     const double r2 = bond_vector<D>(sb, u, i, j, ex, ey, ez);
-    const double r = std::sqrt(r2);
     if (over_stretched(r2, break_limit(fail_i && !fam.no_fail[j], lim2, fam.bond[k]))) {
       fam.broken[k] = 1;
       ++newly;
       continue;
     }
-    const double w = pmb_bond_weight(law, r, sb, fam.volume[j], scale_i, fam.scale[j]);
+    const double w = pmb_bond_weight<double>(law, std::sqrt(r2), sb, fam.volume[j], scale_i, fam.scale[j]);
     ax += w * ex;
     ay += w * ey;
     az += w * ez;
@@ -142,16 +151,15 @@ TOUGH_HD inline double pmb_point_stiffness_bound(const PmbLaw& law, const Family
 
 // ------------------------------------------------------------------------------------------------ LPS
 
-/// Per point: weighted volume m (reference, all bonds), B / m (0 for an empty family), dilatation theta,
-/// the coefficient q = (d kappa theta - B S / m) / m of the force state, where
-/// S = sum_intact omega L e^d v = theta (m - m~) / d and m~ is the intact weighted volume, and
-/// bt = (B / m) theta / d, which the force pass reads instead of dividing by d per bond.
+/// Per point: weighted volume m (reference, all bonds), b = B / m (0 for an empty family), dilatation
+/// theta, and a = q - b theta / d, where q = (d kappa theta - B S / m) / m is the coefficient of the force
+/// state, S = sum_intact omega L e^d v = theta (m - m~) / d and m~ is the intact weighted volume. The
+/// force pass reads a and b: t_ij + t_ji = omega ((a_i + a_j) L + (b_i + b_j) e).
 struct LpsPointView {
   const double* m;
   const double* bm;
   double* theta;
-  double* q;
-  double* bt;
+  double* a;
 };
 
 TOUGH_HD inline double lps_weighted_volume(const LpsLaw& law, const FamilyView& fam, int i, bool intact_only) {
@@ -164,31 +172,46 @@ TOUGH_HD inline double lps_weighted_volume(const LpsLaw& law, const FamilyView& 
   return m;
 }
 
-/// theta and q of a point from its sums sum_intact omega L e v and sum_intact omega L^2 v.
+/// theta and a of a point from its sums sum_intact omega L e v and sum_intact omega L^2 v.
 template <int D>
 TOUGH_HD inline void lps_finish_point(const LpsLaw& law, const LpsPointView& p, int i, double sum, double m_intact) {
   const double m = p.m[i];
   const double theta = m > 0.0 ? D * sum / m : 0.0;
   const double S = theta * (m - m_intact) / D;
+  const double q = m > 0.0 ? (D * law.kappa * theta - law.B * S / m) / m : 0.0;
   p.theta[i] = theta;
-  p.q[i] = m > 0.0 ? (D * law.kappa * theta - law.B * S / m) / m : 0.0;
-  p.bt[i] = p.bm[i] * theta / D;
+  p.a[i] = q - p.bm[i] * theta / D;
 }
 
-/// One bond of point i in pass 1, for the per-point gather and the structured tile path alike: r2 is its
-/// current squared length, om = omega(L) (the caller hoists it), Vj the neighbour's volume and lim2 the
-/// limit of break_limit. Returns whether the bond breaks now; otherwise adds its weighted extension
-/// omega L beta V_j e to sum and omega L beta V_j L to m_intact, beta being the partial-volume factor.
-/// A bond that breaks, or a tile lane that is off (`on` false), adds 0.0: the sums start at +0.0 and so
-/// stay bitwise as skipping it leaves them, and the tile's lanes need no branch.
-TOUGH_HD inline bool lps_dilatation_bond(const StencilBond& sb, double om, double Vj, double r2, double lim2, bool on,
+/// The weights of a stencil entry's bond in the two passes: omega L beta in the dilatation and omega beta
+/// in the force (beta is the partial-volume factor). The tiles read them precomputed per entry.
+TOUGH_HD inline double lps_extension_coefficient(const LpsLaw& law, const StencilBond& sb) {
+  return law.omega(sb.length) * sb.length * sb.beta;
+}
+TOUGH_HD inline double lps_force_coefficient(const LpsLaw& law, const StencilBond& sb) {
+  return law.omega(sb.length) * sb.beta;
+}
+
+/// What one intact bond of point i adds in pass 1, for the per-point gather and the structured tile path
+/// alike (R: a double or a SIMD vector of them): its weighted extension omega L beta V_j e, from its
+/// current length r, c = lps_extension_coefficient and the neighbour's volume Vj.
+template <class R>
+TOUGH_HD inline R lps_extension_term(double c, R Vj, R r, double L) {
+  return c * Vj * (r - L);
+}
+
+/// Its weighted length omega L beta V_j L (m~ sums it over the intact bonds).
+TOUGH_HD inline double lps_length_term(double c, double Vj, double L) { return c * Vj * L; }
+
+/// One bond of point i in pass 1: returns whether it breaks now (r2 over the limit lim2 of break_limit);
+/// otherwise adds its terms to sum and m_intact.
+TOUGH_HD inline bool lps_dilatation_bond(const LpsLaw& law, const StencilBond& sb, double Vj, double r2, double lim2,
                                          double& sum, double& m_intact) {
-  const bool over = over_stretched(r2, lim2);
-  const double wv = om * sb.length * sb.beta * Vj;
-  const double e = std::sqrt(r2) - sb.length;
-  sum += (over || !on) ? 0.0 : wv * e;
-  m_intact += (over || !on) ? 0.0 : wv * sb.length;
-  return over;
+  if (over_stretched(r2, lim2)) return true;
+  const double c = lps_extension_coefficient(law, sb);
+  sum += lps_extension_term(c, Vj, std::sqrt(r2), sb.length);
+  m_intact += lps_length_term(c, Vj, sb.length);
+  return false;
 }
 
 /// Pass 1: breaks over-stretched bonds of i, then its dilatation and force-state coefficient.
@@ -205,7 +228,7 @@ TOUGH_HD inline int lps_point_dilatation(const LpsLaw& law, const FamilyView& fa
     double ex, ey, ez;
     const double r2 = bond_vector<D>(sb, u, i, j, ex, ey, ez);
     const double l2 = break_limit(fail_i && !fam.no_fail[j], lim2, fam.bond[k]);
-    if (lps_dilatation_bond(sb, law.omega(sb.length), fam.volume[j], r2, l2, true, sum, m_intact)) {
+    if (lps_dilatation_bond(law, sb, fam.volume[j], r2, l2, sum, m_intact)) {
       fam.broken[k] = 1;
       ++newly;
     }
@@ -216,12 +239,13 @@ TOUGH_HD inline int lps_point_dilatation(const LpsLaw& law, const FamilyView& fa
 
 /// Weight w of an intact LPS bond, f_i += w (xi + eta): (t_ij + t_ji) beta V_j / r with
 /// t_ij = q_i omega L + (B / m_i) omega (e - theta_i L / d), summed over both ends as
-/// omega ((q_i + q_j) L + (b_i + b_j) e - (bt_i + bt_j) L), b = B / m, bt = b theta / d.
-TOUGH_HD inline double lps_bond_weight(const LpsLaw& law, double r, const StencilBond& sb, double Vj, double qi,
-                                       double qj, double bi, double bj, double bti, double btj) {
-  const double e = r - sb.length;
-  const double t = law.omega(sb.length) * ((qi + qj) * sb.length + (bi + bj) * e - (bti + btj) * sb.length);
-  return t * sb.beta * Vj / r;
+/// omega ((a_i + a_j) L + (b_i + b_j) e) (LpsPointView); c = lps_force_coefficient. R: a double or a SIMD
+/// vector of them.
+template <class R>
+TOUGH_HD inline R lps_bond_weight(double c, double L, R r, R Vj, R ai, R aj, R bi, R bj) {
+  const R e = r - L;
+  const R t = (ai + aj) * L + (bi + bj) * e;
+  return t * c * Vj / r;
 }
 
 /// Pass 2: f_i = sum_j (t_ij + t_ji) beta V_j M_ij.
@@ -229,14 +253,15 @@ template <int D>
 TOUGH_HD inline void lps_point_force(const LpsLaw& law, const FamilyView& fam, const DisplacementView& u,
                                      const LpsPointView& p, int i, double& fx, double& fy, double& fz) {
   double ax = 0.0, ay = 0.0, az = 0.0;
-  const double qi = p.q[i], ti = p.bt[i], bi = p.bm[i];
+  const double ai = p.a[i], bi = p.bm[i];
   for (std::int64_t k = fam.row[i]; k < fam.row[i + 1]; ++k) {
     if (fam.broken[k]) continue;
     const int j = fam.neighbor[k];
     const StencilBond& sb = fam.stencil[fam.bond[k]];
     double ex, ey, ez;
     const double r = std::sqrt(bond_vector<D>(sb, u, i, j, ex, ey, ez));
-    const double w = lps_bond_weight(law, r, sb, fam.volume[j], qi, p.q[j], bi, p.bm[j], ti, p.bt[j]);
+    const double w =
+        lps_bond_weight<double>(lps_force_coefficient(law, sb), sb.length, r, fam.volume[j], ai, p.a[j], bi, p.bm[j]);
     ax += w * ex;
     ay += w * ey;
     az += w * ez;

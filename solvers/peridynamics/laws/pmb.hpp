@@ -58,7 +58,10 @@ struct PmbLaw {
   }
 
   /// Pairwise force density per unit stretch (times V_j gives the force density on i).
-  TOUGH_HD double force(double s) const { return c * s; }
+  template <class R>
+  TOUGH_HD R force(R s) const {
+    return c * s;
+  }
   /// Micropotential of a bond of reference length L at stretch s.
   TOUGH_HD double micropotential(double s, double L) const { return 0.5 * c * s * s * L; }
   /// Stiffness of the bond along itself, d(force)/d(elongation), for time-step bounds.

@@ -88,11 +88,9 @@ inline void load_own(const double* ux, const double* uy, const double* uz, Vd (&
   ui[2] = D == 3 ? load(uz) : Vd(0.0);
 }
 
-/// The slots of a tile: stencil entry, index offset and lane mask of each.
+/// The slots of a tile and its points.
 struct TileView {
-  const std::int64_t* deltas;
-  const std::uint16_t* pattern;
-  const std::uint32_t* masks;
+  const TileSlot* slots;
   int K;
   std::size_t i0;
   int nt;
@@ -123,10 +121,11 @@ int pmb_tile(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u
     const Vd si = load(S);
     Vd ax(0.0), ay(0.0), az(0.0);
     for (int slot = 0; slot < tv.K; ++slot) {
-      const int k = tv.pattern[slot];  // this slot of every point of the tile is stencil entry k ...
+      const TileSlot& sl = tv.slots[slot];
+      const auto k = sl.k;  // this slot of every point of the tile is stencil entry k ...
       const StencilBond& sb = fam.stencil[k];
-      const std::int64_t d = tv.deltas[slot];         // ... with its neighbour d points further on
-      const Vm on = block_lanes(tv.masks[slot], bl);  // ... in the lanes whose points have it
+      const std::int64_t d = sl.d;             // ... with its neighbour d points further on
+      const Vm on = block_lanes(sl.mask, bl);  // ... in the lanes whose points have it
       Vd ex, ey, ez;
       const Vd r2 = block_bond<D>(sb, ux, uy, uz, ui, d, ex, ey, ez);
       ov = ov || (on && r2 > Vd(tl.limit[k]));
@@ -168,10 +167,11 @@ int lps_tile_dilatation(const LpsLaw& law, const FamilyView& fam, const Displace
     load_own<D>(ux, uy, uz, ui);
     Vd s(0.0);
     for (int slot = 0; slot < tv.K; ++slot) {
-      const int k = tv.pattern[slot];
+      const TileSlot& sl = tv.slots[slot];
+      const auto k = sl.k;
       const StencilBond& sb = fam.stencil[k];
-      const std::int64_t d = tv.deltas[slot];
-      const Vm on = block_lanes(tv.masks[slot], bl);
+      const std::int64_t d = sl.d;
+      const Vm on = block_lanes(sl.mask, bl);
       Vd ex, ey, ez;
       const Vd r2 = block_bond<D>(sb, ux, uy, uz, ui, d, ex, ey, ez);
       ov = ov || (on && r2 > Vd(tl.limit[k]));
@@ -209,10 +209,11 @@ void lps_tile_force(const FamilyView& fam, const DisplacementView& u, const LpsP
     const Vd ai = load(a), bmi = load(bm);
     Vd ax(0.0), ay(0.0), az(0.0);
     for (int slot = 0; slot < tv.K; ++slot) {
-      const int k = tv.pattern[slot];
+      const TileSlot& sl = tv.slots[slot];
+      const auto k = sl.k;
       const StencilBond& sb = fam.stencil[k];
-      const std::int64_t d = tv.deltas[slot];
-      const Vm on = block_lanes(tv.masks[slot], bl);
+      const std::int64_t d = sl.d;
+      const Vm on = block_lanes(sl.mask, bl);
       Vd ex, ey, ez;
       const Vd r = sqrt_lanes(block_bond<D>(sb, ux, uy, uz, ui, d, ex, ey, ez));
       Vd w = lps_bond_weight<Vd>(tl.c_force[k], sb.length, r, load(V + d), ai, load(a + d), bmi, load(bm + d));
@@ -286,14 +287,6 @@ bool regular_point(const PdModel& m, std::size_t i) {
   return true;
 }
 
-/// One slot of a tile: stencil entry k at index offset d, present in the lanes set in mask.
-struct TileSlot {
-  std::int64_t d;
-  std::uint16_t k;
-  std::uint32_t mask;
-  bool operator==(const TileSlot&) const = default;
-};
-
 /// The union of the families of a run of points, slots ordered by offset (each row is sorted by
 /// neighbour, so every point's own slots are a subsequence of it, in its own order).
 class TileBuilder {
@@ -308,12 +301,12 @@ class TileBuilder {
     std::size_t a = 0;
     for (auto s = m_.row[i]; s < m_.row[i + 1]; ++s) {
       const auto q = static_cast<std::size_t>(s);
-      const TileSlot t{static_cast<std::int64_t>(m_.neighbor[q]) - static_cast<std::int64_t>(i), m_.bond[q],
-                       1u << lane};
+      const TileSlot t{static_cast<std::int64_t>(m_.neighbor[q]) - static_cast<std::int64_t>(i), 1u << lane,
+                       m_.bond[q]};
       while (a < slots_.size() && (slots_[a].d < t.d || (slots_[a].d == t.d && slots_[a].k < t.k)))
         merged.push_back(slots_[a++]);
       if (a < slots_.size() && slots_[a].d == t.d && slots_[a].k == t.k)
-        merged.push_back({t.d, t.k, slots_[a++].mask | t.mask});
+        merged.push_back({t.d, slots_[a++].mask | t.mask, t.k});
       else
         merged.push_back(t);
     }
@@ -352,28 +345,19 @@ void ForceModel::refresh() {
   // gathered bond); points left out take the per-point gather.
   constexpr double kMinFill = 0.6;
   pattern_begin_.assign(1, 0);
-  pattern_k_.clear();
-  pattern_d_.clear();
-  pattern_m_.clear();
+  pattern_slots_.clear();
   chunks_.clear();
   auto same = [&](std::size_t p, const std::vector<TileSlot>& t) {
     const auto pb = pattern_begin_[p], pe = pattern_begin_[p + 1];
-    if (pe - pb != t.size()) return false;
-    for (std::size_t q = 0; q < t.size(); ++q)
-      if (pattern_k_[pb + q] != t[q].k || pattern_d_[pb + q] != t[q].d || pattern_m_[pb + q] != t[q].mask) return false;
-    return true;
+    return pe - pb == t.size() && std::equal(t.begin(), t.end(), pattern_slots_.begin() + pb);
   };
   auto pattern_of = [&](const std::vector<TileSlot>& t) {
     // Tiles recur row after row: look back over the most recent patterns.
     const std::size_t np = pattern_begin_.size() - 1;
     for (std::size_t p = np; p-- > 0 && p + 64 >= np;)
       if (same(p, t)) return static_cast<std::uint32_t>(p);
-    for (const auto& e : t) {
-      pattern_k_.push_back(e.k);
-      pattern_d_.push_back(e.d);
-      pattern_m_.push_back(e.mask);
-    }
-    pattern_begin_.push_back(static_cast<std::uint32_t>(pattern_k_.size()));
+    pattern_slots_.insert(pattern_slots_.end(), t.begin(), t.end());
+    pattern_begin_.push_back(static_cast<std::uint32_t>(pattern_slots_.size()));
     return static_cast<std::uint32_t>(np);
   };
   auto gather = [&](std::size_t i, std::size_t k) {  // consecutive gathered points share a chunk
@@ -440,10 +424,8 @@ std::size_t ForceModel::forces_d(const core::Exec& exec, const Field3& u, Field3
   int* newly = newly_.data();
   Chunk* chunks = chunks_.data();
   const bool use_fast = fast_path_;
-  const std::int64_t* pd = pattern_d_.data();
+  const TileSlot* ps = pattern_slots_.data();
   const std::uint32_t* pbegin = pattern_begin_.data();
-  const std::uint16_t* pk = pattern_k_.data();
-  const std::uint32_t* pm = pattern_m_.data();
   const double* lim2 = lim2_.data();
   const TileLaw tl{fracture ? lim2 : unbreakable_.data(), c_ext_.data(), c_force_.data(), m_full_.data()};
   if (const auto* pmb = std::get_if<PmbLaw>(&law_)) {
@@ -454,7 +436,7 @@ std::size_t ForceModel::forces_d(const core::Exec& exec, const Field3& u, Field3
       for (std::size_t i = i0; i < i1; ++i) newly[i] = 0;
       if (use_fast && ch.fast) {
         const auto K = static_cast<int>(pbegin[ch.pattern + 1] - pbegin[ch.pattern]);
-        const TileView tv{pd + pbegin[ch.pattern], pk + pbegin[ch.pattern], pm + pbegin[ch.pattern], K, i0, ch.size};
+        const TileView tv{ps + pbegin[ch.pattern], K, i0, ch.size};
         if (pmb_tile<D>(law, fam, uv, lim2, tl, tv, fracture, fx, fy, fz, newly) > 0) ch.fast = 0;
         return;
       }
@@ -476,7 +458,7 @@ std::size_t ForceModel::forces_d(const core::Exec& exec, const Field3& u, Field3
       for (std::size_t i = i0; i < i1; ++i) newly[i] = 0;
       if (use_fast && ch.fast) {
         const auto K = static_cast<int>(pbegin[ch.pattern + 1] - pbegin[ch.pattern]);
-        const TileView tv{pd + pbegin[ch.pattern], pk + pbegin[ch.pattern], pm + pbegin[ch.pattern], K, i0, ch.size};
+        const TileView tv{ps + pbegin[ch.pattern], K, i0, ch.size};
         if (lps_tile_dilatation<D>(law, fam, uv, pv, lim2, tl, tv, fracture, newly) > 0) ch.fast = 0;
         return;
       }
@@ -490,7 +472,7 @@ std::size_t ForceModel::forces_d(const core::Exec& exec, const Field3& u, Field3
       const std::size_t i0 = ch.begin, i1 = i0 + ch.size;
       if (use_fast && ch.fast) {
         const auto K = static_cast<int>(pbegin[ch.pattern + 1] - pbegin[ch.pattern]);
-        const TileView tv{pd + pbegin[ch.pattern], pk + pbegin[ch.pattern], pm + pbegin[ch.pattern], K, i0, ch.size};
+        const TileView tv{ps + pbegin[ch.pattern], K, i0, ch.size};
         lps_tile_force<D>(fam, uv, pv, tl, tv, fx, fy, fz);
         return;
       }

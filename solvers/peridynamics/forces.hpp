@@ -33,6 +33,15 @@ inline DisplacementView view_of(const Field3& u) { return {u.x.data(), u.y.data(
 /// Most points per chunk of work; chunks of regular points take the structured fast path (forces.cpp).
 inline constexpr int kPdTile = 32;
 
+/// One slot of a fast-path tile (forces.cpp): stencil entry k at index offset d, in the tile's lanes set
+/// in mask.
+struct TileSlot {
+  std::int64_t d;
+  std::uint32_t mask;
+  std::uint32_t k;
+  bool operator==(const TileSlot&) const = default;
+};
+
 /// What the time integrators (simulation.hpp) need of a force field on the points of a grid: the
 /// peridynamic ForceModel, or another particle method on the same grid (the SPH solid, studies/pd).
 class PointForces {
@@ -110,12 +119,10 @@ class ForceModel : public PointForces {
     std::uint32_t begin = 0;
     std::uint16_t size = 0;
     std::uint8_t fast = 0;      ///< 1: a run of regular points on the fast path
-    std::uint32_t pattern = 0;  ///< their slots: pattern_k_, _d_, _m_ [pattern_begin_[p], pattern_begin_[p + 1])
+    std::uint32_t pattern = 0;  ///< their slots: pattern_slots_ [pattern_begin_[p], pattern_begin_[p + 1])
   };
   std::vector<std::uint32_t> pattern_begin_;
-  std::vector<std::uint16_t> pattern_k_;  ///< stencil entry of each slot of a pattern
-  std::vector<std::int64_t> pattern_d_;   ///< its neighbour's index offset
-  std::vector<std::uint32_t> pattern_m_;  ///< the lanes of the tile whose points have that bond
+  std::vector<TileSlot> pattern_slots_;
   std::vector<Chunk> chunks_;
   bool fast_path_ = true;
 };

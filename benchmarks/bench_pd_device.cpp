@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "cuda/pd_forces.hpp"
-#include "cuda/pd_verlet.hpp"
+#include "cuda/pd_device.hpp"
 #include "peridynamics/model.hpp"
 
 namespace pd = toughness::peridynamics;

@@ -28,7 +28,7 @@ target_link_libraries(toughness_brick_mortar PUBLIC toughness::core)
 toughness_warnings(toughness_brick_mortar)
 
 if(TOUGHNESS_ENABLE_CUDA)
-  add_library(toughness_cuda STATIC cuda/brick_mortar_energy.cu cuda/pd_forces.cu cuda/pd_verlet.cu)
+  add_library(toughness_cuda STATIC cuda/brick_mortar_energy.cu cuda/pd_forces.cu cuda/pd_device.cu)
   add_library(toughness::cuda ALIAS toughness_cuda)
   find_package(CUDAToolkit REQUIRED)
   target_link_libraries(toughness_cuda PUBLIC toughness::brick_mortar toughness::peridynamics CUDA::cudart)

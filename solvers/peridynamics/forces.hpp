@@ -39,7 +39,7 @@ struct TileSlot {
   std::int64_t d;
   std::uint32_t mask;
   std::uint32_t k;
-  bool operator==(const TileSlot&) const = default;
+  bool operator==(const TileSlot& o) const { return d == o.d && mask == o.mask && k == o.k; }
 };
 
 /// What the time integrators (simulation.hpp) need of a force field on the points of a grid: the

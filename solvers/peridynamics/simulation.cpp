@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "peridynamics/adr.hpp"
+
 namespace toughness::peridynamics {
 
 namespace {
@@ -213,98 +215,71 @@ History Simulation::run_verlet(const core::Exec& exec, const VerletOptions& opt,
   return h;
 }
 
-History Simulation::run_adr(const core::Exec& exec, const AdrOptions& opt, const Progress& progress) {
-  for (const auto& p : prescribed_)
-    if (p.kind != PrescribedMotion::Kind::displacement)
-      throw std::invalid_argument("ADR: prescribed motion '" + p.name +
-                                  "' is a velocity; a quasi-static ramp needs displacements");
-  if (opt.load_steps == 0) throw std::invalid_argument("ADR: load_steps must be at least 1");
-  const std::size_t n = model_.model().size();
-  std::vector<double> lambda(n);
-  const auto& bound = model_.stiffness_bound();
-  for (std::size_t i = 0; i < n; ++i) lambda[i] = bound[i] > 0.0 ? opt.density_scale * bound[i] : 1.0;
-  Field3 F(n), F_old(n);
-  History h;
-  v.fill(0.0);
-  bool first = true;
-  double carried = 0.0;  // the largest force norm of a converged state so far
-  for (std::size_t step = 1; step <= opt.load_steps; ++step) {
-    const double lf = static_cast<double>(step) / static_cast<double>(opt.load_steps);
-    apply_prescribed_static(lf);
-    std::size_t it = 0, quiet = 0;
-    double residual = 0.0, scale = 0.0;
-    bool converged = false;
-    while (it < opt.max_iterations) {
-      const std::size_t broke = model_.forces(exec, u, f, opt.fracture);
-      quiet = broke > 0 ? 0 : quiet + 1;
-      for (int c = 0; c < 3; ++c) F[c] = f[c];
-      add_body_force(F, lf);
-      // Residual over free components; scale includes the reactions, which carry the load.
-      double r2 = 0.0, s2 = 0.0;
-      for (int c = 0; c < 3; ++c)
-        for (std::size_t i = 0; i < n; ++i) {
-          const double x = F[c][i];
-          s2 += x * x;
-          if (constrained_[3 * i + static_cast<std::size_t>(c)])
-            F[c][i] = 0.0;
-          else
-            r2 += x * x;
-        }
-      residual = std::sqrt(r2);
-      // relative to the largest force the run has carried: once a body has separated, the load it
-      // carries falls to round-off, against which no residual converges
-      scale = std::max(std::sqrt(s2), carried);
-      if (it > 0 && residual <= opt.tolerance * scale && quiet >= opt.settle_iterations) {
-        converged = true;
-        break;
-      }
-      if (scale == 0.0 && residual == 0.0) {
-        converged = true;
-        break;
-      }
-      // Damping from the local diagonal stiffness estimate (Kilic & Madenci 2010, eq. 14).
-      double c_damp = 0.0;
-      if (!first) {
-        double num = 0.0, den = 0.0;
-        for (int c = 0; c < 3; ++c)
-          for (std::size_t i = 0; i < n; ++i) {
-            if (constrained_[3 * i + static_cast<std::size_t>(c)]) continue;
-            const double vi = v[c][i], ui = u[c][i];
-            den += ui * ui;
-            if (vi != 0.0) num += ui * (-(F[c][i] - F_old[c][i]) / (lambda[i] * vi)) * ui;
-          }
-        if (den > 0.0 && num > 0.0) c_damp = std::min(2.0 * std::sqrt(num / den), 1.9);
-      }
-      for (int c = 0; c < 3; ++c) {
-        double* U = u[c].data();
-        double* Vv = v[c].data();
-        const double* Fc = F[c].data();
-        const double* L = lambda.data();
-        const std::uint8_t* fixed = constrained_.data();
-        const bool start = first;
-        core::forall(exec, n, [=](std::size_t i) {
-          if (fixed[3 * i + static_cast<std::size_t>(c)]) return;
-          Vv[i] = start ? 0.5 * Fc[i] / L[i] : ((2.0 - c_damp) * Vv[i] + 2.0 * Fc[i] / L[i]) / (2.0 + c_damp);
-          U[i] += Vv[i];
-        });
-      }
-      first = false;
-      std::swap(F, F_old);
-      ++it;
-    }
-    carried = scale;
-    // f holds the forces of the final u when converged; refresh otherwise.
-    if (!converged) model_.forces(exec, u, f, false);
-    record(exec, h, static_cast<double>(step), lf);
-    h.add("step", static_cast<double>(step));
-    h.add("iterations", static_cast<double>(it));
-    h.add("residual", residual);
-    h.add("relative_residual", scale > 0.0 ? residual / scale : 0.0);
-    h.add("converged", converged ? 1.0 : 0.0);
-    if (progress)
-      progress(step, opt.load_steps, std::to_string(it) + " iterations" + (converged ? "" : " (not converged)"));
+namespace {
+
+/// The host's state of an ADR run (adr.hpp's backend): the simulation's u, v, f and two force fields.
+class HostAdr {
+ public:
+  HostAdr(Simulation& sim, const core::Exec& exec, double density_scale)
+      : sim_(sim), exec_(exec), n_(sim.u.x.size()), lambda_(n_), F_(n_), F_old_(n_) {
+    const auto& bound = sim.forces().stiffness_bound();
+    for (std::size_t i = 0; i < n_; ++i) lambda_[i] = adr_fictitious_density(bound[i], density_scale);
+    sim.v.fill(0.0);
   }
-  return h;
+  void prescribe(double lf) { sim_.apply_prescribed_static(lf); }
+  std::size_t forces(bool fracture) { return sim_.forces().forces(exec_, sim_.u, sim_.f, fracture); }
+  void residual(double lf, double& r2, double& s2) {
+    for (int c = 0; c < 3; ++c) F_[c] = sim_.f[c];
+    sim_.add_body_force(F_, lf);
+    const auto& fixed = sim_.constrained();
+    for (int c = 0; c < 3; ++c)
+      for (std::size_t i = 0; i < n_; ++i) {
+        const double x = F_[c][i];
+        s2 += x * x;
+        if (fixed[3 * i + static_cast<std::size_t>(c)])
+          F_[c][i] = 0.0;
+        else
+          r2 += x * x;
+      }
+  }
+  void damping(double& num, double& den) const {
+    const auto& fixed = sim_.constrained();
+    for (int c = 0; c < 3; ++c)
+      for (std::size_t i = 0; i < n_; ++i)
+        if (!fixed[3 * i + static_cast<std::size_t>(c)])
+          adr_damping_terms(sim_.u[c][i], sim_.v[c][i], F_[c][i], F_old_[c][i], lambda_[i], num, den);
+  }
+  void update(bool first, double c_damp) {
+    for (int c = 0; c < 3; ++c) {
+      double* U = sim_.u[c].data();
+      double* Vv = sim_.v[c].data();
+      const double* Fc = F_[c].data();
+      const double* L = lambda_.data();
+      const std::uint8_t* fixed = sim_.constrained().data();
+      core::forall(exec_, n_, [=](std::size_t i) {
+        if (fixed[3 * i + static_cast<std::size_t>(c)]) return;
+        Vv[i] = adr_velocity(first, c_damp, Vv[i], Fc[i], L[i]);
+        U[i] += Vv[i];
+      });
+    }
+    std::swap(F_, F_old_);
+  }
+  void record(History& h, double step, double lf) { sim_.record(exec_, h, step, lf); }
+
+ private:
+  Simulation& sim_;
+  core::Exec exec_;
+  std::size_t n_;
+  std::vector<double> lambda_;
+  Field3 F_, F_old_;
+};
+
+}  // namespace
+
+History Simulation::run_adr(const core::Exec& exec, const AdrOptions& opt, const Progress& progress) {
+  check_adr(*this, opt);
+  HostAdr run(*this, exec, opt.density_scale);
+  return adr_loop(run, opt, progress);
 }
 
 }  // namespace toughness::peridynamics

@@ -114,11 +114,13 @@ class Simulation {
   Field3 body_force_density() const;
   /// Appends one row of observables of the current u, v, f and bonds to h.
   void record(const core::Exec& exec, History& h, double t, double load_factor);
+  /// The prescribed displacements at load factor lf, their velocities 0 (an ADR load step).
+  void apply_prescribed_static(double load_factor);
+  /// F += factor b over the body forces.
+  void add_body_force(Field3& F, double factor) const;
 
  private:
   void apply_prescribed_dynamic(double t);
-  void apply_prescribed_static(double load_factor);
-  void add_body_force(Field3& F, double factor) const;
 
   PointForces& model_;
   double rho_;

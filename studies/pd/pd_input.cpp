@@ -219,6 +219,7 @@ const Schema& adr_schema() {
     m.fields.push_back(integer("settle_iterations", 0.0, false, false, o.settle_iterations));
     m.fields.push_back(quantity("density_scale", Dimension::dimensionless, false, 0.25, false, o.density_scale));
     m.fields.push_back(flag("fracture", o.fracture));
+    m.fields.push_back(text("device", false, {"cpu", "cuda"}, PdInput{}.device));
     return m;
   }();
   return s;
@@ -312,6 +313,7 @@ class PdInputReader {
   void run();
   void verlet(const json& r);
   void adr(const json& r);
+  void device(const json& r);
   void observe_and_output();
   json resolved() const;
 };
@@ -707,9 +709,13 @@ void PdInputReader::verlet(const json& r) {
   if (!take_count(r, "output_every", in.verlet.output_every))
     in.verlet.output_every = std::max<std::size_t>(1, in.verlet.steps / 100);
   take(r, "fracture", in.verlet.fracture);
+  device(r);
+}
+
+void PdInputReader::device(const json& r) {
   take(r, "device", in.device);
   if (in.device == "cuda" && in.model == "sph")
-    val.error("/run/device", "\"cpu\" for SPH (the device loop runs peridynamics)", "\"cuda\"");
+    val.error("/run/device", "\"cpu\" for SPH (the device loops run peridynamics)", "\"cuda\"");
   if (in.device == "cuda" && !TOUGHNESS_HAVE_CUDA)
     val.error("/run/device",
               "a build with CUDA for \"cuda\" (configure with -DTOUGHNESS_ENABLE_CUDA=ON; this build has none)",
@@ -723,6 +729,7 @@ void PdInputReader::adr(const json& r) {
   take_count(r, "settle_iterations", in.adr.settle_iterations);
   take(r, "density_scale", in.adr.density_scale);
   take(r, "fracture", in.adr.fracture);
+  device(r);
   for (std::size_t k = 0; k < in.conditions.size(); ++k)
     if (in.conditions[k].kind == pd::PrescribedMotion::Kind::velocity)
       val.error("/boundary_conditions/" + std::to_string(k) + "/type",
@@ -780,7 +787,6 @@ json PdInputReader::resolved() const {
     res["run"]["safety_factor"] = in.safety_factor;
     res["run"]["output_every"] = in.verlet.output_every;
     res["run"]["fracture"] = in.verlet.fracture;
-    res["run"]["device"] = in.device;
   } else {
     res["run"]["max_iterations"] = in.adr.max_iterations;
     res["run"]["tolerance"] = in.adr.tolerance;
@@ -788,6 +794,7 @@ json PdInputReader::resolved() const {
     res["run"]["density_scale"] = in.adr.density_scale;
     res["run"]["fracture"] = in.adr.fracture;
   }
+  res["run"]["device"] = in.device;
   res["output"]["fields"] = in.write_fields;
   res["output"]["snapshots_every"] = in.snapshots_every;
   return res;

@@ -17,7 +17,7 @@
 #include "pd/sph_point_forces.hpp"
 #include "specimens/sph_grid.hpp"
 #if TOUGHNESS_HAVE_CUDA
-#include "cuda/pd_verlet.hpp"
+#include "cuda/pd_device.hpp"
 #endif
 #include "specimens/kfield.hpp"
 #include "toughness/build_info.hpp"
@@ -445,7 +445,11 @@ json run_pd(const PdInput& in, const PdRunOptions& opt) {
 #endif
     st.force_evaluations = vo.steps + 1;
   } else {
+#if TOUGHNESS_HAVE_CUDA
+    h = in.device == "cuda" ? pd::cuda::run_adr(sim, in.adr, progress) : sim.run_adr(exec, in.adr, progress);
+#else
     h = sim.run_adr(exec, in.adr, progress);
+#endif
     for (double it : h.column("iterations")) st.force_evaluations += static_cast<std::size_t>(it) + 1;
   }
   st.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();

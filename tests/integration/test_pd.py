@@ -184,11 +184,21 @@ def test_a_bad_dx_is_one_error_not_a_cascade(tmp_path):
     assert [e["pointer"] for e in errs] == ["/grid/dx/unit"], errs
 
 
-def test_the_cuda_device_needs_a_cuda_build_and_a_gpu(tmp_path):
-    """`"device": "cuda"` runs the device-resident Verlet loop; a build without CUDA refuses it before
-    running, naming the key and how to build with CUDA, and a CUDA build on a machine without a GPU stops
-    with one line. Either way nothing is written."""
-    d = small_plate()
+def adr_strip():
+    """The ADR example strip, shortened: 3 load steps."""
+    d = example("strip-adr.json")
+    d["grid"]["hi"] = [0.01, 0.002]
+    d["regions"]["right"] = {"lo": [0.00925, -1], "hi": [1, 1]}
+    d["run"]["load_steps"] = 3
+    return d
+
+
+@pytest.mark.parametrize("integrator", ["verlet", "adr"])
+def test_the_cuda_device_needs_a_cuda_build_and_a_gpu(tmp_path, integrator):
+    """`"device": "cuda"` runs the device-resident Verlet or ADR loop; a build without CUDA refuses it
+    before running, naming the key and how to build with CUDA, and a CUDA build on a machine without a GPU
+    stops with one line. Either way nothing is written."""
+    d = small_plate() if integrator == "verlet" else adr_strip()
     d["run"]["device"] = "cuda"
     out = tmp_path / "x.h5"
     p = run("pd", str(write(tmp_path, d)), "-o", str(out))
@@ -198,12 +208,19 @@ def test_the_cuda_device_needs_a_cuda_build_and_a_gpu(tmp_path):
         assert "/run/device" in p.stderr and "TOUGHNESS_ENABLE_CUDA=ON" in p.stderr
     elif p.returncode != 0:
         assert "no CUDA device" in p.stderr and p.stderr.count("\n") <= 2
-    else:  # a GPU: the device run breaks the same bonds as the host's
+    else:  # a GPU: the device run breaks the same bonds as the host's and, for ADR, converges alike
         d["run"]["device"] = "cpu"
         host = json.loads(run("pd", str(write(tmp_path, d, "cpu.json")), "-o", str(tmp_path / "c.h5"), "--json",
                               check=0).stdout)
         with h5py.File(out, "r") as f:
-            assert json.loads(f["summary"].attrs["json"])["broken_bonds"] == host["broken_bonds"]
+            dev = json.loads(f["summary"].attrs["json"])
+            assert dev["broken_bonds"] == host["broken_bonds"]
+            assert json.loads(f.attrs["input"])["run"]["device"] == "cuda"
+            if integrator == "adr":
+                assert dev["all_steps_converged"] and host["all_steps_converged"]
+                with h5py.File(tmp_path / "c.h5", "r") as g:
+                    R, Rh = f["history/right/reaction_x"][:], g["history/right/reaction_x"][:]
+                    assert np.allclose(R, Rh, rtol=1e-5, atol=0), (R, Rh)
     if p.returncode != 0:
         assert not out.exists()
     d["run"]["device"] = "gpu"

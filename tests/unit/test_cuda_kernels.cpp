@@ -5,8 +5,8 @@
 #include <random>
 
 #include "cuda/brick_mortar_energy.hpp"
+#include "cuda/pd_device.hpp"
 #include "cuda/pd_forces.hpp"
-#include "cuda/pd_verlet.hpp"
 
 using namespace toughness::brick_mortar;
 
@@ -127,5 +127,48 @@ TEST(CudaKernels, DeviceVerletMatchesHostWithFracture) {
     }
     EXPECT_LE(worst, 1e-12 * scale) << (lps ? "LPS" : "PMB") << ": largest displacement difference " << worst;
     RecordProperty(lps ? "lps_bitwise" : "pmb_bitwise", worst == 0.0 ? "yes" : "no");
+  }
+}
+
+// The device-resident ADR against the host's over a displacement ramp of the notched plate in which bonds
+// break. The device takes the residual and damping sums block-wise, in another order than the host, so
+// the two relaxations follow paths that differ by round-off: while no bond has broken both converge to
+// the same equilibrium, within the tolerance (1e-6 of the forces, so reactions within 1e-5 allows for the
+// conditioning); once bonds break, a step may break them in a different order, so only the totals are
+// compared (within 5 %).
+TEST(CudaKernels, DeviceAdrMatchesHostWithFracture) {
+  if (!pd::cuda::device_available()) GTEST_SKIP() << "no CUDA device";
+  for (const bool lps : {false, true}) {
+    NotchedPlate a(lps), b(lps);
+    for (auto* plate : {&a, &b})
+      for (auto& p : plate->pulls) {
+        p.kind = pd::PrescribedMotion::Kind::displacement;
+        p.value = {0.0, p.value[1] > 0.0 ? 1.5e-6 : -1.5e-6, 0.0};  // bonds break from the 5th step on
+        p.ramp_time = 0.0;
+      }
+    pd::ForceModel fa(a.model, a.law), fb(b.model, b.law);
+    const auto cut = static_cast<double>(pd::broken_bonds(a.model));  // the notch's bonds
+    pd::Simulation host(fa, 2440.0, a.pulls, {}, {}), dev(fb, 2440.0, b.pulls, {}, {});
+    pd::AdrOptions opt;
+    opt.load_steps = 8;
+    opt.max_iterations = 8000;
+    const pd::History ha = host.run_adr({toughness::core::Backend::host, 2}, opt);
+    const pd::History hb = pd::cuda::run_adr(dev, opt);
+    ASSERT_EQ(ha.rows(), hb.rows());
+    const auto& broken_a = ha.column("broken_bonds");
+    const auto& broken_b = hb.column("broken_bonds");
+    ASSERT_GT(broken_a.back(), cut) << "no bond broke: the run does not test fracture";
+    ASSERT_EQ(broken_a.front(), cut) << "bonds broke at the first step: no step tests the equilibrium alone";
+    for (std::size_t r = 0; r < ha.rows(); ++r) {
+      EXPECT_EQ(hb.column("converged")[r], ha.column("converged")[r]) << (lps ? "LPS" : "PMB") << " step " << r;
+      if (broken_a[r] == cut && broken_b[r] == cut) {
+        for (const char* e : {"strain_energy"})
+          EXPECT_NEAR(hb.column(e)[r], ha.column(e)[r], 1e-5 * std::abs(ha.column(e)[r])) << e << " step " << r;
+      }
+    }
+    EXPECT_NEAR(broken_b.back() - cut, broken_a.back() - cut, 0.05 * (broken_a.back() - cut)) << (lps ? "LPS" : "PMB");
+    RecordProperty(
+        lps ? "lps_iterations_host_device" : "pmb_iterations_host_device",
+        std::to_string(ha.column("iterations").back()) + " / " + std::to_string(hb.column("iterations").back()));
   }
 }

@@ -1,5 +1,6 @@
-// Device-resident velocity Verlet for peridynamics (pd_verlet.hpp). The loop mirrors
-// Simulation::run_verlet step for step; only the loop bodies run as CUDA kernels.
+// Device-resident loops for peridynamics (pd_device.hpp). Velocity Verlet mirrors Simulation::run_verlet
+// step for step; ADR runs the host's adr_loop (adr.hpp) over a device backend. Only the loop bodies run as
+// CUDA kernels.
 #include <cuda_runtime.h>
 
 #include <algorithm>
@@ -9,8 +10,9 @@
 #include <vector>
 
 #include "cuda/cuda_util.hpp"
+#include "cuda/pd_device.hpp"
 #include "cuda/pd_point_kernels.cuh"
-#include "cuda/pd_verlet.hpp"
+#include "peridynamics/adr.hpp"
 #include "peridynamics/kernels.hpp"
 
 namespace toughness::peridynamics::cuda {
@@ -131,7 +133,8 @@ class DeviceRun {
     }
   }
 
-  void forces(bool fracture) {
+  /// Internal forces of the current u; adds the bond slots broken to *broke when not null.
+  void forces(bool fracture, int* broke = nullptr) {
     const FamilyView fam{row_.p, neighbor_.p, bond_.p, broken_.p, stencil_.p, volume_.p, scale_.p, no_fail_.p};
     const DisplacementView uv{u_.x.p, u_.y.p, u_.z.p};
     const int n = static_cast<int>(n_), nb = blocks(n_);
@@ -139,17 +142,17 @@ class DeviceRun {
     const auto& law = sim_.force_model().law();
     if (const auto* pmb = std::get_if<PmbLaw>(&law)) {
       if (three)
-        pmb_forces<3><<<nb, kThreads>>>(n, *pmb, fam, uv, lim2_.p, fracture, f_.x.p, f_.y.p, f_.z.p);
+        pmb_forces<3><<<nb, kThreads>>>(n, *pmb, fam, uv, lim2_.p, fracture, f_.x.p, f_.y.p, f_.z.p, broke);
       else
-        pmb_forces<2><<<nb, kThreads>>>(n, *pmb, fam, uv, lim2_.p, fracture, f_.x.p, f_.y.p, f_.z.p);
+        pmb_forces<2><<<nb, kThreads>>>(n, *pmb, fam, uv, lim2_.p, fracture, f_.x.p, f_.y.p, f_.z.p, broke);
     } else {
       const LpsLaw& lps = std::get<LpsLaw>(law);
       const LpsPointView p{lps_m_->p, lps_bm_->p, lps_theta_->p, lps_a_->p};
       if (three) {
-        lps_dilatation<3><<<nb, kThreads>>>(n, lps, fam, uv, p, lim2_.p, fracture);
+        lps_dilatation<3><<<nb, kThreads>>>(n, lps, fam, uv, p, lim2_.p, fracture, broke);
         lps_forces<3><<<nb, kThreads>>>(n, lps, fam, uv, p, f_.x.p, f_.y.p, f_.z.p);
       } else {
-        lps_dilatation<2><<<nb, kThreads>>>(n, lps, fam, uv, p, lim2_.p, fracture);
+        lps_dilatation<2><<<nb, kThreads>>>(n, lps, fam, uv, p, lim2_.p, fracture, broke);
         lps_forces<2><<<nb, kThreads>>>(n, lps, fam, uv, p, f_.x.p, f_.y.p, f_.z.p);
       }
     }
@@ -170,6 +173,22 @@ class DeviceRun {
   void second_half(double half) {
     for (int c = 0; c < 3; ++c) kick<<<blocks(n_), kThreads>>>(static_cast<int>(n_), c, half, fixed_.p, v_[c], a_[c]);
   }
+
+  /// The prescribed displacements at load factor lf, their velocities 0 (Simulation::apply_prescribed_static).
+  void prescribe_static(double lf) {
+    for (const auto& d : motions_) {
+      const auto m = static_cast<int>(d->points.n);
+      prescribe<<<blocks(d->points.n), kThreads>>>(m, d->points.p, d->values.p, lf, 0.0, u_[d->component],
+                                                   v_[d->component]);
+    }
+  }
+
+  std::size_t size() const { return n_; }
+  const DeviceField& u() const { return u_; }
+  const DeviceField& v() const { return v_; }
+  const DeviceField& f() const { return f_; }
+  const DeviceField& body() const { return b_; }
+  const std::uint8_t* fixed() const { return fixed_.p; }
 
   /// Copies the state back into sim and the model.
   void to_host() {
@@ -196,6 +215,161 @@ class DeviceRun {
   DeviceField u_, v_, f_, a_, b_;
   std::unique_ptr<DeviceVector<double>> lps_m_, lps_bm_, lps_theta_, lps_a_;
   std::vector<std::unique_ptr<DeviceMotion>> motions_;
+};
+
+// ------------------------------------------------------------------------------------------------ ADR
+
+/// Three component arrays, passed to kernels by value.
+struct Comps {
+  double* c[3];
+};
+struct ConstComps {
+  const double* c[3];
+};
+
+Comps comps(const DeviceField& f) { return {{f.x.p, f.y.p, f.z.p}}; }
+ConstComps const_comps(const DeviceField& f) { return {{f.x.p, f.y.p, f.z.p}}; }
+
+/// Tree sum of a and b over the block (blockDim.x == kThreads); thread 0 writes them to pa and pb at the
+/// block's index. A fixed tree: the same inputs give the same sums.
+__device__ void block_sums(double a, double b, double* pa, double* pb) {
+  __shared__ double sa[kThreads], sb[kThreads];
+  sa[threadIdx.x] = a;
+  sb[threadIdx.x] = b;
+  __syncthreads();
+  for (int w = kThreads / 2; w > 0; w /= 2) {
+    if (threadIdx.x < w) {
+      sa[threadIdx.x] += sa[threadIdx.x + w];
+      sb[threadIdx.x] += sb[threadIdx.x + w];
+    }
+    __syncthreads();
+  }
+  if (threadIdx.x == 0) {
+    pa[blockIdx.x] = sa[0];
+    pb[blockIdx.x] = sb[0];
+  }
+}
+
+/// F = f + lf b, zeroed where fixed; per block, the sums of F^2 over the free components (r2) and over all
+/// (s2).
+__global__ void adr_residual(int n, double lf, const std::uint8_t* fixed, ConstComps f, ConstComps b, Comps F,
+                             double* part_r2, double* part_s2) {
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  double r2 = 0.0, s2 = 0.0;
+  if (i < n)
+    for (int c = 0; c < 3; ++c) {
+      const double x = f.c[c][i] + lf * b.c[c][i];
+      s2 += x * x;
+      if (fixed[3 * i + c]) {
+        F.c[c][i] = 0.0;
+      } else {
+        F.c[c][i] = x;
+        r2 += x * x;
+      }
+    }
+  block_sums(r2, s2, part_r2, part_s2);
+}
+
+__global__ void adr_damping_sums(int n, const std::uint8_t* fixed, ConstComps u, ConstComps v, ConstComps F,
+                                 ConstComps F_old, const double* lambda, double* part_num, double* part_den) {
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  double num = 0.0, den = 0.0;
+  if (i < n)
+    for (int c = 0; c < 3; ++c)
+      if (!fixed[3 * i + c]) adr_damping_terms(u.c[c][i], v.c[c][i], F.c[c][i], F_old.c[c][i], lambda[i], num, den);
+  block_sums(num, den, part_num, part_den);
+}
+
+/// Sums the m partial sums of each of two arrays in one block, in a fixed order; writes them to out[0, 1].
+__global__ void finish_sums(int m, const double* pa, const double* pb, double* out) {
+  double a = 0.0, b = 0.0;
+  for (int k = threadIdx.x; k < m; k += kThreads) {
+    a += pa[k];
+    b += pb[k];
+  }
+  block_sums(a, b, out, out + 1);
+}
+
+__global__ void adr_update(int n, bool first, double c_damp, const std::uint8_t* fixed, ConstComps F,
+                           const double* lambda, Comps u, Comps v) {
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= n) return;
+  for (int c = 0; c < 3; ++c) {
+    if (fixed[3 * i + c]) continue;
+    v.c[c][i] = adr_velocity(first, c_damp, v.c[c][i], F.c[c][i], lambda[i]);
+    u.c[c][i] += v.c[c][i];
+  }
+}
+
+std::vector<double> fictitious_densities(Simulation& sim, double density_scale) {
+  const auto& bound = sim.forces().stiffness_bound();
+  std::vector<double> lambda(bound.size());
+  for (std::size_t i = 0; i < bound.size(); ++i) lambda[i] = adr_fictitious_density(bound[i], density_scale);
+  return lambda;
+}
+
+/// adr.hpp's backend on the device: the DeviceRun's state, the fictitious densities and two force fields.
+class DeviceAdr {
+ public:
+  DeviceAdr(Simulation& sim, PdModel& m, double density_scale)
+      : sim_(sim),
+        run_(sim, m),
+        n_(static_cast<int>(run_.size())),
+        nb_(blocks(run_.size())),
+        lambda_(fictitious_densities(sim, density_scale)),
+        F_(std::make_unique<DeviceField>(Field3(run_.size()))),
+        F_old_(std::make_unique<DeviceField>(Field3(run_.size()))),
+        part_a_(std::vector<double>(static_cast<std::size_t>(nb_), 0.0)),
+        part_b_(std::vector<double>(static_cast<std::size_t>(nb_), 0.0)),
+        sums_(std::vector<double>(2, 0.0)),
+        broke_(std::vector<int>(1, 0)) {}
+
+  void prescribe(double lf) { run_.prescribe_static(lf); }
+  std::size_t forces(bool fracture) {
+    check(cudaMemset(broke_.p, 0, sizeof(int)), "cudaMemset");
+    run_.forces(fracture, broke_.p);
+    std::vector<int> k;
+    broke_.to_host(k);
+    return static_cast<std::size_t>(k[0] / 2);  // each bond broke from both ends
+  }
+  void residual(double lf, double& r2, double& s2) {
+    adr_residual<<<nb_, kThreads>>>(n_, lf, run_.fixed(), const_comps(run_.f()), const_comps(run_.body()), comps(*F_),
+                                    part_a_.p, part_b_.p);
+    sum_parts(r2, s2);
+  }
+  void damping(double& num, double& den) {
+    adr_damping_sums<<<nb_, kThreads>>>(n_, run_.fixed(), const_comps(run_.u()), const_comps(run_.v()),
+                                        const_comps(*F_), const_comps(*F_old_), lambda_.p, part_a_.p, part_b_.p);
+    sum_parts(num, den);
+  }
+  void update(bool first, double c_damp) {
+    adr_update<<<nb_, kThreads>>>(n_, first, c_damp, run_.fixed(), const_comps(*F_), lambda_.p, comps(run_.u()),
+                                  comps(run_.v()));
+    check(cudaGetLastError(), "ADR update");
+    std::swap(F_, F_old_);
+  }
+  void record(History& h, double step, double lf) {
+    run_.to_host();
+    sim_.record(core::Exec{core::Backend::host, 0}, h, step, lf);
+  }
+
+ private:
+  void sum_parts(double& a, double& b) {
+    finish_sums<<<1, kThreads>>>(nb_, part_a_.p, part_b_.p, sums_.p);
+    check(cudaGetLastError(), "ADR sums");
+    std::vector<double> s;
+    sums_.to_host(s);
+    a += s[0];
+    b += s[1];
+  }
+
+  Simulation& sim_;
+  DeviceRun run_;
+  int n_, nb_;
+  DeviceVector<double> lambda_;
+  std::unique_ptr<DeviceField> F_, F_old_;
+  DeviceVector<double> part_a_, part_b_, sums_;
+  DeviceVector<int> broke_;
 };
 
 }  // namespace
@@ -231,6 +405,18 @@ History run_verlet(Simulation& sim, const VerletOptions& opt, const Progress& pr
     }
   }
   run.to_host();
+  sim.force_model().refresh();  // the host's fast-path tiles from the bonds the device broke
+  return h;
+}
+
+History run_adr(Simulation& sim, const AdrOptions& opt, const Progress& progress) {
+  if (!cuda_util::device_available()) throw std::runtime_error("no CUDA device: run on the host (\"device\": \"cpu\")");
+  check_adr(sim, opt);
+  PdModel& m = sim.force_model().model();
+  if (sim.f.size() != m.size()) sim.f = Field3(m.size());
+  sim.v.fill(0.0);
+  DeviceAdr run(sim, m, opt.density_scale);
+  History h = adr_loop(run, opt, progress);
   sim.force_model().refresh();  // the host's fast-path tiles from the bonds the device broke
   return h;
 }

@@ -163,49 +163,48 @@ History Simulation::run_verlet(const core::Exec& exec, const VerletOptions& opt,
   const std::size_t every = std::max<std::size_t>(1, opt.output_every);
   History h;
   Field3 a(n);
-  // a = (f + b) / rho on free components, 0 on prescribed ones. The body force density is constant in
-  // time: assembled once.
+  // a = (f + b) / rho on free components, 0 on prescribed ones, then (kick) v += dt/2 a on the free ones;
+  // one pass over the points for all three components. The body force density is constant in time:
+  // assembled once.
   const Field3 body = body_force_density();
-  auto accelerations = [&]() {
-    const double inv_rho = 1.0 / rho_;
-    for (int c = 0; c < 3; ++c) {
-      double* A = a[c].data();
-      const double* F = f[c].data();
-      const double* b = body[c].data();
-      const std::uint8_t* fixed = constrained_.data();
-      core::forall(exec, n, [=](std::size_t i) {
-        A[i] = fixed[3 * i + static_cast<std::size_t>(c)] ? 0.0 : (F[i] + b[i]) * inv_rho;
-      });
-    }
+  double *ax = a.x.data(), *ay = a.y.data(), *az = a.z.data();
+  const double *bx = body.x.data(), *by = body.y.data(), *bz = body.z.data();
+  const std::uint8_t* fixed = constrained_.data();
+  const double inv_rho = 1.0 / rho_, dt = opt.dt, half = 0.5 * opt.dt;
+  auto accelerate = [&](bool kick) {  // the force model may have replaced f: its arrays are read here
+    const double *fx = f.x.data(), *fy = f.y.data(), *fz = f.z.data();
+    double *vx = v.x.data(), *vy = v.y.data(), *vz = v.z.data();
+    core::forall(exec, n, [=](std::size_t i) {
+      const std::uint8_t* fi = fixed + 3 * i;
+      ax[i] = fi[0] ? 0.0 : (fx[i] + bx[i]) * inv_rho;
+      ay[i] = fi[1] ? 0.0 : (fy[i] + by[i]) * inv_rho;
+      az[i] = fi[2] ? 0.0 : (fz[i] + bz[i]) * inv_rho;
+      if (!kick) return;
+      if (!fi[0]) vx[i] += half * ax[i];
+      if (!fi[1]) vy[i] += half * ay[i];
+      if (!fi[2]) vz[i] += half * az[i];
+    });
   };
   apply_prescribed_dynamic(time);
   model_.forces(exec, u, f, opt.fracture);
-  accelerations();
+  accelerate(false);
   record(exec, h, time, 0.0);
   h.add("step", 0.0);
-  const double dt = opt.dt, half = 0.5 * opt.dt;
   for (std::size_t step = 1; step <= opt.steps; ++step) {
-    for (int c = 0; c < 3; ++c) {
-      double* U = u[c].data();
-      double* Vv = v[c].data();
-      const double* A = a[c].data();
-      core::forall(exec, n, [=](std::size_t i) {
-        Vv[i] += half * A[i];
-        U[i] += dt * Vv[i];
-      });
-    }
+    double *ux = u.x.data(), *uy = u.y.data(), *uz = u.z.data();
+    double *vx = v.x.data(), *vy = v.y.data(), *vz = v.z.data();
+    core::forall(exec, n, [=](std::size_t i) {  // kick and drift, every component (prescribed ones are reset)
+      vx[i] += half * ax[i];
+      ux[i] += dt * vx[i];
+      vy[i] += half * ay[i];
+      uy[i] += dt * vy[i];
+      vz[i] += half * az[i];
+      uz[i] += dt * vz[i];
+    });
     time += dt;
     apply_prescribed_dynamic(time);
     model_.forces(exec, u, f, opt.fracture);
-    accelerations();
-    for (int c = 0; c < 3; ++c) {
-      double* Vv = v[c].data();
-      const double* A = a[c].data();
-      const std::uint8_t* fixed = constrained_.data();
-      core::forall(exec, n, [=](std::size_t i) {
-        if (!fixed[3 * i + static_cast<std::size_t>(c)]) Vv[i] += half * A[i];
-      });
-    }
+    accelerate(true);
     if (step % every == 0 || step == opt.steps) {
       record(exec, h, time, 0.0);
       h.add("step", static_cast<double>(step));

@@ -71,22 +71,34 @@ inline void store_block(const Vd& v, double* p, int skip) {
   stdx::where(lane >= static_cast<double>(skip), v).copy_to(p, stdx::element_aligned);
 }
 
-/// The current bond vectors of one slot of a block (its points' bonds d points on) and their squared
-/// lengths: bond_vector_of over W lanes. ux, uy, uz point at the block's first point; ui holds its own
+/// A block's points: their displacement arrays from the block's first point on, and their own
 /// displacements.
 template <int D>
-inline Vd block_bond(const StencilBond& sb, const double* ux, const double* uy, const double* uz, const Vd (&ui)[3],
-                     std::int64_t d, Vd& ex, Vd& ey, Vd& ez) {
-  return bond_vector_of<D>(sb, ui[0], ui[1], ui[2], load(ux + d), load(uy + d), D == 3 ? load(uz + d) : Vd(0.0), ex, ey,
-                           ez);
-}
+struct BlockPoints {
+  const double *ux, *uy, *uz;
+  Vd ui[3];
+  BlockPoints(const DisplacementView& u, std::size_t i0) : ux(u.ux + i0), uy(u.uy + i0), uz(u.uz + i0) {
+    ui[0] = load(ux);
+    ui[1] = load(uy);
+    ui[2] = D == 3 ? load(uz) : Vd(0.0);
+  }
+};
 
-template <int D>
-inline void load_own(const double* ux, const double* uy, const double* uz, Vd (&ui)[3]) {
-  ui[0] = load(ux);
-  ui[1] = load(uy);
-  ui[2] = D == 3 ? load(uz) : Vd(0.0);
-}
+/// One slot of a block: its stencil entry k, index offset d, the lanes that have it, and the current bond
+/// vectors of those bonds (bond_vector_of over the lanes) with their squared lengths.
+struct SlotBonds {
+  const StencilBond& sb;
+  std::uint32_t k;
+  std::int64_t d;
+  Vm on;
+  Vd ex, ey, ez, r2;
+  template <int D>
+  SlotBonds(const FamilyView& fam, const TileSlot& sl, const Block& bl, const BlockPoints<D>& pt)
+      : sb(fam.stencil[sl.k]), k(sl.k), d(sl.d), on(block_lanes(sl.mask, bl)) {
+    r2 = bond_vector_of<D>(sb, pt.ui[0], pt.ui[1], pt.ui[2], load(pt.ux + d), load(pt.uy + d),
+                           D == 3 ? load(pt.uz + d) : Vd(0.0), ex, ey, ez);
+  }
+};
 
 /// The slots of a tile and its points.
 struct TileView {
@@ -115,27 +127,22 @@ int pmb_tile(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u
   for_blocks(tv.nt, [&](const Block& bl) {
     Vm ov(false);
     const std::size_t i0 = tv.i0 + static_cast<std::size_t>(bl.b);
-    const double *ux = u.ux + i0, *uy = u.uy + i0, *uz = u.uz + i0, *V = fam.volume + i0, *S = fam.scale + i0;
-    Vd ui[3];
-    load_own<D>(ux, uy, uz, ui);
+    const double *V = fam.volume + i0, *S = fam.scale + i0;
+    const BlockPoints<D> pt(u, i0);
     const Vd si = load(S);
     Vd ax(0.0), ay(0.0), az(0.0);
     for (int slot = 0; slot < tv.K; ++slot) {
-      const TileSlot& sl = tv.slots[slot];
-      const auto k = sl.k;  // this slot of every point of the tile is stencil entry k ...
-      const StencilBond& sb = fam.stencil[k];
-      const std::int64_t d = sl.d;             // ... with its neighbour d points further on
-      const Vm on = block_lanes(sl.mask, bl);  // ... in the lanes whose points have it
-      Vd ex, ey, ez;
-      const Vd r2 = block_bond<D>(sb, ux, uy, uz, ui, d, ex, ey, ez);
-      ov = ov || (on && r2 > Vd(tl.limit[k]));
+      // this slot of every point of the tile is stencil entry k, with its neighbour d points further on,
+      // in the lanes whose points have it
+      const SlotBonds b(fam, tv.slots[slot], bl, pt);
+      ov = ov || (b.on && b.r2 > Vd(tl.limit[b.k]));
       // Evaluated in every lane, then selected. Adding 0.0 for a masked lane leaves the sum bitwise as
       // skipping it does.
-      Vd w = pmb_bond_weight<Vd>(law, sqrt_lanes(r2), sb, load(V + d), si, load(S + d));
-      stdx::where(!on, w) = 0.0;
-      ax += w * ex;
-      ay += w * ey;
-      az += w * ez;
+      Vd w = pmb_bond_weight<Vd>(law, sqrt_lanes(b.r2), b.sb, load(V + b.d), si, load(S + b.d));
+      stdx::where(!b.on, w) = 0.0;
+      ax += w * b.ex;
+      ay += w * b.ey;
+      az += w * b.ez;
     }
     over = over || ov;
     store_block(ax, fx + i0, bl.skip);
@@ -162,21 +169,14 @@ int lps_tile_dilatation(const LpsLaw& law, const FamilyView& fam, const Displace
   for_blocks(tv.nt, [&](const Block& bl) {
     Vm ov(false);
     const std::size_t i0 = tv.i0 + static_cast<std::size_t>(bl.b);
-    const double *ux = u.ux + i0, *uy = u.uy + i0, *uz = u.uz + i0, *V = fam.volume + i0;
-    Vd ui[3];
-    load_own<D>(ux, uy, uz, ui);
+    const double* V = fam.volume + i0;
+    const BlockPoints<D> pt(u, i0);
     Vd s(0.0);
     for (int slot = 0; slot < tv.K; ++slot) {
-      const TileSlot& sl = tv.slots[slot];
-      const auto k = sl.k;
-      const StencilBond& sb = fam.stencil[k];
-      const std::int64_t d = sl.d;
-      const Vm on = block_lanes(sl.mask, bl);
-      Vd ex, ey, ez;
-      const Vd r2 = block_bond<D>(sb, ux, uy, uz, ui, d, ex, ey, ez);
-      ov = ov || (on && r2 > Vd(tl.limit[k]));
-      Vd we = lps_extension_term<Vd>(tl.c_ext[k], load(V + d), sqrt_lanes(r2), sb.length);
-      stdx::where(!on, we) = 0.0;
+      const SlotBonds b(fam, tv.slots[slot], bl, pt);
+      ov = ov || (b.on && b.r2 > Vd(tl.limit[b.k]));
+      Vd we = lps_extension_term<Vd>(tl.c_ext[b.k], load(V + b.d), sqrt_lanes(b.r2), b.sb.length);
+      stdx::where(!b.on, we) = 0.0;
       s += we;
     }
     over = over || ov;
@@ -202,25 +202,19 @@ void lps_tile_force(const FamilyView& fam, const DisplacementView& u, const LpsP
                     const TileView& tv, double* fx, double* fy, double* fz) {
   for_blocks(tv.nt, [&](const Block& bl) {
     const std::size_t i0 = tv.i0 + static_cast<std::size_t>(bl.b);
-    const double *ux = u.ux + i0, *uy = u.uy + i0, *uz = u.uz + i0, *V = fam.volume + i0;
-    const double *a = p.a + i0, *bm = p.bm + i0;
-    Vd ui[3];
-    load_own<D>(ux, uy, uz, ui);
+    const double *V = fam.volume + i0, *a = p.a + i0, *bm = p.bm + i0;
+    const BlockPoints<D> pt(u, i0);
     const Vd ai = load(a), bmi = load(bm);
     Vd ax(0.0), ay(0.0), az(0.0);
     for (int slot = 0; slot < tv.K; ++slot) {
-      const TileSlot& sl = tv.slots[slot];
-      const auto k = sl.k;
-      const StencilBond& sb = fam.stencil[k];
-      const std::int64_t d = sl.d;
-      const Vm on = block_lanes(sl.mask, bl);
-      Vd ex, ey, ez;
-      const Vd r = sqrt_lanes(block_bond<D>(sb, ux, uy, uz, ui, d, ex, ey, ez));
-      Vd w = lps_bond_weight<Vd>(tl.c_force[k], sb.length, r, load(V + d), ai, load(a + d), bmi, load(bm + d));
-      stdx::where(!on, w) = 0.0;
-      ax += w * ex;
-      ay += w * ey;
-      az += w * ez;
+      const SlotBonds b(fam, tv.slots[slot], bl, pt);
+      const Vd r = sqrt_lanes(b.r2);
+      Vd w =
+          lps_bond_weight<Vd>(tl.c_force[b.k], b.sb.length, r, load(V + b.d), ai, load(a + b.d), bmi, load(bm + b.d));
+      stdx::where(!b.on, w) = 0.0;
+      ax += w * b.ex;
+      ay += w * b.ey;
+      az += w * b.ez;
     }
     store_block(ax, fx + i0, bl.skip);
     store_block(ay, fy + i0, bl.skip);

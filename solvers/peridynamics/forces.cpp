@@ -222,6 +222,51 @@ void lps_tile_force(const FamilyView& fam, const DisplacementView& u, const LpsP
   });
 }
 
+/// PMB energy densities of a tile's points (pmb_point_energy over the lanes).
+template <int D>
+void pmb_tile_energy(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u, const TileView& tv,
+                     double* w) {
+  for_blocks(tv.nt, [&](const Block& bl) {
+    const std::size_t i0 = tv.i0 + static_cast<std::size_t>(bl.b);
+    const double *V = fam.volume + i0, *S = fam.scale + i0;
+    const BlockPoints<D> pt(u, i0);
+    const Vd si = load(S);
+    Vd acc(0.0);
+    for (int slot = 0; slot < tv.K; ++slot) {
+      const SlotBonds b(fam, tv.slots[slot], bl, pt);
+      Vd e = pmb_bond_energy<Vd>(law, sqrt_lanes(b.r2), b.sb, load(V + b.d), si, load(S + b.d));
+      stdx::where(!b.on, e) = 0.0;
+      acc += e;
+    }
+    store_block(0.5 * acc, w + i0, bl.skip);
+  });
+}
+
+/// LPS energy densities of a tile's points (lps_point_energy over the lanes; needs pass 1's theta).
+template <int D>
+void lps_tile_energy(const LpsLaw& law, const FamilyView& fam, const DisplacementView& u, const LpsPointView& p,
+                     const TileView& tv, double* w) {
+  alignas(64) double dev[T];
+  for_blocks(tv.nt, [&](const Block& bl) {
+    const std::size_t i0 = tv.i0 + static_cast<std::size_t>(bl.b);
+    const double* V = fam.volume + i0;
+    const BlockPoints<D> pt(u, i0);
+    const Vd ti = load(p.theta + i0);
+    Vd sum(0.0);
+    for (int slot = 0; slot < tv.K; ++slot) {
+      const SlotBonds b(fam, tv.slots[slot], bl, pt);
+      Vd e = lps_deviatoric_term<D, Vd>(law, b.sb, sqrt_lanes(b.r2), ti, load(V + b.d));
+      stdx::where(!b.on, e) = 0.0;
+      sum += e;
+    }
+    store_block(sum, dev + bl.b, bl.skip);
+  });
+  for (int t = 0; t < tv.nt; ++t) {
+    const auto i = tv.i0 + static_cast<std::size_t>(t);
+    w[i] = lps_energy_density(law, p.m[i], p.theta[i], dev[t]);
+  }
+}
+
 }  // namespace
 
 ForceModel::ForceModel(PdModel& model, PdLaw law) : model_(model), law_(law) {
@@ -492,21 +537,47 @@ std::size_t ForceModel::forces(const core::Exec& exec, const Field3& u, Field3& 
 
 template <int D>
 void ForceModel::energy_d(const core::Exec& exec, const Field3& u, std::vector<double>& W) {
-  const std::size_t n = model_.size();
   const FamilyView fam = view_of(model_);
   const DisplacementView uv = view_of(u);
   double* w = W.data();
+  const Chunk* chunks = chunks_.data();
+  const bool use_fast = fast_path_;
+  const TileSlot* ps = pattern_slots_.data();
+  const std::uint32_t* pbegin = pattern_begin_.data();
+  // The chunks of the force loop: a tile's bonds are intact, so its energy takes the tile path too.
+  auto tile = [=](const Chunk& ch) {
+    return TileView{ps + pbegin[ch.pattern], static_cast<int>(pbegin[ch.pattern + 1] - pbegin[ch.pattern]), ch.begin,
+                    ch.size};
+  };
   if (const auto* pmb = std::get_if<PmbLaw>(&law_)) {
     const PmbLaw law = *pmb;
-    core::forall(exec, n, [=](std::size_t i) { w[i] = pmb_point_energy<D>(law, fam, uv, static_cast<int>(i)); });
+    core::forall(exec, chunks_.size(), [=](std::size_t c) {
+      const Chunk& ch = chunks[c];
+      if (use_fast && ch.fast) return pmb_tile_energy<D>(law, fam, uv, tile(ch), w);
+      for (std::size_t i = ch.begin; i < ch.begin + ch.size; ++i)
+        w[i] = pmb_point_energy<D>(law, fam, uv, static_cast<int>(i));
+    });
   } else {
     const LpsLaw law = std::get<LpsLaw>(law_);
     const LpsPointView pv{m_.data(), bm_.data(), theta_.data(), a_.data()};
     const double* lim2 = lim2_.data();
+    const TileLaw tl{unbreakable_.data(), c_ext_.data(), c_force_.data(), m_full_.data()};
     // Dilatation without breaking: the energy of the current bond states.
-    core::forall(exec, n,
-                 [=](std::size_t i) { lps_point_dilatation<D>(law, fam, uv, pv, lim2, static_cast<int>(i), false); });
-    core::forall(exec, n, [=](std::size_t i) { w[i] = lps_point_energy<D>(law, fam, uv, pv, static_cast<int>(i)); });
+    core::forall(exec, chunks_.size(), [=](std::size_t c) {
+      const Chunk& ch = chunks[c];
+      if (use_fast && ch.fast) {
+        lps_tile_dilatation<D>(law, fam, uv, pv, lim2, tl, tile(ch), false, nullptr);
+        return;
+      }
+      for (std::size_t i = ch.begin; i < ch.begin + ch.size; ++i)
+        lps_point_dilatation<D>(law, fam, uv, pv, lim2, static_cast<int>(i), false);
+    });
+    core::forall(exec, chunks_.size(), [=](std::size_t c) {
+      const Chunk& ch = chunks[c];
+      if (use_fast && ch.fast) return lps_tile_energy<D>(law, fam, uv, pv, tile(ch), w);
+      for (std::size_t i = ch.begin; i < ch.begin + ch.size; ++i)
+        w[i] = lps_point_energy<D>(law, fam, uv, pv, static_cast<int>(i));
+    });
   }
 }
 

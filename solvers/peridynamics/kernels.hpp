@@ -120,6 +120,14 @@ TOUGH_HD inline int pmb_point_force(const PmbLaw& law, const FamilyView& fam, co
   return newly;
 }
 
+/// The micropotential of an intact bond weighted for point i's sum, w(s, L) beta V_j lambda_ij (R: a double
+/// or a SIMD vector of them).
+template <class R>
+TOUGH_HD inline R pmb_bond_energy(const PmbLaw& law, R r, const StencilBond& sb, R Vj, R si, R sj) {
+  const R s = (r - sb.length) * sb.inv_length;
+  return law.micropotential(s, sb.length) * sb.beta * Vj * 0.5 * (si + sj);
+}
+
 /// Energy density W_i = (1/2) sum_j w(s, L) beta V_j (intact bonds only).
 template <int D>
 TOUGH_HD inline double pmb_point_energy(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u, int i) {
@@ -129,10 +137,8 @@ TOUGH_HD inline double pmb_point_energy(const PmbLaw& law, const FamilyView& fam
     const int j = fam.neighbor[k];
     const StencilBond& sb = fam.stencil[fam.bond[k]];
     double ex, ey, ez;
-    const double r2 = bond_vector<D>(sb, u, i, j, ex, ey, ez);
-    const double r = std::sqrt(r2);
-    const double s = (r - sb.length) * sb.inv_length;
-    W += law.micropotential(s, sb.length) * sb.beta * fam.volume[j] * 0.5 * (fam.scale[i] + fam.scale[j]);
+    const double r = std::sqrt(bond_vector<D>(sb, u, i, j, ex, ey, ez));
+    W += pmb_bond_energy<double>(law, r, sb, fam.volume[j], fam.scale[i], fam.scale[j]);
   }
   return 0.5 * W;
 }
@@ -271,6 +277,18 @@ TOUGH_HD inline void lps_point_force(const LpsLaw& law, const FamilyView& fam, c
   fz = az;
 }
 
+/// One intact bond's omega (e^d)^2 beta V_j, e^d = e - theta_i L / d (R: a double or a SIMD vector).
+template <int D, class R>
+TOUGH_HD inline R lps_deviatoric_term(const LpsLaw& law, const StencilBond& sb, R r, R ti, R Vj) {
+  const R ed = (r - sb.length) - ti * sb.length / static_cast<double>(D);
+  return law.omega(sb.length) * ed * ed * sb.beta * Vj;
+}
+
+/// W_i from theta_i and the sum of lps_deviatoric_term.
+TOUGH_HD inline double lps_energy_density(const LpsLaw& law, double m, double theta, double dev) {
+  return 0.5 * law.kappa * theta * theta + (m > 0.0 ? 0.5 * law.B / m * dev : 0.0);
+}
+
 /// W_i = kappa theta_i^2 / 2 + (B / (2 m_i)) sum_intact omega (e^d)^2 beta V_j (needs pass 1's theta).
 template <int D>
 TOUGH_HD inline double lps_point_energy(const LpsLaw& law, const FamilyView& fam, const DisplacementView& u,
@@ -282,13 +300,10 @@ TOUGH_HD inline double lps_point_energy(const LpsLaw& law, const FamilyView& fam
     const int j = fam.neighbor[k];
     const StencilBond& sb = fam.stencil[fam.bond[k]];
     double ex, ey, ez;
-    const double r2 = bond_vector<D>(sb, u, i, j, ex, ey, ez);
-    const double r = std::sqrt(r2);
-    const double ed = (r - sb.length) - ti * sb.length / D;
-    dev += law.omega(sb.length) * ed * ed * sb.beta * fam.volume[j];
+    const double r = std::sqrt(bond_vector<D>(sb, u, i, j, ex, ey, ez));
+    dev += lps_deviatoric_term<D, double>(law, sb, r, ti, fam.volume[j]);
   }
-  const double m = p.m[i];
-  return 0.5 * law.kappa * ti * ti + (m > 0.0 ? 0.5 * law.B / m * dev : 0.0);
+  return lps_energy_density(law, p.m[i], ti, dev);
 }
 
 /// Gershgorin bound of the linearised LPS stiffness row of point i (per unit volume):

@@ -337,6 +337,9 @@ TEST(PdKernels, StructuredFastPathEqualsPointGatherBitwise) {
           ASSERT_EQ(fa.y[i], fb.y[i]);
           ASSERT_EQ(fa.z[i], fb.z[i]);
         }
+        // the energy densities too (the records' strain energy), on the same tiles
+        ASSERT_EQ(fast.energy_density({core::Backend::host, 2}, u), slow.energy_density({core::Backend::host, 1}, u))
+            << (lps ? "LPS" : "PMB") << " " << dimension_name(dim) << " pass " << pass;
         if (pass == 0) {
           EXPECT_GT(ba, 0u);
         }
@@ -380,9 +383,41 @@ TEST(PdKernels, MaskedTilesEqualPointGatherBitwise) {
         ASSERT_EQ(fa.x, fb.x) << (lps ? "LPS " : "PMB ") << sh.nx << " x " << sh.ny << " x " << sh.nz;
         ASSERT_EQ(fa.y, fb.y);
         ASSERT_EQ(fa.z, fb.z);
+        ASSERT_EQ(fast.energy_density({core::Backend::host, 2}, u), slow.energy_density({core::Backend::host, 1}, u));
         for (std::size_t i = 0; i < m1.size(); ++i) u.z[i] += 4e-5 * m1.z[i];
       }
       EXPECT_GT(broke, 0u) << "the stretch must break bonds inside a call";
+    }
+  }
+}
+
+// The records' energy densities take the same tiles as the forces while their bonds are intact, through
+// the gather's per-bond formulas: bitwise the gather's. A notched box (masked tiles beside the notch) under
+// a stretch with shear, without fracture so that every tile stays on the fast path.
+TEST(PdKernels, FastPathEnergyEqualsPointGatherBitwise) {
+  for (Dimension dim : {Dimension::three, Dimension::plane_stress}) {
+    for (const bool lps : {false, true}) {
+      const bool three = dim == Dimension::three;
+      PdModel m1 = build_grid(box_spec(dim, 31, 23, three ? 13 : 1, 1e-3, 3.0, PartialVolume::linear),
+                              [](double x, double y, double) { return !(x > 20e-3 && y > 10e-3 && y < 13e-3); });
+      if (!lps) apply_pmb_surface_correction(m1);
+      PdModel m2 = m1;
+      const PdLaw law = lps ? PdLaw{LpsLaw::from_moduli(dim, 70e9, 0.3, m1.delta, 0.0, Influence::inverse_length)}
+                            : PdLaw{PmbLaw::from_moduli(dim, 70e9, m1.delta, m1.thickness, 0.0)};
+      ForceModel fast(m1, law), slow(m2, law);
+      slow.set_fast_path(false);
+      ASSERT_GT(fast.fast_tiles(), m1.size() / 2);
+      Field3 u = random_field(m1.size(), 3e-7, 23, !three);
+      for (std::size_t i = 0; i < m1.size(); ++i) u.x[i] += 2e-4 * m1.x[i] + 1e-4 * m1.y[i];
+      Field3 fa, fb;
+      fast.forces({core::Backend::host, 2}, u, fa, true);
+      slow.forces({core::Backend::host, 1}, u, fb, true);
+      const auto wa = fast.energy_density({core::Backend::host, 2}, u);
+      const auto wb = slow.energy_density({core::Backend::host, 1}, u);
+      ASSERT_EQ(wa.size(), wb.size());
+      for (std::size_t i = 0; i < wa.size(); ++i)
+        ASSERT_EQ(wa[i], wb[i]) << (lps ? "LPS" : "PMB") << " " << dimension_name(dim) << " point " << i;
+      EXPECT_GT(fast.strain_energy({core::Backend::host, 1}, u), 0.0);
     }
   }
 }

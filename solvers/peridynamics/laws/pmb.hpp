@@ -63,7 +63,10 @@ struct PmbLaw {
     return c * s;
   }
   /// Micropotential of a bond of reference length L at stretch s.
-  TOUGH_HD double micropotential(double s, double L) const { return 0.5 * c * s * s * L; }
+  template <class R>
+  TOUGH_HD R micropotential(R s, double L) const {
+    return 0.5 * c * s * s * L;
+  }
   /// Stiffness of the bond along itself, d(force)/d(elongation), for time-step bounds.
   TOUGH_HD double axial_stiffness(double L) const { return c / L; }
   TOUGH_HD bool breaks(double s) const { return s > s0; }

@@ -28,7 +28,9 @@ namespace stdx = std::experimental;
 
 constexpr int T = kPdTile;
 
-/// Points per block: one SIMD vector of doubles (a 512-bit register with AVX-512).
+/// Points per block: one SIMD vector of doubles (a 512-bit register with AVX-512). The tile loops are
+/// flattened (every call inlined): GCC's inlining budget for this file otherwise leaves std::experimental's
+/// operators out of line, with their vectors passed through memory (three times slower).
 constexpr int W = 8;
 using Vd = stdx::fixed_size_simd<double, W>;
 using Vm = Vd::mask_type;
@@ -121,8 +123,9 @@ struct TileLaw {
 /// PMB forces of a tile's points. When a lane finds a bond over its limit the tile is done again by the
 /// per-point gather, which breaks the bonds and gives the same forces; returns the bonds it broke.
 template <int D>
-int pmb_tile(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u, const double* lim2, const TileLaw& tl,
-             const TileView& tv, bool fracture, double* fx, double* fy, double* fz, int* newly) {
+[[gnu::flatten]] int pmb_tile(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u, const double* lim2,
+                              const TileLaw& tl, const TileView& tv, bool fracture, double* fx, double* fy, double* fz,
+                              int* newly) {
   Vm over(false);
   for_blocks(tv.nt, [&](const Block& bl) {
     Vm ov(false);
@@ -162,8 +165,9 @@ int pmb_tile(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u
 /// m_full (every bond of a tile's point is intact). When a lane finds a bond over its limit the tile is
 /// done again by the per-point gather, which breaks the bonds; returns the bonds it broke.
 template <int D>
-int lps_tile_dilatation(const LpsLaw& law, const FamilyView& fam, const DisplacementView& u, const LpsPointView& p,
-                        const double* lim2, const TileLaw& tl, const TileView& tv, bool fracture, int* newly) {
+[[gnu::flatten]] int lps_tile_dilatation(const LpsLaw& law, const FamilyView& fam, const DisplacementView& u,
+                                         const LpsPointView& p, const double* lim2, const TileLaw& tl,
+                                         const TileView& tv, bool fracture, int* newly) {
   alignas(64) double sum[T];
   Vm over(false);
   for_blocks(tv.nt, [&](const Block& bl) {
@@ -198,8 +202,8 @@ int lps_tile_dilatation(const LpsLaw& law, const FamilyView& fam, const Displace
 }
 
 template <int D>
-void lps_tile_force(const FamilyView& fam, const DisplacementView& u, const LpsPointView& p, const TileLaw& tl,
-                    const TileView& tv, double* fx, double* fy, double* fz) {
+[[gnu::flatten]] void lps_tile_force(const FamilyView& fam, const DisplacementView& u, const LpsPointView& p,
+                                     const TileLaw& tl, const TileView& tv, double* fx, double* fy, double* fz) {
   for_blocks(tv.nt, [&](const Block& bl) {
     const std::size_t i0 = tv.i0 + static_cast<std::size_t>(bl.b);
     const double *V = fam.volume + i0, *a = p.a + i0, *bm = p.bm + i0;
@@ -224,8 +228,8 @@ void lps_tile_force(const FamilyView& fam, const DisplacementView& u, const LpsP
 
 /// PMB energy densities of a tile's points (pmb_point_energy over the lanes).
 template <int D>
-void pmb_tile_energy(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u, const TileView& tv,
-                     double* w) {
+[[gnu::flatten]] void pmb_tile_energy(const PmbLaw& law, const FamilyView& fam, const DisplacementView& u,
+                                      const TileView& tv, double* w) {
   for_blocks(tv.nt, [&](const Block& bl) {
     const std::size_t i0 = tv.i0 + static_cast<std::size_t>(bl.b);
     const double *V = fam.volume + i0, *S = fam.scale + i0;
@@ -244,8 +248,8 @@ void pmb_tile_energy(const PmbLaw& law, const FamilyView& fam, const Displacemen
 
 /// LPS energy densities of a tile's points (lps_point_energy over the lanes; needs pass 1's theta).
 template <int D>
-void lps_tile_energy(const LpsLaw& law, const FamilyView& fam, const DisplacementView& u, const LpsPointView& p,
-                     const TileView& tv, double* w) {
+[[gnu::flatten]] void lps_tile_energy(const LpsLaw& law, const FamilyView& fam, const DisplacementView& u,
+                                      const LpsPointView& p, const TileView& tv, double* w) {
   alignas(64) double dev[T];
   for_blocks(tv.nt, [&](const Block& bl) {
     const std::size_t i0 = tv.i0 + static_cast<std::size_t>(bl.b);

@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "cuda/pd_forces.hpp"
 #include "cuda/pd_device.hpp"
+#include "cuda/pd_forces.hpp"
 #include "peridynamics/model.hpp"
 
 namespace pd = toughness::peridynamics;

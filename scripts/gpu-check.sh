@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The GPU check, for a machine with an NVIDIA GPU (H100/H200, sm_90): builds the CUDA configuration,
-# runs the CUDA tests (CPU against GPU: interface energies, PD forces, a Verlet run with fracture) and
+# runs the CUDA tests (CPU against GPU: interface energies, PD forces, Verlet and ADR runs with fracture) and
 # the program's device test, then the device benchmark, which prints one table: ns per bond visit on the
 # host's HOST_THREADS (default 2) cores and on the GPU, the speed-up, and the achieved memory bandwidth
 # as a fraction of the device's peak. About 5 minutes on an H100; GPU_CHECK_LARGE=1 adds a 10^7-point cube.

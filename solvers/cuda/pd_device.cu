@@ -190,13 +190,16 @@ class DeviceRun {
   const DeviceField& body() const { return b_; }
   const std::uint8_t* fixed() const { return fixed_.p; }
 
-  /// Copies the state back into sim and the model.
+  /// Copies the state back into sim and the model. Bonds the device broke leave the host's fast-path
+  /// tiles stale (they assume intact bonds, also for the records' energies): they are rebuilt then.
   void to_host() {
-    check(cudaDeviceSynchronize(), "Verlet step");
+    check(cudaDeviceSynchronize(), "device loop");
     u_.to_host(sim_.u);
     v_.to_host(sim_.v);
     f_.to_host(sim_.f);
+    const std::size_t before = broken_bonds(m_);
     broken_.to_host(m_.broken);
+    if (broken_bonds(m_) != before) sim_.force_model().refresh();
   }
 
  private:
@@ -405,7 +408,6 @@ History run_verlet(Simulation& sim, const VerletOptions& opt, const Progress& pr
     }
   }
   run.to_host();
-  sim.force_model().refresh();  // the host's fast-path tiles from the bonds the device broke
   return h;
 }
 
@@ -416,9 +418,7 @@ History run_adr(Simulation& sim, const AdrOptions& opt, const Progress& progress
   if (sim.f.size() != m.size()) sim.f = Field3(m.size());
   sim.v.fill(0.0);
   DeviceAdr run(sim, m, opt.density_scale);
-  History h = adr_loop(run, opt, progress);
-  sim.force_model().refresh();  // the host's fast-path tiles from the bonds the device broke
-  return h;
+  return adr_loop(run, opt, progress);
 }
 
 }  // namespace toughness::peridynamics::cuda

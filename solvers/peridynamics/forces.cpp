@@ -193,10 +193,11 @@ template <int D>
     }
     return 0;
   }
-  int total = 0;
+  int total = 0;  // newly may be null where nothing can break (the energies' pass)
   for (std::size_t i = tv.i0; i < tv.i0 + static_cast<std::size_t>(tv.nt); ++i) {
-    newly[i] = lps_point_dilatation<D>(law, fam, u, p, lim2, static_cast<int>(i), fracture);
-    total += newly[i];
+    const int k = lps_point_dilatation<D>(law, fam, u, p, lim2, static_cast<int>(i), fracture);
+    if (newly) newly[i] = k;
+    total += k;
   }
   return total;
 }

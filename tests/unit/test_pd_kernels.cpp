@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 
 #include "peridynamics/forces.hpp"
 #include "peridynamics/model.hpp"
@@ -420,6 +421,53 @@ TEST(PdKernels, FastPathEnergyEqualsPointGatherBitwise) {
       EXPECT_GT(fast.strain_energy({core::Backend::host, 1}, u), 0.0);
     }
   }
+}
+
+// The fast path against the gather off the grids above: horizons of 1.5, 2.01, 3.7 and 4.5 cells, 3D,
+// plane stress and plane strain, both partial-volume rules, with and without fracture, a notch and a
+// no-fail strip; forces, broken bonds and energy densities bitwise over three passes of growing stretch.
+TEST(PdKernels, FastPathEqualsGatherOffTheTestedGrids) {
+  int with_tiles = 0, cases = 0;
+  for (const double m : {2.01, 3.7, 4.5, 1.5})
+    for (const Dimension dim : {Dimension::three, Dimension::plane_stress, Dimension::plane_strain})
+      for (const PartialVolume pv : {PartialVolume::linear, PartialVolume::lammps})
+        for (const double G0 : {0.0, 5e-2})
+          for (const bool lps : {false, true}) {
+            const bool three = dim == Dimension::three;
+            PdModel m1 = build_grid(box_spec(dim, three ? 9 : 41, three ? 17 : 13, 11, 1e-3, m, pv),
+                                    [](double x, double y, double) { return !(x > 5e-3 && x < 7e-3 && y < 6e-3); });
+            mark_no_fail(m1, Box{{0.0, 0.0, 0.0}, {1.2e-3, 20e-3, 20e-3}});
+            if (!lps) apply_pmb_surface_correction(m1);
+            PdModel m2 = m1;
+            const auto influence = m > 3.0 ? Influence::inverse_length : Influence::constant;
+            const PdLaw law = lps ? PdLaw{LpsLaw::from_moduli(dim, 70e9, 0.3, m1.delta, G0, influence)}
+                                  : PdLaw{PmbLaw::from_moduli(dim, 70e9, m1.delta, m1.thickness, G0)};
+            ForceModel fast(m1, law), slow(m2, law);
+            slow.set_fast_path(false);
+            with_tiles += fast.fast_tiles() > 0 ? 1 : 0;
+            ++cases;
+            Field3 u = random_field(m1.size(), 3e-7, 31, !three);
+            for (std::size_t i = 0; i < m1.size(); ++i) u.y[i] += 3e-4 * m1.y[i] - 1e-4 * m1.x[i];
+            for (int pass = 0; pass < 3; ++pass) {
+              Field3 fa, fb;
+              const auto where = [&] {
+                return std::string(lps ? "LPS " : "PMB ") + dimension_name(dim) + " m " + std::to_string(m) + " G0 " +
+                       std::to_string(G0) + " pass " + std::to_string(pass);
+              };
+              ASSERT_EQ(fast.forces({core::Backend::host, 2}, u, fa, true),
+                        slow.forces({core::Backend::host, 1}, u, fb, true))
+                  << where();
+              ASSERT_EQ(m1.broken, m2.broken) << where();
+              ASSERT_EQ(fa.x, fb.x) << where();
+              ASSERT_EQ(fa.y, fb.y) << where();
+              ASSERT_EQ(fa.z, fb.z) << where();
+              ASSERT_EQ(fast.energy_density({core::Backend::host, 2}, u),
+                        slow.energy_density({core::Backend::host, 1}, u))
+                  << where();
+              for (std::size_t i = 0; i < m1.size(); ++i) u.y[i] += 1e-4 * m1.y[i];
+            }
+          }
+  EXPECT_GE(with_tiles, cases / 2) << "most of these grids must have fast-path tiles";
 }
 
 TEST(PdLaws, BadParametersAreClearErrors) {

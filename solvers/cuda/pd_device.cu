@@ -304,22 +304,15 @@ __global__ void adr_update(int n, bool first, double c_damp, const std::uint8_t*
   }
 }
 
-std::vector<double> fictitious_densities(Simulation& sim, double density_scale) {
-  const auto& bound = sim.forces().stiffness_bound();
-  std::vector<double> lambda(bound.size());
-  for (std::size_t i = 0; i < bound.size(); ++i) lambda[i] = adr_fictitious_density(bound[i], density_scale);
-  return lambda;
-}
-
 /// adr.hpp's backend on the device: the DeviceRun's state, the fictitious densities and two force fields.
 class DeviceAdr {
  public:
-  DeviceAdr(Simulation& sim, PdModel& m, double density_scale)
+  DeviceAdr(Simulation& sim, PdModel& m, const std::vector<double>& lambda)
       : sim_(sim),
         run_(sim, m),
         n_(static_cast<int>(run_.size())),
         nb_(blocks(run_.size())),
-        lambda_(fictitious_densities(sim, density_scale)),
+        lambda_(lambda),
         F_(std::make_unique<DeviceField>(Field3(run_.size()))),
         F_old_(std::make_unique<DeviceField>(Field3(run_.size()))),
         part_a_(std::vector<double>(static_cast<std::size_t>(nb_), 0.0)),
@@ -413,11 +406,10 @@ History run_verlet(Simulation& sim, const VerletOptions& opt, const Progress& pr
 
 History run_adr(Simulation& sim, const AdrOptions& opt, const Progress& progress) {
   if (!cuda_util::device_available()) throw std::runtime_error("no CUDA device: run on the host (\"device\": \"cpu\")");
-  check_adr(sim, opt);
+  const std::vector<double> lambda = start_adr(sim, opt);
   PdModel& m = sim.force_model().model();
   if (sim.f.size() != m.size()) sim.f = Field3(m.size());
-  sim.v.fill(0.0);
-  DeviceAdr run(sim, m, opt.density_scale);
+  DeviceAdr run(sim, m, lambda);
   return adr_loop(run, opt, progress);
 }
 

@@ -18,6 +18,7 @@
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "core/exec.hpp"
 #include "peridynamics/simulation.hpp"
@@ -48,13 +49,19 @@ TOUGH_HD inline double adr_velocity(bool first, double c, double v, double F, do
   return first ? 0.5 * F / lambda : ((2.0 - c) * v + 2.0 * F / lambda) / (2.0 + c);
 }
 
-/// The host's refusals, shared by the device loop.
-inline void check_adr(const Simulation& sim, const AdrOptions& opt) {
+/// The start of an ADR run on either backend: the host's refusals, the velocities set to zero, and the
+/// fictitious density of every point (returned).
+inline std::vector<double> start_adr(Simulation& sim, const AdrOptions& opt) {
   for (const auto& p : sim.prescribed())
     if (p.kind != PrescribedMotion::Kind::displacement)
       throw std::invalid_argument("ADR: prescribed motion '" + p.name +
                                   "' is a velocity; a quasi-static ramp needs displacements");
   if (opt.load_steps == 0) throw std::invalid_argument("ADR: load_steps must be at least 1");
+  sim.v.fill(0.0);
+  const auto& bound = sim.forces().stiffness_bound();
+  std::vector<double> lambda(bound.size());
+  for (std::size_t i = 0; i < bound.size(); ++i) lambda[i] = adr_fictitious_density(bound[i], opt.density_scale);
+  return lambda;
 }
 
 /// The load-step loop: each step relaxed until |F| <= tolerance times the largest force the run has

@@ -110,6 +110,11 @@ struct TileView {
   int nt;
 };
 
+/// The tile of pattern p (its slots are slots[begin[p], begin[p + 1])) on points i0 .. i0 + nt - 1.
+inline TileView tile_view(const TileSlot* slots, const std::uint32_t* begin, std::uint32_t p, std::size_t i0, int nt) {
+  return {slots + begin[p], static_cast<int>(begin[p + 1] - begin[p]), i0, nt};
+}
+
 /// Per stencil entry, what the tiles read instead of computing per slot: the limit of break_limit for
 /// this call (lim2, or +infinity without fracture) and, for LPS, lps_extension_coefficient and
 /// lps_force_coefficient; per point, LPS's m~ of the intact family.
@@ -479,8 +484,7 @@ std::size_t ForceModel::forces_d(const core::Exec& exec, const Field3& u, Field3
       const std::size_t i0 = ch.begin, i1 = i0 + ch.size;
       for (std::size_t i = i0; i < i1; ++i) newly[i] = 0;
       if (use_fast && ch.fast) {
-        const auto K = static_cast<int>(pbegin[ch.pattern + 1] - pbegin[ch.pattern]);
-        const TileView tv{ps + pbegin[ch.pattern], K, i0, ch.size};
+        const TileView tv = tile_view(ps, pbegin, ch.pattern, i0, ch.size);
         if (pmb_tile<D>(law, fam, uv, lim2, tl, tv, fracture, fx, fy, fz, newly) > 0) ch.fast = 0;
         return;
       }
@@ -501,8 +505,7 @@ std::size_t ForceModel::forces_d(const core::Exec& exec, const Field3& u, Field3
       const std::size_t i0 = ch.begin, i1 = i0 + ch.size;
       for (std::size_t i = i0; i < i1; ++i) newly[i] = 0;
       if (use_fast && ch.fast) {
-        const auto K = static_cast<int>(pbegin[ch.pattern + 1] - pbegin[ch.pattern]);
-        const TileView tv{ps + pbegin[ch.pattern], K, i0, ch.size};
+        const TileView tv = tile_view(ps, pbegin, ch.pattern, i0, ch.size);
         if (lps_tile_dilatation<D>(law, fam, uv, pv, lim2, tl, tv, fracture, newly) > 0) ch.fast = 0;
         return;
       }
@@ -515,8 +518,7 @@ std::size_t ForceModel::forces_d(const core::Exec& exec, const Field3& u, Field3
       const Chunk& ch = chunks[c];
       const std::size_t i0 = ch.begin, i1 = i0 + ch.size;
       if (use_fast && ch.fast) {
-        const auto K = static_cast<int>(pbegin[ch.pattern + 1] - pbegin[ch.pattern]);
-        const TileView tv{ps + pbegin[ch.pattern], K, i0, ch.size};
+        const TileView tv = tile_view(ps, pbegin, ch.pattern, i0, ch.size);
         lps_tile_force<D>(fam, uv, pv, tl, tv, fx, fy, fz);
         return;
       }
@@ -550,10 +552,7 @@ void ForceModel::energy_d(const core::Exec& exec, const Field3& u, std::vector<d
   const TileSlot* ps = pattern_slots_.data();
   const std::uint32_t* pbegin = pattern_begin_.data();
   // The chunks of the force loop: a tile's bonds are intact, so its energy takes the tile path too.
-  auto tile = [=](const Chunk& ch) {
-    return TileView{ps + pbegin[ch.pattern], static_cast<int>(pbegin[ch.pattern + 1] - pbegin[ch.pattern]), ch.begin,
-                    ch.size};
-  };
+  auto tile = [=](const Chunk& ch) { return tile_view(ps, pbegin, ch.pattern, ch.begin, ch.size); };
   if (const auto* pmb = std::get_if<PmbLaw>(&law_)) {
     const PmbLaw law = *pmb;
     core::forall(exec, chunks_.size(), [=](std::size_t c) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "peridynamics/adr.hpp"
 
@@ -219,12 +220,8 @@ namespace {
 /// The host's state of an ADR run (adr.hpp's backend): the simulation's u, v, f and two force fields.
 class HostAdr {
  public:
-  HostAdr(Simulation& sim, const core::Exec& exec, double density_scale)
-      : sim_(sim), exec_(exec), n_(sim.u.x.size()), lambda_(n_), F_(n_), F_old_(n_) {
-    const auto& bound = sim.forces().stiffness_bound();
-    for (std::size_t i = 0; i < n_; ++i) lambda_[i] = adr_fictitious_density(bound[i], density_scale);
-    sim.v.fill(0.0);
-  }
+  HostAdr(Simulation& sim, const core::Exec& exec, std::vector<double> lambda)
+      : sim_(sim), exec_(exec), n_(sim.u.x.size()), lambda_(std::move(lambda)), F_(n_), F_old_(n_) {}
   void prescribe(double lf) { sim_.apply_prescribed_static(lf); }
   std::size_t forces(bool fracture) { return sim_.forces().forces(exec_, sim_.u, sim_.f, fracture); }
   void residual(double lf, double& r2, double& s2) {
@@ -276,8 +273,7 @@ class HostAdr {
 }  // namespace
 
 History Simulation::run_adr(const core::Exec& exec, const AdrOptions& opt, const Progress& progress) {
-  check_adr(*this, opt);
-  HostAdr run(*this, exec, opt.density_scale);
+  HostAdr run(*this, exec, start_adr(*this, opt));
   return adr_loop(run, opt, progress);
 }
 

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "brick_mortar/brick_view.hpp"
 #include "brick_mortar/interface_kernel.hpp"
 #include "brick_mortar/lattice.hpp"
 #include "brick_mortar/laws/law_state.hpp"
@@ -17,17 +18,6 @@
 #include "core/gauss.hpp"
 
 namespace toughness::brick_mortar {
-
-/// Mortar laws by slot (lattice.hpp: kBedLaw, kHeadLaw, then defects). Unused slots stay default.
-template <class Law>
-struct MortarLaws {
-  Law bed;
-  Law head;
-  std::array<Law, kMaxLaws - 2> extra{};
-  TOUGH_HD const Law& of(int slot) const { return slot == kBedLaw ? bed : slot == kHeadLaw ? head : extra[slot - 2]; }
-  /// Sets slot 2 .. kMaxLaws - 1.
-  void set(int slot, const Law& law) { extra[static_cast<std::size_t>(slot - 2)] = law; }
-};
 
 /// Elastic section of a brick for links between its segments (docs/physics.md section 1, elastic bricks):
 /// axial modulus E' (E for plane stress, E / (1 - nu^2) for plane strain) and the shear modulus times the
@@ -69,6 +59,44 @@ class BrickSystem {
   int brick_b(std::size_t k) const { return b_[k]; }
   const core::Exec& exec() const { return exec_; }
   const MortarLaws<Law>& laws() const { return laws_; }
+  /// The arrays as kernels see them (brick_view.hpp), over this system's own storage.
+  BrickView<Law> view() const {
+    return view_with([](const auto& v) { return v.data(); });
+  }
+  /// The same view with every array replaced by where(array): a device copy, for instance. where is
+  /// called once per array, in a fixed order, and returns a pointer to the array's elements.
+  template <class Where>
+  BrickView<Law> view_with(Where&& where) const {
+    BrickView<Law> v;
+    v.num_bricks = static_cast<int>(num_bricks_);
+    v.num_interfaces = static_cast<int>(a_.size());
+    v.a = where(a_);
+    v.b = where(b_);
+    v.kind = where(kind_);
+    v.law = where(law_);
+    v.d0x = where(d0x_);
+    v.d0y = where(d0y_);
+    v.ra0x = where(ra0x_);
+    v.ra0y = where(ra0y_);
+    v.ra1x = where(ra1x_);
+    v.ra1y = where(ra1y_);
+    v.rb0x = where(rb0x_);
+    v.rb0y = where(rb0y_);
+    v.rb1x = where(rb1x_);
+    v.rb1y = where(rb1y_);
+    v.nx = where(nx_);
+    v.ny = where(ny_);
+    v.scale = where(scale_);
+    v.state = where(state_);
+    v.incident_offset = where(incident_offset_);
+    v.incident_interface = where(incident_interface_);
+    v.incident_side = where(incident_side_);
+    v.laws = laws_;
+    v.link_law = link_law_;
+    v.rule = rule_;
+    v.link_rule = link_rule_;
+    return v;
+  }
 
   InterfaceGeometry geometry(std::size_t k) const {
     return {{d0x_[k], d0y_[k]},
@@ -154,12 +182,10 @@ class BrickSystem {
 
  private:
   bool is_link(std::size_t k) const { return kind_[k] == JointKind::link; }
-  /// Calls f(law, rule, history) with interface k's law: the brick's section law (2 Gauss points, no
-  /// history) for a link, else the mortar law of its slot. The one place that tells the two apart.
+  /// Calls f(law, rule, history) with interface k's law (brick_view.hpp: with_joint_law).
   template <class F>
   decltype(auto) with_law(std::size_t k, F&& f) const {
-    if (is_link(k)) return f(link_law_, link_rule_, static_cast<const LawState*>(nullptr));
-    return f(laws_.of(law_[k]), rule_, state_of(k));
+    return with_joint_law(is_link(k), laws_.of(law_[k]), rule_, state_of(k), link_law_, link_rule_, f);
   }
   const LawState* state_of(std::size_t k) const { return state_.data() + static_cast<std::size_t>(rule_.n) * k; }
   /// Normal and tangential gaps of mortar interface k at its Gauss points, at q.

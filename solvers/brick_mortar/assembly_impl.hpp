@@ -125,29 +125,23 @@ void BrickSystem<Law>::build_pattern() {
 
 template <class Law>
 double BrickSystem<Law>::interface_energy_at(std::size_t k, const double* q) const {
-  return with_law(k, [&](const auto& law, const core::GaussRule& rule, const LawState* st) {
-    return brick_mortar::interface_energy(law, geometry(k), rule, q + 3 * a_[k], q + 3 * b_[k], st);
-  });
+  const auto v = view();
+  const auto kk = static_cast<int>(k);
+  return v.energy_of(kk, q + 3 * a_[k], q + 3 * b_[k]);
 }
 
 template <class Law>
 double BrickSystem<Law>::local_energy(std::size_t i, const double* q, const double* qi) const {
-  double e = 0.0;
-  for (int s = incident_offset_[i]; s < incident_offset_[i + 1]; ++s) {
-    const auto k = static_cast<std::size_t>(incident_interface_[static_cast<std::size_t>(s)]);
-    const bool side_a = incident_side_[static_cast<std::size_t>(s)] == 0;
-    const double* qa = side_a ? qi : q + 3 * a_[k];
-    const double* qb = side_a ? q + 3 * b_[k] : qi;
-    e += with_law(k, [&](const auto& law, const core::GaussRule& rule, const LawState* st) {
-      return brick_mortar::interface_energy(law, geometry(k), rule, qa, qb, st);
-    });
-  }
-  return e;
+  return view().local_energy(static_cast<int>(i), q, qi);
 }
 
 template <class Law>
 double BrickSystem<Law>::energy(const double* q) const {
-  return core::reduce_sum(exec_, a_.size(), [&](std::size_t k) { return interface_energy_at(k, q); });
+  const auto v = view();
+  return core::reduce_sum(exec_, a_.size(), [&](std::size_t k) {
+    const auto kk = static_cast<int>(k);
+    return v.energy_of(kk, q + 3 * a_[k], q + 3 * b_[k]);
+  });
 }
 
 template <class Law>
@@ -157,24 +151,9 @@ double BrickSystem<Law>::gradient(const double* q, double* grad) const {
   e.resize(a_.size());
   double* pi = per_interface.data();
   double* pe = e.data();
-  core::forall(exec_, a_.size(), [&](std::size_t k) {
-    pe[k] = with_law(k, [&](const auto& law, const core::GaussRule& rule, const LawState* st) {
-      return interface_gradient(law, geometry(k), rule, q + 3 * a_[k], q + 3 * b_[k], pi + 6 * k, st);
-    });
-  });
-  core::forall(exec_, num_bricks_, [&](std::size_t i) {
-    double g[3] = {0.0, 0.0, 0.0};
-    for (int s = incident_offset_[i]; s < incident_offset_[i + 1]; ++s) {
-      const double* f =
-          pi + 6 * incident_interface_[static_cast<std::size_t>(s)] + 3 * incident_side_[static_cast<std::size_t>(s)];
-      g[0] += f[0];
-      g[1] += f[1];
-      g[2] += f[2];
-    }
-    grad[3 * i] = g[0];
-    grad[3 * i + 1] = g[1];
-    grad[3 * i + 2] = g[2];
-  });
+  const auto v = view();
+  core::forall(exec_, a_.size(), [&](std::size_t k) { pe[k] = v.gradient_of(static_cast<int>(k), q, pi + 6 * k); });
+  core::forall(exec_, num_bricks_, [&](std::size_t i) { v.gather(static_cast<int>(i), pi, grad); });
   return core::reduce_sum(exec_, a_.size(), [&](std::size_t k) { return pe[k]; });
 }
 

@@ -33,6 +33,7 @@
 #include "brick_mortar/laws/linear_elastic.hpp"
 #include "brick_mortar/monte_carlo.hpp"
 #include "core/condensed_region.hpp"
+#include "core/fire.hpp"
 #include "core/load_pattern.hpp"
 #include "core/low_rank_tangent.hpp"
 #include "core/minimize.hpp"

@@ -1,6 +1,7 @@
 #pragma once
 // Gradient-based minimisers of a smooth energy with prescribed (fixed) degrees of freedom: Newton with a
-// backtracking line search and a shifted-Hessian safeguard, and FIRE 2.0. Both talk to a Problem:
+// backtracking line search and a shifted-Hessian safeguard here, FIRE 2.0 in fire.hpp. Both talk to a
+// Problem:
 //   std::size_t size() const;
 //   double energy(const double* x) const;
 //   double gradient(const double* x, double* g) const;          // returns the energy
@@ -524,96 +525,6 @@ MinimizeStats newton(const Problem& P, const FixedDofs& fx, std::vector<double>&
   prepare(ws, P, fx, x);
   FullTangent tangent(ws, opt.inverse_iterations);
   return newton_with(P, fx, x, opt, tangent);
-}
-
-struct FireOptions {
-  double dt_start = 0.1, dt_max = 1.0, dt_min = 1e-4;  ///< in units where the mass is the tangent diagonal
-  int n_delay = 5;
-  double f_inc = 1.1, f_dec = 0.5, alpha_start = 0.1, f_alpha = 0.99;
-  int check_every = 10;  ///< convergence is tested every this many steps
-};
-
-/// FIRE 2.0 (Guenole et al. 2020, semi-implicit Euler, "half step back" on uphill motion) with a
-/// diagonal mass equal to the tangent's diagonal at the start, so that every DOF (translations and
-/// rotations, stiff and soft joints) moves on the same time scale. `iterations` counts MD steps.
-template <class Problem>
-MinimizeStats fire(const Problem& P, const FixedDofs& fx, std::vector<double>& x, const MinimizeOptions& opt,
-                   const FireOptions& fo = {}) {
-  const auto t0 = std::chrono::steady_clock::now();
-  MinimizeStats st;
-  const std::size_t n = P.size();
-  std::vector<double> g(n), v(n, 0.0), inv_sqrt_m(n, 0.0);
-  {
-    const Eigen::SparseMatrix<double> K = P.hessian(x.data());
-    const Eigen::VectorXd d = K.diagonal();
-    double mean = 0.0;
-    for (std::size_t i = 0; i < n; ++i) mean += std::fabs(d[static_cast<Eigen::Index>(i)]);
-    mean /= static_cast<double>(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double m = std::max(std::fabs(d[static_cast<Eigen::Index>(i)]), 1e-6 * mean);
-      inv_sqrt_m[i] = fx.fixed[i] ? 0.0 : 1.0 / std::sqrt(m);
-    }
-  }
-  double dt = fo.dt_start, alpha = fo.alpha_start;
-  int n_pos = 0;
-  double E = P.gradient(x.data(), g.data());
-  ++st.energy_evaluations;
-  for (;;) {
-    if (st.iterations % fo.check_every == 0) {
-      double rf, rc;
-      if (detail::record_and_test(st, g, fx, E, opt, rf, rc)) {
-        st.converged = true;
-        break;
-      }
-      if (st.iterations >= opt.max_iterations) {
-        st.message = "FIRE reached the step limit";
-        break;
-      }
-      if (detail::seconds_since(t0) > opt.max_seconds) {
-        st.message = "FIRE reached the time limit";
-        break;
-      }
-    }
-    ++st.iterations;
-    // scaled force f = -g / sqrt(m); power P = f . v
-    double power = 0.0, fnorm2 = 0.0, vnorm2 = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double f = -g[i] * inv_sqrt_m[i];
-      power += f * v[i];
-      fnorm2 += f * f;
-      vnorm2 += v[i] * v[i];
-    }
-    if (power > 0.0) {
-      if (++n_pos > fo.n_delay) {
-        dt = std::min(dt * fo.f_inc, fo.dt_max);
-        alpha *= fo.f_alpha;
-      }
-    } else {
-      n_pos = 0;
-      dt = std::max(dt * fo.f_dec, fo.dt_min);
-      alpha = fo.alpha_start;
-      for (std::size_t i = 0; i < n; ++i) {
-        x[i] -= 0.5 * dt * v[i] * inv_sqrt_m[i];
-        v[i] = 0.0;
-      }
-      vnorm2 = 0.0;
-    }
-    // semi-implicit Euler: v += dt f, mix, x += dt v
-    vnorm2 = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      v[i] += dt * (-g[i] * inv_sqrt_m[i]);
-      vnorm2 += v[i] * v[i];
-    }
-    if (fnorm2 > 0.0) {
-      const double mix = alpha * std::sqrt(vnorm2 / fnorm2);
-      for (std::size_t i = 0; i < n; ++i) v[i] = (1.0 - alpha) * v[i] + mix * (-g[i] * inv_sqrt_m[i]);
-    }
-    for (std::size_t i = 0; i < n; ++i) x[i] += dt * v[i] * inv_sqrt_m[i];
-    E = P.gradient(x.data(), g.data());
-    ++st.energy_evaluations;
-  }
-  st.seconds = detail::seconds_since(t0);
-  return st;
 }
 
 }  // namespace toughness::core

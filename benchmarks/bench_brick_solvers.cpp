@@ -4,7 +4,8 @@
 //                   and total, Eigen SimplicialLLT vs CHOLMOD supernodal
 //   compare  N      one equilibrium of a cohesive SENT just before initiation (damaged joints ahead of the
 //                   crack): Newton, FIRE and Monte Carlo from the same start to the same energy (Newton's
-//                   minimum + 1e-6 relative), each capped in time
+//                   minimum + 1e-6 relative), each capped in time; in a CUDA build with a device, also
+//                   FIRE and Monte Carlo on the GPU (the seed's GPU Monte Carlo against Newton)
 //   ramp     N...   a cohesive SENT loaded to first failure ahead of the pre-crack with Newton
 //                   (BENCH_GAMMA for another work of fracture, BENCH_TANGENT for another method)
 //   gamma-sweep N...  that ramp for Gamma = 0.2, 1, 5 J/m^2 (BENCH_GAMMAS to change) with each method
@@ -29,9 +30,13 @@
 #include "brick_mortar/laws/linear_elastic.hpp"
 #include "brick_mortar/load_ramp.hpp"
 #include "brick_mortar/monte_carlo.hpp"
+#include "core/fire.hpp"
 #include "core/minimize.hpp"
 #include "core/trace.hpp"
 #include "specimens/sent.hpp"
+#if TOUGHNESS_BENCH_CUDA
+#include "cuda/brick_device.hpp"
+#endif
 
 using namespace toughness;
 using namespace toughness::brick_mortar;
@@ -155,6 +160,15 @@ void compare(int bricks, double cap) {
   row("newton", sn, sn.energy);
   row("fire", sf, sf.energy);
   row("monte_carlo", sm, sm.energy);
+#if TOUGHNESS_BENCH_CUDA
+  if (cuda::device_available()) {
+    std::vector<double> q4 = q0, q5 = q0;
+    const auto gf = cuda::fire(sys, fx, q4, o);
+    row("fire-gpu", gf, gf.energy);
+    const auto gm = cuda::monte_carlo(sys, fx, q5, o);
+    row("mc-gpu", gm, gm.energy);
+  }
+#endif
   std::fflush(stdout);
 }
 

@@ -26,9 +26,13 @@ add_library(toughness::brick_mortar ALIAS toughness_brick_mortar)
 target_include_directories(toughness_brick_mortar PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(toughness_brick_mortar PUBLIC toughness::core)
 toughness_warnings(toughness_brick_mortar)
+# No floating-point contraction where the brick kernels are compiled (this library and the code that
+# instantiates its templates): the device (--fmad=false) then rounds as the host does, so the brick
+# gradient and the Monte Carlo moves agree bitwise (solvers/cuda/brick_device.hpp).
+target_compile_options(toughness_brick_mortar PUBLIC $<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
 
 if(TOUGHNESS_ENABLE_CUDA)
-  add_library(toughness_cuda STATIC cuda/brick_mortar_energy.cu cuda/pd_forces.cu cuda/pd_device.cu)
+  add_library(toughness_cuda STATIC cuda/device_util.cu cuda/brick_device.cu cuda/pd_forces.cu cuda/pd_device.cu)
   add_library(toughness::cuda ALIAS toughness_cuda)
   find_package(CUDAToolkit REQUIRED)
   target_link_libraries(toughness_cuda PUBLIC toughness::brick_mortar toughness::peridynamics CUDA::cudart)

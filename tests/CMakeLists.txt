@@ -105,7 +105,7 @@ set_tests_properties(mutation.inputs PROPERTIES LABELS mutation TIMEOUT 900
 
 if(TOUGHNESS_ENABLE_CUDA)
   add_executable(cuda_tests unit/test_cuda_kernels.cpp)
-  target_link_libraries(cuda_tests PRIVATE toughness::cuda GTest::gtest_main)
+  target_link_libraries(cuda_tests PRIVATE toughness::cuda toughness::specimens GTest::gtest_main)
   gtest_discover_tests(cuda_tests TEST_PREFIX "cuda." PROPERTIES LABELS cuda)
 endif()
 

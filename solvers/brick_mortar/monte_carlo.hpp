@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "brick_mortar/assembly.hpp"
-#include "core/minimize.hpp"
+#include "core/minimize_common.hpp"
 
 namespace toughness::brick_mortar {
 

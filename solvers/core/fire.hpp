@@ -6,13 +6,15 @@
 // The step control is fire_loop, a template over a backend that owns x, v and the gradient: the host's
 // below (serial sums in index order) and the device's (solvers/cuda/brick_device.cu, block-tree sums). The
 // per-DOF updates are the TOUGH_HD functions of FireDof, the same on both.
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <vector>
 
 #include "core/exec.hpp"
-#include "core/minimize.hpp"
+#include "core/minimize_common.hpp"
 
 namespace toughness::core {
 
@@ -57,7 +59,8 @@ std::vector<double> fire_inverse_sqrt_masses(const Problem& P, const FixedDofs& 
 }
 
 /// FIRE's step control over a backend B with
-///   double gradient();                       // at the current x; returns the energy
+///   void gradient();                         // at the current x
+///   double energy();                         // of the last gradient (read at the convergence tests)
 ///   const std::vector<double>& host_gradient(); // the last gradient, on the host (convergence test)
 ///   void power(double& p, double& f2);       // f . v and f . f
 ///   void back(double dt);                    // half step back and v = 0
@@ -70,12 +73,12 @@ MinimizeStats fire_loop(B& be, const FixedDofs& fx, const MinimizeOptions& opt, 
   MinimizeStats st;
   double dt = fo.dt_start, alpha = fo.alpha_start;
   int n_pos = 0;
-  double E = be.gradient();
+  be.gradient();
   ++st.energy_evaluations;
   for (;;) {
     if (st.iterations % fo.check_every == 0) {
       double rf, rc;
-      if (detail::record_and_test(st, be.host_gradient(), fx, E, opt, rf, rc)) {
+      if (detail::record_and_test(st, be.host_gradient(), fx, be.energy(), opt, rf, rc)) {
         st.converged = true;
         break;
       }
@@ -105,7 +108,7 @@ MinimizeStats fire_loop(B& be, const FixedDofs& fx, const MinimizeOptions& opt, 
     const double vnorm2 = be.kick(dt);
     if (fnorm2 > 0.0) be.mix(alpha, alpha * std::sqrt(vnorm2 / fnorm2));
     be.drift(dt);
-    E = be.gradient();
+    be.gradient();
     ++st.energy_evaluations;
   }
   st.seconds = detail::seconds_since(t0);
@@ -118,7 +121,8 @@ class HostFire {
  public:
   HostFire(const Problem& P, std::vector<double>& x, std::vector<double> ism)
       : P_(P), x_(x), ism_(std::move(ism)), g_(x.size()), v_(x.size(), 0.0) {}
-  double gradient() { return P_.gradient(x_.data(), g_.data()); }
+  void gradient() { E_ = P_.gradient(x_.data(), g_.data()); }
+  double energy() const { return E_; }
   const std::vector<double>& host_gradient() const { return g_; }
   void power(double& p, double& f2) const {
     for (std::size_t i = 0; i < x_.size(); ++i) {
@@ -152,6 +156,7 @@ class HostFire {
   const Problem& P_;
   std::vector<double>& x_;
   std::vector<double> ism_, g_, v_;
+  double E_ = 0.0;
 };
 
 /// FIRE on the host: minimises P over the free DOFs of x (see file comment).

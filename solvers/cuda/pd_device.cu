@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cuda/cuda_util.hpp"
+#include "cuda/device_util.cuh"
 #include "cuda/pd_device.hpp"
 #include "cuda/pd_point_kernels.cuh"
 #include "peridynamics/adr.hpp"
@@ -21,17 +22,9 @@ namespace {
 
 using cuda_util::check;
 
-/// A device array that frees itself, with copies to and from a host vector.
-template <class T>
-struct DeviceVector {
-  T* p = nullptr;
-  std::size_t n = 0;
-  explicit DeviceVector(const std::vector<T>& v) : p(cuda_util::upload(v)), n(v.size()) {}
-  DeviceVector(const DeviceVector&) = delete;
-  DeviceVector& operator=(const DeviceVector&) = delete;
-  ~DeviceVector() { cudaFree(p); }
-  void to_host(std::vector<T>& v) const { v = cuda_util::download(p, n); }
-};
+using cuda_util::blocks;
+using cuda_util::DeviceVector;
+using cuda_util::kThreads;
 
 struct DeviceField {
   DeviceVector<double> x, y, z;
@@ -70,9 +63,6 @@ __global__ void kick(int n, int c, double half, const std::uint8_t* fixed, doubl
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i < n && !fixed[3 * i + c]) v[i] += half * a[i];
 }
-
-constexpr int kThreads = 128;
-int blocks(std::size_t n) { return static_cast<int>((n + kThreads - 1) / kThreads); }
 
 std::vector<double> component_values(const PrescribedMotion& p, int c) {
   std::vector<double> v(p.points.size());
@@ -233,25 +223,7 @@ struct ConstComps {
 Comps comps(const DeviceField& f) { return {{f.x.p, f.y.p, f.z.p}}; }
 ConstComps const_comps(const DeviceField& f) { return {{f.x.p, f.y.p, f.z.p}}; }
 
-/// Tree sum of a and b over the block (blockDim.x == kThreads); thread 0 writes them to pa and pb at the
-/// block's index. A fixed tree: the same inputs give the same sums.
-__device__ void block_sums(double a, double b, double* pa, double* pb) {
-  __shared__ double sa[kThreads], sb[kThreads];
-  sa[threadIdx.x] = a;
-  sb[threadIdx.x] = b;
-  __syncthreads();
-  for (int w = kThreads / 2; w > 0; w /= 2) {
-    if (threadIdx.x < w) {
-      sa[threadIdx.x] += sa[threadIdx.x + w];
-      sb[threadIdx.x] += sb[threadIdx.x + w];
-    }
-    __syncthreads();
-  }
-  if (threadIdx.x == 0) {
-    pa[blockIdx.x] = sa[0];
-    pb[blockIdx.x] = sb[0];
-  }
-}
+using cuda_util::block_sums;
 
 /// F = f + lf b, zeroed where fixed; per block, the sums of F^2 over the free components (r2) and over all
 /// (s2).
@@ -283,16 +255,6 @@ __global__ void adr_damping_sums(int n, const std::uint8_t* fixed, ConstComps u,
   block_sums(num, den, part_num, part_den);
 }
 
-/// Sums the m partial sums of each of two arrays in one block, in a fixed order; writes them to out[0, 1].
-__global__ void finish_sums(int m, const double* pa, const double* pb, double* out) {
-  double a = 0.0, b = 0.0;
-  for (int k = threadIdx.x; k < m; k += kThreads) {
-    a += pa[k];
-    b += pb[k];
-  }
-  block_sums(a, b, out, out + 1);
-}
-
 __global__ void adr_update(int n, bool first, double c_damp, const std::uint8_t* fixed, ConstComps F,
                            const double* lambda, Comps u, Comps v) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
@@ -315,9 +277,7 @@ class DeviceAdr {
         lambda_(lambda),
         F_(std::make_unique<DeviceField>(Field3(run_.size()))),
         F_old_(std::make_unique<DeviceField>(Field3(run_.size()))),
-        part_a_(std::vector<double>(static_cast<std::size_t>(nb_), 0.0)),
-        part_b_(std::vector<double>(static_cast<std::size_t>(nb_), 0.0)),
-        sums_(std::vector<double>(2, 0.0)),
+        sums_(run_.size()),
         broke_(std::vector<int>(1, 0)) {}
 
   void prescribe(double lf) { run_.prescribe_static(lf); }
@@ -330,12 +290,12 @@ class DeviceAdr {
   }
   void residual(double lf, double& r2, double& s2) {
     adr_residual<<<nb_, kThreads>>>(n_, lf, run_.fixed(), const_comps(run_.f()), const_comps(run_.body()), comps(*F_),
-                                    part_a_.p, part_b_.p);
+                                    sums_.a(), sums_.b());
     sum_parts(r2, s2);
   }
   void damping(double& num, double& den) {
     adr_damping_sums<<<nb_, kThreads>>>(n_, run_.fixed(), const_comps(run_.u()), const_comps(run_.v()),
-                                        const_comps(*F_), const_comps(*F_old_), lambda_.p, part_a_.p, part_b_.p);
+                                        const_comps(*F_), const_comps(*F_old_), lambda_.p, sums_.a(), sums_.b());
     sum_parts(num, den);
   }
   void update(bool first, double c_damp) {
@@ -351,12 +311,10 @@ class DeviceAdr {
 
  private:
   void sum_parts(double& a, double& b) {
-    finish_sums<<<1, kThreads>>>(nb_, part_a_.p, part_b_.p, sums_.p);
-    check(cudaGetLastError(), "ADR sums");
-    std::vector<double> s;
-    sums_.to_host(s);
-    a += s[0];
-    b += s[1];
+    double sa = 0.0, sb = 0.0;
+    sums_.total(sa, sb);
+    a += sa;
+    b += sb;
   }
 
   Simulation& sim_;
@@ -364,7 +322,7 @@ class DeviceAdr {
   int n_, nb_;
   DeviceVector<double> lambda_;
   std::unique_ptr<DeviceField> F_, F_old_;
-  DeviceVector<double> part_a_, part_b_, sums_;
+  cuda_util::PairSums sums_;
   DeviceVector<int> broke_;
 };
 

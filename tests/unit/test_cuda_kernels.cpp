@@ -1,30 +1,140 @@
-// CPU and GPU run the same interface kernel: their energies must agree to round-off. Skips without a GPU.
+// CPU and GPU run the same kernel bodies: brick-model energies, gradients and minimisers, peridynamic forces and
+// loops agree bitwise or to round-off (each test says which). Skips without a GPU.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
-#include "cuda/brick_mortar_energy.hpp"
+#include "brick_mortar/laws/bilinear_cohesive.hpp"
+#include "brick_mortar/laws/epp_shear.hpp"
+#include "brick_mortar/laws/exponential_cohesive.hpp"
+#include "core/minimize.hpp"
+#include "cuda/brick_device.hpp"
 #include "cuda/pd_device.hpp"
 #include "cuda/pd_forces.hpp"
+#include "specimens/sent.hpp"
 
 using namespace toughness::brick_mortar;
+namespace core = toughness::core;
+namespace specimens = toughness::specimens;
 
-TEST(CudaKernels, InterfaceEnergiesMatchHost) {
-  if (!cuda::device_available()) GTEST_SKIP() << "no CUDA device";
-  const Architecture arch{5e-6, 0.5e-6, 25e-9, 25e-9, 0.5};
-  const BrickLattice lat = build_running_bond(arch, 40 * arch.period(), 40 * arch.row_pitch());
-  const MortarLaws<LinearElasticMortar> laws{LinearElasticMortar::from_moduli(4e9, 0.35, 25e-9),
-                                             LinearElasticMortar::from_moduli(4e9, 0.35, 25e-9)};
-  const BrickSystem<LinearElasticMortar> sys(lat, laws, 2, 1.0);
-  std::mt19937_64 rng(1);
+namespace {
+
+const Architecture kArch{5e-6, 0.5e-6, 25e-9, 25e-9, 0.5};
+const LinearElasticMortar kMortar = LinearElasticMortar::from_moduli(4e9, 0.35, 25e-9);
+
+/// DOFs with translations of 1e-8 m and rotations of 1e-3 rad (the Taylor branch of core::Rotation, so no
+/// libm enters the kinematics), and a history on every Gauss point.
+template <class Law>
+std::vector<double> perturb(BrickSystem<Law>& sys, std::uint64_t seed, double history) {
+  std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   std::vector<double> q(sys.num_dofs());
   for (std::size_t i = 0; i < q.size(); ++i) q[i] = (i % 3 == 2 ? 1e-3 : 1e-8) * U(rng);
+  auto st = sys.state();
+  for (auto& p : st) p.a = history * (1.0 + U(rng)) / 2.0;
+  sys.set_state(st);
+  return q;
+}
+
+/// Per-interface energies and the gradient of the device against the host's: equal to within `tol`
+/// relative (0: bitwise); the total energy, summed in another order, to 1e-11 relative ((n - 1) eps for
+/// a sum of n = 2e4 positive terms is 4e-12).
+template <class Law>
+void expect_device_gradient(const Law& law, double history, double tol) {
+  Architecture arch = kArch;
+  arch.segments = 3;  // elastic bricks: the links between segments take the brick's section law
+  const BrickLattice lat = build_running_bond(arch, 40 * arch.period(), 40 * arch.row_pitch());
+  BrickSystem<Law> sys(lat, {law, law}, 3, 1e-6, {}, BrickElasticity::from_moduli(80e9, 0.25, false));
+  const auto q = perturb(sys, 7, history);
   const auto host = sys.interface_energies(q.data());
-  const auto gpu = cuda::interface_energies(sys, laws, 2, lat, q);
+  const auto gpu = cuda::interface_energies(sys, q);
   ASSERT_EQ(host.size(), gpu.size());
-  for (std::size_t k = 0; k < host.size(); ++k) EXPECT_NEAR(gpu[k], host[k], 1e-12 * std::abs(host[k]) + 1e-30);
+  for (std::size_t k = 0; k < host.size(); ++k) EXPECT_NEAR(gpu[k], host[k], tol * std::abs(host[k])) << k;
+  std::vector<double> gh(q.size()), gd;
+  const double eh = sys.gradient(q.data(), gh.data());
+  const double ed = cuda::gradient(sys, q, gd);
+  ASSERT_EQ(gd.size(), gh.size());
+  double gmax = 0.0;
+  for (double g : gh) gmax = std::max(gmax, std::abs(g));
+  for (std::size_t i = 0; i < gh.size(); ++i) EXPECT_NEAR(gd[i], gh[i], tol * gmax) << i;
+  EXPECT_NEAR(ed / eh, 1.0, 1e-11);
+}
+
+/// The SENT of Minimisers.NewtonFireAndMonteCarloReachTheSameEnergy (test_brick_solvers.cpp): 30 x 4 um,
+/// a/W = 0.4, every third bed joint partly damaged, loaded below the damage onset: one minimum.
+struct DamagedSent {
+  specimens::BrickSpecimen s = specimens::build_sent(kArch, {30e-6, 4e-6, 1e-6, 12e-6});
+  BilinearCohesiveMortar law = make_bilinear(kMortar, 40e6, 2.0);
+  BrickSystem<BilinearCohesiveMortar> sys{s.lattice, {law, law}, 2, 1e-6};
+  std::vector<double> q0;
+  core::FixedDofs fx;
+  DamagedSent() {
+    auto st = sys.state();
+    for (std::size_t k = 0; k < sys.num_interfaces(); ++k)
+      if (sys.kind(k) == JointKind::bed && k % 3 == 0)
+        for (int p = 0; p < 2; ++p) st[2 * k + static_cast<std::size_t>(p)].a = 0.3 * law.env.df;
+    sys.set_state(st);
+    const auto load = specimens::sent_load_pattern(s, 0.5e-9);
+    q0.assign(sys.num_dofs(), 0.0);
+    for (std::size_t i = 0; i < load.dofs.size(); ++i) q0[static_cast<std::size_t>(load.dofs[i])] = load.unit_values[i];
+    fx = core::FixedDofs::from_list(q0.size(), load.dofs);
+  }
+};
+
+}  // namespace
+
+TEST(CudaKernels, BrickEnergiesAndGradientMatchHostForEveryLaw) {
+  if (!cuda::device_available()) GTEST_SKIP() << "no CUDA device";
+  expect_device_gradient(kMortar, 0.0, 0.0);
+  const auto bilinear = make_bilinear(kMortar, 40e6, 2.0);
+  expect_device_gradient(bilinear, 0.3 * bilinear.env.df, 0.0);
+  expect_device_gradient(make_epp_shear(kMortar, 20e6, 0.5, 25e-9), 1e-10, 0.0);
+  // exp() is libm on the host and CUDA's on the device: both within 1 ulp, so a few ulps apart here
+  const auto exponential = make_exponential(kMortar, 40e6, 2.0);
+  expect_device_gradient(exponential, 0.5 * exponential.env.delta, 1e-13);
+}
+
+TEST(CudaKernels, DeviceMonteCarloMakesTheHostsMovesBitwise) {
+  if (!cuda::device_available()) GTEST_SKIP() << "no CUDA device";
+  DamagedSent c;
+  core::MinimizeOptions o;
+  o.force_tolerance = 0.0;  // 60 sweeps whatever the residual
+  o.max_iterations = 60;
+  std::vector<double> qh = c.q0, qd = c.q0;
+  const auto sh = monte_carlo(c.sys, c.fx, qh, o);
+  const auto sd = cuda::monte_carlo(c.sys, c.fx, qd, o);
+  EXPECT_EQ(sd.iterations, sh.iterations);
+  EXPECT_EQ(sd.residual, sh.residual);  // the largest out-of-balance force: a max, independent of order
+  EXPECT_NEAR(sd.energy / sh.energy, 1.0, 1e-12);
+  ASSERT_EQ(qd.size(), qh.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < qh.size(); ++i) differ += qd[i] != qh[i];
+  EXPECT_EQ(differ, 0u) << "of " << qh.size() << " DOFs";
+  EXPECT_LT(sh.energy, c.sys.energy(c.q0.data()));  // and the moves did lower the energy
+}
+
+TEST(CudaKernels, DeviceFireReachesTheHostsMinimum) {
+  if (!cuda::device_available()) GTEST_SKIP() << "no CUDA device";
+  DamagedSent c;
+  std::vector<double> qn = c.q0, qh = c.q0, qd = c.q0;  // Newton, host FIRE, device FIRE
+  core::MinimizeOptions tight;
+  tight.force_tolerance = 1e-12;
+  const auto sn = core::newton(c.sys, c.fx, qn, tight);
+  ASSERT_TRUE(sn.converged) << sn.message;
+  core::MinimizeOptions fo;
+  fo.force_tolerance = 1e-9;
+  fo.max_iterations = 200000;
+  const auto sh = core::fire(c.sys, c.fx, qh, fo);
+  const auto sd = cuda::fire(c.sys, c.fx, qd, fo);
+  ASSERT_TRUE(sd.converged) << sd.message;
+  std::printf("FIRE steps: host %d, device %d\n", sh.iterations, sd.iterations);
+  // the minimisers' test asserts FIRE within 1e-9 of Newton's minimum at this tolerance; the device's
+  // FIRE differs from the host's by the order of its sums only
+  EXPECT_NEAR(sd.energy / sn.energy, 1.0, 1e-9);
+  EXPECT_GE(sd.energy, sn.energy * (1.0 - 1e-12));
 }
 
 // The peridynamic point kernels on the GPU against the host (gather and structured fast path).

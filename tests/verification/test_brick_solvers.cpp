@@ -1,9 +1,10 @@
 // Minimisers and the load ramp of the brick-and-mortar model: a single interface pulled apart dissipates
 // exactly Gamma per unit area (and the external work balances stored + dissipated energy); Newton, FIRE
 // and Monte Carlo reach the same equilibrium energy; the ramp locates the first failure at the crack tip;
-// results do not depend on the thread count.
+// results do not depend on the thread count; a Monte Carlo move sees the whole system's energy change.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <latch>
@@ -190,6 +191,73 @@ TEST(Minimisers, NewtonFireAndMonteCarloReachTheSameEnergy) {
   EXPECT_NEAR(sm.energy / sn.energy, 1.0, 1e-4);
   EXPECT_GE(sm.energy, sn.energy * (1.0 - 1e-12));  // nothing goes below the minimum
   EXPECT_GE(sf.energy, sn.energy * (1.0 - 1e-12));
+}
+
+// The quantity a Monte Carlo move decides on (the energy of the interfaces incident to one particle, the
+// same body on the host and the device) against the brute-force change of the whole system's energy, for
+// a bed-joint particle, one at the free edge, and moves of each DOF on a damaged cohesive lattice with
+// elastic bricks (links between segments). Tolerance: both are differences of sums of positive energies;
+// the whole-system one loses the digits of E relative to the local change (E / dE eps, checked as
+// 1e-12 E).
+TEST(MonteCarlo, LocalEnergyChangeEqualsTheWholeSystemsEnergyChange) {
+  const Architecture arch{5e-6, 0.5e-6, 25e-9, 25e-9, 0.5, 3};
+  const auto sp = specimens::build_sent(arch, {30e-6, 4e-6, 1e-6, 12e-6});
+  const auto law = make_bilinear(kBed, kStrength, kGamma);
+  BrickSystem<BilinearCohesiveMortar> sys(sp.lattice, {law, law}, 3, 1e-6, {},
+                                          BrickElasticity::from_moduli(80e9, 0.25, false));
+  auto st = sys.state();
+  for (std::size_t p = 0; p < st.size(); p += 5) st[p].a = 0.4 * law.env.df;
+  sys.set_state(st);
+  std::vector<double> q(sys.num_dofs());
+  for (std::size_t i = 0; i < q.size(); ++i)
+    q[i] = (i % 3 == 2 ? 2e-4 : 3e-10) * std::sin(0.7 * static_cast<double>(i) + 0.3);
+  const double E = sys.energy(q.data());
+  for (const std::size_t i : {std::size_t{0}, sys.num_bricks() / 2 + 1, sys.num_bricks() - 1}) {
+    for (int d = 0; d < 3; ++d) {
+      double qi[3] = {q[3 * i], q[3 * i + 1], q[3 * i + 2]};
+      qi[d] += d == 2 ? 1e-4 : 2e-10;
+      const double local = sys.local_energy(i, q.data(), qi) - sys.local_energy(i, q.data(), q.data() + 3 * i);
+      std::vector<double> moved = q;
+      for (int c = 0; c < 3; ++c) moved[3 * i + static_cast<std::size_t>(c)] = qi[c];
+      const double whole = sys.energy(moved.data()) - E;
+      EXPECT_NE(local, 0.0);
+      EXPECT_NEAR(local, whole, 1e-12 * E) << "particle " << i << ", DOF " << d;
+    }
+  }
+}
+
+// The particles of one colour move in parallel: a run is bitwise the same on one thread and on two (the
+// property the device's Monte Carlo, one thread per particle, rests on). The specimen's colours have
+// several hundred particles each, so the host loop does run on two threads.
+TEST(MonteCarlo, SweepsAreBitwiseIndependentOfTheThreadCount) {
+  const auto sp = small_sent(150e-6, 40e-6, 0.4, 5e-9);
+  const auto law = make_bilinear(kBed, kStrength, kGamma);
+  std::vector<double> q1, q2;
+  core::MinimizeStats s1, s2;
+  for (const int threads : {1, 2}) {
+    BrickSystem<BilinearCohesiveMortar> sys(sp.s.lattice, {law, law}, 2, 1e-6, {core::Backend::host, threads});
+    std::vector<double> q(sys.num_dofs(), 0.0);
+    const auto fx = fixed_of(sp, q.size(), q, 1.0);
+    core::MinimizeOptions o;
+    o.force_tolerance = 0.0;
+    o.max_iterations = 40;
+    MonteCarloOptions mo;
+    mo.temperature = 1e-20;  // annealing over the first 20 sweeps: the Metropolis branch too
+    mo.anneal_sweeps = 20;
+    if (threads == 2) {
+      const auto colour = colour_particles(sys);
+      ASSERT_GT(std::count(colour.begin(), colour.end(), 0), 256);  // core::forall runs 256 or more in parallel
+    }
+    const auto s = monte_carlo(sys, fx, q, o, mo);
+    (threads == 1 ? q1 : q2) = q;
+    (threads == 1 ? s1 : s2) = s;
+  }
+  EXPECT_EQ(s1.iterations, 40);
+  EXPECT_EQ(s1.energy, s2.energy);
+  ASSERT_EQ(q1.size(), q2.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < q1.size(); ++i) differ += q1[i] != q2[i];
+  EXPECT_EQ(differ, 0u);
 }
 
 namespace {

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "brick_mortar/assembly.hpp"
+#include "brick_mortar/device_minimizers.hpp"
 #include "brick_mortar/laws/bilinear_cohesive.hpp"
 #include "brick_mortar/laws/epp_shear.hpp"
 #include "brick_mortar/laws/exponential_cohesive.hpp"
@@ -73,6 +74,7 @@ struct RampOptions {
   core::CondensedOptions condensed_options{};
   core::FireOptions fire{};
   MonteCarloOptions monte_carlo{};
+  DeviceMinimizers device{};  ///< where FIRE and Monte Carlo run (inactive: the host)
 };
 
 struct RampStep {

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,13 @@ template <class Law>
 core::MinimizeStats minimize(const BrickSystem<Law>& sys, const core::FixedDofs& fx, std::vector<double>& q,
                              const RampOptions& o, core::NewtonWorkspace* ws = nullptr, bool rescue = true,
                              core::LowRankTangent* low_rank = nullptr, core::CondensedRegion* condensed = nullptr) {
+  if (o.minimizer != Minimizer::newton && o.device.active) {
+    const MinimizerHooks<Law>* h = o.device.template of<Law>();
+    const bool fire = o.minimizer == Minimizer::fire;
+    if (!h || (fire ? h->fire == nullptr : h->monte_carlo == nullptr))
+      throw std::invalid_argument("this mortar law has no device minimiser: run it on the host");
+    return fire ? h->fire(sys, fx, q, o.minimize, o.fire) : h->monte_carlo(sys, fx, q, o.minimize, o.monte_carlo);
+  }
   switch (o.minimizer) {
     case Minimizer::fire:
       return core::fire(sys, fx, q, o.minimize, o.fire);

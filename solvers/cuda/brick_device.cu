@@ -291,6 +291,16 @@ core::MinimizeStats monte_carlo(const BrickSystem<Law>& sys, const core::FixedDo
   return st;
 }
 
+DeviceMinimizers device_minimizers() {
+  DeviceMinimizers d;
+  d.active = true;
+  d.linear = {&fire<LinearElasticMortar>, &monte_carlo<LinearElasticMortar>};
+  d.bilinear = {&fire<BilinearCohesiveMortar>, &monte_carlo<BilinearCohesiveMortar>};
+  d.exponential = {&fire<ExponentialCohesiveMortar>, &monte_carlo<ExponentialCohesiveMortar>};
+  d.epp_shear = {&fire<EppShearMortar>, &monte_carlo<EppShearMortar>};
+  return d;
+}
+
 #define TOUGHNESS_BRICK_DEVICE(Law)                                                                               \
   template std::vector<double> interface_energies(const BrickSystem<Law>&, const std::vector<double>&);           \
   template double gradient(const BrickSystem<Law>&, const std::vector<double>&, std::vector<double>&);            \

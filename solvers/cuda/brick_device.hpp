@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "brick_mortar/assembly.hpp"
+#include "brick_mortar/device_minimizers.hpp"
 #include "brick_mortar/monte_carlo.hpp"
 #include "core/fire.hpp"
 
@@ -39,5 +40,9 @@ core::MinimizeStats fire(const BrickSystem<Law>& sys, const core::FixedDofs& fx,
 template <class Law>
 core::MinimizeStats monte_carlo(const BrickSystem<Law>& sys, const core::FixedDofs& fx, std::vector<double>& x,
                                 const core::MinimizeOptions& opt, const MonteCarloOptions& mo = {});
+
+/// The hooks of this file's fire and monte_carlo for the shipped laws, active: a load ramp given them
+/// (RampOptions::device) runs its FIRE or Monte Carlo solves on the GPU.
+DeviceMinimizers device_minimizers();
 
 }  // namespace toughness::brick_mortar::cuda

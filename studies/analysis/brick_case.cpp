@@ -58,6 +58,7 @@ BrickCase read_brick_case(const json& p) {
   c.solver.initial_increment = v.value("initial_increment", d.initial_increment);
   c.solver.max_increment = v.value("max_increment", d.max_increment);
   c.solver.max_iterations = v.value("max_iterations", SolverSpec::default_max_iterations(c.solver.type));
+  c.solver.device = enum_from<ComputeDevice>(v.value("device", name_of(d.device)));
   return c;
 }
 
@@ -115,6 +116,16 @@ std::vector<FieldProblem> check_material_and_solver(const BrickCase& c) {
     out.push_back({"/specimen/grips",
                    "\"clamped\" for a brick-lattice SENT (pinned ends are available on peridynamic specimens)",
                    "\"pinned\""});
+  if (c.solver.device == ComputeDevice::cuda && !TOUGHNESS_HAVE_CUDA)
+    out.push_back({"/solver/device",
+                   "a build with CUDA for \"cuda\" (configure with -DTOUGHNESS_ENABLE_CUDA=ON; this build has none)",
+                   "\"cuda\""});
+  else if (c.solver.device == ComputeDevice::cuda && c.solver.type != SolverType::fire &&
+           c.solver.type != SolverType::monte_carlo)
+    out.push_back({"/solver/device",
+                   "\"cpu\" for the " + name_of(c.solver.type) +
+                       " solver (FIRE and Monte Carlo run on a GPU; Newton and the linear solver on the host)",
+                   "\"cuda\""});
   if (c.solver.max_increment < c.solver.initial_increment)
     out.push_back({"/solver/max_increment", "at least the initial increment", std::to_string(c.solver.max_increment)});
   return out;

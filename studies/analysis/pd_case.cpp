@@ -42,6 +42,7 @@ struct PdCase {
   bool crack_from_ratio = false;
   SolverType solver = SolverSpec{}.type;
   std::string solver_name;  ///< a solver type that is none of SolverType's (refused)
+  ComputeDevice device = SolverSpec{}.device;
 };
 
 PdCase read_pd_case(const json& p) {
@@ -77,6 +78,7 @@ PdCase read_pd_case(const json& p) {
   c.opening = p.at("loading").at("opening").get<double>();
   const std::string solver = p.at("solver").value("type", name_of(c.solver));
   if (!parse_enum(solver, c.solver)) c.solver_name = solver;  // (the schema reports it)
+  parse_enum(p.at("solver").value("device", name_of(c.device)), c.device);
   return c;
 }
 
@@ -195,6 +197,11 @@ std::vector<CaseProblem> check_pd_case(const json& parameters, CaseSize* size) {
                          : "\"linear\" for a peridynamic material (dynamic fracture runs through toughness pd)",
                    found});
   }
+  if (c.device == ComputeDevice::cuda)
+    out.push_back({"/solver/device",
+                   std::string("\"cpu\" for ") + (c.sph ? "an SPH" : "a peridynamic") +
+                       " case (a linear solve on the host; toughness pd runs the device loops)",
+                   "\"cuda\""});
   auto pointer = [&](const std::string& field) -> std::string {
     if (field == "crack_length") return c.crack_from_ratio ? "/specimen/a_over_w" : "/specimen/crack_length";
     if (field == "grid_spacing") return "/material/" + c.key + "/" + field;

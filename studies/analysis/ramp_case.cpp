@@ -11,6 +11,9 @@
 #include "brick_mortar/load_ramp.hpp"
 #include "specimens/dcb.hpp"
 #include "specimens/sent.hpp"
+#if TOUGHNESS_HAVE_CUDA
+#include "cuda/brick_device.hpp"
+#endif
 
 namespace toughness::studies {
 
@@ -31,6 +34,9 @@ bm::RampOptions ramp_options(const BrickCase& c) {
   o.d_lambda_max = c.solver.max_increment;
   o.minimize.force_tolerance = c.solver.force_tolerance;
   o.minimize.max_iterations = c.solver.max_iterations;
+#if TOUGHNESS_HAVE_CUDA
+  if (c.solver.device == ComputeDevice::cuda) o.device = bm::cuda::device_minimizers();
+#endif
   return o;
 }
 

@@ -14,6 +14,9 @@ enum class SolverType { linear, newton, fire, monte_carlo };
 enum class StopRule { first_failure, full_opening, load_drop };
 /// Which point of a ramp defines initiation.
 enum class Initiation { first_failure, peak_load, crack_advance };
+/// Where a load ramp's FIRE or Monte Carlo minimiser runs: the host's cores or a CUDA GPU
+/// (solvers/cuda/brick_device.hpp). Newton and the linear solver run on the host.
+enum class ComputeDevice { cpu, cuda };
 
 struct SolverSpec {
   SolverType type = SolverType::linear;
@@ -24,6 +27,8 @@ struct SolverSpec {
   double crack_advance = 0.0;  ///< [m] the crack advance that defines initiation (initiation = crack_advance)
   double force_tolerance = 1e-6, initial_increment = 0.02, max_increment = 0.1;
   int max_iterations = 40;  ///< per equilibrium solve (Newton) or per load step (fire, monte_carlo)
+  /// Absent from a case's parameters unless given, so that the hashes of host cases stay as they are.
+  ComputeDevice device = ComputeDevice::cpu;
   /// Newton converges in tens of iterations; FIRE and Monte Carlo relax in up to a million moves.
   static int default_max_iterations(SolverType type) {
     return type == SolverType::fire || type == SolverType::monte_carlo ? 1000000 : 40;
@@ -48,5 +53,10 @@ struct EnumTable<Initiation> {
   static constexpr std::array<EnumName<Initiation>, 3> values{{{Initiation::first_failure, "first_failure"},
                                                                {Initiation::peak_load, "peak_load"},
                                                                {Initiation::crack_advance, "crack_advance"}}};
+};
+template <>
+struct EnumTable<ComputeDevice> {
+  static constexpr std::array<EnumName<ComputeDevice>, 2> values{
+      {{ComputeDevice::cpu, "cpu"}, {ComputeDevice::cuda, "cuda"}}};
 };
 }  // namespace toughness::studies

@@ -234,6 +234,8 @@ const Schema& solver_schema() {
     Field it = fraction("max_iterations", 1, 1e9, false, false, false);
     it.kind = Kind::integer;
     m.fields.push_back(it);
+    // (no default value: a case that does not name a device keeps the parameters, and the hash, it had)
+    m.fields.push_back(text("device", false, enum_names<ComputeDevice>()));
     return m;
   }();
   return s;

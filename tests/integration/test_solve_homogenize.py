@@ -103,3 +103,35 @@ def test_homogenize_segments_are_rigid_auto_or_at_least_three(tmp_path):
         if code == 0:
             r = json.loads(p.stdout)[0]
             assert r["segments"] == segments and not r["segments_graded"]
+
+
+@pytest.mark.parametrize("solver", ["fire", "monte_carlo"])
+def test_a_ramp_runs_fire_or_monte_carlo_on_the_cuda_device(tmp_path, solver):
+    """`"device": "cuda"` in the solver runs the ramp's FIRE or Monte Carlo solves on the GPU: a build
+    without CUDA refuses it before running, naming the key and how to build with CUDA; a CUDA build on a
+    machine without a GPU fails the case with one line; Newton on the device is refused either way."""
+    case = tmp_path / "case.json"
+    case.write_text(json.dumps(cohesive_case(solver=solver, device="cuda")))
+    out = tmp_path / "case.h5"
+    version = json.loads(run("version", "--json", check=0).stdout)
+    if not version["cuda"]:
+        p = run("solve", str(case), "-o", str(out), check=2)
+        assert "/solver/device" in p.stderr and "TOUGHNESS_ENABLE_CUDA=ON" in p.stderr
+        assert not out.exists()
+    elif solver == "fire":  # (a Monte Carlo ramp takes minutes even on a GPU)
+        p = run("solve", str(case), "-o", str(out), "--json", check=None)
+        if p.returncode != 0:
+            p = run("inspect", str(out), check=None)
+            assert "no CUDA device" in p.stdout + p.stderr
+        else:  # a GPU: the ramp reaches a first failure at the host FIRE ramp's load, to its step control
+            dev = json.loads(p.stdout)["summary"]
+            case.write_text(json.dumps(cohesive_case(solver=solver)))
+            host = json.loads(run("solve", str(case), "-o", str(tmp_path / "h.h5"), "--json").stdout)["summary"]
+            assert dev["failed_interfaces"] >= 1
+            assert dev["P_init"] == pytest.approx(host["P_init"], rel=0.05)
+    case.write_text(json.dumps(cohesive_case(solver="newton", device="cuda")))
+    p = run("solve", str(case), check=2)
+    assert "/solver/device" in p.stderr
+    case.write_text(json.dumps(cohesive_case(solver=solver, device="gpu")))
+    p = run("solve", str(case), check=2)
+    assert "/solver/device" in p.stderr and "did you mean" in p.stderr

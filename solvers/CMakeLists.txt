@@ -36,9 +36,11 @@ if(TOUGHNESS_ENABLE_CUDA)
   add_library(toughness::cuda ALIAS toughness_cuda)
   find_package(CUDAToolkit REQUIRED)
   target_link_libraries(toughness_cuda PUBLIC toughness::brick_mortar toughness::peridynamics CUDA::cudart)
-  # No fused multiply-add: the device rounds as the host's peridynamic kernels (-ffp-contract=off), so
-  # forces and bond breaking agree bitwise.
-  target_compile_options(toughness_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr --fmad=false>)
+  # No fused multiply-add: the device rounds as the host's peridynamic and brick kernels
+  # (-ffp-contract=off), so forces, bond breaking, gradients and Monte Carlo moves agree bitwise; nor in
+  # the host half of these files, whose copies of the shared bodies the linker may pick.
+  target_compile_options(toughness_cuda PRIVATE
+                         $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr --fmad=false -Xcompiler=-ffp-contract=off>)
 endif()
 
 add_library(toughness_peridynamics STATIC

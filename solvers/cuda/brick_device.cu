@@ -109,9 +109,6 @@ class DeviceBrick {
         energy_sums_(sys.num_interfaces()) {}
   DeviceBrick(const DeviceBrick&) = delete;
   DeviceBrick& operator=(const DeviceBrick&) = delete;
-  ~DeviceBrick() {
-    for (void* p : arrays_) cudaFree(p);
-  }
 
   const BrickView<Law>& view() const { return view_; }
 
@@ -134,14 +131,19 @@ class DeviceBrick {
   }
 
  private:
+  struct Free {
+    void operator()(void* p) const { cudaFree(p); }
+  };
   template <class T>
   const T* keep(const std::vector<T>& v) {
+    arrays_.reserve(arrays_.size() + 1);  // (so that the push below cannot throw and leak d)
     T* d = cuda_util::upload(v);
-    arrays_.push_back(d);
+    arrays_.emplace_back(d);
     return d;
   }
 
-  std::vector<void*> arrays_;  // (declared before view_, which fills it)
+  // (declared before view_, which fills it; freed by their owners also when a later upload throws)
+  std::vector<std::unique_ptr<void, Free>> arrays_;
   BrickView<Law> view_;
   DeviceVector<double> per_interface_;
   cuda_util::PairSums energy_sums_;

@@ -17,7 +17,11 @@ template <class T>
 T* upload(const std::vector<T>& v) {
   T* d = nullptr;
   check(cudaMalloc(&d, sizeof(T) * (v.empty() ? 1 : v.size())), "cudaMalloc");
-  if (!v.empty()) check(cudaMemcpy(d, v.data(), sizeof(T) * v.size(), cudaMemcpyHostToDevice), "cudaMemcpy");
+  if (!v.empty()) {
+    const cudaError_t err = cudaMemcpy(d, v.data(), sizeof(T) * v.size(), cudaMemcpyHostToDevice);
+    if (err != cudaSuccess) cudaFree(d);
+    check(err, "cudaMemcpy");
+  }
   return d;
 }
 

@@ -39,8 +39,8 @@ std::vector<double> perturb(BrickSystem<Law>& sys, std::uint64_t seed, double hi
   return q;
 }
 
-/// Per-interface energies and the gradient of the device against the host's: equal to within `tol`
-/// relative (0: bitwise); the total energy, summed in another order, to 1e-11 relative ((n - 1) eps for
+/// Per-interface energies and the gradient of the device against the host's: equal to within `tol` of the
+/// largest (0: bitwise); the total energy, summed in another order, to 1e-11 relative ((n - 1) eps for
 /// a sum of n = 2e4 positive terms is 4e-12).
 template <class Law>
 void expect_device_gradient(const Law& law, double history, double tol) {
@@ -52,7 +52,11 @@ void expect_device_gradient(const Law& law, double history, double tol) {
   const auto host = sys.interface_energies(q.data());
   const auto gpu = cuda::interface_energies(sys, q);
   ASSERT_EQ(host.size(), gpu.size());
-  for (std::size_t k = 0; k < host.size(); ++k) EXPECT_NEAR(gpu[k], host[k], tol * std::abs(host[k])) << k;
+  // (relative to the largest energy: the exponential law's 1 - (1 + x) exp(-x) cancels at small openings,
+  // so an ulp of exp is many ulps of a small interface's energy)
+  double emax = 0.0;
+  for (double e : host) emax = std::max(emax, std::abs(e));
+  for (std::size_t k = 0; k < host.size(); ++k) EXPECT_NEAR(gpu[k], host[k], tol * emax) << k;
   std::vector<double> gh(q.size()), gd;
   const double eh = sys.gradient(q.data(), gh.data());
   const double ed = cuda::gradient(sys, q, gd);

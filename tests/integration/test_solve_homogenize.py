@@ -135,3 +135,15 @@ def test_a_ramp_runs_fire_or_monte_carlo_on_the_cuda_device(tmp_path, solver):
     case.write_text(json.dumps(cohesive_case(solver=solver, device="gpu")))
     p = run("solve", str(case), check=2)
     assert "/solver/device" in p.stderr and "did you mean" in p.stderr
+
+
+def test_a_peridynamic_case_of_a_campaign_stays_on_the_host(tmp_path):
+    """A campaign's peridynamic cases are linear solves: `"device": "cuda"` is refused for them, before
+    running, in any build (the device loops run through toughness pd)."""
+    with open(os.path.join(SRC, "examples", "campaigns", "pd-reference.json")) as f:
+        m = json.load(f)
+    m.setdefault("solver", {})["device"] = "cuda"
+    path = tmp_path / "pd.json"
+    path.write_text(json.dumps(m))
+    p = run("validate", str(path), check=2)
+    assert "/solver/device" in p.stderr and "peridynamic" in p.stderr

@@ -119,7 +119,9 @@ void add_solve_command(CLI::App& app, Action& action) {
   sub->footer(
       "Example:\n  toughness solve examples/cases/sent-cohesive.json\n"
       "Solver \"linear\" computes G by crack extension and compliance; \"newton\", \"fire\" and\n"
-      "\"monte_carlo\" ramp the grip opening and record P, U, dissipation and every interface failure.");
+      "\"monte_carlo\" ramp the grip opening and record P, U, dissipation and every interface failure.\n"
+      "With \"device\": \"cuda\" in the solver (a build with CUDA), FIRE and Monte Carlo run on the GPU\n"
+      "(docs/manifest.md).");
   set_action_when_given(sub, action, [args] {
     return solve(args->file, args->which, args->output, args->threads, args->as_json, max_cases(args->allow_large));
   });

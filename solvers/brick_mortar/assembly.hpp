@@ -74,19 +74,7 @@ class BrickSystem {
     v.b = where(b_);
     v.kind = where(kind_);
     v.law = where(law_);
-    v.d0x = where(d0x_);
-    v.d0y = where(d0y_);
-    v.ra0x = where(ra0x_);
-    v.ra0y = where(ra0y_);
-    v.ra1x = where(ra1x_);
-    v.ra1y = where(ra1y_);
-    v.rb0x = where(rb0x_);
-    v.rb0y = where(rb0y_);
-    v.rb1x = where(rb1x_);
-    v.rb1y = where(rb1y_);
-    v.nx = where(nx_);
-    v.ny = where(ny_);
-    v.scale = where(scale_);
+    v.geometry = where(geometry_);
     v.state = where(state_);
     v.incident_offset = where(incident_offset_);
     v.incident_interface = where(incident_interface_);
@@ -98,18 +86,8 @@ class BrickSystem {
     return v;
   }
 
-  InterfaceGeometry geometry(std::size_t k) const {
-    return {{d0x_[k], d0y_[k]},
-            {ra0x_[k], ra0y_[k]},
-            {ra1x_[k], ra1y_[k]},
-            {rb0x_[k], rb0y_[k]},
-            {rb1x_[k], rb1y_[k]},
-            {nx_[k], ny_[k]},
-            scale_[k]};
-  }
+  const InterfaceGeometry& geometry(std::size_t k) const { return geometry_[k]; }
 
-  /// Energy of active interface k at q (incremental potential under the frozen history).
-  double interface_energy_at(std::size_t k, const double* q) const;
   /// Energy of the interfaces incident to particle i, with particle i's DOFs replaced by qi[3]: the local
   /// energy a Monte Carlo move changes.
   double local_energy(std::size_t i, const double* q, const double* qi) const;
@@ -217,7 +195,7 @@ class BrickSystem {
   std::vector<int> a_, b_, lattice_index_;
   std::vector<JointKind> kind_;
   std::vector<std::uint8_t> law_;
-  std::vector<double> d0x_, d0y_, ra0x_, ra0y_, ra1x_, ra1y_, rb0x_, rb0y_, rb1x_, rb1y_, nx_, ny_, scale_;
+  std::vector<InterfaceGeometry> geometry_;
   std::vector<LawState> state_;
   // particle -> incident interfaces (CSR); side 0: the particle is `a`, side 1: it is `b`
   std::vector<int> incident_offset_, incident_interface_;

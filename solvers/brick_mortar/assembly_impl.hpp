@@ -29,18 +29,6 @@ BrickSystem<Law>::BrickSystem(const BrickLattice& lattice, MortarLaws<Law> laws,
     lattice_index_.push_back(static_cast<int>(k));
     kind_.push_back(F.kind[k]);
     law_.push_back(F.law[k]);
-    d0x_.push_back(B.cx[b] - B.cx[a]);
-    d0y_.push_back(B.cy[b] - B.cy[a]);
-    ra0x_.push_back(F.ra0x[k]);
-    ra0y_.push_back(F.ra0y[k]);
-    ra1x_.push_back(F.ra1x[k]);
-    ra1y_.push_back(F.ra1y[k]);
-    rb0x_.push_back(F.rb0x[k]);
-    rb0y_.push_back(F.rb0y[k]);
-    rb1x_.push_back(F.rb1x[k]);
-    rb1y_.push_back(F.rb1y[k]);
-    nx_.push_back(F.nx[k]);
-    ny_.push_back(F.ny[k]);
     double s = thickness * 0.5 * F.length[k];  // Gauss weights sum to 2 on [-1, 1]
     if (F.kind[k] == JointKind::link) {
       if (!(brick.axial_modulus > 0.0 && brick.shear_modulus > 0.0))
@@ -48,7 +36,13 @@ BrickSystem<Law>::BrickSystem(const BrickLattice& lattice, MortarLaws<Law> laws,
       if (!(F.span[k] > 0.0)) throw std::invalid_argument("a link between brick segments needs a positive span");
       s /= F.span[k];  // the link law's stiffness per unit area is modulus / span (lattice.hpp: link_span)
     }
-    scale_.push_back(s);
+    geometry_.push_back({{B.cx[b] - B.cx[a], B.cy[b] - B.cy[a]},
+                         {F.ra0x[k], F.ra0y[k]},
+                         {F.ra1x[k], F.ra1y[k]},
+                         {F.rb0x[k], F.rb0y[k]},
+                         {F.rb1x[k], F.rb1y[k]},
+                         {F.nx[k], F.ny[k]},
+                         s});
   }
   state_.assign(static_cast<std::size_t>(rule_.n) * a_.size(), LawState{});
   // incidence lists, in interface order for a deterministic summation order
@@ -121,13 +115,6 @@ void BrickSystem<Law>::build_pattern() {
     block_pos_[4 * k + 2] = where(b_[k], a_[k]);
     block_pos_[4 * k + 3] = where(b_[k], b_[k]);
   }
-}
-
-template <class Law>
-double BrickSystem<Law>::interface_energy_at(std::size_t k, const double* q) const {
-  const auto v = view();
-  const auto kk = static_cast<int>(k);
-  return v.energy_of(kk, q + 3 * a_[k], q + 3 * b_[k]);
 }
 
 template <class Law>
@@ -294,7 +281,11 @@ void BrickSystem<Law>::scatter_hessian(const double* ph, Eigen::SparseMatrix<dou
 template <class Law>
 std::vector<double> BrickSystem<Law>::interface_energies(const double* q) const {
   std::vector<double> e(a_.size());
-  core::forall(exec_, a_.size(), [&](std::size_t k) { e[k] = interface_energy_at(k, q); });
+  const auto v = view();
+  core::forall(exec_, a_.size(), [&](std::size_t k) {
+    const auto kk = static_cast<int>(k);
+    e[k] = v.energy_of(kk, q + 3 * a_[k], q + 3 * b_[k]);
+  });
   return e;
 }
 
@@ -389,7 +380,7 @@ std::vector<double> BrickSystem<Law>::interface_dissipation() const {
   return per_mortar_interface([&](std::size_t k, const Law& law, const LawState* st) {
     double s = 0.0;
     for (int p = 0; p < rule_.n; ++p) s += rule_.w[p] * law.dissipated(st[p]);
-    return scale_[k] * s;
+    return geometry_[k].scale * s;
   });
 }
 

@@ -46,9 +46,7 @@ struct BrickView {
   const int* b = nullptr;
   const JointKind* kind = nullptr;
   const std::uint8_t* law = nullptr;
-  const double *d0x = nullptr, *d0y = nullptr, *ra0x = nullptr, *ra0y = nullptr, *ra1x = nullptr, *ra1y = nullptr;
-  const double *rb0x = nullptr, *rb0y = nullptr, *rb1x = nullptr, *rb1y = nullptr, *nx = nullptr, *ny = nullptr;
-  const double* scale = nullptr;
+  const InterfaceGeometry* geometry = nullptr;
   const LawState* state = nullptr;  ///< rule.n per interface
   const int* incident_offset = nullptr;
   const int* incident_interface = nullptr;
@@ -56,16 +54,6 @@ struct BrickView {
   MortarLaws<Law> laws{};
   LinearElasticMortar link_law{};
   core::GaussRule rule{}, link_rule{};
-
-  TOUGH_HD InterfaceGeometry geometry(int k) const {
-    return {{d0x[k], d0y[k]},
-            {ra0x[k], ra0y[k]},
-            {ra1x[k], ra1y[k]},
-            {rb0x[k], rb0y[k]},
-            {rb1x[k], rb1y[k]},
-            {nx[k], ny[k]},
-            scale[k]};
-  }
 
   template <class F>
   TOUGH_HD decltype(auto) with_law(int k, F&& f) const {
@@ -75,7 +63,7 @@ struct BrickView {
 
   /// Energy of interface k with brick DOFs qa (its a) and qb (its b).
   TOUGH_HD double energy_of(int k, const double* qa, const double* qb) const {
-    const InterfaceGeometry ig = geometry(k);
+    const InterfaceGeometry& ig = geometry[k];
     return with_law(k, [&](const auto& lw, const core::GaussRule& r, const LawState* st) {
       return interface_energy(lw, ig, r, qa, qb, st);
     });
@@ -83,7 +71,7 @@ struct BrickView {
 
   /// Energy of interface k at q; its gradient (6 values: brick a's DOFs, then b's) into g.
   TOUGH_HD double gradient_of(int k, const double* q, double* g) const {
-    const InterfaceGeometry ig = geometry(k);
+    const InterfaceGeometry& ig = geometry[k];
     const double* qa = q + 3 * a[k];
     const double* qb = q + 3 * b[k];
     return with_law(k, [&](const auto& lw, const core::GaussRule& r, const LawState* st) {
